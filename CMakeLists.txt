@@ -1,0 +1,87 @@
+# feedcov: how much of a random feed can a sensor-based sorter see one particle at a time.
+# Copyright (C) 2026 the feedcov authors. GPL-3.0-or-later (see LICENSE).
+cmake_minimum_required(VERSION 3.18)
+project(feedcov VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Free and sticking coverage of randomly fed particles (Wen, Lohlefink, Rem 2021)")
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(FC_WERROR "Treat warnings as errors" OFF)
+option(FC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(FC_WITH_OPENCV "Build the image front end (feedcov measure) over OpenCV" ON)
+option(FC_BUILD_TESTS "Build the test suite" ON)
+
+include(GNUInstallDirs)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
+pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
+find_package(Threads REQUIRED)
+
+set(FC_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wformat=2 -Wundef)
+set(FC_C_WARNINGS ${FC_WARNINGS} -Wstrict-prototypes -Wmissing-prototypes)
+if(FC_WERROR)
+  list(APPEND FC_WARNINGS -Werror)
+  list(APPEND FC_C_WARNINGS -Werror)
+endif()
+if(FC_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# ---- the numerical library (C11, no OpenCV, no I/O in the numerical core) ----
+add_library(feedcov
+  src/lib/status.c
+  src/lib/feed.c
+  src/lib/laplace.c
+  src/lib/predict.c
+  src/lib/table.c
+  src/lib/feedfile.c
+  src/lib/version.c
+)
+set_target_properties(feedcov PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+target_include_directories(feedcov PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_include_directories(feedcov PRIVATE src/lib)
+target_compile_options(feedcov PRIVATE ${FC_C_WARNINGS})
+target_link_libraries(feedcov PRIVATE PkgConfig::GSL PkgConfig::CJSON m)
+configure_file(include/feedcov/version.h.in ${PROJECT_BINARY_DIR}/include/feedcov/version.h @ONLY)
+
+# ---- the command-line program, a thin layer over the library ----
+add_executable(feedcov_cli
+  src/cli/main.c
+  src/cli/cli.c
+  src/cli/cmd_predict.c
+)
+set_target_properties(feedcov_cli PROPERTIES OUTPUT_NAME feedcov)
+target_compile_options(feedcov_cli PRIVATE ${FC_C_WARNINGS})
+target_link_libraries(feedcov_cli PRIVATE feedcov PkgConfig::GSL PkgConfig::CJSON m)
+
+# The image front end, if present, is added by src/image/CMakeLists.txt.
+if(FC_WITH_OPENCV AND EXISTS ${PROJECT_SOURCE_DIR}/src/image/CMakeLists.txt)
+  add_subdirectory(src/image)
+endif()
+
+# ---- install: program, library, headers, pkg-config file ----
+install(TARGETS feedcov feedcov_cli
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/feedcov DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
+install(FILES ${PROJECT_BINARY_DIR}/include/feedcov/version.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/feedcov)
+configure_file(tools/feedcov.pc.in ${PROJECT_BINARY_DIR}/feedcov.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/feedcov.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+if(FC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,66 @@
+/* feedcov: reading particle tables (CSV) and feed descriptions (JSON).
+ *
+ * Copyright (C) 2026 the feedcov authors. GPL-3.0-or-later.
+ *
+ * This is the library's file-reading module; the numerical modules do no I/O.
+ * Tables are streamed line by line: only the requested columns are kept, so memory
+ * grows with rows x requested columns, not with the file's size.
+ */
+#ifndef FEEDCOV_IO_H
+#define FEEDCOV_IO_H
+
+#include <stddef.h>
+
+#include "feedcov/feed.h"
+#include "feedcov/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* One column to read from a CSV table. */
+typedef struct fc_csv_column {
+    const char *name;  /* header name, matched exactly after trimming blanks and quotes */
+    int required;      /* 1: the table must have it; 0: optional */
+    double min;        /* values below min are an error (use -INFINITY for none) */
+    int min_exclusive; /* 1: the value must be > min; 0: >= min */
+} fc_csv_column;
+
+/* Limits for reading tables. */
+typedef struct fc_csv_options {
+    size_t max_rows; /* more data rows than this is FC_ELIMIT. Default 100 million. */
+    size_t max_line; /* a longer line is FC_EFORMAT. Default 1 MiB. */
+} fc_csv_options;
+
+void fc_csv_options_default(fc_csv_options *opt);
+
+/* Reads the named columns of the CSV file at path ("-" is standard input). The first
+ * non-blank line that is not a comment ('#') is the header; a UTF-8 byte-order mark,
+ * CRLF line ends, quoted fields and blank lines are accepted; other columns are
+ * ignored. Every requested value must be a finite decimal number satisfying the
+ * column's minimum. On success cols[i] is a malloc'd array of *nrows values (NULL for
+ * an optional column that is absent) which the caller frees with free(); on error
+ * nothing is returned and err names the file, the line and the column.
+ * opt may be NULL. Errors: FC_EIO, FC_EFORMAT (no header, missing or duplicated
+ * column, bad number, no data rows), FC_EINVAL (value below its minimum), FC_ELIMIT,
+ * FC_ENOMEM. */
+fc_status fc_csv_read(const char *path, size_t ncols, const fc_csv_column *spec,
+                      const fc_csv_options *opt, double **cols, size_t *nrows, fc_error *err);
+
+/* Reads a feed description (JSON) from path and builds the feed. Accepted objects:
+ *   {"kind": "identical", "shape_factor": S}
+ *   {"kind": "mixture", "types": [{"k": K, "area": A, "perimeter": P}, ...]}
+ *   {"kind": "lognormal", "area": {"mu": M, "sigma": S}, "shape": {"mu": M, "sigma": S}}
+ * (also the output of `feedcov fit --json`, which has "area" and "shape" objects), with
+ * optional "name", "unit" and "source" strings. If name is non-NULL, the feed's "name"
+ * (or the file name) is copied into it (name_len bytes, NUL-terminated). feed_opt may
+ * be NULL. The caller frees *out with fc_feed_free(). Errors: FC_EIO, FC_EFORMAT naming
+ * the key, FC_EINVAL from the feed constructors. */
+fc_status fc_feed_read_json(const char *path, const fc_feed_options *feed_opt, fc_feed **out,
+                            char *name, size_t name_len, fc_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

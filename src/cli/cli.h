@@ -1,0 +1,66 @@
+/* feedcov command line: shared helpers (exit codes, option values, output). GPL-3.0-or-later. */
+#ifndef FEEDCOV_CLI_H
+#define FEEDCOV_CLI_H
+
+#include <stdio.h>
+
+#include "feedcov/status.h"
+
+/* Exit codes, documented in `feedcov --help` and the README. */
+enum {
+    FC_EXIT_OK = 0,
+    FC_EXIT_INTERNAL = 1,    /* a bug, or out of memory */
+    FC_EXIT_USAGE = 2,       /* unknown option, missing or malformed option value */
+    FC_EXIT_INVALID = 3,     /* a value outside its domain (negative sigma, s < 1, ...) */
+    FC_EXIT_READ = 4,        /* an input file cannot be opened or read */
+    FC_EXIT_FORMAT = 5,      /* an input file is malformed (CSV, JSON, image) */
+    FC_EXIT_WRITE = 6,       /* an output cannot be written */
+    FC_EXIT_NUMERIC = 7,     /* a numerical method failed */
+    FC_EXIT_LIMIT = 8,       /* an input exceeds a configured limit */
+    FC_EXIT_UNSUPPORTED = 9, /* not available in this build */
+    FC_EXIT_INTERRUPTED = 130
+};
+
+/* Exit code for a library status. */
+int fc_cli_exit_code(fc_status st);
+
+/* Prints "feedcov CMD: MESSAGE" on stderr, one line. */
+void fc_cli_errorf(const char *cmd, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+
+/* Reports a library error on stderr and returns its exit code. */
+int fc_cli_fail(const char *cmd, fc_status st, const fc_error *err);
+
+/* Parses a finite double from an option value; on failure prints a message naming the
+ * option and returns 0. */
+int fc_cli_parse_double(const char *cmd, const char *opt, const char *text, double *out);
+
+/* Parses exactly n comma-separated finite doubles. */
+int fc_cli_parse_doubles(const char *cmd, const char *opt, const char *text, int n, double *out);
+
+/* Parses a non-negative integer (at most max). */
+int fc_cli_parse_size(const char *cmd, const char *opt, const char *text, unsigned long long max,
+                      unsigned long long *out);
+
+/* An output that is either standard output or a file written whole or not at all: text
+ * goes to a temporary file beside the target, renamed over it on commit. */
+typedef struct fc_cli_out {
+    FILE *fp;
+    char *path; /* NULL for stdout */
+    char *tmp;
+} fc_cli_out;
+
+/* Opens path ("-" or NULL for stdout). Returns 0 and prints a message on failure. */
+int fc_cli_out_open(fc_cli_out *o, const char *cmd, const char *path);
+/* Flushes, checks for write errors and renames into place. Returns 1 on success; on
+ * failure prints a message, removes the temporary file and returns 0. */
+int fc_cli_out_commit(fc_cli_out *o, const char *cmd);
+/* Abandons the output: removes the temporary file. */
+void fc_cli_out_abort(fc_cli_out *o);
+
+int fc_cmd_predict(int argc, char **argv);
+
+#endif

@@ -1,0 +1,64 @@
+/* feedcov: the command-line program. GPL-3.0-or-later. */
+#include <stdio.h>
+#include <string.h>
+
+#include <gsl/gsl_errno.h>
+
+#include "cli.h"
+#include "feedcov/version.h"
+
+typedef struct command {
+    const char *name;
+    int (*run)(int argc, char **argv);
+    const char *summary;
+} command;
+
+static const command COMMANDS[] = {
+    {"predict", fc_cmd_predict, "free and sticking coverage of a feed (from a model or sample)"},
+};
+
+static void usage(FILE *fp)
+{
+    fputs("Usage: feedcov COMMAND [OPTIONS]\n"
+          "\n"
+          "How much of a randomly fed material can a sensor-based sorter see one particle\n"
+          "at a time? (Wen, Lohlefink, Rem, Powder Technology 385 (2021) 50-59)\n"
+          "\n"
+          "Commands:\n",
+          fp);
+    for (size_t i = 0; i < sizeof COMMANDS / sizeof COMMANDS[0]; i++)
+        fprintf(fp, "  %-10s %s\n", COMMANDS[i].name, COMMANDS[i].summary);
+    fputs("\n"
+          "  feedcov COMMAND --help   options of a command\n"
+          "  feedcov --version        version\n"
+          "\n"
+          "Data go to standard output, messages to standard error.\n"
+          "Exit codes: 0 success, 1 internal error, 2 usage, 3 invalid value,\n"
+          "4 unreadable input, 5 malformed input, 6 output not written, 7 numerical\n"
+          "failure, 8 limit exceeded, 9 not in this build, 130 interrupted.\n",
+          fp);
+}
+
+int main(int argc, char **argv)
+{
+    /* The library checks every GSL status; GSL must never abort the program. */
+    gsl_set_error_handler_off();
+    if (argc < 2) {
+        usage(stderr);
+        return FC_EXIT_USAGE;
+    }
+    const char *cmd = argv[1];
+    if (strcmp(cmd, "-h") == 0 || strcmp(cmd, "--help") == 0 || strcmp(cmd, "help") == 0) {
+        usage(stdout);
+        return FC_EXIT_OK;
+    }
+    if (strcmp(cmd, "--version") == 0 || strcmp(cmd, "-V") == 0) {
+        printf("feedcov %s\n", fc_version());
+        return FC_EXIT_OK;
+    }
+    for (size_t i = 0; i < sizeof COMMANDS / sizeof COMMANDS[0]; i++)
+        if (strcmp(cmd, COMMANDS[i].name) == 0)
+            return COMMANDS[i].run(argc - 1, argv + 1);
+    fprintf(stderr, "feedcov: unknown command '%s' (see feedcov --help)\n", cmd);
+    return FC_EXIT_USAGE;
+}

@@ -1,0 +1,199 @@
+/* feedcov: compressed Laplace transforms of positive node measures. GPL-3.0-or-later.
+ *
+ * See laplace.h for the expansion. Truncation: for |y u| <= x, the remainder of the
+ * exponential series after order K is at most x^(K+1) / (K+1)! * e^x, relative to the
+ * exact exp(-y u) >= e^-x, so the relative error of a bin is at most
+ *   r(x) = x^(K+1) / (K+1)! * e^(2x).
+ * A bin is expanded only where r(x) <= 2^-53 / 4; otherwise its exact value is bounded
+ * above by M_{b,0} exp(-y (1 - delta_b)) and, if that bound is not negligible against
+ * the expanded part, the caller sums exactly. Bins are found from the top bits of the
+ * IEEE-754 representation of c (exponent and `bits` mantissa bits), no logarithm. */
+#include "laplace.h"
+
+#include <float.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+struct fc_laplace {
+    size_t nbins;
+    int order;     /* K */
+    double x_max;  /* largest |y u| for which r(x) <= tol */
+    double *cb;    /* bin centres */
+    double *delta; /* max |u| in the bin */
+    double *m0;    /* sum of weights in the bin */
+    double *S;     /* nbins x (K+1): M_n / n! */
+    double *T;     /* nbins x (K+1): (M_n + M_{n+1}) / n!  (for D) */
+};
+
+static uint64_t bits_of(double x)
+{
+    uint64_t u;
+    memcpy(&u, &x, sizeof u);
+    return u;
+}
+
+static double double_of(uint64_t u)
+{
+    double x;
+    memcpy(&x, &u, sizeof x);
+    return x;
+}
+
+/* Largest x with x^(K+1)/(K+1)! e^(2x) <= tol, by bisection (monotone in x). */
+static double expansion_limit(int K, double tol)
+{
+    double lo = 0.0, hi = 4.0;
+    double lgk = lgamma((double)K + 2.0);
+    for (int it = 0; it < 200; it++) {
+        double mid = 0.5 * (lo + hi);
+        double lr = (K + 1) * log(mid) - lgk + 2.0 * mid;
+        if (lr <= log(tol))
+            lo = mid;
+        else
+            hi = mid;
+    }
+    return lo;
+}
+
+void fc_laplace_free(fc_laplace *lt)
+{
+    if (!lt)
+        return;
+    free(lt->cb);
+    free(lt->delta);
+    free(lt->m0);
+    free(lt->S);
+    free(lt->T);
+    free(lt);
+}
+
+size_t fc_laplace_nbins(const fc_laplace *lt)
+{
+    return lt ? lt->nbins : 0;
+}
+
+fc_laplace *fc_laplace_build(size_t n, const double *c, const double *w, int bits, int order)
+{
+    if (n == 0 || bits < 1 || bits > 20 || order < 2 || order > 30)
+        return NULL;
+    const int K = order;
+    const int shift = 52 - bits;
+    uint64_t bmin = UINT64_MAX, bmax = 0;
+    for (size_t j = 0; j < n; j++) {
+        uint64_t b = bits_of(c[j]) >> shift;
+        if (b < bmin)
+            bmin = b;
+        if (b > bmax)
+            bmax = b;
+    }
+    size_t span = (size_t)(bmax - bmin) + 1;
+    size_t stride = (size_t)K + 2;
+    double *acc = calloc(span * stride, sizeof *acc);
+    double *dmax = calloc(span, sizeof *dmax);
+    double *inv = malloc(span * sizeof *inv);
+    fc_laplace *lt = calloc(1, sizeof *lt);
+    if (!acc || !dmax || !inv || !lt) {
+        free(acc);
+        free(dmax);
+        free(inv);
+        free(lt);
+        return NULL;
+    }
+    for (size_t b = 0; b < span; b++) {
+        double lo = double_of((bmin + b) << shift);
+        double hi = double_of((bmin + b + 1) << shift);
+        inv[b] = 2.0 / (lo + hi);
+    }
+    /* Moments M_{b,n} = sum w u^n, n = 0..K+1. */
+    for (size_t j = 0; j < n; j++) {
+        size_t b = (size_t)((bits_of(c[j]) >> shift) - bmin);
+        double u = c[j] * inv[b] - 1.0;
+        double au = fabs(u);
+        if (au > dmax[b])
+            dmax[b] = au;
+        double *m = acc + b * stride;
+        double p = w[j];
+        for (int k = 0; k < K + 2; k++) {
+            m[k] += p;
+            p *= u;
+        }
+    }
+    size_t nb = 0;
+    for (size_t b = 0; b < span; b++)
+        if (acc[b * stride] > 0.0)
+            nb++;
+    lt->nbins = nb;
+    lt->order = K;
+    lt->x_max = expansion_limit(K, DBL_EPSILON / 8.0);
+    lt->cb = malloc(nb * sizeof(double));
+    lt->delta = malloc(nb * sizeof(double));
+    lt->m0 = malloc(nb * sizeof(double));
+    lt->S = malloc(nb * (size_t)(K + 1) * sizeof(double));
+    lt->T = malloc(nb * (size_t)(K + 1) * sizeof(double));
+    if (!lt->cb || !lt->delta || !lt->m0 || !lt->S || !lt->T) {
+        free(acc);
+        free(dmax);
+        free(inv);
+        fc_laplace_free(lt);
+        return NULL;
+    }
+    size_t i = 0;
+    for (size_t b = 0; b < span; b++) {
+        const double *m = acc + b * stride;
+        if (!(m[0] > 0.0))
+            continue;
+        lt->cb[i] = 1.0 / inv[b];
+        lt->delta[i] = dmax[b];
+        lt->m0[i] = m[0];
+        double fact = 1.0;
+        for (int k = 0; k <= K; k++) {
+            if (k > 0)
+                fact *= k;
+            lt->S[i * (size_t)(K + 1) + (size_t)k] = m[k] / fact;
+            lt->T[i * (size_t)(K + 1) + (size_t)k] = (m[k] + m[k + 1]) / fact;
+        }
+        i++;
+    }
+    free(acc);
+    free(dmax);
+    free(inv);
+    return lt;
+}
+
+int fc_laplace_eval(const fc_laplace *lt, double omega, double *E, double *D)
+{
+    const int K = lt->order;
+    const size_t K1 = (size_t)K + 1;
+    double e_sum = 0.0, d_sum = 0.0, skipped = 0.0, skipped_d = 0.0;
+    for (size_t b = 0; b < lt->nbins; b++) {
+        double y = omega * lt->cb[b];
+        double x = y * lt->delta[b];
+        if (x > lt->x_max) {
+            /* Not expandable: bound its exact value from above. */
+            double bound = lt->m0[b] * exp(-y * (1.0 - lt->delta[b]));
+            skipped += bound;
+            skipped_d += bound * lt->cb[b] * (1.0 + lt->delta[b]);
+            continue;
+        }
+        const double *S = lt->S + b * K1;
+        const double *T = lt->T + b * K1;
+        double a = S[K], t = T[K];
+        for (int k = K - 1; k >= 0; k--) {
+            a = a * (-y) + S[k];
+            t = t * (-y) + T[k];
+        }
+        double ey = exp(-y);
+        e_sum += ey * a;
+        d_sum += ey * t * lt->cb[b];
+    }
+    /* Relative tolerance of the neglected bins: far below one ulp of the total. */
+    if (skipped > 0.0 && !(skipped <= 1e-18 * e_sum && skipped_d <= 1e-18 * d_sum))
+        return -1;
+    if (E)
+        *E = e_sum;
+    if (D)
+        *D = d_sum;
+    return 0;
+}

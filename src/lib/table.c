@@ -1,0 +1,313 @@
+/* feedcov: streaming CSV reader for particle tables. GPL-3.0-or-later. */
+#include "feedcov/io.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+void fc_csv_options_default(fc_csv_options *opt)
+{
+    opt->max_rows = 100000000;
+    opt->max_line = 1u << 20;
+}
+
+/* A growable line buffer read with getc-free fgets chunks. */
+typedef struct line_reader {
+    FILE *fp;
+    char *buf;
+    size_t cap, len;
+    size_t max_line;
+    size_t lineno;
+} line_reader;
+
+/* Reads the next line (without its \n or \r\n) into r->buf. Returns 1 on a line, 0 at
+ * end of file, -1 on a read error, -2 on an over-long line. */
+static int read_line(line_reader *r)
+{
+    r->len = 0;
+    int got = 0;
+    for (;;) {
+        if (r->cap - r->len < 2) {
+            size_t ncap = r->cap ? 2 * r->cap : 4096;
+            char *nb = realloc(r->buf, ncap);
+            if (!nb)
+                return -3;
+            r->buf = nb;
+            r->cap = ncap;
+        }
+        if (!fgets(r->buf + r->len, (int)(r->cap - r->len), r->fp)) {
+            if (ferror(r->fp))
+                return -1;
+            break;
+        }
+        got = 1;
+        size_t l = strlen(r->buf + r->len);
+        r->len += l;
+        if (r->len > r->max_line)
+            return -2;
+        if (r->len > 0 && r->buf[r->len - 1] == '\n')
+            break;
+    }
+    if (!got)
+        return 0;
+    r->lineno++;
+    while (r->len > 0 && (r->buf[r->len - 1] == '\n' || r->buf[r->len - 1] == '\r'))
+        r->buf[--r->len] = '\0';
+    if (memchr(r->buf, '\0', r->len))
+        return -4;
+    return 1;
+}
+
+/* Splits buf in place into fields on commas, honouring double quotes. Returns the
+ * field count, or -1 on an unterminated quote. */
+static long split_fields(char *buf, char ***fields, size_t *cap)
+{
+    long n = 0;
+    char *p = buf;
+    for (;;) {
+        if ((size_t)n >= *cap) {
+            size_t nc = *cap ? 2 * *cap : 64;
+            char **nf = realloc(*fields, nc * sizeof *nf);
+            if (!nf)
+                return -2;
+            *fields = nf;
+            *cap = nc;
+        }
+        while (*p == ' ' || *p == '\t')
+            p++;
+        if (*p == '"') {
+            char *out = ++p, *start = p;
+            for (;;) {
+                if (*p == '\0')
+                    return -1;
+                if (*p == '"') {
+                    if (p[1] == '"') {
+                        *out++ = '"';
+                        p += 2;
+                        continue;
+                    }
+                    p++;
+                    break;
+                }
+                *out++ = *p++;
+            }
+            *out = '\0';
+            (*fields)[n++] = start;
+            while (*p == ' ' || *p == '\t')
+                p++;
+            if (*p == ',') {
+                p++;
+                continue;
+            }
+            if (*p == '\0')
+                return n;
+            return -1;
+        }
+        char *start = p;
+        while (*p && *p != ',')
+            p++;
+        char *end = p;
+        while (end > start && (end[-1] == ' ' || end[-1] == '\t'))
+            end--;
+        int last = *p == '\0';
+        *end = '\0';
+        (*fields)[n++] = start;
+        if (last)
+            return n;
+        p++;
+    }
+}
+
+static fc_status line_failure(const line_reader *r, int rc, const char *shown, fc_error *err)
+{
+    switch (rc) {
+    case -1:
+        return fc_error_set(err, FC_EIO, "%s: read error: %s", shown, strerror(errno));
+    case -2:
+        return fc_error_set(err, FC_EFORMAT, "%s:%zu: line longer than %zu bytes", shown,
+                            r->lineno + 1, r->max_line);
+    case -3:
+        return fc_error_set(err, FC_ENOMEM, "%s: out of memory", shown);
+    default:
+        return fc_error_set(err, FC_EFORMAT, "%s:%zu: NUL byte in the line (not a text table?)",
+                            shown, r->lineno);
+    }
+}
+
+static int blank_or_comment(const char *s)
+{
+    while (*s == ' ' || *s == '\t')
+        s++;
+    return *s == '\0' || *s == '#';
+}
+
+fc_status fc_csv_read(const char *path, size_t ncols, const fc_csv_column *spec,
+                      const fc_csv_options *opt, double **cols, size_t *nrows, fc_error *err)
+{
+    if (!path || !spec || !cols || !nrows || ncols == 0)
+        return fc_error_set(err, FC_EINVAL, "fc_csv_read: NULL argument");
+    fc_csv_options dflt;
+    if (!opt) {
+        fc_csv_options_default(&dflt);
+        opt = &dflt;
+    }
+    for (size_t i = 0; i < ncols; i++)
+        cols[i] = NULL;
+    *nrows = 0;
+    int is_stdin = strcmp(path, "-") == 0;
+    const char *shown = is_stdin ? "<stdin>" : path;
+    FILE *fp = is_stdin ? stdin : fopen(path, "rb");
+    if (!fp)
+        return fc_error_set(err, FC_EIO, "%s: cannot open: %s", shown, strerror(errno));
+
+    fc_status st = FC_OK;
+    line_reader r = {fp, NULL, 0, 0, opt->max_line, 0};
+    char **fields = NULL;
+    size_t fcap = 0;
+    long *where = calloc(ncols, sizeof *where); /* field index of each requested column */
+    double **data = calloc(ncols, sizeof *data);
+    size_t cap = 0, rows = 0;
+    long nheader = 0;
+    if (!where || !data) {
+        st = fc_error_set(err, FC_ENOMEM, "%s: out of memory", shown);
+        goto done;
+    }
+    /* Header. */
+    for (;;) {
+        int rc = read_line(&r);
+        if (rc == 0) {
+            st = fc_error_set(err, FC_EFORMAT, "%s: empty file: no header line", shown);
+            goto done;
+        }
+        if (rc < 0) {
+            st = line_failure(&r, rc, shown, err);
+            goto done;
+        }
+        char *line = r.buf;
+        if (r.lineno == 1 && (unsigned char)line[0] == 0xEF && (unsigned char)line[1] == 0xBB &&
+            (unsigned char)line[2] == 0xBF)
+            line += 3; /* UTF-8 byte-order mark */
+        if (blank_or_comment(line))
+            continue;
+        nheader = split_fields(line, &fields, &fcap);
+        if (nheader < 0) {
+            st = fc_error_set(err, FC_EFORMAT, "%s:%zu: unterminated quote in the header", shown,
+                              r.lineno);
+            goto done;
+        }
+        for (size_t i = 0; i < ncols; i++) {
+            where[i] = -1;
+            for (long k = 0; k < nheader; k++) {
+                if (strcmp(fields[k], spec[i].name) != 0)
+                    continue;
+                if (where[i] >= 0) {
+                    st = fc_error_set(err, FC_EFORMAT,
+                                      "%s:%zu: column '%s' appears twice (fields %ld and %ld)",
+                                      shown, r.lineno, spec[i].name, where[i] + 1, k + 1);
+                    goto done;
+                }
+                where[i] = k;
+            }
+            if (where[i] < 0 && spec[i].required) {
+                st = fc_error_set(err, FC_EFORMAT, "%s:%zu: required column '%s' is missing", shown,
+                                  r.lineno, spec[i].name);
+                goto done;
+            }
+        }
+        break;
+    }
+    /* Rows. */
+    for (;;) {
+        int rc = read_line(&r);
+        if (rc == 0)
+            break;
+        if (rc < 0) {
+            st = line_failure(&r, rc, shown, err);
+            goto done;
+        }
+        if (blank_or_comment(r.buf))
+            continue;
+        long nf = split_fields(r.buf, &fields, &fcap);
+        if (nf == -2) {
+            st = fc_error_set(err, FC_ENOMEM, "%s: out of memory", shown);
+            goto done;
+        }
+        if (nf < 0) {
+            st = fc_error_set(err, FC_EFORMAT, "%s:%zu: unterminated quote", shown, r.lineno);
+            goto done;
+        }
+        if (nf != nheader) {
+            st = fc_error_set(err, FC_EFORMAT, "%s:%zu: %ld fields, but the header has %ld", shown,
+                              r.lineno, nf, nheader);
+            goto done;
+        }
+        if (rows >= opt->max_rows) {
+            st = fc_error_set(err, FC_ELIMIT, "%s:%zu: more than %zu data rows", shown, r.lineno,
+                              opt->max_rows);
+            goto done;
+        }
+        if (rows == cap) {
+            size_t ncap = cap ? cap + cap / 2 : 1024;
+            for (size_t i = 0; i < ncols; i++) {
+                if (where[i] < 0)
+                    continue;
+                double *nd = realloc(data[i], ncap * sizeof(double));
+                if (!nd) {
+                    st = fc_error_set(err, FC_ENOMEM, "%s: out of memory at %zu rows", shown, rows);
+                    goto done;
+                }
+                data[i] = nd;
+            }
+            cap = ncap;
+        }
+        for (size_t i = 0; i < ncols; i++) {
+            if (where[i] < 0)
+                continue;
+            const char *s = fields[where[i]];
+            char *end;
+            errno = 0;
+            double x = strtod(s, &end);
+            if (end == s || *end != '\0') {
+                st = fc_error_set(err, FC_EFORMAT, "%s:%zu: column '%s': '%.40s' is not a number",
+                                  shown, r.lineno, spec[i].name, s);
+                goto done;
+            }
+            if (!isfinite(x)) {
+                st = fc_error_set(err, FC_EFORMAT,
+                                  "%s:%zu: column '%s': '%.40s' is not a finite number", shown,
+                                  r.lineno, spec[i].name, s);
+                goto done;
+            }
+            if (spec[i].min_exclusive ? !(x > spec[i].min) : !(x >= spec[i].min)) {
+                st = fc_error_set(err, FC_EINVAL, "%s:%zu: column '%s': %.17g must be %s %g", shown,
+                                  r.lineno, spec[i].name, x,
+                                  spec[i].min_exclusive ? ">" : ">=", spec[i].min);
+                goto done;
+            }
+            data[i][rows] = x;
+        }
+        rows++;
+    }
+    if (rows == 0) {
+        st = fc_error_set(err, FC_EFORMAT, "%s: no data rows after the header", shown);
+        goto done;
+    }
+done:
+    if (!is_stdin)
+        fclose(fp);
+    free(r.buf);
+    free(fields);
+    free(where);
+    if (st == FC_OK) {
+        for (size_t i = 0; i < ncols; i++)
+            cols[i] = data ? data[i] : NULL;
+        *nrows = rows;
+    } else if (data) {
+        for (size_t i = 0; i < ncols; i++)
+            free(data[i]);
+    }
+    free(data);
+    return st;
+}

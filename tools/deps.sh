@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Installs the Debian packages feedcov needs, only those that are missing.
+# Usage: tools/deps.sh [--test]   (--test adds what the test suite and CI use)
+set -euo pipefail
+pkgs=(build-essential cmake pkg-config libgsl-dev libcjson-dev libopencv-dev)
+if [[ "${1:-}" == "--test" ]]; then
+  pkgs+=(clang-format)
+fi
+missing=()
+for p in "${pkgs[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "feedcov: installing ${missing[*]}" >&2
+  SUDO=""
+  [[ $(id -u) -eq 0 ]] || SUDO=sudo
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
+fi
