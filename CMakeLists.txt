@@ -45,6 +45,8 @@ add_library(feedcov
   src/lib/table.c
   src/lib/feedfile.c
   src/lib/version.c
+  src/lib/geometry.c
+  src/lib/simulate.c
 )
 set_target_properties(feedcov PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
 target_include_directories(feedcov PUBLIC
@@ -54,6 +56,7 @@ target_include_directories(feedcov PUBLIC
 target_include_directories(feedcov PRIVATE src/lib)
 target_compile_options(feedcov PRIVATE ${FC_C_WARNINGS})
 target_link_libraries(feedcov PRIVATE PkgConfig::GSL PkgConfig::CJSON m)
+target_link_libraries(feedcov PUBLIC Threads::Threads)
 configure_file(include/feedcov/version.h.in ${PROJECT_BINARY_DIR}/include/feedcov/version.h @ONLY)
 
 # ---- the command-line program, a thin layer over the library ----

@@ -6,3 +6,7 @@ function(fc_add_test name)
   target_link_libraries(${name} PRIVATE feedcov PkgConfig::GSL m)
   add_test(NAME ${name} COMMAND ${name})
 endfunction()
+
+# The simulator (issue 5): exact overlap tests, then simulation against the predictor.
+fc_add_test(test_geometry)
+fc_add_test(test_simulate)

@@ -1,0 +1,723 @@
+/* feedcov: Monte Carlo random deposition on a torus (section 2.5 of Wen, Lohlefink, Rem
+ * 2021, with exact overlap tests instead of a pixel canvas). GPL-3.0-or-later.
+ *
+ * One replica: draw M particles (type, position, direction) from the replica's own
+ * stream; sort them into a grid of cells at least 2 R_max wide (counting sort, stable,
+ * so each cell lists its particles in drop order); sweep the cells in memory order and
+ * test every pair (q earlier than p) of particles in neighbouring cells exactly once.
+ * An overlapping pair marks p as not sticking (it lies on an earlier particle) and
+ * lowers q's first_later, the index of the first later particle on q. Both are
+ * order-independent (a logical or and a minimum), so the sweep order does not change
+ * any result. Then particle i of type t sticks from count i+1 on (sect. 2.3), and is
+ * free for counts i+1 .. first_later (sect. 2.2); these integer events are summed per
+ * type on the omega grid. */
+#include "feedcov/simulate.h"
+
+#include <math.h>
+#include <pthread.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "shape_impl.h"
+#include "sum.h"
+
+void fc_simulate_options_default(fc_simulate_options *opt)
+{
+    opt->omega_max = 1.0;
+    opt->npoints = 20;
+    opt->drops = 100000;
+    opt->aspect = 1.0;
+    opt->replicas = 8;
+    opt->threads = 1;
+    opt->seed = 1;
+}
+
+/* ---- random numbers: splitmix64 seeding a xoshiro256** stream per replica ----------- */
+
+typedef struct rng {
+    uint64_t s[4];
+} rng;
+
+static uint64_t splitmix64(uint64_t *x)
+{
+    uint64_t z = (*x += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+}
+
+static void rng_seed(rng *r, uint64_t seed, uint64_t replica)
+{
+    uint64_t x = seed;
+    uint64_t h = splitmix64(&x);
+    x = h ^ (replica * 0xD1B54A32D192ED03ull + 0x2545F4914F6CDD1Dull);
+    for (int i = 0; i < 4; i++)
+        r->s[i] = splitmix64(&x);
+}
+
+static uint64_t rotl(uint64_t x, int k)
+{
+    return (x << k) | (x >> (64 - k));
+}
+
+static uint64_t rng_next(rng *r)
+{
+    uint64_t *s = r->s;
+    uint64_t result = rotl(s[1] * 5, 7) * 9;
+    uint64_t t = s[1] << 17;
+    s[2] ^= s[0];
+    s[3] ^= s[1];
+    s[1] ^= s[2];
+    s[0] ^= s[3];
+    s[2] ^= t;
+    s[3] = rotl(s[3], 45);
+    return result;
+}
+
+/* Uniform on [0, 1) with 53 random bits. */
+static double rng_u01(rng *r)
+{
+    return (double)(rng_next(r) >> 11) * 0x1.0p-53;
+}
+
+/* ---- the engine --------------------------------------------------------------------- */
+
+typedef struct rec {
+    double x, y, c, s;
+    uint32_t idx, type;
+} rec;
+
+#define FC_NONE UINT32_MAX
+
+typedef struct engine {
+    size_t ntypes;
+    const fc_shape *const *shapes;
+    double *cum;    /* cumulative number fractions, cum[ntypes-1] = 1 */
+    double *radius; /* circumradius per type */
+    double *area;   /* area per type */
+    double lx, ly;  /* the torus */
+    size_t ncx, ncy;
+    double cw, ch; /* cell size */
+    size_t drops;
+    size_t npoints;
+    size_t *count; /* grid counts */
+    uint64_t seed;
+    size_t max_vertices;
+} engine;
+
+typedef struct workspace {
+    rec *gen, *sorted;
+    size_t *start; /* ncells + 1 */
+    uint8_t *nonstick;
+    uint32_t *first_later;
+    double *scratch;
+    int64_t *dfree, *dstick; /* ntypes x (npoints + 1) */
+    unsigned long long tests;
+} workspace;
+
+static void workspace_free(workspace *w)
+{
+    free(w->gen);
+    free(w->sorted);
+    free(w->start);
+    free(w->nonstick);
+    free(w->first_later);
+    free(w->scratch);
+    free(w->dfree);
+    free(w->dstick);
+    memset(w, 0, sizeof *w);
+}
+
+static int workspace_alloc(workspace *w, const engine *e, size_t count, int tally)
+{
+    memset(w, 0, sizeof *w);
+    size_t ncells = e->ncx * e->ncy;
+    w->gen = malloc(count * sizeof *w->gen);
+    w->sorted = malloc(count * sizeof *w->sorted);
+    w->start = malloc((ncells + 1) * sizeof *w->start);
+    w->nonstick = malloc(count);
+    w->first_later = malloc(count * sizeof *w->first_later);
+    w->scratch = malloc((4 * e->max_vertices + 8) * sizeof *w->scratch);
+    if (tally) {
+        w->dfree = malloc(e->ntypes * (e->npoints + 1) * sizeof *w->dfree);
+        w->dstick = malloc(e->ntypes * (e->npoints + 1) * sizeof *w->dstick);
+    }
+    if (!w->gen || !w->sorted || !w->start || !w->nonstick || !w->first_later || !w->scratch ||
+        (tally && (!w->dfree || !w->dstick))) {
+        workspace_free(w);
+        return 0;
+    }
+    return 1;
+}
+
+static uint32_t pick_type(const engine *e, double u)
+{
+    size_t lo = 0, hi = e->ntypes - 1;
+    while (lo < hi) { /* first t with u < cum[t] */
+        size_t mid = lo + (hi - lo) / 2;
+        if (u < e->cum[mid])
+            hi = mid;
+        else
+            lo = mid + 1;
+    }
+    return (uint32_t)lo;
+}
+
+static size_t cell_of(const engine *e, double x, double y)
+{
+    size_t cx = (size_t)(x / e->cw), cy = (size_t)(y / e->ch);
+    if (cx >= e->ncx)
+        cx = e->ncx - 1;
+    if (cy >= e->ncy)
+        cy = e->ncy - 1;
+    return cy * e->ncx + cx;
+}
+
+/* Draws the first count particles of replica r and sorts them into cells. */
+static void generate(const engine *e, uint64_t r, size_t count, workspace *w)
+{
+    rng g;
+    rng_seed(&g, e->seed, r);
+    size_t ncells = e->ncx * e->ncy;
+    memset(w->start, 0, (ncells + 1) * sizeof *w->start);
+    for (size_t i = 0; i < count; i++) {
+        rec *p = &w->gen[i];
+        p->type = e->ntypes > 1 ? pick_type(e, rng_u01(&g)) : 0;
+        p->x = rng_u01(&g) * e->lx;
+        p->y = rng_u01(&g) * e->ly;
+        /* A uniform direction: a uniform point of the unit disc, normalised. */
+        double u, v, q;
+        do {
+            u = 2.0 * rng_u01(&g) - 1.0;
+            v = 2.0 * rng_u01(&g) - 1.0;
+            q = u * u + v * v;
+        } while (q > 1.0 || q < 0x1.0p-40);
+        q = sqrt(q);
+        p->c = u / q;
+        p->s = v / q;
+        p->idx = (uint32_t)i;
+        w->start[cell_of(e, p->x, p->y) + 1]++;
+    }
+    for (size_t c = 0; c < ncells; c++)
+        w->start[c + 1] += w->start[c];
+    /* stable scatter: use start[c] as the cursor, then shift back */
+    for (size_t i = 0; i < count; i++) {
+        size_t c = cell_of(e, w->gen[i].x, w->gen[i].y);
+        w->sorted[w->start[c]++] = w->gen[i];
+    }
+    for (size_t c = ncells; c > 0; c--)
+        w->start[c] = w->start[c - 1];
+    w->start[0] = 0;
+}
+
+/* Every overlapping pair once: sets nonstick and first_later per sorted slot. */
+static void sweep(const engine *e, size_t count, workspace *w)
+{
+    memset(w->nonstick, 0, count);
+    for (size_t i = 0; i < count; i++)
+        w->first_later[i] = FC_NONE;
+    const rec *R = w->sorted;
+    size_t ncx = e->ncx, ncy = e->ncy;
+    unsigned long long tests = 0;
+    for (size_t cy = 0; cy < ncy; cy++) {
+        for (size_t cx = 0; cx < ncx; cx++) {
+            size_t c = cy * ncx + cx;
+            for (size_t i = w->start[c]; i < w->start[c + 1]; i++) {
+                const rec *p = &R[i];
+                const fc_shape *sp = e->shapes[p->type];
+                double rp = e->radius[p->type];
+                for (int dy = -1; dy <= 1; dy++) {
+                    size_t ny;
+                    double sy = 0.0;
+                    if (dy < 0 && cy == 0) {
+                        ny = ncy - 1;
+                        sy = -e->ly;
+                    } else if (dy > 0 && cy == ncy - 1) {
+                        ny = 0;
+                        sy = e->ly;
+                    } else {
+                        ny = (size_t)((ptrdiff_t)cy + dy);
+                    }
+                    for (int dx = -1; dx <= 1; dx++) {
+                        size_t nx;
+                        double sx = 0.0;
+                        if (dx < 0 && cx == 0) {
+                            nx = ncx - 1;
+                            sx = -e->lx;
+                        } else if (dx > 0 && cx == ncx - 1) {
+                            nx = 0;
+                            sx = e->lx;
+                        } else {
+                            nx = (size_t)((ptrdiff_t)cx + dx);
+                        }
+                        size_t nc = ny * ncx + nx;
+                        for (size_t j = w->start[nc]; j < w->start[nc + 1]; j++) {
+                            const rec *q = &R[j];
+                            if (q->idx >= p->idx)
+                                break; /* each cell lists its particles in drop order */
+                            /* Nothing to learn: p already lies on something, and q is
+                             * covered or already has an earlier particle on it. */
+                            if (w->nonstick[i] && (w->nonstick[j] || w->first_later[j] < p->idx))
+                                continue;
+                            double ddx = q->x + sx - p->x, ddy = q->y + sy - p->y;
+                            double rs = rp + e->radius[q->type];
+                            if (ddx * ddx + ddy * ddy >= rs * rs)
+                                continue;
+                            /* q in p's frame */
+                            double tx = p->c * ddx + p->s * ddy, ty = -p->s * ddx + p->c * ddy;
+                            double rc = p->c * q->c + p->s * q->s, rsn = p->c * q->s - p->s * q->c;
+                            tests++;
+                            if (fc_geo_overlap_local(sp, e->shapes[q->type], tx, ty, rc, rsn,
+                                                     w->scratch)) {
+                                w->nonstick[i] = 1;
+                                if (w->first_later[j] > p->idx)
+                                    w->first_later[j] = p->idx;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    w->tests += tests;
+}
+
+/* First grid index g with count[g] > x (npoints if none). */
+static size_t grid_after(const engine *e, size_t x)
+{
+    size_t lo = 0, hi = e->npoints;
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo) / 2;
+        if (e->count[mid] > x)
+            hi = mid;
+        else
+            lo = mid + 1;
+    }
+    return lo;
+}
+
+/* Per-type free and sticking counts on the grid, into w->dfree, w->dstick
+ * (ntypes x npoints after the prefix sums). */
+static void tally(const engine *e, workspace *w)
+{
+    size_t G = e->npoints, stride = G + 1;
+    memset(w->dfree, 0, e->ntypes * stride * sizeof *w->dfree);
+    memset(w->dstick, 0, e->ntypes * stride * sizeof *w->dstick);
+    for (size_t i = 0; i < e->drops; i++) {
+        if (w->nonstick[i])
+            continue;
+        const rec *p = &w->sorted[i];
+        size_t g0 = grid_after(e, p->idx); /* dropped from count idx + 1 on */
+        size_t g1 = w->first_later[i] == FC_NONE ? G : grid_after(e, w->first_later[i]);
+        int64_t *df = w->dfree + p->type * stride, *ds = w->dstick + p->type * stride;
+        ds[g0]++;
+        if (g1 > g0) {
+            df[g0]++;
+            df[g1]--;
+        }
+    }
+    for (size_t t = 0; t < e->ntypes; t++) {
+        int64_t *df = w->dfree + t * stride, *ds = w->dstick + t * stride;
+        for (size_t g = 1; g < G; g++) {
+            df[g] += df[g - 1];
+            ds[g] += ds[g - 1];
+        }
+    }
+}
+
+/* ---- setting up --------------------------------------------------------------------- */
+
+static void engine_free(engine *e)
+{
+    free(e->cum);
+    free(e->radius);
+    free(e->area);
+    free(e->count);
+}
+
+static fc_status engine_init(engine *e, size_t ntypes, const fc_shape *const *shapes,
+                             const double *k, const fc_simulate_options *o, double *abar_out,
+                             fc_error *err)
+{
+    memset(e, 0, sizeof *e);
+    if (ntypes == 0 || !shapes)
+        return fc_error_set(err, FC_EINVAL, "simulate: no particle shapes given");
+    if (ntypes > UINT32_MAX)
+        return fc_error_set(err, FC_ELIMIT, "simulate: %zu types are too many", ntypes);
+    for (size_t t = 0; t < ntypes; t++)
+        if (!shapes[t])
+            return fc_error_set(err, FC_EINVAL, "simulate: shape %zu is NULL", t);
+    if (!isfinite(o->omega_max) || !(o->omega_max > 0.0))
+        return fc_error_set(err, FC_EINVAL,
+                            "omega_max = %g is invalid: the omega grid must end at a finite "
+                            "deposition ratio > 0",
+                            o->omega_max);
+    if (o->drops < 1)
+        return fc_error_set(err, FC_EINVAL, "drops = 0: at least one particle must be dropped");
+    if (o->drops > 1000000000)
+        return fc_error_set(err, FC_ELIMIT, "drops = %zu exceeds the limit of 1e9 per replica",
+                            o->drops);
+    if (o->npoints < 1 || o->npoints > o->drops)
+        return fc_error_set(err, FC_EINVAL,
+                            "npoints = %zu is invalid: the omega grid needs 1 to drops (%zu) "
+                            "points",
+                            o->npoints, o->drops);
+    if (!isfinite(o->aspect) || !(o->aspect > 0.0))
+        return fc_error_set(err, FC_EINVAL, "aspect = %g is invalid: it must be finite and > 0",
+                            o->aspect);
+    if (o->replicas < 1 || o->replicas > 10000000)
+        return fc_error_set(err, FC_EINVAL, "replicas = %zu is invalid: give 1 to 1e7",
+                            o->replicas);
+    if (o->threads < 1 || o->threads > 1024)
+        return fc_error_set(err, FC_EINVAL, "threads = %u is invalid: give 1 to 1024", o->threads);
+    e->ntypes = ntypes;
+    e->shapes = shapes;
+    e->drops = o->drops;
+    e->npoints = o->npoints;
+    e->seed = o->seed;
+    e->cum = malloc(ntypes * sizeof *e->cum);
+    e->radius = malloc(ntypes * sizeof *e->radius);
+    e->area = malloc(ntypes * sizeof *e->area);
+    e->count = malloc(o->npoints * sizeof *e->count);
+    if (!e->cum || !e->radius || !e->area || !e->count) {
+        engine_free(e);
+        return fc_error_set(err, FC_ENOMEM, "simulate: out of memory");
+    }
+    fc_ksum ks = {0, 0};
+    for (size_t t = 0; t < ntypes; t++) {
+        double kt = k ? k[t] : 1.0;
+        if (!isfinite(kt) || kt < 0.0) {
+            engine_free(e);
+            return fc_error_set(err, FC_EINVAL,
+                                "type %zu: number fraction k = %g is invalid: it must be finite "
+                                "and >= 0",
+                                t, kt);
+        }
+        fc_ksum_add(&ks, kt);
+    }
+    double ksum = fc_ksum_value(&ks);
+    if (!(ksum > 0.0) || !isfinite(ksum)) {
+        engine_free(e);
+        return fc_error_set(err, FC_EINVAL, "number fractions k are all 0");
+    }
+    fc_ksum cs = {0, 0}, as = {0, 0};
+    double rmax = 0.0;
+    for (size_t t = 0; t < ntypes; t++) {
+        double kt = (k ? k[t] : 1.0) / ksum;
+        fc_ksum_add(&cs, kt);
+        e->cum[t] = fc_ksum_value(&cs);
+        e->radius[t] = shapes[t]->rmax;
+        e->area[t] = shapes[t]->area;
+        fc_ksum_add(&as, kt * shapes[t]->area); /* Abar, eq. 13 */
+        if (kt > 0.0)
+            rmax = fmax(rmax, shapes[t]->rmax);
+        if (shapes[t]->n > e->max_vertices)
+            e->max_vertices = shapes[t]->n;
+    }
+    e->cum[ntypes - 1] = 1.0;
+    double abar = fc_ksum_value(&as);
+    /* eq. 19: omega_max = M Abar / A_plane */
+    double aplane = (double)o->drops * abar / o->omega_max;
+    e->ly = sqrt(aplane / o->aspect);
+    e->lx = o->aspect * e->ly;
+    if (!isfinite(e->lx) || !isfinite(e->ly) || !(e->lx > 0.0) || !(e->ly > 0.0)) {
+        engine_free(e);
+        return fc_error_set(err, FC_EINVAL, "the plane size overflows");
+    }
+    double cmin = 2.0 * rmax;
+    double fx = floor(e->lx / cmin), fy = floor(e->ly / cmin);
+    if (fx < 3.0 || fy < 3.0) {
+        engine_free(e);
+        return fc_error_set(err, FC_EINVAL,
+                            "plane too small for its particles: %.6g x %.6g is less than 6 "
+                            "largest circumradii (6 x %.6g) wide; drop more particles per "
+                            "replica or lower omega_max",
+                            e->lx, e->ly, rmax);
+    }
+    /* No more cells than about two per particle: bigger cells are still correct. */
+    double cap = 2.0 * (double)o->drops + 16.0;
+    while (fx * fy > cap && fx > 3.0 && fy > 3.0) {
+        fx = fmax(3.0, floor(fx / 1.5));
+        fy = fmax(3.0, floor(fy / 1.5));
+    }
+    e->ncx = (size_t)fx;
+    e->ncy = (size_t)fy;
+    e->cw = e->lx / fx;
+    e->ch = e->ly / fy;
+    for (size_t g = 0; g < o->npoints; g++) {
+        size_t m = (size_t)llround((double)o->drops * (double)(g + 1) / (double)o->npoints);
+        e->count[g] = m < 1 ? 1 : (m > o->drops ? o->drops : m);
+    }
+    *abar_out = abar;
+    return FC_OK;
+}
+
+/* ---- replicas over threads ---------------------------------------------------------- */
+
+typedef struct job {
+    const engine *e;
+    fc_sim_result *res;
+    double *rep_type_free, *rep_type_stick; /* replicas x ntypes x npoints, or NULL */
+    unsigned tid, nthreads;
+    fc_status st;
+    unsigned long long tests;
+} job;
+
+static void *run_job(void *arg)
+{
+    job *jb = arg;
+    const engine *e = jb->e;
+    fc_sim_result *res = jb->res;
+    workspace w;
+    jb->st = FC_OK;
+    if (!workspace_alloc(&w, e, e->drops, 1)) {
+        jb->st = FC_ENOMEM;
+        return NULL;
+    }
+    double aplane = e->lx * e->ly;
+    size_t G = e->npoints, stride = G + 1;
+    for (size_t r = jb->tid; r < res->replicas; r += jb->nthreads) {
+        generate(e, r, e->drops, &w);
+        sweep(e, e->drops, &w);
+        tally(e, &w);
+        for (size_t g = 0; g < G; g++) {
+            fc_ksum f = {0, 0}, s = {0, 0};
+            for (size_t t = 0; t < e->ntypes; t++) {
+                double rf = (double)w.dfree[t * stride + g] * e->area[t] / aplane;
+                double rs = (double)w.dstick[t * stride + g] * e->area[t] / aplane;
+                fc_ksum_add(&f, rf);
+                fc_ksum_add(&s, rs);
+                if (jb->rep_type_free) {
+                    jb->rep_type_free[(r * e->ntypes + t) * G + g] = rf;
+                    jb->rep_type_stick[(r * e->ntypes + t) * G + g] = rs;
+                }
+            }
+            res->rep_rho_free[r * G + g] = fc_ksum_value(&f);
+            res->rep_rho_stick[r * G + g] = fc_ksum_value(&s);
+        }
+    }
+    jb->tests = w.tests;
+    workspace_free(&w);
+    return NULL;
+}
+
+/* Mean and standard error of x[r * stride] over r = 0..n-1, in replica order. */
+static void mean_se(size_t n, const double *x, size_t stride, double *mean, double *se)
+{
+    fc_ksum s = {0, 0};
+    for (size_t r = 0; r < n; r++)
+        fc_ksum_add(&s, x[r * stride]);
+    double m = fc_ksum_value(&s) / (double)n;
+    fc_ksum v = {0, 0};
+    for (size_t r = 0; r < n; r++) {
+        double d = x[r * stride] - m;
+        fc_ksum_add(&v, d * d);
+    }
+    *mean = m;
+    *se = n > 1 ? sqrt(fc_ksum_value(&v) / (double)(n - 1) / (double)n) : NAN;
+}
+
+void fc_sim_result_free(fc_sim_result *res)
+{
+    if (!res)
+        return;
+    free(res->count);
+    free(res->omega);
+    free(res->rho_free);
+    free(res->rho_free_se);
+    free(res->rho_stick);
+    free(res->rho_stick_se);
+    free(res->type_rho_free);
+    free(res->type_rho_free_se);
+    free(res->type_rho_stick);
+    free(res->type_rho_stick_se);
+    free(res->rep_rho_free);
+    free(res->rep_rho_stick);
+    free(res);
+}
+
+fc_status fc_simulate(size_t ntypes, const fc_shape *const *shapes, const double *k,
+                      const fc_simulate_options *opt, fc_sim_result **out, fc_error *err)
+{
+    if (!out)
+        return fc_error_set(err, FC_EINVAL, "fc_simulate: out is NULL");
+    *out = NULL;
+    fc_simulate_options def;
+    if (!opt) {
+        fc_simulate_options_default(&def);
+        opt = &def;
+    }
+    engine e;
+    double abar;
+    fc_status st = engine_init(&e, ntypes, shapes, k, opt, &abar, err);
+    if (st != FC_OK)
+        return st;
+    size_t G = opt->npoints, R = opt->replicas;
+    int per_type = ntypes <= FC_SIM_MAX_TYPE_STATS;
+    fc_sim_result *res = calloc(1, sizeof *res);
+    double *rtf = NULL, *rts = NULL;
+    if (res) {
+        res->count = malloc(G * sizeof *res->count);
+        res->omega = malloc(G * sizeof(double));
+        res->rho_free = malloc(G * sizeof(double));
+        res->rho_free_se = malloc(G * sizeof(double));
+        res->rho_stick = malloc(G * sizeof(double));
+        res->rho_stick_se = malloc(G * sizeof(double));
+        res->rep_rho_free = malloc(R * G * sizeof(double));
+        res->rep_rho_stick = malloc(R * G * sizeof(double));
+        if (per_type) {
+            res->type_rho_free = malloc(ntypes * G * sizeof(double));
+            res->type_rho_free_se = malloc(ntypes * G * sizeof(double));
+            res->type_rho_stick = malloc(ntypes * G * sizeof(double));
+            res->type_rho_stick_se = malloc(ntypes * G * sizeof(double));
+            rtf = malloc(R * ntypes * G * sizeof(double));
+            rts = malloc(R * ntypes * G * sizeof(double));
+        }
+    }
+    if (!res || !res->count || !res->omega || !res->rho_free || !res->rho_free_se ||
+        !res->rho_stick || !res->rho_stick_se || !res->rep_rho_free || !res->rep_rho_stick ||
+        (per_type && (!res->type_rho_free || !res->type_rho_free_se || !res->type_rho_stick ||
+                      !res->type_rho_stick_se || !rtf || !rts))) {
+        fc_sim_result_free(res);
+        free(rtf);
+        free(rts);
+        engine_free(&e);
+        return fc_error_set(err, FC_ENOMEM, "simulate: out of memory for the results");
+    }
+    res->npoints = G;
+    res->ntypes = ntypes;
+    res->replicas = R;
+    res->drops = opt->drops;
+    res->plane_width = e.lx;
+    res->plane_height = e.ly;
+    res->mean_area = abar;
+    double aplane = e.lx * e.ly;
+    for (size_t g = 0; g < G; g++) {
+        res->count[g] = e.count[g];
+        res->omega[g] = (double)e.count[g] * abar / aplane; /* eq. 19 */
+    }
+
+    unsigned nt = opt->threads;
+    if (nt > R)
+        nt = (unsigned)R;
+    job *jobs = calloc(nt, sizeof *jobs);
+    pthread_t *tids = calloc(nt, sizeof *tids);
+    if (!jobs || !tids) {
+        free(jobs);
+        free(tids);
+        fc_sim_result_free(res);
+        free(rtf);
+        free(rts);
+        engine_free(&e);
+        return fc_error_set(err, FC_ENOMEM, "simulate: out of memory");
+    }
+    unsigned started = 0;
+    st = FC_OK;
+    for (unsigned t = 0; t < nt; t++) {
+        jobs[t] = (job){&e, res, rtf, rts, t, nt, FC_OK, 0};
+        if (nt == 1) {
+            run_job(&jobs[t]);
+            started = 1;
+        } else if (pthread_create(&tids[t], NULL, run_job, &jobs[t]) != 0) {
+            st = FC_EINTERNAL;
+            break;
+        } else {
+            started++;
+        }
+    }
+    if (nt > 1)
+        for (unsigned t = 0; t < started; t++)
+            pthread_join(tids[t], NULL);
+    if (st == FC_EINTERNAL)
+        fc_error_set(err, st, "simulate: could not start worker thread %u", started);
+    for (unsigned t = 0; t < started && st == FC_OK; t++)
+        if (jobs[t].st != FC_OK)
+            st = fc_error_set(err, jobs[t].st,
+                              "simulate: out of memory for %zu particles per replica", opt->drops);
+    unsigned long long tests = 0;
+    for (unsigned t = 0; t < started; t++)
+        tests += jobs[t].tests;
+    free(jobs);
+    free(tids);
+    if (st != FC_OK) {
+        fc_sim_result_free(res);
+        free(rtf);
+        free(rts);
+        engine_free(&e);
+        return st;
+    }
+    res->pair_tests = tests;
+    for (size_t g = 0; g < G; g++) {
+        mean_se(R, res->rep_rho_free + g, G, &res->rho_free[g], &res->rho_free_se[g]);
+        mean_se(R, res->rep_rho_stick + g, G, &res->rho_stick[g], &res->rho_stick_se[g]);
+        for (size_t t = 0; per_type && t < ntypes; t++) {
+            mean_se(R, rtf + t * G + g, ntypes * G, &res->type_rho_free[t * G + g],
+                    &res->type_rho_free_se[t * G + g]);
+            mean_se(R, rts + t * G + g, ntypes * G, &res->type_rho_stick[t * G + g],
+                    &res->type_rho_stick_se[t * G + g]);
+        }
+    }
+    free(rtf);
+    free(rts);
+    engine_free(&e);
+    *out = res;
+    return FC_OK;
+}
+
+fc_status fc_simulate_patch(size_t ntypes, const fc_shape *const *shapes, const double *k,
+                            const fc_simulate_options *opt, size_t count, fc_sim_particle **out,
+                            double *width, double *height, fc_error *err)
+{
+    if (!out)
+        return fc_error_set(err, FC_EINVAL, "fc_simulate_patch: out is NULL");
+    *out = NULL;
+    fc_simulate_options o;
+    fc_simulate_options_default(&o);
+    if (opt) {
+        o.omega_max = opt->omega_max;
+        o.drops = opt->drops;
+        o.aspect = opt->aspect;
+        o.seed = opt->seed;
+    }
+    o.npoints = 1;
+    engine e;
+    double abar;
+    fc_status st = engine_init(&e, ntypes, shapes, k, &o, &abar, err);
+    if (st != FC_OK)
+        return st;
+    if (count < 1 || count > o.drops) {
+        engine_free(&e);
+        return fc_error_set(err, FC_EINVAL, "patch count %zu is invalid: give 1 to drops (%zu)",
+                            count, o.drops);
+    }
+    workspace w;
+    fc_sim_particle *p = malloc(count * sizeof *p);
+    if (!p || !workspace_alloc(&w, &e, count, 0)) {
+        free(p);
+        engine_free(&e);
+        return fc_error_set(err, FC_ENOMEM, "simulate: out of memory for %zu particles", count);
+    }
+    generate(&e, 0, count, &w);
+    sweep(&e, count, &w);
+    for (size_t i = 0; i < count; i++) {
+        const rec *r = &w.sorted[i];
+        fc_sim_particle *q = &p[r->idx];
+        q->x = r->x;
+        q->y = r->y;
+        q->c = r->c;
+        q->s = r->s;
+        q->type = r->type;
+        q->state = w.nonstick[i]                 ? FC_SIM_COVERED
+                   : w.first_later[i] == FC_NONE ? FC_SIM_FREE
+                                                 : FC_SIM_STICKING;
+    }
+    if (width)
+        *width = e.lx;
+    if (height)
+        *height = e.ly;
+    workspace_free(&w);
+    engine_free(&e);
+    *out = p;
+    return FC_OK;
+}
