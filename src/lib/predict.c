@@ -166,10 +166,21 @@ fc_status fc_predict(const fc_feed *f, const fc_predict_options *opt, fc_predict
     if (f->kind == FC_FEED_IDENTICAL || f->c_min == f->c_max) {
         /* Eq. 23: omega_opt = 1 / (2 (1 + s^2)) = 1 / c. */
         out->omega_opt = 1.0 / f->c_min;
+    } else if (f->c_max - f->c_min <= 1e-6 * f->c_min) {
+        /* Nearly identical types, c_j = cbar (1 + e_j) with sum w e = 0, |e| <= 1e-6:
+         * ln rho_free = ln omega - omega cbar + (omega cbar)^2 V / 2 + O(e^3), V = sum w e^2,
+         * so omega_opt = (1 + V + ...) / cbar, and 1 / cbar is within V <= 1e-12 of it. The
+         * slope's sign is lost in rounding there, so the scan below could not be used. */
+        out->omega_opt = 1.0 / f->c_wmean;
     } else {
         /* rho_free' = sum w e^{-omega c}(1 - omega c) is > 0 below 1 / mean_W(c) (Jensen
          * on the tilted mean) and < 0 above 1 / min c: the maxima lie in between. */
         double lo = 1.0 / f->c_wmean, hi = 1.0 / f->c_min;
+        if (lo > hi) { /* equal up to rounding */
+            double t = lo;
+            lo = hi;
+            hi = t;
+        }
         double xlo = log(lo), xhi = log(hi);
         int nstep = (int)ceil((xhi - xlo) / FC_SCAN_STEP);
         if (nstep < 1)
