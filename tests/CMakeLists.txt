@@ -6,7 +6,25 @@ function(fc_add_test name)
   target_link_libraries(${name} PRIVATE feedcov PkgConfig::GSL m)
   add_test(NAME ${name} COMMAND ${name})
 endfunction()
+fc_add_test(test_predict)
+fc_add_test(test_lognormal)
 
 # The simulator (issue 5): exact overlap tests, then simulation against the predictor.
 fc_add_test(test_geometry)
 fc_add_test(test_simulate)
+fc_add_test(test_empirical)
+add_test(NAME test_empirical_10M COMMAND test_empirical --big)
+set_tests_properties(test_empirical_10M PROPERTIES LABELS slow)
+
+# The image front end (issue 3): synthetic scenes with exact truth, real files, the CLI.
+if(TARGET feedcov_image)
+  add_executable(test_image test_image.c)
+  target_compile_options(test_image PRIVATE ${FC_C_WARNINGS})
+  target_compile_definitions(test_image PRIVATE FC_TEST_DATA="${PROJECT_SOURCE_DIR}/data/images")
+  target_link_libraries(test_image PRIVATE feedcov_image m)
+  set_target_properties(test_image PROPERTIES LINKER_LANGUAGE CXX)
+  add_test(NAME test_image COMMAND test_image ${CMAKE_CURRENT_BINARY_DIR})
+  add_test(NAME cli_measure COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/measure.sh
+           $<TARGET_FILE:feedcov_cli> $<TARGET_FILE:feedcov_synth>
+           ${PROJECT_SOURCE_DIR}/data/images ${CMAKE_CURRENT_BINARY_DIR}/cli_measure)
+endif()
