@@ -57,8 +57,8 @@ typedef struct fc_feed_options {
      * Default 256. */
     size_t compress_min;
     /* Compression: mantissa bits of the bins in c (relative bin width 2^-bits) and
-     * Taylor order. Defaults 6 and 12 (relative truncation error below 1e-16 for
-     * every bin that is used; see laplace.c). */
+     * Taylor order. Defaults 4 and 16 (relative truncation error below 3e-17 for
+     * every bin that is used; see laplace.c and tools/bench_predict). */
     int compress_bits;
     int compress_order;
 } fc_feed_options;

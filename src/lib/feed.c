@@ -1,10 +1,15 @@
 /* feedcov: feeds (identical, mixture, lognormal, empirical). GPL-3.0-or-later. */
+#define _DEFAULT_SOURCE /* posix_memalign, madvise */
 #include "feedcov/feed.h"
 
 #include <float.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 #include <gsl/gsl_cdf.h>
 #include <gsl/gsl_math.h>
@@ -18,23 +23,42 @@ void fc_feed_options_default(fc_feed_options *opt)
     opt->circle_tol = 1e-9;
     opt->quad_eps = 1e-14;
     opt->compress_min = 256;
-    opt->compress_bits = 6;
-    opt->compress_order = 12;
+    opt->compress_bits = 4;
+    opt->compress_order = 16;
 }
 
-static fc_feed *feed_alloc(fc_feed_kind kind, size_t n)
+/* Node arrays of millions of particles: on Linux, ask for transparent huge pages, which
+ * cuts the page faults of first touch (the largest cost of building a 10^6-particle feed
+ * on a virtual machine) by a factor of 512. Freed with free(). */
+static double *alloc_nodes(size_t n)
+{
+    size_t bytes = n * sizeof(double);
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    const size_t huge = (size_t)2 << 20;
+    if (bytes >= 2 * huge) {
+        void *p = NULL;
+        if (posix_memalign(&p, huge, bytes) != 0)
+            return NULL;
+        madvise(p, bytes, MADV_HUGEPAGE); /* advice only: failure is harmless */
+        return p;
+    }
+#endif
+    return malloc(bytes);
+}
+
+/* uniform: all number weights equal (no v array). */
+static fc_feed *feed_alloc(fc_feed_kind kind, size_t n, int uniform)
 {
     fc_feed *f = calloc(1, sizeof *f);
     if (!f)
         return NULL;
     f->kind = kind;
     f->n = n;
-    f->c = malloc(n * sizeof(double));
-    f->w = malloc(n * sizeof(double));
-    f->v = malloc(n * sizeof(double));
-    f->wc = malloc(n * sizeof(double));
-    f->vc = malloc(n * sizeof(double));
-    if (!f->c || !f->w || !f->v || !f->wc || !f->vc) {
+    f->c = alloc_nodes(n);
+    f->w = alloc_nodes(n);
+    f->v = uniform ? NULL : alloc_nodes(n);
+    f->v_uniform = 1.0 / (double)n;
+    if (!f->c || !f->w || (!uniform && !f->v)) {
         fc_feed_free(f);
         return NULL;
     }
@@ -48,8 +72,6 @@ void fc_feed_free(fc_feed *f)
     free(f->c);
     free(f->w);
     free(f->v);
-    free(f->wc);
-    free(f->vc);
     fc_laplace_free(f->lt);
     free(f);
 }
@@ -57,22 +79,18 @@ void fc_feed_free(fc_feed *f)
 /* Derived sums over the nodes and, for large feeds, the compressed form. */
 static fc_status feed_finish(fc_feed *f, const fc_feed_options *opt, fc_error *err)
 {
-    fc_ksum stick = {0, 0}, cw = {0, 0};
+    fc_bsum stick = FC_BSUM_INIT, cw = FC_BSUM_INIT;
     double cmin = INFINITY, cmax = 0.0;
     for (size_t j = 0; j < f->n; j++) {
-        f->wc[j] = f->w[j] / f->c[j];
-        f->vc[j] = f->v[j] / f->c[j];
-        fc_ksum_add(&stick, f->wc[j]);
-        fc_ksum_add(&cw, f->w[j] * f->c[j]);
+        fc_bsum_add(&stick, f->w[j] / f->c[j]);
+        fc_bsum_add(&cw, f->w[j] * f->c[j]);
         if (f->w[j] > 0.0) {
-            if (f->c[j] < cmin)
-                cmin = f->c[j];
-            if (f->c[j] > cmax)
-                cmax = f->c[j];
+            cmin = f->c[j] < cmin ? f->c[j] : cmin;
+            cmax = f->c[j] > cmax ? f->c[j] : cmax;
         }
     }
-    f->rho_stick_max = fc_ksum_value(&stick); /* eq. 30, generalised: sum k_i A_i / (Abar c_i) */
-    f->c_wmean = fc_ksum_value(&cw);
+    f->rho_stick_max = fc_bsum_value(&stick); /* eq. 30, generalised: sum k_i A_i / (Abar c_i) */
+    f->c_wmean = fc_bsum_value(&cw);
     f->c_min = cmin;
     f->c_max = cmax;
     if (!(cmin >= 1.0) || !isfinite(cmax) || !isfinite(f->c_wmean))
@@ -127,13 +145,12 @@ fc_status fc_feed_identical(double s, fc_feed **out, fc_error *err)
                             s);
     if (s > 1e150)
         return fc_error_set(err, FC_EINVAL, "shape factor %g is too large (at most 1e150)", s);
-    fc_feed *f = feed_alloc(FC_FEED_IDENTICAL, 1);
+    fc_feed *f = feed_alloc(FC_FEED_IDENTICAL, 1, 1);
     if (!f)
         return fc_error_set(err, FC_ENOMEM, "out of memory");
     f->s = s;
     f->c[0] = 2.0 * (1.0 + s * s); /* eq. 22: c = 1 + 1 + P^2 / (2 pi A) = 2 (1 + s^2) */
     f->w[0] = 1.0;
-    f->v[0] = 1.0;
     f->mean_area = 1.0;
     f->mean_perimeter = s * sqrt(4.0 * M_PI);
     f->mean_s = s;
@@ -178,31 +195,47 @@ static double checked_perimeter(const char *what, size_t i, double area, double 
     return perim < circ ? circ : perim;
 }
 
-/* Shared by mixtures and empirical samples: k (number fractions, sum 1), A, P. */
-static fc_status build_discrete(fc_feed *f, const double *k, const double *area,
-                                const double *perim, const fc_feed_options *o, fc_error *err)
+/* Shared by mixtures and empirical samples: number weights k (NULL: all equal) divided
+ * by ksum, areas A and perimeters P, validated here (messages name `what` and the index). */
+static fc_status build_discrete(fc_feed *f, const char *what, const double *k, double ksum,
+                                const double *area, const double *perim, const fc_feed_options *o,
+                                fc_error *err)
 {
-    /* Eq. 13: Abar and Pbar. Scale areas by the largest one to stay in range. */
-    fc_ksum sa = {0, 0}, sp = {0, 0}, sas = {0, 0};
-    for (size_t i = 0; i < f->n; i++) {
-        fc_ksum_add(&sa, k[i] * area[i]);
-        fc_ksum_add(&sp, k[i] * perim[i]);
-        fc_ksum_add(&sas, k[i] * area[i] * (perim[i] / sqrt(4.0 * M_PI * area[i])));
+    const size_t n = f->n;
+    const double kinv = 1.0 / ksum;
+    /* Pass 1: validate, and eq. 13: Abar, Pbar (the perimeter raised to the circle's within
+     * tolerance is stored in c for pass 2). */
+    fc_bsum sa = FC_BSUM_INIT, sp = FC_BSUM_INIT, sas = FC_BSUM_INIT;
+    for (size_t i = 0; i < n; i++) {
+        double a = area[i], p = perim[i];
+        double circ = sqrt(4.0 * M_PI * a);
+        if (!(a >= 1e-250 && a <= 1e250 && p >= circ && p <= 1e150 * circ)) {
+            p = checked_perimeter(what, i, a, p, o->circle_tol, err);
+            if (isnan(p))
+                return FC_EINVAL;
+        }
+        double ki = k ? k[i] * kinv : f->v_uniform;
+        f->c[i] = p;
+        if (f->v)
+            f->v[i] = ki;
+        fc_bsum_add(&sa, ki * a);
+        fc_bsum_add(&sp, ki * p);
+        fc_bsum_add(&sas, ki * p * circ); /* k A s * 4 pi, as s = P / sqrt(4 pi A) */
     }
-    double abar = fc_ksum_value(&sa), pbar = fc_ksum_value(&sp);
+    double abar = fc_bsum_value(&sa), pbar = fc_bsum_value(&sp);
     if (!(abar > 0.0) || !isfinite(abar) || !isfinite(pbar))
         return fc_error_set(err, FC_ENUMERIC, "mean area %g or perimeter %g out of range", abar,
                             pbar);
     f->mean_area = abar;
     f->mean_perimeter = pbar;
-    f->mean_s = fc_ksum_value(&sas) / abar;
-    /* Eq. 20: c_i = 1 + A_i / Abar + P_i Pbar / (2 pi Abar). */
-    double q = pbar / (2.0 * M_PI * abar);
-    for (size_t i = 0; i < f->n; i++) {
-        double a = area[i] / abar;
-        f->c[i] = 1.0 + a + perim[i] * q;
-        f->w[i] = k[i] * a;
-        f->v[i] = k[i];
+    f->mean_s = fc_bsum_value(&sas) / (4.0 * M_PI * abar);
+    /* Pass 2, eq. 20: c_i = 1 + A_i / Abar + P_i Pbar / (2 pi Abar); w_i = k_i A_i / Abar. */
+    const double q = pbar / (2.0 * M_PI * abar), ainv = 1.0 / abar;
+    for (size_t i = 0; i < n; i++) {
+        double a = area[i] * ainv;
+        double ki = k ? k[i] * kinv : f->v_uniform;
+        f->c[i] = 1.0 + a + f->c[i] * q;
+        f->w[i] = ki * a;
     }
     return feed_finish(f, o, err);
 }
@@ -234,25 +267,10 @@ fc_status fc_feed_mixture(size_t n, const double *k, const double *area, const d
         return fc_error_set(err, FC_EINVAL,
                             "mixture: number fractions k sum to %.17g, not 1 (tolerance %g)", ksum,
                             o->k_sum_tol);
-    fc_feed *f = feed_alloc(FC_FEED_MIXTURE, n);
-    double *kn = malloc(n * sizeof *kn), *pp = malloc(n * sizeof *pp);
-    if (!f || !kn || !pp) {
-        fc_feed_free(f);
-        free(kn);
-        free(pp);
+    fc_feed *f = feed_alloc(FC_FEED_MIXTURE, n, 0);
+    if (!f)
         return fc_error_set(err, FC_ENOMEM, "mixture: out of memory for %zu types", n);
-    }
-    st = FC_OK;
-    for (size_t i = 0; i < n && st == FC_OK; i++) {
-        kn[i] = k[i] / ksum;
-        pp[i] = checked_perimeter("mixture type", i, area[i], perimeter[i], o->circle_tol, err);
-        if (isnan(pp[i]))
-            st = FC_EINVAL;
-    }
-    if (st == FC_OK)
-        st = build_discrete(f, kn, area, pp, o, err);
-    free(kn);
-    free(pp);
+    st = build_discrete(f, "mixture type", k, ksum, area, perimeter, o, err);
     if (st != FC_OK) {
         fc_feed_free(f);
         return st;
@@ -289,25 +307,10 @@ fc_status fc_feed_empirical(size_t n, const double *area, const double *hull_per
     double wsum = weight ? fc_ksum_value(&ws) : (double)n;
     if (!(wsum > 0.0) || !isfinite(wsum))
         return fc_error_set(err, FC_EINVAL, "particle sample: the weights sum to %g", wsum);
-    fc_feed *f = feed_alloc(FC_FEED_EMPIRICAL, n);
-    double *kn = malloc(n * sizeof *kn), *pp = malloc(n * sizeof *pp);
-    if (!f || !kn || !pp) {
-        fc_feed_free(f);
-        free(kn);
-        free(pp);
+    fc_feed *f = feed_alloc(FC_FEED_EMPIRICAL, n, weight == NULL);
+    if (!f)
         return fc_error_set(err, FC_ENOMEM, "particle sample: out of memory for %zu particles", n);
-    }
-    st = FC_OK;
-    for (size_t i = 0; i < n && st == FC_OK; i++) {
-        kn[i] = (weight ? weight[i] : 1.0) / wsum;
-        pp[i] = checked_perimeter("particle", i, area[i], hull_perimeter[i], o->circle_tol, err);
-        if (isnan(pp[i]))
-            st = FC_EINVAL;
-    }
-    if (st == FC_OK)
-        st = build_discrete(f, kn, area, pp, o, err);
-    free(kn);
-    free(pp);
+    st = build_discrete(f, "particle", weight, wsum, area, hull_perimeter, o, err);
     if (st != FC_OK) {
         fc_feed_free(f);
         return st;
@@ -434,7 +437,7 @@ fc_status fc_feed_lognormal(double mu_a, double sigma_a, double mu_s, double sig
         free(ws);
         return fc_error_set(err, FC_ENOMEM, "lognormal: out of memory for quadrature nodes");
     }
-    fc_feed *f = feed_alloc(FC_FEED_LOGNORMAL, na * ns);
+    fc_feed *f = feed_alloc(FC_FEED_LOGNORMAL, na * ns, 0);
     if (!f) {
         free(za);
         free(wa);
@@ -449,16 +452,17 @@ fc_status fc_feed_lognormal(double mu_a, double sigma_a, double mu_s, double sig
         fc_ksum_add(&aw, wa[i] * exp(-0.5 * sigma_a * sigma_a + sigma_a * za[i]));
     double awsum = fc_ksum_value(&aw);
     fc_ksum ss = {0, 0};
-    for (size_t k = 0; k < ns; k++)
-        fc_ksum_add(&ss, ws[k] * (1.0 + exp(mu_s + sigma_s * zs[k])));
+    for (size_t k = 0; k < ns; k++) {
+        zs[k] = 1.0 + exp(mu_s + sigma_s * zs[k]); /* from here on zs holds s */
+        fc_ksum_add(&ss, ws[k] * zs[k]);
+    }
     size_t j = 0;
     for (size_t i = 0; i < na; i++) {
         double a = exp(-0.5 * sigma_a * sigma_a + sigma_a * za[i]);
-        double ra = sqrt(a);
+        double kra = kappa * sqrt(a);
         double wai = wa[i] * a / awsum;
         for (size_t k = 0; k < ns; k++, j++) {
-            double s = 1.0 + exp(mu_s + sigma_s * zs[k]);
-            f->c[j] = 1.0 + a + kappa * s * ra;
+            f->c[j] = 1.0 + a + kra * zs[k];
             f->w[j] = wai * ws[k];
             f->v[j] = wa[i] * ws[k];
         }

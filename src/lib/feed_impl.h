@@ -10,13 +10,13 @@
 /* Every feed is reduced to n "nodes" j (types, quadrature nodes or particles) with
  *   c[j]  = 1 + A_j / Abar + P_j Pbar / (2 pi Abar)     (eq. 20)
  *   w[j]  = k_j A_j / Abar   (area weights, sum 1)
- *   v[j]  = k_j              (number weights, sum 1)
- *   wc[j] = w[j] / c[j], vc[j] = v[j] / c[j]
+ *   v[j]  = k_j              (number weights, sum 1; v == NULL: all equal to v_uniform)
  * and the outputs are sums over the nodes (eqs. 21, 28). */
 struct fc_feed {
     fc_feed_kind kind;
     size_t n;
-    double *c, *w, *v, *wc, *vc;
+    double *c, *w, *v;
+    double v_uniform;      /* the number weight of every node when v is NULL */
     double mean_area;      /* Abar, eq. 13 */
     double mean_perimeter; /* Pbar, eq. 13 */
     double mean_s;         /* area-weighted mean shape factor */
@@ -26,5 +26,11 @@ struct fc_feed {
     double s;              /* identical feeds: the shape factor */
     fc_laplace *lt;        /* compressed form of sum w exp(-omega c), or NULL */
 };
+
+/* Number weight of node j. */
+static inline double fc_feed_v(const struct fc_feed *f, size_t j)
+{
+    return f->v ? f->v[j] : f->v_uniform;
+}
 
 #endif

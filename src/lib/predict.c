@@ -35,25 +35,28 @@ static double one_minus_exp(double y, double e)
 /* Every output at omega, summing exactly over the nodes (eqs. 21, 28; counts 16, 26). */
 static void eval_exact(const fc_feed *f, double omega, fc_point *p)
 {
-    fc_ksum free_a = {0, 0}, free_tail = {0, 0}, stick = {0, 0}, nfree = {0, 0}, nstick = {0, 0};
+    fc_bsum free_a = FC_BSUM_INIT, stick = FC_BSUM_INIT, nfree = FC_BSUM_INIT,
+            nstick = FC_BSUM_INIT;
+    fc_ksum free_tail = {0, 0};
     double lomega = log(omega);
     for (size_t j = 0; j < f->n; j++) {
         double y = omega * f->c[j];
         double e = exp(-y);
         double om = one_minus_exp(y, e);
+        double v = fc_feed_v(f, j);
         if (y < FC_Y_SUBNORMAL)
-            fc_ksum_add(&free_a, f->w[j] * e);
+            fc_bsum_add(&free_a, f->w[j] * e);
         else if (f->w[j] > 0.0)
             fc_ksum_add(&free_tail, exp(lomega + log(f->w[j]) - y));
-        fc_ksum_add(&stick, f->wc[j] * om); /* eq. 27 */
-        fc_ksum_add(&nfree, f->v[j] * e);
-        fc_ksum_add(&nstick, y > 0.0 ? f->v[j] * (om / y) : f->v[j]);
+        fc_bsum_add(&stick, f->w[j] * om / f->c[j]); /* eq. 27 */
+        fc_bsum_add(&nfree, v * e);
+        fc_bsum_add(&nstick, y > 0.0 ? v * (om / y) : v);
     }
     p->omega = omega;
-    p->rho_free = flush_tiny(omega * fc_ksum_value(&free_a) + fc_ksum_value(&free_tail));
-    p->rho_stick = flush_tiny(fc_ksum_value(&stick));
-    p->n_free = flush_tiny(fc_ksum_value(&nfree));
-    p->n_stick = flush_tiny(fc_ksum_value(&nstick));
+    p->rho_free = flush_tiny(omega * fc_bsum_value(&free_a) + fc_ksum_value(&free_tail));
+    p->rho_stick = flush_tiny(fc_bsum_value(&stick));
+    p->n_free = flush_tiny(fc_bsum_value(&nfree));
+    p->n_stick = flush_tiny(fc_bsum_value(&nstick));
 }
 
 /* Identical particles: eqs. 22 and 29 in closed form. */
@@ -79,16 +82,16 @@ static double free_slope(const fc_feed *f, int exact, double omega, double *E)
             *E = e_val;
         return e_val - omega * d_val;
     }
-    fc_ksum h = {0, 0}, ee = {0, 0};
+    fc_bsum h = FC_BSUM_INIT, ee = FC_BSUM_INIT;
     for (size_t j = 0; j < f->n; j++) {
         double y = omega * f->c[j];
         double t = f->w[j] * exp(-y);
-        fc_ksum_add(&ee, t);
-        fc_ksum_add(&h, t * (1.0 - y));
+        fc_bsum_add(&ee, t);
+        fc_bsum_add(&h, t * (1.0 - y));
     }
     if (E)
-        *E = fc_ksum_value(&ee);
-    return fc_ksum_value(&h);
+        *E = fc_bsum_value(&ee);
+    return fc_bsum_value(&h);
 }
 
 typedef struct slope_ctx {
@@ -265,7 +268,7 @@ fc_status fc_predict_finite(const fc_feed *f, double plane_area, double count, f
     double omega = count * f->mean_area / plane_area; /* eq. 19 */
     if (!isfinite(omega))
         return fc_error_set(err, FC_EINVAL, "deposition ratio count * Abar / plane_area overflows");
-    fc_ksum rf = {0, 0}, rs = {0, 0}, nf = {0, 0}, ns = {0, 0};
+    fc_bsum rf = FC_BSUM_INIT, rs = FC_BSUM_INIT, nf = FC_BSUM_INIT, ns = FC_BSUM_INIT;
     for (size_t j = 0; j < f->n; j++) {
         /* Eq. 14: p_i = (A_i + Abar + P_i Pbar / 2 pi) / A_plane = omega c_i / M. */
         double p = omega * f->c[j] / count;
@@ -278,16 +281,16 @@ fc_status fc_predict_finite(const fc_feed *f, double plane_area, double count, f
             q_free = exp((count - 1.0) * l);
             q_stick = p > 0.0 ? -expm1(count * l) / (p * count) : 1.0;
         }
-        fc_ksum_add(&rf, f->w[j] * q_free);
-        fc_ksum_add(&rs, f->w[j] * q_stick);
-        fc_ksum_add(&nf, f->v[j] * q_free);
-        fc_ksum_add(&ns, f->v[j] * q_stick);
+        fc_bsum_add(&rf, f->w[j] * q_free);
+        fc_bsum_add(&rs, f->w[j] * q_stick);
+        fc_bsum_add(&nf, fc_feed_v(f, j) * q_free);
+        fc_bsum_add(&ns, fc_feed_v(f, j) * q_stick);
     }
     out->omega = omega;
-    out->rho_free = flush_tiny(omega * fc_ksum_value(&rf));
-    out->rho_stick = flush_tiny(omega * fc_ksum_value(&rs));
-    out->n_free = flush_tiny(fc_ksum_value(&nf));
-    out->n_stick = flush_tiny(fc_ksum_value(&ns));
+    out->rho_free = flush_tiny(omega * fc_bsum_value(&rf));
+    out->rho_stick = flush_tiny(omega * fc_bsum_value(&rs));
+    out->n_free = flush_tiny(fc_bsum_value(&nf));
+    out->n_stick = flush_tiny(fc_bsum_value(&ns));
     return FC_OK;
 }
 
@@ -309,9 +312,9 @@ fc_status fc_predict_types_at(const fc_feed *f, double omega, double *rho_free_i
                 flush_tiny(y < FC_Y_SUBNORMAL || !(f->w[j] > 0.0) ? omega * f->w[j] * e
                                                                   : exp(lomega + log(f->w[j]) - y));
         if (rho_stick_i) /* eq. 27 */
-            rho_stick_i[j] = flush_tiny(f->wc[j] * one_minus_exp(y, e));
+            rho_stick_i[j] = flush_tiny(f->w[j] * one_minus_exp(y, e) / f->c[j]);
         if (n_free_i)
-            n_free_i[j] = flush_tiny(f->v[j] * e);
+            n_free_i[j] = flush_tiny(fc_feed_v(f, j) * e);
     }
     return FC_OK;
 }

@@ -25,4 +25,40 @@ static inline double fc_ksum_value(const fc_ksum *k)
     return k->s + k->c;
 }
 
+/* Blocked summation for long loops: plain (vectorisable) additions within blocks of
+ * FC_BSUM_BLOCK terms, compensated additions of the block sums. Relative error of a sum
+ * of positive terms at most about (FC_BSUM_BLOCK + 2) eps, whatever n. */
+#define FC_BSUM_BLOCK 512
+
+typedef struct fc_bsum {
+    double block;
+    unsigned cnt;
+    fc_ksum total;
+} fc_bsum;
+
+static inline void fc_bsum_add(fc_bsum *b, double x)
+{
+    b->block += x;
+    if (++b->cnt == FC_BSUM_BLOCK) {
+        fc_ksum_add(&b->total, b->block);
+        b->block = 0.0;
+        b->cnt = 0;
+    }
+}
+
+static inline double fc_bsum_value(const fc_bsum *b)
+{
+    fc_ksum t = b->total;
+    fc_ksum_add(&t, b->block);
+    return fc_ksum_value(&t);
+}
+
+#define FC_BSUM_INIT                                                                               \
+    {                                                                                              \
+        0.0, 0u,                                                                                   \
+        {                                                                                          \
+            0.0, 0.0                                                                               \
+        }                                                                                          \
+    }
+
 #endif
