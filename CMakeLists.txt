@@ -64,10 +64,18 @@ add_executable(feedcov_cli
   src/cli/main.c
   src/cli/cli.c
   src/cli/cmd_predict.c
+  src/cli/cmd_simulate.c
+  src/cli/draw_png.c
 )
 set_target_properties(feedcov_cli PROPERTIES OUTPUT_NAME feedcov)
 target_compile_options(feedcov_cli PRIVATE ${FC_C_WARNINGS})
 target_link_libraries(feedcov_cli PRIVATE feedcov PkgConfig::GSL PkgConfig::CJSON m)
+# feedcov simulate --png: libpng, for the CLI's drawing only (not the numerical core).
+pkg_check_modules(PNG IMPORTED_TARGET libpng)
+if(PNG_FOUND)
+  target_compile_definitions(feedcov_cli PRIVATE FC_HAVE_PNG=1)
+  target_link_libraries(feedcov_cli PRIVATE PkgConfig::PNG)
+endif()
 
 # The image front end, if present, is added by src/image/CMakeLists.txt.
 if(FC_WITH_OPENCV AND EXISTS ${PROJECT_SOURCE_DIR}/src/image/CMakeLists.txt)

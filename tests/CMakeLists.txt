@@ -12,6 +12,8 @@ fc_add_test(test_lognormal)
 # The simulator (issue 5): exact overlap tests, then simulation against the predictor.
 fc_add_test(test_geometry)
 fc_add_test(test_simulate)
+add_test(NAME cli_simulate COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/simulate.sh
+         $<TARGET_FILE:feedcov_cli> ${CMAKE_CURRENT_BINARY_DIR}/cli_simulate)
 fc_add_test(test_empirical)
 add_test(NAME test_empirical_10M COMMAND test_empirical --big)
 set_tests_properties(test_empirical_10M PROPERTIES LABELS slow)

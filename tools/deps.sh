@@ -2,7 +2,7 @@
 # Installs the Debian packages feedcov needs, only those that are missing.
 # Usage: tools/deps.sh [--test]   (--test adds what the test suite and CI use)
 set -euo pipefail
-pkgs=(build-essential cmake pkg-config libgsl-dev libcjson-dev libopencv-dev)
+pkgs=(build-essential cmake pkg-config libgsl-dev libcjson-dev libopencv-dev libpng-dev)
 if [[ "${1:-}" == "--test" ]]; then
   pkgs+=(clang-format)
 fi

@@ -62,5 +62,6 @@ int fc_cli_out_commit(fc_cli_out *o, const char *cmd);
 void fc_cli_out_abort(fc_cli_out *o);
 
 int fc_cmd_predict(int argc, char **argv);
+int fc_cmd_simulate(int argc, char **argv);
 
 #endif

@@ -15,6 +15,7 @@ typedef struct command {
 
 static const command COMMANDS[] = {
     {"predict", fc_cmd_predict, "free and sticking coverage of a feed (from a model or sample)"},
+    {"simulate", fc_cmd_simulate, "Monte Carlo random deposition, checked against the predictor"},
 };
 
 static void usage(FILE *fp)
