@@ -30,3 +30,5 @@ if(TARGET feedcov_image)
            $<TARGET_FILE:feedcov_cli> $<TARGET_FILE:feedcov_synth>
            ${PROJECT_SOURCE_DIR}/data/images ${CMAKE_CURRENT_BINARY_DIR}/cli_measure)
 endif()
+add_test(NAME cli_predict COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/predict.sh $<TARGET_FILE:feedcov_cli>
+         ${PROJECT_SOURCE_DIR}/data ${CMAKE_CURRENT_BINARY_DIR}/cli_predict)

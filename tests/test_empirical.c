@@ -230,15 +230,15 @@ static void test_bad_input(void)
     fc_feed *f;
     fc_error err;
     CHECK(fc_feed_empirical(3, A, P, w, NULL, &f, &err) == FC_EINVAL &&
-              strstr(err.msg, "particle 1"),
-          "negative weight refused, names particle 1: %s", err.msg);
+              strstr(err.msg, "particle 2"),
+          "negative weight refused, names particle 2: %s", err.msg);
     w[1] = 0;
     w[0] = 0;
     w[2] = 0;
     CHECK(fc_feed_empirical(3, A, P, w, NULL, &f, &err) == FC_EINVAL, "all-zero weights refused");
     A[2] = 0;
     CHECK(fc_feed_empirical(3, A, P, NULL, NULL, &f, &err) == FC_EINVAL &&
-              strstr(err.msg, "particle 2"),
+              strstr(err.msg, "particle 3"),
           "zero area refused: %s", err.msg);
     CHECK(fc_feed_empirical(0, A, P, NULL, NULL, &f, &err) == FC_EINVAL, "empty sample refused");
 }

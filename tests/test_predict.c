@@ -445,8 +445,8 @@ static void test_bad_input(void)
           "k summing to 0.9 refused: %s", err.msg);
     k[1] = 0.5;
     A[1] = -1;
-    CHECK(fc_feed_mixture(2, k, A, P, NULL, &f, &err) == FC_EINVAL && strstr(err.msg, "type 1"),
-          "negative area refused, names type 1: %s", err.msg);
+    CHECK(fc_feed_mixture(2, k, A, P, NULL, &f, &err) == FC_EINVAL && strstr(err.msg, "type 2"),
+          "negative area refused, names type 2: %s", err.msg);
     A[1] = 1;
     P[0] = 3.5; /* circle of area 1 has P = 3.5449 */
     CHECK(fc_feed_mixture(2, k, A, P, NULL, &f, &err) == FC_EINVAL &&

@@ -73,7 +73,7 @@ fc_status fc_feed_identical(double s, fc_feed **out, fc_error *err);
 /* A mixture of n >= 1 types (eq. 10): number fractions k[i] >= 0 summing to 1
  * (within opt->k_sum_tol), areas area[i] > 0, perimeters perimeter[i] >= sqrt(4 pi area[i]).
  * opt may be NULL for the defaults. Errors: FC_EINVAL naming the first bad value
- * and its index (0-based). */
+ * and its position (counted from 1). */
 fc_status fc_feed_mixture(size_t n, const double *k, const double *area, const double *perimeter,
                           const fc_feed_options *opt, fc_feed **out, fc_error *err);
 
@@ -89,7 +89,7 @@ fc_status fc_feed_lognormal(double mu_a, double sigma_a, double mu_s, double sig
  * hull_perimeter[i] >= sqrt(4 pi area[i]), and optional weights weight[i] >= 0 (not all 0;
  * NULL for equal weights), e.g. Miles-Lantuejoul edge-correction weights. The number
  * fraction of particle i is weight[i] / sum(weight). opt may be NULL.
- * Errors: FC_EINVAL naming the first bad row (0-based), FC_ENOMEM. */
+ * Errors: FC_EINVAL naming the first bad particle (counted from 1), FC_ENOMEM. */
 fc_status fc_feed_empirical(size_t n, const double *area, const double *hull_perimeter,
                             const double *weight, const fc_feed_options *opt, fc_feed **out,
                             fc_error *err);

@@ -7,6 +7,7 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 int fc_cli_exit_code(fc_status st)
@@ -110,8 +111,21 @@ int fc_cli_out_open(fc_cli_out *o, const char *cmd, const char *path)
     o->fp = NULL;
     o->path = NULL;
     o->tmp = NULL;
+    o->direct = 0;
     if (!path || strcmp(path, "-") == 0) {
         o->fp = stdout;
+        return 1;
+    }
+    struct stat sb;
+    if (stat(path, &sb) == 0 && !S_ISREG(sb.st_mode)) {
+        /* A device or pipe (/dev/stdout, /dev/full, a FIFO): write to it directly; a
+         * temporary file beside it could not be renamed over it. */
+        o->fp = fopen(path, "wb");
+        if (!o->fp) {
+            fc_cli_errorf(cmd, "%s: cannot write: %s", path, strerror(errno));
+            return 0;
+        }
+        o->direct = 1;
         return 1;
     }
     size_t n = strlen(path);
@@ -139,7 +153,13 @@ int fc_cli_out_commit(fc_cli_out *o, const char *cmd)
     const char *shown = o->path ? o->path : "standard output";
     int ok = fflush(o->fp) == 0 && !ferror(o->fp);
     int saved = errno;
-    if (o->path) {
+    if (o->direct) {
+        if (fclose(o->fp) != 0 && ok) {
+            ok = 0;
+            saved = errno;
+        }
+        o->fp = NULL;
+    } else if (o->path) {
         if (fclose(o->fp) != 0 && ok) {
             ok = 0;
             saved = errno;
@@ -163,6 +183,10 @@ int fc_cli_out_commit(fc_cli_out *o, const char *cmd)
 
 void fc_cli_out_abort(fc_cli_out *o)
 {
+    if (o->direct && o->fp) {
+        fclose(o->fp);
+        o->fp = NULL;
+    }
     if (o->path) {
         if (o->fp)
             fclose(o->fp);

@@ -9,15 +9,17 @@
 /* Exit codes, documented in `feedcov --help` and the README. */
 enum {
     FC_EXIT_OK = 0,
-    FC_EXIT_INTERNAL = 1,    /* a bug, or out of memory */
-    FC_EXIT_USAGE = 2,       /* unknown option, missing or malformed option value */
-    FC_EXIT_INVALID = 3,     /* a value outside its domain (negative sigma, s < 1, ...) */
-    FC_EXIT_READ = 4,        /* an input file cannot be opened or read */
-    FC_EXIT_FORMAT = 5,      /* an input file is malformed (CSV, JSON, image) */
-    FC_EXIT_WRITE = 6,       /* an output cannot be written */
-    FC_EXIT_NUMERIC = 7,     /* a numerical method failed */
-    FC_EXIT_LIMIT = 8,       /* an input exceeds a configured limit */
-    FC_EXIT_UNSUPPORTED = 9, /* not available in this build */
+    FC_EXIT_INTERNAL = 1,       /* a bug, or out of memory */
+    FC_EXIT_USAGE = 2,          /* unknown option, missing or malformed option value */
+    FC_EXIT_INVALID = 3,        /* a value outside its domain (negative sigma, s < 1, ...) */
+    FC_EXIT_READ = 4,           /* an input file cannot be opened or read */
+    FC_EXIT_FORMAT = 5,         /* an input file is malformed (CSV, JSON, image) */
+    FC_EXIT_WRITE = 6,          /* an output cannot be written */
+    FC_EXIT_NUMERIC = 7,        /* a numerical method failed */
+    FC_EXIT_LIMIT = 8,          /* an input exceeds a configured limit */
+    FC_EXIT_UNSUPPORTED = 9,    /* not available in this build, or an unsupported image format */
+    FC_EXIT_NO_PARTICLES = 10,  /* measure: no particle found in an image */
+    FC_EXIT_NO_BACKGROUND = 11, /* measure: the foreground covers the whole image */
     FC_EXIT_INTERRUPTED = 130
 };
 
@@ -51,6 +53,7 @@ typedef struct fc_cli_out {
     FILE *fp;
     char *path; /* NULL for stdout */
     char *tmp;
+    int direct; /* writing straight to a device or pipe */
 } fc_cli_out;
 
 /* Opens path ("-" or NULL for stdout). Returns 0 and prints a message on failure. */
@@ -63,5 +66,8 @@ void fc_cli_out_abort(fc_cli_out *o);
 
 int fc_cmd_predict(int argc, char **argv);
 int fc_cmd_simulate(int argc, char **argv);
+#ifdef FC_HAVE_IMAGE
+int fc_cmd_measure(int argc, char **argv);
+#endif
 
 #endif

@@ -229,6 +229,15 @@ static int parse_args(int argc, char **argv, predict_args *a)
     return -1;
 }
 
+/* Prefixes err's message with `prefix: ` (the message is copied first: never format a
+ * buffer into itself). Returns st. */
+static fc_status prefix_error(fc_error *err, fc_status st, const char *prefix)
+{
+    char inner[FC_ERROR_MAX];
+    snprintf(inner, sizeof inner, "%s", err->msg);
+    return fc_error_set(err, st, "%s: %s", prefix, inner);
+}
+
 /* Builds the feed named on the command line; describes it in desc. */
 static fc_status load_feed(const predict_args *a, fc_feed **feed, char *desc, size_t desc_len,
                            fc_error *err)
@@ -245,7 +254,7 @@ static fc_status load_feed(const predict_args *a, fc_feed **feed, char *desc, si
                                 a->feed_arg);
         st = fc_feed_identical(s, feed, err);
         if (st != FC_OK)
-            return fc_error_set(err, st, "--shape-factor: %s", err ? err->msg : "");
+            return prefix_error(err, st, "--shape-factor");
         snprintf(desc, desc_len, "identical particles, shape factor %g", s);
         return FC_OK;
     }
@@ -264,7 +273,7 @@ static fc_status load_feed(const predict_args *a, fc_feed **feed, char *desc, si
         }
         st = fc_feed_lognormal(p[0], p[1], p[2], p[3], NULL, feed, err);
         if (st != FC_OK)
-            return fc_error_set(err, st, "--lognormal: %s", err ? err->msg : "");
+            return prefix_error(err, st, "--lognormal");
         snprintf(desc, desc_len, "lognormal: ln A ~ N(%g, %g^2), ln(s-1) ~ N(%g, %g^2)", p[0], p[1],
                  p[2], p[3]);
         return FC_OK;
@@ -280,7 +289,7 @@ static fc_status load_feed(const predict_args *a, fc_feed **feed, char *desc, si
         for (int i = 0; i < 3; i++)
             free(col[i]);
         if (st != FC_OK)
-            return fc_error_set(err, st, "%s: %s", a->feed_arg, err ? err->msg : "");
+            return prefix_error(err, st, a->feed_arg);
         snprintf(desc, desc_len, "mixture of %zu types from %s", n, a->feed_arg);
         return FC_OK;
     }
@@ -296,8 +305,7 @@ static fc_status load_feed(const predict_args *a, fc_feed **feed, char *desc, si
         for (int i = 0; i < 3; i++)
             free(col[i]);
         if (st != FC_OK)
-            return fc_error_set(err, st, "%s: %s (row numbers count data rows from 0)", a->feed_arg,
-                                err ? err->msg : "");
+            return prefix_error(err, st, a->feed_arg);
         snprintf(desc, desc_len, "%zu measured particles from %s%s", n, a->feed_arg,
                  col[2] ? ", weighted" : "");
         return FC_OK;

@@ -210,7 +210,7 @@ static fc_status build_discrete(fc_feed *f, const char *what, const double *k, d
         double a = area[i], p = perim[i];
         double circ = sqrt(4.0 * M_PI * a);
         if (!(a >= 1e-250 && a <= 1e250 && p >= circ && p <= 1e150 * circ)) {
-            p = checked_perimeter(what, i, a, p, o->circle_tol, err);
+            p = checked_perimeter(what, i + 1, a, p, o->circle_tol, err);
             if (isnan(p))
                 return FC_EINVAL;
         }
@@ -259,7 +259,7 @@ fc_status fc_feed_mixture(size_t n, const double *k, const double *area, const d
             return fc_error_set(err, FC_EINVAL,
                                 "mixture type %zu: number fraction k = %g is invalid: it must be "
                                 "finite and >= 0",
-                                i, k[i]);
+                                i + 1, k[i]);
         fc_ksum_add(&ks, k[i]);
     }
     double ksum = fc_ksum_value(&ks);
@@ -300,7 +300,7 @@ fc_status fc_feed_empirical(size_t n, const double *area, const double *hull_per
                 return fc_error_set(err, FC_EINVAL,
                                     "particle %zu: weight %g is invalid: it must be finite and "
                                     ">= 0",
-                                    i, weight[i]);
+                                    i + 1, weight[i]);
             fc_ksum_add(&ws, weight[i]);
         }
     }
