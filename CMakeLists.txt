@@ -96,3 +96,8 @@ if(FC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# ---- simulator benchmark (tools/bench_simulate.c; run tools/bench_simulate.sh) ----
+add_executable(bench_simulate tools/bench_simulate.c)
+target_compile_options(bench_simulate PRIVATE ${FC_C_WARNINGS})
+target_link_libraries(bench_simulate PRIVATE feedcov PkgConfig::GSL m)

@@ -246,6 +246,9 @@ fc_status fc_shape_rect(double w, double h, fc_shape **out, fc_error *err)
     finish_polygon(s);
     s->area = w * h;
     s->perimeter = s->hull_perimeter = 2.0 * (w + h);
+    s->box = 1;
+    s->hx = x;
+    s->hy = y;
     *out = s;
     return FC_OK;
 }
@@ -556,6 +559,20 @@ int fc_geo_overlap_local(const fc_shape *a, const fc_shape *b, double tx, double
         return 1;
     if (a->disc && b->disc)
         return 0; /* rin = rmax for discs, so the two tests above decided */
+    if (a->box && b->box) {
+        /* Two rectangles: the separating axis theorem needs only their 4 side directions;
+         * on axis L they are apart when |t.L| >= the sum of their projected half widths. */
+        double ac = fabs(c), as = fabs(s);
+        if (fabs(tx) >= a->hx + b->hx * ac + b->hy * as)
+            return 0;
+        if (fabs(ty) >= a->hy + b->hx * as + b->hy * ac)
+            return 0;
+        if (fabs(tx * c + ty * s) >= b->hx + a->hx * ac + a->hy * as)
+            return 0;
+        if (fabs(-tx * s + ty * c) >= b->hy + a->hx * as + a->hy * ac)
+            return 0;
+        return 1;
+    }
     if (b->disc)
         return disc_poly(a, tx, ty, b->rmax);
     if (a->disc) { /* a's centre in b's frame: R^T (-t) */

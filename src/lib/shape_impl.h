@@ -8,8 +8,10 @@
 #include "feedcov/simulate.h"
 
 struct fc_shape {
-    int disc;    /* 1: a disc of radius rmax */
-    int convex;  /* 1: convex (discs included) */
+    int disc;   /* 1: a disc of radius rmax */
+    int convex; /* 1: convex (discs included) */
+    int box;    /* 1: a rectangle of half sides hx, hy centred on the origin */
+    double hx, hy;
     size_t n;    /* polygon vertices (0 for a disc) */
     double *v;   /* n vertices, counter-clockwise, centroid at the origin: x = v[2i] */
     double *nrm; /* n outward unit normals of edge i = (v_i, v_i+1) */

@@ -11,6 +11,7 @@
  * any result. Then particle i of type t sticks from count i+1 on (sect. 2.3), and is
  * free for counts i+1 .. first_later (sect. 2.2); these integer events are summed per
  * type on the omega grid. */
+#define _DEFAULT_SOURCE /* posix_memalign, madvise */
 #include "feedcov/simulate.h"
 
 #include <math.h>
@@ -18,6 +19,10 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 #include "shape_impl.h"
 #include "sum.h"
@@ -98,7 +103,11 @@ typedef struct engine {
     double *area;   /* area per type */
     double lx, ly;  /* the torus */
     size_t ncx, ncy;
-    double cw, ch; /* cell size */
+    double cw, ch;     /* cell size */
+    double icw, ich;   /* their reciprocals (cell_of) */
+    size_t nbands;     /* row bands of the two-pass sort */
+    uint32_t *band_of; /* band of each cell row */
+    size_t *band_row;  /* first cell row of each band, nbands + 1 */
     size_t drops;
     size_t npoints;
     size_t *count; /* grid counts */
@@ -107,8 +116,11 @@ typedef struct engine {
 } engine;
 
 typedef struct workspace {
-    rec *gen, *sorted;
-    size_t *start; /* ncells + 1 */
+    rec *sorted; /* the particles, sorted by cell */
+    rec *tmp;    /* one band's particles during the sort */
+    size_t tmp_cap;
+    size_t *start;  /* ncells + 1 */
+    size_t *bstart; /* nbands + 1 */
     uint8_t *nonstick;
     uint32_t *first_later;
     double *scratch;
@@ -118,9 +130,10 @@ typedef struct workspace {
 
 static void workspace_free(workspace *w)
 {
-    free(w->gen);
+    free(w->tmp);
     free(w->sorted);
     free(w->start);
+    free(w->bstart);
     free(w->nonstick);
     free(w->first_later);
     free(w->scratch);
@@ -129,21 +142,38 @@ static void workspace_free(workspace *w)
     memset(w, 0, sizeof *w);
 }
 
+/* Arrays of millions of particles: on Linux, transparent huge pages cut the page faults of
+ * first touch and the TLB misses of the sort by a factor of 512. Freed with free(). */
+static void *alloc_big(size_t bytes)
+{
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    const size_t huge = (size_t)2 << 20;
+    if (bytes >= 2 * huge) {
+        void *p = NULL;
+        if (posix_memalign(&p, huge, bytes) != 0)
+            return NULL;
+        madvise(p, bytes, MADV_HUGEPAGE); /* advice only: failure is harmless */
+        return p;
+    }
+#endif
+    return malloc(bytes ? bytes : 1);
+}
+
 static int workspace_alloc(workspace *w, const engine *e, size_t count, int tally)
 {
     memset(w, 0, sizeof *w);
     size_t ncells = e->ncx * e->ncy;
-    w->gen = malloc(count * sizeof *w->gen);
-    w->sorted = malloc(count * sizeof *w->sorted);
-    w->start = malloc((ncells + 1) * sizeof *w->start);
-    w->nonstick = malloc(count);
-    w->first_later = malloc(count * sizeof *w->first_later);
+    w->sorted = alloc_big(count * sizeof *w->sorted);
+    w->start = alloc_big((ncells + 1) * sizeof *w->start);
+    w->bstart = malloc((e->nbands + 1) * sizeof *w->bstart);
+    w->nonstick = alloc_big(count);
+    w->first_later = alloc_big(count * sizeof *w->first_later);
     w->scratch = malloc((4 * e->max_vertices + 8) * sizeof *w->scratch);
     if (tally) {
         w->dfree = malloc(e->ntypes * (e->npoints + 1) * sizeof *w->dfree);
         w->dstick = malloc(e->ntypes * (e->npoints + 1) * sizeof *w->dstick);
     }
-    if (!w->gen || !w->sorted || !w->start || !w->nonstick || !w->first_later || !w->scratch ||
+    if (!w->sorted || !w->start || !w->bstart || !w->nonstick || !w->first_later || !w->scratch ||
         (tally && (!w->dfree || !w->dstick))) {
         workspace_free(w);
         return 0;
@@ -164,51 +194,100 @@ static uint32_t pick_type(const engine *e, double u)
     return (uint32_t)lo;
 }
 
-static size_t cell_of(const engine *e, double x, double y)
+static size_t cell_row(const engine *e, double y)
 {
-    size_t cx = (size_t)(x / e->cw), cy = (size_t)(y / e->ch);
-    if (cx >= e->ncx)
-        cx = e->ncx - 1;
-    if (cy >= e->ncy)
-        cy = e->ncy - 1;
-    return cy * e->ncx + cx;
+    size_t cy = (size_t)(y * e->ich);
+    return cy >= e->ncy ? e->ncy - 1 : cy;
 }
 
-/* Draws the first count particles of replica r and sorts them into cells. */
-static void generate(const engine *e, uint64_t r, size_t count, workspace *w)
+static size_t cell_col(const engine *e, double x)
+{
+    size_t cx = (size_t)(x * e->icw);
+    return cx >= e->ncx ? e->ncx - 1 : cx;
+}
+
+/* Draws particle i of the stream g (the caller keeps the draws in sequence). */
+static void draw(const engine *e, rng *g, size_t i, rec *p)
+{
+    p->type = e->ntypes > 1 ? pick_type(e, rng_u01(g)) : 0;
+    p->x = rng_u01(g) * e->lx;
+    p->y = rng_u01(g) * e->ly;
+    /* A uniform direction: a uniform point of the unit disc, normalised. */
+    double u, v, q;
+    do {
+        u = 2.0 * rng_u01(g) - 1.0;
+        v = 2.0 * rng_u01(g) - 1.0;
+        q = u * u + v * v;
+    } while (q > 1.0 || q < 0x1.0p-40);
+    q = sqrt(q);
+    p->c = u / q;
+    p->s = v / q;
+    p->idx = (uint32_t)i;
+}
+
+/* Draws the first count particles of replica r and sorts them into cells, stably (each
+ * cell lists its particles in drop order). The stream is drawn twice: once to count the
+ * particles of each row band, once to write each particle straight into its band; then
+ * each band (small enough for the cache) is sorted by cell. Returns 0 if out of memory. */
+static int generate(const engine *e, uint64_t r, size_t count, workspace *w)
 {
     rng g;
+    rec p;
+    size_t ncx = e->ncx, nb = e->nbands;
+    memset(w->bstart, 0, (nb + 1) * sizeof *w->bstart);
     rng_seed(&g, e->seed, r);
-    size_t ncells = e->ncx * e->ncy;
-    memset(w->start, 0, (ncells + 1) * sizeof *w->start);
     for (size_t i = 0; i < count; i++) {
-        rec *p = &w->gen[i];
-        p->type = e->ntypes > 1 ? pick_type(e, rng_u01(&g)) : 0;
-        p->x = rng_u01(&g) * e->lx;
-        p->y = rng_u01(&g) * e->ly;
-        /* A uniform direction: a uniform point of the unit disc, normalised. */
-        double u, v, q;
-        do {
-            u = 2.0 * rng_u01(&g) - 1.0;
-            v = 2.0 * rng_u01(&g) - 1.0;
-            q = u * u + v * v;
-        } while (q > 1.0 || q < 0x1.0p-40);
-        q = sqrt(q);
-        p->c = u / q;
-        p->s = v / q;
-        p->idx = (uint32_t)i;
-        w->start[cell_of(e, p->x, p->y) + 1]++;
+        draw(e, &g, i, &p);
+        w->bstart[e->band_of[cell_row(e, p.y)] + 1]++;
     }
-    for (size_t c = 0; c < ncells; c++)
-        w->start[c + 1] += w->start[c];
-    /* stable scatter: use start[c] as the cursor, then shift back */
+    size_t biggest = 0;
+    for (size_t b = 0; b < nb; b++) {
+        if (w->bstart[b + 1] > biggest)
+            biggest = w->bstart[b + 1];
+        w->bstart[b + 1] += w->bstart[b];
+    }
+    if (biggest > w->tmp_cap) {
+        rec *t = realloc(w->tmp, biggest * sizeof *t);
+        if (!t)
+            return 0;
+        w->tmp = t;
+        w->tmp_cap = biggest;
+    }
+    /* the same draws again, each into its band (bstart[b] as the cursor, restored after) */
+    rng_seed(&g, e->seed, r);
     for (size_t i = 0; i < count; i++) {
-        size_t c = cell_of(e, w->gen[i].x, w->gen[i].y);
-        w->sorted[w->start[c]++] = w->gen[i];
+        draw(e, &g, i, &p);
+        w->sorted[w->bstart[e->band_of[cell_row(e, p.y)]]++] = p;
     }
-    for (size_t c = ncells; c > 0; c--)
-        w->start[c] = w->start[c - 1];
-    w->start[0] = 0;
+    for (size_t b = nb; b > 0; b--)
+        w->bstart[b] = w->bstart[b - 1];
+    w->bstart[0] = 0;
+    /* within each band: by cell */
+    for (size_t b = 0; b < nb; b++) {
+        size_t c0 = e->band_row[b] * ncx, c1 = e->band_row[b + 1] * ncx;
+        size_t i0 = w->bstart[b], i1 = w->bstart[b + 1];
+        memcpy(w->tmp, w->sorted + i0, (i1 - i0) * sizeof *w->tmp);
+        memset(w->start + c0, 0, (c1 - c0) * sizeof *w->start);
+        for (size_t i = 0; i < i1 - i0; i++) {
+            const rec *q = &w->tmp[i];
+            w->start[cell_row(e, q->y) * ncx + cell_col(e, q->x)]++;
+        }
+        size_t acc = i0;
+        for (size_t c = c0; c < c1; c++) {
+            size_t k = w->start[c];
+            w->start[c] = acc;
+            acc += k;
+        }
+        for (size_t i = 0; i < i1 - i0; i++) {
+            const rec *q = &w->tmp[i];
+            w->sorted[w->start[cell_row(e, q->y) * ncx + cell_col(e, q->x)]++] = *q;
+        }
+        /* start[c] is now the end of cell c; shift back to starts */
+        for (size_t c = c1; c-- > c0;)
+            w->start[c] = c > c0 ? w->start[c - 1] : i0;
+    }
+    w->start[e->ncx * e->ncy] = count;
+    return 1;
 }
 
 /* Every overlapping pair once: sets nonstick and first_later per sorted slot. */
@@ -220,59 +299,66 @@ static void sweep(const engine *e, size_t count, workspace *w)
     const rec *R = w->sorted;
     size_t ncx = e->ncx, ncy = e->ncy;
     unsigned long long tests = 0;
-    for (size_t cy = 0; cy < ncy; cy++) {
-        for (size_t cx = 0; cx < ncx; cx++) {
-            size_t c = cy * ncx + cx;
-            for (size_t i = w->start[c]; i < w->start[c + 1]; i++) {
-                const rec *p = &R[i];
-                const fc_shape *sp = e->shapes[p->type];
-                double rp = e->radius[p->type];
-                for (int dy = -1; dy <= 1; dy++) {
-                    size_t ny;
-                    double sy = 0.0;
-                    if (dy < 0 && cy == 0) {
-                        ny = ncy - 1;
-                        sy = -e->ly;
-                    } else if (dy > 0 && cy == ncy - 1) {
-                        ny = 0;
-                        sy = e->ly;
-                    } else {
-                        ny = (size_t)((ptrdiff_t)cy + dy);
-                    }
-                    for (int dx = -1; dx <= 1; dx++) {
-                        size_t nx;
-                        double sx = 0.0;
-                        if (dx < 0 && cx == 0) {
-                            nx = ncx - 1;
-                            sx = -e->lx;
-                        } else if (dx > 0 && cx == ncx - 1) {
-                            nx = 0;
-                            sx = e->lx;
+    /* Column strips keep the three rows of cells in use within the cache. */
+    const size_t strip = 32;
+    for (size_t s0 = 0; s0 < ncx; s0 += strip) {
+        size_t s1 = s0 + strip < ncx ? s0 + strip : ncx;
+        for (size_t cy = 0; cy < ncy; cy++) {
+            for (size_t cx = s0; cx < s1; cx++) {
+                size_t c = cy * ncx + cx;
+                for (size_t i = w->start[c]; i < w->start[c + 1]; i++) {
+                    const rec *p = &R[i];
+                    const fc_shape *sp = e->shapes[p->type];
+                    double rp = e->radius[p->type];
+                    for (int dy = -1; dy <= 1; dy++) {
+                        size_t ny;
+                        double sy = 0.0;
+                        if (dy < 0 && cy == 0) {
+                            ny = ncy - 1;
+                            sy = -e->ly;
+                        } else if (dy > 0 && cy == ncy - 1) {
+                            ny = 0;
+                            sy = e->ly;
                         } else {
-                            nx = (size_t)((ptrdiff_t)cx + dx);
+                            ny = (size_t)((ptrdiff_t)cy + dy);
                         }
-                        size_t nc = ny * ncx + nx;
-                        for (size_t j = w->start[nc]; j < w->start[nc + 1]; j++) {
-                            const rec *q = &R[j];
-                            if (q->idx >= p->idx)
-                                break; /* each cell lists its particles in drop order */
-                            /* Nothing to learn: p already lies on something, and q is
-                             * covered or already has an earlier particle on it. */
-                            if (w->nonstick[i] && (w->nonstick[j] || w->first_later[j] < p->idx))
-                                continue;
-                            double ddx = q->x + sx - p->x, ddy = q->y + sy - p->y;
-                            double rs = rp + e->radius[q->type];
-                            if (ddx * ddx + ddy * ddy >= rs * rs)
-                                continue;
-                            /* q in p's frame */
-                            double tx = p->c * ddx + p->s * ddy, ty = -p->s * ddx + p->c * ddy;
-                            double rc = p->c * q->c + p->s * q->s, rsn = p->c * q->s - p->s * q->c;
-                            tests++;
-                            if (fc_geo_overlap_local(sp, e->shapes[q->type], tx, ty, rc, rsn,
-                                                     w->scratch)) {
-                                w->nonstick[i] = 1;
-                                if (w->first_later[j] > p->idx)
-                                    w->first_later[j] = p->idx;
+                        for (int dx = -1; dx <= 1; dx++) {
+                            size_t nx;
+                            double sx = 0.0;
+                            if (dx < 0 && cx == 0) {
+                                nx = ncx - 1;
+                                sx = -e->lx;
+                            } else if (dx > 0 && cx == ncx - 1) {
+                                nx = 0;
+                                sx = e->lx;
+                            } else {
+                                nx = (size_t)((ptrdiff_t)cx + dx);
+                            }
+                            size_t nc = ny * ncx + nx;
+                            for (size_t j = w->start[nc]; j < w->start[nc + 1]; j++) {
+                                const rec *q = &R[j];
+                                if (q->idx >= p->idx)
+                                    break; /* each cell lists its particles in drop order */
+                                /* Nothing to learn: p already lies on something, and q is
+                                 * covered or already has an earlier particle on it. */
+                                if (w->nonstick[i] &&
+                                    (w->nonstick[j] || w->first_later[j] < p->idx))
+                                    continue;
+                                double ddx = q->x + sx - p->x, ddy = q->y + sy - p->y;
+                                double rs = rp + e->radius[q->type];
+                                if (ddx * ddx + ddy * ddy >= rs * rs)
+                                    continue;
+                                /* q in p's frame */
+                                double tx = p->c * ddx + p->s * ddy, ty = -p->s * ddx + p->c * ddy;
+                                double rc = p->c * q->c + p->s * q->s,
+                                       rsn = p->c * q->s - p->s * q->c;
+                                tests++;
+                                if (fc_geo_overlap_local(sp, e->shapes[q->type], tx, ty, rc, rsn,
+                                                         w->scratch)) {
+                                    w->nonstick[i] = 1;
+                                    if (w->first_later[j] > p->idx)
+                                        w->first_later[j] = p->idx;
+                                }
                             }
                         }
                     }
@@ -334,6 +420,8 @@ static void engine_free(engine *e)
     free(e->radius);
     free(e->area);
     free(e->count);
+    free(e->band_of);
+    free(e->band_row);
 }
 
 static fc_status engine_init(engine *e, size_t ntypes, const fc_shape *const *shapes,
@@ -445,6 +533,26 @@ static fc_status engine_init(engine *e, size_t ntypes, const fc_shape *const *sh
     e->ncy = (size_t)fy;
     e->cw = e->lx / fx;
     e->ch = e->ly / fy;
+    e->icw = fx / e->lx;
+    e->ich = fy / e->ly;
+    /* Bands of about 16384 particles (640 KiB of records), at most 512 of them. */
+    size_t nb = o->drops / 16384 + 1;
+    if (nb > 512)
+        nb = 512;
+    if (nb > e->ncy)
+        nb = e->ncy;
+    e->nbands = nb;
+    e->band_of = malloc(e->ncy * sizeof *e->band_of);
+    e->band_row = malloc((nb + 1) * sizeof *e->band_row);
+    if (!e->band_of || !e->band_row) {
+        engine_free(e);
+        return fc_error_set(err, FC_ENOMEM, "simulate: out of memory");
+    }
+    for (size_t b = 0; b <= nb; b++)
+        e->band_row[b] = b * e->ncy / nb;
+    for (size_t b = 0; b < nb; b++)
+        for (size_t y = e->band_row[b]; y < e->band_row[b + 1]; y++)
+            e->band_of[y] = (uint32_t)b;
     for (size_t g = 0; g < o->npoints; g++) {
         size_t m = (size_t)llround((double)o->drops * (double)(g + 1) / (double)o->npoints);
         e->count[g] = m < 1 ? 1 : (m > o->drops ? o->drops : m);
@@ -478,7 +586,10 @@ static void *run_job(void *arg)
     double aplane = e->lx * e->ly;
     size_t G = e->npoints, stride = G + 1;
     for (size_t r = jb->tid; r < res->replicas; r += jb->nthreads) {
-        generate(e, r, e->drops, &w);
+        if (!generate(e, r, e->drops, &w)) {
+            jb->st = FC_ENOMEM;
+            break;
+        }
         sweep(e, e->drops, &w);
         tally(e, &w);
         for (size_t g = 0; g < G; g++) {
@@ -698,7 +809,12 @@ fc_status fc_simulate_patch(size_t ntypes, const fc_shape *const *shapes, const 
         engine_free(&e);
         return fc_error_set(err, FC_ENOMEM, "simulate: out of memory for %zu particles", count);
     }
-    generate(&e, 0, count, &w);
+    if (!generate(&e, 0, count, &w)) {
+        workspace_free(&w);
+        free(p);
+        engine_free(&e);
+        return fc_error_set(err, FC_ENOMEM, "simulate: out of memory for %zu particles", count);
+    }
     sweep(&e, count, &w);
     for (size_t i = 0; i < count; i++) {
         const rec *r = &w.sorted[i];
