@@ -42,6 +42,7 @@ add_library(feedcov
   src/lib/feed.c
   src/lib/laplace.c
   src/lib/predict.c
+  src/lib/tilted.c
   src/lib/table.c
   src/lib/feedfile.c
   src/lib/version.c
@@ -96,6 +97,11 @@ if(FC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# ---- benchmarks (tools/, not tests) ----
+add_executable(bench_predict tools/bench_predict.c)
+target_compile_options(bench_predict PRIVATE ${FC_C_WARNINGS})
+target_link_libraries(bench_predict PRIVATE feedcov PkgConfig::GSL m)
 
 # ---- simulator benchmark (tools/bench_simulate.c; run tools/bench_simulate.sh) ----
 add_executable(bench_simulate tools/bench_simulate.c)

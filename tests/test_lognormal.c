@@ -76,6 +76,66 @@ static double ref_integral(lnref *r, int what, double omega)
     return res;
 }
 
+/* ln of E[A/Abar exp(-omega c)] (what 0) or E[exp(-omega c)] (what 2) in the normal
+ * variates z1 = (ln A - mu_A)/sigma_A, z2 = (ln(s-1) - mu_s)/sigma_s: the log-integrand is
+ * 1-strongly concave, so after a grid search for its peak m, the box m +- 12 holds all
+ * but e^-72 of the integral; nested adaptive quadrature (GSL QAG, 61 points) over it. */
+typedef struct boxref {
+    lnref *r;
+    int what;
+    double z1, lpeak;
+    gsl_integration_workspace *wi;
+    double m2;
+} boxref;
+
+static double box_logf(const boxref *b, double z1, double z2)
+{
+    const lnref *r = b->r;
+    double A = exp(r->mu_a + r->sig_a * z1), s = 1 + exp(r->mu_s + r->sig_s * z2);
+    double P = s * sqrt(4 * M_PI * A);
+    double c = 1 + A / r->abar + P * r->pbar / (2 * M_PI * r->abar);
+    return -0.5 * (z1 * z1 + z2 * z2) - log(2 * M_PI) + (b->what == 0 ? log(A / r->abar) : 0) -
+           r->omega * c;
+}
+
+static double box_inner(double z2, void *p)
+{
+    boxref *b = p;
+    return exp(box_logf(b, b->z1, z2) - b->lpeak);
+}
+
+static double box_outer(double z1, void *p)
+{
+    boxref *b = p;
+    b->z1 = z1;
+    gsl_function F = {box_inner, b};
+    double res, abserr;
+    gsl_integration_qag(&F, b->m2 - 12, b->m2 + 12, 0, 1e-13, 200, GSL_INTEG_GAUSS61, b->wi, &res,
+                        &abserr);
+    return res;
+}
+
+static double ref_log_tail(lnref *r, int what, double omega)
+{
+    boxref b = {r, what, 0, -INFINITY, r->wi, 0};
+    r->omega = omega;
+    double m1 = 0;
+    for (double z1 = -40; z1 <= 40; z1 += 0.25)
+        for (double z2 = -40; z2 <= 40; z2 += 0.25) {
+            double l = box_logf(&b, z1, z2);
+            if (l > b.lpeak) {
+                b.lpeak = l;
+                m1 = z1;
+                b.m2 = z2;
+            }
+        }
+    gsl_function F = {box_outer, &b};
+    double res, abserr;
+    gsl_integration_qag(&F, m1 - 12, m1 + 12, 0, 1e-13, 200, GSL_INTEG_GAUSS61, r->wo, &res,
+                        &abserr);
+    return b.lpeak + log(res);
+}
+
 static void check_lognormal(double mu_a, double sig_a, double mu_s, double sig_s, double tol)
 {
     lnref r = {mu_a, sig_a, mu_s, sig_s, 0, 0, 0, 0, 0, NULL, NULL};
@@ -104,26 +164,20 @@ static void check_lognormal(double mu_a, double sig_a, double mu_s, double sig_s
     CHECK_REL(pr.rho_free_max, wref * ref_integral(&r, 0, wref) / r.abar, tol, what);
     snprintf(what, sizeof what, "LN(%g,%g,%g,%g) rho_stick_max", mu_a, sig_a, mu_s, sig_s);
     CHECK_REL(pr.rho_stick_max, ref_integral(&r, 4, 0) / r.abar, tol, what);
-    const double oms[] = {1e-12, 1e-4, 0.05, pr.omega_opt, 0.5, 3.0};
+    const double oms[] = {1e-12, 1e-4, 0.05, pr.omega_opt, 0.5, 3.0, 30.0, 1e3};
     for (size_t i = 0; i < sizeof oms / sizeof oms[0]; i++) {
         double om = oms[i];
         fc_point p;
         fc_predict_at(f, om, &p, &err);
-        /* Relative accuracy where the value is >= 1e-6; below that the trapezoidal nodes,
-         * fixed for all omega, give an absolute accuracy of about quad_eps (see README). */
-        double rf = om * ref_integral(&r, 0, om) / r.abar, nf = ref_integral(&r, 2, om);
+        /* rho_free and n_free: relative accuracy however small they are (the reference
+         * follows the peak of the integrand). */
+        double rf = exp(log(om) + ref_log_tail(&r, 0, om)), nf = exp(ref_log_tail(&r, 2, om));
         snprintf(what, sizeof what, "LN(%g,%g,%g,%g) rho_free(%g)", mu_a, sig_a, mu_s, sig_s, om);
-        if (rf >= 1e-6)
-            CHECK_REL(p.rho_free, rf, tol, what);
-        else
-            CHECK(fabs(p.rho_free - rf) <= 1e-15, "%s: %.3g vs %.3g (abs)", what, p.rho_free, rf);
+        CHECK_REL(p.rho_free, rf, tol, what);
         snprintf(what, sizeof what, "LN(%g,%g,%g,%g) rho_stick(%g)", mu_a, sig_a, mu_s, sig_s, om);
         CHECK_REL(p.rho_stick, ref_integral(&r, 1, om) / r.abar, tol, what);
         snprintf(what, sizeof what, "LN(%g,%g,%g,%g) n_free(%g)", mu_a, sig_a, mu_s, sig_s, om);
-        if (nf >= 1e-6)
-            CHECK_REL(p.n_free, nf, tol, what);
-        else
-            CHECK(fabs(p.n_free - nf) <= 1e-15, "%s: %.3g vs %.3g (abs)", what, p.n_free, nf);
+        CHECK_REL(p.n_free, nf, tol, what);
     }
     fc_feed_free(f);
     gsl_integration_workspace_free(r.wi);

@@ -93,7 +93,7 @@ static void bench_lognormal(void)
             int reps = c == 2 ? 21 : 201;
             double t = time_lognormal(cases[c], &o, reps, &p, &nodes);
             printf("| %s | %.0e%s | %zu | %.1f | %.1e |\n", names[c], eps[e],
-                   eps[e] == 1e-14 ? " (default)" : "", nodes, 1e6 * t, maxrel(&p, &ref));
+                   eps[e] == 1e-12 ? " (default)" : "", nodes, 1e6 * t, maxrel(&p, &ref));
         }
     }
     printf("\n");
@@ -118,16 +118,16 @@ static void bench_empirical(size_t n)
     printf("Full prediction (feed build + omega_opt + every output at it), best of 5.\n"
            "Error: largest relative error of the outputs against exact sums over every\n"
            "particle at every step (no compression).\n\n");
-    printf("| method | bins | time (ms) | max rel. error |\n|---|---|---|---|\n");
+    printf("| method | time (ms) | max rel. error |\n|---|---|---|\n");
     struct {
         const char *name;
         size_t cmin;
         int bits, order;
-    } cfg[] = {{"exact sums", 0, 6, 12},
+    } cfg[] = {{"exact sums", 0, 4, 16},
                {"compressed, 4 bits, order 8", 1, 4, 8},
-               {"compressed, 5 bits, order 10", 1, 5, 10},
-               {"compressed, 6 bits, order 12 (default)", 1, 6, 12},
-               {"compressed, 8 bits, order 12", 1, 8, 12}};
+               {"compressed, 6 bits, order 12", 1, 6, 12},
+               {"compressed, 3 bits, order 24", 1, 3, 24},
+               {"compressed, 4 bits, order 16 (default)", 1, 4, 16}};
     fc_prediction ref;
     for (int c = 0; c < 5; c++) {
         fc_feed_options o;
@@ -153,8 +153,7 @@ static void bench_empirical(size_t n)
         }
         if (c == 0)
             ref = p;
-        printf("| %s | %s | %.1f | %.1e |\n", cfg[c].name, c == 0 ? "-" : "", 1e3 * best,
-               maxrel(&p, &ref));
+        printf("| %s | %.1f | %.1e |\n", cfg[c].name, 1e3 * best, maxrel(&p, &ref));
     }
     printf("\n");
     free(A);

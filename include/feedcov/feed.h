@@ -49,7 +49,9 @@ typedef struct fc_feed_options {
     double circle_tol;
     /* Lognormal feeds: target relative error of the quadrature over (A, s). The
      * trapezoidal rule in the normal variates converges geometrically; the step is
-     * chosen from the rule's analytic error bound for this target. Default 1e-14. */
+     * chosen from the rule's analytic error bound for this target, which is
+     * conservative: the measured error is about 100 times smaller (tools/bench_predict).
+     * Default 1e-12. */
     double quad_eps;
     /* Feeds with more than this many types (quadrature nodes or particles) are also
      * compressed into per-bin Taylor moments so that omega_opt can be searched

@@ -21,7 +21,7 @@ void fc_feed_options_default(fc_feed_options *opt)
 {
     opt->k_sum_tol = 1e-6;
     opt->circle_tol = 1e-9;
-    opt->quad_eps = 1e-14;
+    opt->quad_eps = 1e-12;
     opt->compress_min = 256;
     opt->compress_bits = 4;
     opt->compress_order = 16;
@@ -471,6 +471,11 @@ fc_status fc_feed_lognormal(double mu_a, double sigma_a, double mu_s, double sig
     free(wa);
     free(zs);
     free(ws);
+    f->ln_sa = sigma_a;
+    f->ln_ms = mu_s;
+    f->ln_ss = sigma_s;
+    f->ln_kappa = kappa;
+    f->ln_eps = o->quad_eps;
     f->mean_area = exp(mu_a + 0.5 * sigma_a * sigma_a);
     f->mean_perimeter = sqrt(4.0 * M_PI) * sbar * exp(0.5 * mu_a + sigma_a * sigma_a / 8.0);
     f->mean_s = fc_ksum_value(&ss); /* s is independent of A: area weighting changes nothing */

@@ -24,7 +24,10 @@ struct fc_feed {
     double c_min, c_max;   /* extremes of c over nodes with w > 0 */
     double c_wmean;        /* sum w c */
     double s;              /* identical feeds: the shape factor */
-    fc_laplace *lt;        /* compressed form of sum w exp(-omega c), or NULL */
+    /* lognormal feeds: sigma_A, mu_s, sigma_s, kappa of c = 1 + a + kappa s sqrt(a), and
+     * the quadrature target */
+    double ln_sa, ln_ms, ln_ss, ln_kappa, ln_eps;
+    fc_laplace *lt; /* compressed form of sum w exp(-omega c), or NULL */
 };
 
 /* Number weight of node j. */

@@ -10,6 +10,7 @@
 
 #include "feed_impl.h"
 #include "sum.h"
+#include "tilted.h"
 
 void fc_predict_options_default(fc_predict_options *opt)
 {
@@ -129,10 +130,18 @@ fc_status fc_predict_at(const fc_feed *f, double omega, fc_point *out, fc_error 
         return st;
     if (!out)
         return fc_error_set(err, FC_EINVAL, "fc_predict_at: out is NULL");
-    if (f->kind == FC_FEED_IDENTICAL)
+    if (f->kind == FC_FEED_IDENTICAL) {
         eval_identical(f->c[0], omega, out);
-    else
-        eval_exact(f, omega, out);
+        return FC_OK;
+    }
+    eval_exact(f, omega, out);
+    /* A lognormal feed's fixed nodes give rho_free / omega and n_free to an absolute
+     * accuracy of about quad_eps; where they are small, follow the integrand instead. */
+    if (f->kind == FC_FEED_LOGNORMAL && omega > 0.0 &&
+        (out->rho_free < 1e-2 * omega || out->n_free < 1e-2)) {
+        out->rho_free = flush_tiny(exp(log(omega) + fc_tilted_log_integral(f, omega, 1)));
+        out->n_free = flush_tiny(exp(fc_tilted_log_integral(f, omega, 0)));
+    }
     return FC_OK;
 }
 
