@@ -16,6 +16,9 @@ typedef struct command {
 static const command COMMANDS[] = {
     {"predict", fc_cmd_predict, "free and sticking coverage of a feed (from a model or sample)"},
     {"simulate", fc_cmd_simulate, "Monte Carlo random deposition, checked against the predictor"},
+#ifdef FC_HAVE_IMAGE
+    {"measure", fc_cmd_measure, "particles' area and hull perimeter from photos (CSV)"},
+#endif
 };
 
 static void usage(FILE *fp)
@@ -36,7 +39,8 @@ static void usage(FILE *fp)
           "Data go to standard output, messages to standard error.\n"
           "Exit codes: 0 success, 1 internal error, 2 usage, 3 invalid value,\n"
           "4 unreadable input, 5 malformed input, 6 output not written, 7 numerical\n"
-          "failure, 8 limit exceeded, 9 not in this build, 130 interrupted.\n",
+          "failure, 8 limit exceeded, 9 not in this build, 10 no particles found (measure),\n"
+          "11 no background (measure), 130 interrupted.\n",
           fp);
 }
 

@@ -1,0 +1,184 @@
+/* feedcov: the image front end. Finds particles in a photo or scan of a sample spread
+ * on a tray or sheet and measures each one's area and convex-hull perimeter, the two
+ * quantities the predictor needs (shape factor s = P / sqrt(4 pi A), section 2.2).
+ *
+ * Copyright (C) 2026 the feedcov authors. GPL-3.0-or-later.
+ *
+ * Implemented in C++ over OpenCV (src/image/); this header is plain C11 and no C++
+ * exception crosses it: every function catches everything and returns a status.
+ *
+ * Pipeline (each stage reported in fc_image_report, each can be switched):
+ *   1. background: the median colour of the image (light or dark), and, only where
+ *      the background measurably varies, a smooth background surface from tiles;
+ *   2. distance from the background: Euclidean colour distance, so that particles of
+ *      any colour (also light ones on white) are found;
+ *   3. threshold on that distance: Otsu, raised above the background noise, or set;
+ *   4. blobs: outer contours of the thresholded mask (holes filled);
+ *   5. split: a blob whose outline has two deep concavities is cut between them
+ *      (touching convex particles), only where a blob is evidently several;
+ *   6. border: particles whose measuring zone reaches the image edge are left out and
+ *      the others carry Miles-Lantuejoul edge-correction weights;
+ *   7. sub-pixel measurement from the grey levels (see fc_particle).
+ *
+ * Coordinates: pixel (i, j) covers [i, i+1] x [j, j+1]; its centre is (i+0.5, j+0.5).
+ */
+#ifndef FEEDCOV_IMAGE_H
+#define FEEDCOV_IMAGE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "feedcov/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* A three-way switch for a stage: decide from the image, always, never. */
+typedef enum fc_image_switch {
+    FC_IMAGE_AUTO = 0,
+    FC_IMAGE_ON = 1,
+    FC_IMAGE_OFF = 2
+} fc_image_switch;
+
+typedef struct fc_image_options {
+    /* Largest accepted image, width x height, checked from the file header before any
+     * pixel buffer is allocated. Default 250 million. */
+    unsigned long long max_pixels;
+    /* Threshold on the colour distance from the background, as a fraction of full scale
+     * (0 < t < 1.8); negative: automatic (Otsu, raised above the noise). Default -1. */
+    double threshold;
+    /* Blobs with fewer thresholded pixels are rejected as too small. Default 20. */
+    double min_area_px;
+    /* Uneven-lighting correction: AUTO corrects only when the background varies by more
+     * than a quarter of the threshold. Default AUTO. */
+    fc_image_switch lighting;
+    /* Splitting of touching particles: AUTO cuts only blobs with two concavities deeper
+     * than max(2 px, 0.15 equivalent radius); ON also cuts shallower ones (>= 1 px);
+     * OFF never cuts. Default AUTO. */
+    fc_image_switch split;
+    /* 1: keep particles cut by the image border (border = 1, weight = 0). Default 0. */
+    int keep_border;
+    /* 1: sub-pixel measurement from grey levels (default); 0: plain pixel counts and the
+     * convex hull of pixel centres (for comparison only; under-reads). */
+    int subpixel;
+    /* Width in pixels of the ring around a blob over which anti-aliased coverage is
+     * summed (1..8). Default 2; use more for blurred images. */
+    int ring_px;
+    /* Threads for the per-particle stage; 0: all cores. Default 0. */
+    int threads;
+    /* 1: keep what fc_image_overlay_png needs (the decoded image and every outline).
+     * Default 0. */
+    int want_overlay;
+} fc_image_options;
+
+/* Fills opt with the defaults above. */
+void fc_image_options_default(fc_image_options *opt);
+
+/* A caller-owned image in memory: 8- or 16-bit samples, 1 (grey), 3 (BGR) or 4 (BGRA,
+ * alpha ignored) channels, rows stride bytes apart. */
+typedef struct fc_image_view {
+    const void *data;
+    int width, height;
+    int channels;   /* 1, 3 or 4 */
+    int depth_bits; /* 8 or 16 */
+    size_t stride;  /* bytes from one row to the next */
+} fc_image_view;
+
+/* One measured particle. Lengths in pixels, areas in square pixels.
+ *   area_px: the anti-aliased coverage summed over the blob and its ring: each pixel
+ *     contributes (I - B) . u / D, its colour I projected on the direction u from the
+ *     local background B to the particle's own interior colour, D that colour's
+ *     distance from B (1 inside, 0 on background, the covered fraction on the edge);
+ *   hull_perimeter_px, hull_area_px: of the convex hull of the sub-pixel outline (the
+ *     0.5 level of that coverage, interpolated between pixel centres); raised to
+ *     sqrt(4 pi area) when noise would make it smaller, so shape_factor >= 1 always;
+ *   feret_max/min_px: largest and smallest caliper width of that hull;
+ *   aspect_ratio: major over minor axis of the coverage-moment ellipse (as ImageJ's AR);
+ *   weight: Miles-Lantuejoul weight W H / ((W - w) (H - h)), w and h the sizes of the
+ *     zone that must lie inside the W x H image for the particle to be kept; 0 for a
+ *     border particle kept with keep_border. */
+typedef struct fc_particle {
+    double cx_px, cy_px; /* coverage-weighted centroid */
+    double area_px;
+    double hull_perimeter_px;
+    double hull_area_px;
+    double solidity; /* area_px / hull_area_px */
+    double feret_max_px, feret_min_px;
+    double eq_diameter_px; /* sqrt(4 area / pi) */
+    double aspect_ratio;
+    double shape_factor; /* hull_perimeter / sqrt(4 pi area), >= 1 */
+    double weight;
+    int border;                         /* 1: cut by the image border (only with keep_border) */
+    int split;                          /* 1: a part of a blob that was split */
+    int bbox_x, bbox_y, bbox_w, bbox_h; /* of the thresholded pixels */
+} fc_particle;
+
+/* Why an image gave no particles (the call still returns FC_OK). */
+typedef enum fc_image_verdict {
+    FC_IMAGE_MEASURED = 0,     /* at least one particle */
+    FC_IMAGE_NO_PARTICLES = 1, /* nothing stands out from the background, or all rejected */
+    FC_IMAGE_NO_BACKGROUND = 2 /* the foreground covers (almost) the whole image */
+} fc_image_verdict;
+
+/* What the pipeline found and did. Colours are fractions of full scale, B, G, R order. */
+typedef struct fc_image_report {
+    int width, height, channels, depth_bits;
+    double background[3];  /* the median background colour (grey: all three equal) */
+    int background_light;  /* 1: lighter than mid-grey */
+    double lighting_range; /* largest tile background's distance from the median */
+    int lighting_corrected;
+    char lighting_reason[160];
+    double threshold; /* used, as a fraction of full scale */
+    double threshold_otsu, noise_floor;
+    int threshold_manual;
+    size_t blobs;           /* outer contours of the mask */
+    size_t rejected_small;  /* too small */
+    size_t rejected_border; /* cut by the border (left out) */
+    size_t split_blobs;     /* blobs that were split */
+    size_t split_parts;     /* parts they gave */
+    size_t perimeter_raised;
+    size_t particles; /* rows in the result */
+    double foreground_fraction;
+    fc_image_verdict verdict;
+    char verdict_reason[160];
+    double seconds_decode, seconds_measure;
+} fc_image_report;
+
+typedef struct fc_image_result fc_image_result;
+
+/* Reads the image file at path (PNG, JPEG or TIFF; 8 or 16 bit; grey or colour) and
+ * measures it. The file is checked first: a zero-size or truncated file and content
+ * that cannot be decoded are FC_EFORMAT, a format other than PNG/JPEG/TIFF is
+ * FC_EUNSUPPORTED, an image over opt->max_pixels is FC_ELIMIT (found from the header,
+ * before decoding), an unreadable file FC_EIO. opt may be NULL (defaults). On success
+ * the caller frees *out with fc_image_result_free(). */
+fc_status fc_image_measure_file(const char *path, const fc_image_options *opt,
+                                fc_image_result **out, fc_error *err);
+
+/* The same for an image in memory (not copied; not kept after the call unless
+ * opt->want_overlay, in which case a copy is kept). */
+fc_status fc_image_measure_view(const fc_image_view *view, const fc_image_options *opt,
+                                fc_image_result **out, fc_error *err);
+
+/* The particles, in order of id (id = index + 1), and their count. The array belongs
+ * to the result. */
+size_t fc_image_result_count(const fc_image_result *res);
+const fc_particle *fc_image_result_particles(const fc_image_result *res);
+const fc_image_report *fc_image_result_report(const fc_image_result *res);
+
+/* Encodes the overlay as PNG: the photo with every kept particle's hull outline in
+ * green and its id, blobs rejected as too small in red, those cut by the border in
+ * orange, and split cuts in magenta. Needs opt->want_overlay. On success *png is a
+ * malloc'd buffer of *len bytes that the caller frees with free(). */
+fc_status fc_image_overlay_png(const fc_image_result *res, unsigned char **png, size_t *len,
+                               fc_error *err);
+
+/* Frees a result; NULL is harmless. */
+void fc_image_result_free(fc_image_result *res);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

@@ -1,0 +1,415 @@
+/* feedcov measure: particles' area and convex-hull perimeter from photos. GPL-3.0-or-later. */
+#define _GNU_SOURCE
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "cli.h"
+#include "feedcov/image.h"
+#include "feedcov/version.h"
+
+static const char *CMD = "measure";
+
+static void usage(FILE *fp)
+{
+    fputs("Usage: feedcov measure IMAGE... [--scale MM_PER_PX | --dpi DPI] -o particles.csv\n"
+          "                       [--overlay overlay.png] [OPTIONS]\n"
+          "\n"
+          "Finds the particles in photos or scans of a sample spread on a tray or sheet\n"
+          "(PNG, JPEG or TIFF; 8 or 16 bit; grey or colour) and writes one CSV row per\n"
+          "particle: its area and convex-hull perimeter, measured to sub-pixel precision\n"
+          "from the grey levels. The columns area and hull_perimeter (mm^2 and mm with a\n"
+          "scale, else px^2 and px) and weight are read by feedcov predict --particles.\n"
+          "\n"
+          "Columns: image,id,cx_px,cy_px,area_px,hull_perimeter_px,area_mm2,\n"
+          "hull_perimeter_mm,area,hull_perimeter,shape_factor,hull_area,solidity,feret_max,\n"
+          "feret_min,eq_diameter,aspect_ratio,border,weight (hull_area, feret_*, eq_diameter\n"
+          "calibrated like area and hull_perimeter; area_mm2 and hull_perimeter_mm empty\n"
+          "without a scale). Comment lines (#) report, per image, which stages ran and why.\n"
+          "\n"
+          "Options:\n"
+          "  --scale MM_PER_PX     pixel size in mm (> 0)\n"
+          "  --dpi DPI             scan resolution (> 0): pixel size 25.4 / DPI mm\n"
+          "  -o, --output FILE     the CSV (whole or not at all; default standard output)\n"
+          "  --overlay FILE        PNG of the photo with kept outlines and ids (green),\n"
+          "                        blobs too small (red), cut by the border (orange),\n"
+          "                        split cuts (magenta); with several images, a directory\n"
+          "                        that gets one IMAGE-NAME.overlay.png per image\n"
+          "  --threshold T         colour distance from the background that separates\n"
+          "                        particles, as a fraction of full scale (default: Otsu,\n"
+          "                        raised above the background noise)\n"
+          "  --min-area PX         reject blobs of fewer pixels (default 20)\n"
+          "  --split auto|on|off   split touching particles: where evident (default),\n"
+          "                        also at shallow necks, never\n"
+          "  --lighting auto|on|off  correct uneven lighting: when detected (default),\n"
+          "                        always, never\n"
+          "  --keep-border         keep particles cut by the border (border=1, weight=0)\n"
+          "  --pixel               plain pixel counts and pixel-centre hulls (comparison)\n"
+          "  --ring PX             coverage ring width, 1-8 (default 2; more when blurred)\n"
+          "  --max-pixels N        refuse larger images (default 250000000)\n"
+          "  --threads N           threads (default: all cores)\n"
+          "  -q, --quiet           no per-image summary on standard error\n"
+          "  -h, --help            this help\n"
+          "\n"
+          "With several images, an image that cannot be measured is reported and skipped;\n"
+          "the others are written and the exit code is that of the first failure.\n"
+          "Exit codes: 0 success, 2 usage, 3 invalid value, 4 unreadable file,\n"
+          "5 malformed or truncated image, 6 output not written, 8 image over the pixel\n"
+          "limit, 9 unsupported image format, 10 no particles found, 11 no background\n"
+          "(the foreground covers the image).\n",
+          fp);
+}
+
+enum {
+    OPT_SCALE = 1000,
+    OPT_DPI,
+    OPT_OVERLAY,
+    OPT_THRESHOLD,
+    OPT_MIN_AREA,
+    OPT_SPLIT,
+    OPT_LIGHTING,
+    OPT_KEEP_BORDER,
+    OPT_PIXEL,
+    OPT_RING,
+    OPT_MAX_PIXELS,
+    OPT_THREADS
+};
+
+typedef struct measure_args {
+    double mm_per_px; /* 0: no scale */
+    const char *output;
+    const char *overlay;
+    int quiet;
+    fc_image_options opt;
+} measure_args;
+
+static int parse_switch(const char *opt, const char *v, fc_image_switch *out)
+{
+    if (strcmp(v, "auto") == 0)
+        *out = FC_IMAGE_AUTO;
+    else if (strcmp(v, "on") == 0 || strcmp(v, "always") == 0 || strcmp(v, "force") == 0)
+        *out = FC_IMAGE_ON;
+    else if (strcmp(v, "off") == 0 || strcmp(v, "never") == 0)
+        *out = FC_IMAGE_OFF;
+    else {
+        fc_cli_errorf(CMD, "%s: '%s' is not one of auto, on, off", opt, v);
+        return 0;
+    }
+    return 1;
+}
+
+/* Returns -1 to go on, else an exit code. */
+static int parse_args(int argc, char **argv, measure_args *a)
+{
+    static const struct option longopts[] = {
+        {"scale", required_argument, NULL, OPT_SCALE},
+        {"dpi", required_argument, NULL, OPT_DPI},
+        {"output", required_argument, NULL, 'o'},
+        {"overlay", required_argument, NULL, OPT_OVERLAY},
+        {"threshold", required_argument, NULL, OPT_THRESHOLD},
+        {"min-area", required_argument, NULL, OPT_MIN_AREA},
+        {"split", required_argument, NULL, OPT_SPLIT},
+        {"lighting", required_argument, NULL, OPT_LIGHTING},
+        {"keep-border", no_argument, NULL, OPT_KEEP_BORDER},
+        {"pixel", no_argument, NULL, OPT_PIXEL},
+        {"ring", required_argument, NULL, OPT_RING},
+        {"max-pixels", required_argument, NULL, OPT_MAX_PIXELS},
+        {"threads", required_argument, NULL, OPT_THREADS},
+        {"quiet", no_argument, NULL, 'q'},
+        {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0}};
+    memset(a, 0, sizeof *a);
+    fc_image_options_default(&a->opt);
+    int have_scale = 0, have_dpi = 0;
+    double v;
+    unsigned long long u;
+    opterr = 0;
+    optind = 1;
+    int c;
+    while ((c = getopt_long(argc, argv, ":ho:q", longopts, NULL)) != -1) {
+        switch (c) {
+        case 'h':
+            usage(stdout);
+            return FC_EXIT_OK;
+        case 'o':
+            a->output = optarg;
+            break;
+        case 'q':
+            a->quiet = 1;
+            break;
+        case OPT_SCALE:
+        case OPT_DPI:
+            if (!fc_cli_parse_double(CMD, c == OPT_SCALE ? "--scale" : "--dpi", optarg, &v))
+                return FC_EXIT_USAGE;
+            if (!(v > 0.0)) {
+                fc_cli_errorf(CMD, "%s: %g is not positive", c == OPT_SCALE ? "--scale" : "--dpi",
+                              v);
+                return FC_EXIT_INVALID;
+            }
+            if (c == OPT_SCALE) {
+                have_scale = 1;
+                a->mm_per_px = v;
+            } else {
+                have_dpi = 1;
+                a->mm_per_px = 25.4 / v;
+            }
+            break;
+        case OPT_OVERLAY:
+            a->overlay = optarg;
+            break;
+        case OPT_THRESHOLD:
+            if (!fc_cli_parse_double(CMD, "--threshold", optarg, &v))
+                return FC_EXIT_USAGE;
+            if (!(v > 0.0 && v < 1.8)) {
+                fc_cli_errorf(CMD, "--threshold: %g is outside (0, 1.8) (a fraction of full scale)",
+                              v);
+                return FC_EXIT_INVALID;
+            }
+            a->opt.threshold = v;
+            break;
+        case OPT_MIN_AREA:
+            if (!fc_cli_parse_double(CMD, "--min-area", optarg, &v))
+                return FC_EXIT_USAGE;
+            if (!(v >= 1.0)) {
+                fc_cli_errorf(CMD, "--min-area: %g must be >= 1 pixel", v);
+                return FC_EXIT_INVALID;
+            }
+            a->opt.min_area_px = v;
+            break;
+        case OPT_SPLIT:
+            if (!parse_switch("--split", optarg, &a->opt.split))
+                return FC_EXIT_USAGE;
+            break;
+        case OPT_LIGHTING:
+            if (!parse_switch("--lighting", optarg, &a->opt.lighting))
+                return FC_EXIT_USAGE;
+            break;
+        case OPT_KEEP_BORDER:
+            a->opt.keep_border = 1;
+            break;
+        case OPT_PIXEL:
+            a->opt.subpixel = 0;
+            break;
+        case OPT_RING:
+            if (!fc_cli_parse_size(CMD, "--ring", optarg, 1000, &u))
+                return FC_EXIT_USAGE;
+            if (u < 1 || u > 8) {
+                fc_cli_errorf(CMD, "--ring: %llu is outside 1..8", u);
+                return FC_EXIT_INVALID;
+            }
+            a->opt.ring_px = (int)u;
+            break;
+        case OPT_MAX_PIXELS:
+            if (!fc_cli_parse_size(CMD, "--max-pixels", optarg, 1ull << 40, &u))
+                return FC_EXIT_USAGE;
+            if (u < 1) {
+                fc_cli_errorf(CMD, "--max-pixels: must be at least 1");
+                return FC_EXIT_INVALID;
+            }
+            a->opt.max_pixels = u;
+            break;
+        case OPT_THREADS:
+            if (!fc_cli_parse_size(CMD, "--threads", optarg, 1024, &u))
+                return FC_EXIT_USAGE;
+            a->opt.threads = (int)u;
+            break;
+        case ':':
+            fc_cli_errorf(CMD, "option %s needs a value (see feedcov measure --help)",
+                          argv[optind - 1]);
+            return FC_EXIT_USAGE;
+        default:
+            fc_cli_errorf(CMD, "unknown option '%s' (see feedcov measure --help)",
+                          argv[optind - 1]);
+            return FC_EXIT_USAGE;
+        }
+    }
+    if (have_scale && have_dpi) {
+        fc_cli_errorf(CMD, "--scale and --dpi: give at most one");
+        return FC_EXIT_USAGE;
+    }
+    if (optind >= argc) {
+        fc_cli_errorf(CMD, "no image given (see feedcov measure --help)");
+        return FC_EXIT_USAGE;
+    }
+    a->opt.want_overlay = a->overlay != NULL;
+    return -1;
+}
+
+/* Writes a CSV field, quoted if needed. */
+static void put_field(FILE *fp, const char *s)
+{
+    if (!strpbrk(s, ",\"\r\n")) {
+        fputs(s, fp);
+        return;
+    }
+    fputc('"', fp);
+    for (; *s; s++) {
+        if (*s == '"')
+            fputc('"', fp);
+        fputc(*s, fp);
+    }
+    fputc('"', fp);
+}
+
+static void put_report(FILE *fp, const char *path, const fc_image_report *r)
+{
+    /* newlines in a path would break the comment line */
+    fputs("# ", fp);
+    for (const char *s = path; *s; s++)
+        fputc(*s == '\n' || *s == '\r' ? '?' : *s, fp);
+    fprintf(fp,
+            ": %dx%d, %d channel(s), %d bit; background %s (%.4f,%.4f,%.4f BGR); lighting: %s; "
+            "threshold %.4f (%s; Otsu %.4f, noise floor %.4f); blobs %zu: %zu too small, %zu "
+            "cut by the border, %zu split into %zu parts; %zu perimeters raised to the "
+            "circle's; particles %zu; foreground %.2f%%; decode %.3f s, measure %.3f s\n",
+            r->width, r->height, r->channels, r->depth_bits, r->background_light ? "light" : "dark",
+            r->background[0], r->background[1], r->background[2], r->lighting_reason, r->threshold,
+            r->threshold_manual ? "manual" : "automatic", r->threshold_otsu, r->noise_floor,
+            r->blobs, r->rejected_small, r->rejected_border, r->split_blobs, r->split_parts,
+            r->perimeter_raised, r->particles, 100.0 * r->foreground_fraction, r->seconds_decode,
+            r->seconds_measure);
+}
+
+static void put_rows(FILE *fp, const char *path, const fc_image_result *res, double mm)
+{
+    size_t n = fc_image_result_count(res);
+    const fc_particle *p = fc_image_result_particles(res);
+    double s = mm > 0 ? mm : 1.0;
+    for (size_t i = 0; i < n; i++) {
+        const fc_particle *q = &p[i];
+        put_field(fp, path);
+        fprintf(fp, ",%zu,%.4f,%.4f,%.4f,%.4f,", i + 1, q->cx_px, q->cy_px, q->area_px,
+                q->hull_perimeter_px);
+        if (mm > 0)
+            fprintf(fp, "%.9g,%.9g,", q->area_px * mm * mm, q->hull_perimeter_px * mm);
+        else
+            fputs(",,", fp);
+        fprintf(fp, "%.9g,%.9g,%.6f,%.9g,%.6f,%.9g,%.9g,%.9g,%.6f,%d,%.6f\n", q->area_px * s * s,
+                q->hull_perimeter_px * s, q->shape_factor, q->hull_area_px * s * s, q->solidity,
+                q->feret_max_px * s, q->feret_min_px * s, q->eq_diameter_px * s, q->aspect_ratio,
+                q->border, q->weight);
+    }
+}
+
+static int is_dir(const char *p)
+{
+    struct stat st;
+    return stat(p, &st) == 0 && S_ISDIR(st.st_mode);
+}
+
+/* DIR/BASENAME.overlay.png; malloc'd. */
+static char *overlay_path(const char *dir, const char *image)
+{
+    const char *b = strrchr(image, '/');
+    b = b ? b + 1 : image;
+    size_t n = strlen(dir) + strlen(b) + 16;
+    char *p = malloc(n);
+    if (p)
+        snprintf(p, n, "%s/%s.overlay.png", dir, b);
+    return p;
+}
+
+static int write_overlay(const fc_image_result *res, const char *path)
+{
+    unsigned char *png = NULL;
+    size_t len = 0;
+    fc_error err = {{0}};
+    fc_status st = fc_image_overlay_png(res, &png, &len, &err);
+    if (st != FC_OK)
+        return fc_cli_fail(CMD, st, &err);
+    fc_cli_out o;
+    if (!fc_cli_out_open(&o, CMD, path)) {
+        free(png);
+        return FC_EXIT_WRITE;
+    }
+    size_t w = fwrite(png, 1, len, o.fp);
+    free(png);
+    if (w != len) {
+        fc_cli_errorf(CMD, "%s: write error", path);
+        fc_cli_out_abort(&o);
+        return FC_EXIT_WRITE;
+    }
+    return fc_cli_out_commit(&o, CMD) ? FC_EXIT_OK : FC_EXIT_WRITE;
+}
+
+int fc_cmd_measure(int argc, char **argv)
+{
+    measure_args a;
+    int rc = parse_args(argc, argv, &a);
+    if (rc >= 0)
+        return rc;
+    int nimg = argc - optind;
+    char **images = argv + optind;
+    if (a.overlay && nimg > 1 && !is_dir(a.overlay)) {
+        fc_cli_errorf(CMD, "--overlay %s: with %d images, give an existing directory", a.overlay,
+                      nimg);
+        return FC_EXIT_USAGE;
+    }
+    if (a.overlay && nimg == 1 && strcmp(a.overlay, "-") == 0 && !a.output) {
+        fc_cli_errorf(CMD, "--overlay -: standard output already carries the CSV");
+        return FC_EXIT_USAGE;
+    }
+    fc_cli_out out;
+    if (!fc_cli_out_open(&out, CMD, a.output))
+        return FC_EXIT_WRITE;
+    fprintf(out.fp, "# feedcov measure %s; scale %s", fc_version(),
+            a.mm_per_px > 0 ? "" : "none (area and hull_perimeter in px^2 and px)");
+    if (a.mm_per_px > 0)
+        fprintf(out.fp, "%.9g mm/px (area in mm^2, lengths in mm)", a.mm_per_px);
+    fprintf(out.fp, "; %s measurement\n", a.opt.subpixel ? "sub-pixel" : "pixel-count (--pixel)");
+    fputs("image,id,cx_px,cy_px,area_px,hull_perimeter_px,area_mm2,hull_perimeter_mm,area,hull_"
+          "perimeter,shape_factor,hull_area,solidity,feret_max,feret_min,eq_diameter,aspect_"
+          "ratio,border,weight\n",
+          out.fp);
+    int first_fail = 0, measured = 0;
+    for (int i = 0; i < nimg; i++) {
+        fc_error err = {{0}};
+        fc_image_result *res = NULL;
+        fc_status st = fc_image_measure_file(images[i], &a.opt, &res, &err);
+        int code = 0;
+        if (st != FC_OK) {
+            code = fc_cli_fail(CMD, st, &err);
+        } else {
+            const fc_image_report *r = fc_image_result_report(res);
+            put_report(out.fp, images[i], r);
+            if (r->verdict == FC_IMAGE_NO_PARTICLES) {
+                fc_cli_errorf(CMD, "%s: no particles found: %s", images[i], r->verdict_reason);
+                code = FC_EXIT_NO_PARTICLES;
+            } else if (r->verdict == FC_IMAGE_NO_BACKGROUND) {
+                fc_cli_errorf(CMD, "%s: %s", images[i], r->verdict_reason);
+                code = FC_EXIT_NO_BACKGROUND;
+            } else {
+                put_rows(out.fp, images[i], res, a.mm_per_px);
+                measured++;
+                if (!a.quiet)
+                    fprintf(stderr,
+                            "feedcov measure: %s: %zu particles (%zu blobs, %zu split, %zu at "
+                            "the border, %zu too small), threshold %.4f, lighting %s, %.3f s\n",
+                            images[i], r->particles, r->blobs, r->split_blobs, r->rejected_border,
+                            r->rejected_small, r->threshold,
+                            r->lighting_corrected ? "corrected" : "uniform",
+                            r->seconds_decode + r->seconds_measure);
+            }
+            if (a.overlay) {
+                char *op = nimg > 1 ? overlay_path(a.overlay, images[i]) : NULL;
+                int orc = write_overlay(res, op ? op : a.overlay);
+                free(op);
+                if (orc && !code)
+                    code = orc;
+            }
+        }
+        fc_image_result_free(res);
+        if (code && !first_fail)
+            first_fail = code;
+    }
+    if (!measured) {
+        fc_cli_out_abort(&out);
+        return first_fail ? first_fail : FC_EXIT_NO_PARTICLES;
+    }
+    if (!fc_cli_out_commit(&out, CMD))
+        return FC_EXIT_WRITE;
+    return first_fail;
+}

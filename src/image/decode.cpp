@@ -1,0 +1,217 @@
+/* feedcov image front end: reading and checking image files. GPL-3.0-or-later.
+ *
+ * The header is parsed here, before OpenCV sees the data, so that the size limit is
+ * enforced before any pixel buffer is allocated and a truncated file is refused
+ * instead of being decoded into a partly grey picture. */
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "image_impl.hpp"
+
+namespace fc_img
+{
+
+std::vector<unsigned char> read_file(const std::string &path)
+{
+    FILE *fp = std::fopen(path.c_str(), "rb");
+    if (!fp)
+        throw failure{FC_EIO, path + ": cannot open: " + std::strerror(errno)};
+    std::vector<unsigned char> buf;
+    unsigned char chunk[1 << 16];
+    size_t n;
+    while ((n = std::fread(chunk, 1, sizeof chunk, fp)) > 0)
+        buf.insert(buf.end(), chunk, chunk + n);
+    bool bad = std::ferror(fp) != 0;
+    int e = errno;
+    std::fclose(fp);
+    if (bad)
+        throw failure{FC_EIO, path + ": read error: " + std::strerror(e)};
+    return buf;
+}
+
+namespace
+{
+
+enum class kind { png, jpeg, tiff, unknown };
+
+unsigned be16(const unsigned char *p)
+{
+    return (unsigned)p[0] << 8 | p[1];
+}
+unsigned long be32(const unsigned char *p)
+{
+    return (unsigned long)p[0] << 24 | (unsigned long)p[1] << 16 | (unsigned long)p[2] << 8 | p[3];
+}
+
+kind sniff(const std::vector<unsigned char> &b)
+{
+    static const unsigned char png[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    if (b.size() >= 8 && std::memcmp(b.data(), png, 8) == 0)
+        return kind::png;
+    if (b.size() >= 3 && b[0] == 0xff && b[1] == 0xd8 && b[2] == 0xff)
+        return kind::jpeg;
+    if (b.size() >= 4 && ((b[0] == 'I' && b[1] == 'I' && b[2] == 42 && b[3] == 0) ||
+                          (b[0] == 'M' && b[1] == 'M' && b[2] == 0 && b[3] == 42)))
+        return kind::tiff;
+    return kind::unknown;
+}
+
+std::string describe_unknown(const std::vector<unsigned char> &b)
+{
+    if (b.size() >= 6 && std::memcmp(b.data(), "GIF8", 4) == 0)
+        return "GIF";
+    if (b.size() >= 2 && b[0] == 'B' && b[1] == 'M')
+        return "BMP";
+    if (b.size() >= 12 && std::memcmp(b.data() + 8, "WEBP", 4) == 0)
+        return "WebP";
+    return "unknown";
+}
+
+/* Width and height from the header; throws on a truncated or malformed header. */
+void dimensions(kind k, const std::vector<unsigned char> &b, const std::string &name,
+                unsigned long long &w, unsigned long long &h)
+{
+    const size_t n = b.size();
+    if (k == kind::png) {
+        if (n < 33 || std::memcmp(b.data() + 12, "IHDR", 4) != 0)
+            throw failure{FC_EFORMAT, name + ": malformed PNG: no IHDR header"};
+        w = be32(&b[16]);
+        h = be32(&b[20]);
+        /* the last chunk must be IEND, else the file was cut short */
+        if (n < 45 || std::memcmp(b.data() + n - 8, "IEND", 4) != 0)
+            throw failure{FC_EFORMAT, name + ": truncated PNG (no IEND chunk at the end)"};
+        return;
+    }
+    if (k == kind::jpeg) {
+        size_t i = 2;
+        w = h = 0;
+        while (i + 4 <= n) {
+            if (b[i] != 0xff) {
+                i++;
+                continue;
+            }
+            unsigned m = b[i + 1];
+            if (m == 0xff) {
+                i++;
+                continue;
+            }
+            if (m == 0xd8 || m == 0x01 || (m >= 0xd0 && m <= 0xd7)) {
+                i += 2;
+                continue;
+            }
+            unsigned len = be16(&b[i + 2]);
+            bool sof = (m >= 0xc0 && m <= 0xcf && m != 0xc4 && m != 0xc8 && m != 0xcc);
+            if (sof) {
+                if (i + 9 > n)
+                    break;
+                h = be16(&b[i + 5]);
+                w = be16(&b[i + 7]);
+                break;
+            }
+            i += 2 + len;
+        }
+        if (w == 0 || h == 0)
+            throw failure{FC_EFORMAT, name + ": malformed or truncated JPEG: no frame header"};
+        /* a complete JPEG ends with the EOI marker (allow trailing padding) */
+        size_t tail = n > 64 ? n - 64 : 0;
+        bool eoi = false;
+        for (size_t j = n - 1; j > tail; j--)
+            if (b[j - 1] == 0xff && b[j] == 0xd9) {
+                eoi = true;
+                break;
+            }
+        if (!eoi)
+            throw failure{FC_EFORMAT, name + ": truncated JPEG (no end-of-image marker)"};
+        return;
+    }
+    /* TIFF: first IFD, tags 256 (width) and 257 (height) */
+    bool le = b[0] == 'I';
+    auto u16 = [&](size_t o) -> unsigned long {
+        if (o + 2 > n)
+            throw failure{FC_EFORMAT, name + ": truncated TIFF header"};
+        return le ? (unsigned long)b[o] | (unsigned long)b[o + 1] << 8 : be16(&b[o]);
+    };
+    auto u32 = [&](size_t o) -> unsigned long {
+        if (o + 4 > n)
+            throw failure{FC_EFORMAT, name + ": truncated TIFF header"};
+        return le ? (unsigned long)b[o] | (unsigned long)b[o + 1] << 8 |
+                        (unsigned long)b[o + 2] << 16 | (unsigned long)b[o + 3] << 24
+                  : be32(&b[o]);
+    };
+    size_t ifd = u32(4);
+    unsigned long cnt = u16(ifd);
+    w = h = 0;
+    /* strip or tile offsets (273, 324) and byte counts (279, 325): each array is count
+     * values of type SHORT (3) or LONG (4), inline when they fit in 4 bytes */
+    struct arr {
+        unsigned long type = 0, count = 0, at = 0;
+    } off, len;
+    for (unsigned long t = 0; t < cnt; t++) {
+        size_t e = ifd + 2 + 12 * t;
+        unsigned long tag = u16(e), type = u16(e + 2), count = u32(e + 4);
+        unsigned long v = type == 3 ? u16(e + 8) : u32(e + 8);
+        if (tag == 256)
+            w = v;
+        else if (tag == 257)
+            h = v;
+        else if (tag == 273 || tag == 324 || tag == 279 || tag == 325) {
+            arr &a = (tag == 273 || tag == 324) ? off : len;
+            a.type = type;
+            a.count = count;
+            a.at = (count * (type == 3 ? 2 : 4) <= 4) ? e + 8 : u32(e + 8);
+        }
+    }
+    if (w == 0 || h == 0)
+        throw failure{FC_EFORMAT, name + ": malformed TIFF: no image width or height"};
+    if (off.count && off.count == len.count) {
+        auto get = [&](const arr &a, unsigned long i) {
+            return a.type == 3 ? u16(a.at + 2 * i) : u32(a.at + 4 * i);
+        };
+        for (unsigned long i = 0; i < off.count; i++)
+            if ((unsigned long long)get(off, i) + get(len, i) > n)
+                throw failure{FC_EFORMAT, name + ": truncated TIFF (image data beyond the end "
+                                                 "of the file)"};
+    }
+}
+
+} // namespace
+
+cv::Mat decode(const std::vector<unsigned char> &buf, const std::string &name,
+               unsigned long long max_pixels)
+{
+    if (buf.empty())
+        throw failure{FC_EFORMAT, name + ": empty file (0 bytes)"};
+    kind k = sniff(buf);
+    if (k == kind::unknown)
+        throw failure{FC_EUNSUPPORTED, name + ": unsupported image format (" +
+                                           describe_unknown(buf) +
+                                           "): give a PNG, JPEG or TIFF file"};
+    unsigned long long w = 0, h = 0;
+    dimensions(k, buf, name, w, h);
+    if (w == 0 || h == 0 || w > (1ull << 31) || h > (1ull << 31) || w * h > max_pixels)
+        throw failure{FC_ELIMIT, name + ": image of " + std::to_string(w) + " x " +
+                                     std::to_string(h) + " pixels exceeds the limit of " +
+                                     std::to_string(max_pixels) + " pixels"};
+    cv::Mat m;
+    try {
+        m = cv::imdecode(cv::_InputArray(buf.data(), (int)buf.size()), cv::IMREAD_UNCHANGED);
+    } catch (const cv::Exception &) {
+        m.release();
+    }
+    if (m.empty())
+        throw failure{FC_EFORMAT, name + ": cannot decode the image (corrupt or truncated)"};
+    if ((unsigned long long)m.cols != w || (unsigned long long)m.rows != h)
+        throw failure{FC_EFORMAT, name + ": decoded size differs from the header (corrupt file)"};
+    int d = m.depth();
+    if (d != CV_8U && d != CV_16U)
+        throw failure{FC_EUNSUPPORTED, name + ": only 8- and 16-bit integer images are supported"};
+    if (m.channels() != 1 && m.channels() != 3 && m.channels() != 4)
+        throw failure{FC_EUNSUPPORTED, name + ": " + std::to_string(m.channels()) +
+                                           " channels: only grey, colour and colour+alpha"};
+    return m;
+}
+
+} // namespace fc_img

@@ -1,0 +1,1269 @@
+/* feedcov image front end: segmentation and sub-pixel measurement. GPL-3.0-or-later. */
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <mutex>
+#include <new>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <opencv2/core/utils/logger.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "image_impl.hpp"
+
+using fc_img::failure;
+
+struct fc_image_result {
+    std::vector<fc_particle> particles;
+    fc_image_report rep;
+    /* overlay data (want_overlay) */
+    cv::Mat image;
+    std::vector<std::vector<cv::Point2f>> hulls;
+    std::vector<std::vector<cv::Point>> small, border;
+    std::vector<std::pair<cv::Point, cv::Point>> cuts;
+};
+
+namespace
+{
+
+const double PI = 3.14159265358979323846;
+
+double seconds_since(int64 t0)
+{
+    return (double)(cv::getTickCount() - t0) / cv::getTickFrequency();
+}
+
+/* ---- background: a constant colour or a bilinear surface over tile centres ---- */
+struct background {
+    int ch = 1;
+    double c[3] = {0, 0, 0}; /* median colour, fraction of full scale */
+    bool surface = false;
+    int tile = 1, gw = 1, gh = 1;
+    std::vector<float> grid; /* gh x gw x ch */
+
+    void at(double x, double y, double out[3]) const
+    {
+        if (!surface) {
+            for (int k = 0; k < ch; k++)
+                out[k] = c[k];
+            return;
+        }
+        double gx = x / tile - 0.5, gy = y / tile - 0.5;
+        gx = std::min(std::max(gx, 0.0), (double)(gw - 1));
+        gy = std::min(std::max(gy, 0.0), (double)(gh - 1));
+        int x0 = std::min((int)gx, gw - 1), y0 = std::min((int)gy, gh - 1);
+        int x1 = std::min(x0 + 1, gw - 1), y1 = std::min(y0 + 1, gh - 1);
+        double fx = gx - x0, fy = gy - y0;
+        for (int k = 0; k < ch; k++) {
+            double a = grid[((size_t)y0 * gw + x0) * ch + k],
+                   b = grid[((size_t)y0 * gw + x1) * ch + k];
+            double cc = grid[((size_t)y1 * gw + x0) * ch + k],
+                   d = grid[((size_t)y1 * gw + x1) * ch + k];
+            out[k] = (1 - fy) * ((1 - fx) * a + fx * b) + fy * ((1 - fx) * cc + fx * d);
+        }
+    }
+};
+
+struct sample {
+    float v[3];
+    int x, y;
+};
+
+double median_of(std::vector<float> &v)
+{
+    if (v.empty())
+        return 0.0;
+    size_t m = v.size() / 2;
+    std::nth_element(v.begin(), v.begin() + m, v.end());
+    return v[m];
+}
+
+/* Otsu's threshold of values in [0, vmax]. */
+double otsu(const std::vector<float> &d, double vmax)
+{
+    const int NB = 1024;
+    if (d.empty() || !(vmax > 0))
+        return 0.0;
+    std::vector<double> h(NB, 0.0);
+    for (float x : d) {
+        int b = (int)(x / vmax * (NB - 1) + 0.5);
+        h[std::min(std::max(b, 0), NB - 1)] += 1;
+    }
+    double total = (double)d.size(), sum = 0;
+    for (int i = 0; i < NB; i++)
+        sum += i * h[i];
+    double wb = 0, sb = 0, best = -1;
+    int bi = 0;
+    for (int i = 0; i < NB; i++) {
+        wb += h[i];
+        if (wb == 0)
+            continue;
+        double wf = total - wb;
+        if (wf == 0)
+            break;
+        sb += i * h[i];
+        double mb = sb / wb, mf = (sum - sb) / wf;
+        double between = wb * wf * (mb - mf) * (mb - mf);
+        if (between > best) {
+            best = between;
+            bi = i;
+        }
+    }
+    return (bi + 0.5) / (NB - 1) * vmax;
+}
+
+double dist_to(const background &bg, const sample &s)
+{
+    double b[3];
+    bg.at(s.x + 0.5, s.y + 0.5, b);
+    double q = 0;
+    for (int k = 0; k < bg.ch; k++)
+        q += (s.v[k] - b[k]) * (s.v[k] - b[k]);
+    return std::sqrt(q);
+}
+
+template <typename T>
+void take_samples(const cv::Mat &img, int step, double scale, std::vector<sample> &out)
+{
+    int ch = img.channels();
+    for (int y = step / 2; y < img.rows; y += step) {
+        const T *row = img.ptr<T>(y);
+        for (int x = step / 2; x < img.cols; x += step) {
+            sample s;
+            for (int k = 0; k < 3; k++)
+                s.v[k] = k < ch ? (float)(row[(size_t)x * ch + k] * scale) : 0.f;
+            s.x = x;
+            s.y = y;
+            out.push_back(s);
+        }
+    }
+}
+
+/* Tile medians of the samples classed as background (distance <= t from bg). */
+bool tile_surface(const std::vector<sample> &smp, const std::vector<float> &d, double t, int W,
+                  int H, background &bg)
+{
+    int tile = std::max(32, (int)std::lround(std::max(W, H) / 24.0));
+    int gw = (W + tile - 1) / tile, gh = (H + tile - 1) / tile;
+    int ch = bg.ch;
+    std::vector<std::vector<float>> vals((size_t)gw * gh * ch);
+    std::vector<int> all((size_t)gw * gh, 0);
+    for (size_t i = 0; i < smp.size(); i++) {
+        size_t g = (size_t)(smp[i].y / tile) * gw + smp[i].x / tile;
+        all[g]++;
+        if (d[i] <= t)
+            for (int k = 0; k < ch; k++)
+                vals[g * ch + k].push_back(smp[i].v[k]);
+    }
+    std::vector<float> grid((size_t)gw * gh * ch, 0.f);
+    std::vector<char> valid((size_t)gw * gh, 0);
+    int nvalid = 0;
+    for (size_t g = 0; g < (size_t)gw * gh; g++) {
+        size_t n = vals[g * ch].size();
+        if (n >= 8 && n >= (size_t)(0.3 * all[g])) {
+            for (int k = 0; k < ch; k++)
+                grid[g * ch + k] = (float)median_of(vals[g * ch + k]);
+            valid[g] = 1;
+            nvalid++;
+        }
+    }
+    if (nvalid == 0)
+        return false;
+    /* fill tiles without enough background from their neighbours */
+    for (int pass = 0; pass < gw + gh && nvalid < gw * gh; pass++) {
+        std::vector<char> nv = valid;
+        for (int gy = 0; gy < gh; gy++)
+            for (int gx = 0; gx < gw; gx++) {
+                size_t g = (size_t)gy * gw + gx;
+                if (valid[g])
+                    continue;
+                double acc[3] = {0, 0, 0};
+                int n = 0;
+                for (int dy = -1; dy <= 1; dy++)
+                    for (int dx = -1; dx <= 1; dx++) {
+                        int ax = gx + dx, ay = gy + dy;
+                        if (ax < 0 || ay < 0 || ax >= gw || ay >= gh)
+                            continue;
+                        size_t a = (size_t)ay * gw + ax;
+                        if (!valid[a])
+                            continue;
+                        for (int k = 0; k < ch; k++)
+                            acc[k] += grid[a * ch + k];
+                        n++;
+                    }
+                if (n) {
+                    for (int k = 0; k < ch; k++)
+                        grid[g * ch + k] = (float)(acc[k] / n);
+                    nv[g] = 1;
+                    nvalid++;
+                }
+            }
+        valid.swap(nv);
+    }
+    /* 3x3 median of the grid, per channel, against outlier tiles */
+    std::vector<float> sm = grid;
+    for (int gy = 0; gy < gh; gy++)
+        for (int gx = 0; gx < gw; gx++)
+            for (int k = 0; k < ch; k++) {
+                std::vector<float> nb;
+                for (int dy = -1; dy <= 1; dy++)
+                    for (int dx = -1; dx <= 1; dx++) {
+                        int ax = gx + dx, ay = gy + dy;
+                        if (ax >= 0 && ay >= 0 && ax < gw && ay < gh)
+                            nb.push_back(grid[((size_t)ay * gw + ax) * ch + k]);
+                    }
+                sm[((size_t)gy * gw + gx) * ch + k] = (float)median_of(nb);
+            }
+    bg.tile = tile;
+    bg.gw = gw;
+    bg.gh = gh;
+    bg.grid.swap(sm);
+    return true;
+}
+
+/* The thresholded mask: distance from the background > t (full resolution). */
+template <typename T>
+void make_mask(const cv::Mat &img, const background &bg, double t, double scale, cv::Mat &mask)
+{
+    const int ch = img.channels();
+    const double t2 = t * t;
+    cv::parallel_for_(cv::Range(0, img.rows), [&](const cv::Range &r) {
+        std::vector<double> brow((size_t)img.cols * ch);
+        for (int y = r.start; y < r.end; y++) {
+            const T *row = img.ptr<T>(y);
+            unsigned char *m = mask.ptr<unsigned char>(y);
+            if (bg.surface) {
+                for (int x = 0; x < img.cols; x++) {
+                    double b[3];
+                    bg.at(x + 0.5, y + 0.5, b);
+                    for (int k = 0; k < ch; k++)
+                        brow[(size_t)x * ch + k] = b[k];
+                }
+            }
+            for (int x = 0; x < img.cols; x++) {
+                double q = 0;
+                for (int k = 0; k < ch; k++) {
+                    double b = bg.surface ? brow[(size_t)x * ch + k] : bg.c[k];
+                    double v = row[(size_t)x * ch + k] * scale - b;
+                    q += v * v;
+                }
+                m[x] = q > t2 ? 255 : 0;
+            }
+        }
+    });
+}
+
+/* ---- geometry ---- */
+double hull_perimeter(const std::vector<cv::Point2f> &h)
+{
+    double p = 0;
+    for (size_t i = 0; i < h.size(); i++) {
+        const cv::Point2f &a = h[i], &b = h[(i + 1) % h.size()];
+        p += std::hypot((double)b.x - a.x, (double)b.y - a.y);
+    }
+    return p;
+}
+
+double hull_area(const std::vector<cv::Point2f> &h)
+{
+    double s = 0;
+    for (size_t i = 0; i < h.size(); i++) {
+        const cv::Point2f &a = h[i], &b = h[(i + 1) % h.size()];
+        s += (double)a.x * b.y - (double)b.x * a.y;
+    }
+    return std::fabs(s) / 2;
+}
+
+/* Restores polygon corners that the boundary points round off (a pixel that holds a
+ * corner does not see a straight edge). The hull is cut into runs: maximal chains of
+ * hull vertices within 0.1 px of the chord joining the run's ends, starting at the
+ * sharpest vertex. A run of at least LMIN px whose boundary points (those within 0.3 px
+ * of it) fit a line with an rms residual below 0.1 px is a straight edge; its line is
+ * that total-least-squares fit. Where two straight edges are joined by a chain of
+ * other runs of at most CMAX px in all, the chain is replaced by the intersection of
+ * the two lines, if that point lies within DMAX px of the chain's chord. A smooth
+ * outline (an ellipse) has no straight runs, hence no corner to restore. */
+std::vector<cv::Point2f> sharpen_corners(const std::vector<cv::Point2f> &h,
+                                         const std::vector<cv::Point2f> &pts)
+{
+    const double LMIN = 5.0, CMAX = 6.0, DMAX = 2.0, TOL = 0.1, RMS = 0.1;
+    const size_t n = h.size();
+    if (n < 4)
+        return h;
+    auto P = [&](size_t i) { return cv::Point2d(h[i % n]); };
+    /* start at the vertex with the largest turn */
+    size_t start = 0;
+    double best = -1;
+    for (size_t i = 0; i < n; i++) {
+        cv::Point2d u = P(i) - P(i + n - 1), v = P(i + 1) - P(i);
+        double t = std::fabs(std::atan2(u.x * v.y - u.y * v.x, u.dot(v)));
+        if (t > best) {
+            best = t;
+            start = i;
+        }
+    }
+    struct run {
+        size_t s, e; /* vertex indices (e may exceed n: take mod n) */
+        double len;
+        bool straight;
+        cv::Point2d p, d;
+    };
+    std::vector<run> runs;
+    size_t s0 = start;
+    while (s0 < start + n) {
+        size_t e = s0 + 1;
+        while (e + 1 <= start + n) {
+            cv::Point2d A = P(s0), B = P(e + 1), ab = B - A;
+            double L = std::sqrt(ab.dot(ab));
+            bool ok = L > 0;
+            for (size_t k = s0 + 1; ok && k <= e; k++) {
+                cv::Point2d v = P(k) - A;
+                ok = std::fabs(v.x * ab.y - v.y * ab.x) / L <= TOL;
+            }
+            if (!ok)
+                break;
+            e++;
+        }
+        run r{s0, e, cv::norm(P(e) - P(s0)), false, {}, {}};
+        runs.push_back(r);
+        s0 = e;
+    }
+    size_t nstraight = 0;
+    for (run &r : runs) {
+        if (r.len < LMIN)
+            continue;
+        cv::Point2d a = P(r.s), d = (P(r.e) - a) * (1.0 / r.len), nrm(-d.y, d.x);
+        std::vector<cv::Point2d> sel;
+        cv::Point2d m(0, 0);
+        for (const cv::Point2f &q : pts) {
+            cv::Point2d v = cv::Point2d(q) - a;
+            double t = v.dot(d);
+            if (t >= 0 && t <= r.len && std::fabs(v.dot(nrm)) <= 0.3) {
+                sel.push_back(q);
+                m += cv::Point2d(q);
+            }
+        }
+        if (sel.size() < 4)
+            continue;
+        m *= 1.0 / (double)sel.size();
+        double cxx = 0, cyy = 0, cxy = 0;
+        for (const cv::Point2d &q : sel) {
+            cxx += (q.x - m.x) * (q.x - m.x);
+            cyy += (q.y - m.y) * (q.y - m.y);
+            cxy += (q.x - m.x) * (q.y - m.y);
+        }
+        double th = 0.5 * std::atan2(2 * cxy, cxx - cyy);
+        cv::Point2d fd(std::cos(th), std::sin(th));
+        if (fd.dot(d) < 0)
+            fd = -fd;
+        double ss = 0;
+        for (const cv::Point2d &q : sel) {
+            cv::Point2d v = q - m;
+            double e = v.x * fd.y - v.y * fd.x;
+            ss += e * e;
+        }
+        if (std::sqrt(ss / (double)sel.size()) > RMS || fd.dot(d) < 0.995)
+            continue;
+        r.straight = true;
+        r.p = m;
+        r.d = fd;
+        nstraight++;
+    }
+    if (nstraight < 2)
+        return h;
+    std::vector<char> drop(n, 0);
+    std::vector<std::pair<size_t, cv::Point2f>> insert; /* (before vertex index, point) */
+    const size_t nr = runs.size();
+    for (size_t k = 0; k < nr; k++) {
+        if (!runs[k].straight)
+            continue;
+        size_t j = (k + 1) % nr;
+        double chain = 0;
+        while (!runs[j].straight && chain <= CMAX) {
+            chain += runs[j].len;
+            j = (j + 1) % nr;
+        }
+        if (chain > CMAX || j == k)
+            continue;
+        const run &ra = runs[k], &rb = runs[j];
+        double den = ra.d.x * rb.d.y - ra.d.y * rb.d.x;
+        if (std::fabs(den) < 1e-6)
+            continue;
+        double t = ((rb.p.x - ra.p.x) * rb.d.y - (rb.p.y - ra.p.y) * rb.d.x) / den;
+        cv::Point2d X = ra.p + t * ra.d, A = P(ra.e), B = P(rb.s), ab = B - A;
+        double L2 = ab.dot(ab),
+               sp = L2 > 0 ? std::min(1.0, std::max(0.0, (X - A).dot(ab) / L2)) : 0;
+        if (cv::norm(X - (A + sp * ab)) > DMAX)
+            continue;
+        if ((X - A).dot(ra.d) < -0.5 || (X - B).dot(rb.d) > 0.5)
+            continue;
+        for (size_t v = ra.e; v <= rb.s + (rb.s < ra.e ? n : 0); v++)
+            drop[v % n] = 1;
+        insert.push_back({ra.e % n, cv::Point2f((float)X.x, (float)X.y)});
+    }
+    if (insert.empty())
+        return h;
+    std::vector<cv::Point2f> out;
+    for (size_t v = 0; v < n; v++) {
+        for (const auto &q : insert)
+            if (q.first == v)
+                out.push_back(q.second);
+        if (!drop[v])
+            out.push_back(h[v]);
+    }
+    std::vector<cv::Point2f> hh;
+    cv::convexHull(out, hh, false, true);
+    return hh;
+}
+
+/* Largest and smallest caliper width of a convex polygon (rotating calipers). */
+void feret(const std::vector<cv::Point2f> &h, double &fmax, double &fmin)
+{
+    size_t n = h.size();
+    fmax = 0;
+    fmin = 0;
+    if (n < 2)
+        return;
+    if (n == 2) {
+        fmax = std::hypot(h[1].x - h[0].x, h[1].y - h[0].y);
+        return;
+    }
+    auto cr = [&](size_t i, size_t j) {
+        const cv::Point2f &a = h[i % n], &b = h[(i + 1) % n], &c = h[j % n];
+        return std::fabs(((double)b.x - a.x) * ((double)c.y - a.y) -
+                         ((double)b.y - a.y) * ((double)c.x - a.x));
+    };
+    fmin = INFINITY;
+    size_t j = 1;
+    for (size_t i = 0; i < n; i++) {
+        size_t guard = 0;
+        while (cr(i, j + 1) > cr(i, j) && guard++ < n)
+            j++;
+        const cv::Point2f &a = h[i], &b = h[(i + 1) % n], &c = h[j % n];
+        double e = std::hypot((double)b.x - a.x, (double)b.y - a.y);
+        if (e > 0)
+            fmin = std::min(fmin, cr(i, j) / e);
+        fmax = std::max(fmax, std::hypot((double)c.x - a.x, (double)c.y - a.y));
+        fmax = std::max(fmax, std::hypot((double)c.x - b.x, (double)c.y - b.y));
+    }
+    if (!std::isfinite(fmin))
+        fmin = 0;
+}
+
+/* ---- blobs ---- */
+struct part {
+    cv::Rect box;  /* of mask, image coordinates */
+    cv::Mat mask;  /* box-sized, 255 inside */
+    int blob = -1; /* index into blob cuts */
+    bool split = false;
+    bool border = false;
+    int npx = 0;
+};
+
+/* Splits a blob mask at pairs of deep concavities, recursively. */
+void split_blob(const cv::Mat &m, cv::Point off, double dmin_abs, double dmin_rel, double min_area,
+                int depth, std::vector<cv::Mat> &masks, std::vector<cv::Point> &offs,
+                std::vector<std::pair<cv::Point, cv::Point>> &cuts)
+{
+    std::vector<std::vector<cv::Point>> cs;
+    cv::findContours(m, cs, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+    size_t best = 0;
+    for (size_t i = 1; i < cs.size(); i++)
+        if (cs[i].size() > cs[best].size())
+            best = i;
+    bool done = depth >= 5 || cs.empty() || cs[best].size() < 12;
+    std::vector<cv::Vec4i> defects;
+    if (!done) {
+        std::vector<int> hull;
+        cv::convexHull(cs[best], hull, false, false);
+        if (hull.size() >= 3) {
+            try {
+                cv::convexityDefects(cs[best], hull, defects);
+            } catch (const cv::Exception &) {
+                defects.clear();
+            }
+        }
+    }
+    double area = (double)cv::countNonZero(m);
+    double dmin = std::max(dmin_abs, dmin_rel * std::sqrt(area / PI));
+    std::vector<std::pair<double, cv::Point>> deep;
+    for (const cv::Vec4i &d : defects)
+        if (d[3] / 256.0 >= dmin)
+            deep.push_back({d[3] / 256.0, cs[best][(size_t)d[2]]});
+    if (done || deep.size() < 2) {
+        masks.push_back(m);
+        offs.push_back(off);
+        return;
+    }
+    std::sort(deep.begin(), deep.end(),
+              [](const auto &a, const auto &b) { return a.first > b.first; });
+    if (deep.size() > 6)
+        deep.resize(6);
+    double bestq = INFINITY;
+    cv::Point pa, pb;
+    for (size_t i = 0; i < deep.size(); i++)
+        for (size_t j = i + 1; j < deep.size(); j++) {
+            double len = cv::norm(deep[i].second - deep[j].second);
+            double q = len / (deep[i].first + deep[j].first);
+            if (q < bestq) {
+                bestq = q;
+                pa = deep[i].second;
+                pb = deep[j].second;
+            }
+        }
+    cv::Mat cut = m.clone();
+    cv::line(cut, pa, pb, cv::Scalar(0), 1, cv::LINE_4);
+    cv::Mat lab, stats, cent;
+    int n = cv::connectedComponentsWithStats(cut, lab, stats, cent, 8, CV_32S);
+    std::vector<int> big;
+    for (int l = 1; l < n; l++)
+        if (stats.at<int>(l, cv::CC_STAT_AREA) >= min_area)
+            big.push_back(l);
+    if (big.size() < 2) {
+        masks.push_back(m);
+        offs.push_back(off);
+        return;
+    }
+    cuts.push_back({pa + off, pb + off});
+    for (int l : big) {
+        cv::Rect r(stats.at<int>(l, cv::CC_STAT_LEFT), stats.at<int>(l, cv::CC_STAT_TOP),
+                   stats.at<int>(l, cv::CC_STAT_WIDTH), stats.at<int>(l, cv::CC_STAT_HEIGHT));
+        cv::Mat pm = (lab(r) == l);
+        split_blob(pm, off + r.tl(), dmin_abs, dmin_rel, min_area, depth + 1, masks, offs, cuts);
+    }
+}
+
+struct measure_ctx {
+    const cv::Mat *img;
+    const cv::Mat *mask;
+    const background *bg;
+    double scale;
+    double threshold;
+    int ring;
+    int subpixel;
+    const std::vector<std::vector<std::pair<cv::Point, cv::Point>>> *blob_cuts;
+};
+
+/* Measures one part: coverage area, centroid, moments, sub-pixel hull. */
+void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
+                  std::vector<cv::Point2f> &hull, bool &raised)
+{
+    const cv::Mat &img = *c.img;
+    const int W = img.cols, H = img.rows, ch = img.channels();
+    const int r = c.ring;
+    const int margin = r + 4; /* the ring, then a band for the local background */
+    cv::Rect roi(p.box.x - margin, p.box.y - margin, p.box.width + 2 * margin,
+                 p.box.height + 2 * margin);
+    roi &= cv::Rect(0, 0, W, H);
+    const int w = roi.width, h = roi.height;
+    cv::Mat own = cv::Mat::zeros(h, w, CV_8U);
+    p.mask.copyTo(own(cv::Rect(p.box.x - roi.x, p.box.y - roi.y, p.box.width, p.box.height)));
+
+    std::memset(&out, 0, sizeof out);
+    out.bbox_x = p.box.x;
+    out.bbox_y = p.box.y;
+    out.bbox_w = p.box.width;
+    out.bbox_h = p.box.height;
+    out.split = p.split;
+    out.border = p.border;
+
+    std::vector<cv::Point2f> pts;
+    double area = 0, sx = 0, sy = 0, mxx = 0, myy = 0, mxy = 0, m0 = 0;
+    if (!c.subpixel) {
+        for (int y = 0; y < h; y++)
+            for (int x = 0; x < w; x++)
+                if (own.at<unsigned char>(y, x)) {
+                    double px = roi.x + x + 0.5, py = roi.y + y + 0.5;
+                    area += 1;
+                    sx += px;
+                    sy += py;
+                    mxx += px * px;
+                    myy += py * py;
+                    mxy += px * py;
+                    pts.push_back(cv::Point2f((float)px, (float)py));
+                }
+        m0 = area;
+    } else {
+        cv::Mat others = (*c.mask)(roi) & ~own;
+        if (p.blob >= 0)
+            for (const auto &cut : (*c.blob_cuts)[(size_t)p.blob])
+                cv::line(others, cut.first - roi.tl(), cut.second - roi.tl(), cv::Scalar(0), 1,
+                         cv::LINE_4);
+        cv::Mat dOwn, dOth;
+        cv::distanceTransform(~own, dOwn, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+        bool anyOther = cv::countNonZero(others) > 0;
+        if (anyOther)
+            cv::distanceTransform(~others, dOth, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+        /* per-pixel weight in this particle: 1 own, ring pixels nearer to it than to any
+         * other blob, 0.5 on ties */
+        cv::Mat wgt(h, w, CV_32F), cov(h, w, CV_32F);
+        cv::Mat f;
+        img(roi).convertTo(f, CV_32F, c.scale);
+        /* the particle's own colour: mean over pixels at least 2.5 px inside the mask
+         * (1.5 px, or all of it, for small particles) */
+        cv::Mat dIn, interior;
+        cv::distanceTransform(own, dIn, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+        interior = dIn >= 2.5f;
+        if (cv::countNonZero(interior) < 5)
+            interior = dIn >= 1.5f;
+        if (cv::countNonZero(interior) == 0)
+            interior = own;
+        double fg[3] = {0, 0, 0}, bgc[3];
+        int nin = 0;
+        for (int y = 0; y < h; y++)
+            for (int x = 0; x < w; x++)
+                if (interior.at<unsigned char>(y, x)) {
+                    const float *v = f.ptr<float>(y) + (size_t)x * ch;
+                    for (int k = 0; k < ch; k++)
+                        fg[k] += v[k];
+                    nin++;
+                }
+        for (int k = 0; k < ch; k++)
+            fg[k] /= std::max(nin, 1);
+        /* local background: the mean departure from the background model over a band
+         * beyond the ring (r+1 < distance <= r+3.5 px, away from other blobs), so that the
+         * quantised median, shading and lighting residues do not bias the coverage */
+        double off[3] = {0, 0, 0};
+        int nband = 0;
+        for (int y = 0; y < h; y++) {
+            const float *v = f.ptr<float>(y);
+            const float *dO = dOwn.ptr<float>(y);
+            const float *dT = anyOther ? dOth.ptr<float>(y) : nullptr;
+            for (int x = 0; x < w; x++) {
+                if (!(dO[x] > r + 1.0f && dO[x] <= r + 3.5f) || (dT && dT[x] <= 2.5f))
+                    continue;
+                double b[3];
+                c.bg->at(roi.x + x + 0.5, roi.y + y + 0.5, b);
+                for (int k = 0; k < ch; k++)
+                    off[k] += v[(size_t)x * ch + k] - b[k];
+                nband++;
+            }
+        }
+        if (nband >= 8)
+            for (int k = 0; k < ch; k++)
+                off[k] /= nband;
+        else
+            off[0] = off[1] = off[2] = 0;
+        c.bg->at(p.box.x + p.box.width / 2.0, p.box.y + p.box.height / 2.0, bgc);
+        for (int k = 0; k < ch; k++)
+            bgc[k] += off[k];
+        double u[3] = {0, 0, 0}, D = 0;
+        for (int k = 0; k < ch; k++)
+            D += (fg[k] - bgc[k]) * (fg[k] - bgc[k]);
+        D = std::sqrt(D);
+        if (!(D > 1e-9))
+            D = std::max(c.threshold, 1e-6);
+        for (int k = 0; k < ch; k++)
+            u[k] = (fg[k] - bgc[k]) / D;
+        for (int y = 0; y < h; y++) {
+            float *wr = wgt.ptr<float>(y), *cr = cov.ptr<float>(y);
+            const float *v = f.ptr<float>(y);
+            const unsigned char *o = own.ptr<unsigned char>(y), *ot = others.ptr<unsigned char>(y);
+            const float *dO = dOwn.ptr<float>(y);
+            const float *dT = anyOther ? dOth.ptr<float>(y) : nullptr;
+            for (int x = 0; x < w; x++) {
+                double b[3];
+                c.bg->at(roi.x + x + 0.5, roi.y + y + 0.5, b);
+                double s = 0;
+                for (int k = 0; k < ch; k++)
+                    s += (v[(size_t)x * ch + k] - b[k] - off[k]) * u[k];
+                cr[x] = (float)(s / D);
+                float ww = 0;
+                if (o[x])
+                    ww = 1;
+                else if (!ot[x] && dO[x] <= r + 0.01f) {
+                    float dt = dT ? dT[x] : 1e9f;
+                    ww = dO[x] < dt - 0.01f ? 1.f : (dO[x] <= dt + 0.01f ? 0.5f : 0.f);
+                }
+                wr[x] = ww;
+            }
+        }
+        /* coverage gradient (Sobel: 8 x the derivative) */
+        cv::Mat gX, gY;
+        cv::Sobel(cov, gX, CV_32F, 1, 0, 3, 1.0 / 8, 0, cv::BORDER_REPLICATE);
+        cv::Sobel(cov, gY, CV_32F, 0, 1, 3, 1.0 / 8, 0, cv::BORDER_REPLICATE);
+        for (int y = 0; y < h; y++) {
+            const float *wr = wgt.ptr<float>(y), *cr = cov.ptr<float>(y);
+            for (int x = 0; x < w; x++) {
+                if (wr[x] == 0)
+                    continue;
+                double px = roi.x + x + 0.5, py = roi.y + y + 0.5;
+                area += wr[x] * cr[x];
+                double cc = std::min(std::max((double)cr[x], 0.0), 1.0) * wr[x];
+                m0 += cc;
+                sx += cc * px;
+                sy += cc * py;
+                mxx += cc * px * px;
+                myy += cc * py * py;
+                mxy += cc * px * py;
+                /* a boundary point from every edge pixel: for a straight edge with unit
+                 * outward normal n (from the coverage gradient), a pixel's coverage c is a
+                 * known function of the signed distance of its centre from the edge,
+                 * inverted here (exact for the box-filtered half-plane) */
+                double cv_ = cr[x];
+                if (cv_ > 0.1 && cv_ < 0.9) {
+                    double gx = gX.at<float>(y, x), gy = gY.at<float>(y, x);
+                    double gn = std::hypot(gx, gy);
+                    if (gn > 0.2) {
+                        double nx = -gx / gn, ny = -gy / gn;
+                        double a = std::max(std::fabs(nx), std::fabs(ny));
+                        double b = std::min(std::fabs(nx), std::fabs(ny));
+                        double cm = std::min(cv_, 1.0 - cv_), sd;
+                        if (b > 1e-6 && cm <= b / (2 * a))
+                            sd = -(a + b) / 2 + std::sqrt(2 * a * b * cm);
+                        else
+                            sd = a * (cm - 0.5);
+                        double depth = cv_ <= 0.5 ? sd : -sd; /* centre's depth inside */
+                        pts.push_back(
+                            cv::Point2f((float)(px + depth * nx), (float)(py + depth * ny)));
+                    }
+                }
+            }
+        }
+        if (pts.size() < 3) {
+            pts.clear();
+            for (int y = 0; y < h; y++)
+                for (int x = 0; x < w; x++)
+                    if (own.at<unsigned char>(y, x))
+                        for (int k = 0; k < 4; k++)
+                            pts.push_back(cv::Point2f((float)(roi.x + x + (k & 1)),
+                                                      (float)(roi.y + y + (k >> 1))));
+        }
+    }
+    if (!(m0 > 0))
+        m0 = 1e-12;
+    double cx = sx / m0, cy = sy / m0;
+    out.cx_px = cx;
+    out.cy_px = cy;
+    if (!(area > 0))
+        area = m0;
+    out.area_px = area;
+    double vxx = mxx / m0 - cx * cx, vyy = myy / m0 - cy * cy, vxy = mxy / m0 - cx * cy;
+    double tr = vxx + vyy,
+           det = std::sqrt(std::max(0.0, (vxx - vyy) * (vxx - vyy) / 4 + vxy * vxy));
+    double l1 = tr / 2 + det, l2 = tr / 2 - det;
+    out.aspect_ratio = l2 > 1e-12 ? std::sqrt(l1 / l2) : 1.0;
+    cv::convexHull(pts, hull, false, true);
+    if (c.subpixel)
+        hull = sharpen_corners(hull, pts);
+    double P = hull.size() >= 2 ? hull_perimeter(hull) : 0;
+    double Ph = std::sqrt(4 * PI * area);
+    raised = false;
+    if (!(P >= Ph)) {
+        P = Ph;
+        raised = true;
+    }
+    out.hull_perimeter_px = P;
+    out.hull_area_px = hull.size() >= 3 ? hull_area(hull) : 0;
+    out.solidity = out.hull_area_px > 0 ? area / out.hull_area_px : 1.0;
+    feret(hull, out.feret_max_px, out.feret_min_px);
+    out.eq_diameter_px = std::sqrt(4 * area / PI);
+    out.shape_factor = P / Ph;
+    /* Miles-Lantuejoul: the kept zone is the box grown by the ring on every side */
+    double zw = p.box.width + 2.0 * r - 1, zh = p.box.height + 2.0 * r - 1;
+    out.weight = p.border ? 0.0 : ((double)W * H) / ((W - zw) * (H - zh));
+}
+
+template <typename T>
+void dispatch_samples(const cv::Mat &img, int step, double scale, std::vector<sample> &s)
+{
+    take_samples<T>(img, step, scale, s);
+}
+
+void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res, bool keep_image)
+{
+    fc_image_report &rep = res.rep;
+    cv::Mat img = img_in;
+    if (img.channels() == 4) {
+        cv::Mat t;
+        cv::cvtColor(img_in, t, cv::COLOR_BGRA2BGR);
+        img = t;
+    }
+    const int W = img.cols, H = img.rows, ch = img.channels();
+    const double scale = img.depth() == CV_16U ? 1.0 / 65535.0 : 1.0 / 255.0;
+    rep.width = W;
+    rep.height = H;
+    rep.channels = img_in.channels();
+    rep.depth_bits = img.depth() == CV_16U ? 16 : 8;
+    int64 t0 = cv::getTickCount();
+    if (o.threads > 0)
+        cv::setNumThreads(o.threads);
+
+    /* 1. background colour from a subsample */
+    std::vector<sample> smp;
+    int step = std::max(1, (int)std::sqrt((double)W * H / 1.0e6));
+    smp.reserve((size_t)(W / step + 1) * (H / step + 1));
+    if (img.depth() == CV_16U)
+        dispatch_samples<uint16_t>(img, step, scale, smp);
+    else
+        dispatch_samples<uint8_t>(img, step, scale, smp);
+    background bg;
+    bg.ch = ch;
+    {
+        std::vector<float> v(smp.size());
+        for (int k = 0; k < ch; k++) {
+            for (size_t i = 0; i < smp.size(); i++)
+                v[i] = smp[i].v[k];
+            bg.c[k] = median_of(v);
+        }
+    }
+    for (int k = 0; k < 3; k++)
+        rep.background[k] = bg.c[ch == 1 ? 0 : k];
+    double lum = ch == 1 ? bg.c[0] : 0.114 * bg.c[0] + 0.587 * bg.c[1] + 0.299 * bg.c[2];
+    rep.background_light = lum > 0.5;
+
+    std::vector<float> d(smp.size());
+    double dmax = 0;
+    auto distances = [&]() {
+        dmax = 0;
+        for (size_t i = 0; i < smp.size(); i++) {
+            d[i] = (float)dist_to(bg, smp[i]);
+            dmax = std::max(dmax, (double)d[i]);
+        }
+    };
+    distances();
+    double t_otsu = otsu(d, dmax);
+    auto noise_floor = [&](double t) {
+        std::vector<float> b;
+        for (float x : d)
+            if (x <= t)
+                b.push_back(x);
+        return 3.5 * median_of(b) + 1.5 * scale;
+    };
+    double floor0 = noise_floor(t_otsu);
+    double t_pre = std::max(t_otsu, floor0);
+
+    /* 2. uneven lighting: tile medians of the background */
+    background surf = bg;
+    bool have_surface = o.lighting != FC_IMAGE_OFF && tile_surface(smp, d, t_pre, W, H, surf);
+    rep.lighting_range = 0;
+    if (have_surface) {
+        for (int g = 0; g < surf.gw * surf.gh; g++) {
+            double q = 0;
+            for (int k = 0; k < ch; k++) {
+                double v = surf.grid[(size_t)g * ch + k] - bg.c[k];
+                q += v * v;
+            }
+            rep.lighting_range = std::max(rep.lighting_range, std::sqrt(q));
+        }
+    }
+    bool correct = have_surface && (o.lighting == FC_IMAGE_ON || rep.lighting_range > 0.25 * t_pre);
+    if (o.lighting == FC_IMAGE_OFF)
+        std::snprintf(rep.lighting_reason, sizeof rep.lighting_reason, "switched off");
+    else if (!have_surface)
+        std::snprintf(rep.lighting_reason, sizeof rep.lighting_reason,
+                      "no background tiles to estimate it from");
+    else
+        std::snprintf(rep.lighting_reason, sizeof rep.lighting_reason,
+                      "background varies by %.4f (%.0f%% of the threshold %.4f): %s",
+                      rep.lighting_range, 100 * rep.lighting_range / std::max(t_pre, 1e-12), t_pre,
+                      correct ? (o.lighting == FC_IMAGE_ON ? "corrected (forced)" : "corrected")
+                              : "uniform, not corrected");
+    if (correct) {
+        surf.surface = true;
+        bg = surf;
+        distances();
+        /* second round: classify with the surface, re-estimate it */
+        double t1 = std::max(otsu(d, dmax), noise_floor(otsu(d, dmax)));
+        background s2 = bg;
+        s2.surface = false;
+        if (tile_surface(smp, d, t1, W, H, s2)) {
+            s2.surface = true;
+            bg = s2;
+        }
+        distances();
+        t_otsu = otsu(d, dmax);
+    }
+    rep.lighting_corrected = correct;
+    rep.threshold_otsu = t_otsu;
+    rep.noise_floor = noise_floor(t_otsu);
+    rep.threshold_manual = o.threshold >= 0;
+    double t = o.threshold >= 0 ? o.threshold : std::max(t_otsu, rep.noise_floor);
+    rep.threshold = t;
+
+    /* 3. mask */
+    cv::Mat mask(H, W, CV_8U);
+    if (img.depth() == CV_16U)
+        make_mask<uint16_t>(img, bg, t, scale, mask);
+    else
+        make_mask<uint8_t>(img, bg, t, scale, mask);
+    double fgpx = (double)cv::countNonZero(mask);
+    rep.foreground_fraction = fgpx / ((double)W * H);
+
+    /* 4. blobs */
+    std::vector<std::vector<cv::Point>> cs;
+    cv::findContours(mask, cs, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+    rep.blobs = cs.size();
+    const int r = o.ring_px;
+    std::vector<part> parts;
+    std::vector<std::vector<std::pair<cv::Point, cv::Point>>> blob_cuts;
+    std::vector<int> candidates;
+    for (size_t i = 0; i < cs.size(); i++) {
+        cv::Rect b = cv::boundingRect(cs[i]);
+        if ((double)b.width * b.height < o.min_area_px) {
+            rep.rejected_small++;
+            if (keep_image)
+                res.small.push_back(cs[i]);
+            continue;
+        }
+        candidates.push_back((int)i);
+    }
+    /* fill and split in parallel, collect in order */
+    std::vector<std::vector<part>> per(candidates.size());
+    std::vector<std::vector<std::pair<cv::Point, cv::Point>>> per_cuts(candidates.size());
+    std::vector<int> per_small(candidates.size(), 0), per_border(candidates.size(), 0);
+    double dmin_abs = o.split == FC_IMAGE_ON ? 1.0 : 2.0,
+           dmin_rel = o.split == FC_IMAGE_ON ? 0.0 : 0.15;
+    cv::parallel_for_(cv::Range(0, (int)candidates.size()), [&](const cv::Range &rg) {
+        for (int ci = rg.start; ci < rg.end; ci++) {
+            const std::vector<cv::Point> &c = cs[(size_t)candidates[(size_t)ci]];
+            cv::Rect b = cv::boundingRect(c);
+            cv::Mat m = cv::Mat::zeros(b.height, b.width, CV_8U);
+            std::vector<std::vector<cv::Point>> one(1, c);
+            cv::drawContours(m, one, 0, cv::Scalar(255), cv::FILLED, cv::LINE_8, cv::noArray(), 0,
+                             -b.tl());
+            int npx = cv::countNonZero(m);
+            if (npx < o.min_area_px) {
+                per_small[(size_t)ci] = 1;
+                continue;
+            }
+            bool border = b.x < r || b.y < r || b.x + b.width - 1 + r > W - 1 ||
+                          b.y + b.height - 1 + r > H - 1;
+            if (border && !o.keep_border) {
+                per_border[(size_t)ci] = 1;
+                continue;
+            }
+            std::vector<cv::Mat> ms;
+            std::vector<cv::Point> offs;
+            if (o.split != FC_IMAGE_OFF && !border)
+                split_blob(m, b.tl(), dmin_abs, dmin_rel, o.min_area_px, 0, ms, offs,
+                           per_cuts[(size_t)ci]);
+            else {
+                ms.push_back(m);
+                offs.push_back(b.tl());
+            }
+            for (size_t k = 0; k < ms.size(); k++) {
+                part p;
+                cv::Rect pr = cv::boundingRect(ms[k]);
+                p.box = cv::Rect(offs[k] + pr.tl(), pr.size());
+                p.mask = ms[k](pr).clone();
+                p.split = ms.size() > 1;
+                p.border = border;
+                p.npx = cv::countNonZero(p.mask);
+                per[(size_t)ci].push_back(std::move(p));
+            }
+        }
+    });
+    for (size_t ci = 0; ci < candidates.size(); ci++) {
+        const std::vector<cv::Point> &c = cs[(size_t)candidates[ci]];
+        if (per_small[ci]) {
+            rep.rejected_small++;
+            if (keep_image)
+                res.small.push_back(c);
+            continue;
+        }
+        if (per_border[ci]) {
+            rep.rejected_border++;
+            if (keep_image)
+                res.border.push_back(c);
+            continue;
+        }
+        int bi = -1;
+        if (per[ci].size() > 1) {
+            rep.split_blobs++;
+            rep.split_parts += per[ci].size();
+            bi = (int)blob_cuts.size();
+            blob_cuts.push_back(per_cuts[ci]);
+            if (keep_image)
+                res.cuts.insert(res.cuts.end(), per_cuts[ci].begin(), per_cuts[ci].end());
+        } else if (per[ci].size() == 1 && per[ci][0].border && keep_image) {
+            res.border.push_back(c);
+        }
+        for (part &p : per[ci]) {
+            p.blob = bi;
+            parts.push_back(std::move(p));
+        }
+    }
+
+    /* 5. measure */
+    measure_ctx ctx{&img, &mask, &bg, scale, t, r, o.subpixel, &blob_cuts};
+    res.particles.resize(parts.size());
+    std::vector<std::vector<cv::Point2f>> hulls(parts.size());
+    std::vector<char> raised(parts.size(), 0);
+    std::atomic<int> failed{0};
+    cv::parallel_for_(cv::Range(0, (int)parts.size()), [&](const cv::Range &rg) {
+        for (int i = rg.start; i < rg.end; i++) {
+            try {
+                bool rz = false;
+                measure_part(ctx, parts[(size_t)i], res.particles[(size_t)i], hulls[(size_t)i], rz);
+                raised[(size_t)i] = rz;
+            } catch (...) {
+                failed++;
+            }
+        }
+    });
+    if (failed)
+        throw failure{FC_EINTERNAL, "measurement of a particle failed (please report)"};
+    for (char z : raised)
+        rep.perimeter_raised += z;
+    rep.particles = res.particles.size();
+    if (keep_image)
+        res.hulls.swap(hulls);
+
+    rep.verdict = FC_IMAGE_MEASURED;
+    if (rep.foreground_fraction > 0.9) {
+        rep.verdict = FC_IMAGE_NO_BACKGROUND;
+        std::snprintf(rep.verdict_reason, sizeof rep.verdict_reason,
+                      "the foreground covers %.1f%% of the image: no background to measure against",
+                      100 * rep.foreground_fraction);
+        res.particles.clear();
+        res.hulls.clear();
+        rep.particles = 0;
+    } else if (res.particles.empty()) {
+        rep.verdict = FC_IMAGE_NO_PARTICLES;
+        if (dmax < 4 * scale + 1e-12 || rep.blobs == 0)
+            std::snprintf(rep.verdict_reason, sizeof rep.verdict_reason,
+                          "nothing stands out from the background (largest colour distance %.4f)",
+                          dmax);
+        else
+            std::snprintf(rep.verdict_reason, sizeof rep.verdict_reason,
+                          "all %zu blobs rejected: %zu smaller than %g px, %zu cut by the border",
+                          rep.blobs, rep.rejected_small, o.min_area_px, rep.rejected_border);
+    }
+    rep.seconds_measure = seconds_since(t0);
+}
+
+void check_options(const fc_image_options &o)
+{
+    if (o.max_pixels == 0)
+        throw failure{FC_EINVAL, "max_pixels is 0"};
+    if (!(o.threshold < 1.8) || std::isnan(o.threshold) || o.threshold == 0)
+        throw failure{FC_EINVAL,
+                      "threshold " + std::to_string(o.threshold) +
+                          " is outside (0, 1.8) (a fraction of full scale; negative: automatic)"};
+    if (!(o.min_area_px >= 1) || !std::isfinite(o.min_area_px))
+        throw failure{FC_EINVAL,
+                      "minimum area " + std::to_string(o.min_area_px) + " px must be >= 1"};
+    if (o.ring_px < 1 || o.ring_px > 8)
+        throw failure{FC_EINVAL, "ring width " + std::to_string(o.ring_px) + " px is outside 1..8"};
+    if (o.threads < 0 || o.threads > 1024)
+        throw failure{FC_EINVAL, "threads " + std::to_string(o.threads) + " is outside 0..1024"};
+    if ((unsigned)o.lighting > 2u || (unsigned)o.split > 2u)
+        throw failure{FC_EINVAL, "unknown stage switch value"};
+}
+
+void quiet_opencv()
+{
+    static std::once_flag once;
+    std::call_once(once,
+                   [] { cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT); });
+}
+
+fc_status fail(fc_error *err, fc_status st, const std::string &msg)
+{
+    return fc_error_set(err, st, "%s", msg.c_str());
+}
+
+fc_status measure_mat(const cv::Mat &m, const fc_image_options *opt, fc_image_result **out,
+                      fc_error *err, double decode_s, bool owned)
+{
+    fc_image_options o;
+    if (opt)
+        o = *opt;
+    else
+        fc_image_options_default(&o);
+    check_options(o);
+    fc_image_result *res = new fc_image_result();
+    std::memset(&res->rep, 0, sizeof res->rep);
+    try {
+        run(m, o, *res, o.want_overlay != 0);
+        res->rep.seconds_decode = decode_s;
+        if (o.want_overlay)
+            res->image = owned ? m : m.clone();
+    } catch (...) {
+        delete res;
+        throw;
+    }
+    *out = res;
+    (void)err;
+    return FC_OK;
+}
+
+} // namespace
+
+extern "C" {
+
+void fc_image_options_default(fc_image_options *opt)
+{
+    if (!opt)
+        return;
+    std::memset(opt, 0, sizeof *opt);
+    opt->max_pixels = 250000000ull;
+    opt->threshold = -1;
+    opt->min_area_px = 20;
+    opt->lighting = FC_IMAGE_AUTO;
+    opt->split = FC_IMAGE_AUTO;
+    opt->keep_border = 0;
+    opt->subpixel = 1;
+    opt->ring_px = 2;
+    opt->threads = 0;
+    opt->want_overlay = 0;
+}
+
+fc_status fc_image_measure_file(const char *path, const fc_image_options *opt,
+                                fc_image_result **out, fc_error *err)
+{
+    if (!path || !out)
+        return fc_error_set(err, FC_EINVAL, "fc_image_measure_file: NULL argument");
+    *out = nullptr;
+    try {
+        quiet_opencv();
+        fc_image_options o;
+        if (opt)
+            o = *opt;
+        else
+            fc_image_options_default(&o);
+        check_options(o);
+        int64 t0 = cv::getTickCount();
+        cv::Mat m;
+        {
+            std::vector<unsigned char> buf = fc_img::read_file(path);
+            m = fc_img::decode(buf, path, o.max_pixels);
+        }
+        double dec = seconds_since(t0);
+        return measure_mat(m, &o, out, err, dec, true);
+    } catch (const failure &f) {
+        return fail(err, f.status, f.msg);
+    } catch (const std::bad_alloc &) {
+        return fc_error_set(err, FC_ENOMEM, "%s: out of memory", path);
+    } catch (const cv::Exception &e) {
+        return fc_error_set(err, FC_EINTERNAL, "%s: OpenCV error: %s", path, e.what());
+    } catch (...) {
+        return fc_error_set(err, FC_EINTERNAL, "%s: unexpected error", path);
+    }
+}
+
+fc_status fc_image_measure_view(const fc_image_view *v, const fc_image_options *opt,
+                                fc_image_result **out, fc_error *err)
+{
+    if (!v || !out || !v->data)
+        return fc_error_set(err, FC_EINVAL, "fc_image_measure_view: NULL argument");
+    *out = nullptr;
+    if (v->width <= 0 || v->height <= 0)
+        return fc_error_set(err, FC_EINVAL, "image view: size %d x %d is not positive", v->width,
+                            v->height);
+    if (v->channels != 1 && v->channels != 3 && v->channels != 4)
+        return fc_error_set(err, FC_EINVAL, "image view: %d channels (give 1, 3 or 4)",
+                            v->channels);
+    if (v->depth_bits != 8 && v->depth_bits != 16)
+        return fc_error_set(err, FC_EINVAL, "image view: %d bits per sample (give 8 or 16)",
+                            v->depth_bits);
+    size_t rowb = (size_t)v->width * v->channels * (v->depth_bits / 8);
+    if (v->stride < rowb)
+        return fc_error_set(err, FC_EINVAL, "image view: stride %zu is below the row size %zu",
+                            v->stride, rowb);
+    try {
+        quiet_opencv();
+        unsigned long long maxpx = opt ? opt->max_pixels : 250000000ull;
+        if ((unsigned long long)v->width * (unsigned long long)v->height > maxpx)
+            return fc_error_set(err, FC_ELIMIT,
+                                "image view: %d x %d pixels exceeds the limit of %llu", v->width,
+                                v->height, maxpx);
+        int type = CV_MAKETYPE(v->depth_bits == 16 ? CV_16U : CV_8U, v->channels);
+        cv::Mat m(v->height, v->width, type, const_cast<void *>(v->data), v->stride);
+        return measure_mat(m, opt, out, err, 0.0, false);
+    } catch (const failure &f) {
+        return fail(err, f.status, f.msg);
+    } catch (const std::bad_alloc &) {
+        return fc_error_set(err, FC_ENOMEM, "image view: out of memory");
+    } catch (const cv::Exception &e) {
+        return fc_error_set(err, FC_EINTERNAL, "image view: OpenCV error: %s", e.what());
+    } catch (...) {
+        return fc_error_set(err, FC_EINTERNAL, "image view: unexpected error");
+    }
+}
+
+size_t fc_image_result_count(const fc_image_result *res)
+{
+    return res ? res->particles.size() : 0;
+}
+
+const fc_particle *fc_image_result_particles(const fc_image_result *res)
+{
+    return res && !res->particles.empty() ? res->particles.data() : nullptr;
+}
+
+const fc_image_report *fc_image_result_report(const fc_image_result *res)
+{
+    return res ? &res->rep : nullptr;
+}
+
+fc_status fc_image_overlay_png(const fc_image_result *res, unsigned char **png, size_t *len,
+                               fc_error *err)
+{
+    if (!res || !png || !len)
+        return fc_error_set(err, FC_EINVAL, "fc_image_overlay_png: NULL argument");
+    *png = nullptr;
+    *len = 0;
+    if (res->image.empty())
+        return fc_error_set(err, FC_EINVAL, "overlay: the image was measured without want_overlay");
+    try {
+        cv::Mat o;
+        const cv::Mat &im = res->image;
+        if (im.depth() == CV_16U)
+            im.convertTo(o, CV_8U, 1.0 / 257.0);
+        else
+            o = im.clone();
+        if (o.channels() == 1)
+            cv::cvtColor(o, o, cv::COLOR_GRAY2BGR);
+        else if (o.channels() == 4)
+            cv::cvtColor(o, o, cv::COLOR_BGRA2BGR);
+        int th = std::max(1, o.cols / 2000);
+        cv::drawContours(o, res->small, -1, cv::Scalar(0, 0, 255), th);
+        cv::drawContours(o, res->border, -1, cv::Scalar(0, 165, 255), th);
+        for (const auto &c : res->cuts)
+            cv::line(o, c.first, c.second, cv::Scalar(255, 0, 255), th);
+        double fs = std::max(0.3, o.cols / 3000.0);
+        for (size_t i = 0; i < res->hulls.size(); i++) {
+            std::vector<cv::Point> h;
+            for (const cv::Point2f &q : res->hulls[i])
+                h.push_back(cv::Point((int)std::lround((q.x - 0.5) * 16),
+                                      (int)std::lround((q.y - 0.5) * 16)));
+            if (h.size() >= 2)
+                cv::polylines(o, std::vector<std::vector<cv::Point>>(1, h), true,
+                              cv::Scalar(0, 200, 0), th, cv::LINE_AA, 4);
+            const fc_particle &p = res->particles[i];
+            cv::putText(o, std::to_string(i + 1), cv::Point((int)p.cx_px - 4, (int)p.cy_px + 4),
+                        cv::FONT_HERSHEY_SIMPLEX, fs, cv::Scalar(255, 255, 0), th, cv::LINE_AA);
+        }
+        std::vector<unsigned char> buf;
+        if (!cv::imencode(".png", o, buf))
+            return fc_error_set(err, FC_EINTERNAL, "overlay: PNG encoding failed");
+        unsigned char *b = (unsigned char *)std::malloc(buf.size());
+        if (!b)
+            return fc_error_set(err, FC_ENOMEM, "overlay: out of memory");
+        std::memcpy(b, buf.data(), buf.size());
+        *png = b;
+        *len = buf.size();
+        return FC_OK;
+    } catch (const std::bad_alloc &) {
+        return fc_error_set(err, FC_ENOMEM, "overlay: out of memory");
+    } catch (const cv::Exception &e) {
+        return fc_error_set(err, FC_EINTERNAL, "overlay: OpenCV error: %s", e.what());
+    } catch (...) {
+        return fc_error_set(err, FC_EINTERNAL, "overlay: unexpected error");
+    }
+}
+
+void fc_image_result_free(fc_image_result *res)
+{
+    delete res;
+}
+
+} /* extern "C" */

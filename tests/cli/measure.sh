@@ -1,0 +1,99 @@
+#!/usr/bin/env bash
+# feedcov measure: exit codes, messages, whole-or-nothing output, and predict reading
+# its CSV. Usage: measure.sh FEEDCOV SYNTH DATA_DIR WORK_DIR. GPL-3.0-or-later.
+set -u
+FC=$1
+SYNTH=$2
+DATA=$3
+W=$4
+rm -rf "$W"
+mkdir -p "$W"
+fails=0
+pass=0
+
+# expect CODE PATTERN -- command...: runs it, checks the exit code and that stderr
+# matches PATTERN (extended regex) on one line
+expect() {
+  local code=$1 pat=$2
+  shift 3
+  "$@" >"$W/out" 2>"$W/err"
+  local rc=$?
+  if [[ $rc -ne $code ]] || { [[ -n $pat ]] && ! grep -Eq -- "$pat" "$W/err"; }; then
+    echo "FAIL: $* -> exit $rc (want $code), stderr: $(head -c 300 "$W/err") (want /$pat/)"
+    fails=$((fails + 1))
+  else
+    pass=$((pass + 1))
+  fi
+}
+check() {
+  if eval "$2"; then pass=$((pass + 1)); else echo "FAIL: $1"; fails=$((fails + 1)); fi
+}
+
+RICE=$DATA/rice-count-50-640x480-IMG_7802.jpg
+BEANS=$DATA/red-beans-count-31_640x480-IMG_7804.jpg
+
+# a synthetic scene with truth, and a uniform (all-background) one
+"$SYNTH" -o "$W/scene.png" -t "$W/truth.csv" --width 600 --height 400 --count 40 --seed 7 2>/dev/null
+"$SYNTH" -o "$W/blank.png" -t "$W/blank.csv" --width 300 --height 200 --count 0 --seed 7 2>/dev/null
+head -c 0 /dev/null >"$W/empty.jpg"
+head -c 20000 "$RICE" >"$W/cut.jpg"
+echo "not an image" >"$W/text.png"
+
+# usage and values
+expect 2 "no image given" -- "$FC" measure -o "$W/x.csv"
+expect 2 "unknown option '--frobnicate'" -- "$FC" measure --frobnicate "$RICE"
+expect 2 "--scale and --dpi" -- "$FC" measure --scale 0.1 --dpi 300 "$RICE"
+expect 3 "--scale: -1 is not positive" -- "$FC" measure --scale -1 "$RICE"
+expect 3 "--scale: 0 is not positive" -- "$FC" measure --scale 0 "$RICE"
+expect 3 "--dpi: -300 is not positive" -- "$FC" measure --dpi -300 "$RICE"
+expect 2 "--split: 'maybe'" -- "$FC" measure --split maybe "$RICE"
+expect 3 "--ring: 9" -- "$FC" measure --ring 9 "$RICE"
+expect 2 "--overlay .*directory" -- "$FC" measure "$RICE" "$BEANS" --overlay "$W/nodir.png"
+# bad files, each with its own code and one line naming the file
+expect 4 "no-such.png: cannot open" -- "$FC" measure "$W/no-such.png" -o "$W/x.csv"
+expect 5 "empty.jpg: empty file" -- "$FC" measure "$W/empty.jpg" -o "$W/x.csv"
+expect 5 "cut.jpg: truncated JPEG" -- "$FC" measure "$W/cut.jpg" -o "$W/x.csv"
+expect 9 "text.png: unsupported image format" -- "$FC" measure "$W/text.png" -o "$W/x.csv"
+expect 9 "blobs.gif: unsupported image format \(GIF\)" -- "$FC" measure "$DATA/blobs.gif" -o "$W/x.csv"
+expect 8 "exceeds the limit of 100000 pixels" -- "$FC" measure "$RICE" --max-pixels 100000 -o "$W/x.csv"
+expect 10 "blank.png: no particles found" -- "$FC" measure "$W/blank.png" -o "$W/x.csv"
+check "no output file after failures" "[[ ! -e $W/x.csv ]]"
+for e in "$W/err"; do
+  check "one line per message" "[[ \$(wc -l <$e) -eq 1 ]]"
+done
+
+# an existing output is left alone when the run fails
+echo "old content" >"$W/keep.csv"
+expect 5 "truncated" -- "$FC" measure "$W/cut.jpg" -o "$W/keep.csv"
+check "failed run leaves the old file" "[[ \$(cat $W/keep.csv) == 'old content' ]]"
+check "no temporary files left" "[[ \$(ls $W | grep -c '^keep.csv.') -eq 0 ]]"
+
+# a good run: rows, columns, calibrated units, predict reads it
+expect 0 "rice.*50 particles" -- "$FC" measure "$RICE" --scale 0.1 -o "$W/rice.csv" --overlay "$W/rice.png"
+check "header has the required columns" \
+  "grep -q '^image,id,cx_px,cy_px,area_px,hull_perimeter_px,area_mm2,hull_perimeter_mm,area,hull_perimeter,shape_factor,hull_area,solidity,feret_max,feret_min,eq_diameter,aspect_ratio,border,weight$' $W/rice.csv"
+check "50 rows" "[[ \$(grep -c '^$RICE,' $W/rice.csv) -eq 50 ]]"
+check "area = area_px * 0.01 (mm^2)" \
+  "awk -F, '/^[^#i]/ { if (\$9 < 0.0099*\$5 || \$9 > 0.0101*\$5 || \$7 != \$9) bad=1 } END { exit bad }' $W/rice.csv"
+check "report comment names the stages" "grep -q '^# .*background .*lighting: .*threshold .*split' $W/rice.csv"
+check "overlay is a PNG" "head -c 4 $W/rice.png | grep -q PNG"
+expect 0 "" -- "$FC" predict --particles "$W/rice.csv"
+check "predict printed omega_opt" "grep -q omega_opt $W/out"
+
+# several images, one bad: reported, skipped, the rest written; exit code of the failure
+expect 5 "cut.jpg: truncated" -- "$FC" measure "$RICE" "$W/cut.jpg" "$BEANS" -o "$W/many.csv" -q
+check "good images written" "[[ \$(grep -c '^$RICE,' $W/many.csv) -eq 50 && \$(grep -c '^$BEANS,' $W/many.csv) -ge 29 ]]"
+mkdir -p "$W/ov"
+expect 0 "" -- "$FC" measure "$RICE" "$BEANS" -o "$W/two.csv" --overlay "$W/ov" -q
+check "one overlay per image" "[[ -s $W/ov/rice-count-50-640x480-IMG_7802.jpg.overlay.png && -s $W/ov/red-beans-count-31_640x480-IMG_7804.jpg.overlay.png ]]"
+
+# accuracy end to end through the CSV, against the generator's truth (needs python3)
+expect 0 "scene.png: [0-9]+ particles" -- "$FC" measure "$W/scene.png" -o "$W/scene.csv"
+if command -v python3 >/dev/null; then
+  python3 "$(dirname "$0")/../../tools/score.py" "$W/truth.csv" "$W/scene.csv" --json >"$W/score.json"
+  check "scorer: recall and precision 100%, median area error < 0.2%" \
+    "python3 -c \"import json,sys; r=json.load(open('$W/score.json')); sys.exit(not (r['recall_pct']==100 and r['precision_pct']==100 and r['all']['area']['median_abs_pct']<0.2 and r['all']['hull_perimeter']['median_abs_pct']<0.4))\""
+fi
+
+echo "cli_measure: $pass passed, $fails failed"
+exit $((fails != 0))

@@ -1,0 +1,639 @@
+/* feedcov tests: the image front end (include/feedcov/image.h) on synthetic scenes with
+ * exact truth and on real files. GPL-3.0-or-later.
+ *
+ * Scenes are rendered here, independently of the library: every particle is a convex
+ * polygon and every pixel gets the exact area of the polygon inside it (clipping), so
+ * the true area and perimeter are known exactly. Noise comes from a fixed-seed LCG. */
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "feedcov/image.h"
+
+#ifndef FC_TEST_DATA
+#define FC_TEST_DATA "data/images"
+#endif
+
+static const double PI = 3.14159265358979323846;
+static int passed, failed;
+
+#define CHECK(cond, ...)                                                                           \
+    do {                                                                                           \
+        if (cond) {                                                                                \
+            passed++;                                                                              \
+        } else {                                                                                   \
+            failed++;                                                                              \
+            printf("FAIL %s:%d: ", __FILE__, __LINE__);                                            \
+        }                                                                                          \
+        if (!(cond) || getenv("FC_TEST_VERBOSE")) {                                                \
+            if (cond)                                                                              \
+                printf("PASS ");                                                                   \
+            printf(__VA_ARGS__);                                                                   \
+            printf("\n");                                                                          \
+        }                                                                                          \
+    } while (0)
+
+/* ---- exact polygon rendering ---- */
+typedef struct {
+    double x, y;
+} pt;
+#define MAXV 300
+
+static int clip(const pt *in, int n, int axis, double v, double s, pt *out)
+{
+    int m = 0;
+    for (int i = 0; i < n; i++) {
+        pt a = in[i], b = in[(i + 1) % n];
+        double da = s * ((axis ? a.y : a.x) - v), db = s * ((axis ? b.y : b.x) - v);
+        if (da >= 0)
+            out[m++] = a;
+        if ((da >= 0) != (db >= 0)) {
+            double t = da / (da - db);
+            out[m].x = a.x + t * (b.x - a.x);
+            out[m].y = a.y + t * (b.y - a.y);
+            m++;
+        }
+    }
+    return m;
+}
+
+static double poly_area(const pt *p, int n)
+{
+    double s = 0;
+    for (int i = 0; i < n; i++)
+        s += p[i].x * p[(i + 1) % n].y - p[(i + 1) % n].x * p[i].y;
+    return fabs(s) / 2;
+}
+
+static double poly_perimeter(const pt *p, int n)
+{
+    double s = 0;
+    for (int i = 0; i < n; i++)
+        s += hypot(p[(i + 1) % n].x - p[i].x, p[(i + 1) % n].y - p[i].y);
+    return s;
+}
+
+/* A scene: float coverage-weighted colour, channels 1 or 3. */
+typedef struct {
+    int w, h, ch;
+    double *v;
+} scene;
+
+static scene scene_new(int w, int h, int ch, const double *bg)
+{
+    scene s = {w, h, ch, malloc(sizeof(double) * (size_t)w * h * ch)};
+    for (size_t i = 0; i < (size_t)w * h; i++)
+        for (int k = 0; k < ch; k++)
+            s.v[i * ch + k] = bg[k];
+    return s;
+}
+
+static void draw(scene *s, const pt *p, int n, const double *col, const double *bg)
+{
+    double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+    for (int i = 0; i < n; i++) {
+        x0 = fmin(x0, p[i].x);
+        x1 = fmax(x1, p[i].x);
+        y0 = fmin(y0, p[i].y);
+        y1 = fmax(y1, p[i].y);
+    }
+    pt a[MAXV + 8], b[MAXV + 8], c[MAXV + 8], d[MAXV + 8];
+    for (int y = (int)fmax(0, floor(y0)); y <= (int)fmin(s->h - 1, floor(y1)); y++) {
+        int na = clip(p, n, 1, y, 1, a);
+        int nb = clip(a, na, 1, y + 1, -1, b);
+        if (nb < 3)
+            continue;
+        for (int x = (int)fmax(0, floor(x0)); x <= (int)fmin(s->w - 1, floor(x1)); x++) {
+            int nc = clip(b, nb, 0, x, 1, c);
+            int nd = clip(c, nc, 0, x + 1, -1, d);
+            if (nd < 3)
+                continue;
+            double cov = poly_area(d, nd);
+            for (int k = 0; k < s->ch; k++)
+                s->v[((size_t)y * s->w + x) * s->ch + k] += cov * (col[k] - bg[k]);
+        }
+    }
+}
+
+static uint64_t lcg = 88172645463325252ull;
+static double urand(void)
+{
+    lcg = lcg * 6364136223846793005ull + 1442695040888963407ull;
+    return (double)(lcg >> 11) / 9007199254740992.0;
+}
+static double nrand(void)
+{
+    double u = urand(), v = urand();
+    return sqrt(-2 * log(u + 1e-300)) * cos(2 * PI * v);
+}
+
+/* Quantises a scene to 8 or 16 bits with Gaussian noise of sd sigma (full scale 1). */
+static void *quantise(const scene *s, int bits, double sigma, double (*light)(int, int))
+{
+    size_t n = (size_t)s->w * s->h * s->ch;
+    double full = bits == 16 ? 65535.0 : 255.0;
+    void *out = malloc(n * (size_t)(bits / 8));
+    for (size_t i = 0; i < n; i++) {
+        size_t px = i / (size_t)s->ch;
+        double L = light ? light((int)(px % (size_t)s->w), (int)(px / (size_t)s->w)) : 1.0;
+        double v = s->v[i] * L + sigma * nrand();
+        v = fmin(fmax(v * full + 0.5, 0), full);
+        if (bits == 16)
+            ((uint16_t *)out)[i] = (uint16_t)v;
+        else
+            ((uint8_t *)out)[i] = (uint8_t)v;
+    }
+    return out;
+}
+
+static int regular(pt *p, int n, double cx, double cy, double r, double rot, double aspect)
+{
+    for (int i = 0; i < n; i++) {
+        double t = rot + 2 * PI * i / n;
+        double ex = r * aspect * cos(2 * PI * i / n), ey = r * sin(2 * PI * i / n);
+        (void)t;
+        p[i].x = cx + ex * cos(rot) - ey * sin(rot);
+        p[i].y = cy + ex * sin(rot) + ey * cos(rot);
+    }
+    return n;
+}
+
+typedef struct {
+    double cx, cy, area, perim;
+} truth;
+
+static const fc_particle *nearest(const fc_image_result *r, double x, double y, double *dist)
+{
+    const fc_particle *p = fc_image_result_particles(r), *best = NULL;
+    double bd = 1e300;
+    for (size_t i = 0; i < fc_image_result_count(r); i++) {
+        double d = hypot(p[i].cx_px - x, p[i].cy_px - y);
+        if (d < bd) {
+            bd = d;
+            best = &p[i];
+        }
+    }
+    *dist = bd;
+    return best;
+}
+
+static fc_image_result *measure(const void *data, int w, int h, int ch, int bits,
+                                const fc_image_options *opt, fc_status *st, fc_error *err)
+{
+    fc_image_view v = {data, w, h, ch, bits, (size_t)w * ch * (size_t)(bits / 8)};
+    fc_image_result *r = NULL;
+    *st = fc_image_measure_view(&v, opt, &r, err);
+    return r;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* A grid of separated polygons and near-ellipses: exact truth, every one found,
+ * median errors small, sub-pixel much better than pixel counts, s >= 1. */
+static void test_separated_scene_is_measured_to_subpixel_accuracy(int bits, int colour)
+{
+    const int W = 640, H = 480;
+    double bg[3] = {0.85, 0.85, 0.85};
+    scene s = scene_new(W, H, colour ? 3 : 1, bg);
+    truth t[64];
+    int nt = 0;
+    for (int gy = 0; gy < 5; gy++)
+        for (int gx = 0; gx < 7; gx++) {
+            pt p[MAXV];
+            int kind = (gx + gy) % 3;
+            int n = kind == 0 ? 4 + (gx % 4) : 200;
+            double area = 500 + 2500 * urand();
+            double aspect = kind == 0 ? 1.0 : 1.0 + urand();
+            double cx = 50 + gx * 90 + 6 * urand(), cy = 50 + gy * 92 + 6 * urand();
+            regular(p, n, cx, cy, 1, 2 * PI * urand(), aspect);
+            double a1 = poly_area(p, n), k = sqrt(area / a1);
+            for (int i = 0; i < n; i++) {
+                p[i].x = cx + (p[i].x - cx) * k;
+                p[i].y = cy + (p[i].y - cy) * k;
+            }
+            double col[3];
+            if (colour) {
+                /* flakes of any colour, also light ones: pale yellow, dark blue, red */
+                static const double pal[3][3] = {
+                    {0.35, 0.95, 0.98}, {0.5, 0.1, 0.05}, {0.15, 0.2, 0.85}};
+                memcpy(col, pal[(gx + 2 * gy) % 3], sizeof col);
+            } else {
+                col[0] = col[1] = col[2] = 0.15 + 0.35 * urand();
+            }
+            draw(&s, p, n, col, bg);
+            t[nt].cx = cx;
+            t[nt].cy = cy;
+            t[nt].area = poly_area(p, n);
+            t[nt].perim = poly_perimeter(p, n);
+            nt++;
+        }
+    void *img = quantise(&s, bits, 0.01, NULL);
+    fc_image_options o;
+    fc_image_options_default(&o);
+    fc_error err = {{0}};
+    fc_status st;
+    fc_image_result *r = measure(img, W, H, s.ch, bits, &o, &st, &err);
+    CHECK(st == FC_OK, "%d-bit %s scene: status %d (%s)", bits, colour ? "colour" : "grey", st,
+          err.msg);
+    if (st != FC_OK) {
+        free(img);
+        free(s.v);
+        return;
+    }
+    CHECK(fc_image_result_count(r) == (size_t)nt, "%d-bit %s: %zu particles found, %d drawn", bits,
+          colour ? "colour" : "grey", fc_image_result_count(r), nt);
+    double ea[64], ep[64], eapx[64];
+    int matched = 0, sf_ok = 1;
+    for (int i = 0; i < nt; i++) {
+        double d;
+        const fc_particle *p = nearest(r, t[i].cx, t[i].cy, &d);
+        if (!p || d > 3)
+            continue;
+        ea[matched] = fabs(p->area_px / t[i].area - 1);
+        ep[matched] = fabs(p->hull_perimeter_px / t[i].perim - 1);
+        matched++;
+        sf_ok &= p->shape_factor >= 1.0;
+    }
+    CHECK(matched == nt, "%d of %d drawn particles matched within 3 px", matched, nt);
+    qsort(ea, (size_t)matched, sizeof(double), cmp_double);
+    qsort(ep, (size_t)matched, sizeof(double), cmp_double);
+    CHECK(ea[matched / 2] < 0.003, "%d-bit %s: median |area error| %.4f%% < 0.3%%", bits,
+          colour ? "colour" : "grey", 100 * ea[matched / 2]);
+    CHECK(ep[matched / 2] < 0.005, "%d-bit %s: median |hull perimeter error| %.4f%% < 0.5%%", bits,
+          colour ? "colour" : "grey", 100 * ep[matched / 2]);
+    CHECK(sf_ok, "every shape factor >= 1");
+    fc_image_result_free(r);
+
+    /* plain pixel counts are visibly worse: the reason for the sub-pixel stage */
+    o.subpixel = 0;
+    r = measure(img, W, H, s.ch, bits, &o, &st, &err);
+    int m2 = 0;
+    for (int i = 0; i < nt && st == FC_OK; i++) {
+        double d;
+        const fc_particle *p = nearest(r, t[i].cx, t[i].cy, &d);
+        if (p && d <= 3)
+            eapx[m2++] = fabs(p->hull_perimeter_px / t[i].perim - 1);
+    }
+    if (m2) {
+        qsort(eapx, (size_t)m2, sizeof(double), cmp_double);
+        CHECK(eapx[m2 / 2] > 3 * ep[matched / 2],
+              "pixel-centre hull perimeter error %.3f%% is over 3x the sub-pixel %.3f%%",
+              100 * eapx[m2 / 2], 100 * ep[matched / 2]);
+    } else {
+        CHECK(0, "pixel mode measured nothing");
+    }
+    fc_image_result_free(r);
+    free(img);
+    free(s.v);
+}
+
+/* Two squares side by side, touching along part of an edge: split in two by default,
+ * kept as one blob with split off. */
+static void test_touching_pair_is_split_only_when_allowed(void)
+{
+    const int W = 200, H = 160;
+    double bg[1] = {0.9}, col[1] = {0.2};
+    scene s = scene_new(W, H, 1, bg);
+    pt a[4] = {{40.3, 50.2}, {80.3, 50.2}, {80.3, 90.2}, {40.3, 90.2}};
+    pt b[4] = {{80.3, 70.7}, {115.6, 70.7}, {115.6, 106.0}, {80.3, 106.0}};
+    draw(&s, a, 4, col, bg);
+    draw(&s, b, 4, col, bg);
+    void *img = quantise(&s, 8, 0.005, NULL);
+    fc_image_options o;
+    fc_image_options_default(&o);
+    fc_error err = {{0}};
+    fc_status st;
+    fc_image_result *r = measure(img, W, H, 1, 8, &o, &st, &err);
+    CHECK(st == FC_OK && fc_image_result_count(r) == 2, "touching pair: %zu particles (want 2)",
+          fc_image_result_count(r));
+    if (st == FC_OK && fc_image_result_count(r) == 2) {
+        const fc_particle *p = fc_image_result_particles(r);
+        double sum = p[0].area_px + p[1].area_px, want = 1600 + 35.3 * 35.3;
+        CHECK(fabs(sum / want - 1) < 0.01, "touching pair: total area %.1f, exact %.1f", sum, want);
+        CHECK(p[0].split && p[1].split, "both parts flagged split");
+        CHECK(fc_image_result_report(r)->split_blobs == 1, "report: 1 blob split");
+    }
+    fc_image_result_free(r);
+    o.split = FC_IMAGE_OFF;
+    r = measure(img, W, H, 1, 8, &o, &st, &err);
+    CHECK(st == FC_OK && fc_image_result_count(r) == 1, "split off: %zu particle (want 1)",
+          fc_image_result_count(r));
+    fc_image_result_free(r);
+    free(img);
+    free(s.v);
+}
+
+/* A particle cut by the border is left out; kept ones carry the Miles-Lantuejoul
+ * weight W H / ((W - w) (H - h)); keep_border keeps it with weight 0. */
+static void test_border_particles_are_excluded_and_weights_follow_miles_lantuejoul(void)
+{
+    const int W = 300, H = 200;
+    double bg[1] = {0.1}, col[1] = {0.8};
+    scene s = scene_new(W, H, 1, bg);
+    pt a[4] = {{-10, 30}, {30, 30}, {30, 70}, {-10, 70}};
+    pt b[4] = {{100.5, 60.5}, {160.5, 60.5}, {160.5, 100.5}, {100.5, 100.5}};
+    draw(&s, a, 4, col, bg);
+    draw(&s, b, 4, col, bg);
+    void *img = quantise(&s, 8, 0.005, NULL);
+    fc_image_options o;
+    fc_image_options_default(&o);
+    fc_error err = {{0}};
+    fc_status st;
+    fc_image_result *r = measure(img, W, H, 1, 8, &o, &st, &err);
+    CHECK(st == FC_OK && fc_image_result_count(r) == 1, "border: %zu kept (want 1)",
+          fc_image_result_count(r));
+    if (st == FC_OK && fc_image_result_count(r) == 1) {
+        const fc_particle *p = fc_image_result_particles(r);
+        /* the square covers pixel columns 100..160 and rows 60..100: 61 x 41 pixels,
+         * and the kept zone adds the 2 px ring on each side less one */
+        CHECK(p->bbox_w == 61 && p->bbox_h == 41, "bbox %d x %d (want 61 x 41)", p->bbox_w,
+              p->bbox_h);
+        double want = (300.0 / (300 - 64)) * (200.0 / (200 - 44));
+        CHECK(fabs(p->weight - want) < 1e-9, "weight %.9f, Miles-Lantuejoul %.9f", p->weight, want);
+        CHECK(fabs(p->area_px / 2400 - 1) < 0.003, "kept square area %.2f, exact 2400", p->area_px);
+        CHECK(fc_image_result_report(r)->rejected_border == 1, "report: 1 cut by the border");
+    }
+    fc_image_result_free(r);
+    o.keep_border = 1;
+    r = measure(img, W, H, 1, 8, &o, &st, &err);
+    int nb = 0;
+    for (size_t i = 0; st == FC_OK && i < fc_image_result_count(r); i++)
+        nb += fc_image_result_particles(r)[i].border == 1 &&
+              fc_image_result_particles(r)[i].weight == 0.0;
+    CHECK(st == FC_OK && fc_image_result_count(r) == 2 && nb == 1,
+          "keep_border: %zu rows, %d with border=1 weight=0", fc_image_result_count(r), nb);
+    fc_image_result_free(r);
+    free(img);
+    free(s.v);
+}
+
+static double gradient_light(int x, int y)
+{
+    (void)y;
+    return 1.0 - 0.45 * x / 600.0;
+}
+
+/* A strong left-to-right lighting fall-off is detected and corrected; a uniform
+ * background is not corrected. */
+static void test_uneven_lighting_is_detected_and_corrected(void)
+{
+    const int W = 600, H = 300;
+    double bg[1] = {0.9}, col[1] = {0.45};
+    scene s = scene_new(W, H, 1, bg);
+    truth t[32];
+    int nt = 0;
+    for (int i = 0; i < 6; i++)
+        for (int j = 0; j < 3; j++) {
+            pt p[MAXV];
+            double cx = 50 + i * 100, cy = 50 + j * 100;
+            int n = regular(p, 128, cx, cy, 18 + 3 * urand(), 0, 1.0);
+            draw(&s, p, n, col, bg);
+            t[nt].cx = cx;
+            t[nt].cy = cy;
+            t[nt].area = poly_area(p, n);
+            nt++;
+        }
+    void *img = quantise(&s, 8, 0.005, gradient_light);
+    fc_image_options o;
+    fc_image_options_default(&o);
+    fc_error err = {{0}};
+    fc_status st;
+    fc_image_result *r = measure(img, W, H, 1, 8, &o, &st, &err);
+    const fc_image_report *rep = fc_image_result_report(r);
+    CHECK(st == FC_OK && rep->lighting_corrected, "gradient: lighting corrected (%s)",
+          rep ? rep->lighting_reason : err.msg);
+    CHECK(st == FC_OK && fc_image_result_count(r) == (size_t)nt, "gradient: %zu found of %d",
+          fc_image_result_count(r), nt);
+    double worst = 0;
+    for (int i = 0; st == FC_OK && i < nt; i++) {
+        double d;
+        const fc_particle *p = nearest(r, t[i].cx, t[i].cy, &d);
+        if (p && d < 3)
+            worst = fmax(worst, fabs(p->area_px / t[i].area - 1));
+        else
+            worst = 1;
+    }
+    CHECK(worst < 0.01, "gradient: worst |area error| %.3f%% < 1%%", 100 * worst);
+    fc_image_result_free(r);
+    free(img);
+    img = quantise(&s, 8, 0.005, NULL);
+    r = measure(img, W, H, 1, 8, &o, &st, &err);
+    CHECK(st == FC_OK && !fc_image_result_report(r)->lighting_corrected,
+          "uniform: not corrected (%s)",
+          st == FC_OK ? fc_image_result_report(r)->lighting_reason : "");
+    fc_image_result_free(r);
+    free(img);
+    free(s.v);
+}
+
+/* The shape factor never drops below 1, however small the particle. */
+static void test_shape_factor_is_at_least_one_for_tiny_particles(void)
+{
+    const int W = 400, H = 120;
+    double bg[1] = {0.8}, col[1] = {0.2};
+    scene s = scene_new(W, H, 1, bg);
+    for (int i = 0; i < 30; i++) {
+        pt p[MAXV];
+        int n =
+            regular(p, 64, 15 + i * 12.7, 30 + 60 * (i % 2) + urand(), 2.6 + 1.5 * urand(), 0, 1.0);
+        draw(&s, p, n, col, bg);
+    }
+    void *img = quantise(&s, 8, 0.02, NULL);
+    fc_image_options o;
+    fc_image_options_default(&o);
+    o.min_area_px = 5;
+    fc_error err = {{0}};
+    fc_status st;
+    fc_image_result *r = measure(img, W, H, 1, 8, &o, &st, &err);
+    double smin = 1e9;
+    for (size_t i = 0; st == FC_OK && i < fc_image_result_count(r); i++)
+        smin = fmin(smin, fc_image_result_particles(r)[i].shape_factor);
+    CHECK(st == FC_OK && fc_image_result_count(r) >= 25 && smin >= 1.0,
+          "tiny discs: %zu found, smallest shape factor %.6f >= 1", fc_image_result_count(r), smin);
+    fc_image_result_free(r);
+    free(img);
+    free(s.v);
+}
+
+static void test_empty_full_single_and_bad_views(void)
+{
+    const int W = 200, H = 150;
+    double bg[1] = {0.7}, col[1] = {0.1};
+    scene s = scene_new(W, H, 1, bg);
+    void *img = quantise(&s, 8, 0.01, NULL);
+    fc_image_options o;
+    fc_image_options_default(&o);
+    fc_error err = {{0}};
+    fc_status st;
+    fc_image_result *r = measure(img, W, H, 1, 8, &o, &st, &err);
+    CHECK(st == FC_OK && fc_image_result_report(r)->verdict == FC_IMAGE_NO_PARTICLES &&
+              fc_image_result_count(r) == 0,
+          "all background: verdict %d (%s)",
+          st == FC_OK ? (int)fc_image_result_report(r)->verdict : -1,
+          st == FC_OK ? fc_image_result_report(r)->verdict_reason : err.msg);
+    fc_image_result_free(r);
+    free(img);
+
+    pt big[4] = {{2, 2}, {198, 2}, {198, 148}, {2, 148}};
+    draw(&s, big, 4, col, bg);
+    img = quantise(&s, 8, 0.01, NULL);
+    r = measure(img, W, H, 1, 8, &o, &st, &err);
+    CHECK(st == FC_OK && fc_image_result_count(r) == 0 &&
+              fc_image_result_report(r)->verdict != FC_IMAGE_MEASURED,
+          "all foreground: no particles, verdict %d (%s)",
+          st == FC_OK ? (int)fc_image_result_report(r)->verdict : -1,
+          st == FC_OK ? fc_image_result_report(r)->verdict_reason : err.msg);
+    fc_image_result_free(r);
+    free(img);
+    free(s.v);
+
+    s = scene_new(W, H, 1, bg);
+    pt one[5];
+    regular(one, 5, 100.2, 70.7, 25, 0.3, 1.0);
+    draw(&s, one, 5, col, bg);
+    img = quantise(&s, 8, 0.01, NULL);
+    r = measure(img, W, H, 1, 8, &o, &st, &err);
+    CHECK(st == FC_OK && fc_image_result_count(r) == 1 &&
+              fabs(fc_image_result_particles(r)[0].area_px / poly_area(one, 5) - 1) < 0.005,
+          "single pentagon: %zu found, area %.2f exact %.2f", fc_image_result_count(r),
+          st == FC_OK && fc_image_result_count(r) ? fc_image_result_particles(r)[0].area_px : 0,
+          poly_area(one, 5));
+    fc_image_result_free(r);
+
+    o.max_pixels = 1000;
+    r = measure(img, W, H, 1, 8, &o, &st, &err);
+    CHECK(st == FC_ELIMIT && r == NULL, "30000 px over a 1000 px limit: status %d (%s)", st,
+          err.msg);
+    fc_image_options_default(&o);
+    o.ring_px = 0;
+    r = measure(img, W, H, 1, 8, &o, &st, &err);
+    CHECK(st == FC_EINVAL && strstr(err.msg, "ring"), "ring 0: status %d (%s)", st, err.msg);
+    fc_image_options_default(&o);
+    fc_image_view v = {img, W, H, 2, 8, (size_t)W};
+    st = fc_image_measure_view(&v, &o, &r, &err);
+    CHECK(st == FC_EINVAL && strstr(err.msg, "channels"), "2 channels: status %d (%s)", st,
+          err.msg);
+    fc_image_view v2 = {img, W, H, 1, 8, (size_t)W - 1};
+    st = fc_image_measure_view(&v2, &o, &r, &err);
+    CHECK(st == FC_EINVAL && strstr(err.msg, "stride"), "short stride: status %d (%s)", st,
+          err.msg);
+    unsigned char *png = NULL;
+    size_t len = 0;
+    CHECK(fc_image_overlay_png(NULL, &png, &len, &err) == FC_EINVAL, "overlay of NULL refused");
+    fc_image_result_free(NULL);
+    free(img);
+    free(s.v);
+}
+
+/* Files: real photos with known counts, and every way a file can be bad. */
+static void write_bytes(const char *path, const unsigned char *b, size_t n)
+{
+    FILE *fp = fopen(path, "wb");
+    if (fp) {
+        fwrite(b, 1, n, fp);
+        fclose(fp);
+    }
+}
+
+static unsigned char *slurp(const char *path, size_t *n)
+{
+    FILE *fp = fopen(path, "rb");
+    *n = 0;
+    if (!fp)
+        return NULL;
+    fseek(fp, 0, SEEK_END);
+    long sz = ftell(fp);
+    fseek(fp, 0, SEEK_SET);
+    unsigned char *b = malloc((size_t)sz);
+    if (b && fread(b, 1, (size_t)sz, fp) == (size_t)sz)
+        *n = (size_t)sz;
+    fclose(fp);
+    return b;
+}
+
+static void test_files(const char *tmpdir)
+{
+    char path[1024];
+    fc_image_options o;
+    fc_image_options_default(&o);
+    fc_error err = {{0}};
+    fc_image_result *r = NULL;
+    static const struct {
+        const char *file;
+        int count, tol;
+    } known[] = {{"rice-count-50-640x480-IMG_7802.jpg", 50, 1},
+                 {"red-beans-count-31_640x480-IMG_7804.jpg", 31, 2}};
+    for (size_t i = 0; i < sizeof known / sizeof known[0]; i++) {
+        snprintf(path, sizeof path, "%s/%s", FC_TEST_DATA, known[i].file);
+        fc_status st = fc_image_measure_file(path, &o, &r, &err);
+        long n = st == FC_OK ? (long)fc_image_result_count(r) : -1;
+        CHECK(st == FC_OK && labs(n - known[i].count) <= known[i].tol,
+              "%s: %ld particles, author's count %d (+-%d) (%s)", known[i].file, n, known[i].count,
+              known[i].tol, st == FC_OK ? "" : err.msg);
+        fc_image_result_free(r);
+    }
+    snprintf(path, sizeof path, "%s/no-such-file.png", tmpdir);
+    fc_status st = fc_image_measure_file(path, &o, &r, &err);
+    CHECK(st == FC_EIO && r == NULL, "missing file: status %d (%s)", st, err.msg);
+    snprintf(path, sizeof path, "%s/empty.png", tmpdir);
+    write_bytes(path, (const unsigned char *)"", 0);
+    st = fc_image_measure_file(path, &o, &r, &err);
+    CHECK(st == FC_EFORMAT && strstr(err.msg, "empty"), "zero-size file: status %d (%s)", st,
+          err.msg);
+    snprintf(path, sizeof path, "%s/blobs.gif", FC_TEST_DATA);
+    st = fc_image_measure_file(path, &o, &r, &err);
+    CHECK(st == FC_EUNSUPPORTED && strstr(err.msg, "GIF"), "GIF: status %d (%s)", st, err.msg);
+    static const char *const cut[] = {"rice-count-50-640x480-IMG_7802.jpg", "coins.png",
+                                      "mini_blobs.tif"};
+    for (size_t i = 0; i < 3; i++) {
+        size_t n;
+        snprintf(path, sizeof path, "%s/%s", FC_TEST_DATA, cut[i]);
+        unsigned char *b = slurp(path, &n);
+        CHECK(b && n > 1000, "read %s (%zu bytes)", cut[i], n);
+        if (!b)
+            continue;
+        snprintf(path, sizeof path, "%s/truncated-%s", tmpdir, cut[i]);
+        write_bytes(path, b, n / 2);
+        st = fc_image_measure_file(path, &o, &r, &err);
+        CHECK(st == FC_EFORMAT && r == NULL, "%s cut in half: status %d (%s)", cut[i], st, err.msg);
+        o.max_pixels = 4000;
+        snprintf(path, sizeof path, "%s/%s", FC_TEST_DATA, cut[i]);
+        st = fc_image_measure_file(path, &o, &r, &err);
+        CHECK(st == FC_ELIMIT && strstr(err.msg, "limit"), "%s over 4000 px: status %d (%s)",
+              cut[i], st, err.msg);
+        fc_image_options_default(&o);
+        free(b);
+    }
+    snprintf(path, sizeof path, "%s/%s", FC_TEST_DATA, "mini_blobs.tif");
+    o.want_overlay = 1;
+    st = fc_image_measure_file(path, &o, &r, &err);
+    unsigned char *png = NULL;
+    size_t len = 0;
+    fc_status st2 = st == FC_OK ? fc_image_overlay_png(r, &png, &len, &err) : st;
+    CHECK(st2 == FC_OK && len > 8 && memcmp(png, "\x89PNG", 4) == 0, "overlay PNG of %zu bytes",
+          len);
+    free(png);
+    fc_image_result_free(r);
+}
+
+int main(int argc, char **argv)
+{
+    const char *tmp = argc > 1 ? argv[1] : "/tmp";
+    test_separated_scene_is_measured_to_subpixel_accuracy(8, 0);
+    test_separated_scene_is_measured_to_subpixel_accuracy(16, 0);
+    test_separated_scene_is_measured_to_subpixel_accuracy(8, 1);
+    test_touching_pair_is_split_only_when_allowed();
+    test_border_particles_are_excluded_and_weights_follow_miles_lantuejoul();
+    test_uneven_lighting_is_detected_and_corrected();
+    test_shape_factor_is_at_least_one_for_tiny_particles();
+    test_empty_full_single_and_bad_views();
+    test_files(tmp);
+    printf("test_image: %d passed, %d failed\n", passed, failed);
+    return failed != 0;
+}
