@@ -18,13 +18,15 @@
 
 struct fc_laplace {
     size_t nbins;
-    int order;     /* K */
-    double x_max;  /* largest |y u| for which r(x) <= tol */
-    double *cb;    /* bin centres */
-    double *delta; /* max |u| in the bin */
-    double *m0;    /* sum of weights in the bin */
-    double *S;     /* nbins x (K+1): M_n / n! */
-    double *T;     /* nbins x (K+1): (M_n + M_{n+1}) / n!  (for D) */
+    int order;       /* K */
+    double x_max;    /* largest |y u| for which r(x) <= tol */
+    double *cb;      /* bin centres */
+    double *delta;   /* max |u| in the bin */
+    double *m0;      /* sum of weights in the bin */
+    double *S;       /* nbins x (K+1): M_n / n! */
+    double *T;       /* nbins x (K+1): (M_n + M_{n+1}) / n!  (for D) */
+    size_t *start;   /* nbins + 1: the nodes of bin b are nc[start[b] .. start[b+1]) */
+    double *nc, *nw; /* the nodes sorted by bin, summed directly where a bin cannot be expanded */
 };
 
 static uint64_t bits_of(double x)
@@ -66,6 +68,9 @@ void fc_laplace_free(fc_laplace *lt)
     free(lt->m0);
     free(lt->S);
     free(lt->T);
+    free(lt->start);
+    free(lt->nc);
+    free(lt->nw);
     free(lt);
 }
 
@@ -156,6 +161,42 @@ fc_laplace *fc_laplace_build(size_t n, const double *c, const double *w, int bit
         }
         i++;
     }
+    /* Counting sort of the nodes by bin (dense bin -> compact index via the weights). */
+    size_t *map = malloc(span * sizeof *map), *fill = malloc((nb + 1) * sizeof *fill);
+    lt->start = calloc(nb + 1, sizeof *lt->start);
+    lt->nc = malloc(n * sizeof(double));
+    lt->nw = malloc(n * sizeof(double));
+    if (!map || !fill || !lt->start || !lt->nc || !lt->nw) {
+        free(map);
+        free(fill);
+        free(acc);
+        free(dmax);
+        free(inv);
+        fc_laplace_free(lt);
+        return NULL;
+    }
+    i = 0;
+    for (size_t b = 0; b < span; b++)
+        map[b] = acc[b * stride] > 0.0 ? i++ : SIZE_MAX;
+    for (size_t j = 0; j < n; j++) {
+        size_t b = map[(bits_of(c[j]) >> shift) - bmin];
+        if (b != SIZE_MAX)
+            lt->start[b + 1]++;
+    }
+    for (size_t b = 0; b < nb; b++)
+        lt->start[b + 1] += lt->start[b];
+    for (size_t b = 0; b < nb; b++)
+        fill[b] = lt->start[b];
+    for (size_t j = 0; j < n; j++) {
+        size_t b = map[(bits_of(c[j]) >> shift) - bmin];
+        if (b == SIZE_MAX)
+            continue;
+        lt->nc[fill[b]] = c[j];
+        lt->nw[fill[b]] = w[j];
+        fill[b]++;
+    }
+    free(map);
+    free(fill);
     free(acc);
     free(dmax);
     free(inv);
@@ -166,15 +207,21 @@ int fc_laplace_eval(const fc_laplace *lt, double omega, double *E, double *D)
 {
     const int K = lt->order;
     const size_t K1 = (size_t)K + 1;
-    double e_sum = 0.0, d_sum = 0.0, skipped = 0.0, skipped_d = 0.0;
+    double e_sum = 0.0, d_sum = 0.0;
     for (size_t b = 0; b < lt->nbins; b++) {
         double y = omega * lt->cb[b];
         double x = y * lt->delta[b];
         if (x > lt->x_max) {
-            /* Not expandable: bound its exact value from above. */
+            /* Not expandable: negligible (bounded by m0 exp(-y (1 - delta)) against what is
+             * already summed, bins come in increasing c), or summed node by node. */
             double bound = lt->m0[b] * exp(-y * (1.0 - lt->delta[b]));
-            skipped += bound;
-            skipped_d += bound * lt->cb[b] * (1.0 + lt->delta[b]);
+            if (bound * lt->cb[b] * (1.0 + lt->delta[b]) <= 1e-18 * d_sum && bound <= 1e-18 * e_sum)
+                continue;
+            for (size_t j = lt->start[b]; j < lt->start[b + 1]; j++) {
+                double t = lt->nw[j] * exp(-omega * lt->nc[j]);
+                e_sum += t;
+                d_sum += t * lt->nc[j];
+            }
             continue;
         }
         const double *S = lt->S + b * K1;
@@ -188,9 +235,6 @@ int fc_laplace_eval(const fc_laplace *lt, double omega, double *E, double *D)
         e_sum += ey * a;
         d_sum += ey * t * lt->cb[b];
     }
-    /* Relative tolerance of the neglected bins: far below one ulp of the total. */
-    if (skipped > 0.0 && !(skipped <= 1e-18 * e_sum && skipped_d <= 1e-18 * d_sum))
-        return -1;
     if (E)
         *E = e_sum;
     if (D)
