@@ -13,6 +13,10 @@
 #include "feedcov/predict.h"
 #include "feedcov/simulate.h"
 
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
 static int failures = 0;
 
 static void check(int ok, const char *name, const char *fmt, ...)
@@ -327,6 +331,58 @@ static void errors_are_reported(const fc_shape *const *s)
     fc_sim_result_free(NULL);
 }
 
+/* Sampled lognormal feeds: exact area and shape factor at sigma = 0, the right
+ * distribution otherwise, errors. */
+static void lognormal_samples(void)
+{
+    enum { N = 2000 };
+    static fc_shape *sh[N];
+    fc_error err = {{0}};
+    fc_status st = fc_shapes_lognormal(2.0, 0.0, -1.5, 0.0, 50, 64, 3, sh, &err);
+    double worst_a = 0.0, worst_s = 0.0;
+    for (int i = 0; st == FC_OK && i < 50; i++) {
+        double a = fc_shape_area(sh[i]), p = fc_shape_perimeter(sh[i]);
+        worst_a = fmax(worst_a, fabs(a / exp(2.0) - 1.0));
+        worst_s = fmax(worst_s, fabs(p / sqrt(4.0 * M_PI * a) / (1.0 + exp(-1.5)) - 1.0));
+        fc_shape_free(sh[i]);
+    }
+    check(st == FC_OK && worst_a < 1e-12 && worst_s < 1e-10,
+          "lognormal_sample_with_zero_sigma_has_exact_area_and_shape_factor",
+          "largest relative error: area %.2e, shape factor %.2e", worst_a, worst_s);
+    st = fc_shapes_lognormal(3.9, 0.6, -2.1, 0.62, N, 64, 5, sh, &err);
+    double m1 = 0, v1 = 0, m2 = 0, v2 = 0;
+    int bad = 0;
+    for (int i = 0; st == FC_OK && i < N; i++) {
+        double a = fc_shape_area(sh[i]), p = fc_shape_hull_perimeter(sh[i]);
+        double s = p / sqrt(4.0 * M_PI * a);
+        bad += !(s >= 1.0) || !fc_shape_is_convex(sh[i]);
+        double la = log(a), ls = log(fmax(s - 1.0, 1e-300));
+        m1 += la / N;
+        v1 += la * la / N;
+        m2 += ls / N;
+        v2 += ls * ls / N;
+        fc_shape_free(sh[i]);
+    }
+    v1 = sqrt(v1 - m1 * m1);
+    v2 = sqrt(v2 - m2 * m2);
+    check(st == FC_OK && bad == 0 && fabs(m1 - 3.9) < 4.0 * 0.6 / sqrt(N) &&
+              fabs(v1 - 0.6) < 4.0 * 0.6 / sqrt(2.0 * N),
+          "lognormal_sample_areas_follow_the_distribution",
+          "mean ln A %.4f (3.9), sd %.4f (0.6), %d bad shapes", m1, v1, bad);
+    /* (s - 1 below the 64-gon's 4e-4 would give a disc: 9 sd below the mean, never here) */
+    check(st == FC_OK && fabs(m2 + 2.1) < 4.0 * 0.62 / sqrt(N) &&
+              fabs(v2 - 0.62) < 4.0 * 0.62 / sqrt(2.0 * N),
+          "lognormal_sample_shape_factors_follow_the_distribution",
+          "mean ln(s-1) %.4f (-2.1), sd %.4f (0.62)", m2, v2);
+    fc_shape *one[1] = {NULL};
+    st = fc_shapes_lognormal(1.0, -0.1, 0.0, 0.1, 1, 64, 1, one, &err);
+    check(st == FC_EINVAL && !one[0], "lognormal_negative_sigma_is_rejected", "status %d: %s",
+          (int)st, err.msg);
+    st = fc_shapes_lognormal(1.0, 0.1, 0.0, 0.1, 0, 64, 1, one, &err);
+    check(st == FC_EINVAL, "lognormal_zero_particles_is_rejected", "status %d: %s", (int)st,
+          err.msg);
+}
+
 int main(void)
 {
     fc_error err;
@@ -357,6 +413,7 @@ int main(void)
 
     same_results_for_any_thread_count(paper, kpaper);
     errors_are_reported(paper);
+    lognormal_samples();
 
     fc_shape_free(rect);
     fc_shape_free(disc);

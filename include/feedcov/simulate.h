@@ -77,6 +77,18 @@ fc_status fc_shape_regular(size_t n, double r, fc_shape **out, fc_error *err);
  * vertices, zero area, self-intersection, non-finite value), FC_ENOMEM. */
 fc_status fc_shape_outline(size_t n, const double *xy, int hull, fc_shape **out, fc_error *err);
 
+/* n particles sampled from a lognormal feed (section 2.4; fc_feed_lognormal):
+ * ln A ~ N(mu_a, sigma_a^2) and ln(s - 1) ~ N(mu_s, sigma_s^2), independent. Each is an
+ * ellipse polygon of nvert >= 8 vertices (as fc_shape_ellipse) whose own area is A and
+ * whose own shape factor P / sqrt(4 pi A) is s (aspect ratio found by bisection, to
+ * 1e-12 relative), or the exact disc of area A where s is below the shape factor of the
+ * regular nvert-gon. The normal variates come from a xoshiro256** stream seeded by seed
+ * (Marsaglia's polar method). On success out[0..n-1] are new shapes that the caller
+ * frees with fc_shape_free(). Errors: FC_EINVAL (non-finite value, sigma < 0, n = 0),
+ * FC_ENOMEM (nothing is returned). */
+fc_status fc_shapes_lognormal(double mu_a, double sigma_a, double mu_s, double sigma_s, size_t n,
+                              size_t nvert, uint64_t seed, fc_shape **out, fc_error *err);
+
 /* Releases a shape; NULL is harmless. */
 void fc_shape_free(fc_shape *shape);
 

@@ -45,6 +45,14 @@ static void usage(FILE *fp)
           "                            non-convex but must be simple. (feedcov measure does\n"
           "                            not write outlines yet; this is feedcov's own format.)\n"
           "  --hull                    use the convex hull of each --particles outline\n"
+          "  --lognormal MU_A,SIGMA_A,MU_S,SIGMA_S\n"
+          "                            a lognormal feed as in feedcov predict: ln(area) ~\n"
+          "                            N(MU_A, SIGMA_A^2), ln(s - 1) ~ N(MU_S, SIGMA_S^2);\n"
+          "                            --lognormal-types particles are sampled (seeded by\n"
+          "                            --seed) as ellipse polygons of that area and shape\n"
+          "                            factor; compared with the sample's own prediction\n"
+          "                            and with the lognormal predictor (pred_lognormal_*)\n"
+          "  --lognormal-types N       particles sampled from --lognormal (default 500)\n"
           "\n"
           "Options:\n"
           "  --omega-max W             last omega of the grid (default 1)\n"
@@ -96,7 +104,9 @@ enum {
     OPT_PNG_MODE,
     OPT_PNG_PARTICLES,
     OPT_PNG_OMEGA,
-    OPT_PNG_SIZE
+    OPT_PNG_SIZE,
+    OPT_LOGNORMAL,
+    OPT_LOGNORMAL_TYPES
 };
 
 typedef struct spec {
@@ -117,6 +127,9 @@ typedef struct sim_args {
     int png_stick;
     unsigned long long png_particles, png_size;
     double png_omega;
+    int lognormal;
+    double ln[4];
+    unsigned long long ln_types;
 } sim_args;
 
 static const char *kind_name(int k)
@@ -156,6 +169,8 @@ static int parse_args(int argc, char **argv, sim_args *a)
         {"png-particles", required_argument, NULL, OPT_PNG_PARTICLES},
         {"png-omega", required_argument, NULL, OPT_PNG_OMEGA},
         {"png-size", required_argument, NULL, OPT_PNG_SIZE},
+        {"lognormal", required_argument, NULL, OPT_LOGNORMAL},
+        {"lognormal-types", required_argument, NULL, OPT_LOGNORMAL_TYPES},
         {"output", required_argument, NULL, 'o'},
         {"help", no_argument, NULL, 'h'},
         {NULL, 0, NULL, 0}};
@@ -164,6 +179,7 @@ static int parse_args(int argc, char **argv, sim_args *a)
     a->png_particles = 2000;
     a->png_size = 800;
     a->png_omega = 0.25;
+    a->ln_types = 500;
     opterr = 0;
     optind = 1;
     int c;
@@ -274,6 +290,19 @@ static int parse_args(int argc, char **argv, sim_args *a)
                 return FC_EXIT_INVALID;
             }
             break;
+        case OPT_LOGNORMAL:
+            if (!fc_cli_parse_doubles(CMD, "--lognormal", optarg, 4, a->ln))
+                return FC_EXIT_USAGE;
+            a->lognormal = 1;
+            break;
+        case OPT_LOGNORMAL_TYPES:
+            if (!fc_cli_parse_size(CMD, "--lognormal-types", optarg, 1000000, &a->ln_types))
+                return FC_EXIT_USAGE;
+            if (a->ln_types < 1) {
+                fc_cli_errorf(CMD, "--lognormal-types: give at least 1 particle");
+                return FC_EXIT_INVALID;
+            }
+            break;
         case ':':
             fc_cli_errorf(CMD, "option %s needs a value (see feedcov simulate --help)",
                           argv[optind - 1]);
@@ -288,13 +317,13 @@ static int parse_args(int argc, char **argv, sim_args *a)
         fc_cli_errorf(CMD, "unexpected argument '%s' (see feedcov simulate --help)", argv[optind]);
         return FC_EXIT_USAGE;
     }
-    if (!a->nspecs && !a->particles) {
-        fc_cli_errorf(CMD, "no particles given: use --rect, --ellipse, --disc, --polygon or "
-                           "--particles (see feedcov simulate --help)");
+    if (!a->nspecs && !a->particles && !a->lognormal) {
+        fc_cli_errorf(CMD, "no particles given: use --rect, --ellipse, --disc, --polygon, "
+                           "--particles or --lognormal (see feedcov simulate --help)");
         return FC_EXIT_USAGE;
     }
-    if (a->nspecs && a->particles) {
-        fc_cli_errorf(CMD, "--particles cannot be mixed with shape options");
+    if ((a->nspecs > 0) + (a->particles != NULL) + a->lognormal > 1) {
+        fc_cli_errorf(CMD, "shape options, --particles and --lognormal cannot be mixed");
         return FC_EXIT_USAGE;
     }
     if (a->hull && !a->particles) {
@@ -560,6 +589,38 @@ static int build_shapes(const sim_args *a, typeset *ts)
     return -1;
 }
 
+/* Samples the --lognormal feed. Returns an exit code or -1. */
+static int build_lognormal(const sim_args *a, typeset *ts)
+{
+    size_t n = (size_t)a->ln_types;
+    fc_shape **sh = calloc(n, sizeof *sh);
+    if (!sh) {
+        fc_cli_errorf(CMD, "out of memory");
+        return FC_EXIT_INTERNAL;
+    }
+    fc_error err = {{0}};
+    fc_status st = fc_shapes_lognormal(a->ln[0], a->ln[1], a->ln[2], a->ln[3], n,
+                                       (size_t)a->ellipse_vertices, a->opt.seed, sh, &err);
+    if (st != FC_OK) {
+        free(sh);
+        fc_cli_errorf(CMD, "--lognormal: %s", err.msg);
+        return fc_cli_exit_code(st);
+    }
+    int rc = -1;
+    for (size_t i = 0; i < n; i++) {
+        char desc[64];
+        snprintf(desc, sizeof desc, "lognormal sample %zu", i + 1);
+        if (rc < 0 && !typeset_push(ts, sh[i], 1.0 / (double)n, desc)) {
+            fc_cli_errorf(CMD, "out of memory");
+            rc = FC_EXIT_INTERNAL;
+        }
+        if (rc >= 0)
+            fc_shape_free(sh[i]);
+    }
+    free(sh);
+    return rc;
+}
+
 static double now_seconds(void)
 {
     struct timespec t;
@@ -591,7 +652,8 @@ int fc_cmd_simulate(int argc, char **argv)
         return rc;
     }
     typeset ts = {0};
-    rc = a.particles ? read_outlines(&a, &ts) : build_shapes(&a, &ts);
+    rc = a.particles ? read_outlines(&a, &ts)
+                     : (a.lognormal ? build_lognormal(&a, &ts) : build_shapes(&a, &ts));
     free(a.specs);
     a.specs = NULL;
     if (rc >= 0) {
@@ -617,21 +679,25 @@ int fc_cmd_simulate(int argc, char **argv)
     fc_error err = {{0}};
     fc_feed *feed = NULL;
     fc_status st = fc_feed_mixture(n, ts.k, area, hullp, NULL, &feed, &err);
+    fc_feed *lnfeed = NULL; /* the lognormal model itself, for --lognormal */
+    if (st == FC_OK && a.lognormal)
+        st = fc_feed_lognormal(a.ln[0], a.ln[1], a.ln[2], a.ln[3], NULL, &lnfeed, &err);
     fc_sim_result *res = NULL;
     double t0 = now_seconds(), elapsed = 0.0;
     if (st == FC_OK)
         st = fc_simulate(n, shapes, ts.k, &a.opt, &res, &err);
     elapsed = now_seconds() - t0;
-    fc_point *pi = NULL, *pf = NULL;
+    fc_point *pi = NULL, *pf = NULL, *pl = NULL;
     double *tf = NULL, *tsk = NULL;
     size_t G = res ? res->npoints : 0;
     int per_type = res && res->type_rho_free;
     if (st == FC_OK) {
         pi = malloc(G * sizeof *pi);
         pf = malloc(G * sizeof *pf);
+        pl = malloc(G * sizeof *pl);
         tf = per_type ? malloc(n * G * sizeof *tf) : NULL;
         tsk = per_type ? malloc(n * G * sizeof *tsk) : NULL;
-        if (!pi || !pf || (per_type && (!tf || !tsk)))
+        if (!pi || !pf || !pl || (per_type && (!tf || !tsk)))
             st = fc_error_set(&err, FC_ENOMEM, "out of memory");
     }
     double aplane = res ? res->plane_width * res->plane_height : 0.0;
@@ -642,6 +708,8 @@ int fc_cmd_simulate(int argc, char **argv)
         st = fc_predict_at(feed, res->omega[g], &pi[g], &err);
         if (st == FC_OK)
             st = fc_predict_finite(feed, aplane, (double)res->count[g], &pf[g], &err);
+        if (st == FC_OK && lnfeed)
+            st = fc_predict_at(lnfeed, res->omega[g], &pl[g], &err);
         if (st == FC_OK && per_type) {
             st = fc_predict_types_at(feed, res->omega[g], col, col + n, NULL, &err);
             for (size_t t = 0; t < n && st == FC_OK; t++) {
@@ -755,6 +823,10 @@ int fc_cmd_simulate(int argc, char **argv)
             cJSON_AddNumberToObject(p, "pred_rho_stick", pi[g].rho_stick);
             cJSON_AddNumberToObject(p, "pred_finite_rho_free", pf[g].rho_free);
             cJSON_AddNumberToObject(p, "pred_finite_rho_stick", pf[g].rho_stick);
+            if (lnfeed) {
+                cJSON_AddNumberToObject(p, "pred_lognormal_rho_free", pl[g].rho_free);
+                cJSON_AddNumberToObject(p, "pred_lognormal_rho_stick", pl[g].rho_stick);
+            }
             add_num(p, "z_free", (res->rho_free[g] - pf[g].rho_free) / res->rho_free_se[g]);
             add_num(p, "z_stick", (res->rho_stick[g] - pf[g].rho_stick) / res->rho_stick_se[g]);
             cJSON_AddItemToArray(pts, p);
@@ -802,6 +874,15 @@ int fc_cmd_simulate(int argc, char **argv)
                     pf[g].rho_free, res->rho_stick[g], res->rho_stick_se[g], pi[g].rho_stick,
                     pf[g].rho_stick, fmax(fabs(z1), fabs(z2)));
         }
+        if (lnfeed) {
+            fprintf(fp,
+                    "\n  lognormal model (the distribution the %zu particles were sampled "
+                    "from):\n  %8s %10s %10s\n",
+                    n, "omega", "rho_free", "rho_stick");
+            for (size_t g = 0; g < G; g++)
+                fprintf(fp, "  %8.4f %10.6f %10.6f\n", res->omega[g], pl[g].rho_free,
+                        pl[g].rho_stick);
+        }
         fprintf(fp,
                 "\n  simulated rho_free max on the grid %.6f at omega %.4f; predicted %.6f at "
                 "omega_opt %.4f; rho_stick_max (omega -> inf) %.6f\n",
@@ -818,6 +899,8 @@ int fc_cmd_simulate(int argc, char **argv)
 done:
     free(pi);
     free(pf);
+    free(pl);
+    fc_feed_free(lnfeed);
     free(tf);
     free(tsk);
     free(area);

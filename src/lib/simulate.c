@@ -27,6 +27,10 @@
 #include "shape_impl.h"
 #include "sum.h"
 
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
 void fc_simulate_options_default(fc_simulate_options *opt)
 {
     opt->omega_max = 1.0;
@@ -84,6 +88,95 @@ static uint64_t rng_next(rng *r)
 static double rng_u01(rng *r)
 {
     return (double)(rng_next(r) >> 11) * 0x1.0p-53;
+}
+
+/* ---- lognormal feeds: sampled ellipse polygons ---------------------------------------- */
+
+/* A standard normal variate (Marsaglia's polar method). */
+static double rng_normal(rng *r)
+{
+    double u, v, q;
+    do {
+        u = 2.0 * rng_u01(r) - 1.0;
+        v = 2.0 * rng_u01(r) - 1.0;
+        q = u * u + v * v;
+    } while (q >= 1.0 || q == 0.0);
+    return u * sqrt(-2.0 * log(q) / q);
+}
+
+/* Shape factor P / sqrt(4 pi A) of the nvert-gon inscribed in the ellipse of semi-axes
+ * sqrt(q), 1/sqrt(q) (vertices at equal parametric angles, as fc_shape_ellipse). */
+static double ellipse_polygon_s(double q, size_t nvert)
+{
+    double a = sqrt(q), b = 1.0 / a, p = 0.0;
+    double x0 = a, y0 = 0.0;
+    for (size_t i = 1; i <= nvert; i++) {
+        double t = 2.0 * M_PI * (double)i / (double)nvert;
+        double x = a * cos(t), y = b * sin(t);
+        p += hypot(x - x0, y - y0);
+        x0 = x;
+        y0 = y;
+    }
+    double area = 0.5 * (double)nvert * a * b * sin(2.0 * M_PI / (double)nvert);
+    return p / sqrt(4.0 * M_PI * area);
+}
+
+fc_status fc_shapes_lognormal(double mu_a, double sigma_a, double mu_s, double sigma_s, size_t n,
+                              size_t nvert, uint64_t seed, fc_shape **out, fc_error *err)
+{
+    if (!out)
+        return fc_error_set(err, FC_EINVAL, "fc_shapes_lognormal: out is NULL");
+    if (!isfinite(mu_a) || !isfinite(sigma_a) || !isfinite(mu_s) || !isfinite(sigma_s) ||
+        sigma_a < 0.0 || sigma_s < 0.0)
+        return fc_error_set(err, FC_EINVAL,
+                            "lognormal feed (%g, %g, %g, %g) is invalid: values must be finite "
+                            "and the sigmas >= 0",
+                            mu_a, sigma_a, mu_s, sigma_s);
+    if (n == 0)
+        return fc_error_set(err, FC_EINVAL, "lognormal feed: 0 particles to sample");
+    if (nvert < 8 || nvert > 100000)
+        return fc_error_set(err, FC_EINVAL,
+                            "ellipse polygon of %zu vertices is invalid: give 8 to 100000", nvert);
+    rng g;
+    rng_seed(&g, seed, UINT64_C(0x6C6F676E6F726D61)); /* a stream apart from the replicas' */
+    double s_round = ellipse_polygon_s(1.0, nvert);
+    for (size_t i = 0; i < n; i++) {
+        double area = exp(mu_a + sigma_a * rng_normal(&g));
+        double s = 1.0 + exp(mu_s + sigma_s * rng_normal(&g));
+        fc_status st;
+        if (!isfinite(area) || !(area > 0.0) || !isfinite(s)) {
+            st = fc_error_set(err, FC_EINVAL,
+                              "lognormal feed: sampled area %g or shape factor %g is out of "
+                              "range",
+                              area, s);
+        } else if (s <= s_round) {
+            st = fc_shape_disc(2.0 * sqrt(area / M_PI), &out[i], err);
+        } else {
+            double lo = 1.0, hi = 2.0; /* aspect q: s grows with q */
+            while (ellipse_polygon_s(hi, nvert) < s && hi < 1e12)
+                hi *= 2.0;
+            for (int it = 0; it < 200 && hi - lo > 1e-13 * hi; it++) {
+                double mid = 0.5 * (lo + hi);
+                if (ellipse_polygon_s(mid, nvert) < s)
+                    lo = mid;
+                else
+                    hi = mid;
+            }
+            double q = 0.5 * (lo + hi);
+            /* scale to area: polygon area = nvert/2 a b sin(2 pi / nvert), a b = rho^2 */
+            double rho2 = area / (0.5 * (double)nvert * sin(2.0 * M_PI / (double)nvert));
+            double a = sqrt(rho2 * q), b = sqrt(rho2 / q);
+            st = fc_shape_ellipse(2.0 * a, 2.0 * b, nvert, &out[i], err);
+        }
+        if (st != FC_OK) {
+            for (size_t j = 0; j < i; j++) {
+                fc_shape_free(out[j]);
+                out[j] = NULL;
+            }
+            return st;
+        }
+    }
+    return FC_OK;
 }
 
 /* ---- the engine --------------------------------------------------------------------- */

@@ -91,5 +91,15 @@ if grep -q '"all_convex":[[:space:]]*false' "$W/nc.json"; then pass non_convex_o
 "$F" simulate --particles "$W/outl.txt" --hull --drops 5000 --replicas 4 --points 4 --json >"$W/h.json" 2>"$W/err"
 if grep -q '"all_convex":[[:space:]]*true' "$W/h.json"; then pass hull_outlines_are_convex; else fail "hull_outlines_are_convex: $(cat "$W/err")"; fi
 
+# A lognormal feed: sampled particles, compared with the lognormal predictor too.
+if "$F" simulate --lognormal 3.9,0.6,-2.1,0.62 --lognormal-types 200 --drops 5000 --replicas 4 \
+  --points 4 --json >"$W/ln.json" 2>"$W/err" && grep -q '"pred_lognormal_rho_free"' "$W/ln.json"; then
+  pass lognormal_feed_runs_and_reports_the_model
+else
+  fail "lognormal_feed_runs_and_reports_the_model: $(cat "$W/err")"
+fi
+expect 3 lognormal_negative_sigma_is_invalid --lognormal 3.9,-0.6,-2.1,0.62 "${small[@]}"
+expect 2 lognormal_with_shapes_is_a_usage_error --lognormal 3.9,0.6,-2.1,0.62 --rect 1x2 "${small[@]}"
+
 echo "$([[ $fails -eq 0 ]] && echo PASS || echo FAIL): $fails failure(s)"
 exit $((fails > 0))
