@@ -18,8 +18,11 @@ option(FC_WERROR "Treat warnings as errors" OFF)
 option(FC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(FC_WITH_OPENCV "Build the image front end (feedcov measure) over OpenCV" ON)
 option(FC_BUILD_TESTS "Build the test suite" ON)
+option(BUILD_SHARED_LIBS "Build libfeedcov as a shared library" ON)
 
 include(GNUInstallDirs)
+# The installed program finds the installed library wherever the prefix is.
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)

@@ -32,3 +32,7 @@ if(TARGET feedcov_image)
 endif()
 add_test(NAME cli_predict COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/predict.sh $<TARGET_FILE:feedcov_cli>
          ${PROJECT_SOURCE_DIR}/data ${CMAKE_CURRENT_BINARY_DIR}/cli_predict)
+if(NOT FC_SANITIZE) # the example program is not built with the sanitizers' runtime
+  add_test(NAME cli_install COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/install.sh ${PROJECT_BINARY_DIR}
+           ${CMAKE_CURRENT_BINARY_DIR}/cli_install ${CMAKE_C_COMPILER})
+endif()

@@ -3,7 +3,7 @@
 # whole test suite twice: a warnings-as-errors release build and an ASan+UBSan build.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-tools/deps.sh --test
+bash tools/deps.sh --test
 jobs=$(nproc)
 if command -v clang-format >/dev/null; then
   files=$(git ls-files '*.c' '*.h' '*.cpp' '*.hpp' 2>/dev/null || true)

@@ -3,7 +3,7 @@
 # embedded sample.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-tools/deps.sh
+bash tools/deps.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j"$(nproc)" >/dev/null
 ./build/feedcov predict --feed data/hdpe_paper.json --omega 0.5

@@ -22,9 +22,8 @@ fc_laplace *fc_laplace_build(size_t n, const double *c, const double *w, int bit
 void fc_laplace_free(fc_laplace *lt);
 size_t fc_laplace_nbins(const fc_laplace *lt);
 
-/* E and D at omega (either pointer may be NULL). Returns 0 on success, or -1 when a bin
- * that matters cannot be expanded to full precision at this omega (the caller then sums
- * the nodes exactly). */
+/* E and D at omega (either pointer may be NULL). Bins that cannot be expanded to full
+ * precision at this omega are summed node by node. Returns 0. */
 int fc_laplace_eval(const fc_laplace *lt, double omega, double *E, double *D);
 
 #endif
