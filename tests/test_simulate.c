@@ -383,6 +383,48 @@ static void lognormal_samples(void)
           err.msg);
 }
 
+/* Positions and orientations uniform (chi-square over 16 bins each; the 0.999 quantile
+ * for 15 degrees of freedom is 37.7), and type fractions as asked. */
+static void drops_are_uniform(const fc_shape *const *s, const double *k)
+{
+    enum { M = 64000, B = 16 };
+    fc_simulate_options o;
+    fc_simulate_options_default(&o);
+    o.drops = M;
+    o.seed = 31;
+    fc_sim_particle *p = NULL;
+    double w, h;
+    fc_error err;
+    if (fc_simulate_patch(2, s, k, &o, M, &p, &w, &h, &err) != FC_OK) {
+        check(0, "uniform_patch_runs", "%s", err.msg);
+        return;
+    }
+    double hx[B] = {0}, hy[B] = {0}, ha[B] = {0}, n0 = 0;
+    for (size_t i = 0; i < M; i++) {
+        hx[(int)(p[i].x / w * B) % B]++;
+        hy[(int)(p[i].y / h * B) % B]++;
+        double t = atan2(p[i].s, p[i].c) + M_PI;
+        ha[(int)(t / (2.0 * M_PI) * B) % B]++;
+        n0 += p[i].type == 0;
+    }
+    double cx = 0, cy = 0, ca = 0, e = (double)M / B;
+    for (int b = 0; b < B; b++) {
+        cx += (hx[b] - e) * (hx[b] - e) / e;
+        cy += (hy[b] - e) * (hy[b] - e) / e;
+        ca += (ha[b] - e) * (ha[b] - e) / e;
+    }
+    check(cx < 37.7 && cy < 37.7, "positions_are_uniform", "chi2 x %.1f, y %.1f (15 dof)", cx, cy);
+    check(ca < 37.7, "orientations_are_uniform", "chi2 %.1f (15 dof)", ca);
+    double f0 = n0 / M, sd = sqrt(k[0] * (1 - k[0]) / M);
+    check(fabs(f0 - k[0]) < 4 * sd, "type_fractions_are_as_asked", "type 0 fraction %.4f (%.4f)",
+          f0, k[0]);
+    double norm = 0;
+    for (size_t i = 0; i < M; i++)
+        norm = fmax(norm, fabs(p[i].c * p[i].c + p[i].s * p[i].s - 1.0));
+    check(norm < 1e-15, "orientations_are_unit_vectors", "largest |c^2 + s^2 - 1| %.2e", norm);
+    free(p);
+}
+
 int main(void)
 {
     fc_error err;
@@ -414,6 +456,7 @@ int main(void)
     same_results_for_any_thread_count(paper, kpaper);
     errors_are_reported(paper);
     lognormal_samples();
+    drops_are_uniform(paper, kpaper);
 
     fc_shape_free(rect);
     fc_shape_free(disc);
