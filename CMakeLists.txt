@@ -51,6 +51,7 @@ add_library(feedcov
   src/lib/version.c
   src/lib/geometry.c
   src/lib/simulate.c
+  src/lib/fit.c
 )
 set_target_properties(feedcov PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
 target_include_directories(feedcov PUBLIC

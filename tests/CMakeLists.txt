@@ -36,3 +36,8 @@ if(NOT FC_SANITIZE) # the example program is not built with the sanitizers' runt
   add_test(NAME cli_install COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/install.sh ${PROJECT_BINARY_DIR}
            ${CMAKE_CURRENT_BINARY_DIR}/cli_install ${CMAKE_C_COMPILER})
 endif()
+
+# Distribution fitting (issue 4): fits, intervals' coverage, goodness of fit, the CLI.
+fc_add_test(test_fit)
+add_test(NAME test_fit_bootstrap COMMAND test_fit --slow)
+set_tests_properties(test_fit_bootstrap PROPERTIES LABELS slow)

@@ -1,0 +1,608 @@
+/* feedcov: lognormal fits, goodness of fit, correlation and bootstrap intervals of the
+ * prediction (issue 4). GPL-3.0-or-later. */
+#include "feedcov/fit.h"
+
+#include <float.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include <gsl/gsl_cdf.h>
+#include <gsl/gsl_integration.h>
+#include <gsl/gsl_math.h>
+#include <gsl/gsl_randist.h>
+#include <gsl/gsl_rng.h>
+#include <gsl/gsl_sf_erf.h>
+#include <gsl/gsl_sort.h>
+#include <gsl/gsl_statistics_double.h>
+
+void fc_fit_options_default(fc_fit_options *opt)
+{
+    opt->level = 0.95;
+    opt->gof_resamples = 999;
+    opt->bootstrap = 200;
+    opt->seed = 1;
+    opt->precision = 0.01;
+    opt->copula_nodes = 48;
+    fc_feed_options_default(&opt->feed);
+    fc_predict_options_default(&opt->predict);
+}
+
+/* One random stream per (seed, stream): MT19937 seeded by a splitmix64 hash of both. */
+static gsl_rng *stream_alloc(unsigned long seed, unsigned long stream)
+{
+    gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+    if (!r)
+        return NULL;
+    uint64_t z = (uint64_t)seed * 0x9E3779B97F4A7C15ull + (uint64_t)stream + 1;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    z ^= z >> 31;
+    gsl_rng_set(r, (unsigned long)(z & 0xFFFFFFFFul) | 1ul);
+    return r;
+}
+
+static fc_status check_options(const fc_fit_options *o, fc_error *err)
+{
+    if (!(o->level > 0.0 && o->level < 1.0))
+        return fc_error_set(err, FC_EINVAL, "confidence level %g is invalid: it must be in (0, 1)",
+                            o->level);
+    if (!(o->precision > 0.0 && isfinite(o->precision)))
+        return fc_error_set(err, FC_EINVAL, "precision %g is invalid: it must be > 0",
+                            o->precision);
+    if (o->copula_nodes < 2 || o->copula_nodes > 200)
+        return fc_error_set(err, FC_EINVAL, "%zu copula nodes: give 2 to 200", o->copula_nodes);
+    return FC_OK;
+}
+
+/* Weighted moments of y: sum w, n_eff, mean and the MLE variance. w NULL: equal. */
+typedef struct wmoments {
+    double sw, neff, mean, var;
+} wmoments;
+
+static wmoments moments(size_t n, const double *y, const double *w)
+{
+    wmoments m = {0, 0, 0, 0};
+    double sw2 = 0, s = 0;
+    for (size_t i = 0; i < n; i++) {
+        double wi = w ? w[i] : 1.0;
+        m.sw += wi;
+        sw2 += wi * wi;
+        s += wi * y[i];
+    }
+    m.mean = s / m.sw;
+    m.neff = m.sw * m.sw / sw2;
+    /* two-pass variance, sum w (y - mean)^2 / sum w */
+    double v = 0;
+    for (size_t i = 0; i < n; i++) {
+        double d = y[i] - m.mean;
+        v += (w ? w[i] : 1.0) * d * d;
+    }
+    m.var = v / m.sw;
+    return m;
+}
+
+typedef struct zw {
+    double z, w;
+} zw;
+
+static int cmp_zw(const void *a, const void *b)
+{
+    double x = ((const zw *)a)->z, y = ((const zw *)b)->z;
+    return (x > y) - (x < y);
+}
+
+/* ln Phi(z), accurate in both tails. */
+static double log_phi(double z)
+{
+    return gsl_sf_log_erfc(-z / M_SQRT2) - M_LN2;
+}
+
+/* KS distance and AD A^2 of the standardised values z[i] (weights w[i], summing to 1,
+ * sorted by z) against the standard normal. Between consecutive values the weighted
+ * empirical distribution F_n is a constant c, and
+ *   int (c - u)^2 / (u (1 - u)) du = [c^2 ln u - (1 - c)^2 ln(1 - u) - u],
+ * summed exactly over the intervals [0, u_1], ..., [u_n, 1] (u_i = Phi(z_i)); with equal
+ * weights this is the usual -n - sum (2i-1)/n [ln u_i + ln(1 - u_{n+1-i})]. */
+static void gof_stats(size_t n, const zw *p, double neff, double *ks, double *ad)
+{
+    double a = 0.0, d = 0.0, c = 0.0;
+    double u_prev = 0.0, lu_prev = 0.0, l1u_prev = 0.0;
+    for (size_t i = 0; i <= n; i++) {
+        int last = i == n;
+        double u = 1.0, lu = 0.0, l1u = 0.0;
+        if (!last) {
+            lu = log_phi(p[i].z);
+            l1u = log_phi(-p[i].z);
+            u = exp(lu);
+        }
+        /* interval [u_prev, u] on which F_n = cc; at u = 0 (c = 0) and u = 1 (c = 1) the
+         * antiderivative's limits are 0 and -1 */
+        double cc = last ? 1.0 : c;
+        double g_right = last ? -1.0 : cc * cc * lu - (1 - cc) * (1 - cc) * l1u - u;
+        double g_left = i == 0 ? 0.0 : cc * cc * lu_prev - (1 - cc) * (1 - cc) * l1u_prev - u_prev;
+        a += g_right - g_left;
+        if (last)
+            break;
+        /* KS: F_n jumps at z_i (once for a run of ties) */
+        if (i == 0 || p[i].z != p[i - 1].z)
+            d = fmax(d, fabs(u - c));
+        c = fmin(1.0, c + p[i].w);
+        if (i + 1 == n || p[i + 1].z != p[i].z)
+            d = fmax(d, fabs(c - u));
+        u_prev = u;
+        lu_prev = lu;
+        l1u_prev = l1u;
+    }
+    *ks = d;
+    *ad = neff * fmax(a, 0.0);
+}
+
+/* Fits y (already logarithms) and computes the standardised statistics. work holds n
+ * entries. */
+static void fit_logs(size_t n, const double *y, const double *w, double sw, zw *work, wmoments *m,
+                     double *ks, double *ad)
+{
+    *m = moments(n, y, w);
+    double sd = sqrt(m->var);
+    for (size_t i = 0; i < n; i++) {
+        work[i].z = (y[i] - m->mean) / sd;
+        work[i].w = (w ? w[i] : 1.0) / sw;
+    }
+    qsort(work, n, sizeof *work, cmp_zw);
+    gof_stats(n, work, m->neff, ks, ad);
+}
+
+fc_status fc_fit_lognormal(size_t n, const double *x, const double *w, const fc_fit_options *opt,
+                           unsigned long stream, fc_lognormal_fit *out, fc_error *err)
+{
+    fc_fit_options def;
+    if (!opt) {
+        fc_fit_options_default(&def);
+        opt = &def;
+    }
+    if (!x || !out)
+        return fc_error_set(err, FC_EINVAL, "fc_fit_lognormal: NULL argument");
+    fc_status st = check_options(opt, err);
+    if (st != FC_OK)
+        return st;
+    memset(out, 0, sizeof *out);
+    if (n < 3)
+        return fc_error_set(err, FC_EINVAL, "%zu value%s: a lognormal fit needs at least 3", n,
+                            n == 1 ? "" : "s");
+    for (size_t i = 0; i < n; i++) {
+        if (!(x[i] > 0.0) || !isfinite(x[i]))
+            return fc_error_set(err, FC_EINVAL, "value %zu is %g: it must be finite and > 0", i + 1,
+                                x[i]);
+        if (w && (!(w[i] >= 0.0) || !isfinite(w[i])))
+            return fc_error_set(err, FC_EINVAL, "weight %zu is %g: it must be finite and >= 0",
+                                i + 1, w[i]);
+    }
+    double *y = malloc(n * sizeof *y);
+    double *yb = malloc(n * sizeof *yb);
+    zw *work = malloc(n * sizeof *work);
+    gsl_rng *rng = opt->gof_resamples ? stream_alloc(opt->seed, stream) : NULL;
+    if (!y || !yb || !work || (opt->gof_resamples && !rng)) {
+        st = fc_error_set(err, FC_ENOMEM, "out of memory fitting %zu values", n);
+        goto done;
+    }
+    for (size_t i = 0; i < n; i++)
+        y[i] = log(x[i]);
+    wmoments m = moments(n, y, w);
+    if (!(m.sw > 0.0)) {
+        st = fc_error_set(err, FC_EINVAL, "every weight is 0");
+        goto done;
+    }
+    if (!(m.neff >= 3.0)) {
+        st = fc_error_set(err, FC_EINVAL,
+                          "effective sample size (sum w)^2 / sum w^2 = %.3g: a fit needs at "
+                          "least 3",
+                          m.neff);
+        goto done;
+    }
+    /* No spread: every value equal (to rounding in the logarithm). */
+    if (!(m.var > 0.0) || sqrt(m.var) <= 1e-12 * fmax(1.0, fabs(m.mean))) {
+        st = fc_error_set(err, FC_EINVAL,
+                          "all %zu values are equal (%.6g): a lognormal fit needs spread", n,
+                          exp(m.mean));
+        goto done;
+    }
+    wmoments mm;
+    fit_logs(n, y, w, m.sw, work, &mm, &out->ks, &out->ad);
+    out->mu = m.mean;
+    out->sigma = sqrt(m.var);
+
+    /* Intervals (exact for equal weights; n -> n_eff for weights):
+     *   s^2 = sigma^2 n_eff / (n_eff - 1),
+     *   mu in mean +- t_{1-a/2, n_eff-1} s / sqrt(n_eff),
+     *   sigma^2 in [(n_eff-1) s^2 / chi2_{1-a/2}, (n_eff-1) s^2 / chi2_{a/2}]. */
+    double a = 1.0 - opt->level, df = m.neff - 1.0;
+    double s2 = m.var * m.neff / df;
+    double t = gsl_cdf_tdist_Pinv(1.0 - a / 2.0, df);
+    double h = t * sqrt(s2 / m.neff);
+    out->mu_ci[0] = m.mean - h;
+    out->mu_ci[1] = m.mean + h;
+    double chi_hi = gsl_cdf_chisq_Pinv(1.0 - a / 2.0, df);
+    double chi_lo = gsl_cdf_chisq_Pinv(a / 2.0, df);
+    out->sigma_ci[0] = sqrt(df * s2 / chi_hi);
+    out->sigma_ci[1] = sqrt(df * s2 / chi_lo);
+    if (!isfinite(out->sigma_ci[0]) || !isfinite(out->sigma_ci[1]) || !isfinite(h)) {
+        st = fc_error_set(err, FC_ENUMERIC, "interval of the lognormal fit is not finite");
+        goto done;
+    }
+
+    /* Parametric bootstrap of the statistics with estimated parameters. The statistics
+     * are invariant under y -> a + b y, so standard normal draws suffice. */
+    size_t ge_ks = 0, ge_ad = 0;
+    for (size_t b = 0; b < opt->gof_resamples; b++) {
+        for (size_t i = 0; i < n; i++)
+            yb[i] = gsl_ran_gaussian_ziggurat(rng, 1.0);
+        double ks, ad;
+        fit_logs(n, yb, w, m.sw, work, &mm, &ks, &ad);
+        ge_ks += ks >= out->ks;
+        ge_ad += ad >= out->ad;
+    }
+    out->ks_p = (1.0 + (double)ge_ks) / (1.0 + (double)opt->gof_resamples);
+    out->ad_p = (1.0 + (double)ge_ad) / (1.0 + (double)opt->gof_resamples);
+    st = FC_OK;
+done:
+    free(y);
+    free(yb);
+    free(work);
+    gsl_rng_free(rng);
+    if (st != FC_OK)
+        memset(out, 0, sizeof *out);
+    return st;
+}
+
+fc_status fc_fit_feed_correlated(double mu_a, double sigma_a, double mu_s, double sigma_s, double r,
+                                 size_t nodes, const fc_feed_options *opt, fc_feed **out,
+                                 fc_error *err)
+{
+    if (!out)
+        return fc_error_set(err, FC_EINVAL, "fc_fit_feed_correlated: NULL out");
+    *out = NULL;
+    if (!isfinite(mu_a) || !isfinite(mu_s) || !(sigma_a >= 0 && sigma_a <= 8) ||
+        !(sigma_s >= 0 && sigma_s <= 8))
+        return fc_error_set(err, FC_EINVAL,
+                            "correlated lognormal (%g, %g, %g, %g): means must be finite and "
+                            "sigmas in [0, 8]",
+                            mu_a, sigma_a, mu_s, sigma_s);
+    if (!(r >= -1.0 && r <= 1.0))
+        return fc_error_set(err, FC_EINVAL, "correlation %g is invalid: it must be in [-1, 1]", r);
+    if (nodes < 2 || nodes > 200)
+        return fc_error_set(err, FC_EINVAL, "%zu Gauss-Hermite nodes: give 2 to 200", nodes);
+    /* Gauss-Hermite for weight exp(-x^2): z = sqrt(2) x, weight / sqrt(pi). */
+    gsl_integration_fixed_workspace *gh =
+        gsl_integration_fixed_alloc(gsl_integration_fixed_hermite, nodes, 0.0, 1.0, 0.0, 0.0);
+    size_t m = nodes * nodes;
+    double *A = malloc(m * sizeof *A), *P = malloc(m * sizeof *P), *W = malloc(m * sizeof *W);
+    fc_status st = FC_OK;
+    if (!gh || !A || !P || !W) {
+        st = fc_error_set(err, FC_ENOMEM, "out of memory for %zu quadrature nodes", m);
+    } else {
+        const double *x = gsl_integration_fixed_nodes(gh);
+        const double *wt = gsl_integration_fixed_weights(gh);
+        double q = sqrt(fmax(0.0, 1.0 - r * r));
+        size_t k = 0;
+        for (size_t i = 0; i < nodes; i++)
+            for (size_t j = 0; j < nodes; j++, k++) {
+                double z1 = M_SQRT2 * x[i], z2 = M_SQRT2 * x[j];
+                double la = mu_a + sigma_a * z1;
+                double ls = mu_s + sigma_s * (r * z1 + q * z2);
+                /* shift the log area: the coverage does not depend on the size scale, and
+                 * this keeps large mu_a from overflowing */
+                A[k] = exp(la - mu_a);
+                P[k] = (1.0 + exp(ls)) * sqrt(4.0 * M_PI * A[k]);
+                W[k] = wt[i] * wt[j] / M_PI;
+            }
+        st = fc_feed_empirical(m, A, P, W, opt, out, err);
+    }
+    gsl_integration_fixed_free(gh);
+    free(A);
+    free(P);
+    free(W);
+    return st;
+}
+
+static fc_status predict3(const fc_feed *f, const fc_predict_options *po, fc_fit_prediction *out,
+                          fc_error *err)
+{
+    fc_prediction pr;
+    fc_status st = fc_predict(f, po, &pr, err);
+    if (st == FC_OK) {
+        out->omega_opt = pr.omega_opt;
+        out->rho_free_max = pr.rho_free_max;
+        out->rho_stick_max = pr.rho_stick_max;
+    }
+    return st;
+}
+
+/* Average ranks (1-based, mid-ranks for ties) of v into rank; idx is workspace. */
+static void mid_ranks(size_t n, const double *v, size_t *idx, double *rank)
+{
+    gsl_sort_index(idx, v, 1, n);
+    size_t i = 0;
+    while (i < n) {
+        size_t j = i;
+        while (j + 1 < n && v[idx[j + 1]] == v[idx[i]])
+            j++;
+        double rk = 0.5 * (double)(i + j) + 1.0;
+        for (size_t k = i; k <= j; k++)
+            rank[idx[k]] = rk;
+        i = j + 1;
+    }
+}
+
+/* Weighted Pearson correlation. */
+static double wpearson(size_t n, const double *x, const double *y, const double *w)
+{
+    wmoments mx = moments(n, x, w), my = moments(n, y, w);
+    double c = 0;
+    for (size_t i = 0; i < n; i++)
+        c += (w ? w[i] : 1.0) * (x[i] - mx.mean) * (y[i] - my.mean);
+    c /= mx.sw;
+    double r = c / sqrt(mx.var * my.var);
+    return fmax(-1.0, fmin(1.0, r));
+}
+
+/* Two-sided p of a correlation r from t = r sqrt(df / (1 - r^2)), t_df. */
+static double corr_p(double r, double df)
+{
+    if (!(df > 0.0))
+        return 1.0;
+    if (fabs(r) >= 1.0)
+        return 0.0;
+    double t = fabs(r) * sqrt(df / (1.0 - r * r));
+    return 2.0 * gsl_cdf_tdist_Q(t, df);
+}
+
+static void percentile_ci(double *v, size_t b, double level, double ci[2])
+{
+    gsl_sort(v, 1, b);
+    double a = 1.0 - level;
+    ci[0] = gsl_stats_quantile_from_sorted_data(v, 1, b, a / 2.0);
+    ci[1] = gsl_stats_quantile_from_sorted_data(v, 1, b, 1.0 - a / 2.0);
+}
+
+static double rel_half(const double ci[2], double est)
+{
+    return est != 0.0 ? 0.5 * (ci[1] - ci[0]) / fabs(est) : 0.0;
+}
+
+fc_status fc_fit_sample(size_t n, const double *area, const double *hull_perimeter,
+                        const double *weight, const fc_fit_options *opt, fc_fit_result *out,
+                        fc_error *err)
+{
+    fc_fit_options def;
+    if (!opt) {
+        fc_fit_options_default(&def);
+        opt = &def;
+    }
+    if (!area || !hull_perimeter || !out)
+        return fc_error_set(err, FC_EINVAL, "fc_fit_sample: NULL argument");
+    fc_status st = check_options(opt, err);
+    if (st != FC_OK)
+        return st;
+    memset(out, 0, sizeof *out);
+    if (n < 3)
+        return fc_error_set(err, FC_EINVAL,
+                            "%zu particle%s: fitting a distribution needs at least 3", n,
+                            n == 1 ? "" : "s");
+
+    double *sm1 = malloc(n * sizeof *sm1);
+    double *la = malloc(n * sizeof *la), *ls = malloc(n * sizeof *ls);
+    double *ra = malloc(n * sizeof *ra), *rs = malloc(n * sizeof *rs);
+    size_t *idx = malloc(n * sizeof *idx);
+    double *ba = NULL, *bp = NULL, *bw = NULL, *bo = NULL, *bf = NULL, *bs = NULL, *tmp = NULL;
+    gsl_rng *rng = NULL;
+    fc_feed *feed = NULL;
+    if (!sm1 || !la || !ls || !ra || !rs || !idx) {
+        st = fc_error_set(err, FC_ENOMEM, "out of memory for %zu particles", n);
+        goto done;
+    }
+    size_t circles = 0, first_circle = 0;
+    for (size_t i = 0; i < n; i++) {
+        double A = area[i], P = hull_perimeter[i];
+        if (!(A > 0.0) || !isfinite(A)) {
+            st = fc_error_set(err, FC_EINVAL, "particle %zu: area %g must be finite and > 0", i + 1,
+                              A);
+            goto done;
+        }
+        if (!isfinite(P) || !(P > 0.0)) {
+            st = fc_error_set(err, FC_EINVAL,
+                              "particle %zu: hull perimeter %g must be finite and > 0", i + 1, P);
+            goto done;
+        }
+        if (weight && (!(weight[i] >= 0.0) || !isfinite(weight[i]))) {
+            st = fc_error_set(err, FC_EINVAL, "particle %zu: weight %g must be finite and >= 0",
+                              i + 1, weight[i]);
+            goto done;
+        }
+        double circ = sqrt(4.0 * M_PI * A);
+        double s = P / circ;
+        if (s < 1.0 - opt->feed.circle_tol) {
+            st = fc_error_set(err, FC_EINVAL,
+                              "particle %zu: hull perimeter %.17g is below that of a circle of "
+                              "area %.17g (%.17g)",
+                              i + 1, P, A, circ);
+            goto done;
+        }
+        sm1[i] = s - 1.0;
+        if (!(sm1[i] > opt->feed.circle_tol)) {
+            if (!circles++)
+                first_circle = i;
+        }
+        la[i] = log(A);
+    }
+    if (circles) {
+        st = fc_error_set(err, FC_EINVAL,
+                          "%zu of %zu particles (the first is particle %zu) have shape factor "
+                          "s = 1 (a circle): ln(s - 1) is undefined, so s - 1 cannot be lognormal",
+                          circles, n, first_circle + 1);
+        goto done;
+    }
+    for (size_t i = 0; i < n; i++)
+        ls[i] = log(sm1[i]);
+
+    out->n = n;
+    out->weighted = weight != NULL;
+    out->level = opt->level;
+    wmoments m = moments(n, la, weight);
+    out->n_eff = m.neff;
+
+    st = fc_fit_lognormal(n, area, weight, opt, 1, &out->area, err);
+    if (st != FC_OK) {
+        char msg[FC_ERROR_MAX];
+        snprintf(msg, sizeof msg, "%s", err ? err->msg : "");
+        st = fc_error_set(err, st, "area: %s", msg);
+        goto done;
+    }
+    st = fc_fit_lognormal(n, sm1, weight, opt, 2, &out->shape, err);
+    if (st != FC_OK) {
+        char msg[FC_ERROR_MAX];
+        snprintf(msg, sizeof msg, "%s", err ? err->msg : "");
+        st = fc_error_set(err, st, "shape factor s - 1: %s", msg);
+        goto done;
+    }
+
+    /* correlation of ln A and ln(s - 1) */
+    out->pearson = wpearson(n, la, ls, weight);
+    out->pearson_p = corr_p(out->pearson, m.neff - 2.0);
+    mid_ranks(n, la, idx, ra);
+    mid_ranks(n, ls, idx, rs);
+    out->spearman = wpearson(n, ra, rs, NULL);
+    out->spearman_p = corr_p(out->spearman, (double)n - 2.0);
+    out->correlated = out->pearson_p < 1.0 - opt->level || out->spearman_p < 1.0 - opt->level;
+
+    /* three predictions */
+    st = fc_feed_empirical(n, area, hull_perimeter, weight, &opt->feed, &feed, err);
+    if (st == FC_OK)
+        st = predict3(feed, &opt->predict, &out->empirical, err);
+    fc_feed_free(feed);
+    feed = NULL;
+    if (st != FC_OK)
+        goto done;
+    st = fc_feed_lognormal(out->area.mu, out->area.sigma, out->shape.mu, out->shape.sigma,
+                           &opt->feed, &feed, err);
+    if (st == FC_OK)
+        st = predict3(feed, &opt->predict, &out->lognormal, err);
+    fc_feed_free(feed);
+    feed = NULL;
+    if (st != FC_OK)
+        goto done;
+    st = fc_fit_feed_correlated(out->area.mu, out->area.sigma, out->shape.mu, out->shape.sigma,
+                                out->pearson, opt->copula_nodes, &opt->feed, &feed, err);
+    if (st == FC_OK)
+        st = predict3(feed, &opt->predict, &out->correlated_lognormal, err);
+    fc_feed_free(feed);
+    feed = NULL;
+    if (st != FC_OK)
+        goto done;
+
+    /* bootstrap of the empirical prediction */
+    size_t B = opt->bootstrap;
+    out->resamples = B;
+    out->omega_opt_ci[0] = out->omega_opt_ci[1] = out->empirical.omega_opt;
+    out->rho_free_max_ci[0] = out->rho_free_max_ci[1] = out->empirical.rho_free_max;
+    out->rho_stick_max_ci[0] = out->rho_stick_max_ci[1] = out->empirical.rho_stick_max;
+    if (B == 0) {
+        st = FC_OK;
+        goto done;
+    }
+    ba = malloc(n * sizeof *ba);
+    bp = malloc(n * sizeof *bp);
+    bw = weight ? malloc(n * sizeof *bw) : NULL;
+    bo = malloc(B * sizeof *bo);
+    bf = malloc(B * sizeof *bf);
+    bs = malloc(B * sizeof *bs);
+    tmp = malloc(B * sizeof *tmp);
+    rng = stream_alloc(opt->seed, 3);
+    if (!ba || !bp || (weight && !bw) || !bo || !bf || !bs || !tmp || !rng) {
+        st = fc_error_set(err, FC_ENOMEM, "out of memory for the bootstrap");
+        goto done;
+    }
+    clock_t t0 = clock();
+    size_t next = 25;
+    for (size_t b = 0; b < B; b++) {
+        /* resample until the weights are not all zero (only possible with zero weights) */
+        for (int tries = 0;; tries++) {
+            double sw = 0;
+            for (size_t i = 0; i < n; i++) {
+                size_t j = (size_t)gsl_rng_uniform_int(rng, (unsigned long)n);
+                ba[i] = area[j];
+                bp[i] = hull_perimeter[j];
+                if (bw) {
+                    bw[i] = weight[j];
+                    sw += bw[i];
+                }
+            }
+            if (!bw || sw > 0.0)
+                break;
+            if (tries > 1000) {
+                st = fc_error_set(err, FC_ENUMERIC,
+                                  "bootstrap: resamples keep drawing only "
+                                  "particles of weight 0");
+                goto done;
+            }
+        }
+        fc_fit_prediction pb;
+        st = fc_feed_empirical(n, ba, bp, bw, &opt->feed, &feed, err);
+        if (st == FC_OK)
+            st = predict3(feed, &opt->predict, &pb, err);
+        fc_feed_free(feed);
+        feed = NULL;
+        if (st != FC_OK)
+            goto done;
+        bo[b] = pb.omega_opt;
+        bf[b] = pb.rho_free_max;
+        bs[b] = pb.rho_stick_max;
+        size_t done_b = b + 1;
+        if ((done_b == next || done_b == B) && out->nsteps < FC_FIT_MAX_STEPS) {
+            fc_fit_step *sp = &out->steps[out->nsteps++];
+            sp->resamples = done_b;
+            sp->seconds = (double)(clock() - t0) / CLOCKS_PER_SEC;
+            memcpy(tmp, bo, done_b * sizeof *tmp);
+            percentile_ci(tmp, done_b, opt->level, sp->omega_opt_ci);
+            memcpy(tmp, bf, done_b * sizeof *tmp);
+            percentile_ci(tmp, done_b, opt->level, sp->rho_free_max_ci);
+            memcpy(tmp, bs, done_b * sizeof *tmp);
+            percentile_ci(tmp, done_b, opt->level, sp->rho_stick_max_ci);
+        }
+        if (done_b == next)
+            next *= 2;
+    }
+    const fc_fit_step *last = &out->steps[out->nsteps - 1];
+    memcpy(out->omega_opt_ci, last->omega_opt_ci, sizeof out->omega_opt_ci);
+    memcpy(out->rho_free_max_ci, last->rho_free_max_ci, sizeof out->rho_free_max_ci);
+    memcpy(out->rho_stick_max_ci, last->rho_stick_max_ci, sizeof out->rho_stick_max_ci);
+    double h = fmax(rel_half(out->omega_opt_ci, out->empirical.omega_opt),
+                    fmax(rel_half(out->rho_free_max_ci, out->empirical.rho_free_max),
+                         rel_half(out->rho_stick_max_ci, out->empirical.rho_stick_max)));
+    out->rel_half_width = h;
+    double need = ceil((double)n * (h / opt->precision) * (h / opt->precision));
+    out->n_needed = need >= 1e18 ? (size_t)1e18 : (size_t)need;
+    out->too_small = out->n_needed > n;
+    st = FC_OK;
+done:
+    free(sm1);
+    free(la);
+    free(ls);
+    free(ra);
+    free(rs);
+    free(idx);
+    free(ba);
+    free(bp);
+    free(bw);
+    free(bo);
+    free(bf);
+    free(bs);
+    free(tmp);
+    gsl_rng_free(rng);
+    fc_feed_free(feed);
+    if (st != FC_OK)
+        memset(out, 0, sizeof *out);
+    return st;
+}

@@ -1,0 +1,415 @@
+/* feedcov: tests of the fit module (issue 4). Samples are drawn from known lognormals;
+ * the statistics are checked against the textbook formulas computed here another way,
+ * the intervals' coverage and the goodness-of-fit tests' false-alarm rate by simulation
+ * over many seeds, and every degenerate sample provokes its error.
+ * Usage: test_fit [--slow] [-v]   (--slow adds the bootstrap coverage study)
+ * GPL-3.0-or-later. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <gsl/gsl_cdf.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_randist.h>
+#include <gsl/gsl_rng.h>
+#include <gsl/gsl_sort.h>
+
+#include "feedcov/fit.h"
+#include "feedcov/predict.h"
+#include "testutil.h"
+
+/* A particle sample with ln A ~ N(ma, sa^2), ln(s - 1) ~ N(ms, ss^2), correlation r. */
+static void draw_sample(gsl_rng *g, size_t n, double ma, double sa, double ms, double ss, double r,
+                        double *A, double *P)
+{
+    for (size_t i = 0; i < n; i++) {
+        double z1 = gsl_ran_gaussian(g, 1.0), z2 = gsl_ran_gaussian(g, 1.0);
+        A[i] = exp(ma + sa * z1);
+        double s = 1.0 + exp(ms + ss * (r * z1 + sqrt(1 - r * r) * z2));
+        P[i] = s * sqrt(4 * M_PI * A[i]);
+    }
+}
+
+static int cmp_d(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static void fit_statistics_match_textbook_formulas(void)
+{
+    gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(g, 11);
+    enum { N = 57 };
+    double x[N], y[N];
+    for (int i = 0; i < N; i++)
+        x[i] = exp(1.3 + 0.7 * gsl_ran_gaussian(g, 1.0));
+    fc_fit_options o;
+    fc_fit_options_default(&o);
+    o.gof_resamples = 0;
+    fc_lognormal_fit f;
+    fc_error err = {{0}};
+    fc_status st = fc_fit_lognormal(N, x, NULL, &o, 1, &f, &err);
+    CHECK(st == FC_OK, "fit ok (%s)", err.msg);
+    /* reference: MLE, then the usual unweighted KS and AD formulas */
+    double mu = 0, v = 0;
+    for (int i = 0; i < N; i++)
+        mu += log(x[i]) / N;
+    for (int i = 0; i < N; i++)
+        v += (log(x[i]) - mu) * (log(x[i]) - mu) / N;
+    CHECK_REL(f.mu, mu, 1e-13, "mu is the mean of ln x");
+    CHECK_REL(f.sigma, sqrt(v), 1e-13, "sigma is the MLE deviation of ln x");
+    for (int i = 0; i < N; i++)
+        y[i] = gsl_cdf_ugaussian_P((log(x[i]) - mu) / sqrt(v));
+    qsort(y, N, sizeof y[0], cmp_d);
+    double d = 0, a = 0;
+    for (int i = 0; i < N; i++) {
+        d = fmax(d, fmax((i + 1.0) / N - y[i], y[i] - (double)i / N));
+        a += (2.0 * i + 1) * (log(y[i]) + log(1 - y[N - 1 - i]));
+    }
+    a = -N - a / N;
+    CHECK_REL(f.ks, d, 1e-12, "KS distance");
+    CHECK_REL(f.ad, a, 1e-9, "Anderson-Darling A^2");
+    /* exact t and chi-square intervals */
+    double s2 = v * N / (N - 1.0), t = gsl_cdf_tdist_Pinv(0.975, N - 1.0);
+    CHECK_REL(f.mu_ci[1] - f.mu, t * sqrt(s2 / N), 1e-12, "mu interval half-width t s/sqrt(n)");
+    CHECK_REL(f.sigma_ci[0], sqrt((N - 1) * s2 / gsl_cdf_chisq_Pinv(0.975, N - 1.0)), 1e-12,
+              "sigma lower bound");
+    CHECK(f.ks_p == 1.0 && f.ad_p == 1.0, "no resamples: p-values 1 (%g, %g)", f.ks_p, f.ad_p);
+
+    /* equal weights give the unweighted fit; weights 2 on each particle too */
+    double w[N];
+    for (int i = 0; i < N; i++)
+        w[i] = 2.0;
+    fc_lognormal_fit fw;
+    st = fc_fit_lognormal(N, x, w, &o, 1, &fw, &err);
+    CHECK(st == FC_OK && fc_close(fw.mu, f.mu, 1e-14) && fc_close(fw.ad, f.ad, 1e-10) &&
+              fc_close(fw.sigma_ci[1], f.sigma_ci[1], 1e-12),
+          "constant weights change nothing (ad %.17g vs %.17g)", fw.ad, f.ad);
+    /* an integer weight is a repeated particle for the point estimates */
+    double x2[N + 1], w2[N];
+    memcpy(x2, x, sizeof x);
+    x2[N] = x[0];
+    for (int i = 0; i < N; i++)
+        w2[i] = i == 0 ? 2.0 : 1.0;
+    fc_lognormal_fit fa, fb;
+    fc_fit_lognormal(N, x, w2, &o, 1, &fa, &err);
+    fc_fit_lognormal(N + 1, x2, NULL, &o, 1, &fb, &err);
+    CHECK(fc_close(fa.mu, fb.mu, 1e-13) && fc_close(fa.sigma, fb.sigma, 1e-13) &&
+              fc_close(fa.ks, fb.ks, 1e-12),
+          "weight 2 = particle twice: mu %.15g vs %.15g, ks %.15g vs %.15g", fa.mu, fb.mu, fa.ks,
+          fb.ks);
+    gsl_rng_free(g);
+}
+
+/* Intervals: over many samples the true mu and sigma fall inside at the stated rate.
+ * Binomial sd of the rate over R samples: sqrt(0.95 0.05 / R); bands of about 3.5 sd. */
+static void intervals_cover_at_the_stated_rate(void)
+{
+    const int R = 2000;
+    const size_t N = 25;
+    gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(g, 2024);
+    fc_fit_options o;
+    fc_fit_options_default(&o);
+    o.gof_resamples = 0;
+    double x[25], w[25];
+    for (int weighted = 0; weighted < 2; weighted++) {
+        int cm = 0, cs = 0;
+        double neff_sum = 0;
+        for (int r = 0; r < R; r++) {
+            for (size_t i = 0; i < N; i++) {
+                x[i] = exp(3.9 + 0.6 * gsl_ran_gaussian(g, 1.0));
+                w[i] = 0.2 + 1.6 * gsl_rng_uniform(g);
+            }
+            fc_lognormal_fit f;
+            fc_error err;
+            if (fc_fit_lognormal(N, x, weighted ? w : NULL, &o, 1, &f, &err) != FC_OK)
+                continue;
+            cm += f.mu_ci[0] <= 3.9 && 3.9 <= f.mu_ci[1];
+            cs += f.sigma_ci[0] <= 0.6 && 0.6 <= f.sigma_ci[1];
+            double sw = 0, sw2 = 0;
+            for (size_t i = 0; i < N; i++) {
+                sw += weighted ? w[i] : 1;
+                sw2 += weighted ? w[i] * w[i] : 1;
+            }
+            neff_sum += sw * sw / sw2;
+        }
+        double pm = (double)cm / R, ps = (double)cs / R;
+        const char *what = weighted ? "weighted (n_eff)" : "unweighted (exact)";
+        printf("coverage %s, n = %zu, mean n_eff %.1f, %d samples: mu %.4f, sigma %.4f\n", what, N,
+               neff_sum / R, R, pm, ps);
+        CHECK(pm > 0.933 && pm < 0.967, "%s mu interval covers %.4f of samples (0.95)", what, pm);
+        CHECK(ps > 0.933 && ps < 0.967, "%s sigma interval covers %.4f of samples (0.95)", what,
+              ps);
+    }
+    gsl_rng_free(g);
+}
+
+/* KS and AD p-values with estimated parameters: under the null, P(p < 0.05) = 0.05;
+ * and they detect a distribution that is not lognormal. */
+static void gof_false_alarm_rate_is_nominal(void)
+{
+    const int R = 600;
+    enum { N = 60 };
+    gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(g, 7);
+    fc_fit_options o;
+    fc_fit_options_default(&o);
+    o.gof_resamples = 199;
+    double x[N];
+    int ks = 0, ad = 0;
+    for (int r = 0; r < R; r++) {
+        for (int i = 0; i < N; i++)
+            x[i] = exp(-2.1 + 0.62 * gsl_ran_gaussian(g, 1.0));
+        fc_lognormal_fit f;
+        fc_error err;
+        o.seed = (unsigned long)r + 1;
+        if (fc_fit_lognormal(N, x, NULL, &o, 1, &f, &err) != FC_OK)
+            continue;
+        ks += f.ks_p < 0.05;
+        ad += f.ad_p < 0.05;
+    }
+    double pk = (double)ks / R, pa = (double)ad / R;
+    printf("false alarms at 0.05, n = %d, %d samples, 199 resamples: KS %.4f, AD %.4f\n", N, R, pk,
+           pa);
+    /* sd of the rate sqrt(0.05 0.95 / 600) = 0.0089 */
+    CHECK(pk > 0.02 && pk < 0.08, "KS false-alarm rate %.4f (0.05)", pk);
+    CHECK(pa > 0.02 && pa < 0.08, "AD false-alarm rate %.4f (0.05)", pa);
+    /* power: areas uniform on [1, 3] are not lognormal */
+    int rk = 0, ra = 0;
+    const int RP = 60;
+    double y[300];
+    for (int r = 0; r < RP; r++) {
+        for (int i = 0; i < 300; i++)
+            y[i] = 1.0 + 2.0 * gsl_rng_uniform(g);
+        fc_lognormal_fit f;
+        fc_error err;
+        if (fc_fit_lognormal(300, y, NULL, &o, 1, &f, &err) != FC_OK)
+            continue;
+        rk += f.ks_p < 0.05;
+        ra += f.ad_p < 0.05;
+    }
+    printf("power against uniform[1,3], n = 300: KS %.3f, AD %.3f\n", (double)rk / RP,
+           (double)ra / RP);
+    CHECK(ra > 0.8 * RP, "AD rejects a uniform sample of 300 in %d of %d", ra, RP);
+    CHECK(rk > 0.5 * RP, "KS rejects a uniform sample of 300 in %d of %d", rk, RP);
+    gsl_rng_free(g);
+}
+
+static void correlated_feed_with_r0_is_the_lognormal_feed(void)
+{
+    fc_feed *a = NULL, *b = NULL;
+    fc_error err;
+    fc_status s1 = fc_feed_lognormal(3.9, 0.6, -2.1, 0.62, NULL, &a, &err);
+    fc_status s2 = fc_fit_feed_correlated(3.9, 0.6, -2.1, 0.62, 0.0, 48, NULL, &b, &err);
+    CHECK(s1 == FC_OK && s2 == FC_OK, "feeds built (%s)", err.msg);
+    fc_prediction pa, pb;
+    fc_predict(a, NULL, &pa, &err);
+    fc_predict(b, NULL, &pb, &err);
+    CHECK_REL(pb.omega_opt, pa.omega_opt, 1e-9, "copula r = 0: omega_opt");
+    CHECK_REL(pb.rho_free_max, pa.rho_free_max, 1e-9, "copula r = 0: rho_free_max");
+    CHECK_REL(pb.rho_stick_max, pa.rho_stick_max, 1e-9, "copula r = 0: rho_stick_max");
+    fc_feed_free(a);
+    fc_feed_free(b);
+    /* r != 0 against a large Monte Carlo sample of the same bivariate lognormal */
+    enum { M = 400000 };
+    double *A = malloc(M * sizeof *A), *P = malloc(M * sizeof *P);
+    gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(g, 5);
+    draw_sample(g, M, 0.0, 0.6, -2.1, 0.62, 0.7, A, P);
+    fc_feed_empirical(M, A, P, NULL, NULL, &a, &err);
+    fc_fit_feed_correlated(0.0, 0.6, -2.1, 0.62, 0.7, 48, NULL, &b, &err);
+    fc_predict(a, NULL, &pa, &err);
+    fc_predict(b, NULL, &pb, &err);
+    CHECK_REL(pb.rho_free_max, pa.rho_free_max, 2e-3, "copula r = 0.7 vs 4e5 draws: rho_free_max");
+    CHECK_REL(pb.rho_stick_max, pa.rho_stick_max, 2e-3,
+              "copula r = 0.7 vs 4e5 draws: rho_stick_max");
+    fc_feed_free(a);
+    fc_feed_free(b);
+    gsl_rng_free(g);
+    free(A);
+    free(P);
+}
+
+static void sample_fit_recovers_parameters_and_flags_correlation(void)
+{
+    enum { N = 2000 };
+    double *A = malloc(N * sizeof *A), *P = malloc(N * sizeof *P);
+    gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(g, 99);
+    fc_fit_options o;
+    fc_fit_options_default(&o);
+    o.gof_resamples = 99;
+    o.bootstrap = 60;
+    fc_fit_result r, r2;
+    fc_error err = {{0}};
+    for (int corr = 0; corr < 2; corr++) {
+        double rr = corr ? 0.6 : 0.0;
+        draw_sample(g, N, 3.9, 0.6, -2.1, 0.62, rr, A, P);
+        fc_status st = fc_fit_sample(N, A, P, NULL, &o, &r, &err);
+        CHECK(st == FC_OK, "fit of %d particles (%s)", N, err.msg);
+        CHECK(fabs(r.area.mu - 3.9) < 0.06 && fabs(r.area.sigma - 0.6) < 0.04 &&
+                  fabs(r.shape.mu + 2.1) < 0.06 && fabs(r.shape.sigma - 0.62) < 0.04,
+              "parameters recovered: %g %g %g %g", r.area.mu, r.area.sigma, r.shape.mu,
+              r.shape.sigma);
+        CHECK(fabs(r.pearson - rr) < 0.06, "pearson %g (true %g)", r.pearson, rr);
+        CHECK(corr ? r.correlated == 1 && r.pearson_p < 1e-6 : 1,
+              "correlation 0.6 flagged (p %g, spearman %g p %g)", r.pearson_p, r.spearman,
+              r.spearman_p);
+        /* the prediction of the model that generated the data lies near the empirical one */
+        const fc_fit_prediction *model = corr ? &r.correlated_lognormal : &r.lognormal;
+        CHECK(fabs(model->rho_free_max - r.empirical.rho_free_max) <
+                  3 * (r.rho_free_max_ci[1] - r.rho_free_max_ci[0]),
+              "model rho_free_max %g vs empirical %g (ci %g..%g)", model->rho_free_max,
+              r.empirical.rho_free_max, r.rho_free_max_ci[0], r.rho_free_max_ci[1]);
+        CHECK(r.rho_free_max_ci[0] <= r.empirical.rho_free_max &&
+                  r.empirical.rho_free_max <= r.rho_free_max_ci[1] &&
+                  r.omega_opt_ci[0] < r.omega_opt_ci[1],
+              "bootstrap interval brackets the estimate");
+        CHECK(r.nsteps >= 2 && r.steps[r.nsteps - 1].resamples == 60 && r.steps[0].resamples == 25,
+              "convergence record %zu rows", r.nsteps);
+        CHECK(r.n_needed > 0 && (r.too_small == (r.n_needed > N)), "n_needed %zu", r.n_needed);
+    }
+    /* determinism */
+    fc_fit_sample(N, A, P, NULL, &o, &r, &err);
+    fc_fit_sample(N, A, P, NULL, &o, &r2, &err);
+    for (size_t i = 0; i < r.nsteps; i++)
+        r.steps[i].seconds = r2.steps[i].seconds = 0;
+    CHECK(memcmp(&r, &r2, sizeof r) == 0, "same seed, same result");
+    o.seed = 2;
+    fc_fit_sample(N, A, P, NULL, &o, &r2, &err);
+    CHECK(r.omega_opt_ci[0] != r2.omega_opt_ci[0], "another seed, another bootstrap");
+    gsl_rng_free(g);
+    free(A);
+    free(P);
+}
+
+static void degenerate_samples_are_refused(void)
+{
+    fc_fit_result r;
+    fc_error err;
+    double circ = sqrt(4 * M_PI * 2.0);
+    double A[4] = {2, 2, 2, 2}, P[4] = {1.2 * circ, 1.2 * circ, 1.2 * circ, 1.2 * circ};
+    fc_status st = fc_fit_sample(1, A, P, NULL, NULL, &r, &err);
+    CHECK(st == FC_EINVAL && strstr(err.msg, "1 particle:"), "one particle: %s", err.msg);
+    st = fc_fit_sample(4, A, P, NULL, NULL, &r, &err);
+    CHECK(st == FC_EINVAL && strstr(err.msg, "all 4 values are equal"), "identical: %s", err.msg);
+    double A2[4] = {1, 2, 3, 4}, P2[4];
+    for (int i = 0; i < 4; i++)
+        P2[i] = sqrt(4 * M_PI * A2[i]);
+    st = fc_fit_sample(4, A2, P2, NULL, NULL, &r, &err);
+    CHECK(st == FC_EINVAL && strstr(err.msg, "s = 1"), "circles: %s", err.msg);
+    P2[0] *= 1.1;
+    P2[1] *= 1.2;
+    P2[2] *= 1.3;
+    st = fc_fit_sample(4, A2, P2, NULL, NULL, &r, &err);
+    CHECK(st == FC_EINVAL && strstr(err.msg, "1 of 4 particles (the first is particle 4)"),
+          "one circle: %s", err.msg);
+    P2[3] *= 0.9;
+    st = fc_fit_sample(4, A2, P2, NULL, NULL, &r, &err);
+    CHECK(st == FC_EINVAL && strstr(err.msg, "particle 4: hull perimeter"), "below circle: %s",
+          err.msg);
+    P2[3] *= 1.4 / 0.9;
+    A2[2] = -1;
+    st = fc_fit_sample(4, A2, P2, NULL, NULL, &r, &err);
+    CHECK(st == FC_EINVAL && strstr(err.msg, "particle 3: area -1"), "negative: %s", err.msg);
+    A2[2] = NAN;
+    st = fc_fit_sample(4, A2, P2, NULL, NULL, &r, &err);
+    CHECK(st == FC_EINVAL && strstr(err.msg, "particle 3: area nan"), "NaN: %s", err.msg);
+    A2[2] = 3;
+    double w0[4] = {0, 0, 0, 0};
+    st = fc_fit_sample(4, A2, P2, w0, NULL, &r, &err);
+    CHECK(st == FC_EINVAL && strstr(err.msg, "every weight is 0"), "zero weights: %s", err.msg);
+    double w1[4] = {1, 1e-9, 1e-9, 1e-9};
+    st = fc_fit_sample(4, A2, P2, w1, NULL, &r, &err);
+    CHECK(st == FC_EINVAL && strstr(err.msg, "effective sample size"), "n_eff 1: %s", err.msg);
+    double wn[4] = {1, 1, -1, 1};
+    st = fc_fit_sample(4, A2, P2, wn, NULL, &r, &err);
+    CHECK(st == FC_EINVAL && strstr(err.msg, "weight -1"), "negative weight: %s", err.msg);
+    fc_fit_options o;
+    fc_fit_options_default(&o);
+    o.level = 1.0;
+    st = fc_fit_sample(4, A2, P2, NULL, &o, &r, &err);
+    CHECK(st == FC_EINVAL && strstr(err.msg, "level"), "level 1: %s", err.msg);
+    /* the shape factors all equal while the areas differ */
+    for (int i = 0; i < 4; i++)
+        P2[i] = 1.3 * sqrt(4 * M_PI * A2[i]);
+    st = fc_fit_sample(4, A2, P2, NULL, NULL, &r, &err);
+    CHECK(st == FC_EINVAL && strstr(err.msg, "shape factor s - 1: all 4 values are equal"),
+          "equal shapes: %s", err.msg);
+    /* three distinct particles: the smallest sample that fits */
+    P2[0] *= 1.05;
+    P2[1] *= 1.1;
+    fc_fit_options_default(&o);
+    o.gof_resamples = 19;
+    o.bootstrap = 30;
+    st = fc_fit_sample(3, A2, P2, NULL, &o, &r, &err);
+    CHECK(st == FC_OK && isfinite(r.area.sigma_ci[1]) && isfinite(r.shape.mu_ci[0]) && r.too_small,
+          "three particles fit, too small (%s), n_needed %zu", err.msg, r.n_needed);
+    fc_feed *f = NULL;
+    st = fc_fit_feed_correlated(0, 0.5, -2, 0.5, 1.5, 10, NULL, &f, &err);
+    CHECK(st == FC_EINVAL && !f && strstr(err.msg, "correlation 1.5"), "r 1.5: %s", err.msg);
+}
+
+/* Bootstrap percentile intervals of rho_free_max etc. cover the true value (the
+ * prediction of the generating lognormal) at about the stated rate. */
+static void bootstrap_intervals_cover(void)
+{
+    const int R = 200;
+    enum { N = 400 };
+    double A[N], P[N];
+    gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(g, 31);
+    fc_feed *truth = NULL;
+    fc_error err;
+    fc_prediction pt;
+    fc_feed_lognormal(3.9, 0.6, -2.1, 0.62, NULL, &truth, &err);
+    fc_predict(truth, NULL, &pt, &err);
+    fc_feed_free(truth);
+    fc_fit_options o;
+    fc_fit_options_default(&o);
+    o.gof_resamples = 0;
+    o.bootstrap = 200;
+    int co = 0, cf = 0, cs = 0;
+    for (int r = 0; r < R; r++) {
+        draw_sample(g, N, 3.9, 0.6, -2.1, 0.62, 0.0, A, P);
+        o.seed = (unsigned long)r + 1;
+        fc_fit_result fr;
+        if (fc_fit_sample(N, A, P, NULL, &o, &fr, &err) != FC_OK)
+            continue;
+        co += fr.omega_opt_ci[0] <= pt.omega_opt && pt.omega_opt <= fr.omega_opt_ci[1];
+        cf += fr.rho_free_max_ci[0] <= pt.rho_free_max && pt.rho_free_max <= fr.rho_free_max_ci[1];
+        cs += fr.rho_stick_max_ci[0] <= pt.rho_stick_max &&
+              pt.rho_stick_max <= fr.rho_stick_max_ci[1];
+    }
+    printf("bootstrap coverage, n = %d, %d samples, 200 resamples: omega_opt %.3f, rho_free_max "
+           "%.3f, rho_stick_max %.3f\n",
+           N, R, (double)co / R, (double)cf / R, (double)cs / R);
+    /* sd sqrt(0.95 0.05 / 200) = 0.015; percentile intervals run slightly narrow */
+    CHECK(co > 0.88 * R && co < 0.99 * R, "omega_opt interval covers %d of %d", co, R);
+    CHECK(cf > 0.88 * R && cf < 0.99 * R, "rho_free_max interval covers %d of %d", cf, R);
+    CHECK(cs > 0.88 * R && cs < 0.99 * R, "rho_stick_max interval covers %d of %d", cs, R);
+    gsl_rng_free(g);
+}
+
+int main(int argc, char **argv)
+{
+    gsl_set_error_handler_off();
+    int slow = 0;
+    for (int i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--slow") == 0)
+            slow = 1;
+        if (strcmp(argv[i], "-v") == 0)
+            fc_test_verbose = 1;
+    }
+    fit_statistics_match_textbook_formulas();
+    intervals_cover_at_the_stated_rate();
+    gof_false_alarm_rate_is_nominal();
+    correlated_feed_with_r0_is_the_lognormal_feed();
+    sample_fit_recovers_parameters_and_flags_correlation();
+    degenerate_samples_are_refused();
+    if (slow)
+        bootstrap_intervals_cover();
+    return fc_test_summary("test_fit");
+}
