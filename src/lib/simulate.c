@@ -432,14 +432,14 @@ static void sweep(const engine *e, size_t count, workspace *w)
                                 const rec *q = &R[j];
                                 if (q->idx >= p->idx)
                                     break; /* each cell lists its particles in drop order */
+                                double ddx = q->x + sx - p->x, ddy = q->y + sy - p->y;
+                                double rs = rp + e->radius[q->type];
+                                if (ddx * ddx + ddy * ddy >= rs * rs)
+                                    continue;
                                 /* Nothing to learn: p already lies on something, and q is
                                  * covered or already has an earlier particle on it. */
                                 if (w->nonstick[i] &&
                                     (w->nonstick[j] || w->first_later[j] < p->idx))
-                                    continue;
-                                double ddx = q->x + sx - p->x, ddy = q->y + sy - p->y;
-                                double rs = rp + e->radius[q->type];
-                                if (ddx * ddx + ddy * ddy >= rs * rs)
                                     continue;
                                 /* q in p's frame */
                                 double tx = p->c * ddx + p->s * ddy, ty = -p->s * ddx + p->c * ddy;
