@@ -19,6 +19,7 @@ option(FC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" 
 option(FC_WITH_OPENCV "Build the image front end (feedcov measure) over OpenCV" ON)
 option(FC_BUILD_TESTS "Build the test suite" ON)
 option(BUILD_SHARED_LIBS "Build libfeedcov as a shared library" ON)
+option(FC_FUZZ "Build the libFuzzer harnesses in tests/fuzz (needs clang)" OFF)
 
 include(GNUInstallDirs)
 # The installed program finds the installed library wherever the prefix is.
@@ -33,6 +34,12 @@ set(FC_C_WARNINGS ${FC_WARNINGS} -Wstrict-prototypes -Wmissing-prototypes)
 if(FC_WERROR)
   list(APPEND FC_WARNINGS -Werror)
   list(APPEND FC_C_WARNINGS -Werror)
+endif()
+if(FC_FUZZ)
+  # Coverage instrumentation for the library; the harnesses link libFuzzer itself.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+  set(BUILD_SHARED_LIBS OFF)
 endif()
 if(FC_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
@@ -100,6 +107,9 @@ install(FILES ${PROJECT_BINARY_DIR}/feedcov.pc DESTINATION ${CMAKE_INSTALL_LIBDI
 if(FC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(FC_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # ---- benchmarks (tools/, not tests) ----

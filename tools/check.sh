@@ -20,3 +20,19 @@ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DFC_WERROR=ON -DFC_SANITIZE=O
 cmake --build build-asan -j"$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan --output-on-failure -j"$jobs" -LE slow
+
+# Fuzz the parsers for a bounded time (FUZZ_SECONDS each, default 30), from the corpora in
+# tests/fuzz/corpus; new inputs go to a temporary folder, not into the tree.
+if command -v clang >/dev/null; then
+  CC=clang CXX=clang++ cmake -S . -B build-fuzz -DFC_FUZZ=ON -DFC_WITH_OPENCV=OFF -DFC_BUILD_TESTS=OFF >/dev/null
+  cmake --build build-fuzz -j"$jobs" --target fuzz_csv fuzz_feed_json
+  for f in csv:fuzz_csv json:fuzz_feed_json; do
+    corpus=${f%%:*} bin=${f##*:}
+    tmp=$(mktemp -d)
+    ./build-fuzz/tests/fuzz/"$bin" -max_total_time="${FUZZ_SECONDS:-30}" -max_len=4096 -print_final_stats=1 \
+      "$tmp" tests/fuzz/corpus/"$corpus" 2>&1 | grep -E "stat::number_of_executed_units|ERROR|SUMMARY" || true
+    rc=${PIPESTATUS[0]}
+    rm -rf "$tmp"
+    [[ $rc -eq 0 ]] || { echo "feedcov: $bin found a crash (exit $rc)" >&2; exit 1; }
+  done
+fi

@@ -2,9 +2,10 @@
 # Installs the Debian packages feedcov needs, only those that are missing.
 # Usage: tools/deps.sh [--test]   (--test adds what the test suite and CI use)
 set -euo pipefail
-pkgs=(build-essential cmake pkg-config libgsl-dev libcjson-dev libopencv-dev libpng-dev)
+pkgs=(build-essential cmake pkg-config libgsl-dev libcjson-dev libopencv-dev libpng-dev libplplot-dev
+      plplot-driver-cairo)
 if [[ "${1:-}" == "--test" ]]; then
-  pkgs+=(clang-format)
+  pkgs+=(clang-format clang libclang-rt-14-dev)
 fi
 missing=()
 for p in "${pkgs[@]}"; do

@@ -10,6 +10,7 @@
 #define FEEDCOV_IO_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 #include "feedcov/feed.h"
 #include "feedcov/status.h"
@@ -47,6 +48,11 @@ void fc_csv_options_default(fc_csv_options *opt);
 fc_status fc_csv_read(const char *path, size_t ncols, const fc_csv_column *spec,
                       const fc_csv_options *opt, double **cols, size_t *nrows, fc_error *err);
 
+/* The same from an open stream (read to its end, not closed); name is used in messages. */
+fc_status fc_csv_read_stream(FILE *fp, const char *name, size_t ncols, const fc_csv_column *spec,
+                             const fc_csv_options *opt, double **cols, size_t *nrows,
+                             fc_error *err);
+
 /* Reads a feed description (JSON) from path and builds the feed. Accepted objects:
  *   {"kind": "identical", "shape_factor": S}
  *   {"kind": "mixture", "types": [{"k": K, "area": A, "perimeter": P}, ...]}
@@ -58,6 +64,10 @@ fc_status fc_csv_read(const char *path, size_t ncols, const fc_csv_column *spec,
  * the key, FC_EINVAL from the feed constructors. */
 fc_status fc_feed_read_json(const char *path, const fc_feed_options *feed_opt, fc_feed **out,
                             char *name, size_t name_len, fc_error *err);
+
+/* The same from a NUL-terminated JSON text; name is used in messages. */
+fc_status fc_feed_parse_json(const char *text, const char *name, const fc_feed_options *feed_opt,
+                             fc_feed **out, char *feed_name, size_t name_len, fc_error *err);
 
 #ifdef __cplusplus
 }

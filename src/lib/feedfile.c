@@ -126,14 +126,24 @@ fc_status fc_feed_read_json(const char *path, const fc_feed_options *feed_opt, f
     fc_status st = slurp(path, &text, err);
     if (st != FC_OK)
         return st;
-    cJSON *root = cJSON_Parse(text);
+    st = fc_feed_parse_json(text, path, feed_opt, out, name, name_len, err);
+    free(text);
+    return st;
+}
+
+fc_status fc_feed_parse_json(const char *text, const char *path, const fc_feed_options *feed_opt,
+                             fc_feed **out, char *name, size_t name_len, fc_error *err)
+{
+    if (!text || !path || !out)
+        return fc_error_set(err, FC_EINVAL, "fc_feed_parse_json: NULL argument");
+    *out = NULL;
+    fc_status st = FC_OK;
+    const char *at = NULL;
+    cJSON *root = cJSON_ParseWithOpts(text, &at, 1);
     if (!root) {
-        const char *at = cJSON_GetErrorPtr();
-        long off = at ? (long)(at - text) : -1;
-        free(text);
+        long off = at && at >= text ? (long)(at - text) : -1;
         return fc_error_set(err, FC_EFORMAT, "%s: not valid JSON (near byte %ld)", path, off);
     }
-    free(text);
     if (!cJSON_IsObject(root)) {
         cJSON_Delete(root);
         return fc_error_set(err, FC_EFORMAT, "%s: the top level must be a JSON object", path);

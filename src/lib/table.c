@@ -146,8 +146,24 @@ static int blank_or_comment(const char *s)
 fc_status fc_csv_read(const char *path, size_t ncols, const fc_csv_column *spec,
                       const fc_csv_options *opt, double **cols, size_t *nrows, fc_error *err)
 {
-    if (!path || !spec || !cols || !nrows || ncols == 0)
+    if (!path)
         return fc_error_set(err, FC_EINVAL, "fc_csv_read: NULL argument");
+    int is_stdin = strcmp(path, "-") == 0;
+    FILE *fp = is_stdin ? stdin : fopen(path, "rb");
+    if (!fp)
+        return fc_error_set(err, FC_EIO, "%s: cannot open: %s", path, strerror(errno));
+    fc_status st =
+        fc_csv_read_stream(fp, is_stdin ? "<stdin>" : path, ncols, spec, opt, cols, nrows, err);
+    if (!is_stdin)
+        fclose(fp);
+    return st;
+}
+
+fc_status fc_csv_read_stream(FILE *fp, const char *shown, size_t ncols, const fc_csv_column *spec,
+                             const fc_csv_options *opt, double **cols, size_t *nrows, fc_error *err)
+{
+    if (!fp || !shown || !spec || !cols || !nrows || ncols == 0)
+        return fc_error_set(err, FC_EINVAL, "fc_csv_read_stream: NULL argument");
     fc_csv_options dflt;
     if (!opt) {
         fc_csv_options_default(&dflt);
@@ -156,11 +172,6 @@ fc_status fc_csv_read(const char *path, size_t ncols, const fc_csv_column *spec,
     for (size_t i = 0; i < ncols; i++)
         cols[i] = NULL;
     *nrows = 0;
-    int is_stdin = strcmp(path, "-") == 0;
-    const char *shown = is_stdin ? "<stdin>" : path;
-    FILE *fp = is_stdin ? stdin : fopen(path, "rb");
-    if (!fp)
-        return fc_error_set(err, FC_EIO, "%s: cannot open: %s", shown, strerror(errno));
 
     fc_status st = FC_OK;
     line_reader r = {fp, NULL, 0, 0, opt->max_line, 0};
@@ -295,8 +306,6 @@ fc_status fc_csv_read(const char *path, size_t ncols, const fc_csv_column *spec,
         goto done;
     }
 done:
-    if (!is_stdin)
-        fclose(fp);
     free(r.buf);
     free(fields);
     free(where);
