@@ -374,6 +374,23 @@ static void lognormal_samples(void)
               fabs(v2 - 0.62) < 4.0 * 0.62 / sqrt(2.0 * N),
           "lognormal_sample_shape_factors_follow_the_distribution",
           "mean ln(s-1) %.4f (-2.1), sd %.4f (0.62)", m2, v2);
+    fc_shape *m = NULL;
+    st = fc_shape_matched(2.0, 1.3, 64, &m, &err);
+    double ms = m ? fc_shape_perimeter(m) / sqrt(4.0 * M_PI * fc_shape_area(m)) : 0.0;
+    check(st == FC_OK && m && fabs(fc_shape_area(m) - 2.0) < 1e-14 && fabs(ms - 1.3) < 1e-12,
+          "matched_shape_has_the_area_and_shape_factor_asked", "area %.15g, s %.15g",
+          m ? fc_shape_area(m) : 0.0, ms);
+    fc_shape_free(m);
+    st = fc_shape_matched(2.0, 0.99, 64, &m, &err);
+    check(st == FC_EINVAL && !m, "matched_shape_factor_below_one_is_rejected", "status %d: %s",
+          (int)st, err.msg);
+    st = fc_shape_matched(-1.0, 1.2, 64, &m, &err);
+    check(st == FC_EINVAL && !m, "matched_negative_area_is_rejected", "status %d: %s", (int)st,
+          err.msg);
+    st = fc_shape_matched(1.0, 1.0, 64, &m, &err);
+    check(st == FC_OK && m && fc_shape_is_disc(m, NULL), "matched_shape_factor_one_is_a_disc",
+          "status %d", (int)st);
+    fc_shape_free(m);
     fc_shape *one[1] = {NULL};
     st = fc_shapes_lognormal(1.0, -0.1, 0.0, 0.1, 1, 64, 1, one, &err);
     check(st == FC_EINVAL && !one[0], "lognormal_negative_sigma_is_rejected", "status %d: %s",

@@ -77,6 +77,13 @@ fc_status fc_shape_regular(size_t n, double r, fc_shape **out, fc_error *err);
  * vertices, zero area, self-intersection, non-finite value), FC_ENOMEM. */
 fc_status fc_shape_outline(size_t n, const double *xy, int hull, fc_shape **out, fc_error *err);
 
+/* A particle of the given area > 0 and shape factor s = P / sqrt(4 pi A) in [1, 1e4]: the
+ * ellipse polygon of nvert >= 8 vertices (as fc_shape_ellipse) whose own area and shape
+ * factor are these (aspect ratio by bisection, to 1e-12 relative), or the exact disc of
+ * that area where s is below the shape factor of the regular nvert-gon (1 + 4e-4 at 64
+ * vertices, 1 + 1e-4 at 128). Errors: FC_EINVAL, FC_ENOMEM. */
+fc_status fc_shape_matched(double area, double s, size_t nvert, fc_shape **out, fc_error *err);
+
 /* n particles sampled from a lognormal feed (section 2.4; fc_feed_lognormal):
  * ln A ~ N(mu_a, sigma_a^2) and ln(s - 1) ~ N(mu_s, sigma_s^2), independent. Each is an
  * ellipse polygon of nvert >= 8 vertices (as fc_shape_ellipse) whose own area is A and

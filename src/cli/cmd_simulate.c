@@ -14,6 +14,7 @@
 #include "cli.h"
 #include "draw_png.h"
 #include "feedcov/feed.h"
+#include "feedcov/io.h"
 #include "feedcov/predict.h"
 #include "feedcov/simulate.h"
 
@@ -45,6 +46,12 @@ static void usage(FILE *fp)
           "                            non-convex but must be simple. (feedcov measure does\n"
           "                            not write outlines yet; this is feedcov's own format.)\n"
           "  --hull                    use the convex hull of each --particles outline\n"
+          "  --shape-factor S          identical particles of shape factor S >= 1, as in\n"
+          "                            feedcov predict (the ellipse polygon of that shape\n"
+          "                            factor; S below that of the regular polygon: a disc)\n"
+          "  --mixture FILE.csv        types with columns k,area,perimeter as in feedcov\n"
+          "                            predict, each the ellipse polygon of its area and\n"
+          "                            shape factor\n"
           "  --lognormal MU_A,SIGMA_A,MU_S,SIGMA_S\n"
           "                            a lognormal feed as in feedcov predict: ln(area) ~\n"
           "                            N(MU_A, SIGMA_A^2), ln(s - 1) ~ N(MU_S, SIGMA_S^2);\n"
@@ -53,8 +60,9 @@ static void usage(FILE *fp)
           "                            factor; compared with the sample's own prediction\n"
           "                            and with the lognormal predictor (pred_lognormal_*)\n"
           "  --lognormal-types N       particles sampled from --lognormal (default 500)\n"
-          "\n"
-          "Options:\n"
+          "\n",
+          fp);
+    fputs("Options:\n"
           "  --omega-max W             last omega of the grid (default 1)\n"
           "  --points G                grid points omega_max g / G, g = 1..G (default 20)\n"
           "  --drops M                 particles dropped per replica (default 100000); the\n"
@@ -106,7 +114,9 @@ enum {
     OPT_PNG_OMEGA,
     OPT_PNG_SIZE,
     OPT_LOGNORMAL,
-    OPT_LOGNORMAL_TYPES
+    OPT_LOGNORMAL_TYPES,
+    OPT_SHAPE_FACTOR,
+    OPT_MIXTURE
 };
 
 typedef struct spec {
@@ -130,6 +140,9 @@ typedef struct sim_args {
     int lognormal;
     double ln[4];
     unsigned long long ln_types;
+    int has_sf;
+    double shape_factor;
+    const char *mixture;
 } sim_args;
 
 static const char *kind_name(int k)
@@ -171,6 +184,8 @@ static int parse_args(int argc, char **argv, sim_args *a)
         {"png-size", required_argument, NULL, OPT_PNG_SIZE},
         {"lognormal", required_argument, NULL, OPT_LOGNORMAL},
         {"lognormal-types", required_argument, NULL, OPT_LOGNORMAL_TYPES},
+        {"shape-factor", required_argument, NULL, OPT_SHAPE_FACTOR},
+        {"mixture", required_argument, NULL, OPT_MIXTURE},
         {"output", required_argument, NULL, 'o'},
         {"help", no_argument, NULL, 'h'},
         {NULL, 0, NULL, 0}};
@@ -295,6 +310,14 @@ static int parse_args(int argc, char **argv, sim_args *a)
                 return FC_EXIT_USAGE;
             a->lognormal = 1;
             break;
+        case OPT_SHAPE_FACTOR:
+            if (!fc_cli_parse_double(CMD, "--shape-factor", optarg, &a->shape_factor))
+                return FC_EXIT_USAGE;
+            a->has_sf = 1;
+            break;
+        case OPT_MIXTURE:
+            a->mixture = optarg;
+            break;
         case OPT_LOGNORMAL_TYPES:
             if (!fc_cli_parse_size(CMD, "--lognormal-types", optarg, 1000000, &a->ln_types))
                 return FC_EXIT_USAGE;
@@ -317,13 +340,17 @@ static int parse_args(int argc, char **argv, sim_args *a)
         fc_cli_errorf(CMD, "unexpected argument '%s' (see feedcov simulate --help)", argv[optind]);
         return FC_EXIT_USAGE;
     }
-    if (!a->nspecs && !a->particles && !a->lognormal) {
+    int sources =
+        (a->nspecs > 0) + (a->particles != NULL) + a->lognormal + a->has_sf + (a->mixture != NULL);
+    if (sources == 0) {
         fc_cli_errorf(CMD, "no particles given: use --rect, --ellipse, --disc, --polygon, "
-                           "--particles or --lognormal (see feedcov simulate --help)");
+                           "--particles, --shape-factor, --mixture or --lognormal (see feedcov "
+                           "simulate --help)");
         return FC_EXIT_USAGE;
     }
-    if ((a->nspecs > 0) + (a->particles != NULL) + a->lognormal > 1) {
-        fc_cli_errorf(CMD, "shape options, --particles and --lognormal cannot be mixed");
+    if (sources > 1) {
+        fc_cli_errorf(CMD, "shape options, --particles, --shape-factor, --mixture and "
+                           "--lognormal cannot be mixed");
         return FC_EXIT_USAGE;
     }
     if (a->hull && !a->particles) {
@@ -589,6 +616,64 @@ static int build_shapes(const sim_args *a, typeset *ts)
     return -1;
 }
 
+/* --shape-factor and --mixture: ellipse polygons matched to area and shape factor.
+ * Returns an exit code or -1. */
+static int build_matched(const sim_args *a, typeset *ts)
+{
+    double *col[3] = {NULL, NULL, NULL};
+    double one_k = 1.0, one_a = 1.0, one_p = 0.0;
+    size_t n = 1;
+    fc_error err = {{0}};
+    fc_status st;
+    if (a->mixture) {
+        fc_csv_column want[3] = {{"k", 1, 0.0, 0}, {"area", 1, 0.0, 1}, {"perimeter", 1, 0.0, 1}};
+        st = fc_csv_read(a->mixture, 3, want, NULL, col, &n, &err);
+        if (st != FC_OK)
+            return fc_cli_fail(CMD, st, &err);
+    } else {
+        one_p = a->shape_factor * sqrt(4.0 * M_PI); /* area 1: P = s sqrt(4 pi) */
+        col[0] = &one_k;
+        col[1] = &one_a;
+        col[2] = &one_p;
+    }
+    int rc = -1;
+    double ksum = 0.0;
+    for (size_t i = 0; i < n && rc < 0; i++) {
+        double s = col[2][i] / sqrt(4.0 * M_PI * col[1][i]);
+        fc_shape *sh = NULL;
+        st = fc_shape_matched(col[1][i], s, (size_t)a->ellipse_vertices, &sh, &err);
+        if (st != FC_OK) {
+            if (a->mixture)
+                fc_cli_errorf(CMD, "--mixture %s row %zu: %s", a->mixture, i + 1, err.msg);
+            else
+                fc_cli_errorf(CMD, "--shape-factor %g: %s", a->shape_factor, err.msg);
+            rc = fc_cli_exit_code(st);
+            break;
+        }
+        char desc[96];
+        snprintf(desc, sizeof desc, "%s matched to area and shape factor",
+                 fc_shape_is_disc(sh, NULL) ? "disc" : "ellipse polygon");
+        if (!typeset_push(ts, sh, col[0][i], desc)) {
+            fc_shape_free(sh);
+            fc_cli_errorf(CMD, "out of memory");
+            rc = FC_EXIT_INTERNAL;
+        }
+        ksum += col[0][i];
+    }
+    if (rc < 0 && !(fabs(ksum - 1.0) <= 1e-6)) {
+        fc_cli_errorf(CMD, "--mixture %s: number fractions k sum to %.10g, not 1", a->mixture,
+                      ksum);
+        rc = FC_EXIT_INVALID;
+    }
+    if (rc < 0)
+        for (size_t i = 0; i < ts->n; i++)
+            ts->k[i] /= ksum;
+    if (a->mixture)
+        for (int c = 0; c < 3; c++)
+            free(col[c]);
+    return rc;
+}
+
 /* Samples the --lognormal feed. Returns an exit code or -1. */
 static int build_lognormal(const sim_args *a, typeset *ts)
 {
@@ -652,8 +737,14 @@ int fc_cmd_simulate(int argc, char **argv)
         return rc;
     }
     typeset ts = {0};
-    rc = a.particles ? read_outlines(&a, &ts)
-                     : (a.lognormal ? build_lognormal(&a, &ts) : build_shapes(&a, &ts));
+    if (a.particles)
+        rc = read_outlines(&a, &ts);
+    else if (a.lognormal)
+        rc = build_lognormal(&a, &ts);
+    else if (a.has_sf || a.mixture)
+        rc = build_matched(&a, &ts);
+    else
+        rc = build_shapes(&a, &ts);
     free(a.specs);
     a.specs = NULL;
     if (rc >= 0) {

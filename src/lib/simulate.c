@@ -121,6 +121,38 @@ static double ellipse_polygon_s(double q, size_t nvert)
     return p / sqrt(4.0 * M_PI * area);
 }
 
+fc_status fc_shape_matched(double area, double s, size_t nvert, fc_shape **out, fc_error *err)
+{
+    if (!out)
+        return fc_error_set(err, FC_EINVAL, "fc_shape_matched: out is NULL");
+    *out = NULL;
+    if (!isfinite(area) || !(area > 0.0))
+        return fc_error_set(err, FC_EINVAL, "area %g is invalid: it must be finite and > 0", area);
+    if (!isfinite(s) || s < 1.0 - 1e-9 || s > 1e4)
+        return fc_error_set(err, FC_EINVAL,
+                            "shape factor %g is invalid: it must be in [1, 1e4] (1 is a disc)", s);
+    if (nvert < 8 || nvert > 100000)
+        return fc_error_set(err, FC_EINVAL,
+                            "ellipse polygon of %zu vertices is invalid: give 8 to 100000", nvert);
+    if (s <= ellipse_polygon_s(1.0, nvert))
+        return fc_shape_disc(2.0 * sqrt(area / M_PI), out, err);
+    double lo = 1.0, hi = 2.0; /* aspect q: s grows with q */
+    while (ellipse_polygon_s(hi, nvert) < s && hi < 1e12)
+        hi *= 2.0;
+    for (int it = 0; it < 200 && hi - lo > 1e-13 * hi; it++) {
+        double mid = 0.5 * (lo + hi);
+        if (ellipse_polygon_s(mid, nvert) < s)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    double q = 0.5 * (lo + hi);
+    /* scale to area: polygon area = nvert/2 a b sin(2 pi / nvert), a b = rho^2 */
+    double rho2 = area / (0.5 * (double)nvert * sin(2.0 * M_PI / (double)nvert));
+    double a = sqrt(rho2 * q), b = sqrt(rho2 / q);
+    return fc_shape_ellipse(2.0 * a, 2.0 * b, nvert, out, err);
+}
+
 fc_status fc_shapes_lognormal(double mu_a, double sigma_a, double mu_s, double sigma_s, size_t n,
                               size_t nvert, uint64_t seed, fc_shape **out, fc_error *err)
 {
@@ -139,41 +171,21 @@ fc_status fc_shapes_lognormal(double mu_a, double sigma_a, double mu_s, double s
                             "ellipse polygon of %zu vertices is invalid: give 8 to 100000", nvert);
     rng g;
     rng_seed(&g, seed, UINT64_C(0x6C6F676E6F726D61)); /* a stream apart from the replicas' */
-    double s_round = ellipse_polygon_s(1.0, nvert);
     for (size_t i = 0; i < n; i++) {
         double area = exp(mu_a + sigma_a * rng_normal(&g));
         double s = 1.0 + exp(mu_s + sigma_s * rng_normal(&g));
-        fc_status st;
-        if (!isfinite(area) || !(area > 0.0) || !isfinite(s)) {
-            st = fc_error_set(err, FC_EINVAL,
-                              "lognormal feed: sampled area %g or shape factor %g is out of "
-                              "range",
-                              area, s);
-        } else if (s <= s_round) {
-            st = fc_shape_disc(2.0 * sqrt(area / M_PI), &out[i], err);
-        } else {
-            double lo = 1.0, hi = 2.0; /* aspect q: s grows with q */
-            while (ellipse_polygon_s(hi, nvert) < s && hi < 1e12)
-                hi *= 2.0;
-            for (int it = 0; it < 200 && hi - lo > 1e-13 * hi; it++) {
-                double mid = 0.5 * (lo + hi);
-                if (ellipse_polygon_s(mid, nvert) < s)
-                    lo = mid;
-                else
-                    hi = mid;
-            }
-            double q = 0.5 * (lo + hi);
-            /* scale to area: polygon area = nvert/2 a b sin(2 pi / nvert), a b = rho^2 */
-            double rho2 = area / (0.5 * (double)nvert * sin(2.0 * M_PI / (double)nvert));
-            double a = sqrt(rho2 * q), b = sqrt(rho2 / q);
-            st = fc_shape_ellipse(2.0 * a, 2.0 * b, nvert, &out[i], err);
-        }
+        fc_status st = fc_shape_matched(area, s, nvert, &out[i], err);
         if (st != FC_OK) {
             for (size_t j = 0; j < i; j++) {
                 fc_shape_free(out[j]);
                 out[j] = NULL;
             }
-            return st;
+            if (!err)
+                return st;
+            char why[FC_ERROR_MAX];
+            memcpy(why, err->msg, sizeof why);
+            why[sizeof why - 1] = '\0';
+            return fc_error_set(err, st, "lognormal feed, sample %zu: %s", i, why);
         }
     }
     return FC_OK;

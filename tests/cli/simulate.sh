@@ -101,5 +101,25 @@ fi
 expect 3 lognormal_negative_sigma_is_invalid --lognormal 3.9,-0.6,-2.1,0.62 "${small[@]}"
 expect 2 lognormal_with_shapes_is_a_usage_error --lognormal 3.9,0.6,-2.1,0.62 --rect 1x2 "${small[@]}"
 
+# Feeds named as feedcov predict names them.
+if "$F" simulate --shape-factor 1.197 --drops 5000 --replicas 4 --points 4 --ellipse-vertices 32 \
+  --json >"$W/sf.json" 2>"$W/err" && grep -q '"shape_factor":[[:space:]]*1.19' "$W/sf.json"; then
+  pass shape_factor_feed_runs
+else
+  fail "shape_factor_feed_runs: $(cat "$W/err")"
+fi
+printf 'k,area,perimeter\n0.8,3200,240\n0.2,7200,360\n' >"$W/mix.csv"
+if "$F" simulate --mixture "$W/mix.csv" --drops 5000 --replicas 4 --points 4 --ellipse-vertices 32 \
+  >"$W/mix.txt" 2>"$W/err"; then
+  pass mixture_csv_feed_runs
+else
+  fail "mixture_csv_feed_runs: $(cat "$W/err")"
+fi
+expect 3 shape_factor_below_one_is_invalid --shape-factor 0.9 "${small[@]}"
+printf 'k,area,perimeter\n0.8,3200,240\n0.3,7200,360\n' >"$W/bad.csv"
+expect 3 mixture_fractions_not_summing_to_one_are_invalid --mixture "$W/bad.csv" "${small[@]}"
+printf 'k,area,perimeter\n1,3200,100\n' >"$W/bad2.csv"
+expect 3 mixture_perimeter_below_circle_is_invalid --mixture "$W/bad2.csv" "${small[@]}"
+
 echo "$([[ $fails -eq 0 ]] && echo PASS || echo FAIL): $fails failure(s)"
 exit $((fails > 0))
