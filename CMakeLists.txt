@@ -49,6 +49,7 @@ endif()
 # ---- the numerical library (C11, no OpenCV, no I/O in the numerical core) ----
 add_library(feedcov
   src/lib/status.c
+  src/lib/alloc.c
   src/lib/feed.c
   src/lib/laplace.c
   src/lib/predict.c

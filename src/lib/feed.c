@@ -1,5 +1,4 @@
 /* feedcov: feeds (identical, mixture, lognormal, empirical). GPL-3.0-or-later. */
-#define _DEFAULT_SOURCE /* posix_memalign, madvise */
 #include "feedcov/feed.h"
 
 #include <float.h>
@@ -7,13 +6,10 @@
 #include <stdint.h>
 #include <stdlib.h>
 
-#if defined(__linux__)
-#include <sys/mman.h>
-#endif
-
 #include <gsl/gsl_cdf.h>
 #include <gsl/gsl_math.h>
 
+#include "alloc.h"
 #include "feed_impl.h"
 #include "sum.h"
 
@@ -27,25 +23,6 @@ void fc_feed_options_default(fc_feed_options *opt)
     opt->compress_order = 16;
 }
 
-/* Node arrays of millions of particles: on Linux, ask for transparent huge pages, which
- * cuts the page faults of first touch (the largest cost of building a 10^6-particle feed
- * on a virtual machine) by a factor of 512. Freed with free(). */
-static double *alloc_nodes(size_t n)
-{
-    size_t bytes = n * sizeof(double);
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-    const size_t huge = (size_t)2 << 20;
-    if (bytes >= 2 * huge) {
-        void *p = NULL;
-        if (posix_memalign(&p, huge, bytes) != 0)
-            return NULL;
-        madvise(p, bytes, MADV_HUGEPAGE); /* advice only: failure is harmless */
-        return p;
-    }
-#endif
-    return malloc(bytes);
-}
-
 /* uniform: all number weights equal (no v array). */
 static fc_feed *feed_alloc(fc_feed_kind kind, size_t n, int uniform)
 {
@@ -54,9 +31,9 @@ static fc_feed *feed_alloc(fc_feed_kind kind, size_t n, int uniform)
         return NULL;
     f->kind = kind;
     f->n = n;
-    f->c = alloc_nodes(n);
-    f->w = alloc_nodes(n);
-    f->v = uniform ? NULL : alloc_nodes(n);
+    f->c = fc_alloc_doubles(n);
+    f->w = fc_alloc_doubles(n);
+    f->v = uniform ? NULL : fc_alloc_doubles(n);
     f->v_uniform = 1.0 / (double)n;
     if (!f->c || !f->w || (!uniform && !f->v)) {
         fc_feed_free(f);

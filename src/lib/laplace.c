@@ -10,6 +10,8 @@
  * IEEE-754 representation of c (exponent and `bits` mantissa bits), no logarithm. */
 #include "laplace.h"
 
+#include "alloc.h"
+
 #include <float.h>
 #include <math.h>
 #include <stdint.h>
@@ -164,8 +166,8 @@ fc_laplace *fc_laplace_build(size_t n, const double *c, const double *w, int bit
     /* Counting sort of the nodes by bin (dense bin -> compact index via the weights). */
     size_t *map = malloc(span * sizeof *map), *fill = malloc((nb + 1) * sizeof *fill);
     lt->start = calloc(nb + 1, sizeof *lt->start);
-    lt->nc = malloc(n * sizeof(double));
-    lt->nw = malloc(n * sizeof(double));
+    lt->nc = fc_alloc_doubles(n);
+    lt->nw = fc_alloc_doubles(n);
     if (!map || !fill || !lt->start || !lt->nc || !lt->nw) {
         free(map);
         free(fill);
