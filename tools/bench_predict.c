@@ -18,7 +18,7 @@
 static double now(void)
 {
     struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t); /* CPU time: stable on a shared machine */
     return t.tv_sec + 1e-9 * t.tv_nsec;
 }
 
@@ -76,7 +76,7 @@ static void bench_lognormal(void)
                            "extreme (0, 4, -2.1, 4)"};
     const double eps[] = {1e-4, 1e-6, 1e-8, 1e-10, 1e-12, 1e-14};
     printf("### Lognormal feeds: quadrature tolerance against run time\n\n");
-    printf("Full prediction (feed build + omega_opt + every output at it), median of repeats.\n"
+    printf("Full prediction (feed build + omega_opt + every output at it), CPU time, median of repeats.\n"
            "Error: largest relative error of omega_opt, rho_free_max, rho_stick_max,\n"
            "rho_stick_at_opt, n_free_at_opt, n_stick_at_opt against quad_eps = 1e-16.\n\n");
     printf("| feed | quad_eps | nodes | time (us) | max rel. error |\n|---|---|---|---|---|\n");
@@ -115,7 +115,7 @@ static void bench_empirical(size_t n)
         P[i] = (1 + exp(-2.1 + 0.62 * z2)) * sqrt(4 * M_PI * A[i]);
     }
     printf("### Empirical sample of %zu particles: compression against exact sums\n\n", n);
-    printf("Full prediction (feed build + omega_opt + every output at it), best of 5.\n"
+    printf("Full prediction (feed build + omega_opt + every output at it), CPU time, best of 5.\n"
            "Error: largest relative error of the outputs against exact sums over every\n"
            "particle at every step (no compression).\n\n");
     printf("| method | time (ms) | max rel. error |\n|---|---|---|\n");
