@@ -206,6 +206,17 @@ static void finish_polygon(fc_shape *s)
             s->convex = 0;
         s->rmax = fmax(s->rmax, hypot(a[0], a[1]));
     }
+    double x0 = DBL_MAX, x1 = -DBL_MAX, y0 = DBL_MAX, y1 = -DBL_MAX;
+    for (size_t i = 0; i < n; i++) {
+        x0 = fmin(x0, s->v[2 * i]);
+        x1 = fmax(x1, s->v[2 * i]);
+        y0 = fmin(y0, s->v[2 * i + 1]);
+        y1 = fmax(y1, s->v[2 * i + 1]);
+    }
+    s->hx = 0.5 * (x1 - x0);
+    s->hy = 0.5 * (y1 - y0);
+    s->bcx = 0.5 * (x0 + x1);
+    s->bcy = 0.5 * (y0 + y1);
     s->area = poly_area_centroid(n, s->v, NULL, NULL);
     s->perimeter = poly_perimeter(n, s->v);
     if (s->convex) {
@@ -249,6 +260,7 @@ fc_status fc_shape_rect(double w, double h, fc_shape **out, fc_error *err)
     s->box = 1;
     s->hx = x;
     s->hy = y;
+    s->bcx = s->bcy = 0.0;
     *out = s;
     return FC_OK;
 }
@@ -559,19 +571,24 @@ int fc_geo_overlap_local(const fc_shape *a, const fc_shape *b, double tx, double
         return 1;
     if (a->disc && b->disc)
         return 0; /* rin = rmax for discs, so the two tests above decided */
-    if (a->box && b->box) {
-        /* Two rectangles: the separating axis theorem needs only their 4 side directions;
-         * on axis L they are apart when |t.L| >= the sum of their projected half widths. */
+    if (!a->disc && !b->disc) {
+        /* The bounding boxes in the body frames (exact for rectangles, a cheap filter for
+         * other polygons): by the separating axis theorem for the two boxes, on axis L they
+         * are apart when |T.L| >= the sum of their projected half widths, with T from a's
+         * box centre to b's. */
         double ac = fabs(c), as = fabs(s);
-        if (fabs(tx) >= a->hx + b->hx * ac + b->hy * as)
+        double Tx = tx + c * b->bcx - s * b->bcy - a->bcx;
+        double Ty = ty + s * b->bcx + c * b->bcy - a->bcy;
+        if (fabs(Tx) >= a->hx + b->hx * ac + b->hy * as)
             return 0;
-        if (fabs(ty) >= a->hy + b->hx * as + b->hy * ac)
+        if (fabs(Ty) >= a->hy + b->hx * as + b->hy * ac)
             return 0;
-        if (fabs(tx * c + ty * s) >= b->hx + a->hx * ac + a->hy * as)
+        if (fabs(Tx * c + Ty * s) >= b->hx + a->hx * ac + a->hy * as)
             return 0;
-        if (fabs(-tx * s + ty * c) >= b->hy + a->hx * as + a->hy * ac)
+        if (fabs(-Tx * s + Ty * c) >= b->hy + a->hx * as + a->hy * ac)
             return 0;
-        return 1;
+        if (a->box && b->box)
+            return 1;
     }
     if (b->disc)
         return disc_poly(a, tx, ty, b->rmax);

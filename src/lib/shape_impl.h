@@ -8,14 +8,15 @@
 #include "feedcov/simulate.h"
 
 struct fc_shape {
-    int disc;   /* 1: a disc of radius rmax */
-    int convex; /* 1: convex (discs included) */
-    int box;    /* 1: a rectangle of half sides hx, hy centred on the origin */
-    double hx, hy;
-    size_t n;    /* polygon vertices (0 for a disc) */
-    double *v;   /* n vertices, counter-clockwise, centroid at the origin: x = v[2i] */
-    double *nrm; /* n outward unit normals of edge i = (v_i, v_i+1) */
-    double *off; /* n offsets nrm_i . v_i (distance of edge i's line from the origin) */
+    int disc;        /* 1: a disc of radius rmax */
+    int convex;      /* 1: convex (discs included) */
+    int box;         /* 1: a rectangle of half sides hx, hy centred on the origin */
+    double hx, hy;   /* half sides of the bounding box in the body frame (polygons) */
+    double bcx, bcy; /* centre of that box */
+    size_t n;        /* polygon vertices (0 for a disc) */
+    double *v;       /* n vertices, counter-clockwise, centroid at the origin: x = v[2i] */
+    double *nrm;     /* n outward unit normals of edge i = (v_i, v_i+1) */
+    double *off;     /* n offsets nrm_i . v_i (distance of edge i's line from the origin) */
     double area;
     double perimeter;
     double hull_perimeter;
