@@ -68,6 +68,9 @@ target_include_directories(feedcov PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_include_directories(feedcov PRIVATE src/lib)
 target_compile_options(feedcov PRIVATE ${FC_C_WARNINGS})
+# The simulator's numbers must not depend on the compiler's choice to fuse a * b + c.
+set_source_files_properties(src/lib/geometry.c src/lib/simulate.c PROPERTIES
+  COMPILE_OPTIONS -ffp-contract=off)
 target_link_libraries(feedcov PRIVATE PkgConfig::GSL PkgConfig::CJSON m)
 target_link_libraries(feedcov PUBLIC Threads::Threads)
 configure_file(include/feedcov/version.h.in ${PROJECT_BINARY_DIR}/include/feedcov/version.h @ONLY)

@@ -121,5 +121,16 @@ expect 3 mixture_fractions_not_summing_to_one_are_invalid --mixture "$W/bad.csv"
 printf 'k,area,perimeter\n1,3200,100\n' >"$W/bad2.csv"
 expect 3 mixture_perimeter_below_circle_is_invalid --mixture "$W/bad2.csv" "${small[@]}"
 
+# Golden output: the same seed gives the same simulated numbers on any machine (the
+# predictor's columns are left out, so that its own numerics may change).
+golden="$(dirname "$0")/simulate_golden.txt"
+"$F" simulate --rect 1x2:0.7 --disc 1.5:0.3 --drops 3000 --replicas 3 --points 3 --seed 42 --json |
+  grep -E '"(count|rho_free|rho_free_se|rho_stick|rho_stick_se|pair_tests|plane_width)":' >"$W/golden.txt"
+if cmp -s "$W/golden.txt" "$golden"; then
+  pass simulated_numbers_match_golden_output
+else
+  fail "simulated_numbers_match_golden_output: $(diff "$golden" "$W/golden.txt" | head -4 | tr '\n' ' ')"
+fi
+
 echo "$([[ $fails -eq 0 ]] && echo PASS || echo FAIL): $fails failure(s)"
 exit $((fails > 0))
