@@ -263,6 +263,14 @@ static void sample_fit_recovers_parameters_and_flags_correlation(void)
                   3 * (r.rho_free_max_ci[1] - r.rho_free_max_ci[0]),
               "model rho_free_max %g vs empirical %g (ci %g..%g)", model->rho_free_max,
               r.empirical.rho_free_max, r.rho_free_max_ci[0], r.rho_free_max_ci[1]);
+        if (corr) {
+            /* the independent model misses the correlation; the copula does not */
+            double d_ind = fabs(r.lognormal.rho_free_max - r.empirical.rho_free_max);
+            double d_cor = fabs(r.correlated_lognormal.rho_free_max - r.empirical.rho_free_max);
+            CHECK(d_cor < 0.5 * d_ind && r.lognormal.rho_free_max > r.rho_free_max_ci[1],
+                  "r = 0.6: correlated feed off by %g, independent by %g (ci to %g)", d_cor, d_ind,
+                  r.rho_free_max_ci[1]);
+        }
         CHECK(r.rho_free_max_ci[0] <= r.empirical.rho_free_max &&
                   r.empirical.rho_free_max <= r.rho_free_max_ci[1] &&
                   r.omega_opt_ci[0] < r.omega_opt_ci[1],
