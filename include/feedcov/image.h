@@ -90,9 +90,13 @@ typedef struct fc_image_view {
  *     contributes (I - B) . u / D, its colour I projected on the direction u from the
  *     local background B to the particle's own interior colour, D that colour's
  *     distance from B (1 inside, 0 on background, the covered fraction on the edge);
- *   hull_perimeter_px, hull_area_px: of the convex hull of the sub-pixel outline (the
- *     0.5 level of that coverage, interpolated between pixel centres); raised to
- *     sqrt(4 pi area) when noise would make it smaller, so shape_factor >= 1 always;
+ *   hull_perimeter_px, hull_area_px: of the convex hull of sub-pixel boundary points:
+ *     one per edge pixel (0.1 < coverage < 0.9), at the distance from its centre that
+ *     gives its coverage for a straight box-filtered edge along the coverage gradient;
+ *     where the edge is blurred (more than 1.6 edge pixels per pixel of outline), the
+ *     0.5 level of the coverage interpolated between pixel centres instead; then
+ *     straight edges are refitted and corners between them restored; the perimeter is
+ *     raised to sqrt(4 pi area) when noise would make it smaller, so shape_factor >= 1;
  *   feret_max/min_px: largest and smallest caliper width of that hull;
  *   aspect_ratio: major over minor axis of the coverage-moment ellipse (as ImageJ's AR);
  *   weight: Miles-Lantuejoul weight W H / ((W - w) (H - h)), w and h the sizes of the
@@ -138,7 +142,8 @@ typedef struct fc_image_report {
     size_t split_blobs;     /* blobs that were split */
     size_t split_parts;     /* parts they gave */
     size_t perimeter_raised;
-    size_t particles; /* rows in the result */
+    size_t blurred_edges; /* particles whose outline came from the 0.5 level (blurred) */
+    size_t particles;     /* rows in the result */
     double foreground_fraction;
     fc_image_verdict verdict;
     char verdict_reason[160];

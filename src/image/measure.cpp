@@ -552,7 +552,7 @@ struct measure_ctx {
 
 /* Measures one part: coverage area, centroid, moments, sub-pixel hull. */
 void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
-                  std::vector<cv::Point2f> &hull, bool &raised)
+                  std::vector<cv::Point2f> &hull, bool &raised, bool &blurred)
 {
     const cv::Mat &img = *c.img;
     const int W = img.cols, H = img.rows, ch = img.channels();
@@ -566,6 +566,7 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
     p.mask.copyTo(own(cv::Rect(p.box.x - roi.x, p.box.y - roi.y, p.box.width, p.box.height)));
 
     std::memset(&out, 0, sizeof out);
+    blurred = false;
     out.bbox_x = p.box.x;
     out.bbox_y = p.box.y;
     out.bbox_w = p.box.width;
@@ -609,7 +610,9 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
          * (1.5 px, or all of it, for small particles) */
         cv::Mat dIn, interior;
         cv::distanceTransform(own, dIn, cv::DIST_L2, cv::DIST_MASK_PRECISE);
-        interior = dIn >= 2.5f;
+        double maxIn = 0;
+        cv::minMaxLoc(dIn, nullptr, &maxIn);
+        interior = dIn >= (float)std::max(2.5, std::min(0.5 * maxIn, 4.0));
         if (cv::countNonZero(interior) < 5)
             interior = dIn >= 1.5f;
         if (cv::countNonZero(interior) == 0)
@@ -684,6 +687,8 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
                 wr[x] = ww;
             }
         }
+        std::vector<cv::Point2f> half; /* 0.5 crossings */
+        double nedge = 0;
         /* coverage gradient (Sobel: 8 x the derivative) */
         cv::Mat gX, gY;
         cv::Sobel(cov, gX, CV_32F, 1, 0, 3, 1.0 / 8, 0, cv::BORDER_REPLICATE);
@@ -707,6 +712,18 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
                  * known function of the signed distance of its centre from the edge,
                  * inverted here (exact for the box-filtered half-plane) */
                 double cv_ = cr[x];
+                if (x + 1 < w && wr[x + 1] > 0) {
+                    double a = cv_, bb = cr[x + 1];
+                    if ((a - 0.5) * (bb - 0.5) < 0)
+                        half.push_back(cv::Point2f((float)(px + (0.5 - a) / (bb - a)), (float)py));
+                }
+                if (y + 1 < h && wgt.at<float>(y + 1, x) > 0) {
+                    double a = cv_, bb = cov.at<float>(y + 1, x);
+                    if ((a - 0.5) * (bb - 0.5) < 0)
+                        half.push_back(cv::Point2f((float)px, (float)(py + (0.5 - a) / (bb - a))));
+                }
+                if (cv_ > 0.1 && cv_ < 0.9)
+                    nedge += wr[x];
                 if (cv_ > 0.1 && cv_ < 0.9) {
                     double gx = gX.at<float>(y, x), gy = gY.at<float>(y, x);
                     double gn = std::hypot(gx, gy);
@@ -724,6 +741,19 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
                             cv::Point2f((float)(px + depth * nx), (float)(py + depth * ny)));
                     }
                 }
+            }
+        }
+        /* A box-filtered (sharp) edge has about one pixel with 0.1 < c < 0.9 per pixel of
+         * outline; a blurred one more. There the box model does not hold, and the 0.5
+         * level (interpolated between pixel centres) is used instead: a symmetric blur
+         * leaves it on a straight edge. */
+        if (half.size() >= 3) {
+            std::vector<cv::Point2f> hh;
+            cv::convexHull(half, hh, false, true);
+            double p0 = hull_perimeter(hh);
+            if (p0 > 0 && nedge / p0 > 1.6) {
+                pts.swap(half);
+                blurred = true;
             }
         }
         if (pts.size() < 3) {
@@ -884,7 +914,7 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
     rep.threshold_otsu = t_otsu;
     rep.noise_floor = noise_floor(t_otsu);
     rep.threshold_manual = o.threshold >= 0;
-    double t = o.threshold >= 0 ? o.threshold : std::max(t_otsu, rep.noise_floor);
+    double t = o.threshold >= 0 ? o.threshold : std::max(0.5 * t_otsu, rep.noise_floor);
     rep.threshold = t;
 
     /* 3. mask */
@@ -995,14 +1025,16 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
     measure_ctx ctx{&img, &mask, &bg, scale, t, r, o.subpixel, &blob_cuts};
     res.particles.resize(parts.size());
     std::vector<std::vector<cv::Point2f>> hulls(parts.size());
-    std::vector<char> raised(parts.size(), 0);
+    std::vector<char> raised(parts.size(), 0), blurred(parts.size(), 0);
     std::atomic<int> failed{0};
     cv::parallel_for_(cv::Range(0, (int)parts.size()), [&](const cv::Range &rg) {
         for (int i = rg.start; i < rg.end; i++) {
             try {
-                bool rz = false;
-                measure_part(ctx, parts[(size_t)i], res.particles[(size_t)i], hulls[(size_t)i], rz);
+                bool rz = false, bl = false;
+                measure_part(ctx, parts[(size_t)i], res.particles[(size_t)i], hulls[(size_t)i], rz,
+                             bl);
                 raised[(size_t)i] = rz;
+                blurred[(size_t)i] = bl;
             } catch (...) {
                 failed++;
             }
@@ -1012,6 +1044,8 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
         throw failure{FC_EINTERNAL, "measurement of a particle failed (please report)"};
     for (char z : raised)
         rep.perimeter_raised += z;
+    for (char z : blurred)
+        rep.blurred_edges += z;
     rep.particles = res.particles.size();
     if (keep_image)
         res.hulls.swap(hulls);

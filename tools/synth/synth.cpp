@@ -386,9 +386,11 @@ int main(int argc, char **argv)
     };
     std::vector<disc> discs;
     int tries = 0;
+    size_t npaired = 0;
     while ((int)ps.size() < o.count && tries < 200 * o.count) {
         tries++;
-        bool pair = U(rng) < o.touching / (2 - o.touching);
+        /* keep the fraction of particles in touching pairs at the requested one */
+        bool pair = o.touching > 0 && npaired < o.touching * (double)(ps.size() + 2);
         particle a;
         a.kind = U(rng) < o.ellipse_fraction;
         a.p = make_shape(rng, a.kind, draw_area());
@@ -447,12 +449,15 @@ int main(int argc, char **argv)
         int base = (int)ps.size();
         for (size_t k = 0; k < group.size(); k++) {
             translate(group[k].p, px, py);
-            if (group.size() == 2)
+            if (group.size() == 2) {
                 group[k].partner = base + 1 - (int)k;
+                npaired++;
+            }
             ps.push_back(group[k]);
         }
     }
-    for (int i = 0; i < o.border_cut; i++) {
+    /* particles cut by the border: centred on an edge, clear of every other particle */
+    for (int i = 0, tries2 = 0; i < o.border_cut && tries2 < 1000 * (o.border_cut + 1); tries2++) {
         particle a;
         a.kind = U(rng) < o.ellipse_fraction;
         a.p = make_shape(rng, a.kind, draw_area());
@@ -462,8 +467,21 @@ int main(int argc, char **argv)
         double t = U(rng);
         double x = side == 0 ? 0 : side == 1 ? o.width : t * o.width;
         double y = side == 2 ? 0 : side == 3 ? o.height : t * o.height;
+        double r = 0;
+        for (const pt &q : a.p)
+            r = std::max(r, std::hypot(q.x, q.y));
+        bool ok = true;
+        for (const disc &d : discs)
+            if (std::hypot(d.x - x, d.y - y) < d.r + r + o.gap) {
+                ok = false;
+                break;
+            }
+        if (!ok)
+            continue;
+        discs.push_back({x, y, r});
         translate(a.p, x, y);
         ps.push_back(a);
+        i++;
     }
     cv::Mat img(o.height, o.width, CV_32FC3, cv::Scalar(0, 0, 0));
     for (const particle &q : ps)
