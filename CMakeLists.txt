@@ -82,6 +82,8 @@ add_executable(feedcov_cli
   src/cli/cmd_predict.c
   src/cli/cmd_simulate.c
   src/cli/draw_png.c
+  src/cli/cmd_fit.c
+  src/cli/plot.c
 )
 set_target_properties(feedcov_cli PROPERTIES OUTPUT_NAME feedcov)
 target_compile_options(feedcov_cli PRIVATE ${FC_C_WARNINGS})
@@ -91,6 +93,13 @@ pkg_check_modules(PNG IMPORTED_TARGET libpng)
 if(PNG_FOUND)
   target_compile_definitions(feedcov_cli PRIVATE FC_HAVE_PNG=1)
   target_link_libraries(feedcov_cli PRIVATE PkgConfig::PNG)
+endif()
+
+# feedcov fit --plots: PLplot (PNG through its cairo driver, SVG), for the CLI's plots only.
+pkg_check_modules(PLPLOT IMPORTED_TARGET plplot)
+if(PLPLOT_FOUND)
+  target_compile_definitions(feedcov_cli PRIVATE FC_HAVE_PLPLOT=1)
+  target_link_libraries(feedcov_cli PRIVATE PkgConfig::PLPLOT)
 endif()
 
 # The image front end, if present, is added by src/image/CMakeLists.txt.

@@ -41,3 +41,5 @@ endif()
 fc_add_test(test_fit)
 add_test(NAME test_fit_bootstrap COMMAND test_fit --slow)
 set_tests_properties(test_fit_bootstrap PROPERTIES LABELS slow)
+add_test(NAME cli_fit COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/fit.sh $<TARGET_FILE:feedcov_cli>
+         ${CMAKE_CURRENT_BINARY_DIR}/cli_fit)

@@ -66,6 +66,7 @@ void fc_cli_out_abort(fc_cli_out *o);
 
 int fc_cmd_predict(int argc, char **argv);
 int fc_cmd_simulate(int argc, char **argv);
+int fc_cmd_fit(int argc, char **argv);
 #ifdef FC_HAVE_IMAGE
 int fc_cmd_measure(int argc, char **argv);
 #endif

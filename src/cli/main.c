@@ -15,6 +15,7 @@ typedef struct command {
 
 static const command COMMANDS[] = {
     {"predict", fc_cmd_predict, "free and sticking coverage of a feed (from a model or sample)"},
+    {"fit", fc_cmd_fit, "lognormal fits of a particle sample, their uncertainty, bootstrap"},
     {"simulate", fc_cmd_simulate, "Monte Carlo random deposition, checked against the predictor"},
 #ifdef FC_HAVE_IMAGE
     {"measure", fc_cmd_measure, "particles' area and hull perimeter from photos (CSV)"},
