@@ -75,9 +75,10 @@ typedef struct fc_lognormal_fit {
 /* Fits a lognormal to n >= 3 values x[i] > 0 with optional weights w[i] >= 0 (NULL for
  * equal weights; n_eff must be >= 3). The p-values come from opt->gof_resamples
  * parametric-bootstrap samples of n values drawn from the fitted lognormal, with the same
- * weights, each refitted: p = (1 + #{T_b >= T}) / (1 + B). (For equal weights the
- * statistics of a location-scale family with estimated parameters do not depend on the
- * parameters, so these p-values are exact up to the Monte Carlo error.) stream selects
+ * weights, each refitted: p = (1 + #{T_b >= T}) / (1 + B). (The weighted mean and
+ * deviation are location-scale equivariant, so for given weights the statistics with
+ * estimated parameters do not depend on the true mu and sigma: these p-values are exact
+ * up to the Monte Carlo error, the weights taken as fixed.) stream selects
  * the random stream (any integer; the same stream and seed give the same p-values).
  * opt may be NULL. Errors: FC_EINVAL (bad value, too few values, no spread), FC_ENOMEM. */
 fc_status fc_fit_lognormal(size_t n, const double *x, const double *w, const fc_fit_options *opt,
