@@ -965,6 +965,17 @@ int fc_cmd_simulate(int argc, char **argv)
                     pf[g].rho_free, res->rho_stick[g], res->rho_stick_se[g], pi[g].rho_stick,
                     pf[g].rho_stick, fmax(fabs(z1), fabs(z2)));
         }
+        for (size_t t = 0; per_type && n > 1 && n <= 8 && t < n; t++) {
+            fprintf(fp, "\n  type %zu (%s): eqs. 20 and 27\n  %8s %10s %9s %10s %10s %9s %10s\n",
+                    t + 1, ts.desc[t], "omega", "rho_free", "se", "pred", "rho_stick", "se",
+                    "pred");
+            for (size_t g = 0; g < G; g++) {
+                size_t i = t * G + g;
+                fprintf(fp, "  %8.4f %10.6f %9.6f %10.6f %10.6f %9.6f %10.6f\n", res->omega[g],
+                        res->type_rho_free[i], res->type_rho_free_se[i], tf[i],
+                        res->type_rho_stick[i], res->type_rho_stick_se[i], tsk[i]);
+            }
+        }
         if (lnfeed) {
             fprintf(fp,
                     "\n  lognormal model (the distribution the %zu particles were sampled "
