@@ -52,6 +52,10 @@ static void usage(FILE *fp)
           "  --mixture FILE.csv        types with columns k,area,perimeter as in feedcov\n"
           "                            predict, each the ellipse polygon of its area and\n"
           "                            shape factor\n"
+          "  --sample FILE.csv         a measured sample as feedcov predict --particles takes it\n"
+          "                            (columns area,hull_perimeter, optional weight): each\n"
+          "                            particle the ellipse polygon of its area and shape\n"
+          "                            factor (their outlines are not in the table)\n"
           "  --lognormal MU_A,SIGMA_A,MU_S,SIGMA_S\n"
           "                            a lognormal feed as in feedcov predict: ln(area) ~\n"
           "                            N(MU_A, SIGMA_A^2), ln(s - 1) ~ N(MU_S, SIGMA_S^2);\n"
@@ -116,7 +120,8 @@ enum {
     OPT_LOGNORMAL,
     OPT_LOGNORMAL_TYPES,
     OPT_SHAPE_FACTOR,
-    OPT_MIXTURE
+    OPT_MIXTURE,
+    OPT_SAMPLE
 };
 
 typedef struct spec {
@@ -143,6 +148,7 @@ typedef struct sim_args {
     int has_sf;
     double shape_factor;
     const char *mixture;
+    const char *sample;
 } sim_args;
 
 static const char *kind_name(int k)
@@ -186,6 +192,7 @@ static int parse_args(int argc, char **argv, sim_args *a)
         {"lognormal-types", required_argument, NULL, OPT_LOGNORMAL_TYPES},
         {"shape-factor", required_argument, NULL, OPT_SHAPE_FACTOR},
         {"mixture", required_argument, NULL, OPT_MIXTURE},
+        {"sample", required_argument, NULL, OPT_SAMPLE},
         {"output", required_argument, NULL, 'o'},
         {"help", no_argument, NULL, 'h'},
         {NULL, 0, NULL, 0}};
@@ -318,6 +325,9 @@ static int parse_args(int argc, char **argv, sim_args *a)
         case OPT_MIXTURE:
             a->mixture = optarg;
             break;
+        case OPT_SAMPLE:
+            a->sample = optarg;
+            break;
         case OPT_LOGNORMAL_TYPES:
             if (!fc_cli_parse_size(CMD, "--lognormal-types", optarg, 1000000, &a->ln_types))
                 return FC_EXIT_USAGE;
@@ -340,17 +350,18 @@ static int parse_args(int argc, char **argv, sim_args *a)
         fc_cli_errorf(CMD, "unexpected argument '%s' (see feedcov simulate --help)", argv[optind]);
         return FC_EXIT_USAGE;
     }
-    int sources =
-        (a->nspecs > 0) + (a->particles != NULL) + a->lognormal + a->has_sf + (a->mixture != NULL);
+    int sources = (a->nspecs > 0) + (a->particles != NULL) + a->lognormal + a->has_sf +
+                  (a->mixture != NULL) + (a->sample != NULL);
     if (sources == 0) {
-        fc_cli_errorf(CMD, "no particles given: use --rect, --ellipse, --disc, --polygon, "
-                           "--particles, --shape-factor, --mixture or --lognormal (see feedcov "
-                           "simulate --help)");
+        fc_cli_errorf(
+            CMD, "no particles given: use --rect, --ellipse, --disc, --polygon, "
+                 "--particles, --shape-factor, --mixture, --sample or --lognormal (see feedcov "
+                 "simulate --help)");
         return FC_EXIT_USAGE;
     }
     if (sources > 1) {
-        fc_cli_errorf(CMD, "shape options, --particles, --shape-factor, --mixture and "
-                           "--lognormal cannot be mixed");
+        fc_cli_errorf(CMD, "shape options, --particles, --shape-factor, --mixture, --sample "
+                           "and --lognormal cannot be mixed");
         return FC_EXIT_USAGE;
     }
     if (a->hull && !a->particles) {
@@ -625,11 +636,30 @@ static int build_matched(const sim_args *a, typeset *ts)
     size_t n = 1;
     fc_error err = {{0}};
     fc_status st;
+    const char *file = a->mixture ? a->mixture : a->sample;
     if (a->mixture) {
         fc_csv_column want[3] = {{"k", 1, 0.0, 0}, {"area", 1, 0.0, 1}, {"perimeter", 1, 0.0, 1}};
         st = fc_csv_read(a->mixture, 3, want, NULL, col, &n, &err);
         if (st != FC_OK)
             return fc_cli_fail(CMD, st, &err);
+    } else if (a->sample) {
+        /* read as k = weight (or 1), area, hull perimeter; k normalised below */
+        fc_csv_column want[3] = {
+            {"weight", 0, 0.0, 0}, {"area", 1, 0.0, 1}, {"hull_perimeter", 1, 0.0, 1}};
+        st = fc_csv_read(a->sample, 3, want, NULL, col, &n, &err);
+        if (st != FC_OK)
+            return fc_cli_fail(CMD, st, &err);
+        if (!col[0]) {
+            col[0] = malloc(n * sizeof *col[0]);
+            if (!col[0]) {
+                free(col[1]);
+                free(col[2]);
+                fc_cli_errorf(CMD, "out of memory");
+                return FC_EXIT_INTERNAL;
+            }
+            for (size_t i = 0; i < n; i++)
+                col[0][i] = 1.0;
+        }
     } else {
         one_p = a->shape_factor * sqrt(4.0 * M_PI); /* area 1: P = s sqrt(4 pi) */
         col[0] = &one_k;
@@ -643,8 +673,9 @@ static int build_matched(const sim_args *a, typeset *ts)
         fc_shape *sh = NULL;
         st = fc_shape_matched(col[1][i], s, (size_t)a->ellipse_vertices, &sh, &err);
         if (st != FC_OK) {
-            if (a->mixture)
-                fc_cli_errorf(CMD, "--mixture %s row %zu: %s", a->mixture, i + 1, err.msg);
+            if (file)
+                fc_cli_errorf(CMD, "%s %s row %zu: %s", a->mixture ? "--mixture" : "--sample", file,
+                              i + 1, err.msg);
             else
                 fc_cli_errorf(CMD, "--shape-factor %g: %s", a->shape_factor, err.msg);
             rc = fc_cli_exit_code(st);
@@ -660,7 +691,11 @@ static int build_matched(const sim_args *a, typeset *ts)
         }
         ksum += col[0][i];
     }
-    if (rc < 0 && !(fabs(ksum - 1.0) <= 1e-6)) {
+    if (rc < 0 && a->sample && !(ksum > 0.0)) {
+        fc_cli_errorf(CMD, "--sample %s: the weights are all 0", a->sample);
+        rc = FC_EXIT_INVALID;
+    }
+    if (rc < 0 && a->mixture && !(fabs(ksum - 1.0) <= 1e-6)) {
         fc_cli_errorf(CMD, "--mixture %s: number fractions k sum to %.10g, not 1", a->mixture,
                       ksum);
         rc = FC_EXIT_INVALID;
@@ -668,7 +703,7 @@ static int build_matched(const sim_args *a, typeset *ts)
     if (rc < 0)
         for (size_t i = 0; i < ts->n; i++)
             ts->k[i] /= ksum;
-    if (a->mixture)
+    if (file)
         for (int c = 0; c < 3; c++)
             free(col[c]);
     return rc;
@@ -741,7 +776,7 @@ int fc_cmd_simulate(int argc, char **argv)
         rc = read_outlines(&a, &ts);
     else if (a.lognormal)
         rc = build_lognormal(&a, &ts);
-    else if (a.has_sf || a.mixture)
+    else if (a.has_sf || a.mixture || a.sample)
         rc = build_matched(&a, &ts);
     else
         rc = build_shapes(&a, &ts);

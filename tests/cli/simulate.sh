@@ -115,6 +115,15 @@ if "$F" simulate --mixture "$W/mix.csv" --drops 5000 --replicas 4 --points 4 --e
 else
   fail "mixture_csv_feed_runs: $(cat "$W/err")"
 fi
+printf 'id,area,hull_perimeter,weight\n1,40,25,1\n2,55,28,2\n' >"$W/sample.csv"
+if "$F" simulate --sample "$W/sample.csv" --drops 5000 --replicas 4 --points 4 --ellipse-vertices 32 \
+  --json >"$W/sample.json" 2>"$W/err" && grep -q '"k":[[:space:]]*0.6666' "$W/sample.json"; then
+  pass measured_sample_csv_feed_runs_with_weights
+else
+  fail "measured_sample_csv_feed_runs_with_weights: $(cat "$W/err")"
+fi
+printf 'area,hull_perimeter\n40,5\n' >"$W/bads.csv"
+expect 3 sample_perimeter_below_circle_is_invalid --sample "$W/bads.csv" "${small[@]}"
 expect 3 shape_factor_below_one_is_invalid --shape-factor 0.9 "${small[@]}"
 printf 'k,area,perimeter\n0.8,3200,240\n0.3,7200,360\n' >"$W/bad.csv"
 expect 3 mixture_fractions_not_summing_to_one_are_invalid --mixture "$W/bad.csv" "${small[@]}"
