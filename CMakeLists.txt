@@ -106,6 +106,11 @@ endif()
 if(FC_WITH_OPENCV AND EXISTS ${PROJECT_SOURCE_DIR}/src/image/CMakeLists.txt)
   add_subdirectory(src/image)
 endif()
+# feedcov analyze: measure + fit + predict into a report (needs the image front end).
+if(TARGET feedcov_image)
+  target_sources(feedcov_cli PRIVATE src/cli/cmd_analyze.c src/cli/measure_run.c
+                                     src/cli/report_html.c)
+endif()
 
 # ---- install: program, library, headers, pkg-config file ----
 install(TARGETS feedcov feedcov_cli

@@ -67,6 +67,16 @@ void fc_cli_out_abort(fc_cli_out *o);
 int fc_cmd_predict(int argc, char **argv);
 int fc_cmd_simulate(int argc, char **argv);
 int fc_cmd_fit(int argc, char **argv);
+int fc_cmd_analyze(int argc, char **argv);
+
+struct fc_fit_result;
+struct fc_fit_options;
+/* The plots of a fit (area and shape histograms with the fitted densities, coverage
+ * curves with the optimum's intervals) as PNG and SVG files in dir (created if missing).
+ * Returns 0 or an exit code, after a message. Defined in cmd_fit.c. */
+int fc_cli_fit_plots(const char *dir, size_t n, const double *area, const double *perim,
+                     const double *weight, const struct fc_fit_result *r,
+                     const struct fc_fit_options *fo);
 #ifdef FC_HAVE_IMAGE
 int fc_cmd_measure(int argc, char **argv);
 #endif

@@ -372,8 +372,8 @@ static void print_table(FILE *fp, const char *input, const fc_fit_result *r,
 }
 
 /* The plots: histograms of A and s with their fits, and the coverage curves. */
-static int write_plots(const char *dir, size_t n, const double *area, const double *perim,
-                       const double *weight, const fc_fit_result *r, const fc_fit_options *fo)
+int fc_cli_fit_plots(const char *dir, size_t n, const double *area, const double *perim,
+                     const double *weight, const fc_fit_result *r, const fc_fit_options *fo)
 {
     if (mkdir(dir, 0777) != 0 && errno != EEXIST) {
         fc_cli_errorf(CMD, "--plots: cannot create directory %s: %s", dir, strerror(errno));
@@ -524,7 +524,7 @@ int fc_cmd_fit(int argc, char **argv)
     }
     rc = FC_EXIT_OK;
     if (a.plots)
-        rc = write_plots(a.plots, n, col[0], col[1], col[2], r, &a.fo);
+        rc = fc_cli_fit_plots(a.plots, n, col[0], col[1], col[2], r, &a.fo);
     if (rc == FC_EXIT_OK) {
         fc_cli_out out;
         if (!fc_cli_out_open(&out, CMD, a.output)) {

@@ -19,6 +19,7 @@ static const command COMMANDS[] = {
     {"simulate", fc_cmd_simulate, "Monte Carlo random deposition, checked against the predictor"},
 #ifdef FC_HAVE_IMAGE
     {"measure", fc_cmd_measure, "particles' area and hull perimeter from photos (CSV)"},
+    {"analyze", fc_cmd_analyze, "from sample photos to a feeder-capacity report (HTML, JSON)"},
 #endif
 };
 

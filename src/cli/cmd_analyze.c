@@ -1,0 +1,977 @@
+/* feedcov analyze: from sample photos (or measured tables) to a feeder-capacity report.
+ * Built on measure (fc_run_measure), fit (fc_fit_sample, fc_cli_fit_plots) and predict.
+ * GPL-3.0-or-later. */
+#define _GNU_SOURCE
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <ftw.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cjson/cJSON.h>
+#include <gsl/gsl_rng.h>
+#include <gsl/gsl_sort.h>
+#include <gsl/gsl_statistics_double.h>
+
+#include "cli.h"
+#include "feedcov/feed.h"
+#include "feedcov/fit.h"
+#include "feedcov/image.h"
+#include "feedcov/io.h"
+#include "feedcov/predict.h"
+#include "feedcov/version.h"
+#include "measure_run.h"
+#include "report_html.h"
+
+static const char *CMD = "analyze";
+
+static void usage(FILE *fp)
+{
+    fputs("Usage: feedcov analyze IMAGE... (--scale MM_PER_PX | --dpi DPI) -o OUTDIR [OPTIONS]\n"
+          "       feedcov analyze --particles FILE.csv... -o OUTDIR [OPTIONS]\n"
+          "\n"
+          "Measures every photo of one sample (several at a time), pools the particles, fits\n"
+          "lognormal distributions, predicts the free and sticking coverage with bootstrap\n"
+          "intervals and turns them into a feeder capacity. OUTDIR gets particles.csv,\n"
+          "summary.json, report.html (one self-contained page), one overlay PNG per image\n"
+          "(overlays/) and the plots (plots/). OUTDIR is written whole or not at all.\n"
+          "With --particles the tables of feedcov measure (e.g. from shards run elsewhere)\n"
+          "are pooled in the order given: the same rows give the same report.\n"
+          "\n"
+          "Sample:\n"
+          "  --scale MM_PER_PX         pixel size in mm (> 0); or --dpi DPI for a scan\n"
+          "  --particles FILE.csv...   measured tables (area in mm^2, hull_perimeter in mm,\n"
+          "                            optional weight) instead of images\n"
+          "  --threshold T, --min-area PX   passed to the measurement (see feedcov measure)\n"
+          "Feeder (optional; without them the report gives fractions only):\n"
+          "  --belt-width M            belt (or chute) width in m\n"
+          "  --belt-speed M_PER_S      belt speed in m/s\n"
+          "  --plane-rate M2_PER_S     plane area passing the sorter per second, instead\n"
+          "  --areal-density KG_PER_M2 mass per m^2 of particle area, or\n"
+          "  --sample-mass KG          the mass of the particles photographed (the density\n"
+          "                            is then this over their total measured area)\n"
+          "  --omega W                 also report at deposition ratio W (e.g. the feed rate\n"
+          "                            the plant runs at)\n"
+          "  --sorter-capacity C       the sorter's nominal capacity as monolayer coverage\n"
+          "                            (fraction of the belt, e.g. 0.45)\n"
+          "Statistics:\n"
+          "  --bootstrap N             particle resamples for every interval (default 200)\n"
+          "  --gof-resamples N         resamples for the fits' p-values (default 999)\n"
+          "  --seed S                  seed (default 1): same inputs and seed, same report\n"
+          "  --level L                 confidence level (default 0.95)\n"
+          "Output:\n"
+          "  -o, --output OUTDIR       the report folder (must not exist, unless --force)\n"
+          "  --force                   replace an existing OUTDIR\n"
+          "  --no-plots                leave out the plots\n"
+          "  --threads N               images measured at once (default: one per core)\n"
+          "  -q, --quiet               no progress or per-image lines on standard error\n"
+          "  -h, --help                this help\n"
+          "\n"
+          "Exit codes: 0 success, 2 usage, 3 invalid value, 4 unreadable input, 5 malformed\n"
+          "input, 6 output not written, 7 numerical failure, 10 no particles in any image;\n"
+          "when some images fail and others do not, the report is written, the failures are\n"
+          "listed in it and on standard error, and the exit code is that of the first failure.\n",
+          fp);
+}
+
+enum {
+    OPT_SCALE = 1000,
+    OPT_DPI,
+    OPT_PARTICLES,
+    OPT_THRESHOLD,
+    OPT_MIN_AREA,
+    OPT_WIDTH,
+    OPT_SPEED,
+    OPT_RATE,
+    OPT_DENSITY,
+    OPT_MASS,
+    OPT_OMEGA,
+    OPT_SORTER,
+    OPT_BOOT,
+    OPT_GOF,
+    OPT_SEED,
+    OPT_LEVEL,
+    OPT_FORCE,
+    OPT_NO_PLOTS,
+    OPT_THREADS
+};
+
+typedef struct analyze_args {
+    double mm_per_px;
+    int from_tables;
+    char **inputs;
+    int ninputs;
+    double belt_width, belt_speed, plane_rate, density, mass, omega, sorter;
+    int has_width, has_speed, has_rate, has_density, has_mass, has_omega, has_sorter;
+    const char *outdir;
+    int force, no_plots, quiet;
+    unsigned long long threads;
+    fc_image_options io;
+    fc_fit_options fo;
+} analyze_args;
+
+static int positive(const char *opt, double v)
+{
+    if (!(v > 0.0)) {
+        fc_cli_errorf(CMD, "%s: %g must be > 0", opt, v);
+        return 0;
+    }
+    return 1;
+}
+
+static int parse_args(int argc, char **argv, analyze_args *a)
+{
+    static const struct option longopts[] = {
+        {"scale", required_argument, NULL, OPT_SCALE},
+        {"dpi", required_argument, NULL, OPT_DPI},
+        {"particles", no_argument, NULL, OPT_PARTICLES},
+        {"threshold", required_argument, NULL, OPT_THRESHOLD},
+        {"min-area", required_argument, NULL, OPT_MIN_AREA},
+        {"belt-width", required_argument, NULL, OPT_WIDTH},
+        {"belt-speed", required_argument, NULL, OPT_SPEED},
+        {"plane-rate", required_argument, NULL, OPT_RATE},
+        {"areal-density", required_argument, NULL, OPT_DENSITY},
+        {"sample-mass", required_argument, NULL, OPT_MASS},
+        {"omega", required_argument, NULL, OPT_OMEGA},
+        {"sorter-capacity", required_argument, NULL, OPT_SORTER},
+        {"bootstrap", required_argument, NULL, OPT_BOOT},
+        {"gof-resamples", required_argument, NULL, OPT_GOF},
+        {"seed", required_argument, NULL, OPT_SEED},
+        {"level", required_argument, NULL, OPT_LEVEL},
+        {"force", no_argument, NULL, OPT_FORCE},
+        {"no-plots", no_argument, NULL, OPT_NO_PLOTS},
+        {"threads", required_argument, NULL, OPT_THREADS},
+        {"output", required_argument, NULL, 'o'},
+        {"quiet", no_argument, NULL, 'q'},
+        {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0}};
+    memset(a, 0, sizeof *a);
+    fc_image_options_default(&a->io);
+    a->io.want_overlay = 1;
+    fc_fit_options_default(&a->fo);
+    opterr = 0;
+    optind = 1;
+    int c, has_scale = 0, has_dpi = 0;
+    unsigned long long u;
+    double v;
+    while ((c = getopt_long(argc, argv, ":ho:q", longopts, NULL)) != -1) {
+        switch (c) {
+        case 'h':
+            usage(stdout);
+            return FC_EXIT_OK;
+        case 'o':
+            a->outdir = optarg;
+            break;
+        case 'q':
+            a->quiet = 1;
+            break;
+        case OPT_SCALE:
+        case OPT_DPI:
+            if (!fc_cli_parse_double(CMD, c == OPT_SCALE ? "--scale" : "--dpi", optarg, &v))
+                return FC_EXIT_USAGE;
+            if (!positive(c == OPT_SCALE ? "--scale" : "--dpi", v))
+                return FC_EXIT_INVALID;
+            a->mm_per_px = c == OPT_SCALE ? v : 25.4 / v;
+            *(c == OPT_SCALE ? &has_scale : &has_dpi) = 1;
+            break;
+        case OPT_PARTICLES:
+            a->from_tables = 1;
+            break;
+        case OPT_THRESHOLD:
+            if (!fc_cli_parse_double(CMD, "--threshold", optarg, &a->io.threshold))
+                return FC_EXIT_USAGE;
+            if (!(a->io.threshold > 0 && a->io.threshold < 1.8)) {
+                fc_cli_errorf(CMD, "--threshold: %g is outside (0, 1.8)", a->io.threshold);
+                return FC_EXIT_INVALID;
+            }
+            break;
+        case OPT_MIN_AREA:
+            if (!fc_cli_parse_double(CMD, "--min-area", optarg, &a->io.min_area_px))
+                return FC_EXIT_USAGE;
+            if (!(a->io.min_area_px >= 1)) {
+                fc_cli_errorf(CMD, "--min-area: %g must be >= 1 (pixels)", a->io.min_area_px);
+                return FC_EXIT_INVALID;
+            }
+            break;
+        case OPT_WIDTH:
+        case OPT_SPEED:
+        case OPT_RATE:
+        case OPT_DENSITY:
+        case OPT_MASS:
+        case OPT_SORTER:
+        case OPT_OMEGA: {
+            const char *name = argv[optind - 1];
+            if (!fc_cli_parse_double(CMD, name, optarg, &v))
+                return FC_EXIT_USAGE;
+            if (c == OPT_OMEGA ? !(v >= 0.0) : !positive(name, v)) {
+                if (c == OPT_OMEGA)
+                    fc_cli_errorf(CMD, "--omega: %g is negative", v);
+                return FC_EXIT_INVALID;
+            }
+            if (c == OPT_SORTER && v > 1.0) {
+                fc_cli_errorf(CMD, "--sorter-capacity: %g is a coverage fraction: at most 1", v);
+                return FC_EXIT_INVALID;
+            }
+            double *dst = c == OPT_WIDTH     ? &a->belt_width
+                          : c == OPT_SPEED   ? &a->belt_speed
+                          : c == OPT_RATE    ? &a->plane_rate
+                          : c == OPT_DENSITY ? &a->density
+                          : c == OPT_MASS    ? &a->mass
+                          : c == OPT_SORTER  ? &a->sorter
+                                             : &a->omega;
+            int *has = c == OPT_WIDTH     ? &a->has_width
+                       : c == OPT_SPEED   ? &a->has_speed
+                       : c == OPT_RATE    ? &a->has_rate
+                       : c == OPT_DENSITY ? &a->has_density
+                       : c == OPT_MASS    ? &a->has_mass
+                       : c == OPT_SORTER  ? &a->has_sorter
+                                          : &a->has_omega;
+            *dst = v;
+            *has = 1;
+            break;
+        }
+        case OPT_BOOT:
+            if (!fc_cli_parse_size(CMD, "--bootstrap", optarg, 100000, &u))
+                return FC_EXIT_USAGE;
+            if (u < 20) {
+                fc_cli_errorf(CMD, "--bootstrap: %llu resamples: give at least 20", u);
+                return FC_EXIT_INVALID;
+            }
+            a->fo.bootstrap = (size_t)u;
+            break;
+        case OPT_GOF:
+            if (!fc_cli_parse_size(CMD, "--gof-resamples", optarg, 1000000, &u))
+                return FC_EXIT_USAGE;
+            if (u < 19) {
+                fc_cli_errorf(CMD, "--gof-resamples: %llu: give at least 19", u);
+                return FC_EXIT_INVALID;
+            }
+            a->fo.gof_resamples = (size_t)u;
+            break;
+        case OPT_SEED:
+            if (!fc_cli_parse_size(CMD, "--seed", optarg, 4294967295ull, &u))
+                return FC_EXIT_USAGE;
+            a->fo.seed = (unsigned long)u;
+            break;
+        case OPT_LEVEL:
+            if (!fc_cli_parse_double(CMD, "--level", optarg, &a->fo.level))
+                return FC_EXIT_USAGE;
+            if (!(a->fo.level > 0.5 && a->fo.level < 1.0)) {
+                fc_cli_errorf(CMD, "--level: %g is outside (0.5, 1)", a->fo.level);
+                return FC_EXIT_INVALID;
+            }
+            break;
+        case OPT_FORCE:
+            a->force = 1;
+            break;
+        case OPT_NO_PLOTS:
+            a->no_plots = 1;
+            break;
+        case OPT_THREADS:
+            if (!fc_cli_parse_size(CMD, "--threads", optarg, 256, &a->threads))
+                return FC_EXIT_USAGE;
+            break;
+        case ':':
+            fc_cli_errorf(CMD, "option %s needs a value (see feedcov analyze --help)",
+                          argv[optind - 1]);
+            return FC_EXIT_USAGE;
+        default:
+            fc_cli_errorf(CMD, "unknown option '%s' (see feedcov analyze --help)",
+                          argv[optind - 1]);
+            return FC_EXIT_USAGE;
+        }
+    }
+    a->inputs = argv + optind;
+    a->ninputs = argc - optind;
+    if (a->ninputs == 0) {
+        fc_cli_errorf(CMD, "no %s given (see feedcov analyze --help)",
+                      a->from_tables ? "particle tables" : "images");
+        return FC_EXIT_USAGE;
+    }
+    if (!a->outdir) {
+        fc_cli_errorf(CMD, "no report folder: give -o OUTDIR");
+        return FC_EXIT_USAGE;
+    }
+    if (has_scale && has_dpi) {
+        fc_cli_errorf(CMD, "--scale and --dpi: give at most one");
+        return FC_EXIT_USAGE;
+    }
+    if (!a->from_tables && !(has_scale || has_dpi)) {
+        fc_cli_errorf(CMD, "images need a scale: give --scale MM_PER_PX or --dpi DPI");
+        return FC_EXIT_USAGE;
+    }
+    if (a->from_tables && (has_scale || has_dpi)) {
+        fc_cli_errorf(CMD, "--particles tables are already calibrated: no --scale or --dpi");
+        return FC_EXIT_USAGE;
+    }
+    if (a->has_width != a->has_speed) {
+        fc_cli_errorf(CMD, "--belt-width and --belt-speed go together");
+        return FC_EXIT_USAGE;
+    }
+    if (a->has_rate && a->has_width) {
+        fc_cli_errorf(CMD, "--plane-rate or --belt-width/--belt-speed: give one");
+        return FC_EXIT_USAGE;
+    }
+    if (a->has_density && a->has_mass) {
+        fc_cli_errorf(CMD, "--areal-density or --sample-mass: give one");
+        return FC_EXIT_USAGE;
+    }
+    if (a->has_width)
+        a->plane_rate = a->belt_width * a->belt_speed;
+    a->has_rate = a->has_rate || a->has_width;
+    return -1;
+}
+
+/* ---- the report folder, written whole or not at all ---- */
+
+static int remove_entry(const char *path, const struct stat *sb, int flag, struct FTW *ftw)
+{
+    (void)sb;
+    (void)flag;
+    (void)ftw;
+    return remove(path);
+}
+
+/* Removes a folder this command made (its temporary or replaced report folder). */
+static int remove_tree(const char *path)
+{
+    return nftw(path, remove_entry, 16, FTW_DEPTH | FTW_PHYS);
+}
+
+static char *join(const char *a, const char *b)
+{
+    char *p = NULL;
+    return asprintf(&p, "%s/%s", a, b) < 0 ? NULL : p;
+}
+
+/* ---- capacity bootstrap ---- */
+
+/* The figures that get an interval: the optimum, the point at --omega and the sample's
+ * mean particle area (for the particle rates). */
+enum {
+    Q_OMEGA_OPT,
+    Q_FREE_MAX,
+    Q_STICK_MAX,
+    Q_STICK_OPT,
+    Q_NFREE_OPT,
+    Q_NSTICK_OPT,
+    Q_FREE_W,
+    Q_STICK_W,
+    Q_NFREE_W,
+    Q_NSTICK_W,
+    Q_MEAN_AREA,
+    Q_COUNT
+};
+
+static fc_status quantities(size_t n, const double *area, const double *perim, const double *weight,
+                            double omega, double *q, fc_error *err)
+{
+    fc_feed *f;
+    fc_status st = fc_feed_empirical(n, area, perim, weight, NULL, &f, err);
+    if (st != FC_OK)
+        return st;
+    fc_prediction p;
+    fc_point at = {0};
+    st = fc_predict(f, NULL, &p, err);
+    if (st == FC_OK)
+        st = fc_predict_at(f, omega, &at, err);
+    if (st == FC_OK) {
+        q[Q_OMEGA_OPT] = p.omega_opt;
+        q[Q_FREE_MAX] = p.rho_free_max;
+        q[Q_STICK_MAX] = p.rho_stick_max;
+        q[Q_STICK_OPT] = p.at_opt.rho_stick;
+        q[Q_NFREE_OPT] = p.at_opt.n_free;
+        q[Q_NSTICK_OPT] = p.at_opt.n_stick;
+        q[Q_FREE_W] = at.rho_free;
+        q[Q_STICK_W] = at.rho_stick;
+        q[Q_NFREE_W] = at.n_free;
+        q[Q_NSTICK_W] = at.n_stick;
+        q[Q_MEAN_AREA] = fc_feed_mean_area(f);
+    }
+    fc_feed_free(f);
+    return st;
+}
+
+/* The quantities of B particle resamples (with replacement, weights carried along, as
+ * fc_fit_sample does for its three): qs[b * Q_COUNT + k], malloc'd into *out. */
+static fc_status bootstrap(size_t n, const double *area, const double *perim, const double *weight,
+                           double omega, size_t B, unsigned long seed, double **out, fc_error *err)
+{
+    double *ra = malloc(n * sizeof *ra), *rp = malloc(n * sizeof *rp);
+    double *rw = weight ? malloc(n * sizeof *rw) : NULL;
+    double *qs = malloc(B * Q_COUNT * sizeof *qs);
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    fc_status st = FC_OK;
+    *out = NULL;
+    if (!ra || !rp || (weight && !rw) || !qs || !rng) {
+        st = fc_error_set(err, FC_ENOMEM, "out of memory for the bootstrap");
+        goto done;
+    }
+    gsl_rng_set(rng, seed * 7919ul + 17ul);
+    for (size_t b = 0; b < B && st == FC_OK;) {
+        double wsum = 0;
+        for (size_t i = 0; i < n; i++) {
+            size_t j = (size_t)gsl_rng_uniform_int(rng, (unsigned long)n);
+            ra[i] = area[j];
+            rp[i] = perim[j];
+            if (rw)
+                wsum += rw[i] = weight[j];
+        }
+        if (rw && !(wsum > 0)) /* only zero-weight particles drawn: draw again */
+            continue;
+        st = quantities(n, ra, rp, rw, omega, qs + b * Q_COUNT, err);
+        b++;
+    }
+    if (st == FC_OK) {
+        *out = qs;
+        qs = NULL;
+    }
+done:
+    free(ra);
+    free(rp);
+    free(rw);
+    free(qs);
+    gsl_rng_free(rng);
+    return st;
+}
+
+/* A figure computed from the quantities q of one sample (or resample). */
+typedef double (*derive_fn)(const double *q, const void *ctx);
+
+typedef struct boot {
+    const double *qs; /* B x Q_COUNT */
+    size_t B;
+    double level;
+    double *work; /* B */
+} boot;
+
+/* Percentile interval of f over the resamples. */
+static void boot_ci(const boot *bt, derive_fn f, const void *ctx, double ci[2])
+{
+    for (size_t b = 0; b < bt->B; b++)
+        bt->work[b] = f(bt->qs + b * Q_COUNT, ctx);
+    gsl_sort(bt->work, 1, bt->B);
+    ci[0] = gsl_stats_quantile_from_sorted_data(bt->work, 1, bt->B, 0.5 * (1 - bt->level));
+    ci[1] = gsl_stats_quantile_from_sorted_data(bt->work, 1, bt->B, 0.5 * (1 + bt->level));
+}
+
+static double q_index(const double *q, const void *ctx)
+{
+    return q[*(const int *)ctx];
+}
+
+/* Capacity figures at the optimum (omega = q[Q_OMEGA_OPT]) or at a given omega. */
+typedef struct cap_ctx {
+    double Q;       /* plane area per second, m^2/s */
+    double density; /* kg per m^2 of particle area (0: unknown) */
+    double omega;   /* < 0: the optimum of each resample */
+    int idx[4];     /* rho_free, rho_stick, n_free, n_stick */
+    double sorter;  /* the sorter's capacity as monolayer coverage (1 when not given) */
+    int what;
+} cap_ctx;
+
+enum {
+    C_FEED_AREA,
+    C_FEED_PARTICLES,
+    C_FEED_KG,
+    C_FREE_AREA,
+    C_FREE_COV,
+    C_FREE_PARTICLES,
+    C_FREE_KG,
+    C_STICK_AREA,
+    C_STICK_COV,
+    C_STICK_PARTICLES,
+    C_STICK_KG,
+    C_RECIRC,
+    C_FREE_SORTER,
+    C_STICK_SORTER,
+    C_COUNT
+};
+
+static const char *const CAP_KEYS[C_COUNT] = {"feed_area_m2_per_s",
+                                              "feed_particles_per_s",
+                                              "feed_kg_per_h",
+                                              "free_area_m2_per_s",
+                                              "free_coverage",
+                                              "free_particles_per_s",
+                                              "free_kg_per_h",
+                                              "stick_area_m2_per_s",
+                                              "stick_coverage",
+                                              "stick_particles_per_s",
+                                              "stick_kg_per_h",
+                                              "recirculated_share",
+                                              "free_share_of_sorter_capacity",
+                                              "stick_share_of_sorter_capacity"};
+
+static double cap_value(const double *q, const void *vctx)
+{
+    const cap_ctx *c = vctx;
+    double w = c->omega < 0 ? q[Q_OMEGA_OPT] : c->omega;
+    double fr = q[c->idx[0]], sr = q[c->idx[1]], nf = q[c->idx[2]], ns = q[c->idx[3]];
+    double particles = w * c->Q / (q[Q_MEAN_AREA] * 1e-6); /* fed particles per second */
+    switch (c->what) {
+    case C_FEED_AREA:
+        return w * c->Q;
+    case C_FEED_PARTICLES:
+        return particles;
+    case C_FEED_KG:
+        return w * c->Q * c->density * 3600.0;
+    case C_FREE_AREA:
+        return fr * c->Q;
+    case C_FREE_COV:
+        return fr;
+    case C_FREE_PARTICLES:
+        return nf * particles;
+    case C_FREE_KG:
+        return fr * c->Q * c->density * 3600.0;
+    case C_STICK_AREA:
+        return sr * c->Q;
+    case C_STICK_COV:
+        return sr;
+    case C_STICK_PARTICLES:
+        return ns * particles;
+    case C_STICK_KG:
+        return sr * c->Q * c->density * 3600.0;
+    case C_RECIRC: /* the share of the fed area (and mass) that is not in the bottom layer */
+        return w > 0 ? 1.0 - sr / w : 0.0;
+    case C_FREE_SORTER:
+        return fr / c->sorter;
+    default:
+        return sr / c->sorter;
+    }
+}
+
+/* ---- JSON helpers ---- */
+
+static cJSON *pair(const double v[2])
+{
+    double w[2] = {v[0], v[1]};
+    return cJSON_CreateDoubleArray(w, 2);
+}
+
+static void add_ci(cJSON *o, const char *key, double value, const double ci[2])
+{
+    char k[96];
+    cJSON_AddNumberToObject(o, key, value);
+    snprintf(k, sizeof k, "%s_ci", key);
+    cJSON_AddItemToObject(o, k, pair(ci));
+}
+
+static cJSON *fit_json(const fc_lognormal_fit *f)
+{
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddNumberToObject(o, "mu", f->mu);
+    cJSON_AddNumberToObject(o, "sigma", f->sigma);
+    cJSON_AddItemToObject(o, "mu_ci", pair(f->mu_ci));
+    cJSON_AddItemToObject(o, "sigma_ci", pair(f->sigma_ci));
+    cJSON_AddNumberToObject(o, "ks", f->ks);
+    cJSON_AddNumberToObject(o, "ks_p", f->ks_p);
+    cJSON_AddNumberToObject(o, "ad", f->ad);
+    cJSON_AddNumberToObject(o, "ad_p", f->ad_p);
+    return o;
+}
+
+static cJSON *pred_json(const fc_fit_prediction *p)
+{
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddNumberToObject(o, "omega_opt", p->omega_opt);
+    cJSON_AddNumberToObject(o, "rho_free_max", p->rho_free_max);
+    cJSON_AddNumberToObject(o, "rho_stick_max", p->rho_stick_max);
+    return o;
+}
+
+/* Capacity at the optimum (omega < 0) or at omega: every figure with its interval. */
+static cJSON *capacity_at(const analyze_args *a, double omega, const int idx[4], double density,
+                          const double *val, const boot *bt)
+{
+    cJSON *o = cJSON_CreateObject();
+    cap_ctx c = {a->plane_rate,
+                 density,
+                 omega,
+                 {idx[0], idx[1], idx[2], idx[3]},
+                 a->has_sorter ? a->sorter : 1.0,
+                 0};
+    double ci[2];
+    if (omega < 0) {
+        int k = Q_OMEGA_OPT;
+        boot_ci(bt, q_index, &k, ci);
+        add_ci(o, "omega", val[Q_OMEGA_OPT], ci);
+    } else {
+        cJSON_AddNumberToObject(o, "omega", omega);
+    }
+    for (int w = 0; w < C_COUNT; w++) {
+        if ((w == C_FEED_KG || w == C_FREE_KG || w == C_STICK_KG) && !(density > 0))
+            continue;
+        if ((w == C_FREE_SORTER || w == C_STICK_SORTER) && !a->has_sorter)
+            continue;
+        if (w == C_FEED_AREA && omega >= 0) { /* fixed by the given omega: no interval */
+            cJSON_AddNumberToObject(o, CAP_KEYS[w], omega * a->plane_rate);
+            continue;
+        }
+        c.what = w;
+        boot_ci(bt, cap_value, &c, ci);
+        add_ci(o, CAP_KEYS[w], cap_value(val, &c), ci);
+    }
+    return o;
+}
+
+int fc_cmd_analyze(int argc, char **argv)
+{
+    analyze_args a;
+    int rc = parse_args(argc, argv, &a);
+    if (rc >= 0)
+        return rc;
+    struct stat st_out;
+    if (stat(a.outdir, &st_out) == 0 && !a.force) {
+        fc_cli_errorf(CMD, "%s already exists: give another -o or --force to replace it", a.outdir);
+        return FC_EXIT_WRITE;
+    }
+    char *tmp = NULL, *final_tmp = NULL;
+    if (asprintf(&tmp, "%s.tmp.%ld", a.outdir, (long)getpid()) < 0)
+        return FC_EXIT_INTERNAL;
+    if (mkdir(tmp, 0777) != 0) {
+        fc_cli_errorf(CMD, "%s: cannot create the report folder: %s", a.outdir, strerror(errno));
+        free(tmp);
+        return FC_EXIT_WRITE;
+    }
+    int exit_code = FC_EXIT_OK, first_fail = 0;
+    fc_run_image *info = NULL;
+    double *col[3] = {NULL, NULL, NULL};
+    double *qs = NULL, *work = NULL;
+    size_t n = 0;
+    fc_error err = {{0}};
+    fc_status st = FC_OK;
+    cJSON *root = NULL;
+    char *csv_path = join(tmp, "particles.csv");
+    int progress = !a.quiet && isatty(2);
+
+    /* 1. The particle table: measured here, or pooled from the given tables. */
+    if (!a.from_tables) {
+        char *ovdir = join(tmp, "overlays");
+        mkdir(ovdir, 0777);
+        FILE *csv = fopen(csv_path, "wb");
+        info = calloc((size_t)a.ninputs, sizeof *info);
+        if (!csv || !info || !ovdir) {
+            fc_cli_errorf(CMD, "%s: cannot write particles.csv", a.outdir);
+            exit_code = FC_EXIT_WRITE;
+            if (csv)
+                fclose(csv);
+            free(ovdir);
+            goto fail;
+        }
+        fc_run_csv_header(csv, a.mm_per_px, a.io.subpixel);
+        int measured = fc_run_measure(CMD, a.inputs, a.ninputs, &a.io, a.mm_per_px, csv, ovdir,
+                                      (int)a.threads, progress, a.quiet, info);
+        free(ovdir);
+        if (fclose(csv) != 0) {
+            fc_cli_errorf(CMD, "%s: write failed: %s", csv_path, strerror(errno));
+            exit_code = FC_EXIT_WRITE;
+            goto fail;
+        }
+        for (int i = 0; i < a.ninputs; i++)
+            if (info[i].code && !first_fail)
+                first_fail = info[i].code;
+        if (measured == 0) {
+            fc_cli_errorf(CMD, "no image gave particles: no report");
+            exit_code = first_fail ? first_fail : FC_EXIT_NO_PARTICLES;
+            goto fail;
+        }
+    } else {
+        FILE *csv = fopen(csv_path, "wb");
+        if (!csv) {
+            fc_cli_errorf(CMD, "%s: cannot write particles.csv", a.outdir);
+            exit_code = FC_EXIT_WRITE;
+            goto fail;
+        }
+        fputs("source,area,hull_perimeter,weight\n", csv);
+        for (int t = 0; t < a.ninputs; t++) {
+            fc_csv_column spec[3] = {
+                {"area", 1, 0.0, 1}, {"hull_perimeter", 1, 0.0, 1}, {"weight", 0, 0.0, 0}};
+            double *c[3];
+            size_t m;
+            st = fc_csv_read(a.inputs[t], 3, spec, NULL, c, &m, &err);
+            if (st != FC_OK) {
+                fclose(csv);
+                exit_code = fc_cli_fail(CMD, st, &err);
+                goto fail;
+            }
+            double *na = realloc(col[0], (n + m) * sizeof(double));
+            if (na)
+                col[0] = na;
+            double *np = realloc(col[1], (n + m) * sizeof(double));
+            if (np)
+                col[1] = np;
+            double *nw = realloc(col[2], (n + m) * sizeof(double));
+            if (nw)
+                col[2] = nw;
+            if (!na || !np || !nw) {
+                fclose(csv);
+                free(c[0]);
+                free(c[1]);
+                free(c[2]);
+                fc_cli_errorf(CMD, "out of memory");
+                exit_code = FC_EXIT_INTERNAL;
+                goto fail;
+            }
+            for (size_t i = 0; i < m; i++) {
+                col[0][n + i] = c[0][i];
+                col[1][n + i] = c[1][i];
+                col[2][n + i] = c[2] ? c[2][i] : 1.0;
+                fprintf(csv, "%d,%.9g,%.9g,%.6f\n", t + 1, c[0][i], c[1][i], col[2][n + i]);
+            }
+            n += m;
+            free(c[0]);
+            free(c[1]);
+            free(c[2]);
+        }
+        if (fclose(csv) != 0) {
+            fc_cli_errorf(CMD, "%s: write failed", csv_path);
+            exit_code = FC_EXIT_WRITE;
+            goto fail;
+        }
+    }
+    if (!a.from_tables) {
+        /* Read back what was written: the report is computed from the table exactly as
+         * analyze --particles would compute it from the same rows. */
+        fc_csv_column spec[3] = {
+            {"area", 1, 0.0, 1}, {"hull_perimeter", 1, 0.0, 1}, {"weight", 0, 0.0, 0}};
+        st = fc_csv_read(csv_path, 3, spec, NULL, col, &n, &err);
+        if (st != FC_OK) {
+            exit_code = fc_cli_fail(CMD, st, &err);
+            goto fail;
+        }
+    }
+
+    /* 2. Fit and predict; 3. intervals of every figure. */
+    fc_fit_result fr;
+    fc_fit_options fo = a.fo;
+    st = fc_fit_sample(n, col[0], col[1], col[2], &fo, &fr, &err);
+    if (st != FC_OK) {
+        exit_code = fc_cli_fail(CMD, st, &err);
+        goto fail;
+    }
+    double omega_user = a.has_omega ? a.omega : 0.5;
+    double val[Q_COUNT], ci[Q_COUNT][2];
+    size_t B = fo.bootstrap ? fo.bootstrap : 200;
+    st = quantities(n, col[0], col[1], col[2], omega_user, val, &err);
+    if (st == FC_OK)
+        st = bootstrap(n, col[0], col[1], col[2], omega_user, B, fo.seed, &qs, &err);
+    if (st != FC_OK) {
+        exit_code = fc_cli_fail(CMD, st, &err);
+        goto fail;
+    }
+    work = malloc(B * sizeof *work);
+    if (!work) {
+        fc_cli_errorf(CMD, "out of memory");
+        exit_code = FC_EXIT_INTERNAL;
+        goto fail;
+    }
+    boot bt = {qs, B, fo.level, work};
+    for (int k = 0; k < Q_COUNT; k++)
+        boot_ci(&bt, q_index, &k, ci[k]);
+
+    /* The sample's total measured area and the areal density. */
+    double total_area_mm2 = 0;
+    for (size_t i = 0; i < n; i++)
+        total_area_mm2 += col[0][i];
+    double density = a.has_density ? a.density : a.has_mass ? a.mass / (total_area_mm2 * 1e-6) : 0;
+
+    /* 4. Plots. */
+    int have_plots = 0;
+    char plot_note[200] = "";
+    if (!a.no_plots) {
+        char *pdir = join(tmp, "plots");
+        int prc = pdir ? fc_cli_fit_plots(pdir, n, col[0], col[1], col[2], &fr, &fo) : 1;
+        free(pdir);
+        if (prc == 0)
+            have_plots = 1;
+        else if (prc == FC_EXIT_UNSUPPORTED)
+            snprintf(plot_note, sizeof plot_note, "plots left out: this build has no PLplot");
+        else {
+            exit_code = prc;
+            goto fail;
+        }
+    } else {
+        snprintf(plot_note, sizeof plot_note, "plots left out (--no-plots)");
+    }
+
+    /* 5. summary.json */
+    root = cJSON_CreateObject();
+    cJSON_AddStringToObject(root, "feedcov_version", fc_version());
+    cJSON_AddNumberToObject(root, "n_particles", (double)n);
+    cJSON_AddNumberToObject(root, "n_eff", fr.n_eff);
+    cJSON_AddNumberToObject(root, "level", fo.level);
+    cJSON_AddNumberToObject(root, "bootstrap", (double)B);
+    cJSON_AddNumberToObject(root, "seed", (double)fo.seed);
+    add_ci(root, "omega_opt", val[Q_OMEGA_OPT], ci[Q_OMEGA_OPT]);
+    add_ci(root, "rho_free_max", val[Q_FREE_MAX], ci[Q_FREE_MAX]);
+    add_ci(root, "rho_stick_max", val[Q_STICK_MAX], ci[Q_STICK_MAX]);
+    add_ci(root, "rho_stick_at_opt", val[Q_STICK_OPT], ci[Q_STICK_OPT]);
+    add_ci(root, "n_free_at_opt", val[Q_NFREE_OPT], ci[Q_NFREE_OPT]);
+    add_ci(root, "n_stick_at_opt", val[Q_NSTICK_OPT], ci[Q_NSTICK_OPT]);
+    add_ci(root, "mean_area_mm2", val[Q_MEAN_AREA], ci[Q_MEAN_AREA]);
+    cJSON_AddNumberToObject(root, "total_area_mm2", total_area_mm2);
+    if (a.has_omega) {
+        cJSON *w = cJSON_AddObjectToObject(root, "at_omega");
+        cJSON_AddNumberToObject(w, "omega", a.omega);
+        add_ci(w, "rho_free", val[Q_FREE_W], ci[Q_FREE_W]);
+        add_ci(w, "rho_stick", val[Q_STICK_W], ci[Q_STICK_W]);
+        add_ci(w, "n_free", val[Q_NFREE_W], ci[Q_NFREE_W]);
+        add_ci(w, "n_stick", val[Q_NSTICK_W], ci[Q_NSTICK_W]);
+    }
+    cJSON *fit = cJSON_AddObjectToObject(root, "fit");
+    cJSON_AddItemToObject(fit, "area", fit_json(&fr.area));
+    cJSON_AddItemToObject(fit, "shape", fit_json(&fr.shape));
+    cJSON_AddNumberToObject(fit, "pearson", fr.pearson);
+    cJSON_AddNumberToObject(fit, "pearson_p", fr.pearson_p);
+    cJSON_AddNumberToObject(fit, "spearman", fr.spearman);
+    cJSON_AddNumberToObject(fit, "spearman_p", fr.spearman_p);
+    cJSON_AddBoolToObject(fit, "correlated", fr.correlated);
+    cJSON_AddNumberToObject(fit, "n_needed", (double)fr.n_needed);
+    cJSON_AddBoolToObject(fit, "too_small", fr.too_small);
+    cJSON *preds = cJSON_AddObjectToObject(root, "predictions");
+    cJSON_AddItemToObject(preds, "empirical", pred_json(&fr.empirical));
+    cJSON_AddItemToObject(preds, "lognormal", pred_json(&fr.lognormal));
+    cJSON_AddItemToObject(preds, "correlated_lognormal", pred_json(&fr.correlated_lognormal));
+    cJSON *cap = cJSON_AddObjectToObject(root, "capacity");
+    if (a.has_rate) {
+        cJSON_AddNumberToObject(cap, "plane_rate_m2_per_s", a.plane_rate);
+        if (a.has_width) {
+            cJSON_AddNumberToObject(cap, "belt_width_m", a.belt_width);
+            cJSON_AddNumberToObject(cap, "belt_speed_m_per_s", a.belt_speed);
+        }
+        if (density > 0) {
+            cJSON_AddNumberToObject(cap, "areal_density_kg_per_m2", density);
+            cJSON_AddStringToObject(cap, "areal_density_from",
+                                    a.has_mass ? "sample mass / measured particle area"
+                                               : "--areal-density");
+        }
+        if (a.has_sorter)
+            cJSON_AddNumberToObject(cap, "sorter_capacity_coverage", a.sorter);
+        const int at_opt_idx[4] = {Q_FREE_MAX, Q_STICK_OPT, Q_NFREE_OPT, Q_NSTICK_OPT};
+        cJSON_AddItemToObject(cap, "at_opt", capacity_at(&a, -1.0, at_opt_idx, density, val, &bt));
+        if (a.has_omega) {
+            const int at_w_idx[4] = {Q_FREE_W, Q_STICK_W, Q_NFREE_W, Q_NSTICK_W};
+            cJSON_AddItemToObject(cap, "at_omega",
+                                  capacity_at(&a, a.omega, at_w_idx, density, val, &bt));
+        }
+    } else {
+        cJSON_AddStringToObject(cap, "note",
+                                "no feeder given (--belt-width/--belt-speed or --plane-rate): "
+                                "fractions only");
+    }
+    cJSON *omitted = cJSON_AddArrayToObject(root, "left_out");
+    if (plot_note[0])
+        cJSON_AddItemToArray(omitted, cJSON_CreateString(plot_note));
+    if (!a.has_rate)
+        cJSON_AddItemToArray(omitted, cJSON_CreateString("feeder capacity: no feeder given"));
+    if (a.has_rate && !(density > 0))
+        cJSON_AddItemToArray(omitted,
+                             cJSON_CreateString("mass rates: no --areal-density or --sample-mass"));
+    if (!a.has_omega)
+        cJSON_AddItemToArray(omitted, cJSON_CreateString("values at a given omega: no --omega"));
+    if (!a.has_sorter)
+        cJSON_AddItemToArray(omitted,
+                             cJSON_CreateString("sorter comparison: no --sorter-capacity"));
+    cJSON *imgs = cJSON_AddArrayToObject(root, "images");
+    for (int i = 0; !a.from_tables && i < a.ninputs; i++) {
+        cJSON *im = cJSON_CreateObject();
+        cJSON_AddStringToObject(im, "path", info[i].path);
+        cJSON_AddStringToObject(im, "status", info[i].code ? "failed" : "measured");
+        if (info[i].code) {
+            cJSON_AddNumberToObject(im, "exit_code", info[i].code);
+            cJSON_AddStringToObject(im, "message", info[i].message);
+        }
+        cJSON_AddNumberToObject(im, "particles", (double)info[i].particles);
+        if (info[i].decoded) {
+            const fc_image_report *r = &info[i].report;
+            cJSON_AddNumberToObject(im, "width", r->width);
+            cJSON_AddNumberToObject(im, "height", r->height);
+            cJSON_AddStringToObject(im, "background", r->background_light ? "light" : "dark");
+            cJSON_AddBoolToObject(im, "lighting_corrected", r->lighting_corrected);
+            cJSON_AddStringToObject(im, "lighting", r->lighting_reason);
+            cJSON_AddNumberToObject(im, "threshold", r->threshold);
+            cJSON_AddNumberToObject(im, "blobs", (double)r->blobs);
+            cJSON_AddNumberToObject(im, "split_blobs", (double)r->split_blobs);
+            cJSON_AddNumberToObject(im, "rejected_small", (double)r->rejected_small);
+            cJSON_AddNumberToObject(im, "rejected_border", (double)r->rejected_border);
+        }
+        if (info[i].overlay) {
+            const char *b = strrchr(info[i].overlay, '/');
+            char rel[600];
+            snprintf(rel, sizeof rel, "overlays/%s", b ? b + 1 : info[i].overlay);
+            cJSON_AddStringToObject(im, "overlay", rel);
+        }
+        cJSON_AddItemToArray(imgs, im);
+    }
+    for (int t = 0; a.from_tables && t < a.ninputs; t++) {
+        cJSON *im = cJSON_CreateObject();
+        cJSON_AddStringToObject(im, "table", a.inputs[t]);
+        cJSON_AddItemToArray(imgs, im);
+    }
+    {
+        char *text = cJSON_Print(root);
+        char *p = join(tmp, "summary.json");
+        FILE *fp = p ? fopen(p, "wb") : NULL;
+        int ok = text && fp && fputs(text, fp) >= 0 && fputc('\n', fp) != EOF;
+        if (fp && fclose(fp) != 0)
+            ok = 0;
+        free(text);
+        free(p);
+        if (!ok) {
+            fc_cli_errorf(CMD, "%s: cannot write summary.json", a.outdir);
+            exit_code = FC_EXIT_WRITE;
+            goto fail;
+        }
+    }
+    /* 6. report.html */
+    {
+        char msg[300];
+        if (!fc_report_html(tmp, root, have_plots, msg, sizeof msg)) {
+            fc_cli_errorf(CMD, "%s: %s", a.outdir, msg);
+            exit_code = FC_EXIT_WRITE;
+            goto fail;
+        }
+    }
+    /* 7. Into place. */
+    if (a.force && stat(a.outdir, &st_out) == 0) {
+        if (asprintf(&final_tmp, "%s.old.%ld", a.outdir, (long)getpid()) < 0 ||
+            rename(a.outdir, final_tmp) != 0) {
+            fc_cli_errorf(CMD, "%s: cannot replace it: %s", a.outdir, strerror(errno));
+            exit_code = FC_EXIT_WRITE;
+            goto fail;
+        }
+    }
+    if (rename(tmp, a.outdir) != 0) {
+        fc_cli_errorf(CMD, "%s: cannot move the report into place: %s", a.outdir, strerror(errno));
+        if (final_tmp)
+            rename(final_tmp, a.outdir);
+        exit_code = FC_EXIT_WRITE;
+        goto fail;
+    }
+    if (final_tmp)
+        remove_tree(final_tmp);
+    if (!a.quiet)
+        fprintf(stderr, "feedcov analyze: %zu particles; report in %s/report.html\n", n, a.outdir);
+    exit_code = first_fail;
+    goto done;
+fail:
+    remove_tree(tmp);
+done:
+    if (info)
+        fc_run_images_free(info, a.ninputs);
+    free(info);
+    for (int k = 0; k < 3; k++)
+        free(col[k]);
+    free(qs);
+    free(work);
+    cJSON_Delete(root);
+    free(csv_path);
+    free(tmp);
+    free(final_tmp);
+    return exit_code;
+}

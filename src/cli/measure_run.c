@@ -1,0 +1,291 @@
+/* feedcov command line: measuring many images in parallel, in a deterministic order.
+ * GPL-3.0-or-later. */
+#define _GNU_SOURCE /* open_memstream */
+#include "measure_run.h"
+
+#include <pthread.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "cli.h"
+#include "feedcov/version.h"
+
+void fc_run_csv_header(FILE *csv, double mm_per_px, int subpixel)
+{
+    fprintf(csv, "# feedcov measure %s; scale %s", fc_version(),
+            mm_per_px > 0 ? "" : "none (area and hull_perimeter in px^2 and px)");
+    if (mm_per_px > 0)
+        fprintf(csv, "%.9g mm/px (area in mm^2, lengths in mm)", mm_per_px);
+    fprintf(csv, "; %s measurement\n", subpixel ? "sub-pixel" : "pixel-count (--pixel)");
+    fputs("image,id,cx_px,cy_px,area_px,hull_perimeter_px,area_mm2,hull_perimeter_mm,area,hull_"
+          "perimeter,shape_factor,hull_area,solidity,feret_max,feret_min,eq_diameter,aspect_"
+          "ratio,border,weight\n",
+          csv);
+}
+
+static void put_field(FILE *fp, const char *s)
+{
+    if (!strpbrk(s, ",\"\r\n")) {
+        fputs(s, fp);
+        return;
+    }
+    fputc('"', fp);
+    for (; *s; s++) {
+        if (*s == '"')
+            fputc('"', fp);
+        fputc(*s, fp);
+    }
+    fputc('"', fp);
+}
+
+static void put_report(FILE *fp, const char *path, const fc_image_report *r)
+{
+    /* newlines in a path would break the comment line */
+    fputs("# ", fp);
+    for (const char *s = path; *s; s++)
+        fputc(*s == '\n' || *s == '\r' ? '?' : *s, fp);
+    fprintf(fp,
+            ": %dx%d, %d channel(s), %d bit; background %s (%.4f,%.4f,%.4f BGR); lighting: %s; "
+            "threshold %.4f (%s; Otsu %.4f, noise floor %.4f); blobs %zu: %zu too small, %zu "
+            "cut by the border, %zu split into %zu parts; %zu perimeters raised to the "
+            "circle's; %zu blurred outlines from the 0.5 level; particles %zu; foreground %.2f%%; "
+            "decode %.3f s, measure %.3f s\n",
+            r->width, r->height, r->channels, r->depth_bits, r->background_light ? "light" : "dark",
+            r->background[0], r->background[1], r->background[2], r->lighting_reason, r->threshold,
+            r->threshold_manual ? "manual" : "automatic", r->threshold_otsu, r->noise_floor,
+            r->blobs, r->rejected_small, r->rejected_border, r->split_blobs, r->split_parts,
+            r->perimeter_raised, r->blurred_edges, r->particles, 100.0 * r->foreground_fraction,
+            r->seconds_decode, r->seconds_measure);
+}
+
+static void put_rows(FILE *fp, const char *path, const fc_image_result *res, double mm)
+{
+    size_t n = fc_image_result_count(res);
+    const fc_particle *p = fc_image_result_particles(res);
+    double s = mm > 0 ? mm : 1.0;
+    for (size_t i = 0; i < n; i++) {
+        const fc_particle *q = &p[i];
+        put_field(fp, path);
+        fprintf(fp, ",%zu,%.4f,%.4f,%.4f,%.4f,", i + 1, q->cx_px, q->cy_px, q->area_px,
+                q->hull_perimeter_px);
+        if (mm > 0)
+            fprintf(fp, "%.9g,%.9g,", q->area_px * mm * mm, q->hull_perimeter_px * mm);
+        else
+            fputs(",,", fp);
+        fprintf(fp, "%.9g,%.9g,%.6f,%.9g,%.6f,%.9g,%.9g,%.9g,%.6f,%d,%.6f\n", q->area_px * s * s,
+                q->hull_perimeter_px * s, q->shape_factor, q->hull_area_px * s * s, q->solidity,
+                q->feret_max_px * s, q->feret_min_px * s, q->eq_diameter_px * s, q->aspect_ratio,
+                q->border, q->weight);
+    }
+}
+
+/* DIR/NNN-BASENAME.png; malloc'd. */
+static char *overlay_name(const char *dir, int index, const char *image)
+{
+    const char *b = strrchr(image, '/');
+    b = b ? b + 1 : image;
+    size_t n = strlen(dir) + strlen(b) + 24;
+    char *p = malloc(n);
+    if (p)
+        snprintf(p, n, "%s/%03d-%s.png", dir, index + 1, b);
+    return p;
+}
+
+static int write_png(const char *cmd, const fc_image_result *res, const char *path, char *msg,
+                     size_t msg_len)
+{
+    unsigned char *png = NULL;
+    size_t len = 0;
+    fc_error err = {{0}};
+    fc_status st = fc_image_overlay_png(res, &png, &len, &err);
+    if (st != FC_OK) {
+        snprintf(msg, msg_len, "%s", err.msg);
+        return fc_cli_exit_code(st);
+    }
+    char tmp[4096];
+    snprintf(tmp, sizeof tmp, "%s.tmp", path);
+    FILE *fp = fopen(tmp, "wb");
+    int ok = fp && fwrite(png, 1, len, fp) == len;
+    if (fp && fclose(fp) != 0)
+        ok = 0;
+    free(png);
+    if (!ok || rename(tmp, path) != 0) {
+        remove(tmp);
+        snprintf(msg, msg_len, "%s: cannot write the overlay", path);
+        (void)cmd;
+        return FC_EXIT_WRITE;
+    }
+    return 0;
+}
+
+typedef struct run_ctx {
+    const char *cmd;
+    char *const *images;
+    int n;
+    const fc_image_options *opt;
+    double mm;
+    const char *overlay_dir;
+    int quiet;
+    fc_run_image *info;
+    char **chunk; /* per image: its CSV lines */
+    size_t *chunk_len;
+    int next, done;
+    pthread_mutex_t lock;
+} run_ctx;
+
+static void measure_one(run_ctx *c, int i)
+{
+    fc_run_image *inf = &c->info[i];
+    fc_error err = {{0}};
+    fc_image_result *res = NULL;
+    fc_status st = fc_image_measure_file(c->images[i], c->opt, &res, &err);
+    FILE *mem = open_memstream(&c->chunk[i], &c->chunk_len[i]);
+    if (st != FC_OK) {
+        inf->code = fc_cli_exit_code(st);
+        snprintf(inf->message, sizeof inf->message, "%s", err.msg);
+    } else {
+        const fc_image_report *r = fc_image_result_report(res);
+        inf->report = *r;
+        inf->decoded = 1;
+        if (mem)
+            put_report(mem, c->images[i], r);
+        if (r->verdict == FC_IMAGE_NO_PARTICLES) {
+            inf->code = FC_EXIT_NO_PARTICLES;
+            snprintf(inf->message, sizeof inf->message, "%s: no particles found: %s", c->images[i],
+                     r->verdict_reason);
+        } else if (r->verdict == FC_IMAGE_NO_BACKGROUND) {
+            inf->code = FC_EXIT_NO_BACKGROUND;
+            snprintf(inf->message, sizeof inf->message, "%s: %s", c->images[i], r->verdict_reason);
+        } else {
+            inf->particles = fc_image_result_count(res);
+            if (mem)
+                put_rows(mem, c->images[i], res, c->mm);
+        }
+        if (c->overlay_dir) {
+            inf->overlay = overlay_name(c->overlay_dir, i, c->images[i]);
+            char msg[400];
+            int orc = inf->overlay ? write_png(c->cmd, res, inf->overlay, msg, sizeof msg)
+                                   : FC_EXIT_INTERNAL;
+            if (orc) {
+                free(inf->overlay);
+                inf->overlay = NULL;
+                if (!inf->code) {
+                    inf->code = orc;
+                    snprintf(inf->message, sizeof inf->message, "%s", msg);
+                }
+            }
+        }
+    }
+    if (mem)
+        fclose(mem);
+    else
+        inf->code = inf->code ? inf->code : FC_EXIT_INTERNAL;
+    fc_image_result_free(res);
+    if (inf->code && !c->quiet) {
+        pthread_mutex_lock(&c->lock);
+        fc_cli_errorf(c->cmd, "%s", inf->message);
+        pthread_mutex_unlock(&c->lock);
+    }
+}
+
+static void *worker(void *arg)
+{
+    run_ctx *c = arg;
+    for (;;) {
+        pthread_mutex_lock(&c->lock);
+        int i = c->next < c->n ? c->next++ : -1;
+        pthread_mutex_unlock(&c->lock);
+        if (i < 0)
+            return NULL;
+        measure_one(c, i);
+        pthread_mutex_lock(&c->lock);
+        c->done++;
+        pthread_mutex_unlock(&c->lock);
+    }
+}
+
+int fc_run_measure(const char *cmd, char *const *images, int n, const fc_image_options *opt,
+                   double mm_per_px, FILE *csv, const char *overlay_dir, int threads, int progress,
+                   int quiet, fc_run_image *info)
+{
+    run_ctx c = {cmd,
+                 images,
+                 n,
+                 opt,
+                 mm_per_px,
+                 overlay_dir,
+                 quiet,
+                 info,
+                 NULL,
+                 NULL,
+                 0,
+                 0,
+                 PTHREAD_MUTEX_INITIALIZER};
+    memset(info, 0, (size_t)n * sizeof *info);
+    for (int i = 0; i < n; i++)
+        info[i].path = images[i];
+    c.chunk = calloc((size_t)n, sizeof *c.chunk);
+    c.chunk_len = calloc((size_t)n, sizeof *c.chunk_len);
+    if (!c.chunk || !c.chunk_len) {
+        free(c.chunk);
+        free(c.chunk_len);
+        for (int i = 0; i < n; i++) {
+            info[i].code = FC_EXIT_INTERNAL;
+            snprintf(info[i].message, sizeof info[i].message, "out of memory");
+        }
+        return 0;
+    }
+    long cores = sysconf(_SC_NPROCESSORS_ONLN);
+    int nt = threads > 0 ? threads : (int)(cores > 0 ? cores : 1);
+    if (nt > n)
+        nt = n;
+    /* Several images at once: each is measured on one thread. */
+    fc_image_options o = *opt;
+    if (nt > 1)
+        o.threads = 1;
+    c.opt = &o;
+    pthread_t *tid = malloc((size_t)nt * sizeof *tid);
+    int started = 0;
+    for (int t = 0; tid && t < nt; t++)
+        if (pthread_create(&tid[t], NULL, worker, &c) == 0)
+            started++;
+    if (started == 0)
+        worker(&c);
+    if (progress) {
+        for (;;) {
+            pthread_mutex_lock(&c.lock);
+            int d = c.done;
+            pthread_mutex_unlock(&c.lock);
+            fprintf(stderr, "\rfeedcov %s: measured %d of %d images", cmd, d, n);
+            if (d >= n)
+                break;
+            struct timespec ts = {0, 100000000};
+            nanosleep(&ts, NULL);
+        }
+        fputc('\n', stderr);
+    }
+    for (int t = 0; t < started; t++)
+        pthread_join(tid[t], NULL);
+    free(tid);
+    int measured = 0;
+    for (int i = 0; i < n; i++) {
+        if (c.chunk[i])
+            fwrite(c.chunk[i], 1, c.chunk_len[i], csv);
+        free(c.chunk[i]);
+        if (!info[i].code)
+            measured++;
+    }
+    free(c.chunk);
+    free(c.chunk_len);
+    return measured;
+}
+
+void fc_run_images_free(fc_run_image *info, int n)
+{
+    for (int i = 0; info && i < n; i++) {
+        free(info[i].overlay);
+        info[i].overlay = NULL;
+    }
+}

@@ -1,0 +1,38 @@
+/* feedcov command line: measuring many images, shared by `measure` and `analyze`.
+ * GPL-3.0-or-later. */
+#ifndef FEEDCOV_MEASURE_RUN_H
+#define FEEDCOV_MEASURE_RUN_H
+
+#include <stdio.h>
+
+#include "feedcov/image.h"
+
+/* What happened to one image. */
+typedef struct fc_run_image {
+    const char *path;
+    int code;               /* 0, or the exit code of its failure (cli.h) */
+    char message[400];      /* the one-line message when code != 0 */
+    fc_image_report report; /* valid when the image was decoded */
+    int decoded;
+    size_t particles;
+    char *overlay; /* path of its overlay PNG (malloc'd), or NULL */
+} fc_run_image;
+
+/* Measures n images with up to `threads` images at a time (0: one per core), writes the
+ * particle table (header, a comment line per image, one row per particle, in image
+ * order whatever the thread count) to csv, and, if overlay_dir is non-NULL, one overlay
+ * PNG per image into it as NNN-BASENAME.png (NNN the image's position, so that equal base
+ * names do not collide). mm_per_px <= 0: no scale. progress: a progress line on stderr.
+ * Fills info[0..n-1]; returns the number of images that gave particles. Messages for
+ * failed images are printed on stderr as they are found, unless quiet. */
+int fc_run_measure(const char *cmd, char *const *images, int n, const fc_image_options *opt,
+                   double mm_per_px, FILE *csv, const char *overlay_dir, int threads, int progress,
+                   int quiet, fc_run_image *info);
+
+/* Frees what fc_run_measure allocated in info. */
+void fc_run_images_free(fc_run_image *info, int n);
+
+/* Writes the CSV header of the particle table (scale in the comment line). */
+void fc_run_csv_header(FILE *csv, double mm_per_px, int subpixel);
+
+#endif

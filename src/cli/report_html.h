@@ -1,0 +1,15 @@
+/* feedcov command line: the HTML report of feedcov analyze. GPL-3.0-or-later. */
+#ifndef FEEDCOV_REPORT_HTML_H
+#define FEEDCOV_REPORT_HTML_H
+
+#include <stddef.h>
+
+#include <cjson/cJSON.h>
+
+/* Writes dir/report.html from the summary (the tree written as summary.json), embedding
+ * dir/plots/{area,shape,coverage}.png when have_plots and each image's overlay PNG.
+ * Returns 1, or 0 with a message. */
+int fc_report_html(const char *dir, const cJSON *summary, int have_plots, char *msg,
+                   size_t msg_len);
+
+#endif
