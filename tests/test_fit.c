@@ -102,6 +102,30 @@ static void fit_statistics_match_textbook_formulas(void)
     gsl_rng_free(g);
 }
 
+/* Large samples: GSL's chi-square inversion fails above about 5e4 degrees of freedom;
+ * the interval must still be there, close to sigma (1 +- z / sqrt(2 n)). */
+static void large_sample_has_finite_intervals(void)
+{
+    enum { N = 200000 };
+    double *x = malloc(N * sizeof *x);
+    gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(g, 3);
+    for (int i = 0; i < N; i++)
+        x[i] = exp(0.6 * gsl_ran_gaussian(g, 1.0));
+    fc_fit_options o;
+    fc_fit_options_default(&o);
+    o.gof_resamples = 0;
+    fc_lognormal_fit f;
+    fc_error err = {{0}};
+    fc_status st = fc_fit_lognormal(N, x, NULL, &o, 1, &f, &err);
+    double z = gsl_cdf_ugaussian_Pinv(0.975), h = z / sqrt(2.0 * N);
+    CHECK(st == FC_OK, "fit of %d values (%s)", N, err.msg);
+    CHECK_REL(f.sigma_ci[0], f.sigma * (1 - h), 1e-4, "large-n sigma lower bound");
+    CHECK_REL(f.sigma_ci[1], f.sigma * (1 + h), 1e-4, "large-n sigma upper bound");
+    gsl_rng_free(g);
+    free(x);
+}
+
 /* Intervals: over many samples the true mu and sigma fall inside at the stated rate.
  * Binomial sd of the rate over R samples: sqrt(0.95 0.05 / R); bands of about 3.5 sd. */
 static void intervals_cover_at_the_stated_rate(void)
@@ -176,6 +200,29 @@ static void gof_false_alarm_rate_is_nominal(void)
     /* sd of the rate sqrt(0.05 0.95 / 600) = 0.0089 */
     CHECK(pk > 0.02 && pk < 0.08, "KS false-alarm rate %.4f (0.05)", pk);
     CHECK(pa > 0.02 && pa < 0.08, "AD false-alarm rate %.4f (0.05)", pa);
+    /* the same with unequal weights (fixed per sample): still nominal */
+    const int RW = 300;
+    double w[N];
+    int ksw = 0, adw = 0;
+    for (int r = 0; r < RW; r++) {
+        for (int i = 0; i < N; i++) {
+            x[i] = exp(-2.1 + 0.62 * gsl_ran_gaussian(g, 1.0));
+            w[i] = 0.2 + 1.6 * gsl_rng_uniform(g);
+        }
+        fc_lognormal_fit f;
+        fc_error err;
+        o.seed = (unsigned long)r + 1000;
+        if (fc_fit_lognormal(N, x, w, &o, 1, &f, &err) != FC_OK)
+            continue;
+        ksw += f.ks_p < 0.05;
+        adw += f.ad_p < 0.05;
+    }
+    double pkw = (double)ksw / RW, paw = (double)adw / RW;
+    printf("false alarms at 0.05, weighted, n = %d, %d samples: KS %.4f, AD %.4f\n", N, RW, pkw,
+           paw);
+    /* sd sqrt(0.05 0.95 / 300) = 0.0126 */
+    CHECK(pkw > 0.01 && pkw < 0.095, "weighted KS false-alarm rate %.4f (0.05)", pkw);
+    CHECK(paw > 0.01 && paw < 0.095, "weighted AD false-alarm rate %.4f (0.05)", paw);
     /* power: areas uniform on [1, 3] are not lognormal */
     int rk = 0, ra = 0;
     const int RP = 60;
@@ -413,6 +460,7 @@ int main(int argc, char **argv)
     }
     fit_statistics_match_textbook_formulas();
     intervals_cover_at_the_stated_rate();
+    large_sample_has_finite_intervals();
     gof_false_alarm_rate_is_nominal();
     correlated_feed_with_r0_is_the_lognormal_feed();
     sample_fit_recovers_parameters_and_flags_correlation();

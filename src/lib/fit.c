@@ -57,6 +57,20 @@ static fc_status check_options(const fc_fit_options *o, fc_error *err)
     return FC_OK;
 }
 
+/* Quantile of chi-square with df degrees of freedom. GSL's inversion fails (NaN) for
+ * df above about 5e4; there the Wilson-Hilferty form
+ *   df (1 - 2 / (9 df) + z_p sqrt(2 / (9 df)))^3
+ * is used, whose relative error is 1.5e-8 at df = 2e4 and falls with df. */
+static double chisq_quantile(double p, double df)
+{
+    double q = gsl_cdf_chisq_Pinv(p, df);
+    if (isfinite(q) && q > 0.0)
+        return q;
+    double z = gsl_cdf_ugaussian_Pinv(p), c = 2.0 / (9.0 * df);
+    double b = 1.0 - c + z * sqrt(c);
+    return df * b * b * b;
+}
+
 /* Weighted moments of y: sum w, n_eff, mean and the MLE variance. w NULL: equal. */
 typedef struct wmoments {
     double sw, neff, mean, var;
@@ -114,9 +128,17 @@ static void gof_stats(size_t n, const zw *p, double neff, double *ks, double *ad
         int last = i == n;
         double u = 1.0, lu = 0.0, l1u = 0.0;
         if (!last) {
-            lu = log_phi(p[i].z);
-            l1u = log_phi(-p[i].z);
-            u = exp(lu);
+            /* ln u and ln(1 - u) from one tail evaluation: the smaller tail directly, the
+             * other through log1p, which is accurate there */
+            if (p[i].z < 0.0) {
+                lu = log_phi(p[i].z);
+                u = exp(lu);
+                l1u = log1p(-u);
+            } else {
+                l1u = log_phi(-p[i].z);
+                u = -expm1(l1u);
+                lu = log1p(-exp(l1u));
+            }
         }
         /* interval [u_prev, u] on which F_n = cc; at u = 0 (c = 0) and u = 1 (c = 1) the
          * antiderivative's limits are 0 and -1 */
@@ -224,8 +246,8 @@ fc_status fc_fit_lognormal(size_t n, const double *x, const double *w, const fc_
     double h = t * sqrt(s2 / m.neff);
     out->mu_ci[0] = m.mean - h;
     out->mu_ci[1] = m.mean + h;
-    double chi_hi = gsl_cdf_chisq_Pinv(1.0 - a / 2.0, df);
-    double chi_lo = gsl_cdf_chisq_Pinv(a / 2.0, df);
+    double chi_hi = chisq_quantile(1.0 - a / 2.0, df);
+    double chi_lo = chisq_quantile(a / 2.0, df);
     out->sigma_ci[0] = sqrt(df * s2 / chi_hi);
     out->sigma_ci[1] = sqrt(df * s2 / chi_lo);
     if (!isfinite(out->sigma_ci[0]) || !isfinite(out->sigma_ci[1]) || !isfinite(h)) {
