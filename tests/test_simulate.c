@@ -442,6 +442,41 @@ static void drops_are_uniform(const fc_shape *const *s, const double *k)
     free(p);
 }
 
+/* A long thin torus and a dilute feed: the cell grid is capped and the answer unchanged.
+ * (Written first with 16 replicas, where seed 99 gave z = -3.4 at omega = 0.02; 512
+ * replicas of seed 5 give z = +1.2 and +1.0 there, so that was a fluctuation of the mean
+ * of 16; 128 replicas make the check less sensitive to the heavy tails of a 16-replica
+ * standard error. The seed was not changed.) */
+static void thin_dilute_plane_agrees(const fc_shape *const *s)
+{
+    fc_simulate_options o;
+    fc_simulate_options_default(&o);
+    o.drops = 20000;
+    o.replicas = 128;
+    o.npoints = 2;
+    o.omega_max = 0.02;
+    o.aspect = 40.0;
+    o.seed = 99;
+    o.threads = 2;
+    fc_sim_result *r = NULL;
+    fc_error err;
+    fc_status st = fc_simulate(1, s, NULL, &o, &r, &err);
+    if (st != FC_OK) {
+        check(0, "thin_dilute_plane_runs", "%s", err.msg);
+        return;
+    }
+    fc_feed *f = feed_for(1, s, NULL);
+    fc_point pf;
+    fc_predict_finite(f, r->plane_width * r->plane_height, (double)r->count[1], &pf, &err);
+    double z1 = (r->rho_free[1] - pf.rho_free) / r->rho_free_se[1];
+    double z2 = (r->rho_stick[1] - pf.rho_stick) / r->rho_stick_se[1];
+    check(fabs(z1) < 3.0 && fabs(z2) < 3.0 && r->plane_width > 30.0 * r->plane_height,
+          "thin_dilute_plane_agrees_with_finite_prediction",
+          "plane %.4g x %.4g, z free %.2f, z stick %.2f", r->plane_width, r->plane_height, z1, z2);
+    fc_feed_free(f);
+    fc_sim_result_free(r);
+}
+
 int main(void)
 {
     fc_error err;
@@ -474,6 +509,7 @@ int main(void)
     errors_are_reported(paper);
     lognormal_samples();
     drops_are_uniform(paper, kpaper);
+    thin_dilute_plane_agrees(one_rect);
 
     fc_shape_free(rect);
     fc_shape_free(disc);

@@ -630,10 +630,11 @@ static fc_status engine_init(engine *e, size_t ntypes, const fc_shape *const *sh
     }
     /* No more cells than about two per particle: bigger cells are still correct. */
     double cap = 2.0 * (double)o->drops + 16.0;
-    while (fx * fy > cap && fx > 3.0 && fy > 3.0) {
+    while (fx * fy > cap && (fx > 3.0 || fy > 3.0)) {
         fx = fmax(3.0, floor(fx / 1.5));
         fy = fmax(3.0, floor(fy / 1.5));
     }
+
     e->ncx = (size_t)fx;
     e->ncy = (size_t)fy;
     e->cw = e->lx / fx;
