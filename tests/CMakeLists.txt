@@ -43,3 +43,14 @@ add_test(NAME test_fit_bootstrap COMMAND test_fit --slow)
 set_tests_properties(test_fit_bootstrap PROPERTIES LABELS slow)
 add_test(NAME cli_fit COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/fit.sh $<TARGET_FILE:feedcov_cli>
          ${CMAKE_CURRENT_BINARY_DIR}/cli_fit)
+
+# feedcov analyze (issue 6): the report folder, shards, bad input; the page in Chromium.
+if(TARGET feedcov_image)
+  add_test(NAME cli_analyze COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/analyze.sh
+           $<TARGET_FILE:feedcov_cli> ${PROJECT_SOURCE_DIR}/data/images
+           ${CMAKE_CURRENT_BINARY_DIR}/cli_analyze)
+  add_test(NAME cli_report_browser COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/report_browser.sh
+           $<TARGET_FILE:feedcov_cli> ${PROJECT_SOURCE_DIR}/data/images
+           ${CMAKE_CURRENT_BINARY_DIR}/cli_report_browser)
+  set_tests_properties(cli_report_browser PROPERTIES SKIP_RETURN_CODE 77)
+endif()

@@ -5,7 +5,7 @@ set -euo pipefail
 pkgs=(build-essential cmake pkg-config libgsl-dev libcjson-dev libopencv-dev libpng-dev libplplot-dev
       plplot-driver-cairo)
 if [[ "${1:-}" == "--test" ]]; then
-  pkgs+=(clang-format clang libclang-rt-14-dev)
+  pkgs+=(clang-format clang libclang-rt-14-dev chromium)
 fi
 missing=()
 for p in "${pkgs[@]}"; do

@@ -79,7 +79,8 @@ static void put_ci(FILE *fp, const cJSON *o, const char *key, double scale, int 
         return;
     }
     fprintf(fp, "%.*f", digits, v * scale);
-    if (cJSON_IsArray(ci) && cJSON_GetArraySize(ci) == 2)
+    if (cJSON_IsArray(ci) && cJSON_GetArraySize(ci) == 2 &&
+        cJSON_GetArrayItem(ci, 0)->valuedouble != cJSON_GetArrayItem(ci, 1)->valuedouble)
         fprintf(fp, " <span class=ci>(%.*f &ndash; %.*f)</span>", digits,
                 cJSON_GetArrayItem(ci, 0)->valuedouble * scale, digits,
                 cJSON_GetArrayItem(ci, 1)->valuedouble * scale);

@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# feedcov analyze: the report folder, whole or not at all; shards give the same report;
+# bad input. Usage: analyze.sh FEEDCOV IMAGES_DIR WORK_DIR
+set -u
+FC=$1
+IMG=$2
+W=$3
+rm -rf "$W" && mkdir -p "$W"
+pass=0
+fail=0
+ok() { pass=$((pass + 1)); }
+bad() { echo "FAIL: $*"; fail=$((fail + 1)); }
+A="$IMG/rice-count-50-640x480-IMG_7802.jpg"
+B="$IMG/red-beans-count-31_640x480-IMG_7804.jpg"
+FEEDER=(--belt-width 1.2 --belt-speed 2.5 --sample-mass 0.02 --omega 0.5 --sorter-capacity 0.45)
+
+# One run on two images.
+"$FC" analyze "$A" "$B" --scale 0.1 -o "$W/r1" "${FEEDER[@]}" --bootstrap 50 -q 2>"$W/err"
+rc=$?
+[[ $rc -eq 0 ]] && ok || { bad "analyze exit $rc"; cat "$W/err"; }
+for f in particles.csv summary.json report.html plots/coverage.png plots/area.png overlays/001-rice-count-50-640x480-IMG_7802.jpg.png; do
+  [[ -s "$W/r1/$f" ]] && ok || bad "missing $f"
+done
+for k in n_particles omega_opt omega_opt_ci rho_free_max rho_free_max_ci rho_stick_max rho_stick_max_ci capacity at_opt free_kg_per_h stick_particles_per_s recirculated_share free_share_of_sorter_capacity; do
+  grep -q "\"$k\"" "$W/r1/summary.json" && ok || bad "summary.json lacks $k"
+done
+grep -q "<title>feedcov feeder-capacity report</title>" "$W/r1/report.html" && ok || bad "report title"
+n_img=$(grep -o '<img alt=' "$W/r1/report.html" | wc -l)
+n_data=$(grep -o 'src="data:image/png;base64,' "$W/r1/report.html" | wc -l)
+[[ $n_img -eq 5 && $n_data -eq 5 ]] && ok || bad "report embeds $n_data of $n_img images (expected 5)"
+grep -q 'src="[^d]' "$W/r1/report.html" && bad "report links an external file" || ok
+ls "$W" | grep -q tmp && bad "temporary folder left behind" || ok
+
+# Shards measured separately and pooled give the same figures.
+"$FC" measure "$A" --scale 0.1 -o "$W/a.csv" -q 2>/dev/null
+"$FC" measure "$B" --scale 0.1 -o "$W/b.csv" -q 2>/dev/null
+"$FC" analyze --particles "$W/a.csv" "$W/b.csv" -o "$W/r2" "${FEEDER[@]}" --bootstrap 50 -q 2>"$W/err"
+rc=$?
+[[ $rc -eq 0 ]] && ok || { bad "analyze --particles exit $rc"; cat "$W/err"; }
+for k in n_particles omega_opt omega_opt_ci rho_free_max rho_free_max_ci rho_stick_max mean_area_mm2; do
+  x=$(grep -A2 "\"$k\":" "$W/r1/summary.json" | head -3 | tr -d ' \t\n')
+  y=$(grep -A2 "\"$k\":" "$W/r2/summary.json" | head -3 | tr -d ' \t\n')
+  [[ -n "$x" && "$x" == "$y" ]] && ok || bad "shards differ on $k: $x vs $y"
+done
+
+# One bad image among good ones: reported, the rest analysed, its exit code.
+head -c 200 "$IMG/coins.png" >"$W/broken.png" # a truncated PNG
+"$FC" analyze "$A" "$W/broken.png" --scale 0.1 -o "$W/r3" --no-plots -q 2>"$W/err"
+rc=$?
+[[ $rc -eq 5 && -s "$W/r3/report.html" ]] && ok || bad "bad image: exit $rc (expected 5) or no report"
+grep -q "failed" "$W/r3/report.html" && grep -q "broken.png" "$W/r3/summary.json" && ok || bad "bad image not listed"
+
+# The report folder: not overwritten without --force; replaced with it.
+"$FC" analyze "$A" --scale 0.1 -o "$W/r1" -q 2>"$W/err"
+rc=$?
+[[ $rc -eq 6 ]] && grep -q "already exists" "$W/err" && ok || bad "existing OUTDIR: exit $rc"
+"$FC" analyze "$A" --scale 0.1 -o "$W/r1" --force --no-plots --bootstrap 20 -q 2>"$W/err"
+rc=$?
+[[ $rc -eq 0 && ! -e "$W/r1/plots" ]] && ok || bad "--force: exit $rc or old content kept"
+ls "$W" | grep -q 'old\|tmp' && bad "leftover folder after --force" || ok
+
+# Bad input: usage 2, invalid 3, unwritable 6, nothing left behind.
+expect() {
+  local code=$1 msg=$2
+  shift 3
+  "$@" >"$W/out" 2>"$W/err"
+  local rc=$?
+  if [[ $rc -eq $code ]] && grep -qF -- "$msg" "$W/err" && [[ $(wc -l <"$W/err") -eq 1 ]]; then ok; else bad "exit $rc (want $code), message: $(cat "$W/err")"; fi
+}
+expect 2 "no images given" -- "$FC" analyze --scale 0.1 -o "$W/x"
+expect 2 "images need a scale" -- "$FC" analyze "$A" -o "$W/x"
+expect 2 "no report folder" -- "$FC" analyze "$A" --scale 0.1
+expect 2 "--belt-width and --belt-speed go together" -- "$FC" analyze "$A" --scale 0.1 -o "$W/x" --belt-width 1
+expect 3 "--sorter-capacity: 2 is a coverage fraction" -- "$FC" analyze "$A" --scale 0.1 -o "$W/x" --sorter-capacity 2
+expect 3 "--scale: -1 must be > 0" -- "$FC" analyze "$A" --scale -1 -o "$W/x"
+expect 6 "cannot create the report folder" -- "$FC" analyze "$A" --scale 0.1 -o "$W/no/such/dir/x" -q
+[[ ! -e "$W/x" ]] && ok || bad "a failed run left $W/x"
+
+echo "cli_analyze: $pass passed, $fail failed"
+[[ $fail -eq 0 ]]
