@@ -26,8 +26,11 @@
  *
  * Randomness: replica r of seed s draws from its own xoshiro256** stream seeded by
  * splitmix64 from (s, r). Directions are drawn by rejection from the unit disc (no
- * trigonometric functions), so the numbers depend only on IEEE double arithmetic:
- * the same seed gives the same results on any machine and for any thread count.
+ * trigonometric functions), so the numbers depend only on IEEE double arithmetic
+ * (compiled without contraction of a * b + c): the same seed gives the same results on
+ * any machine and for any thread count. The vertices of regular polygons and ellipses,
+ * and lognormal samples, also use the C library's sin, cos and log, which are not
+ * required to round alike everywhere; rectangles, discs and outlines do not.
  *
  * Nothing here prints, exits or keeps global state; shapes are immutable and may be
  * shared by threads.
