@@ -76,7 +76,8 @@ static void bench_lognormal(void)
                            "extreme (0, 4, -2.1, 4)"};
     const double eps[] = {1e-4, 1e-6, 1e-8, 1e-10, 1e-12, 1e-14};
     printf("### Lognormal feeds: quadrature tolerance against run time\n\n");
-    printf("Full prediction (feed build + omega_opt + every output at it), CPU time, median of repeats.\n"
+    printf("Full prediction (feed build + omega_opt + every output at it), CPU time, median of "
+           "repeats.\n"
            "Error: largest relative error of omega_opt, rho_free_max, rho_stick_max,\n"
            "rho_stick_at_opt, n_free_at_opt, n_stick_at_opt against quad_eps = 1e-16.\n\n");
     printf("| feed | quad_eps | nodes | time (us) | max rel. error |\n|---|---|---|---|---|\n");
