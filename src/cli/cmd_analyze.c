@@ -24,6 +24,7 @@
 #include "feedcov/io.h"
 #include "feedcov/predict.h"
 #include "feedcov/version.h"
+#include "batch.h"
 #include "measure_run.h"
 #include "report_html.h"
 
@@ -326,144 +327,6 @@ static int parse_args(int argc, char **argv, analyze_args *a)
     return -1;
 }
 
-/* ---- the report folder, written whole or not at all ---- */
-
-static int remove_entry(const char *path, const struct stat *sb, int flag, struct FTW *ftw)
-{
-    (void)sb;
-    (void)flag;
-    (void)ftw;
-    return remove(path);
-}
-
-/* Removes a folder this command made (its temporary or replaced report folder). */
-static int remove_tree(const char *path)
-{
-    return nftw(path, remove_entry, 16, FTW_DEPTH | FTW_PHYS);
-}
-
-static char *join(const char *a, const char *b)
-{
-    char *p = NULL;
-    return asprintf(&p, "%s/%s", a, b) < 0 ? NULL : p;
-}
-
-/* ---- capacity bootstrap ---- */
-
-/* The figures that get an interval: the optimum, the point at --omega and the sample's
- * mean particle area (for the particle rates). */
-enum {
-    Q_OMEGA_OPT,
-    Q_FREE_MAX,
-    Q_STICK_MAX,
-    Q_STICK_OPT,
-    Q_NFREE_OPT,
-    Q_NSTICK_OPT,
-    Q_FREE_W,
-    Q_STICK_W,
-    Q_NFREE_W,
-    Q_NSTICK_W,
-    Q_MEAN_AREA,
-    Q_COUNT
-};
-
-static fc_status quantities(size_t n, const double *area, const double *perim, const double *weight,
-                            double omega, double *q, fc_error *err)
-{
-    fc_feed *f;
-    fc_status st = fc_feed_empirical(n, area, perim, weight, NULL, &f, err);
-    if (st != FC_OK)
-        return st;
-    fc_prediction p;
-    fc_point at = {0};
-    st = fc_predict(f, NULL, &p, err);
-    if (st == FC_OK)
-        st = fc_predict_at(f, omega, &at, err);
-    if (st == FC_OK) {
-        q[Q_OMEGA_OPT] = p.omega_opt;
-        q[Q_FREE_MAX] = p.rho_free_max;
-        q[Q_STICK_MAX] = p.rho_stick_max;
-        q[Q_STICK_OPT] = p.at_opt.rho_stick;
-        q[Q_NFREE_OPT] = p.at_opt.n_free;
-        q[Q_NSTICK_OPT] = p.at_opt.n_stick;
-        q[Q_FREE_W] = at.rho_free;
-        q[Q_STICK_W] = at.rho_stick;
-        q[Q_NFREE_W] = at.n_free;
-        q[Q_NSTICK_W] = at.n_stick;
-        q[Q_MEAN_AREA] = fc_feed_mean_area(f);
-    }
-    fc_feed_free(f);
-    return st;
-}
-
-/* The quantities of B particle resamples (with replacement, weights carried along, as
- * fc_fit_sample does for its three): qs[b * Q_COUNT + k], malloc'd into *out. */
-static fc_status bootstrap(size_t n, const double *area, const double *perim, const double *weight,
-                           double omega, size_t B, unsigned long seed, double **out, fc_error *err)
-{
-    double *ra = malloc(n * sizeof *ra), *rp = malloc(n * sizeof *rp);
-    double *rw = weight ? malloc(n * sizeof *rw) : NULL;
-    double *qs = malloc(B * Q_COUNT * sizeof *qs);
-    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
-    fc_status st = FC_OK;
-    *out = NULL;
-    if (!ra || !rp || (weight && !rw) || !qs || !rng) {
-        st = fc_error_set(err, FC_ENOMEM, "out of memory for the bootstrap");
-        goto done;
-    }
-    gsl_rng_set(rng, seed * 7919ul + 17ul);
-    for (size_t b = 0; b < B && st == FC_OK;) {
-        double wsum = 0;
-        for (size_t i = 0; i < n; i++) {
-            size_t j = (size_t)gsl_rng_uniform_int(rng, (unsigned long)n);
-            ra[i] = area[j];
-            rp[i] = perim[j];
-            if (rw)
-                wsum += rw[i] = weight[j];
-        }
-        if (rw && !(wsum > 0)) /* only zero-weight particles drawn: draw again */
-            continue;
-        st = quantities(n, ra, rp, rw, omega, qs + b * Q_COUNT, err);
-        b++;
-    }
-    if (st == FC_OK) {
-        *out = qs;
-        qs = NULL;
-    }
-done:
-    free(ra);
-    free(rp);
-    free(rw);
-    free(qs);
-    gsl_rng_free(rng);
-    return st;
-}
-
-/* A figure computed from the quantities q of one sample (or resample). */
-typedef double (*derive_fn)(const double *q, const void *ctx);
-
-typedef struct boot {
-    const double *qs; /* B x Q_COUNT */
-    size_t B;
-    double level;
-    double *work; /* B */
-} boot;
-
-/* Percentile interval of f over the resamples. */
-static void boot_ci(const boot *bt, derive_fn f, const void *ctx, double ci[2])
-{
-    for (size_t b = 0; b < bt->B; b++)
-        bt->work[b] = f(bt->qs + b * Q_COUNT, ctx);
-    gsl_sort(bt->work, 1, bt->B);
-    ci[0] = gsl_stats_quantile_from_sorted_data(bt->work, 1, bt->B, 0.5 * (1 - bt->level));
-    ci[1] = gsl_stats_quantile_from_sorted_data(bt->work, 1, bt->B, 0.5 * (1 + bt->level));
-}
-
-static double q_index(const double *q, const void *ctx)
-{
-    return q[*(const int *)ctx];
-}
-
 /* Capacity figures at the optimum (omega = q[Q_OMEGA_OPT]) or at a given omega. */
 typedef struct cap_ctx {
     double Q;       /* plane area per second, m^2/s */
@@ -598,7 +461,7 @@ static cJSON *capacity_at(const analyze_args *a, double omega, const int idx[4],
     double ci[2];
     if (omega < 0) {
         int k = Q_OMEGA_OPT;
-        boot_ci(bt, q_index, &k, ci);
+        fc_boot_ci(bt, fc_boot_q_index, &k, ci);
         add_ci(o, "omega", val[Q_OMEGA_OPT], ci);
     } else {
         cJSON_AddNumberToObject(o, "omega", omega);
@@ -613,7 +476,7 @@ static cJSON *capacity_at(const analyze_args *a, double omega, const int idx[4],
             continue;
         }
         c.what = w;
-        boot_ci(bt, cap_value, &c, ci);
+        fc_boot_ci(bt, cap_value, &c, ci);
         add_ci(o, CAP_KEYS[w], cap_value(val, &c), ci);
     }
     return o;
@@ -646,12 +509,12 @@ int fc_cmd_analyze(int argc, char **argv)
     fc_error err = {{0}};
     fc_status st = FC_OK;
     cJSON *root = NULL;
-    char *csv_path = join(tmp, "particles.csv");
+    char *csv_path = fc_batch_join(tmp, "particles.csv");
     int progress = !a.quiet && isatty(2);
 
     /* 1. The particle table: measured here, or pooled from the given tables. */
     if (!a.from_tables) {
-        char *ovdir = join(tmp, "overlays");
+        char *ovdir = fc_batch_join(tmp, "overlays");
         mkdir(ovdir, 0777);
         FILE *csv = fopen(csv_path, "wb");
         info = calloc((size_t)a.ninputs, sizeof *info);
@@ -757,9 +620,9 @@ int fc_cmd_analyze(int argc, char **argv)
     double omega_user = a.has_omega ? a.omega : 0.5;
     double val[Q_COUNT], ci[Q_COUNT][2];
     size_t B = fo.bootstrap ? fo.bootstrap : 200;
-    st = quantities(n, col[0], col[1], col[2], omega_user, val, &err);
+    st = fc_batch_quantities(n, col[0], col[1], col[2], omega_user, val, &err);
     if (st == FC_OK)
-        st = bootstrap(n, col[0], col[1], col[2], omega_user, B, fo.seed, &qs, &err);
+        st = fc_batch_bootstrap(n, col[0], col[1], col[2], omega_user, B, fo.seed, &qs, &err);
     if (st != FC_OK) {
         exit_code = fc_cli_fail(CMD, st, &err);
         goto fail;
@@ -772,7 +635,7 @@ int fc_cmd_analyze(int argc, char **argv)
     }
     boot bt = {qs, B, fo.level, work};
     for (int k = 0; k < Q_COUNT; k++)
-        boot_ci(&bt, q_index, &k, ci[k]);
+        fc_boot_ci(&bt, fc_boot_q_index, &k, ci[k]);
 
     /* The sample's total measured area and the areal density. */
     double total_area_mm2 = 0;
@@ -784,7 +647,7 @@ int fc_cmd_analyze(int argc, char **argv)
     int have_plots = 0;
     char plot_note[200] = "";
     if (!a.no_plots) {
-        char *pdir = join(tmp, "plots");
+        char *pdir = fc_batch_join(tmp, "plots");
         int prc = pdir ? fc_cli_fit_plots(pdir, n, col[0], col[1], col[2], &fr, &fo) : 1;
         free(pdir);
         if (prc == 0)
@@ -915,7 +778,7 @@ int fc_cmd_analyze(int argc, char **argv)
     }
     {
         char *text = cJSON_Print(root);
-        char *p = join(tmp, "summary.json");
+        char *p = fc_batch_join(tmp, "summary.json");
         FILE *fp = p ? fopen(p, "wb") : NULL;
         int ok = text && fp && fputs(text, fp) >= 0 && fputc('\n', fp) != EOF;
         if (fp && fclose(fp) != 0)
@@ -954,13 +817,13 @@ int fc_cmd_analyze(int argc, char **argv)
         goto fail;
     }
     if (final_tmp)
-        remove_tree(final_tmp);
+        fc_batch_remove_tree(final_tmp);
     if (!a.quiet)
         fprintf(stderr, "feedcov analyze: %zu particles; report in %s/report.html\n", n, a.outdir);
     exit_code = first_fail;
     goto done;
 fail:
-    remove_tree(tmp);
+    fc_batch_remove_tree(tmp);
 done:
     if (info)
         fc_run_images_free(info, a.ninputs);

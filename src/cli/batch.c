@@ -1,0 +1,130 @@
+/* feedcov command line: what analyze and compare share: the report folder, the figures of a
+ * particle sample and their bootstrap. GPL-3.0-or-later. */
+#define _GNU_SOURCE
+#include "batch.h"
+
+#include <errno.h>
+#include <ftw.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include <gsl/gsl_rng.h>
+#include <gsl/gsl_sort.h>
+#include <gsl/gsl_statistics_double.h>
+
+#include "feedcov/feed.h"
+#include "feedcov/predict.h"
+
+/* ---- the report folder, written whole or not at all ---- */
+
+static int remove_entry(const char *path, const struct stat *sb, int flag, struct FTW *ftw)
+{
+    (void)sb;
+    (void)flag;
+    (void)ftw;
+    return remove(path);
+}
+
+/* Removes a folder this command made (its temporary or replaced report folder). */
+int fc_batch_remove_tree(const char *path)
+{
+    return nftw(path, remove_entry, 16, FTW_DEPTH | FTW_PHYS);
+}
+
+char *fc_batch_join(const char *a, const char *b)
+{
+    char *p = NULL;
+    return asprintf(&p, "%s/%s", a, b) < 0 ? NULL : p;
+}
+
+/* ---- capacity bootstrap ---- */
+
+fc_status fc_batch_quantities(size_t n, const double *area, const double *perim,
+                              const double *weight, double omega, double *q, fc_error *err)
+{
+    fc_feed *f;
+    fc_status st = fc_feed_empirical(n, area, perim, weight, NULL, &f, err);
+    if (st != FC_OK)
+        return st;
+    fc_prediction p;
+    fc_point at = {0};
+    st = fc_predict(f, NULL, &p, err);
+    if (st == FC_OK)
+        st = fc_predict_at(f, omega, &at, err);
+    if (st == FC_OK) {
+        q[Q_OMEGA_OPT] = p.omega_opt;
+        q[Q_FREE_MAX] = p.rho_free_max;
+        q[Q_STICK_MAX] = p.rho_stick_max;
+        q[Q_STICK_OPT] = p.at_opt.rho_stick;
+        q[Q_NFREE_OPT] = p.at_opt.n_free;
+        q[Q_NSTICK_OPT] = p.at_opt.n_stick;
+        q[Q_FREE_W] = at.rho_free;
+        q[Q_STICK_W] = at.rho_stick;
+        q[Q_NFREE_W] = at.n_free;
+        q[Q_NSTICK_W] = at.n_stick;
+        q[Q_MEAN_AREA] = fc_feed_mean_area(f);
+    }
+    fc_feed_free(f);
+    return st;
+}
+
+/* The quantities of B particle resamples (with replacement, weights carried along, as
+ * fc_fit_sample does for its three): qs[b * Q_COUNT + k], malloc'd into *out. */
+fc_status fc_batch_bootstrap(size_t n, const double *area, const double *perim,
+                             const double *weight, double omega, size_t B, unsigned long seed,
+                             double **out, fc_error *err)
+{
+    double *ra = malloc(n * sizeof *ra), *rp = malloc(n * sizeof *rp);
+    double *rw = weight ? malloc(n * sizeof *rw) : NULL;
+    double *qs = malloc(B * Q_COUNT * sizeof *qs);
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    fc_status st = FC_OK;
+    *out = NULL;
+    if (!ra || !rp || (weight && !rw) || !qs || !rng) {
+        st = fc_error_set(err, FC_ENOMEM, "out of memory for the bootstrap");
+        goto done;
+    }
+    gsl_rng_set(rng, seed * 7919ul + 17ul);
+    for (size_t b = 0; b < B && st == FC_OK;) {
+        double wsum = 0;
+        for (size_t i = 0; i < n; i++) {
+            size_t j = (size_t)gsl_rng_uniform_int(rng, (unsigned long)n);
+            ra[i] = area[j];
+            rp[i] = perim[j];
+            if (rw)
+                wsum += rw[i] = weight[j];
+        }
+        if (rw && !(wsum > 0)) /* only zero-weight particles drawn: draw again */
+            continue;
+        st = fc_batch_quantities(n, ra, rp, rw, omega, qs + b * Q_COUNT, err);
+        b++;
+    }
+    if (st == FC_OK) {
+        *out = qs;
+        qs = NULL;
+    }
+done:
+    free(ra);
+    free(rp);
+    free(rw);
+    free(qs);
+    gsl_rng_free(rng);
+    return st;
+}
+
+/* Percentile interval of f over the resamples. */
+void fc_boot_ci(const boot *bt, derive_fn f, const void *ctx, double ci[2])
+{
+    for (size_t b = 0; b < bt->B; b++)
+        bt->work[b] = f(bt->qs + b * Q_COUNT, ctx);
+    gsl_sort(bt->work, 1, bt->B);
+    ci[0] = gsl_stats_quantile_from_sorted_data(bt->work, 1, bt->B, 0.5 * (1 - bt->level));
+    ci[1] = gsl_stats_quantile_from_sorted_data(bt->work, 1, bt->B, 0.5 * (1 + bt->level));
+}
+
+double fc_boot_q_index(const double *q, const void *ctx)
+{
+    return q[*(const int *)ctx];
+}

@@ -1,0 +1,59 @@
+/* feedcov command line: what analyze and compare share. GPL-3.0-or-later. */
+#ifndef FEEDCOV_BATCH_H
+#define FEEDCOV_BATCH_H
+
+#include <stddef.h>
+
+#include "feedcov/status.h"
+
+/* "a/b", malloc'd. */
+char *fc_batch_join(const char *a, const char *b);
+
+/* Removes a folder this program made (a temporary or replaced report folder). */
+int fc_batch_remove_tree(const char *path);
+
+/* The figures of a sample that get an interval: the optimum, the point at a given omega
+ * and the mean particle area (for particle rates). */
+enum {
+    Q_OMEGA_OPT,
+    Q_FREE_MAX,
+    Q_STICK_MAX,
+    Q_STICK_OPT,
+    Q_NFREE_OPT,
+    Q_NSTICK_OPT,
+    Q_FREE_W,
+    Q_STICK_W,
+    Q_NFREE_W,
+    Q_NSTICK_W,
+    Q_MEAN_AREA,
+    Q_COUNT
+};
+
+/* q[0..Q_COUNT) of the empirical feed of n particles (weight may be NULL), the point ones
+ * at omega. */
+fc_status fc_batch_quantities(size_t n, const double *area, const double *perim,
+                              const double *weight, double omega, double *q, fc_error *err);
+
+/* The quantities of B particle resamples (with replacement, weights carried along):
+ * (*out)[b * Q_COUNT + k], malloc'd. The seed fixes the resamples. */
+fc_status fc_batch_bootstrap(size_t n, const double *area, const double *perim,
+                             const double *weight, double omega, size_t B, unsigned long seed,
+                             double **out, fc_error *err);
+
+/* A figure computed from the quantities q of one sample (or resample). */
+typedef double (*derive_fn)(const double *q, const void *ctx);
+
+typedef struct boot {
+    const double *qs; /* B x Q_COUNT */
+    size_t B;
+    double level;
+    double *work; /* B doubles of scratch */
+} boot;
+
+/* Percentile interval (level) of f over the resamples. */
+void fc_boot_ci(const boot *bt, derive_fn f, const void *ctx, double ci[2]);
+
+/* derive_fn returning q[*(const int *)ctx]. */
+double fc_boot_q_index(const double *q, const void *ctx);
+
+#endif
