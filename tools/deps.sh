@@ -1,11 +1,15 @@
 #!/usr/bin/env bash
 # Installs the Debian packages feedcov needs, only those that are missing.
-# Usage: tools/deps.sh [--test]   (--test adds what the test suite and CI use)
+# Usage: tools/deps.sh [--test|--tools]   (--test adds what the test suite and CI use;
+# --tools what the image front end's comparison and benchmark scripts use)
 set -euo pipefail
 pkgs=(build-essential cmake pkg-config libgsl-dev libcjson-dev libopencv-dev libpng-dev libplplot-dev
       plplot-driver-cairo)
 if [[ "${1:-}" == "--test" ]]; then
-  pkgs+=(clang-format clang libclang-rt-14-dev chromium)
+  pkgs+=(clang-format clang libclang-rt-14-dev chromium python3)
+fi
+if [[ "${1:-}" == "--tools" ]]; then
+  pkgs+=(python3 bc time imagej xvfb xauth openjdk-17-jdk-headless)
 fi
 missing=()
 for p in "${pkgs[@]}"; do
