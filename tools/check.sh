@@ -25,8 +25,8 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:ha
 # tests/fuzz/corpus; new inputs go to a temporary folder, not into the tree.
 if command -v clang >/dev/null; then
   CC=clang CXX=clang++ cmake -S . -B build-fuzz -DFC_FUZZ=ON -DFC_WITH_OPENCV=OFF -DFC_BUILD_TESTS=OFF >/dev/null
-  cmake --build build-fuzz -j"$jobs" --target fuzz_csv fuzz_feed_json
-  for f in csv:fuzz_csv json:fuzz_feed_json; do
+  cmake --build build-fuzz -j"$jobs" --target fuzz_csv fuzz_feed_json fuzz_shapes
+  for f in csv:fuzz_csv json:fuzz_feed_json shapes:fuzz_shapes; do
     corpus=${f%%:*} bin=${f##*:}
     tmp=$(mktemp -d)
     ./build-fuzz/tests/fuzz/"$bin" -max_total_time="${FUZZ_SECONDS:-30}" -max_len=4096 -print_final_stats=1 \

@@ -1,5 +1,5 @@
 # libFuzzer harnesses (clang only): configure with -DFC_FUZZ=ON and CC=clang.
-foreach(name fuzz_csv fuzz_feed_json)
+foreach(name fuzz_csv fuzz_feed_json fuzz_shapes)
   add_executable(${name} ${name}.c)
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
