@@ -340,6 +340,57 @@ static void sample_fit_recovers_parameters_and_flags_correlation(void)
     free(P);
 }
 
+/* The pointwise band uses the same resamples as fc_fit_sample: per resample
+ * rho_free(omega) <= rho_free_max and rho_stick(omega) <= rho_stick_max, so the band's
+ * percentiles lie below those of the maxima; and it brackets the sample's own curve. */
+static void bootstrap_curve_band_matches_the_sample_bootstrap(void)
+{
+    enum { N = 300, M = 5 };
+    double A[N], P[N], w[N];
+    gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(g, 17);
+    draw_sample(g, N, 3.9, 0.6, -2.1, 0.62, 0.0, A, P);
+    for (int i = 0; i < N; i++)
+        w[i] = 0.5 + gsl_rng_uniform(g);
+    fc_fit_options o;
+    fc_fit_options_default(&o);
+    o.gof_resamples = 0;
+    o.bootstrap = 100;
+    for (int weighted = 0; weighted < 2; weighted++) {
+        const double *wp = weighted ? w : NULL;
+        fc_fit_result r;
+        fc_error err = {{0}};
+        fc_status st = fc_fit_sample(N, A, P, wp, &o, &r, &err);
+        double om[M] = {0.05, r.empirical.omega_opt, 0.5, 2.0, 50.0};
+        double flo[M], fhi[M], slo[M], shi[M];
+        if (st == FC_OK)
+            st = fc_fit_bootstrap_curves(N, A, P, wp, &o, 100, M, om, flo, fhi, slo, shi, &err);
+        CHECK(st == FC_OK, "band (%s)", err.msg);
+        CHECK(fhi[1] <= r.rho_free_max_ci[1] && flo[1] <= r.rho_free_max_ci[0] &&
+                  fhi[1] > r.rho_free_max_ci[1] - 1e-3,
+              "band at omega_opt [%.6f, %.6f] below the interval of the maximum [%.6f, %.6f]",
+              flo[1], fhi[1], r.rho_free_max_ci[0], r.rho_free_max_ci[1]);
+        CHECK(shi[4] <= r.rho_stick_max_ci[1] && slo[4] <= r.rho_stick_max_ci[0],
+              "rho_stick band at omega 50 [%.6f, %.6f] below [%.6f, %.6f]", slo[4], shi[4],
+              r.rho_stick_max_ci[0], r.rho_stick_max_ci[1]);
+        fc_feed *f = NULL;
+        fc_point pt[M];
+        fc_feed_empirical(N, A, P, wp, NULL, &f, &err);
+        fc_predict_curve(f, M, om, pt, &err);
+        fc_feed_free(f);
+        int inside = 1;
+        for (int j = 0; j < M; j++)
+            inside &= flo[j] <= pt[j].rho_free && pt[j].rho_free <= fhi[j] &&
+                      slo[j] <= pt[j].rho_stick && pt[j].rho_stick <= shi[j];
+        CHECK(inside, "band brackets the sample's curve (%s)", weighted ? "weighted" : "equal");
+    }
+    fc_error err;
+    double om1 = 0.2, x[1];
+    fc_status st = fc_fit_bootstrap_curves(N, A, P, NULL, &o, 1, 1, &om1, x, x, x, x, &err);
+    CHECK(st == FC_EINVAL, "one resample refused: %s", err.msg);
+    gsl_rng_free(g);
+}
+
 static void degenerate_samples_are_refused(void)
 {
     fc_fit_result r;
@@ -464,6 +515,7 @@ int main(int argc, char **argv)
     gof_false_alarm_rate_is_nominal();
     correlated_feed_with_r0_is_the_lognormal_feed();
     sample_fit_recovers_parameters_and_flags_correlation();
+    bootstrap_curve_band_matches_the_sample_bootstrap();
     degenerate_samples_are_refused();
     if (slow)
         bootstrap_intervals_cover();

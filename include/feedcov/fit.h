@@ -141,6 +141,17 @@ fc_status fc_fit_sample(size_t n, const double *area, const double *hull_perimet
                         const double *weight, const fc_fit_options *opt, fc_fit_result *out,
                         fc_error *err);
 
+/* Pointwise bootstrap band of the empirical curves rho_free(omega), rho_stick(omega)
+ * (eqs. 21, 28) at m deposition ratios omega[j] >= 0: the percentile interval at
+ * opt->level over resamples >= 2 particle resamples, the same resamples (stream 3) as the
+ * first ones of fc_fit_sample with the same seed. The four output arrays of m elements are
+ * owned by the caller. Memory: 16 resamples m bytes. Errors: FC_EINVAL (as
+ * fc_feed_empirical, or resamples < 2), FC_ELIMIT (resamples x m > 5e7), FC_ENOMEM. */
+fc_status fc_fit_bootstrap_curves(size_t n, const double *area, const double *hull_perimeter,
+                                  const double *weight, const fc_fit_options *opt, size_t resamples,
+                                  size_t m, const double *omega, double *free_lo, double *free_hi,
+                                  double *stick_lo, double *stick_hi, fc_error *err);
+
 /* A lognormal feed with correlated logarithms: (ln A, ln(s - 1)) bivariate normal with
  * means mu_a, mu_s, deviations sigma_a, sigma_s >= 0 and correlation r in [-1, 1], as an
  * fc_feed_empirical over the nodes x nodes tensor Gauss-Hermite rule in the two standard

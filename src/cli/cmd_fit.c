@@ -382,15 +382,16 @@ int fc_cli_fit_plots(const char *dir, size_t n, const double *area, const double
     size_t len = strlen(dir) + 32;
     char *base = malloc(len);
     double *s = malloc(n * sizeof *s);
-    enum { NC = 3, NP = 301 };
+    enum { NC = 3, NP = 201 };
     double *om = malloc(NP * sizeof *om), *cf = malloc(NC * NP * sizeof *cf),
            *cs = malloc(NC * NP * sizeof *cs);
     fc_point *pt = malloc(NP * sizeof *pt);
+    double *band = malloc(4 * NP * sizeof *band);
     fc_feed *feeds[NC] = {NULL, NULL, NULL};
     int rc = FC_EXIT_OK;
     char msg[512];
     fc_error err = {{0}};
-    if (!base || !s || !om || !cf || !cs || !pt) {
+    if (!base || !s || !om || !cf || !cs || !pt || !band) {
         fc_cli_errorf(CMD, "out of memory for the plots");
         rc = FC_EXIT_INTERNAL;
         goto done;
@@ -451,10 +452,21 @@ int fc_cli_fit_plots(const char *dir, size_t n, const double *area, const double
         rc = fc_cli_fail(CMD, st, &err);
         goto done;
     }
+    /* pointwise bootstrap band of the empirical curves (the first resamples of the fit) */
+    size_t nb = r->resamples < 1000 ? r->resamples : 1000;
+    int has_band = nb >= 2;
+    if (has_band)
+        st = fc_fit_bootstrap_curves(n, area, perim, weight, fo, nb, NP, om, band, band + NP,
+                                     band + 2 * NP, band + 3 * NP, &err);
+    if (st != FC_OK) {
+        rc = fc_cli_fail(CMD, st, &err);
+        goto done;
+    }
     fc_plot_curve curves[NC] = {
-        {om, cf, cs, NP, "empirical sample"},
-        {om, cf + NP, cs + NP, NP, "lognormal fit, independent"},
-        {om, cf + 2 * NP, cs + 2 * NP, NP, "lognormal fit, correlated"},
+        {om, cf, cs, NP, "empirical sample", has_band ? band : NULL, has_band ? band + NP : NULL,
+         has_band ? band + 2 * NP : NULL, has_band ? band + 3 * NP : NULL},
+        {om, cf + NP, cs + NP, NP, "lognormal fit, independent", NULL, NULL, NULL, NULL},
+        {om, cf + 2 * NP, cs + 2 * NP, NP, "lognormal fit, correlated", NULL, NULL, NULL, NULL},
     };
     fc_plot_optimum o = {
         r->empirical.omega_opt,     {r->omega_opt_ci[0], r->omega_opt_ci[1]},
@@ -478,6 +490,7 @@ done:
     free(cf);
     free(cs);
     free(pt);
+    free(band);
     return rc;
 }
 

@@ -11,11 +11,28 @@
 #ifdef FC_HAVE_PLPLOT
 #include <plplot.h>
 
+#if defined(__SANITIZE_ADDRESS__)
+/* LeakSanitizer builds: PLplot's cairo driver leaves fontconfig's caches and libltdl's
+ * driver handles allocated to the end of the process (third-party, once per run). This
+ * hook of the sanitizer runtime suppresses exactly those reports. */
+const char *__lsan_default_suppressions(void);
+const char *__lsan_default_suppressions(void)
+{
+    return "leak:libfontconfig.so\nleak:libltdl.so\n";
+}
+/* ... without the table of suppressions used at exit (LSAN_OPTIONS still overrides). */
+const char *__lsan_default_options(void);
+const char *__lsan_default_options(void)
+{
+    return "print_suppressions=0";
+}
+#endif
+
 /* colour map 0: background, axes, then the series */
 enum { C_BG, C_FG, C_BLUE, C_RED, C_GREEN, C_BAR, C_BAND_W, C_BAND_F, C_BAND_S, C_GREY, NCOL };
-static const PLINT PAL_R[NCOL] = {255, 0, 31, 214, 44, 174, 225, 250, 205, 120};
-static const PLINT PAL_G[NCOL] = {255, 0, 119, 39, 160, 199, 225, 205, 232, 120};
-static const PLINT PAL_B[NCOL] = {255, 0, 180, 40, 44, 232, 225, 200, 205, 120};
+static const PLINT PAL_R[NCOL] = {255, 0, 31, 214, 44, 174, 215, 245, 160, 120};
+static const PLINT PAL_G[NCOL] = {255, 0, 119, 39, 160, 199, 215, 160, 220, 120};
+static const PLINT PAL_B[NCOL] = {255, 0, 180, 40, 44, 232, 215, 150, 160, 120};
 
 static int has_device(const char *name)
 {
@@ -193,6 +210,18 @@ static void hband(double x0, double x1, double y0, double y1, PLINT col)
     plfill(4, rx, ry);
 }
 
+/* The region between lo(x) and hi(x), as quadrilaterals between neighbouring points (a
+ * single polygon of hundreds of vertices is fine for cairo but not for every device). */
+static void curve_band(size_t n, const double *x, const double *lo, const double *hi, PLINT col)
+{
+    plcol0(col);
+    for (size_t i = 0; i + 1 < n; i++) {
+        PLFLT qx[4] = {x[i], x[i + 1], x[i + 1], x[i]};
+        PLFLT qy[4] = {lo[i], lo[i + 1], hi[i + 1], hi[i]};
+        plfill(4, qx, qy);
+    }
+}
+
 static void draw_cov(const void *data)
 {
     const cov_data *d = data;
@@ -204,10 +233,13 @@ static void draw_cov(const void *data)
     ymax = fmax(ymax, o->stick_ci[1]);
     plcol0(C_FG);
     plenv(0.0, xmax, 0.0, 1.1 * ymax, 0, 0);
-    /* bootstrap bands: omega_opt (vertical), rho_free_max and rho_stick_max (horizontal) */
+    /* bootstrap intervals: omega_opt (vertical band), the curves (pointwise bands) */
     hband(o->omega_ci[0], o->omega_ci[1], 0.0, 1.1 * ymax, C_BAND_W);
-    hband(0.0, xmax, o->free_ci[0], o->free_ci[1], C_BAND_F);
-    hband(0.0, xmax, o->stick_ci[0], o->stick_ci[1], C_BAND_S);
+    const fc_plot_curve *c0 = &d->c[0];
+    if (c0->free_lo && c0->free_hi)
+        curve_band(c0->n, c0->omega, c0->free_lo, c0->free_hi, C_BAND_F);
+    if (c0->stick_lo && c0->stick_hi)
+        curve_band(c0->n, c0->omega, c0->stick_lo, c0->stick_hi, C_BAND_S);
     static const PLINT cols[3] = {C_BLUE, C_RED, C_GREEN};
     static const PLINT styles[3] = {1, 2, 3};
     for (size_t k = 0; k < d->nc && k < 3; k++) {

@@ -14,11 +14,13 @@ typedef struct fc_plot_hist {
     const char *xlabel, *title, *fit_label;
 } fc_plot_hist;
 
-/* One feed's curves rho_free(omega), rho_stick(omega) at n points. */
+/* One feed's curves rho_free(omega), rho_stick(omega) at n points, with an optional
+ * pointwise band (lo, hi arrays of n points; NULL for none). */
 typedef struct fc_plot_curve {
     const double *omega, *rho_free, *rho_stick;
     size_t n;
     const char *label;
+    const double *free_lo, *free_hi, *stick_lo, *stick_hi;
 } fc_plot_curve;
 
 /* The optimum of the first curve and its bootstrap intervals. */

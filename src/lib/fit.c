@@ -394,6 +394,29 @@ static double rel_half(const double ci[2], double est)
     return est != 0.0 ? 0.5 * (ci[1] - ci[0]) / fabs(est) : 0.0;
 }
 
+/* One bootstrap resample: n particles drawn with replacement, weights carried along;
+ * drawn again while every weight is 0 (only possible with zero weights). */
+static fc_status resample(gsl_rng *rng, size_t n, const double *area, const double *perim,
+                          const double *weight, double *ba, double *bp, double *bw, fc_error *err)
+{
+    for (int tries = 0; tries <= 1000; tries++) {
+        double sw = 0;
+        for (size_t i = 0; i < n; i++) {
+            size_t j = (size_t)gsl_rng_uniform_int(rng, (unsigned long)n);
+            ba[i] = area[j];
+            bp[i] = perim[j];
+            if (bw) {
+                bw[i] = weight[j];
+                sw += bw[i];
+            }
+        }
+        if (!bw || sw > 0.0)
+            return FC_OK;
+    }
+    return fc_error_set(err, FC_ENUMERIC,
+                        "bootstrap: resamples keep drawing only particles of weight 0");
+}
+
 fc_status fc_fit_sample(size_t n, const double *area, const double *hull_perimeter,
                         const double *weight, const fc_fit_options *opt, fc_fit_result *out,
                         fc_error *err)
@@ -549,27 +572,9 @@ fc_status fc_fit_sample(size_t n, const double *area, const double *hull_perimet
     clock_t t0 = clock();
     size_t next = 25;
     for (size_t b = 0; b < B; b++) {
-        /* resample until the weights are not all zero (only possible with zero weights) */
-        for (int tries = 0;; tries++) {
-            double sw = 0;
-            for (size_t i = 0; i < n; i++) {
-                size_t j = (size_t)gsl_rng_uniform_int(rng, (unsigned long)n);
-                ba[i] = area[j];
-                bp[i] = hull_perimeter[j];
-                if (bw) {
-                    bw[i] = weight[j];
-                    sw += bw[i];
-                }
-            }
-            if (!bw || sw > 0.0)
-                break;
-            if (tries > 1000) {
-                st = fc_error_set(err, FC_ENUMERIC,
-                                  "bootstrap: resamples keep drawing only "
-                                  "particles of weight 0");
-                goto done;
-            }
-        }
+        st = resample(rng, n, area, hull_perimeter, weight, ba, bp, bw, err);
+        if (st != FC_OK)
+            goto done;
         fc_fit_prediction pb;
         st = fc_feed_empirical(n, ba, bp, bw, &opt->feed, &feed, err);
         if (st == FC_OK)
@@ -626,5 +631,79 @@ done:
     fc_feed_free(feed);
     if (st != FC_OK)
         memset(out, 0, sizeof *out);
+    return st;
+}
+
+fc_status fc_fit_bootstrap_curves(size_t n, const double *area, const double *hull_perimeter,
+                                  const double *weight, const fc_fit_options *opt, size_t resamples,
+                                  size_t m, const double *omega, double *free_lo, double *free_hi,
+                                  double *stick_lo, double *stick_hi, fc_error *err)
+{
+    fc_fit_options def;
+    if (!opt) {
+        fc_fit_options_default(&def);
+        opt = &def;
+    }
+    if (!area || !hull_perimeter || !omega || !free_lo || !free_hi || !stick_lo || !stick_hi)
+        return fc_error_set(err, FC_EINVAL, "fc_fit_bootstrap_curves: NULL argument");
+    fc_status st = check_options(opt, err);
+    if (st != FC_OK)
+        return st;
+    if (n < 1 || resamples < 2 || m < 1)
+        return fc_error_set(err, FC_EINVAL,
+                            "bootstrap curves: %zu particles, %zu resamples, %zu points: give at "
+                            "least 1, 2, 1",
+                            n, resamples, m);
+    if ((double)resamples * (double)m > 5e7)
+        return fc_error_set(err, FC_ELIMIT,
+                            "bootstrap curves: %zu resamples x %zu points exceed 5e7 values",
+                            resamples, m);
+    double *ba = malloc(n * sizeof *ba), *bp = malloc(n * sizeof *bp);
+    double *bw = weight ? malloc(n * sizeof *bw) : NULL;
+    double *vf = malloc(resamples * m * sizeof *vf), *vs = malloc(resamples * m * sizeof *vs);
+    double *tmp = malloc(resamples * sizeof *tmp);
+    fc_point *pt = malloc(m * sizeof *pt);
+    gsl_rng *rng = stream_alloc(opt->seed, 3);
+    fc_feed *feed = NULL;
+    if (!ba || !bp || (weight && !bw) || !vf || !vs || !tmp || !pt || !rng) {
+        st = fc_error_set(err, FC_ENOMEM, "out of memory for the bootstrap curves");
+        goto done;
+    }
+    for (size_t b = 0; b < resamples; b++) {
+        st = resample(rng, n, area, hull_perimeter, weight, ba, bp, bw, err);
+        if (st == FC_OK)
+            st = fc_feed_empirical(n, ba, bp, bw, &opt->feed, &feed, err);
+        if (st == FC_OK)
+            st = fc_predict_curve(feed, m, omega, pt, err);
+        fc_feed_free(feed);
+        feed = NULL;
+        if (st != FC_OK)
+            goto done;
+        for (size_t j = 0; j < m; j++) {
+            vf[j * resamples + b] = pt[j].rho_free;
+            vs[j * resamples + b] = pt[j].rho_stick;
+        }
+    }
+    for (size_t j = 0; j < m; j++) {
+        double ci[2];
+        memcpy(tmp, vf + j * resamples, resamples * sizeof *tmp);
+        percentile_ci(tmp, resamples, opt->level, ci);
+        free_lo[j] = ci[0];
+        free_hi[j] = ci[1];
+        memcpy(tmp, vs + j * resamples, resamples * sizeof *tmp);
+        percentile_ci(tmp, resamples, opt->level, ci);
+        stick_lo[j] = ci[0];
+        stick_hi[j] = ci[1];
+    }
+    st = FC_OK;
+done:
+    free(ba);
+    free(bp);
+    free(bw);
+    free(vf);
+    free(vs);
+    free(tmp);
+    free(pt);
+    gsl_rng_free(rng);
     return st;
 }

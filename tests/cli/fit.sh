@@ -122,10 +122,8 @@ expect_table '^  s - 1 +-2\.[0-9]+ \['
 expect_table 'lognormal, correlated'
 expect_table 'warning: 300 particles give the prediction to .* needs about [0-9]+ particles'
 
-# plots (PLplot's fontconfig and libltdl keep memory to the end: not ours, suppressed for
-# LeakSanitizer builds)
-SUPP="$(cd "$(dirname "$0")" && pwd)/lsan_plplot.supp"
-if LSAN_OPTIONS="suppressions=$SUPP:print_suppressions=0" "$FC" fit "$W/p.csv" "${opts[@]}" --plots "$W/plots" >/dev/null 2>"$W/err"; then
+# plots (under LeakSanitizer, src/cli/plot.c suppresses PLplot's third-party leaks)
+if "$FC" fit "$W/p.csv" "${opts[@]}" --plots "$W/plots" >/dev/null 2>"$W/err"; then
   [[ -s "$W/err" ]] && bad "plots wrote to stderr: $(head -3 "$W/err")" || ok
   for f in area shape coverage; do
     head -c 8 "$W/plots/$f.png" | od -An -c | grep -q 'P   N   G' && ok || bad "$f.png is not a PNG"
