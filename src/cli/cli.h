@@ -68,6 +68,7 @@ int fc_cmd_predict(int argc, char **argv);
 int fc_cmd_simulate(int argc, char **argv);
 int fc_cmd_fit(int argc, char **argv);
 int fc_cmd_analyze(int argc, char **argv);
+int fc_cmd_compare(int argc, char **argv);
 
 struct fc_fit_result;
 struct fc_fit_options;

@@ -20,6 +20,7 @@ static const command COMMANDS[] = {
 #ifdef FC_HAVE_IMAGE
     {"measure", fc_cmd_measure, "particles' area and hull perimeter from photos (CSV)"},
     {"analyze", fc_cmd_analyze, "from sample photos to a feeder-capacity report (HTML, JSON)"},
+    {"compare", fc_cmd_compare, "batches analysed by feedcov analyze, side by side, with tests"},
 #endif
 };
 

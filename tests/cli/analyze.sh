@@ -76,5 +76,17 @@ expect 3 "--scale: -1 must be > 0" -- "$FC" analyze "$A" --scale -1 -o "$W/x"
 expect 6 "cannot create the report folder" -- "$FC" analyze "$A" --scale 0.1 -o "$W/no/such/dir/x" -q
 [[ ! -e "$W/x" ]] && ok || bad "a failed run left $W/x"
 
+# feedcov compare: two report folders side by side.
+"$FC" compare "$W/r2" "$W/r3" -o "$W/cmp" --bootstrap 50 --permutations 99 -q 2>"$W/err"
+rc=$?
+[[ $rc -eq 0 ]] && ok || { bad "compare exit $rc"; cat "$W/err"; }
+for k in batches difference_from_first rho_free_max_ci verdict area_ks_p_vs_first k_sample_anderson_darling; do
+  grep -q "\"$k\"" "$W/cmp/compare.json" && ok || bad "compare.json lacks $k"
+done
+grep -q "<title>feedcov batch comparison</title>" "$W/cmp/compare.html" && ok || bad "compare.html"
+expect 2 "give at least two report folders" -- "$FC" compare "$W/r2" -o "$W/y"
+expect 4 "cannot read summary.json" -- "$FC" compare "$W/r2" "$W/nothing" -o "$W/y"
+[[ ! -e "$W/y" ]] && ok || bad "a failed compare left $W/y"
+
 echo "cli_analyze: $pass passed, $fail failed"
 [[ $fail -eq 0 ]]
