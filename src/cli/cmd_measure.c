@@ -8,6 +8,7 @@
 #include <sys/stat.h>
 
 #include "cli.h"
+#include "measure_run.h"
 #include "feedcov/image.h"
 #include "feedcov/version.h"
 
@@ -239,62 +240,6 @@ static int parse_args(int argc, char **argv, measure_args *a)
 }
 
 /* Writes a CSV field, quoted if needed. */
-static void put_field(FILE *fp, const char *s)
-{
-    if (!strpbrk(s, ",\"\r\n")) {
-        fputs(s, fp);
-        return;
-    }
-    fputc('"', fp);
-    for (; *s; s++) {
-        if (*s == '"')
-            fputc('"', fp);
-        fputc(*s, fp);
-    }
-    fputc('"', fp);
-}
-
-static void put_report(FILE *fp, const char *path, const fc_image_report *r)
-{
-    /* newlines in a path would break the comment line */
-    fputs("# ", fp);
-    for (const char *s = path; *s; s++)
-        fputc(*s == '\n' || *s == '\r' ? '?' : *s, fp);
-    fprintf(fp,
-            ": %dx%d, %d channel(s), %d bit; background %s (%.4f,%.4f,%.4f BGR); lighting: %s; "
-            "threshold %.4f (%s; Otsu %.4f, noise floor %.4f); blobs %zu: %zu too small, %zu "
-            "cut by the border, %zu split into %zu parts; %zu perimeters raised to the "
-            "circle's; %zu blurred outlines from the 0.5 level; particles %zu; foreground %.2f%%; "
-            "decode %.3f s, measure %.3f s\n",
-            r->width, r->height, r->channels, r->depth_bits, r->background_light ? "light" : "dark",
-            r->background[0], r->background[1], r->background[2], r->lighting_reason, r->threshold,
-            r->threshold_manual ? "manual" : "automatic", r->threshold_otsu, r->noise_floor,
-            r->blobs, r->rejected_small, r->rejected_border, r->split_blobs, r->split_parts,
-            r->perimeter_raised, r->blurred_edges, r->particles, 100.0 * r->foreground_fraction,
-            r->seconds_decode, r->seconds_measure);
-}
-
-static void put_rows(FILE *fp, const char *path, const fc_image_result *res, double mm)
-{
-    size_t n = fc_image_result_count(res);
-    const fc_particle *p = fc_image_result_particles(res);
-    double s = mm > 0 ? mm : 1.0;
-    for (size_t i = 0; i < n; i++) {
-        const fc_particle *q = &p[i];
-        put_field(fp, path);
-        fprintf(fp, ",%zu,%.4f,%.4f,%.4f,%.4f,", i + 1, q->cx_px, q->cy_px, q->area_px,
-                q->hull_perimeter_px);
-        if (mm > 0)
-            fprintf(fp, "%.9g,%.9g,", q->area_px * mm * mm, q->hull_perimeter_px * mm);
-        else
-            fputs(",,", fp);
-        fprintf(fp, "%.9g,%.9g,%.6f,%.9g,%.6f,%.9g,%.9g,%.9g,%.6f,%d,%.6f\n", q->area_px * s * s,
-                q->hull_perimeter_px * s, q->shape_factor, q->hull_area_px * s * s, q->solidity,
-                q->feret_max_px * s, q->feret_min_px * s, q->eq_diameter_px * s, q->aspect_ratio,
-                q->border, q->weight);
-    }
-}
-
 static int is_dir(const char *p)
 {
     struct stat st;
@@ -356,15 +301,7 @@ int fc_cmd_measure(int argc, char **argv)
     fc_cli_out out;
     if (!fc_cli_out_open(&out, CMD, a.output))
         return FC_EXIT_WRITE;
-    fprintf(out.fp, "# feedcov measure %s; scale %s", fc_version(),
-            a.mm_per_px > 0 ? "" : "none (area and hull_perimeter in px^2 and px)");
-    if (a.mm_per_px > 0)
-        fprintf(out.fp, "%.9g mm/px (area in mm^2, lengths in mm)", a.mm_per_px);
-    fprintf(out.fp, "; %s measurement\n", a.opt.subpixel ? "sub-pixel" : "pixel-count (--pixel)");
-    fputs("image,id,cx_px,cy_px,area_px,hull_perimeter_px,area_mm2,hull_perimeter_mm,area,hull_"
-          "perimeter,shape_factor,hull_area,solidity,feret_max,feret_min,eq_diameter,aspect_"
-          "ratio,border,weight\n",
-          out.fp);
+    fc_run_csv_header(out.fp, a.mm_per_px, a.opt.subpixel);
     int first_fail = 0, measured = 0;
     for (int i = 0; i < nimg; i++) {
         fc_error err = {{0}};
@@ -375,7 +312,7 @@ int fc_cmd_measure(int argc, char **argv)
             code = fc_cli_fail(CMD, st, &err);
         } else {
             const fc_image_report *r = fc_image_result_report(res);
-            put_report(out.fp, images[i], r);
+            fc_run_csv_report(out.fp, images[i], r);
             if (r->verdict == FC_IMAGE_NO_PARTICLES) {
                 fc_cli_errorf(CMD, "%s: no particles found: %s", images[i], r->verdict_reason);
                 code = FC_EXIT_NO_PARTICLES;
@@ -383,7 +320,7 @@ int fc_cmd_measure(int argc, char **argv)
                 fc_cli_errorf(CMD, "%s: %s", images[i], r->verdict_reason);
                 code = FC_EXIT_NO_BACKGROUND;
             } else {
-                put_rows(out.fp, images[i], res, a.mm_per_px);
+                fc_run_csv_rows(out.fp, images[i], res, a.mm_per_px);
                 measured++;
                 if (!a.quiet)
                     fprintf(stderr,

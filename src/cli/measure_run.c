@@ -40,7 +40,7 @@ static void put_field(FILE *fp, const char *s)
     fputc('"', fp);
 }
 
-static void put_report(FILE *fp, const char *path, const fc_image_report *r)
+void fc_run_csv_report(FILE *fp, const char *path, const fc_image_report *r)
 {
     /* newlines in a path would break the comment line */
     fputs("# ", fp);
@@ -60,7 +60,7 @@ static void put_report(FILE *fp, const char *path, const fc_image_report *r)
             r->seconds_decode, r->seconds_measure);
 }
 
-static void put_rows(FILE *fp, const char *path, const fc_image_result *res, double mm)
+void fc_run_csv_rows(FILE *fp, const char *path, const fc_image_result *res, double mm)
 {
     size_t n = fc_image_result_count(res);
     const fc_particle *p = fc_image_result_particles(res);
@@ -150,7 +150,7 @@ static void measure_one(run_ctx *c, int i)
         inf->report = *r;
         inf->decoded = 1;
         if (mem)
-            put_report(mem, c->images[i], r);
+            fc_run_csv_report(mem, c->images[i], r);
         if (r->verdict == FC_IMAGE_NO_PARTICLES) {
             inf->code = FC_EXIT_NO_PARTICLES;
             snprintf(inf->message, sizeof inf->message, "%s: no particles found: %s", c->images[i],
@@ -161,7 +161,7 @@ static void measure_one(run_ctx *c, int i)
         } else {
             inf->particles = fc_image_result_count(res);
             if (mem)
-                put_rows(mem, c->images[i], res, c->mm);
+                fc_run_csv_rows(mem, c->images[i], res, c->mm);
         }
         if (c->overlay_dir) {
             inf->overlay = overlay_name(c->overlay_dir, i, c->images[i]);

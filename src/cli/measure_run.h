@@ -35,4 +35,10 @@ void fc_run_images_free(fc_run_image *info, int n);
 /* Writes the CSV header of the particle table (scale in the comment line). */
 void fc_run_csv_header(FILE *csv, double mm_per_px, int subpixel);
 
+/* The comment line that says what the pipeline found and did in one image. */
+void fc_run_csv_report(FILE *csv, const char *path, const fc_image_report *r);
+
+/* One row per particle of one image (mm_per_px <= 0: no scale). */
+void fc_run_csv_rows(FILE *csv, const char *path, const fc_image_result *res, double mm_per_px);
+
 #endif
