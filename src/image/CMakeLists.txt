@@ -30,3 +30,9 @@ add_executable(feedcov_synth ${PROJECT_SOURCE_DIR}/tools/synth/synth.cpp)
 target_include_directories(feedcov_synth SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_options(feedcov_synth PRIVATE ${FC_WARNINGS})
 target_link_libraries(feedcov_synth PRIVATE ${OpenCV_LIBS})
+
+# tools (not installed): OpenCV's own decoding time, the speed reference
+add_executable(feedcov_bench_imread ${PROJECT_SOURCE_DIR}/tools/bench/bench_imread.cpp)
+target_include_directories(feedcov_bench_imread SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_compile_options(feedcov_bench_imread PRIVATE ${FC_WARNINGS})
+target_link_libraries(feedcov_bench_imread PRIVATE ${OpenCV_LIBS})

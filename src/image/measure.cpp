@@ -84,6 +84,34 @@ double median_of(std::vector<float> &v)
     return v[m];
 }
 
+/* Median of the values get(0..n-1) that lie in [lo, hi], from a 4096-bin histogram with
+ * linear interpolation inside the bin (others are ignored); lo if there are none. */
+template <typename F> double hist_median(size_t n, F get, double lo, double hi)
+{
+    const int NB = 4096;
+    std::vector<double> h(NB, 0.0);
+    double cnt = 0;
+    for (size_t i = 0; i < n; i++) {
+        double x = get(i);
+        if (x < lo || x > hi)
+            continue;
+        int b = std::min(NB - 1, (int)((x - lo) / (hi - lo) * NB));
+        h[(size_t)b] += 1;
+        cnt++;
+    }
+    if (cnt == 0)
+        return lo;
+    double acc = 0;
+    for (int b = 0; b < NB; b++) {
+        if (acc + h[(size_t)b] >= cnt / 2) {
+            double f = h[(size_t)b] > 0 ? (cnt / 2 - acc) / h[(size_t)b] : 0.5;
+            return lo + (b + f) * (hi - lo) / NB;
+        }
+        acc += h[(size_t)b];
+    }
+    return hi;
+}
+
 /* Otsu's threshold of values in [0, vmax]. */
 double otsu(const std::vector<float> &d, double vmax)
 {
@@ -233,6 +261,15 @@ void make_mask(const cv::Mat &img, const background &bg, double t, double scale,
 {
     const int ch = img.channels();
     const double t2 = t * t;
+    std::vector<float> lut;
+    if (!bg.surface && sizeof(T) == 1) {
+        lut.resize(256 * 3);
+        for (int k = 0; k < ch; k++)
+            for (int v = 0; v < 256; v++) {
+                double d = v * scale - bg.c[k];
+                lut[(size_t)k * 256 + v] = (float)(d * d);
+            }
+    }
     cv::parallel_for_(cv::Range(0, img.rows), [&](const cv::Range &r) {
         std::vector<double> brow((size_t)img.cols * ch);
         for (int y = r.start; y < r.end; y++) {
@@ -245,6 +282,20 @@ void make_mask(const cv::Mat &img, const background &bg, double t, double scale,
                     for (int k = 0; k < ch; k++)
                         brow[(size_t)x * ch + k] = b[k];
                 }
+            }
+            if (!lut.empty()) {
+                /* constant background, 8 bit: squared differences from a table */
+                const float *L = lut.data();
+                const float t2f = (float)t2;
+                if (ch == 1)
+                    for (int x = 0; x < img.cols; x++)
+                        m[x] = L[row[x]] > t2f ? 255 : 0;
+                else
+                    for (int x = 0; x < img.cols; x++) {
+                        const T *v = row + (size_t)x * 3;
+                        m[x] = L[v[0]] + L[256 + v[1]] + L[512 + v[2]] > t2f ? 255 : 0;
+                    }
+                continue;
             }
             for (int x = 0; x < img.cols; x++) {
                 double q = 0;
@@ -597,10 +648,10 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
                 cv::line(others, cut.first - roi.tl(), cut.second - roi.tl(), cv::Scalar(0), 1,
                          cv::LINE_4);
         cv::Mat dOwn, dOth;
-        cv::distanceTransform(~own, dOwn, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+        cv::distanceTransform(~own, dOwn, cv::DIST_L2, cv::DIST_MASK_5);
         bool anyOther = cv::countNonZero(others) > 0;
         if (anyOther)
-            cv::distanceTransform(~others, dOth, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+            cv::distanceTransform(~others, dOth, cv::DIST_L2, cv::DIST_MASK_5);
         /* per-pixel weight in this particle: 1 own, ring pixels nearer to it than to any
          * other blob, 0.5 on ties */
         cv::Mat wgt(h, w, CV_32F), cov(h, w, CV_32F);
@@ -609,7 +660,7 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
         /* the particle's own colour: mean over pixels at least 2.5 px inside the mask
          * (1.5 px, or all of it, for small particles) */
         cv::Mat dIn, interior;
-        cv::distanceTransform(own, dIn, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+        cv::distanceTransform(own, dIn, cv::DIST_L2, cv::DIST_MASK_5);
         double maxIn = 0;
         cv::minMaxLoc(dIn, nullptr, &maxIn);
         interior = dIn >= (float)std::max(2.5, std::min(0.5 * maxIn, 4.0));
@@ -827,7 +878,7 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
 
     /* 1. background colour from a subsample */
     std::vector<sample> smp;
-    int step = std::max(1, (int)std::sqrt((double)W * H / 1.0e6));
+    int step = std::max(1, (int)std::sqrt((double)W * H / 2.5e5));
     smp.reserve((size_t)(W / step + 1) * (H / step + 1));
     if (img.depth() == CV_16U)
         dispatch_samples<uint16_t>(img, step, scale, smp);
@@ -835,14 +886,9 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
         dispatch_samples<uint8_t>(img, step, scale, smp);
     background bg;
     bg.ch = ch;
-    {
-        std::vector<float> v(smp.size());
-        for (int k = 0; k < ch; k++) {
-            for (size_t i = 0; i < smp.size(); i++)
-                v[i] = smp[i].v[k];
-            bg.c[k] = median_of(v);
-        }
-    }
+    for (int k = 0; k < ch; k++)
+        bg.c[k] = hist_median(
+            smp.size(), [&](size_t i) { return smp[i].v[k]; }, 0.0, 1.0);
     for (int k = 0; k < 3; k++)
         rep.background[k] = bg.c[ch == 1 ? 0 : k];
     double lum = ch == 1 ? bg.c[0] : 0.114 * bg.c[0] + 0.587 * bg.c[1] + 0.299 * bg.c[2];
@@ -860,11 +906,10 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
     distances();
     double t_otsu = otsu(d, dmax);
     auto noise_floor = [&](double t) {
-        std::vector<float> b;
-        for (float x : d)
-            if (x <= t)
-                b.push_back(x);
-        return 3.5 * median_of(b) + 1.5 * scale;
+        return 3.5 * hist_median(
+                         d.size(), [&](size_t i) { return d[i] <= t ? (double)d[i] : -1.0; }, 0.0,
+                         std::max(t, 1e-9)) +
+               1.5 * scale;
     };
     double floor0 = noise_floor(t_otsu);
     double t_pre = std::max(t_otsu, floor0);

@@ -385,6 +385,26 @@ int main(int argc, char **argv)
         double x, y, r;
     };
     std::vector<disc> discs;
+    /* a uniform grid of disc indices; a disc is listed in every cell its box touches */
+    const double CELL = 64;
+    const int gw = (int)(o.width / CELL) + 3, gh = (int)(o.height / CELL) + 3;
+    std::vector<std::vector<int>> grid((size_t)gw * gh);
+    auto cell = [&](double v, int n) { return std::min(n - 1, std::max(0, (int)(v / CELL) + 1)); };
+    auto add_disc = [&](const disc &d) {
+        discs.push_back(d);
+        for (int gy = cell(d.y - d.r, gh); gy <= cell(d.y + d.r, gh); gy++)
+            for (int gx = cell(d.x - d.r, gw); gx <= cell(d.x + d.r, gw); gx++)
+                grid[(size_t)gy * gw + gx].push_back((int)discs.size() - 1);
+    };
+    auto clear_of = [&](double x, double y, double r) {
+        for (int gy = cell(y - r, gh); gy <= cell(y + r, gh); gy++)
+            for (int gx = cell(x - r, gw); gx <= cell(x + r, gw); gx++)
+                for (int i : grid[(size_t)gy * gw + gx])
+                    if (std::hypot(discs[(size_t)i].x - x, discs[(size_t)i].y - y) <
+                        discs[(size_t)i].r + r)
+                        return false;
+        return true;
+    };
     int tries = 0;
     size_t npaired = 0;
     while ((int)ps.size() < o.count && tries < 200 * o.count) {
@@ -437,15 +457,9 @@ int main(int argc, char **argv)
         double py = m - gy0 + U(rng) * (o.height - 2 * m - (gy1 - gy0));
         double cx = px + (gx0 + gx1) / 2, cy = py + (gy0 + gy1) / 2;
         double cr = std::hypot(gx1 - gx0, gy1 - gy0) / 2;
-        bool ok = true;
-        for (const disc &d : discs)
-            if (std::hypot(d.x - cx, d.y - cy) < d.r + cr + m) {
-                ok = false;
-                break;
-            }
-        if (!ok)
+        if (!clear_of(cx, cy, cr + m))
             continue;
-        discs.push_back({cx, cy, cr});
+        add_disc({cx, cy, cr});
         int base = (int)ps.size();
         for (size_t k = 0; k < group.size(); k++) {
             translate(group[k].p, px, py);
@@ -470,15 +484,9 @@ int main(int argc, char **argv)
         double r = 0;
         for (const pt &q : a.p)
             r = std::max(r, std::hypot(q.x, q.y));
-        bool ok = true;
-        for (const disc &d : discs)
-            if (std::hypot(d.x - x, d.y - y) < d.r + r + o.gap) {
-                ok = false;
-                break;
-            }
-        if (!ok)
+        if (!clear_of(x, y, r + o.gap))
             continue;
-        discs.push_back({x, y, r});
+        add_disc({x, y, r});
         translate(a.p, x, y);
         ps.push_back(a);
         i++;
