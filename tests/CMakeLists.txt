@@ -48,7 +48,7 @@ add_test(NAME cli_fit COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/fit.sh $<TARGET_FI
 if(TARGET feedcov_image)
   add_test(NAME cli_analyze COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/analyze.sh
            $<TARGET_FILE:feedcov_cli> ${PROJECT_SOURCE_DIR}/data/images
-           ${CMAKE_CURRENT_BINARY_DIR}/cli_analyze)
+           ${CMAKE_CURRENT_BINARY_DIR}/cli_analyze ${PROJECT_SOURCE_DIR}/../shared/data)
   add_test(NAME cli_report_browser COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/report_browser.sh
            $<TARGET_FILE:feedcov_cli> ${PROJECT_SOURCE_DIR}/data/images
            ${CMAKE_CURRENT_BINARY_DIR}/cli_report_browser)

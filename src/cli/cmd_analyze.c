@@ -69,7 +69,8 @@ static void usage(FILE *fp)
           "  --force                   replace an existing OUTDIR\n"
           "  --no-plots                leave out the plots\n"
           "  --threads N               images measured at once (default: one per core)\n"
-          "  -q, --quiet               no progress or per-image lines on standard error\n"
+          "  -q, --quiet               no messages about failed images either (progress and\n"
+          "                            the closing line appear only on a terminal)\n"
           "  -h, --help                this help\n"
           "\n"
           "Exit codes: 0 success, 2 usage, 3 invalid value, 4 unreadable input, 5 malformed\n"
@@ -612,8 +613,17 @@ int fc_cmd_analyze(int argc, char **argv)
     /* 2. Fit and predict; 3. intervals of every figure. */
     fc_fit_result fr;
     fc_fit_options fo = a.fo;
+    char fit_note[FC_ERROR_MAX + 64] = "";
     st = fc_fit_sample(n, col[0], col[1], col[2], &fo, &fr, &err);
-    if (st != FC_OK) {
+    int have_fit = st == FC_OK;
+    if (st == FC_EINVAL) {
+        /* A sample the lognormal model cannot describe (shape factors of exactly 1, no
+         * spread, too few particles): the report goes on from the particles themselves. */
+        snprintf(fit_note, sizeof fit_note, "lognormal fits and their plots: %s", err.msg);
+        if (!a.quiet)
+            fc_cli_errorf(CMD, "no lognormal fit (the report uses the particles themselves): %s",
+                          err.msg);
+    } else if (st != FC_OK) {
         exit_code = fc_cli_fail(CMD, st, &err);
         goto fail;
     }
@@ -646,7 +656,9 @@ int fc_cmd_analyze(int argc, char **argv)
     /* 4. Plots. */
     int have_plots = 0;
     char plot_note[200] = "";
-    if (!a.no_plots) {
+    if (!have_fit) {
+        snprintf(plot_note, sizeof plot_note, "plots left out: no fit");
+    } else if (!a.no_plots) {
         char *pdir = fc_batch_join(tmp, "plots");
         int prc = pdir ? fc_cli_fit_plots(pdir, n, col[0], col[1], col[2], &fr, &fo) : 1;
         free(pdir);
@@ -666,7 +678,8 @@ int fc_cmd_analyze(int argc, char **argv)
     root = cJSON_CreateObject();
     cJSON_AddStringToObject(root, "feedcov_version", fc_version());
     cJSON_AddNumberToObject(root, "n_particles", (double)n);
-    cJSON_AddNumberToObject(root, "n_eff", fr.n_eff);
+    if (have_fit)
+        cJSON_AddNumberToObject(root, "n_eff", fr.n_eff);
     cJSON_AddNumberToObject(root, "level", fo.level);
     cJSON_AddNumberToObject(root, "bootstrap", (double)B);
     cJSON_AddNumberToObject(root, "seed", (double)fo.seed);
@@ -686,20 +699,26 @@ int fc_cmd_analyze(int argc, char **argv)
         add_ci(w, "n_free", val[Q_NFREE_W], ci[Q_NFREE_W]);
         add_ci(w, "n_stick", val[Q_NSTICK_W], ci[Q_NSTICK_W]);
     }
-    cJSON *fit = cJSON_AddObjectToObject(root, "fit");
-    cJSON_AddItemToObject(fit, "area", fit_json(&fr.area));
-    cJSON_AddItemToObject(fit, "shape", fit_json(&fr.shape));
-    cJSON_AddNumberToObject(fit, "pearson", fr.pearson);
-    cJSON_AddNumberToObject(fit, "pearson_p", fr.pearson_p);
-    cJSON_AddNumberToObject(fit, "spearman", fr.spearman);
-    cJSON_AddNumberToObject(fit, "spearman_p", fr.spearman_p);
-    cJSON_AddBoolToObject(fit, "correlated", fr.correlated);
-    cJSON_AddNumberToObject(fit, "n_needed", (double)fr.n_needed);
-    cJSON_AddBoolToObject(fit, "too_small", fr.too_small);
-    cJSON *preds = cJSON_AddObjectToObject(root, "predictions");
-    cJSON_AddItemToObject(preds, "empirical", pred_json(&fr.empirical));
-    cJSON_AddItemToObject(preds, "lognormal", pred_json(&fr.lognormal));
-    cJSON_AddItemToObject(preds, "correlated_lognormal", pred_json(&fr.correlated_lognormal));
+    cJSON *preds = cJSON_CreateObject();
+    if (have_fit) {
+        cJSON *fit = cJSON_AddObjectToObject(root, "fit");
+        cJSON_AddItemToObject(fit, "area", fit_json(&fr.area));
+        cJSON_AddItemToObject(fit, "shape", fit_json(&fr.shape));
+        cJSON_AddNumberToObject(fit, "pearson", fr.pearson);
+        cJSON_AddNumberToObject(fit, "pearson_p", fr.pearson_p);
+        cJSON_AddNumberToObject(fit, "spearman", fr.spearman);
+        cJSON_AddNumberToObject(fit, "spearman_p", fr.spearman_p);
+        cJSON_AddBoolToObject(fit, "correlated", fr.correlated);
+        cJSON_AddNumberToObject(fit, "n_needed", (double)fr.n_needed);
+        cJSON_AddBoolToObject(fit, "too_small", fr.too_small);
+        cJSON_AddItemToObject(preds, "empirical", pred_json(&fr.empirical));
+        cJSON_AddItemToObject(preds, "lognormal", pred_json(&fr.lognormal));
+        cJSON_AddItemToObject(preds, "correlated_lognormal", pred_json(&fr.correlated_lognormal));
+    } else {
+        fc_fit_prediction e = {val[Q_OMEGA_OPT], val[Q_FREE_MAX], val[Q_STICK_MAX]};
+        cJSON_AddItemToObject(preds, "empirical", pred_json(&e));
+    }
+    cJSON_AddItemToObject(root, "predictions", preds);
     cJSON *cap = cJSON_AddObjectToObject(root, "capacity");
     if (a.has_rate) {
         cJSON_AddNumberToObject(cap, "plane_rate_m2_per_s", a.plane_rate);
@@ -728,6 +747,8 @@ int fc_cmd_analyze(int argc, char **argv)
                                 "fractions only");
     }
     cJSON *omitted = cJSON_AddArrayToObject(root, "left_out");
+    if (fit_note[0])
+        cJSON_AddItemToArray(omitted, cJSON_CreateString(fit_note));
     if (plot_note[0])
         cJSON_AddItemToArray(omitted, cJSON_CreateString(plot_note));
     if (!a.has_rate)
@@ -818,7 +839,7 @@ int fc_cmd_analyze(int argc, char **argv)
     }
     if (final_tmp)
         fc_batch_remove_tree(final_tmp);
-    if (!a.quiet)
+    if (!a.quiet && isatty(2)) /* quiet by default when not on a terminal */
         fprintf(stderr, "feedcov analyze: %zu particles; report in %s/report.html\n", n, a.outdir);
     exit_code = first_fail;
     goto done;

@@ -651,7 +651,7 @@ int fc_cmd_compare(int argc, char **argv)
     tmp = NULL;
     if (old)
         fc_batch_remove_tree(old);
-    if (!quiet)
+    if (!quiet && isatty(2)) /* quiet by default when not on a terminal */
         for (int i = 1; i < nb; i++)
             fprintf(stderr, "feedcov compare: %s\n", verdict[i]);
 done:

@@ -17,7 +17,7 @@ void fc_run_csv_header(FILE *csv, double mm_per_px, int subpixel)
     fprintf(csv, "# feedcov measure %s; scale %s", fc_version(),
             mm_per_px > 0 ? "" : "none (area and hull_perimeter in px^2 and px)");
     if (mm_per_px > 0)
-        fprintf(csv, "%.9g mm/px (area in mm^2, lengths in mm)", mm_per_px);
+        fprintf(csv, "%.17g mm/px (area in mm^2, lengths in mm)", mm_per_px);
     fprintf(csv, "; %s measurement\n", subpixel ? "sub-pixel" : "pixel-count (--pixel)");
     fputs("image,id,cx_px,cy_px,area_px,hull_perimeter_px,area_mm2,hull_perimeter_mm,area,hull_"
           "perimeter,shape_factor,hull_area,solidity,feret_max,feret_min,eq_diameter,aspect_"
@@ -71,10 +71,10 @@ void fc_run_csv_rows(FILE *fp, const char *path, const fc_image_result *res, dou
         fprintf(fp, ",%zu,%.4f,%.4f,%.4f,%.4f,", i + 1, q->cx_px, q->cy_px, q->area_px,
                 q->hull_perimeter_px);
         if (mm > 0)
-            fprintf(fp, "%.9g,%.9g,", q->area_px * mm * mm, q->hull_perimeter_px * mm);
+            fprintf(fp, "%.17g,%.17g,", q->area_px * mm * mm, q->hull_perimeter_px * mm);
         else
             fputs(",,", fp);
-        fprintf(fp, "%.9g,%.9g,%.6f,%.9g,%.6f,%.9g,%.9g,%.9g,%.6f,%d,%.6f\n", q->area_px * s * s,
+        fprintf(fp, "%.17g,%.17g,%.6f,%.9g,%.6f,%.9g,%.9g,%.9g,%.6f,%d,%.6f\n", q->area_px * s * s,
                 q->hull_perimeter_px * s, q->shape_factor, q->hull_area_px * s * s, q->solidity,
                 q->feret_max_px * s, q->feret_min_px * s, q->eq_diameter_px * s, q->aspect_ratio,
                 q->border, q->weight);

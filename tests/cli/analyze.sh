@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # feedcov analyze: the report folder, whole or not at all; shards give the same report;
-# bad input. Usage: analyze.sh FEEDCOV IMAGES_DIR WORK_DIR
+# bad input; the real images of ../shared/data. Usage: analyze.sh FEEDCOV IMAGES_DIR WORK_DIR [SHARED_DATA]
 set -u
 FC=$1
 IMG=$2
 W=$3
+SHARED=${4:-}
 rm -rf "$W" && mkdir -p "$W"
 pass=0
 fail=0
@@ -87,6 +88,21 @@ grep -q "<title>feedcov batch comparison</title>" "$W/cmp/compare.html" && ok ||
 expect 2 "give at least two report folders" -- "$FC" compare "$W/r2" -o "$W/y"
 expect 4 "cannot read summary.json" -- "$FC" compare "$W/r2" "$W/nothing" -o "$W/y"
 [[ ! -e "$W/y" ]] && ok || bad "a failed compare left $W/y"
+
+# End to end on every real image in ../shared/data (when it is there, as in CI): one report,
+# the images the front end cannot take (GIF) listed as failed, the others analysed.
+if [[ -n "$SHARED" && -d "$SHARED" ]]; then
+  mapfile -t imgs < <(find "$SHARED" -type f \( -name '*.jpg' -o -name '*.png' -o -name '*.tif' -o -name '*.gif' \) ! -name '*mask*' ! -name '*labels*' | sort)
+  "$FC" analyze "${imgs[@]}" --scale 0.1 -o "$W/shared" --no-plots --bootstrap 30 --gof-resamples 99 -q 2>"$W/err"
+  rc=$?
+  nimg=$(grep -c '"status":' "$W/shared/summary.json" 2>/dev/null || echo 0)
+  if [[ -s "$W/shared/report.html" && $nimg -eq ${#imgs[@]} && ( $rc -eq 0 || $rc -eq 9 || $rc -eq 10 || $rc -eq 11 ) ]]; then
+    ok
+  else
+    bad "shared data: exit $rc, $nimg of ${#imgs[@]} images in the summary"
+    head -5 "$W/err"
+  fi
+fi
 
 echo "cli_analyze: $pass passed, $fail failed"
 [[ $fail -eq 0 ]]
