@@ -16,7 +16,7 @@ for ext in png jpg; do
     --min-area 150 --colour --gap 6 2>/dev/null
 done
 best() { # label command... : best wall of RUNS, with its CPU time and peak RSS
-  local label=$1 bw=1e9 line=""
+  local label=$1 bw=999999 line=""
   shift
   for ((i = 0; i < RUNS; i++)); do
     /usr/bin/time -f "%e %U %S %M" -o "$W/time" "$@" >/dev/null 2>&1

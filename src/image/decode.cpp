@@ -20,6 +20,16 @@ std::vector<unsigned char> read_file(const std::string &path)
     if (!fp)
         throw failure{FC_EIO, path + ": cannot open: " + std::strerror(errno)};
     std::vector<unsigned char> buf;
+    /* one allocation of the file's size when it can be found, else grow by chunks */
+    if (std::fseek(fp, 0, SEEK_END) == 0) {
+        long sz = std::ftell(fp);
+        std::rewind(fp);
+        if (sz > 0) {
+            buf.resize((size_t)sz);
+            size_t got = std::fread(buf.data(), 1, buf.size(), fp);
+            buf.resize(got);
+        }
+    }
     unsigned char chunk[1 << 16];
     size_t n;
     while ((n = std::fread(chunk, 1, sizeof chunk, fp)) > 0)

@@ -648,10 +648,10 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
                 cv::line(others, cut.first - roi.tl(), cut.second - roi.tl(), cv::Scalar(0), 1,
                          cv::LINE_4);
         cv::Mat dOwn, dOth;
-        cv::distanceTransform(~own, dOwn, cv::DIST_L2, cv::DIST_MASK_5);
+        cv::distanceTransform(~own, dOwn, cv::DIST_L2, cv::DIST_MASK_3);
         bool anyOther = cv::countNonZero(others) > 0;
         if (anyOther)
-            cv::distanceTransform(~others, dOth, cv::DIST_L2, cv::DIST_MASK_5);
+            cv::distanceTransform(~others, dOth, cv::DIST_L2, cv::DIST_MASK_3);
         /* per-pixel weight in this particle: 1 own, ring pixels nearer to it than to any
          * other blob, 0.5 on ties */
         cv::Mat wgt(h, w, CV_32F), cov(h, w, CV_32F);
@@ -660,7 +660,7 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
         /* the particle's own colour: mean over pixels at least 2.5 px inside the mask
          * (1.5 px, or all of it, for small particles) */
         cv::Mat dIn, interior;
-        cv::distanceTransform(own, dIn, cv::DIST_L2, cv::DIST_MASK_5);
+        cv::distanceTransform(own, dIn, cv::DIST_L2, cv::DIST_MASK_3);
         double maxIn = 0;
         cv::minMaxLoc(dIn, nullptr, &maxIn);
         interior = dIn >= (float)std::max(2.5, std::min(0.5 * maxIn, 4.0));
