@@ -458,6 +458,48 @@ static void degenerate_samples_are_refused(void)
     CHECK(st == FC_EINVAL && !f && strstr(err.msg, "correlation 1.5"), "r 1.5: %s", err.msg);
 }
 
+/* A larger false-alarm study (--slow). With B resamples, p = (1 + k) / (B + 1) < 0.05
+ * needs k <= 8 of B = 199, so the exact null rate is 9 / 200 = 0.045 (0.095 at 0.10). */
+static void gof_false_alarm_study(void)
+{
+    const int R = 3000;
+    enum { N = 60 };
+    gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(g, 99);
+    fc_fit_options o;
+    fc_fit_options_default(&o);
+    o.gof_resamples = 199;
+    double x[N], w[N];
+    for (int weighted = 0; weighted < 2; weighted++) {
+        int k5 = 0, a5 = 0, k10 = 0, a10 = 0;
+        for (int r = 0; r < R; r++) {
+            for (int i = 0; i < N; i++) {
+                x[i] = exp(gsl_ran_gaussian(g, 1.0));
+                w[i] = 0.2 + 1.6 * gsl_rng_uniform(g);
+            }
+            o.seed = (unsigned long)r + 1;
+            fc_lognormal_fit f;
+            fc_error err;
+            if (fc_fit_lognormal(N, x, weighted ? w : NULL, &o, 1, &f, &err) != FC_OK)
+                continue;
+            k5 += f.ks_p < 0.05;
+            a5 += f.ad_p < 0.05;
+            k10 += f.ks_p < 0.10;
+            a10 += f.ad_p < 0.10;
+        }
+        const char *what = weighted ? "weighted" : "unweighted";
+        printf("false alarms, %s, n = %d, %d samples, 199 resamples: at 0.05 KS %.4f AD %.4f "
+               "(exact 0.045); at 0.10 KS %.4f AD %.4f (exact 0.095)\n",
+               what, N, R, (double)k5 / R, (double)a5 / R, (double)k10 / R, (double)a10 / R);
+        /* sd 0.0038 and 0.0054: bands of 3.5 sd */
+        CHECK(fabs((double)k5 / R - 0.045) < 0.0133 && fabs((double)a5 / R - 0.045) < 0.0133,
+              "%s false alarms at 0.05: KS %d, AD %d of %d", what, k5, a5, R);
+        CHECK(fabs((double)k10 / R - 0.095) < 0.019 && fabs((double)a10 / R - 0.095) < 0.019,
+              "%s false alarms at 0.10: KS %d, AD %d of %d", what, k10, a10, R);
+    }
+    gsl_rng_free(g);
+}
+
 /* Bootstrap percentile intervals of rho_free_max etc. cover the true value (the
  * prediction of the generating lognormal) at about the stated rate. */
 static void bootstrap_intervals_cover(void)
@@ -517,7 +559,9 @@ int main(int argc, char **argv)
     sample_fit_recovers_parameters_and_flags_correlation();
     bootstrap_curve_band_matches_the_sample_bootstrap();
     degenerate_samples_are_refused();
-    if (slow)
+    if (slow) {
+        gof_false_alarm_study();
         bootstrap_intervals_cover();
+    }
     return fc_test_summary("test_fit");
 }

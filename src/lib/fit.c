@@ -165,7 +165,7 @@ static void gof_stats(size_t n, const zw *p, double neff, double *ks, double *ad
 /* Fits y (already logarithms) and computes the standardised statistics. work holds n
  * entries. */
 static void fit_logs(size_t n, const double *y, const double *w, double sw, zw *work, wmoments *m,
-                     double *ks, double *ad)
+                     double *ks, double *ad, int sorted)
 {
     *m = moments(n, y, w);
     double sd = sqrt(m->var);
@@ -173,7 +173,8 @@ static void fit_logs(size_t n, const double *y, const double *w, double sw, zw *
         work[i].z = (y[i] - m->mean) / sd;
         work[i].w = (w ? w[i] : 1.0) / sw;
     }
-    qsort(work, n, sizeof *work, cmp_zw);
+    if (!sorted)
+        qsort(work, n, sizeof *work, cmp_zw);
     gof_stats(n, work, m->neff, ks, ad);
 }
 
@@ -204,9 +205,10 @@ fc_status fc_fit_lognormal(size_t n, const double *x, const double *w, const fc_
     }
     double *y = malloc(n * sizeof *y);
     double *yb = malloc(n * sizeof *yb);
+    double *wb = w ? malloc(n * sizeof *wb) : NULL;
     zw *work = malloc(n * sizeof *work);
     gsl_rng *rng = opt->gof_resamples ? stream_alloc(opt->seed, stream) : NULL;
-    if (!y || !yb || !work || (opt->gof_resamples && !rng)) {
+    if (!y || !yb || (w && !wb) || !work || (opt->gof_resamples && !rng)) {
         st = fc_error_set(err, FC_ENOMEM, "out of memory fitting %zu values", n);
         goto done;
     }
@@ -232,7 +234,7 @@ fc_status fc_fit_lognormal(size_t n, const double *x, const double *w, const fc_
         goto done;
     }
     wmoments mm;
-    fit_logs(n, y, w, m.sw, work, &mm, &out->ks, &out->ad);
+    fit_logs(n, y, w, m.sw, work, &mm, &out->ks, &out->ad, 0);
     out->mu = m.mean;
     out->sigma = sqrt(m.var);
 
@@ -256,13 +258,32 @@ fc_status fc_fit_lognormal(size_t n, const double *x, const double *w, const fc_
     }
 
     /* Parametric bootstrap of the statistics with estimated parameters. The statistics
-     * are invariant under y -> a + b y, so standard normal draws suffice. */
+     * are invariant under y -> a + b y, so standard normal draws suffice, and they are
+     * drawn already sorted: with S_i the partial sums of n + 1 standard exponentials,
+     * S_i / S_{n+1} (i = 1..n) are the order statistics of n uniforms, and
+     * y_(i) = Phi^-1(S_i / S_{n+1}) (the upper half from the upper tail, 1 - U =
+     * (S_{n+1} - S_i) / S_{n+1}, without cancellation). Under the null the values do not
+     * depend on the weights, so the weights go with the order statistics in a random
+     * permutation. */
     size_t ge_ks = 0, ge_ad = 0;
     for (size_t b = 0; b < opt->gof_resamples; b++) {
-        for (size_t i = 0; i < n; i++)
-            yb[i] = gsl_ran_gaussian_ziggurat(rng, 1.0);
+        double S = 0.0;
+        for (size_t i = 0; i < n; i++) {
+            S += gsl_ran_exponential(rng, 1.0);
+            yb[i] = S;
+        }
+        double total = S + gsl_ran_exponential(rng, 1.0);
+        for (size_t i = 0; i < n; i++) {
+            double u = yb[i] / total;
+            yb[i] = u <= 0.5 ? gsl_cdf_ugaussian_Pinv(u)
+                             : -gsl_cdf_ugaussian_Pinv((total - yb[i]) / total);
+        }
+        if (wb) {
+            memcpy(wb, w, n * sizeof *wb);
+            gsl_ran_shuffle(rng, wb, n, sizeof *wb);
+        }
         double ks, ad;
-        fit_logs(n, yb, w, m.sw, work, &mm, &ks, &ad);
+        fit_logs(n, yb, wb, m.sw, work, &mm, &ks, &ad, 1);
         ge_ks += ks >= out->ks;
         ge_ad += ad >= out->ad;
     }
@@ -272,6 +293,7 @@ fc_status fc_fit_lognormal(size_t n, const double *x, const double *w, const fc_
 done:
     free(y);
     free(yb);
+    free(wb);
     free(work);
     gsl_rng_free(rng);
     if (st != FC_OK)
