@@ -505,6 +505,7 @@ int fc_cmd_fit(int argc, char **argv)
         {"area", 1, 0.0, 1}, {"hull_perimeter", 1, 0.0, 1}, {"weight", 0, 0.0, 0}};
     double *col[3] = {NULL, NULL, NULL};
     size_t n = 0;
+    const char *name = strcmp(a.input, "-") == 0 ? "standard input" : a.input;
     fc_status st = fc_csv_read(a.input, 3, spec, NULL, col, &n, &err);
     if (st != FC_OK)
         return fc_cli_fail(CMD, st, &err);
@@ -516,7 +517,7 @@ int fc_cmd_fit(int argc, char **argv)
         if (st != FC_OK) {
             char m[FC_ERROR_MAX];
             snprintf(m, sizeof m, "%s", err.msg);
-            fc_error_set(&err, st, "%s: %s", a.input, m);
+            fc_error_set(&err, st, "%s: %s", name, m);
         }
     }
     if (st != FC_OK) {
@@ -525,7 +526,7 @@ int fc_cmd_fit(int argc, char **argv)
         free(r);
         return fc_cli_fail(CMD, st, &err);
     }
-    cJSON *root = result_json(a.input, r, &a.fo);
+    cJSON *root = result_json(name, r, &a.fo);
     if (!root || !all_finite(root)) {
         fc_cli_errorf(CMD, root ? "a result is not finite (please report this)"
                                 : "out of memory formatting the output");
@@ -554,7 +555,7 @@ int fc_cmd_fit(int argc, char **argv)
                     free(text);
                 }
             } else {
-                print_table(out.fp, a.input, r, &a.fo);
+                print_table(out.fp, name, r, &a.fo);
             }
             if (!ok) {
                 fc_cli_out_abort(&out);

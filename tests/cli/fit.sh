@@ -68,6 +68,7 @@ expect 3 "column 'area': -2 must be > 0" -- "$FC" fit "$W/neg.csv"
 expect 3 "1 particle: fitting a distribution needs at least 3" -- "$FC" fit "$W/one.csv"
 expect 3 "area: all 4 values are equal" -- "$FC" fit "$W/same.csv"
 expect 3 "shape factor s = 1 (a circle): ln(s - 1) is undefined" -- "$FC" fit "$W/circles.csv"
+expect 3 "standard input: 1 particle" -- sh -c "\"$FC\" fit - <\"$W/one.csv\""
 # unreadable, malformed: 4, 5
 expect 4 "cannot open" -- "$FC" fit "$W/missing.csv"
 expect 5 "required column 'hull_perimeter' is missing" -- "$FC" fit "$W/nocol.csv"
