@@ -517,9 +517,6 @@ fc_status fc_fit_sample(size_t n, const double *area, const double *hull_perimet
     out->n = n;
     out->weighted = weight != NULL;
     out->level = opt->level;
-    wmoments m = moments(n, la, weight);
-    out->n_eff = m.neff;
-
     st = fc_fit_lognormal(n, area, weight, opt, 1, &out->area, err);
     if (st != FC_OK) {
         char msg[FC_ERROR_MAX];
@@ -534,6 +531,10 @@ fc_status fc_fit_sample(size_t n, const double *area, const double *hull_perimet
         st = fc_error_set(err, st, "shape factor s - 1: %s", msg);
         goto done;
     }
+
+    /* the weights are valid now (the fits checked them) */
+    wmoments m = moments(n, la, weight);
+    out->n_eff = m.neff;
 
     /* correlation of ln A and ln(s - 1) */
     out->pearson = wpearson(n, la, ls, weight);
