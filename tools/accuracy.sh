@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # feedcov: accuracy of feedcov measure against exact truth on synthetic scenes.
-# Usage: tools/accuracy.sh [BUILD_DIR] [WORK_DIR]. Prints one line per scene (fixed seeds,
-# not the ones the method was developed on) and a table of error against particle size.
+# Usage: tools/accuracy.sh [BUILD_DIR] [WORK_DIR] [SEED_BASE]. Prints one line per scene
+# (seeds SEED_BASE+1 ..., default 1000) and a table of error against particle size.
 # GPL-3.0-or-later.
 set -euo pipefail
 B=${1:-build}
 W=${2:-/tmp/feedcov-accuracy}
+SB=${3:-1000}
 FC=$B/feedcov
 SYNTH=$B/src/image/feedcov_synth
 SCORE="python3 $(dirname "$0")/score.py"
@@ -32,20 +33,20 @@ PY
 }
 echo "scene (2000x1500, >=500 px^2) truth  recall  precis. touching  area|e|med   bias   perim|e|med  bias   time"
 S="--count 300 --seed"
-run grey               ""          -- $S 1001
-run grey-pixel-counts  "--pixel"   -- $S 1001
-run grey-16bit         ""          -- $S 1002 --depth 16
-run grey-dark-bg       ""          -- $S 1003 --dark
-run colour-incl-pale   ""          -- $S 1004 --colour
-run noise-3pct         ""          -- $S 1005 --noise 0.03
-run blur-1px-ring4     "--ring 4"  -- $S 1006 --blur 1
-run lighting-40pct     ""          -- $S 1007 --lighting 0.4
-run touching-20pct     ""          -- $S 1008 --touching 0.2
-run touching-colour    ""          -- $S 1009 --touching 0.2 --colour
-run border-cut-30      ""          -- $S 1010 --border-cut 30
+run grey               ""          -- $S $((SB + 1))
+run grey-pixel-counts  "--pixel"   -- $S $((SB + 1))
+run grey-16bit         ""          -- $S $((SB + 2)) --depth 16
+run grey-dark-bg       ""          -- $S $((SB + 3)) --dark
+run colour-incl-pale   ""          -- $S $((SB + 4)) --colour
+run noise-3pct         ""          -- $S $((SB + 5)) --noise 0.03
+run blur-1px-ring4     "--ring 4"  -- $S $((SB + 6)) --blur 1
+run lighting-40pct     ""          -- $S $((SB + 7)) --lighting 0.4
+run touching-20pct     ""          -- $S $((SB + 8)) --touching 0.2
+run touching-colour    ""          -- $S $((SB + 9)) --touching 0.2 --colour
+run border-cut-30      ""          -- $S $((SB + 10)) --border-cut 30
 echo
 echo "error against particle size (grey, noise 1%, 2000x1500, lognormal areas 30-30000 px^2)"
-"$SYNTH" -o "$W/sizes.png" -t "$W/sizes.csv" --count 1500 --seed 1011 --area-median 400 \
+"$SYNTH" -o "$W/sizes.png" -t "$W/sizes.csv" --count 1500 --seed $((SB + 11)) --area-median 400 \
   --area-sigma 1.2 --min-area 30 --max-area 30000 --gap 6 2>/dev/null
 "$FC" measure "$W/sizes.png" -o "$W/sizes.m.csv" -q --min-area 10
 "$FC" measure "$W/sizes.png" -o "$W/sizes.p.csv" -q --min-area 10 --pixel
