@@ -873,8 +873,19 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
     rep.channels = img_in.channels();
     rep.depth_bits = img.depth() == CV_16U ? 16 : 8;
     int64 t0 = cv::getTickCount();
-    if (o.threads > 0)
-        cv::setNumThreads(o.threads);
+    /* OpenCV's thread count is process-wide: set it for this call only */
+    struct thread_guard {
+        int prev;
+        explicit thread_guard(int n) : prev(cv::getNumThreads())
+        {
+            if (n > 0)
+                cv::setNumThreads(n);
+        }
+        ~thread_guard()
+        {
+            cv::setNumThreads(prev);
+        }
+    } threads_for_this_call(o.threads);
 
     /* 1. background colour from a subsample */
     std::vector<sample> smp;
