@@ -492,8 +492,6 @@ int fc_cmd_compare(int argc, char **argv)
     cJSON_AddNumberToObject(tj, "shape_factor", ts.ad);
     cJSON_AddNumberToObject(tj, "shape_factor_p", ts.ad_p);
     cJSON *lo = cJSON_AddArrayToObject(root, "left_out");
-    cJSON_AddItemToArray(lo, cJSON_CreateString("overlaid histograms (not in this version: the "
-                                                "tests above compare the distributions)"));
     /* Plots: the curves of every batch overlaid. */
     int have_plot = 0;
     if (!no_plots && fc_plot_available()) {
@@ -536,6 +534,26 @@ int fc_cmd_compare(int argc, char **argv)
             have_plot = 1;
         else
             cJSON_AddItemToArray(lo, cJSON_CreateString("coverage plot: could not be drawn"));
+        free(base);
+        base = NULL;
+        /* The area and shape-factor histograms of the batches overlaid. */
+        fc_plot_hist hh[16];
+        for (int i = 0; i < nb; i++)
+            hh[i] = (fc_plot_hist){B[i].area, B[i].weight, B[i].n, 0, 0, 1, NULL, NULL, B[i].dir};
+        if (have_plot && asprintf(&base, "%s/area", pdir) >= 0 &&
+            fc_plot_histograms(base, hh, (size_t)nb, "particle area A (mm#u2#d)",
+                               "Particle area of the batches", msg, sizeof msg))
+            have_plot |= 2;
+        free(base);
+        base = NULL;
+        for (int i = 0; i < nb; i++)
+            hh[i] = (fc_plot_hist){B[i].s, B[i].weight, B[i].n, 1, 0, 1, NULL, NULL, B[i].dir};
+        if (have_plot && asprintf(&base, "%s/shape", pdir) >= 0 &&
+            fc_plot_histograms(base, hh, (size_t)nb, "shape factor s = P / sqrt(4#gpA)",
+                               "Shape factor of the batches", msg, sizeof msg))
+            have_plot |= 4;
+        if ((have_plot & 6) != 6)
+            cJSON_AddItemToArray(lo, cJSON_CreateString("overlaid histograms: could not be drawn"));
         free(base);
         free(pdir);
         free(cf);
@@ -595,14 +613,16 @@ int fc_cmd_compare(int argc, char **argv)
                 "%.3f, p = %.3g; shape factor A2 = %.3f, p = %.3g (%llu permutations). "
                 "Intervals: %g %% bootstrap percentiles, %llu resamples per batch.</p>\n",
                 ta.ad, ta.ad_p, ts.ad, ts.ad_p, perms, 100 * level, boots);
-        if (have_plot) {
-            char *pp = fc_batch_join(tmp, "plots/coverage.png");
+        const char *plots[3] = {"plots/coverage.png", "plots/area.png", "plots/shape.png"};
+        for (int q = 0; q < 3; q++) {
+            if (!(have_plot & (1 << q)))
+                continue;
+            char *pp = fc_batch_join(tmp, plots[q]);
             FILE *in = pp ? fopen(pp, "rb") : NULL;
             if (in) {
                 static const char tab[] =
                     "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-                fputs("<figure><img alt=\"coverage of the batches\" src=\"data:image/png;base64,",
-                      hf);
+                fprintf(hf, "<figure><img alt=\"%s\" src=\"data:image/png;base64,", plots[q]);
                 unsigned char b3[3];
                 size_t got;
                 while ((got = fread(b3, 1, 3, in)) > 0) {

@@ -315,6 +315,116 @@ int fc_plot_coverage(const char *base, const fc_plot_curve *c, size_t nc,
     return render(base, draw_cov, &d, msg, msg_len);
 }
 
+/* Several samples' histograms overlaid as step outlines on common bins. */
+typedef struct hists_data {
+    const fc_plot_hist *h;
+    size_t nh;
+    const char *xlabel, *title;
+} hists_data;
+
+static void draw_hists(const void *data)
+{
+    const hists_data *d = data;
+    static const PLINT cols[4] = {C_BLUE, C_RED, C_GREEN, C_GREY};
+    double lo = d->h[0].shift, hi = lo;
+    size_t nmin = d->h[0].n;
+    for (size_t k = 0; k < d->nh; k++) {
+        const fc_plot_hist *h = &d->h[k];
+        double *s = malloc(h->n * sizeof *s);
+        if (!s)
+            return;
+        memcpy(s, h->x, h->n * sizeof *s);
+        qsort(s, h->n, sizeof *s, cmp_double);
+        hi = fmax(hi, s[(size_t)floor(0.995 * (double)(h->n - 1))]);
+        free(s);
+        nmin = h->n < nmin ? h->n : nmin;
+    }
+    if (!(hi > lo))
+        hi = lo + 1.0;
+    hi = lo + 1.05 * (hi - lo);
+    size_t nb = (size_t)ceil(sqrt((double)nmin));
+    nb = nb < 10 ? 10 : nb > 50 ? 50 : nb;
+    double width = (hi - lo) / (double)nb, ymax = 0.0;
+    double *bins = calloc(nb * d->nh, sizeof *bins);
+    if (!bins)
+        return;
+    for (size_t k = 0; k < d->nh; k++) {
+        const fc_plot_hist *h = &d->h[k];
+        double sw = 0.0, *b = bins + k * nb;
+        for (size_t i = 0; i < h->n; i++) {
+            double w = h->w ? h->w[i] : 1.0;
+            sw += w;
+            long j = (long)floor((h->x[i] - lo) / width);
+            if (j >= 0 && (size_t)j < nb)
+                b[j] += w;
+        }
+        for (size_t j = 0; j < nb; j++) {
+            b[j] /= sw * width;
+            ymax = fmax(ymax, b[j]);
+        }
+    }
+    plcol0(C_FG);
+    plenv(lo, hi, 0.0, 1.15 * ymax, 0, 0);
+    PLFLT *sx = malloc((2 * nb + 2) * sizeof *sx), *sy = malloc((2 * nb + 2) * sizeof *sy);
+    if (sx && sy) {
+        for (size_t k = 0; k < d->nh; k++) {
+            const double *b = bins + k * nb;
+            size_t m = 0;
+            sx[m] = lo;
+            sy[m++] = 0.0;
+            for (size_t j = 0; j < nb; j++) {
+                sx[m] = lo + width * (double)j;
+                sy[m++] = b[j];
+                sx[m] = lo + width * (double)(j + 1);
+                sy[m++] = b[j];
+            }
+            sx[m] = hi;
+            sy[m++] = 0.0;
+            plcol0(cols[k % 4]);
+            pllsty((PLINT)(k / 4 % 8) + 1);
+            plwidth(2.0);
+            plline((PLINT)m, sx, sy);
+        }
+    }
+    pllsty(1);
+    plwidth(1.0);
+    plcol0(C_FG);
+    plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
+    pllab(d->xlabel, "probability density", d->title);
+    enum { MAXL = 16 };
+    PLINT opts[MAXL], tcol[MAXL], lcol[MAXL], lsty[MAXL];
+    PLFLT lw[MAXL];
+    const char *text[MAXL];
+    PLINT nl = (PLINT)(d->nh < MAXL ? d->nh : MAXL);
+    for (PLINT k = 0; k < nl; k++) {
+        opts[k] = PL_LEGEND_LINE;
+        tcol[k] = C_FG;
+        lcol[k] = cols[k % 4];
+        lsty[k] = k / 4 % 8 + 1;
+        lw[k] = 2.0;
+        text[k] = d->h[k].fit_label;
+    }
+    PLFLT lw_out, lh_out;
+    pllegend(&lw_out, &lh_out, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX,
+             PL_POSITION_RIGHT | PL_POSITION_TOP | PL_POSITION_INSIDE, 0.02, 0.02, 0.08, C_BG, C_FG,
+             1, 0, 0, nl, opts, 1.0, 0.9, 2.0, 0.0, tcol, text, NULL, NULL, NULL, NULL, lcol, lsty,
+             lw, NULL, NULL, NULL, NULL);
+    free(sx);
+    free(sy);
+    free(bins);
+}
+
+int fc_plot_histograms(const char *base, const fc_plot_hist *h, size_t nh, const char *xlabel,
+                       const char *title, char *msg, size_t msg_len)
+{
+    if (nh == 0) {
+        snprintf(msg, msg_len, "no histogram to draw");
+        return 0;
+    }
+    hists_data d = {h, nh, xlabel, title};
+    return render(base, draw_hists, &d, msg, msg_len);
+}
+
 #else /* no PLplot */
 
 int fc_plot_available(void)
@@ -337,6 +447,18 @@ int fc_plot_coverage(const char *base, const fc_plot_curve *c, size_t nc,
     (void)c;
     (void)nc;
     (void)opt;
+    (void)title;
+    snprintf(msg, msg_len, "plots are not in this build (PLplot was not found)");
+    return 0;
+}
+
+int fc_plot_histograms(const char *base, const fc_plot_hist *h, size_t nh, const char *xlabel,
+                       const char *title, char *msg, size_t msg_len)
+{
+    (void)base;
+    (void)h;
+    (void)nh;
+    (void)xlabel;
     (void)title;
     snprintf(msg, msg_len, "plots are not in this build (PLplot was not found)");
     return 0;

@@ -39,4 +39,9 @@ int fc_plot_histogram(const char *base, const fc_plot_hist *h, char *msg, size_t
 int fc_plot_coverage(const char *base, const fc_plot_curve *c, size_t nc,
                      const fc_plot_optimum *opt, const char *title, char *msg, size_t msg_len);
 
+/* Several samples' histograms (as densities, on common bins) overlaid as step outlines,
+ * labelled by each h[i].fit_label; the fit fields are not used. */
+int fc_plot_histograms(const char *base, const fc_plot_hist *h, size_t nh, const char *xlabel,
+                       const char *title, char *msg, size_t msg_len);
+
 #endif
