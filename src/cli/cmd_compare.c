@@ -446,6 +446,10 @@ int fc_cmd_compare(int argc, char **argv)
             cJSON_AddItemToObject(
                 f, "shape", cJSON_Duplicate(cJSON_GetObjectItemCaseSensitive(fit, "shape"), 1));
         }
+        /* The batch's feeder capacity as analyze computed it (with its intervals). */
+        const cJSON *capj = cJSON_GetObjectItemCaseSensitive(B[i].summary, "capacity");
+        if (capj)
+            cJSON_AddItemToObject(o, "capacity", cJSON_Duplicate(capj, 1));
         boot bt = {B[i].qs, (size_t)boots, level, work};
         double ci[2];
         for (int k = 0; k < 3; k++) {
@@ -586,7 +590,7 @@ int fc_cmd_compare(int argc, char **argv)
         }
         fputs("</ul>\n<table><tr><th>batch</th><th>particles</th><th>&omega;<sub>opt</sub> "
               "%</th><th>&rho;<sub>free</sub> max %</th><th>&rho;<sub>stick</sub> max "
-              "%</th><th>area KS p</th><th>shape KS p</th></tr>\n",
+              "%</th><th>free output at best</th><th>area KS p</th><th>shape KS p</th></tr>\n",
               hf);
         const cJSON *o;
         cJSON_ArrayForEach(o, arr)
@@ -602,6 +606,21 @@ int fc_cmd_compare(int argc, char **argv)
                         100 * jnum(o, names[k]), 100 * cJSON_GetArrayItem(ci, 0)->valuedouble,
                         100 * cJSON_GetArrayItem(ci, 1)->valuedouble);
             }
+            const cJSON *at = cJSON_GetObjectItemCaseSensitive(
+                cJSON_GetObjectItemCaseSensitive(o, "capacity"), "at_opt");
+            const char *fk = cJSON_GetObjectItemCaseSensitive(at, "free_kg_per_h")
+                                 ? "free_kg_per_h"
+                                 : "free_particles_per_s";
+            const cJSON *fci = cJSON_GetObjectItemCaseSensitive(
+                at,
+                strcmp(fk, "free_kg_per_h") == 0 ? "free_kg_per_h_ci" : "free_particles_per_s_ci");
+            if (at && cJSON_GetArraySize(fci) == 2)
+                fprintf(hf, "<td class=n>%.1f %s <span class=ci>(%.1f&ndash;%.1f)</span></td>",
+                        jnum(at, fk), strcmp(fk, "free_kg_per_h") == 0 ? "kg/h" : "particles/s",
+                        cJSON_GetArrayItem(fci, 0)->valuedouble,
+                        cJSON_GetArrayItem(fci, 1)->valuedouble);
+            else
+                fputs("<td>no feeder given</td>", hf);
             if (o == cJSON_GetArrayItem(arr, 0))
                 fputs("<td class=n>reference</td><td class=n>reference</td></tr>\n", hf);
             else

@@ -81,7 +81,7 @@ expect 6 "cannot create the report folder" -- "$FC" analyze "$A" --scale 0.1 -o 
 "$FC" compare "$W/r2" "$W/r3" -o "$W/cmp" --bootstrap 50 --permutations 99 -q 2>"$W/err"
 rc=$?
 [[ $rc -eq 0 ]] && ok || { bad "compare exit $rc"; cat "$W/err"; }
-for k in batches difference_from_first rho_free_max_ci verdict area_ks_p_vs_first k_sample_anderson_darling; do
+for k in batches difference_from_first rho_free_max_ci verdict area_ks_p_vs_first k_sample_anderson_darling capacity free_kg_per_h_ci; do
   grep -q "\"$k\"" "$W/cmp/compare.json" && ok || bad "compare.json lacks $k"
 done
 grep -q "<title>feedcov batch comparison</title>" "$W/cmp/compare.html" && ok || bad "compare.html"
