@@ -24,6 +24,7 @@
 #include "feedcov/predict.h"
 #include "feedcov/version.h"
 #include "plot.h"
+#include "report_html.h"
 
 static const char *CMD = "compare";
 
@@ -637,24 +638,10 @@ int fc_cmd_compare(int argc, char **argv)
             if (!(have_plot & (1 << q)))
                 continue;
             char *pp = fc_batch_join(tmp, plots[q]);
-            FILE *in = pp ? fopen(pp, "rb") : NULL;
-            if (in) {
-                static const char tab[] =
-                    "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-                fprintf(hf, "<figure><img alt=\"%s\" src=\"data:image/png;base64,", plots[q]);
-                unsigned char b3[3];
-                size_t got;
-                while ((got = fread(b3, 1, 3, in)) > 0) {
-                    unsigned v = (unsigned)b3[0] << 16 | (got > 1 ? (unsigned)b3[1] << 8 : 0) |
-                                 (got > 2 ? b3[2] : 0);
-                    fputc(tab[v >> 18 & 63], hf);
-                    fputc(tab[v >> 12 & 63], hf);
-                    fputc(got > 1 ? tab[v >> 6 & 63] : '=', hf);
-                    fputc(got > 2 ? tab[v & 63] : '=', hf);
-                }
-                fclose(in);
-                fputs("\"></figure>\n", hf);
-            }
+            fprintf(hf, "<figure><img alt=\"%s\" src=\"", plots[q]);
+            if (!pp || !fc_report_put_png(hf, pp))
+                ok = 0;
+            fputs("\"></figure>\n", hf);
             free(pp);
         }
         fputs("</body>\n</html>\n", hf);

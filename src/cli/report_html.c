@@ -32,12 +32,9 @@ static void put_escaped(FILE *fp, const char *s)
     }
 }
 
-/* Embeds the file at dir/rel as a base64 data: URI; returns 0 if it cannot be read. */
-static int put_png(FILE *fp, const char *dir, const char *rel)
+int fc_report_put_png(FILE *fp, const char *path)
 {
     static const char tab[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    char path[4096];
-    snprintf(path, sizeof path, "%s/%s", dir, rel);
     FILE *in = fopen(path, "rb");
     if (!in)
         return 0;
@@ -54,6 +51,14 @@ static int put_png(FILE *fp, const char *dir, const char *rel)
     }
     fclose(in);
     return 1;
+}
+
+/* Embeds the file at dir/rel as a base64 data: URI; returns 0 if it cannot be read. */
+static int put_png(FILE *fp, const char *dir, const char *rel)
+{
+    char path[4096];
+    snprintf(path, sizeof path, "%s/%s", dir, rel);
+    return fc_report_put_png(fp, path);
 }
 
 static double num(const cJSON *o, const char *key)

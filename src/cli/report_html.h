@@ -3,6 +3,7 @@
 #define FEEDCOV_REPORT_HTML_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 #include <cjson/cJSON.h>
 
@@ -11,5 +12,9 @@
  * Returns 1, or 0 with a message. */
 int fc_report_html(const char *dir, const cJSON *summary, int have_plots, char *msg,
                    size_t msg_len);
+
+/* Writes "data:image/png;base64,..." of the PNG file at path to fp. Returns 1, or 0 if the
+ * file cannot be read (nothing written then). */
+int fc_report_put_png(FILE *fp, const char *path);
 
 #endif
