@@ -237,14 +237,13 @@ int fc_run_measure(const char *cmd, char *const *images, int n, const fc_image_o
         }
         return 0;
     }
-    long cores = sysconf(_SC_NPROCESSORS_ONLN);
-    int nt = threads > 0 ? threads : (int)(cores > 0 ? cores : 1);
-    if (nt > n)
-        nt = n;
-    /* Several images at once: each is measured on one thread. */
+    /* One image at a time, each measured on `threads` cores (0: all): the image front end
+     * sets OpenCV's thread pool, which is process-wide, for the duration of a call, so two
+     * images measured at once on different threads race on it (seen as a livelock in TBB).
+     * The worker thread keeps the progress line and the ordered table. */
+    int nt = 1;
     fc_image_options o = *opt;
-    if (nt > 1)
-        o.threads = 1;
+    o.threads = threads;
     c.opt = &o;
     pthread_t *tid = malloc((size_t)nt * sizeof *tid);
     int started = 0;

@@ -18,7 +18,7 @@ typedef struct fc_run_image {
     char *overlay; /* path of its overlay PNG (malloc'd), or NULL */
 } fc_run_image;
 
-/* Measures n images with up to `threads` images at a time (0: one per core), writes the
+/* Measures n images one after the other, each on `threads` cores (0: all), writes the
  * particle table (header, a comment line per image, one row per particle, in image
  * order whatever the thread count) to csv, and, if overlay_dir is non-NULL, one overlay
  * PNG per image into it as NNN-BASENAME.png (NNN the image's position, so that equal base
