@@ -9,11 +9,13 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <gsl/gsl_rng.h>
 #include <gsl/gsl_sort.h>
 #include <gsl/gsl_statistics_double.h>
 
+#include "cli.h"
 #include "feedcov/feed.h"
 #include "feedcov/predict.h"
 
@@ -127,4 +129,37 @@ void fc_boot_ci(const boot *bt, derive_fn f, const void *ctx, double ci[2])
 double fc_boot_q_index(const double *q, const void *ctx)
 {
     return q[*(const int *)ctx];
+}
+
+int fc_batch_install(const char *cmd, const char *tmp, const char *outdir, int force)
+{
+    struct stat sb;
+    char *old = NULL;
+    if (force && stat(outdir, &sb) == 0) {
+        if (asprintf(&old, "%s.old.%ld", outdir, (long)getpid()) < 0 || rename(outdir, old) != 0) {
+            fc_cli_errorf(cmd, "%s: cannot replace it: %s", outdir, strerror(errno));
+            free(old);
+            return FC_EXIT_WRITE;
+        }
+    }
+    if (rename(tmp, outdir) != 0) {
+        fc_cli_errorf(cmd, "%s: cannot move into place: %s", outdir, strerror(errno));
+        if (old)
+            rename(old, outdir);
+        free(old);
+        return FC_EXIT_WRITE;
+    }
+    if (old)
+        fc_batch_remove_tree(old);
+    free(old);
+    return 0;
+}
+
+void fc_batch_add_ci(cJSON *o, const char *key, double value, const double ci[2])
+{
+    char k[96];
+    double c[2] = {ci[0], ci[1]};
+    cJSON_AddNumberToObject(o, key, value);
+    snprintf(k, sizeof k, "%s_ci", key);
+    cJSON_AddItemToObject(o, k, cJSON_CreateDoubleArray(c, 2));
 }

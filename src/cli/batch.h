@@ -4,10 +4,20 @@
 
 #include <stddef.h>
 
+#include <cjson/cJSON.h>
+
 #include "feedcov/status.h"
 
 /* "a/b", malloc'd. */
 char *fc_batch_join(const char *a, const char *b);
+
+/* Moves the finished folder tmp to outdir; with force an existing outdir is replaced (moved
+ * aside first, put back if the move fails, removed after). Returns 0, or FC_EXIT_WRITE after
+ * a message. */
+int fc_batch_install(const char *cmd, const char *tmp, const char *outdir, int force);
+
+/* Adds key: value and key_ci: [lo, hi] to o. */
+void fc_batch_add_ci(cJSON *o, const char *key, double value, const double ci[2]);
 
 /* Removes a folder this program made (a temporary or replaced report folder). */
 int fc_batch_remove_tree(const char *path);

@@ -417,14 +417,6 @@ static cJSON *pair(const double v[2])
     return cJSON_CreateDoubleArray(w, 2);
 }
 
-static void add_ci(cJSON *o, const char *key, double value, const double ci[2])
-{
-    char k[96];
-    cJSON_AddNumberToObject(o, key, value);
-    snprintf(k, sizeof k, "%s_ci", key);
-    cJSON_AddItemToObject(o, k, pair(ci));
-}
-
 static cJSON *fit_json(const fc_lognormal_fit *f)
 {
     cJSON *o = cJSON_CreateObject();
@@ -463,7 +455,7 @@ static cJSON *capacity_at(const analyze_args *a, double omega, const int idx[4],
     if (omega < 0) {
         int k = Q_OMEGA_OPT;
         fc_boot_ci(bt, fc_boot_q_index, &k, ci);
-        add_ci(o, "omega", val[Q_OMEGA_OPT], ci);
+        fc_batch_add_ci(o, "omega", val[Q_OMEGA_OPT], ci);
     } else {
         cJSON_AddNumberToObject(o, "omega", omega);
     }
@@ -478,7 +470,7 @@ static cJSON *capacity_at(const analyze_args *a, double omega, const int idx[4],
         }
         c.what = w;
         fc_boot_ci(bt, cap_value, &c, ci);
-        add_ci(o, CAP_KEYS[w], cap_value(val, &c), ci);
+        fc_batch_add_ci(o, CAP_KEYS[w], cap_value(val, &c), ci);
     }
     return o;
 }
@@ -494,7 +486,7 @@ int fc_cmd_analyze(int argc, char **argv)
         fc_cli_errorf(CMD, "%s already exists: give another -o or --force to replace it", a.outdir);
         return FC_EXIT_WRITE;
     }
-    char *tmp = NULL, *final_tmp = NULL;
+    char *tmp = NULL;
     if (asprintf(&tmp, "%s.tmp.%ld", a.outdir, (long)getpid()) < 0)
         return FC_EXIT_INTERNAL;
     if (mkdir(tmp, 0777) != 0) {
@@ -683,21 +675,21 @@ int fc_cmd_analyze(int argc, char **argv)
     cJSON_AddNumberToObject(root, "level", fo.level);
     cJSON_AddNumberToObject(root, "bootstrap", (double)B);
     cJSON_AddNumberToObject(root, "seed", (double)fo.seed);
-    add_ci(root, "omega_opt", val[Q_OMEGA_OPT], ci[Q_OMEGA_OPT]);
-    add_ci(root, "rho_free_max", val[Q_FREE_MAX], ci[Q_FREE_MAX]);
-    add_ci(root, "rho_stick_max", val[Q_STICK_MAX], ci[Q_STICK_MAX]);
-    add_ci(root, "rho_stick_at_opt", val[Q_STICK_OPT], ci[Q_STICK_OPT]);
-    add_ci(root, "n_free_at_opt", val[Q_NFREE_OPT], ci[Q_NFREE_OPT]);
-    add_ci(root, "n_stick_at_opt", val[Q_NSTICK_OPT], ci[Q_NSTICK_OPT]);
-    add_ci(root, "mean_area_mm2", val[Q_MEAN_AREA], ci[Q_MEAN_AREA]);
+    fc_batch_add_ci(root, "omega_opt", val[Q_OMEGA_OPT], ci[Q_OMEGA_OPT]);
+    fc_batch_add_ci(root, "rho_free_max", val[Q_FREE_MAX], ci[Q_FREE_MAX]);
+    fc_batch_add_ci(root, "rho_stick_max", val[Q_STICK_MAX], ci[Q_STICK_MAX]);
+    fc_batch_add_ci(root, "rho_stick_at_opt", val[Q_STICK_OPT], ci[Q_STICK_OPT]);
+    fc_batch_add_ci(root, "n_free_at_opt", val[Q_NFREE_OPT], ci[Q_NFREE_OPT]);
+    fc_batch_add_ci(root, "n_stick_at_opt", val[Q_NSTICK_OPT], ci[Q_NSTICK_OPT]);
+    fc_batch_add_ci(root, "mean_area_mm2", val[Q_MEAN_AREA], ci[Q_MEAN_AREA]);
     cJSON_AddNumberToObject(root, "total_area_mm2", total_area_mm2);
     if (a.has_omega) {
         cJSON *w = cJSON_AddObjectToObject(root, "at_omega");
         cJSON_AddNumberToObject(w, "omega", a.omega);
-        add_ci(w, "rho_free", val[Q_FREE_W], ci[Q_FREE_W]);
-        add_ci(w, "rho_stick", val[Q_STICK_W], ci[Q_STICK_W]);
-        add_ci(w, "n_free", val[Q_NFREE_W], ci[Q_NFREE_W]);
-        add_ci(w, "n_stick", val[Q_NSTICK_W], ci[Q_NSTICK_W]);
+        fc_batch_add_ci(w, "rho_free", val[Q_FREE_W], ci[Q_FREE_W]);
+        fc_batch_add_ci(w, "rho_stick", val[Q_STICK_W], ci[Q_STICK_W]);
+        fc_batch_add_ci(w, "n_free", val[Q_NFREE_W], ci[Q_NFREE_W]);
+        fc_batch_add_ci(w, "n_stick", val[Q_NSTICK_W], ci[Q_NSTICK_W]);
     }
     cJSON *preds = cJSON_CreateObject();
     if (have_fit) {
@@ -822,23 +814,8 @@ int fc_cmd_analyze(int argc, char **argv)
         }
     }
     /* 7. Into place. */
-    if (a.force && stat(a.outdir, &st_out) == 0) {
-        if (asprintf(&final_tmp, "%s.old.%ld", a.outdir, (long)getpid()) < 0 ||
-            rename(a.outdir, final_tmp) != 0) {
-            fc_cli_errorf(CMD, "%s: cannot replace it: %s", a.outdir, strerror(errno));
-            exit_code = FC_EXIT_WRITE;
-            goto fail;
-        }
-    }
-    if (rename(tmp, a.outdir) != 0) {
-        fc_cli_errorf(CMD, "%s: cannot move the report into place: %s", a.outdir, strerror(errno));
-        if (final_tmp)
-            rename(final_tmp, a.outdir);
-        exit_code = FC_EXIT_WRITE;
+    if ((exit_code = fc_batch_install(CMD, tmp, a.outdir, a.force)) != 0)
         goto fail;
-    }
-    if (final_tmp)
-        fc_batch_remove_tree(final_tmp);
     if (!a.quiet && isatty(2)) /* quiet by default when not on a terminal */
         fprintf(stderr, "feedcov analyze: %zu particles; report in %s/report.html\n", n, a.outdir);
     exit_code = first_fail;
@@ -856,6 +833,5 @@ done:
     cJSON_Delete(root);
     free(csv_path);
     free(tmp);
-    free(final_tmp);
     return exit_code;
 }

@@ -266,15 +266,6 @@ static void diff_ci(const double *qi, const double *q0, size_t B, int k, double 
     ci[1] = gsl_stats_quantile_from_sorted_data(work, 1, B, 0.5 * (1 + level));
 }
 
-static void add_ci(cJSON *o, const char *key, double v, const double ci[2])
-{
-    char k[96];
-    double c[2] = {ci[0], ci[1]};
-    cJSON_AddNumberToObject(o, key, v);
-    snprintf(k, sizeof k, "%s_ci", key);
-    cJSON_AddItemToObject(o, k, cJSON_CreateDoubleArray(c, 2));
-}
-
 static void put_esc(FILE *fp, const char *s)
 {
     for (; s && *s; s++)
@@ -383,7 +374,7 @@ int fc_cmd_compare(int argc, char **argv)
     int loaded = 0, rc = 0;
     for (; loaded < nb && rc == 0; loaded++)
         rc = load_batch(&B[loaded], argv[optind + loaded]);
-    char *tmp = NULL, *old = NULL;
+    char *tmp = NULL;
     cJSON *root = NULL;
     double *work = malloc((size_t)boots * sizeof *work);
     gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
@@ -455,7 +446,7 @@ int fc_cmd_compare(int argc, char **argv)
         double ci[2];
         for (int k = 0; k < 3; k++) {
             fc_boot_ci(&bt, fc_boot_q_index, &keys[k], ci);
-            add_ci(o, names[k], B[i].val[keys[k]], ci);
+            fc_batch_add_ci(o, names[k], B[i].val[keys[k]], ci);
         }
         cJSON_AddNumberToObject(o, "area_ks_vs_first", ta.ks[i]);
         cJSON_AddNumberToObject(o, "area_ks_p_vs_first", ta.ks_p[i]);
@@ -467,7 +458,7 @@ int fc_cmd_compare(int argc, char **argv)
             double dci[3][2];
             for (int k = 0; k < 3; k++) {
                 diff_ci(B[i].qs, B[0].qs, (size_t)boots, keys[k], level, work, dci[k]);
-                add_ci(d, names[k], B[i].val[keys[k]] - B[0].val[keys[k]], dci[k]);
+                fc_batch_add_ci(d, names[k], B[i].val[keys[k]] - B[0].val[keys[k]], dci[k]);
                 sig[k] = dci[k][0] > 0 || dci[k][1] < 0;
                 char sk[64];
                 snprintf(sk, sizeof sk, "%s_significant", names[k]);
@@ -659,24 +650,10 @@ int fc_cmd_compare(int argc, char **argv)
         rc = FC_EXIT_WRITE;
         goto done;
     }
-    if (force && stat(outdir, &sb) == 0) {
-        if (asprintf(&old, "%s.old.%ld", outdir, (long)getpid()) < 0 || rename(outdir, old) != 0) {
-            fc_cli_errorf(CMD, "%s: cannot replace it: %s", outdir, strerror(errno));
-            rc = FC_EXIT_WRITE;
-            goto done;
-        }
-    }
-    if (rename(tmp, outdir) != 0) {
-        fc_cli_errorf(CMD, "%s: cannot move into place: %s", outdir, strerror(errno));
-        if (old)
-            rename(old, outdir);
-        rc = FC_EXIT_WRITE;
+    if ((rc = fc_batch_install(CMD, tmp, outdir, force)) != 0)
         goto done;
-    }
     free(tmp);
     tmp = NULL;
-    if (old)
-        fc_batch_remove_tree(old);
     if (!quiet && isatty(2)) /* quiet by default when not on a terminal */
         for (int i = 1; i < nb; i++)
             fprintf(stderr, "feedcov compare: %s\n", verdict[i]);
@@ -684,7 +661,6 @@ done:
     if (tmp)
         fc_batch_remove_tree(tmp);
     free(tmp);
-    free(old);
     for (int i = 0; i < loaded; i++)
         batch_free(&B[i]);
     cJSON_Delete(root);
