@@ -1,9 +1,10 @@
 /* feedcov tests: the image front end (include/feedcov/image.h) on synthetic scenes with
  * exact truth and on real files. GPL-3.0-or-later.
  *
- * Scenes are rendered here, independently of the library: every particle is a convex
- * polygon and every pixel gets the exact area of the polygon inside it (clipping), so
- * the true area and perimeter are known exactly. Noise comes from a fixed-seed LCG. */
+ * Scenes are rendered here, independently of the library: every particle is a polygon
+ * (convex but for the outline test) and every pixel gets the exact area of the polygon inside it
+ * (clipping), so the true area and perimeter are known exactly. Noise comes from a fixed-seed LCG.
+ */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -11,6 +12,7 @@
 #include <string.h>
 
 #include "feedcov/image.h"
+#include "feedcov/simulate.h"
 
 #ifndef FC_TEST_DATA
 #define FC_TEST_DATA "data/images"
@@ -622,6 +624,149 @@ static void test_files(const char *tmpdir)
     fc_image_result_free(r);
 }
 
+/* Distance from (x, y) to the boundary of polygon p. */
+static double boundary_distance(const pt *p, int n, double x, double y)
+{
+    double best = 1e300;
+    for (int i = 0; i < n; i++) {
+        pt a = p[i], b = p[(i + 1) % n];
+        double dx = b.x - a.x, dy = b.y - a.y, l2 = dx * dx + dy * dy;
+        double t = l2 > 0 ? ((x - a.x) * dx + (y - a.y) * dy) / l2 : 0;
+        t = fmin(fmax(t, 0), 1);
+        best = fmin(best, hypot(x - a.x - t * dx, y - a.y - t * dy));
+    }
+    return best;
+}
+
+static double outline_area(const double *xy, size_t n)
+{
+    double s = 0;
+    for (size_t i = 0; i < n; i++) {
+        size_t j = (i + 1) % n;
+        s += xy[2 * i] * xy[2 * j + 1] - xy[2 * j] * xy[2 * i + 1];
+    }
+    return fabs(s) / 2;
+}
+
+/* Non-convex particles (five-pointed stars and L shapes) with exact truth: with
+ * want_outlines every particle has an outline that follows the true boundary to a
+ * fraction of a pixel, encloses the true area, is simple (the simulator accepts it)
+ * and is not its convex hull; without want_outlines there are none. */
+static void test_outlines_follow_non_convex_particles(void)
+{
+    const int W = 520, H = 300;
+    double bg[1] = {0.9}, col[1] = {0.2};
+    scene s = scene_new(W, H, 1, bg);
+    pt shapes[10][12];
+    int nv[10], ns = 0;
+    double solidity[10];
+    for (int gx = 0; gx < 5; gx++)
+        for (int gy = 0; gy < 2; gy++) {
+            pt *p = shapes[ns];
+            double cx = 55 + 100 * gx + 4 * urand(), cy = 75 + 150 * gy + 4 * urand();
+            double rot = 2 * PI * urand(), R = 30 + 12 * urand();
+            int n;
+            if (gy == 0) { /* star, inner radius 0.45 R */
+                n = 10;
+                for (int i = 0; i < n; i++) {
+                    double r = i % 2 ? 0.45 * R : R, t = rot + PI * i / 5;
+                    p[i].x = cx + r * cos(t);
+                    p[i].y = cy + r * sin(t);
+                }
+            } else { /* L: a 2R x 2R square less a 1.2R x 1.2R corner */
+                static const double L[6][2] = {{-1, -1},     {1, -1},   {1, -0.2},
+                                               {-0.2, -0.2}, {-0.2, 1}, {-1, 1}};
+                n = 6;
+                for (int i = 0; i < n; i++) {
+                    double x = R * L[i][0], y = R * L[i][1];
+                    p[i].x = cx + x * cos(rot) - y * sin(rot);
+                    p[i].y = cy + x * sin(rot) + y * cos(rot);
+                }
+            }
+            nv[ns] = n;
+            solidity[ns] = 0; /* set below from the shape's hull */
+            draw(&s, p, n, col, bg);
+            ns++;
+        }
+    void *img = quantise(&s, 8, 0.01, NULL);
+    fc_image_options o;
+    fc_image_options_default(&o);
+    o.want_outlines = 1;
+    o.split = FC_IMAGE_OFF; /* a star has five deep concavities: AUTO would cut it */
+    fc_error err = {{0}};
+    fc_status st;
+    fc_image_result *r = measure(img, W, H, 1, 8, &o, &st, &err);
+    CHECK(st == FC_OK && fc_image_result_count(r) == (size_t)ns,
+          "non-convex scene: status %d, %zu particles of %d", st, fc_image_result_count(r), ns);
+    double worst_dist = 0, worst_area = 0, worst_sol = 0, worst_sol_star = 0;
+    int simple = 0, found = 0;
+    for (int k = 0; k < ns && st == FC_OK; k++) {
+        const pt *p = shapes[k];
+        int n = nv[k];
+        double tx = 0, ty = 0, ta = poly_area(p, n);
+        for (int i = 0; i < n; i++) {
+            tx += p[i].x / n;
+            ty += p[i].y / n;
+        }
+        double d;
+        const fc_particle *q = nearest(r, tx, ty, &d);
+        size_t idx = (size_t)(q - fc_image_result_particles(r));
+        const double *xy;
+        size_t m = fc_image_result_outline(r, idx, &xy);
+        if (m < 3 || !xy)
+            continue;
+        found++;
+        for (size_t i = 0; i < m; i++)
+            worst_dist = fmax(worst_dist, boundary_distance(p, n, xy[2 * i], xy[2 * i + 1]));
+        worst_area = fmax(worst_area, fabs(outline_area(xy, m) / ta - 1));
+        fc_shape *sh = NULL, *hull = NULL;
+        if (fc_shape_outline(m, xy, 0, &sh, &err) == FC_OK &&
+            fc_shape_outline(m, xy, 1, &hull, &err) == FC_OK) {
+            simple++;
+            /* true solidity: area over hull area (the hull of the drawn vertices) */
+            fc_shape *th = NULL;
+            double txy[24];
+            for (int i = 0; i < n; i++) {
+                txy[2 * i] = p[i].x;
+                txy[2 * i + 1] = p[i].y;
+            }
+            if (fc_shape_outline((size_t)n, txy, 1, &th, &err) == FC_OK) {
+                solidity[k] = ta / fc_shape_area(th);
+                double e = fabs(fc_shape_area(sh) / fc_shape_area(hull) - solidity[k]);
+                if (n == 6)
+                    worst_sol = fmax(worst_sol, e);
+                else
+                    worst_sol_star = fmax(worst_sol_star, e);
+                fc_shape_free(th);
+            }
+        }
+        fc_shape_free(sh);
+        fc_shape_free(hull);
+    }
+    CHECK(found == ns, "%d of %d particles have an outline", found, ns);
+    CHECK(simple == ns, "%d of %d outlines are simple polygons (fc_shape_outline)", simple, ns);
+    CHECK(worst_dist < 0.6, "every outline vertex within %.3f px < 0.6 px of the true boundary",
+          worst_dist);
+    CHECK(worst_area < 0.01, "outline areas within %.3f%% < 1%% of the true areas",
+          100 * worst_area);
+    CHECK(worst_sol < 0.003, "L shapes: outline solidity within %.4f < 0.003 of the truth %.3f",
+          worst_sol, solidity[1]);
+    /* A 36-degree tip is thinner than a pixel over its last 1.5 px, where no pixel is half
+     * covered: the 0.5 level stops short there, and the hull loses about 4% of its area. */
+    CHECK(worst_sol_star < 0.03, "stars: outline solidity within %.4f < 0.03 of the truth %.3f",
+          worst_sol_star, solidity[0]);
+    fc_image_result_free(r);
+
+    o.want_outlines = 0;
+    r = measure(img, W, H, 1, 8, &o, &st, &err);
+    const double *xy = (const double *)&o; /* must be reset to NULL */
+    CHECK(st == FC_OK && fc_image_result_outline(r, 0, &xy) == 0 && xy == NULL,
+          "no outlines without want_outlines");
+    fc_image_result_free(r);
+    free(img);
+    free(s.v);
+}
+
 int main(int argc, char **argv)
 {
     const char *tmp = argc > 1 ? argv[1] : "/tmp";
@@ -633,6 +778,7 @@ int main(int argc, char **argv)
     test_uneven_lighting_is_detected_and_corrected();
     test_shape_factor_is_at_least_one_for_tiny_particles();
     test_empty_full_single_and_bad_views();
+    test_outlines_follow_non_convex_particles();
     test_files(tmp);
     printf("test_image: %d passed, %d failed\n", passed, failed);
     return failed != 0;

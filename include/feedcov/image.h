@@ -70,6 +70,8 @@ typedef struct fc_image_options {
     /* 1: keep what fc_image_overlay_png needs (the decoded image and every outline).
      * Default 0. */
     int want_overlay;
+    /* 1: keep every particle's outline for fc_image_result_outline. Default 0. */
+    int want_outlines;
 } fc_image_options;
 
 /* Fills opt with the defaults above. */
@@ -171,6 +173,17 @@ fc_status fc_image_measure_view(const fc_image_view *view, const fc_image_option
 size_t fc_image_result_count(const fc_image_result *res);
 const fc_particle *fc_image_result_particles(const fc_image_result *res);
 const fc_image_report *fc_image_result_report(const fc_image_result *res);
+
+/* The outline of particle i (0-based, as in fc_image_result_particles): the number of
+ * vertices n, and in *xy (if xy is not NULL) n pairs x, y in image pixel coordinates.
+ * It is the true, generally non-convex outline: the 0.5 level of the particle's own
+ * anti-aliased coverage (the same coverage that gives area_px), traced by marching
+ * squares between pixel centres and simplified by Douglas-Peucker to within 0.05 px; a
+ * simple polygon (fc_shape_outline in feedcov/simulate.h accepts it). Without sub-pixel
+ * measurement it runs through the midpoints of the boundary pixels' outer edges. 0 and
+ * *xy = NULL if the image was measured without opt->want_outlines, i is out of range,
+ * or no valid outline was found. The array belongs to the result. */
+size_t fc_image_result_outline(const fc_image_result *res, size_t i, const double **xy);
 
 /* Encodes the overlay as PNG: the photo with every kept particle's hull outline in
  * green and its id, blobs rejected as too small in red, those cut by the border in

@@ -39,6 +39,10 @@ static void usage(FILE *fp)
           "                        blobs too small (red), cut by the border (orange),\n"
           "                        split cuts (magenta); with several images, a directory\n"
           "                        that gets one IMAGE-NAME.overlay.png per image\n"
+          "  --outlines FILE       every kept particle's true (non-convex) outline, one per\n"
+          "                        line: x1 y1 x2 y2 ... in mm with a scale, else px (image\n"
+          "                        frame), then '# IMAGE ID' as in the CSV; the 0.5 level of\n"
+          "                        its coverage, as feedcov simulate --particles reads it\n"
           "  --threshold T         colour distance from the background that separates\n"
           "                        particles, as a fraction of full scale (default: Otsu,\n"
           "                        raised above the background noise)\n"
@@ -68,6 +72,7 @@ enum {
     OPT_SCALE = 1000,
     OPT_DPI,
     OPT_OVERLAY,
+    OPT_OUTLINES,
     OPT_THRESHOLD,
     OPT_MIN_AREA,
     OPT_SPLIT,
@@ -83,6 +88,7 @@ typedef struct measure_args {
     double mm_per_px; /* 0: no scale */
     const char *output;
     const char *overlay;
+    const char *outlines;
     int quiet;
     fc_image_options opt;
 } measure_args;
@@ -110,6 +116,7 @@ static int parse_args(int argc, char **argv, measure_args *a)
         {"dpi", required_argument, NULL, OPT_DPI},
         {"output", required_argument, NULL, 'o'},
         {"overlay", required_argument, NULL, OPT_OVERLAY},
+        {"outlines", required_argument, NULL, OPT_OUTLINES},
         {"threshold", required_argument, NULL, OPT_THRESHOLD},
         {"min-area", required_argument, NULL, OPT_MIN_AREA},
         {"split", required_argument, NULL, OPT_SPLIT},
@@ -160,6 +167,9 @@ static int parse_args(int argc, char **argv, measure_args *a)
             break;
         case OPT_OVERLAY:
             a->overlay = optarg;
+            break;
+        case OPT_OUTLINES:
+            a->outlines = optarg;
             break;
         case OPT_THRESHOLD:
             if (!fc_cli_parse_double(CMD, "--threshold", optarg, &v))
@@ -236,10 +246,31 @@ static int parse_args(int argc, char **argv, measure_args *a)
         return FC_EXIT_USAGE;
     }
     a->opt.want_overlay = a->overlay != NULL;
+    a->opt.want_outlines = a->outlines != NULL;
     return -1;
 }
 
-/* Writes a CSV field, quoted if needed. */
+/* The outlines of one image's particles, one per line (see --outlines). */
+static void write_outlines(FILE *fp, const char *image, const fc_image_result *res, double mm)
+{
+    double f = mm > 0 ? mm : 1.0;
+    size_t n = fc_image_result_count(res);
+    for (size_t i = 0; i < n; i++) {
+        const double *xy;
+        size_t m = fc_image_result_outline(res, i, &xy);
+        if (m == 0) {
+            fprintf(fp, "# %s %zu: no valid outline\n", image, i + 1);
+            continue;
+        }
+        for (size_t k = 0; k < m; k++)
+            fprintf(fp, "%s%.9g %.9g", k ? " " : "", f * xy[2 * k], f * xy[2 * k + 1]);
+        fputs(" # ", fp);
+        for (const char *c = image; *c; c++) /* one line whatever the file name */
+            fputc(*c == '\n' || *c == '\r' ? '?' : *c, fp);
+        fprintf(fp, " %zu\n", i + 1);
+    }
+}
+
 static int is_dir(const char *p)
 {
     struct stat st;
@@ -301,6 +332,27 @@ int fc_cmd_measure(int argc, char **argv)
     fc_cli_out out;
     if (!fc_cli_out_open(&out, CMD, a.output))
         return FC_EXIT_WRITE;
+    fc_cli_out olines = {0};
+    if (a.outlines) {
+        if (a.output && strcmp(a.outlines, a.output) == 0) {
+            fc_cli_errorf(CMD, "--outlines %s: the same file as the CSV", a.outlines);
+            fc_cli_out_abort(&out);
+            return FC_EXIT_USAGE;
+        }
+        if (strcmp(a.outlines, "-") == 0 && !a.output) {
+            fc_cli_errorf(CMD, "--outlines -: standard output already carries the CSV");
+            fc_cli_out_abort(&out);
+            return FC_EXIT_USAGE;
+        }
+        if (!fc_cli_out_open(&olines, CMD, a.outlines)) {
+            fc_cli_out_abort(&out);
+            return FC_EXIT_WRITE;
+        }
+        fprintf(olines.fp,
+                "# feedcov measure %s: particle outlines (0.5 level of the coverage), one per "
+                "line: x y pairs in %s, image frame, then # IMAGE ID as in the CSV\n",
+                fc_version(), a.mm_per_px > 0 ? "mm" : "px");
+    }
     fc_run_csv_header(out.fp, a.mm_per_px, a.opt.subpixel);
     int first_fail = 0, measured = 0;
     for (int i = 0; i < nimg; i++) {
@@ -321,6 +373,8 @@ int fc_cmd_measure(int argc, char **argv)
                 code = FC_EXIT_NO_BACKGROUND;
             } else {
                 fc_run_csv_rows(out.fp, images[i], res, a.mm_per_px);
+                if (a.outlines)
+                    write_outlines(olines.fp, images[i], res, a.mm_per_px);
                 measured++;
                 if (!a.quiet)
                     fprintf(stderr,
@@ -345,9 +399,17 @@ int fc_cmd_measure(int argc, char **argv)
     }
     if (!measured) {
         fc_cli_out_abort(&out);
+        if (a.outlines)
+            fc_cli_out_abort(&olines);
         return first_fail ? first_fail : FC_EXIT_NO_PARTICLES;
     }
-    if (!fc_cli_out_commit(&out, CMD))
+    /* both files or neither: the outlines are committed only after the table */
+    if (!fc_cli_out_commit(&out, CMD)) {
+        if (a.outlines)
+            fc_cli_out_abort(&olines);
+        return FC_EXIT_WRITE;
+    }
+    if (a.outlines && !fc_cli_out_commit(&olines, CMD))
         return FC_EXIT_WRITE;
     return first_fail;
 }

@@ -15,6 +15,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "feedcov/simulate.h"
 #include "image_impl.hpp"
 
 using fc_img::failure;
@@ -27,6 +28,8 @@ struct fc_image_result {
     std::vector<std::vector<cv::Point2f>> hulls;
     std::vector<std::vector<cv::Point>> small, border;
     std::vector<std::pair<cv::Point, cv::Point>> cuts;
+    /* want_outlines: per particle, x0 y0 x1 y1 ... in image pixel coordinates */
+    std::vector<std::vector<double>> outlines;
 };
 
 namespace
@@ -507,6 +510,138 @@ void feret(const std::vector<cv::Point2f> &h, double &fmax, double &fmin)
         fmin = 0;
 }
 
+/* ---- outlines ---- */
+
+/* The 0.5 level of g (h x w values at pixel centres, 0 beyond the grid) by marching
+ * squares over the cells between pixel centres: on each cell edge whose ends lie on
+ * either side of 0.5 the crossing is interpolated linearly; a cell with four crossings
+ * (a saddle) joins its inside corners when the mean of its four values is >= 0.5. Every
+ * segment runs from the crossing where a clockwise walk round its cell leaves the inside
+ * to the one where it re-enters, so each crossing starts one segment and ends one, and
+ * the segments link into closed, simple loops. Returns the loop of largest area (the
+ * outer boundary of the largest part), in grid coordinates of pixel centres. */
+std::vector<cv::Point2f> iso_outline(const cv::Mat &g)
+{
+    const int w = g.cols, h = g.rows, stride = w + 2;
+    auto val = [&](int x, int y) -> float {
+        return x < 0 || y < 0 || x >= w || y >= h ? 0.f : g.at<float>(y, x);
+    };
+    /* edge ids: 2 (corner index) for the edge to the right of a corner, + 1 below it */
+    auto corner = [&](int x, int y) { return 2 * ((size_t)(y + 1) * stride + (size_t)(x + 1)); };
+    const size_t nedges = 2 * (size_t)stride * (size_t)(h + 2);
+    std::vector<long> next(nedges, -1);
+    std::vector<cv::Point2f> at(nedges);
+    for (int y = -1; y < h; y++)
+        for (int x = -1; x < w; x++) {
+            const int cx[4] = {x, x + 1, x + 1, x}, cy[4] = {y, y, y + 1, y + 1};
+            float v[4];
+            bool in[4];
+            int nin = 0;
+            for (int k = 0; k < 4; k++) {
+                v[k] = val(cx[k], cy[k]);
+                in[k] = v[k] >= 0.5f;
+                nin += in[k];
+            }
+            if (nin == 0 || nin == 4)
+                continue;
+            /* cell edge k joins corner k to corner k + 1 (clockwise on the screen) */
+            const size_t id[4] = {corner(x, y), corner(x + 1, y) + 1, corner(x, y + 1),
+                                  corner(x, y) + 1};
+            int ce[4], nc = 0, first_out = -1;
+            for (int k = 0; k < 4; k++)
+                if (in[k] != in[(k + 1) % 4]) {
+                    if (in[k] && first_out < 0)
+                        first_out = nc;
+                    ce[nc++] = k;
+                }
+            auto cross = [&](int k) {
+                int k2 = (k + 1) % 4;
+                /* kept off the corners, so that no two crossings coincide */
+                double t = (0.5 - v[k]) / ((double)v[k2] - v[k]);
+                t = std::min(std::max(t, 1e-4), 1 - 1e-4);
+                return cv::Point2f((float)(cx[k] + t * (cx[k2] - cx[k])),
+                                   (float)(cy[k] + t * (cy[k2] - cy[k])));
+            };
+            auto link = [&](int a, int b) {
+                next[id[ce[a]]] = (long)id[ce[b]];
+                at[id[ce[a]]] = cross(ce[a]);
+            };
+            int a = first_out;
+            if (nc == 2) {
+                link(a, (a + 1) % 2);
+            } else { /* nc == 4: crossings alternate leaving / entering */
+                bool joined = (v[0] + v[1] + v[2] + v[3]) / 4 >= 0.5f;
+                if (joined) {
+                    link(a, (a + 1) % 4);
+                    link((a + 2) % 4, (a + 3) % 4);
+                } else {
+                    link(a, (a + 3) % 4);
+                    link((a + 2) % 4, (a + 1) % 4);
+                }
+            }
+        }
+    std::vector<char> seen(nedges, 0);
+    std::vector<cv::Point2f> best, loop;
+    double best_area = 0;
+    for (size_t e = 0; e < nedges; e++) {
+        if (next[e] < 0 || seen[e])
+            continue;
+        loop.clear();
+        size_t f = e;
+        bool closed = false;
+        while (!seen[f]) {
+            seen[f] = 1;
+            loop.push_back(at[f]);
+            if (next[f] < 0)
+                break;
+            f = (size_t)next[f];
+            if (f == e) {
+                closed = true;
+                break;
+            }
+        }
+        if (!closed || loop.size() < 3)
+            continue;
+        double area = hull_area(loop); /* the shoelace formula, for any simple polygon */
+        if (area > best_area) {
+            best_area = area;
+            best.swap(loop);
+        }
+    }
+    return best;
+}
+
+/* The outline kept for a particle: the loop simplified by Douglas-Peucker to within
+ * 0.05 px where the result stays simple (checked as the simulator checks outlines),
+ * else the loop itself; in image coordinates (x0 y0 x1 y1 ...); empty if neither is a
+ * valid outline. */
+std::vector<double> keep_outline(const std::vector<cv::Point2f> &loop, cv::Point2f origin)
+{
+    std::vector<double> xy;
+    if (loop.size() < 3)
+        return xy;
+    std::vector<cv::Point2f> simple;
+    cv::approxPolyDP(loop, simple, 0.05, true);
+    for (int attempt = 0; attempt < 2; attempt++) {
+        const std::vector<cv::Point2f> &q = attempt == 0 ? simple : loop;
+        if (q.size() < 3)
+            continue;
+        xy.resize(2 * q.size());
+        for (size_t i = 0; i < q.size(); i++) {
+            xy[2 * i] = (double)q[i].x + origin.x;
+            xy[2 * i + 1] = (double)q[i].y + origin.y;
+        }
+        fc_shape *s = nullptr;
+        fc_error e;
+        if (fc_shape_outline(q.size(), xy.data(), 0, &s, &e) == FC_OK) {
+            fc_shape_free(s);
+            return xy;
+        }
+    }
+    xy.clear();
+    return xy;
+}
+
 /* ---- blobs ---- */
 struct part {
     cv::Rect box;  /* of mask, image coordinates */
@@ -603,7 +738,8 @@ struct measure_ctx {
 
 /* Measures one part: coverage area, centroid, moments, sub-pixel hull. */
 void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
-                  std::vector<cv::Point2f> &hull, bool &raised, bool &blurred)
+                  std::vector<cv::Point2f> &hull, bool &raised, bool &blurred,
+                  std::vector<double> *outline)
 {
     const cv::Mat &img = *c.img;
     const int W = img.cols, H = img.rows, ch = img.channels();
@@ -641,6 +777,11 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
                     pts.push_back(cv::Point2f((float)px, (float)py));
                 }
         m0 = area;
+        if (outline) {
+            cv::Mat g;
+            own.convertTo(g, CV_32F, 1.0 / 255);
+            *outline = keep_outline(iso_outline(g), cv::Point2f(roi.x + 0.5f, roi.y + 0.5f));
+        }
     } else {
         cv::Mat others = (*c.mask)(roi) & ~own;
         if (p.blob >= 0)
@@ -737,6 +878,11 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
                 }
                 wr[x] = ww;
             }
+        }
+        if (outline) { /* the 0.5 level of this particle's own coverage */
+            cv::Mat g = cv::Mat::zeros(h, w, CV_32F);
+            cov.copyTo(g, wgt > 0);
+            *outline = keep_outline(iso_outline(g), cv::Point2f(roi.x + 0.5f, roi.y + 0.5f));
         }
         std::vector<cv::Point2f> half; /* 0.5 crossings */
         double nedge = 0;
@@ -1082,13 +1228,14 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
     res.particles.resize(parts.size());
     std::vector<std::vector<cv::Point2f>> hulls(parts.size());
     std::vector<char> raised(parts.size(), 0), blurred(parts.size(), 0);
+    std::vector<std::vector<double>> outlines(o.want_outlines ? parts.size() : 0);
     std::atomic<int> failed{0};
     cv::parallel_for_(cv::Range(0, (int)parts.size()), [&](const cv::Range &rg) {
         for (int i = rg.start; i < rg.end; i++) {
             try {
                 bool rz = false, bl = false;
                 measure_part(ctx, parts[(size_t)i], res.particles[(size_t)i], hulls[(size_t)i], rz,
-                             bl);
+                             bl, o.want_outlines ? &outlines[(size_t)i] : nullptr);
                 raised[(size_t)i] = rz;
                 blurred[(size_t)i] = bl;
             } catch (...) {
@@ -1105,6 +1252,7 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
     rep.particles = res.particles.size();
     if (keep_image)
         res.hulls.swap(hulls);
+    res.outlines.swap(outlines);
 
     rep.verdict = FC_IMAGE_MEASURED;
     if (rep.foreground_fraction > 0.9) {
@@ -1114,6 +1262,7 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
                       100 * rep.foreground_fraction);
         res.particles.clear();
         res.hulls.clear();
+        res.outlines.clear();
         rep.particles = 0;
     } else if (res.particles.empty()) {
         rep.verdict = FC_IMAGE_NO_PARTICLES;
@@ -1204,6 +1353,7 @@ void fc_image_options_default(fc_image_options *opt)
     opt->ring_px = 2;
     opt->threads = 0;
     opt->want_overlay = 0;
+    opt->want_outlines = 0;
 }
 
 fc_status fc_image_measure_file(const char *path, const fc_image_options *opt,
@@ -1287,6 +1437,17 @@ size_t fc_image_result_count(const fc_image_result *res)
 const fc_particle *fc_image_result_particles(const fc_image_result *res)
 {
     return res && !res->particles.empty() ? res->particles.data() : nullptr;
+}
+
+size_t fc_image_result_outline(const fc_image_result *res, size_t i, const double **xy)
+{
+    if (xy)
+        *xy = nullptr;
+    if (!res || i >= res->outlines.size() || res->outlines[i].empty())
+        return 0;
+    if (xy)
+        *xy = res->outlines[i].data();
+    return res->outlines[i].size() / 2;
 }
 
 const fc_image_report *fc_image_result_report(const fc_image_result *res)

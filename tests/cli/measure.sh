@@ -95,5 +95,29 @@ if command -v python3 >/dev/null; then
     "python3 -c \"import json,sys; r=json.load(open('$W/score.json')); sys.exit(not (r['recall_pct']==100 and r['precision_pct']==100 and r['all']['area']['median_abs_pct']<0.2 and r['all']['hull_perimeter']['median_abs_pct']<0.4))\""
 fi
 
+# outlines: one line per kept particle, in the CSV's order and unit, that the simulator reads
+expect 0 "" -- "$FC" measure "$BEANS" --scale 0.17 -o "$W/ol.csv" --outlines "$W/ol.txt" -q
+check "one outline per CSV row" "[[ \$(grep -vc '^#' $W/ol.txt) -eq \$(grep -vc '^#\\|^image,' $W/ol.csv) ]]"
+check "outlines end in '# IMAGE ID'" "[[ \$(grep -c ' # $BEANS [0-9]*\$' $W/ol.txt) -eq \$(grep -vc '^#' $W/ol.txt) ]]"
+if command -v python3 >/dev/null; then
+  check "outline areas within 5% of the CSV's area (mm^2)" "python3 - $W/ol.txt $W/ol.csv <<'PY'
+import csv, sys
+rows = [r for r in csv.DictReader(l for l in open(sys.argv[2]) if not l.startswith('#'))]
+ols = [l.split('#')[0].split() for l in open(sys.argv[1]) if not l.startswith('#')]
+def area(v):
+    p = list(zip(map(float, v[0::2]), map(float, v[1::2])))
+    return 0.5 * abs(sum(p[i][0] * p[i - 1][1] - p[i - 1][0] * p[i][1] for i in range(len(p))))
+sys.exit(not (len(rows) == len(ols) > 20 and all(abs(area(o) / float(r['area']) - 1) < 0.05 for r, o in zip(rows, ols))))
+PY"
+fi
+expect 0 "" -- "$FC" simulate --particles "$W/ol.txt" --drops 2000 --replicas 2 --points 2
+expect 2 "--outlines $W/ol.csv: the same file as the CSV" -- "$FC" measure "$BEANS" -o "$W/ol.csv" --outlines "$W/ol.csv"
+expect 2 "--outlines -: standard output already carries the CSV" -- "$FC" measure "$BEANS" --outlines -
+rm -f "$W/ol2.txt"
+expect 10 "no particles found" -- "$FC" measure "$W/blank.png" -o "$W/ol2.csv" --outlines "$W/ol2.txt"
+check "no outline file after a failed run" "[[ ! -e $W/ol2.txt && ! -e $W/ol2.csv ]] && ! ls $W | grep -q tmp"
+expect 6 "cannot write" -- "$FC" measure "$BEANS" -o "$W/ol3.csv" --outlines "$W/nodir/ol.txt"
+check "no CSV when the outlines cannot be written" "[[ ! -e $W/ol3.csv ]]"
+
 echo "cli_measure: $pass passed, $fails failed"
 exit $((fails != 0))
