@@ -126,6 +126,7 @@ int fc_cli_out_open(fc_cli_out *o, const char *cmd, const char *path)
             return 0;
         }
         o->direct = 1;
+        o->path = strdup(path); /* for messages only (NULL: named as the device) */
         return 1;
     }
     size_t n = strlen(path);
@@ -150,7 +151,7 @@ int fc_cli_out_open(fc_cli_out *o, const char *cmd, const char *path)
 
 int fc_cli_out_commit(fc_cli_out *o, const char *cmd)
 {
-    const char *shown = o->path ? o->path : "standard output";
+    const char *shown = o->path ? o->path : o->direct ? "the output device" : "standard output";
     int ok = fflush(o->fp) == 0 && !ferror(o->fp);
     int saved = errno;
     if (o->direct) {
