@@ -8,6 +8,8 @@ function(fc_add_test name)
 endfunction()
 fc_add_test(test_predict)
 fc_add_test(test_lognormal)
+# The CSV reader (issue 7): NUL bytes, line ends, blocks, the line limit.
+fc_add_test(test_table)
 
 # The simulator (issue 5): exact overlap tests, then simulation against the predictor.
 fc_add_test(test_geometry)

@@ -13,50 +13,75 @@ void fc_csv_options_default(fc_csv_options *opt)
     opt->max_line = 1u << 20;
 }
 
-/* A growable line buffer read with getc-free fgets chunks. */
+/* Lines from a stream read in blocks: each line is found with memchr and copied into a
+ * growable buffer, so that a NUL byte inside a line is seen (fgets would hide it: the
+ * text after it, and the line end, would be lost and the line merged with the next). */
+enum { BLOCK = 1 << 16 };
+
 typedef struct line_reader {
     FILE *fp;
-    char *buf;
+    char *buf; /* the current line, NUL-terminated */
     size_t cap, len;
     size_t max_line;
     size_t lineno;
+    char *blk; /* read-ahead block: blk[bpos..blen) not yet used */
+    size_t bpos, blen;
+    int eof;
 } line_reader;
 
 /* Reads the next line (without its \n or \r\n) into r->buf. Returns 1 on a line, 0 at
- * end of file, -1 on a read error, -2 on an over-long line. */
+ * end of file, -1 on a read error, -2 on an over-long line, -3 out of memory, -4 on a
+ * NUL byte in the line. */
 static int read_line(line_reader *r)
 {
+    if (!r->blk && !(r->blk = malloc(BLOCK)))
+        return -3;
     r->len = 0;
-    int got = 0;
-    for (;;) {
-        if (r->cap - r->len < 2) {
-            size_t ncap = r->cap ? 2 * r->cap : 4096;
+    int got = 0, newline = 0;
+    while (!newline) {
+        if (r->bpos == r->blen) {
+            if (r->eof)
+                break;
+            r->blen = fread(r->blk, 1, BLOCK, r->fp);
+            r->bpos = 0;
+            if (r->blen == 0) {
+                if (ferror(r->fp))
+                    return -1;
+                r->eof = 1;
+                break;
+            }
+        }
+        const char *from = r->blk + r->bpos;
+        size_t avail = r->blen - r->bpos;
+        const char *nl = memchr(from, '\n', avail);
+        size_t take = nl ? (size_t)(nl - from) : avail;
+        got = 1;
+        /* the line with its \n counts against the limit, as before */
+        if (r->len + take + (nl != NULL) > r->max_line)
+            return -2;
+        if (r->cap < r->len + take + 1) {
+            size_t ncap = r->cap ? r->cap : 4096;
+            while (ncap < r->len + take + 1)
+                ncap *= 2;
             char *nb = realloc(r->buf, ncap);
             if (!nb)
                 return -3;
             r->buf = nb;
             r->cap = ncap;
         }
-        if (!fgets(r->buf + r->len, (int)(r->cap - r->len), r->fp)) {
-            if (ferror(r->fp))
-                return -1;
-            break;
-        }
-        got = 1;
-        size_t l = strlen(r->buf + r->len);
-        r->len += l;
-        if (r->len > r->max_line)
-            return -2;
-        if (r->len > 0 && r->buf[r->len - 1] == '\n')
-            break;
+        memcpy(r->buf + r->len, from, take);
+        r->len += take;
+        r->bpos += take + (nl != NULL);
+        newline = nl != NULL;
     }
     if (!got)
         return 0;
+    r->buf[r->len] = '\0';
     r->lineno++;
-    while (r->len > 0 && (r->buf[r->len - 1] == '\n' || r->buf[r->len - 1] == '\r'))
-        r->buf[--r->len] = '\0';
     if (memchr(r->buf, '\0', r->len))
         return -4;
+    while (r->len > 0 && r->buf[r->len - 1] == '\r')
+        r->buf[--r->len] = '\0';
     return 1;
 }
 
@@ -174,7 +199,7 @@ fc_status fc_csv_read_stream(FILE *fp, const char *shown, size_t ncols, const fc
     *nrows = 0;
 
     fc_status st = FC_OK;
-    line_reader r = {fp, NULL, 0, 0, opt->max_line, 0};
+    line_reader r = {fp, NULL, 0, 0, opt->max_line, 0, NULL, 0, 0, 0};
     char **fields = NULL;
     size_t fcap = 0;
     long *where = calloc(ncols, sizeof *where); /* field index of each requested column */
@@ -307,6 +332,7 @@ fc_status fc_csv_read_stream(FILE *fp, const char *shown, size_t ncols, const fc
     }
 done:
     free(r.buf);
+    free(r.blk);
     free(fields);
     free(where);
     if (st == FC_OK) {
