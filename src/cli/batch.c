@@ -131,28 +131,54 @@ double fc_boot_q_index(const double *q, const void *ctx)
     return q[*(const int *)ctx];
 }
 
-int fc_batch_install(const char *cmd, const char *tmp, const char *outdir, int force)
+int fc_batch_tmpdir(const char *cmd, const char *tmp, const char *outdir, const char *what)
+{
+    fc_cli_critical_enter();
+    int slot = fc_cli_tmp_register(tmp, 1);
+    if (slot >= 0 && mkdir(tmp, 0777) != 0) {
+        fc_cli_errorf(cmd, "%s: cannot create the %s: %s", outdir, what, strerror(errno));
+        fc_cli_tmp_forget(slot);
+        slot = -1;
+    }
+    fc_cli_critical_leave();
+    return slot;
+}
+
+void fc_batch_discard(const char *tmp, int slot)
+{
+    fc_cli_critical_enter();
+    fc_batch_remove_tree(tmp);
+    fc_cli_tmp_forget(slot);
+    fc_cli_critical_leave();
+}
+
+int fc_batch_install(const char *cmd, const char *tmp, int slot, const char *outdir, int force)
 {
     struct stat sb;
     char *old = NULL;
+    int rc = 0;
+    fc_cli_critical_enter(); /* the old folder is never left aside, the new one never half */
     if (force && stat(outdir, &sb) == 0) {
         if (asprintf(&old, "%s.old.%ld", outdir, (long)getpid()) < 0 || rename(outdir, old) != 0) {
             fc_cli_errorf(cmd, "%s: cannot replace it: %s", outdir, strerror(errno));
             free(old);
-            return FC_EXIT_WRITE;
+            old = NULL;
+            rc = FC_EXIT_WRITE;
         }
     }
-    if (rename(tmp, outdir) != 0) {
+    if (rc == 0 && rename(tmp, outdir) != 0) {
         fc_cli_errorf(cmd, "%s: cannot move into place: %s", outdir, strerror(errno));
         if (old)
             rename(old, outdir);
-        free(old);
-        return FC_EXIT_WRITE;
+        rc = FC_EXIT_WRITE;
+    } else if (rc == 0) {
+        fc_cli_tmp_forget(slot);
+        if (old)
+            fc_batch_remove_tree(old);
     }
-    if (old)
-        fc_batch_remove_tree(old);
     free(old);
-    return 0;
+    fc_cli_critical_leave();
+    return rc;
 }
 
 void fc_batch_add_ci(cJSON *o, const char *key, double value, const double ci[2])

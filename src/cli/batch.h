@@ -11,10 +11,18 @@
 /* "a/b", malloc'd. */
 char *fc_batch_join(const char *a, const char *b);
 
-/* Moves the finished folder tmp to outdir; with force an existing outdir is replaced (moved
- * aside first, put back if the move fails, removed after). Returns 0, or FC_EXIT_WRITE after
- * a message. */
-int fc_batch_install(const char *cmd, const char *tmp, const char *outdir, int force);
+/* Creates the temporary folder tmp for outdir, registered for removal on a signal
+ * (fc_cli_tmp_register). Returns its slot, or -1 after a message ("OUTDIR: cannot create
+ * the WHAT: ..."). */
+int fc_batch_tmpdir(const char *cmd, const char *tmp, const char *outdir, const char *what);
+
+/* Moves the finished folder tmp (registered in slot) to outdir; with force an existing
+ * outdir is replaced (moved aside first, put back if the move fails, removed after). A
+ * signal waits for the end of the move. Returns 0, or FC_EXIT_WRITE after a message. */
+int fc_batch_install(const char *cmd, const char *tmp, int slot, const char *outdir, int force);
+
+/* Removes the temporary folder tmp and forgets its slot. */
+void fc_batch_discard(const char *tmp, int slot);
 
 /* Adds key: value and key_ci: [lo, hi] to o. */
 void fc_batch_add_ci(cJSON *o, const char *key, double value, const double ci[2]);

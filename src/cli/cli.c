@@ -1,14 +1,246 @@
 /* feedcov command line: shared helpers. GPL-3.0-or-later. */
-#define _POSIX_C_SOURCE 200809L
+#define _GNU_SOURCE /* syscall(SYS_getdents64) in the signal handler */
 #include "cli.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
+#include <signal.h>
 #include <stdarg.h>
+#include <stdatomic.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#ifdef __linux__
+#include <sys/syscall.h>
+#endif
+
+/* ---- Interruption: SIGINT, SIGTERM, SIGHUP ----
+ *
+ * Design. The handler itself removes the temporary outputs and ends the program: the
+ * long computations run in the library (fits, bootstraps, simulations, image
+ * measurement), which has no place to poll a flag, and the program must stop promptly.
+ * So everything the handler does is async-signal-safe: unlink, rename, openat, unlinkat,
+ * lseek, close, write and _exit (POSIX), and the raw getdents64 system call to list a
+ * folder (no lock, no allocation; opendir/readdir and nftw are not safe there).
+ *
+ * The registry is a fixed array of paths (no allocation in the handler). Its entries
+ * change, and outputs are renamed into place, only inside critical sections. One atomic
+ * word holds the critical-section depth (times 4) and a PENDING bit:
+ *   - the handler sets PENDING; if a critical section is open it returns, and the thread
+ *     that closes the last section does the cleaning (then in normal context), so an
+ *     output is never both renamed into place and removed, and the registry is never read
+ *     while it changes;
+ *   - entering a section once PENDING is set waits for the end of the program, as does
+ *     printing an error message (fc_cli_errorf): other threads keep running while the
+ *     handler cleans, and a failure the cleaning causes (a folder gone) must not print a
+ *     second line;
+ *   - a temporary folder is first renamed aside, so that a worker thread still writing
+ *     overlays into it cannot add entries while it is emptied.
+ * The word is a lock-free atomic_uint, safe to use in a handler (C11 7.14.1.1). */
+
+enum { SIG_PENDING = 1u, SIG_DEPTH = 4u, TMP_SLOTS = 16, TMP_PATH = 4096 };
+
+static atomic_uint sig_state;
+static volatile sig_atomic_t sig_number;
+static const char *sig_cmd = "";
+
+typedef struct tmp_slot {
+    atomic_int used;
+    int is_dir;
+    char path[TMP_PATH];
+} tmp_slot;
+static tmp_slot tmp_slots[TMP_SLOTS];
+static char aside[TMP_PATH + 16]; /* a folder's name while it is removed */
+
+#if defined(__linux__) && defined(SYS_getdents64)
+/* Removes name (relative to dirfd) and, if it is a folder, what it holds (to a depth of 8:
+ * the program's own folders are 2 deep). Async-signal-safe. */
+static void sig_remove_at(int dirfd, const char *name, int depth)
+{
+    if (unlinkat(dirfd, name, 0) == 0 || errno == ENOENT)
+        return;
+    int fd = depth < 8 ? openat(dirfd, name, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC) : -1;
+    if (fd < 0)
+        return;
+    /* Entries removed while listing may make the listing skip others: list again from the
+     * start until a pass finds nothing left to remove (a few passes at most). */
+    for (int pass = 0; pass < 8; pass++) {
+        int found = 0;
+        _Alignas(8) char buf[4096];
+        lseek(fd, 0, SEEK_SET);
+        for (;;) {
+            long got = syscall(SYS_getdents64, fd, buf, sizeof buf);
+            if (got <= 0)
+                break;
+            for (long off = 0; off < got;) {
+                /* struct linux_dirent64: u64 ino, s64 off, u16 reclen, u8 type, name */
+                unsigned short reclen;
+                memcpy(&reclen, buf + off + 16, sizeof reclen);
+                const char *d = buf + off + 19;
+                off += reclen;
+                if (reclen == 0)
+                    break;
+                if (d[0] == '.' && (d[1] == '\0' || (d[1] == '.' && d[2] == '\0')))
+                    continue;
+                found = 1;
+                sig_remove_at(fd, d, depth + 1);
+            }
+        }
+        if (!found)
+            break;
+    }
+    close(fd);
+    unlinkat(dirfd, name, AT_REMOVEDIR);
+}
+#else
+static void sig_remove_at(int dirfd, const char *name, int depth)
+{
+    (void)depth;
+    if (unlinkat(dirfd, name, 0) != 0)
+        unlinkat(dirfd, name, AT_REMOVEDIR); /* only an empty folder, without a listing */
+}
+#endif
+
+static size_t sig_append(char *buf, size_t at, size_t cap, const char *s)
+{
+    for (; *s && at + 1 < cap; s++)
+        buf[at++] = *s;
+    return at;
+}
+
+/* Removes every registered output, says so and ends the program. Async-signal-safe. */
+static _Noreturn void sig_cleanup_and_exit(void)
+{
+    for (int i = 0; i < TMP_SLOTS; i++) {
+        tmp_slot *t = &tmp_slots[i];
+        if (atomic_load(&t->used) != 1)
+            continue;
+        if (!t->is_dir) {
+            unlink(t->path);
+            continue;
+        }
+        size_t n = strlen(t->path);
+        memcpy(aside, t->path, n);
+        memcpy(aside + n, ".removing", 10);
+        const char *p = rename(t->path, aside) == 0 ? aside : t->path;
+        sig_remove_at(AT_FDCWD, p, 0);
+    }
+    int sig = sig_number;
+    const char *name = sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "SIGHUP";
+    char msg[256];
+    size_t at = sig_append(msg, 0, sizeof msg, "feedcov ");
+    at = sig_append(msg, at, sizeof msg, sig_cmd);
+    at = sig_append(msg, at, sizeof msg, ": interrupted by ");
+    at = sig_append(msg, at, sizeof msg, name);
+    at = sig_append(msg, at, sizeof msg, "; unfinished output removed\n");
+    ssize_t w = write(STDERR_FILENO, msg, at);
+    (void)w;
+    _exit(FC_EXIT_INTERRUPTED);
+}
+
+/* Waits for the handler, running in another thread, to end the program. */
+static _Noreturn void sig_wait_for_exit(void)
+{
+    for (;;)
+        pause();
+}
+
+static void on_signal(int sig)
+{
+    int saved = errno;
+    unsigned old = atomic_load(&sig_state);
+    /* Record the first signal only, and set PENDING. */
+    while (!(old & SIG_PENDING) &&
+           !atomic_compare_exchange_weak(&sig_state, &old, old | SIG_PENDING))
+        ;
+    if (old & SIG_PENDING) { /* already being handled */
+        errno = saved;
+        return;
+    }
+    sig_number = sig;
+    if (old >= SIG_DEPTH) { /* inside a critical section: its end cleans */
+        errno = saved;
+        return;
+    }
+    sig_cleanup_and_exit();
+}
+
+void fc_cli_signals_install(const char *cmd)
+{
+    sig_cmd = cmd ? cmd : "";
+    static const int sigs[3] = {SIGINT, SIGTERM, SIGHUP};
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    for (int i = 0; i < 3; i++)
+        sigaddset(&sa.sa_mask, sigs[i]); /* one handler at a time */
+    for (int i = 0; i < 3; i++) {
+        struct sigaction old;
+        if (sigaction(sigs[i], NULL, &old) == 0 && old.sa_handler == SIG_IGN)
+            continue; /* ignored by whoever started us: stays ignored */
+        sigaction(sigs[i], &sa, NULL);
+    }
+}
+
+void fc_cli_critical_enter(void)
+{
+    unsigned old = atomic_load(&sig_state);
+    for (;;) {
+        if ((old & SIG_PENDING) && old < SIG_DEPTH)
+            sig_wait_for_exit(); /* the handler is cleaning up */
+        if (atomic_compare_exchange_weak(&sig_state, &old, old + SIG_DEPTH))
+            return;
+    }
+}
+
+void fc_cli_critical_leave(void)
+{
+    unsigned old = atomic_fetch_sub(&sig_state, SIG_DEPTH);
+    if (old - SIG_DEPTH == SIG_PENDING) /* the last section closed, a signal arrived in it */
+        sig_cleanup_and_exit();
+}
+
+void fc_cli_signals_done(void)
+{
+    fc_cli_critical_enter(); /* and never leave: later signals only set PENDING */
+}
+
+int fc_cli_tmp_register(const char *path, int is_dir)
+{
+    size_t n = strlen(path);
+    if (n >= TMP_PATH - 16) {
+        fc_cli_errorf(sig_cmd, "%.200s...: path too long (%zu bytes)", path, n);
+        return -1;
+    }
+    fc_cli_critical_enter();
+    for (int i = 0; i < TMP_SLOTS; i++) {
+        int expect = 0;
+        if (atomic_load(&tmp_slots[i].used) ||
+            !atomic_compare_exchange_strong(&tmp_slots[i].used, &expect, 2))
+            continue;
+        memcpy(tmp_slots[i].path, path, n + 1);
+        tmp_slots[i].is_dir = is_dir;
+        atomic_store(&tmp_slots[i].used, 1);
+        fc_cli_critical_leave();
+        return i;
+    }
+    fc_cli_critical_leave();
+    fc_cli_errorf(sig_cmd, "%s: more than %d temporary outputs at once", path, TMP_SLOTS);
+    return -1;
+}
+
+void fc_cli_tmp_forget(int slot)
+{
+    if (slot < 0 || slot >= TMP_SLOTS)
+        return;
+    fc_cli_critical_enter();
+    atomic_store(&tmp_slots[slot].used, 0);
+    fc_cli_critical_leave();
+}
 
 int fc_cli_exit_code(fc_status st)
 {
@@ -38,6 +270,9 @@ int fc_cli_exit_code(fc_status st)
 
 void fc_cli_errorf(const char *cmd, const char *fmt, ...)
 {
+    unsigned st = atomic_load(&sig_state);
+    if ((st & SIG_PENDING) && st < SIG_DEPTH)
+        sig_wait_for_exit(); /* interrupted: the handler prints the one line */
     va_list ap;
     fprintf(stderr, "feedcov %s: ", cmd);
     va_start(ap, fmt);
@@ -112,6 +347,7 @@ int fc_cli_out_open(fc_cli_out *o, const char *cmd, const char *path)
     o->path = NULL;
     o->tmp = NULL;
     o->direct = 0;
+    o->reg = 0;
     if (!path || strcmp(path, "-") == 0) {
         o->fp = stdout;
         return 1;
@@ -120,13 +356,16 @@ int fc_cli_out_open(fc_cli_out *o, const char *cmd, const char *path)
     if (stat(path, &sb) == 0 && !S_ISREG(sb.st_mode)) {
         /* A device or pipe (/dev/stdout, /dev/full, a FIFO): write to it directly; a
          * temporary file beside it could not be renamed over it. */
-        o->fp = fopen(path, "wb");
+        o->path = strdup(path);
+        o->fp = o->path ? fopen(path, "wb") : NULL;
         if (!o->fp) {
-            fc_cli_errorf(cmd, "%s: cannot write: %s", path, strerror(errno));
+            fc_cli_errorf(cmd, "%s: cannot write: %s", path,
+                          o->path ? strerror(errno) : "out of memory");
+            free(o->path);
+            o->path = NULL;
             return 0;
         }
         o->direct = 1;
-        o->path = strdup(path); /* for messages only (NULL: named as the device) */
         return 1;
     }
     size_t n = strlen(path);
@@ -138,9 +377,19 @@ int fc_cli_out_open(fc_cli_out *o, const char *cmd, const char *path)
         return 0;
     }
     snprintf(o->tmp, n + 32, "%s.tmp.%ld", path, (long)getpid());
-    o->fp = fopen(o->tmp, "wb");
+    /* Registered before it exists: a signal from here on removes it. */
+    fc_cli_critical_enter();
+    int slot = fc_cli_tmp_register(o->tmp, 0);
+    o->fp = slot >= 0 ? fopen(o->tmp, "wb") : NULL;
+    int saved = errno;
+    if (!o->fp)
+        fc_cli_tmp_forget(slot);
+    else
+        o->reg = slot + 1;
+    fc_cli_critical_leave();
     if (!o->fp) {
-        fc_cli_errorf(cmd, "%s: cannot write: %s", path, strerror(errno));
+        if (slot >= 0)
+            fc_cli_errorf(cmd, "%s: cannot write: %s", path, strerror(saved));
         free(o->path);
         free(o->tmp);
         o->path = o->tmp = NULL;
@@ -151,25 +400,25 @@ int fc_cli_out_open(fc_cli_out *o, const char *cmd, const char *path)
 
 int fc_cli_out_commit(fc_cli_out *o, const char *cmd)
 {
-    const char *shown = o->path ? o->path : o->direct ? "the output device" : "standard output";
+    const char *shown = o->path ? o->path : "standard output";
     int ok = fflush(o->fp) == 0 && !ferror(o->fp);
     int saved = errno;
-    if (o->direct) {
+    if (o->path) {
+        fc_cli_critical_enter(); /* renamed into place and forgotten, or neither */
         if (fclose(o->fp) != 0 && ok) {
             ok = 0;
             saved = errno;
         }
         o->fp = NULL;
-    } else if (o->path) {
-        if (fclose(o->fp) != 0 && ok) {
+        if (ok && o->tmp && rename(o->tmp, o->path) != 0) {
             ok = 0;
             saved = errno;
         }
-        o->fp = NULL;
-        if (ok && rename(o->tmp, o->path) != 0) {
-            ok = 0;
-            saved = errno;
+        if (ok) {
+            fc_cli_tmp_forget(o->reg - 1);
+            o->reg = 0;
         }
+        fc_cli_critical_leave();
     }
     if (!ok) {
         fc_cli_errorf(cmd, "%s: write failed: %s", shown, strerror(saved ? saved : EIO));
@@ -184,16 +433,14 @@ int fc_cli_out_commit(fc_cli_out *o, const char *cmd)
 
 void fc_cli_out_abort(fc_cli_out *o)
 {
-    if (o->direct && o->fp) {
+    fc_cli_critical_enter();
+    if (o->fp && o->fp != stdout)
         fclose(o->fp);
-        o->fp = NULL;
-    }
-    if (o->path) {
-        if (o->fp)
-            fclose(o->fp);
-        if (o->tmp)
-            remove(o->tmp);
-    }
+    if (o->tmp)
+        remove(o->tmp);
+    fc_cli_tmp_forget(o->reg - 1);
+    fc_cli_critical_leave();
+    o->reg = 0;
     free(o->path);
     free(o->tmp);
     o->fp = NULL;

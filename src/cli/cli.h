@@ -51,9 +51,10 @@ int fc_cli_parse_size(const char *cmd, const char *opt, const char *text, unsign
  * goes to a temporary file beside the target, renamed over it on commit. */
 typedef struct fc_cli_out {
     FILE *fp;
-    char *path; /* NULL for stdout */
-    char *tmp;
+    char *path; /* NULL for stdout; a device's path when direct */
+    char *tmp;  /* NULL for stdout and devices */
     int direct; /* writing straight to a device or pipe */
+    int reg;    /* 1 + the temporary file's slot in the interruption registry; 0: none */
 } fc_cli_out;
 
 /* Opens path ("-" or NULL for stdout). Returns 0 and prints a message on failure. */
@@ -63,6 +64,31 @@ int fc_cli_out_open(fc_cli_out *o, const char *cmd, const char *path);
 int fc_cli_out_commit(fc_cli_out *o, const char *cmd);
 /* Abandons the output: removes the temporary file. */
 void fc_cli_out_abort(fc_cli_out *o);
+
+/* ---- Interruption (SIGINT, SIGTERM, SIGHUP) ----
+ * main() installs one handler for the whole run. Temporary outputs are registered while
+ * they exist (fc_cli_out_open does it for its file; analyze and compare for their
+ * temporary report folders); on a signal the handler removes every registered file and
+ * folder, prints "feedcov CMD: interrupted by SIGINT; unfinished output removed" and
+ * exits with FC_EXIT_INTERRUPTED (130). Moving a finished output into place and changing
+ * the registry happen inside a critical section (fc_cli_critical_enter/leave): a signal
+ * that arrives there is acted on when the section ends, so an output is either whole in
+ * place or removed, never half of each. A signal that was ignored when the program started
+ * (a background job without job control, nohup) stays ignored. */
+void fc_cli_signals_install(const char *cmd);
+/* Registers path (a file, or with is_dir a folder and what is in it) for removal on a
+ * signal. Returns its slot, or -1 (and prints a message) if the registry is full or the
+ * path too long. Register before creating the file or folder. */
+int fc_cli_tmp_register(const char *path, int is_dir);
+/* Forgets a slot (after the file was renamed into place or removed); -1 is ignored. */
+void fc_cli_tmp_forget(int slot);
+/* Critical sections may nest and may be entered from any thread. Entering one after a
+ * signal arrived waits for the handler to end the program. */
+void fc_cli_critical_enter(void);
+void fc_cli_critical_leave(void);
+/* Called by main() when the command returned: from here on a signal is ignored (every
+ * output is in place or removed) and the program ends with the command's exit code. */
+void fc_cli_signals_done(void);
 
 int fc_cmd_predict(int argc, char **argv);
 int fc_cmd_simulate(int argc, char **argv);

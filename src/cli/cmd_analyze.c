@@ -489,8 +489,8 @@ int fc_cmd_analyze(int argc, char **argv)
     char *tmp = NULL;
     if (asprintf(&tmp, "%s.tmp.%ld", a.outdir, (long)getpid()) < 0)
         return FC_EXIT_INTERNAL;
-    if (mkdir(tmp, 0777) != 0) {
-        fc_cli_errorf(CMD, "%s: cannot create the report folder: %s", a.outdir, strerror(errno));
+    int tmp_slot = fc_batch_tmpdir(CMD, tmp, a.outdir, "report folder");
+    if (tmp_slot < 0) {
         free(tmp);
         return FC_EXIT_WRITE;
     }
@@ -814,14 +814,14 @@ int fc_cmd_analyze(int argc, char **argv)
         }
     }
     /* 7. Into place. */
-    if ((exit_code = fc_batch_install(CMD, tmp, a.outdir, a.force)) != 0)
+    if ((exit_code = fc_batch_install(CMD, tmp, tmp_slot, a.outdir, a.force)) != 0)
         goto fail;
     if (!a.quiet && isatty(2)) /* quiet by default when not on a terminal */
         fprintf(stderr, "feedcov analyze: %zu particles; report in %s/report.html\n", n, a.outdir);
     exit_code = first_fail;
     goto done;
 fail:
-    fc_batch_remove_tree(tmp);
+    fc_batch_discard(tmp, tmp_slot);
 done:
     if (info)
         fc_run_images_free(info, a.ninputs);

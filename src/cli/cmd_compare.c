@@ -375,6 +375,7 @@ int fc_cmd_compare(int argc, char **argv)
     for (; loaded < nb && rc == 0; loaded++)
         rc = load_batch(&B[loaded], argv[optind + loaded]);
     char *tmp = NULL;
+    int tmp_slot = -1;
     cJSON *root = NULL;
     double *work = malloc((size_t)boots * sizeof *work);
     gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
@@ -385,8 +386,7 @@ int fc_cmd_compare(int argc, char **argv)
         rc = FC_EXIT_INTERNAL;
         goto done;
     }
-    if (mkdir(tmp, 0777) != 0) {
-        fc_cli_errorf(CMD, "%s: cannot create the folder: %s", outdir, strerror(errno));
+    if ((tmp_slot = fc_batch_tmpdir(CMD, tmp, outdir, "folder")) < 0) {
         free(tmp);
         tmp = NULL;
         rc = FC_EXIT_WRITE;
@@ -650,7 +650,7 @@ int fc_cmd_compare(int argc, char **argv)
         rc = FC_EXIT_WRITE;
         goto done;
     }
-    if ((rc = fc_batch_install(CMD, tmp, outdir, force)) != 0)
+    if ((rc = fc_batch_install(CMD, tmp, tmp_slot, outdir, force)) != 0)
         goto done;
     free(tmp);
     tmp = NULL;
@@ -659,7 +659,7 @@ int fc_cmd_compare(int argc, char **argv)
             fprintf(stderr, "feedcov compare: %s\n", verdict[i]);
 done:
     if (tmp)
-        fc_batch_remove_tree(tmp);
+        fc_batch_discard(tmp, tmp_slot);
     free(tmp);
     for (int i = 0; i < loaded; i++)
         batch_free(&B[i]);

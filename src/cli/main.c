@@ -64,9 +64,15 @@ int main(int argc, char **argv)
         printf("feedcov %s\n", fc_version());
         return FC_EXIT_OK;
     }
-    for (size_t i = 0; i < sizeof COMMANDS / sizeof COMMANDS[0]; i++)
-        if (strcmp(cmd, COMMANDS[i].name) == 0)
-            return COMMANDS[i].run(argc - 1, argv + 1);
+    for (size_t i = 0; i < sizeof COMMANDS / sizeof COMMANDS[0]; i++) {
+        if (strcmp(cmd, COMMANDS[i].name) != 0)
+            continue;
+        /* Interrupted, a command removes its unfinished outputs and exits with 130. */
+        fc_cli_signals_install(COMMANDS[i].name);
+        int rc = COMMANDS[i].run(argc - 1, argv + 1);
+        fc_cli_signals_done();
+        return rc;
+    }
     fprintf(stderr, "feedcov: unknown command '%s' (see feedcov --help)\n", cmd);
     return FC_EXIT_USAGE;
 }

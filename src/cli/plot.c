@@ -3,6 +3,8 @@
 #define _POSIX_C_SOURCE 200809L
 #include "plot.h"
 
+#include "cli.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -86,26 +88,36 @@ static int render(const char *base, draw_fn draw, const void *data, char *msg, s
     static const char *const devs[2] = {"pngcairo", "svgcairo"};
     static const char *const exts[2] = {"png", "svg"};
     char path[2][4096], tmp[2][4200];
-    for (int k = 0; k < 2; k++) {
+    int slot[2] = {-1, -1}, ok = 1;
+    for (int k = 0; k < 2 && ok; k++) {
         snprintf(path[k], sizeof path[k], "%s.%s", base, exts[k]);
         snprintf(tmp[k], sizeof tmp[k], "%s.tmp.%s", base, exts[k]);
-        if (!begin(devs[k], tmp[k], msg, len)) {
-            for (int j = 0; j < k; j++)
-                remove(tmp[j]);
-            return 0;
+        /* registered for removal on a signal before PLplot creates it */
+        slot[k] = fc_cli_tmp_register(tmp[k], 0);
+        if (slot[k] < 0) {
+            snprintf(msg, len, "cannot write %s", path[k]);
+            ok = 0;
+        } else if (!begin(devs[k], tmp[k], msg, len)) {
+            ok = 0;
+        } else {
+            draw(data);
+            plend();
         }
-        draw(data);
-        plend();
     }
-    for (int k = 0; k < 2; k++) {
+    fc_cli_critical_enter(); /* both renamed into place, or both removed */
+    for (int k = 0; k < 2 && ok; k++) {
         if (rename(tmp[k], path[k]) != 0) {
             snprintf(msg, len, "cannot write %s", path[k]);
-            remove(tmp[0]);
-            remove(tmp[1]);
-            return 0;
+            ok = 0;
         }
     }
-    return 1;
+    for (int k = 0; k < 2; k++) {
+        if (!ok && slot[k] >= 0)
+            remove(tmp[k]);
+        fc_cli_tmp_forget(slot[k]);
+    }
+    fc_cli_critical_leave();
+    return ok;
 }
 
 static double lognormal_pdf(double x, double mu, double sigma)
