@@ -2,6 +2,7 @@
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 
 add_library(feedcov_image
+  alloc.cpp
   decode.cpp
   measure.cpp
 )

@@ -23,6 +23,10 @@ struct failure {
 cv::Mat decode(const std::vector<unsigned char> &buf, const std::string &name,
                unsigned long long max_pixels);
 
+/* Makes OpenCV allocate large pixel buffers on transparent huge pages (alloc.cpp); once
+ * per process, and only if the process uses OpenCV's standard allocator. */
+void use_huge_pages();
+
 /* Reads a whole file. */
 std::vector<unsigned char> read_file(const std::string &path);
 

@@ -887,9 +887,11 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
         std::vector<cv::Point2f> half; /* 0.5 crossings */
         double nedge = 0;
         /* coverage gradient (Sobel: 8 x the derivative) */
-        cv::Mat gX, gY;
-        cv::Sobel(cov, gX, CV_32F, 1, 0, 3, 1.0 / 8, 0, cv::BORDER_REPLICATE);
-        cv::Sobel(cov, gY, CV_32F, 0, 1, 3, 1.0 / 8, 0, cv::BORDER_REPLICATE);
+        auto cv_at = [&](int yy,
+                         int xx) { /* replicated border */
+                                   return (double)cov.at<float>(std::min(std::max(yy, 0), h - 1),
+                                                                std::min(std::max(xx, 0), w - 1));
+        };
         for (int y = 0; y < h; y++) {
             const float *wr = wgt.ptr<float>(y), *cr = cov.ptr<float>(y);
             for (int x = 0; x < w; x++) {
@@ -922,7 +924,13 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
                 if (cv_ > 0.1 && cv_ < 0.9)
                     nedge += wr[x];
                 if (cv_ > 0.1 && cv_ < 0.9) {
-                    double gx = gX.at<float>(y, x), gy = gY.at<float>(y, x);
+                    /* 3x3 Sobel, only where it is needed (edge pixels) */
+                    double gx = (cv_at(y - 1, x + 1) + 2 * cv_at(y, x + 1) + cv_at(y + 1, x + 1) -
+                                 cv_at(y - 1, x - 1) - 2 * cv_at(y, x - 1) - cv_at(y + 1, x - 1)) /
+                                8,
+                           gy = (cv_at(y + 1, x - 1) + 2 * cv_at(y + 1, x) + cv_at(y + 1, x + 1) -
+                                 cv_at(y - 1, x - 1) - 2 * cv_at(y - 1, x) - cv_at(y - 1, x + 1)) /
+                                8;
                     double gn = std::hypot(gx, gy);
                     if (gn > 0.2) {
                         double nx = -gx / gn, ny = -gy / gn;
@@ -1302,6 +1310,7 @@ void quiet_opencv()
     static std::once_flag once;
     std::call_once(once,
                    [] { cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT); });
+    fc_img::use_huge_pages();
 }
 
 fc_status fail(fc_error *err, fc_status st, const std::string &msg)
