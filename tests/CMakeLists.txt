@@ -56,3 +56,7 @@ if(TARGET feedcov_image)
            ${CMAKE_CURRENT_BINARY_DIR}/cli_report_browser)
   set_tests_properties(cli_report_browser PROPERTIES SKIP_RETURN_CODE 77)
 endif()
+
+# Determinism (issue 7): byte-identical outputs across runs and thread counts.
+add_test(NAME cli_determinism COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/determinism.sh
+         $<TARGET_FILE:feedcov_cli> ${PROJECT_SOURCE_DIR}/data ${CMAKE_CURRENT_BINARY_DIR}/cli_determinism)
