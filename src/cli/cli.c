@@ -287,16 +287,27 @@ int fc_cli_fail(const char *cmd, fc_status st, const fc_error *err)
     return fc_cli_exit_code(st);
 }
 
+/* One finite decimal number at s. Hexadecimal (strtod's "0x10", "0x1p3") is refused: an
+ * option value is read as decimal, as the CSV tables are. A value below the smallest
+ * normal double is kept (1e-320 is a subnormal, 1e-400 is 0): only overflow is refused. */
 static int parse_one(const char *s, const char **end, double *out)
 {
     char *e;
-    errno = 0;
     double x = strtod(s, &e);
-    if (e == s || !isfinite(x) || errno == ERANGE)
+    if (e == s || !isfinite(x))
         return 0;
+    for (const char *q = s; q < e; q++)
+        if (*q == 'x' || *q == 'X')
+            return 0;
     *out = x;
     *end = e;
     return 1;
+}
+
+int fc_cli_number(const char *text, double *out)
+{
+    const char *end;
+    return text && parse_one(text, &end, out) && *end == '\0';
 }
 
 int fc_cli_parse_double(const char *cmd, const char *opt, const char *text, double *out)

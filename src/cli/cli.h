@@ -36,6 +36,9 @@ void fc_cli_errorf(const char *cmd, const char *fmt, ...)
 /* Reports a library error on stderr and returns its exit code. */
 int fc_cli_fail(const char *cmd, fc_status st, const fc_error *err);
 
+/* Whether text is one finite decimal number (no hexadecimal), stored in *out. */
+int fc_cli_number(const char *text, double *out);
+
 /* Parses a finite double from an option value; on failure prints a message naming the
  * option and returns 0. */
 int fc_cli_parse_double(const char *cmd, const char *opt, const char *text, double *out);

@@ -246,10 +246,7 @@ static fc_status load_feed(const predict_args *a, fc_feed **feed, char *desc, si
     switch (a->feed_opt) {
     case OPT_SHAPE: {
         double s;
-        const char *end = a->feed_arg;
-        char *e;
-        s = strtod(end, &e);
-        if (e == end || *e != '\0' || !isfinite(s))
+        if (!fc_cli_number(a->feed_arg, &s))
             return fc_error_set(err, FC_EINVAL, "--shape-factor: '%s' is not a finite number",
                                 a->feed_arg);
         st = fc_feed_identical(s, feed, err);
@@ -262,14 +259,20 @@ static fc_status load_feed(const predict_args *a, fc_feed **feed, char *desc, si
         double p[4];
         const char *s = a->feed_arg;
         for (int i = 0; i < 4; i++) {
-            char *e;
-            p[i] = strtod(s, &e);
-            if (e == s || (i < 3 ? *e != ',' : *e != '\0') || !isfinite(p[i]))
+            char field[64];
+            size_t len = strcspn(s, ",");
+            int ok = len < sizeof field && (s[len] == '\0') == (i == 3);
+            if (ok) {
+                memcpy(field, s, len);
+                field[len] = '\0';
+                ok = fc_cli_number(field, &p[i]);
+            }
+            if (!ok)
                 return fc_error_set(err, FC_EINVAL,
                                     "--lognormal: '%s' is not four comma-separated finite "
                                     "numbers MU_A,SIGMA_A,MU_S,SIGMA_S",
                                     a->feed_arg);
-            s = e + 1;
+            s += len + 1;
         }
         st = fc_feed_lognormal(p[0], p[1], p[2], p[3], NULL, feed, err);
         if (st != FC_OK)
