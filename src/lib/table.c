@@ -305,7 +305,8 @@ fc_status fc_csv_read_stream(FILE *fp, const char *shown, size_t ncols, const fc
             char *end;
             errno = 0;
             double x = strtod(s, &end);
-            if (end == s || *end != '\0') {
+            /* decimal only: strtod would read "0x10" as 16 */
+            if (end == s || *end != '\0' || strpbrk(s, "xX")) {
                 st = fc_error_set(err, FC_EFORMAT, "%s:%zu: column '%s': '%.40s' is not a number",
                                   shown, r.lineno, spec[i].name, s);
                 goto done;
