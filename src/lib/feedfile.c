@@ -61,6 +61,16 @@ static fc_status slurp(const char *path, char **text, fc_error *err)
     return FC_OK;
 }
 
+/* Prefixes err's message with the file name. Returns st. */
+static fc_status in_file(fc_status st, const char *path, fc_error *err)
+{
+    if (st == FC_OK || !err)
+        return st;
+    char inner[FC_ERROR_MAX];
+    snprintf(inner, sizeof inner, "%s", err->msg);
+    return fc_error_set(err, st, "%s: %s", path, inner);
+}
+
 /* A finite number at obj[key], or an error naming the file and key. */
 static fc_status get_number(const cJSON *obj, const char *key, const char *where, const char *path,
                             double *out, fc_error *err)
@@ -104,14 +114,8 @@ static fc_status read_mixture(const cJSON *root, const char *path, const fc_feed
             break;
         i++;
     }
-    if (st == FC_OK) {
-        st = fc_feed_mixture(n, k, a, p, opt, out, err);
-        if (st != FC_OK) {
-            char inner[FC_ERROR_MAX];
-            snprintf(inner, sizeof inner, "%s", err ? err->msg : "");
-            fc_error_set(err, st, "%s: %s", path, inner);
-        }
-    }
+    if (st == FC_OK)
+        st = in_file(fc_feed_mixture(n, k, a, p, opt, out, err), path, err);
     free(buf);
     return st;
 }
@@ -166,7 +170,7 @@ fc_status fc_feed_parse_json(const char *text, const char *path, const fc_feed_o
             double s = 0;
             st = get_number(root, "shape_factor", "identical feed", path, &s, err);
             if (st == FC_OK)
-                st = fc_feed_identical(s, out, err);
+                st = in_file(fc_feed_identical(s, out, err), path, err);
         } else if (strcmp(k, "mixture") == 0) {
             st = read_mixture(root, path, feed_opt, out, err);
         } else if (strcmp(k, "lognormal") == 0) {
@@ -179,7 +183,7 @@ fc_status fc_feed_parse_json(const char *text, const char *path, const fc_feed_o
                 (st = get_number(area, "sigma", "area", path, &sa, err)) == FC_OK &&
                 (st = get_number(shape, "mu", "shape", path, &ms, err)) == FC_OK &&
                 (st = get_number(shape, "sigma", "shape", path, &ss, err)) == FC_OK)
-                st = fc_feed_lognormal(ma, sa, ms, ss, feed_opt, out, err);
+                st = in_file(fc_feed_lognormal(ma, sa, ms, ss, feed_opt, out, err), path, err);
         } else {
             st = fc_error_set(err, FC_EFORMAT,
                               "%s: unknown feed kind \"%.40s\" (identical, mixture, lognormal)",
