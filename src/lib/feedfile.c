@@ -61,6 +61,19 @@ static fc_status slurp(const char *path, char **text, fc_error *err)
     return FC_OK;
 }
 
+/* FC_EFORMAT if a key appears twice in obj (cJSON keeps both and reads the first: a
+ * second "kind" or "shape_factor" would be silently ignored). */
+static fc_status check_unique_keys(const cJSON *obj, const char *where, const char *path,
+                                   fc_error *err)
+{
+    for (const cJSON *a = obj ? obj->child : NULL; a; a = a->next)
+        for (const cJSON *b = a->next; b; b = b->next)
+            if (a->string && b->string && strcmp(a->string, b->string) == 0)
+                return fc_error_set(err, FC_EFORMAT, "%s: %s: key \"%.40s\" appears twice", path,
+                                    where, a->string);
+    return FC_OK;
+}
+
 /* Prefixes err's message with the file name. Returns st. */
 static fc_status in_file(fc_status st, const char *path, fc_error *err)
 {
@@ -108,7 +121,8 @@ static fc_status read_mixture(const cJSON *root, const char *path, const fc_feed
             st = fc_error_set(err, FC_EFORMAT, "%s: %s must be an object", path, where);
             break;
         }
-        if ((st = get_number(t, "k", where, path, &k[i], err)) != FC_OK ||
+        if ((st = check_unique_keys(t, where, path, err)) != FC_OK ||
+            (st = get_number(t, "k", where, path, &k[i], err)) != FC_OK ||
             (st = get_number(t, "area", where, path, &a[i], err)) != FC_OK ||
             (st = get_number(t, "perimeter", where, path, &p[i], err)) != FC_OK)
             break;
@@ -152,11 +166,14 @@ fc_status fc_feed_parse_json(const char *text, const char *path, const fc_feed_o
         cJSON_Delete(root);
         return fc_error_set(err, FC_EFORMAT, "%s: the top level must be a JSON object", path);
     }
+    st = check_unique_keys(root, "top level", path, err);
     const cJSON *kind = cJSON_GetObjectItemCaseSensitive(root, "kind");
     const cJSON *area = cJSON_GetObjectItemCaseSensitive(root, "area");
     const cJSON *shape = cJSON_GetObjectItemCaseSensitive(root, "shape");
     const char *k = cJSON_IsString(kind) ? kind->valuestring : NULL;
-    if (kind && !k) {
+    if (st != FC_OK) {
+        /* reported */
+    } else if (kind && !k) {
         st = fc_error_set(err, FC_EFORMAT, "%s: \"kind\" must be a string", path);
     } else if (!k && cJSON_IsObject(area) && cJSON_IsObject(shape)) {
         k = "lognormal"; /* the output of feedcov fit */
@@ -179,7 +196,9 @@ fc_status fc_feed_parse_json(const char *text, const char *path, const fc_feed_o
                 st =
                     fc_error_set(err, FC_EFORMAT,
                                  "%s: a lognormal feed needs objects \"area\" and \"shape\"", path);
-            if (st == FC_OK && (st = get_number(area, "mu", "area", path, &ma, err)) == FC_OK &&
+            if (st == FC_OK && (st = check_unique_keys(area, "area", path, err)) == FC_OK &&
+                (st = check_unique_keys(shape, "shape", path, err)) == FC_OK &&
+                (st = get_number(area, "mu", "area", path, &ma, err)) == FC_OK &&
                 (st = get_number(area, "sigma", "area", path, &sa, err)) == FC_OK &&
                 (st = get_number(shape, "mu", "shape", path, &ms, err)) == FC_OK &&
                 (st = get_number(shape, "sigma", "shape", path, &ss, err)) == FC_OK)
