@@ -117,7 +117,7 @@ fc_status fc_feed_identical(double s, fc_feed **out, fc_error *err)
     *out = NULL;
     if (!isfinite(s) || s < 1.0)
         return fc_error_set(err, FC_EINVAL,
-                            "shape factor %g is invalid: it must be a finite number >= 1 "
+                            "shape factor %.15g is invalid: it must be a finite number >= 1 "
                             "(1 is a circle)",
                             s);
     if (s > 1e150)
