@@ -206,7 +206,14 @@ static int parse_args(int argc, char **argv, analyze_args *a)
         case OPT_MASS:
         case OPT_SORTER:
         case OPT_OMEGA: {
-            const char *name = argv[optind - 1];
+            /* (not argv[optind - 1]: that is the value when it is a separate argument) */
+            const char *name = c == OPT_WIDTH     ? "--belt-width"
+                               : c == OPT_SPEED   ? "--belt-speed"
+                               : c == OPT_RATE    ? "--plane-rate"
+                               : c == OPT_DENSITY ? "--areal-density"
+                               : c == OPT_MASS    ? "--sample-mass"
+                               : c == OPT_SORTER  ? "--sorter-capacity"
+                                                  : "--omega";
             if (!fc_cli_parse_double(CMD, name, optarg, &v))
                 return FC_EXIT_USAGE;
             if (c == OPT_OMEGA ? !(v >= 0.0) : !positive(name, v)) {
