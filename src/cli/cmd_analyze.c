@@ -447,6 +447,27 @@ static cJSON *pred_json(const fc_fit_prediction *p)
     return o;
 }
 
+/* The first number in o (recursively) that is not finite, as "key.key[i]" in path; 0 if
+ * none. cJSON would print it as null. */
+static int first_nonfinite(const cJSON *o, const char *at, char *path, size_t len)
+{
+    if (cJSON_IsNumber(o) && !isfinite(o->valuedouble)) {
+        snprintf(path, len, "%s", at);
+        return 1;
+    }
+    int i = 0;
+    for (const cJSON *c = o->child; c; c = c->next, i++) {
+        char sub[200];
+        if (c->string)
+            snprintf(sub, sizeof sub, "%s.%s", at, c->string);
+        else
+            snprintf(sub, sizeof sub, "%s[%d]", at, i);
+        if (first_nonfinite(c, sub, path, len))
+            return 1;
+    }
+    return 0;
+}
+
 /* Capacity at the optimum (omega < 0) or at omega: every figure with its interval. */
 static cJSON *capacity_at(const analyze_args *a, double omega, const int idx[4], double density,
                           const double *val, const boot *bt)
@@ -744,6 +765,15 @@ int fc_cmd_analyze(int argc, char **argv)
         cJSON_AddStringToObject(cap, "note",
                                 "no feeder given (--belt-width/--belt-speed or --plane-rate): "
                                 "fractions only");
+    }
+    char bad[200];
+    if (first_nonfinite(cap, "capacity", bad, sizeof bad)) {
+        fc_cli_errorf(CMD,
+                      "%s overflows: the feeder values (--belt-width, --belt-speed, --plane-rate, "
+                      "--areal-density, --sample-mass, --omega) are too large",
+                      bad);
+        exit_code = FC_EXIT_INVALID;
+        goto fail;
     }
     cJSON *omitted = cJSON_AddArrayToObject(root, "left_out");
     if (fit_note[0])
