@@ -44,7 +44,7 @@ static void usage(FILE *fp)
           "are pooled in the order given: the same rows give the same report.\n"
           "\n"
           "Sample:\n"
-          "  --scale MM_PER_PX         pixel size in mm (> 0); or --dpi DPI for a scan\n"
+          "  --scale MM_PER_PX         pixel size in mm (1e-100 to 1e100); or --dpi DPI\n"
           "  --particles FILE.csv...   measured tables (area in mm^2, hull_perimeter in mm,\n"
           "                            optional weight) instead of images\n"
           "  --threshold T, --min-area PX   passed to the measurement (see feedcov measure)\n"
@@ -178,6 +178,16 @@ static int parse_args(int argc, char **argv, analyze_args *a)
             if (!positive(c == OPT_SCALE ? "--scale" : "--dpi", v))
                 return FC_EXIT_INVALID;
             a->mm_per_px = c == OPT_SCALE ? v : 25.4 / v;
+            /* beyond this a particle's area in mm^2 overflows or underflows (the table
+             * would carry inf or 0) */
+            if (!(a->mm_per_px >= 1e-100 && a->mm_per_px <= 1e100)) {
+                if (c == OPT_SCALE)
+                    fc_cli_errorf(CMD, "--scale: %g mm per pixel is outside [1e-100, 1e100]", v);
+                else
+                    fc_cli_errorf(CMD, "--dpi: %g gives %g mm per pixel, outside [1e-100, 1e100]",
+                                  v, a->mm_per_px);
+                return FC_EXIT_INVALID;
+            }
             *(c == OPT_SCALE ? &has_scale : &has_dpi) = 1;
             break;
         case OPT_PARTICLES:
