@@ -243,6 +243,8 @@ static fc_status load_feed(const predict_args *a, fc_feed **feed, char *desc, si
                            fc_error *err)
 {
     fc_status st;
+    /* the file's name in messages and in the feed's description */
+    const char *shown = strcmp(a->feed_arg, "-") == 0 ? "standard input" : a->feed_arg;
     switch (a->feed_opt) {
     case OPT_SHAPE: {
         double s;
@@ -292,8 +294,8 @@ static fc_status load_feed(const predict_args *a, fc_feed **feed, char *desc, si
         for (int i = 0; i < 3; i++)
             free(col[i]);
         if (st != FC_OK)
-            return prefix_error(err, st, a->feed_arg);
-        snprintf(desc, desc_len, "mixture of %zu types from %s", n, a->feed_arg);
+            return prefix_error(err, st, shown);
+        snprintf(desc, desc_len, "mixture of %zu types from %s", n, shown);
         return FC_OK;
     }
     case OPT_PARTICLES: {
@@ -308,8 +310,8 @@ static fc_status load_feed(const predict_args *a, fc_feed **feed, char *desc, si
         for (int i = 0; i < 3; i++)
             free(col[i]);
         if (st != FC_OK)
-            return prefix_error(err, st, a->feed_arg);
-        snprintf(desc, desc_len, "%zu measured particles from %s%s", n, a->feed_arg,
+            return prefix_error(err, st, shown);
+        snprintf(desc, desc_len, "%zu measured particles from %s%s", n, shown,
                  col[2] ? ", weighted" : "");
         return FC_OK;
     }
@@ -319,7 +321,7 @@ static fc_status load_feed(const predict_args *a, fc_feed **feed, char *desc, si
         if (st != FC_OK)
             return st;
         snprintf(desc, desc_len, "%s feed \"%s\" from %s",
-                 fc_feed_kind_name(fc_feed_get_kind(*feed)), name, a->feed_arg);
+                 fc_feed_kind_name(fc_feed_get_kind(*feed)), name, shown);
         return FC_OK;
     }
     }

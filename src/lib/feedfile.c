@@ -14,6 +14,7 @@
 static fc_status slurp(const char *path, char **text, fc_error *err)
 {
     *text = NULL;
+    const char *shown = strcmp(path, "-") == 0 ? "standard input" : path;
     FILE *fp = strcmp(path, "-") == 0 ? stdin : fopen(path, "rb");
     if (!fp)
         return fc_error_set(err, FC_EIO, "%s: cannot open: %s", path, strerror(errno));
@@ -23,7 +24,7 @@ static fc_status slurp(const char *path, char **text, fc_error *err)
     while (buf) {
         if (cap - len < 2) {
             if (cap >= FC_JSON_MAX_BYTES) {
-                st = fc_error_set(err, FC_ELIMIT, "%s: larger than %u bytes", path,
+                st = fc_error_set(err, FC_ELIMIT, "%s: larger than %u bytes", shown,
                                   FC_JSON_MAX_BYTES);
                 break;
             }
@@ -40,14 +41,14 @@ static fc_status slurp(const char *path, char **text, fc_error *err)
         len += got;
         if (got == 0) {
             if (ferror(fp))
-                st = fc_error_set(err, FC_EIO, "%s: read error: %s", path, strerror(errno));
+                st = fc_error_set(err, FC_EIO, "%s: read error: %s", shown, strerror(errno));
             break;
         }
     }
     if (fp != stdin)
         fclose(fp);
     if (!buf)
-        return fc_error_set(err, FC_ENOMEM, "%s: out of memory", path);
+        return fc_error_set(err, FC_ENOMEM, "%s: out of memory", shown);
     if (st != FC_OK) {
         free(buf);
         return st;
@@ -55,7 +56,7 @@ static fc_status slurp(const char *path, char **text, fc_error *err)
     buf[len] = '\0';
     if (memchr(buf, '\0', len)) {
         free(buf);
-        return fc_error_set(err, FC_EFORMAT, "%s: not a JSON text (NUL byte)", path);
+        return fc_error_set(err, FC_EFORMAT, "%s: not a JSON text (NUL byte)", shown);
     }
     *text = buf;
     return FC_OK;
@@ -144,7 +145,8 @@ fc_status fc_feed_read_json(const char *path, const fc_feed_options *feed_opt, f
     fc_status st = slurp(path, &text, err);
     if (st != FC_OK)
         return st;
-    st = fc_feed_parse_json(text, path, feed_opt, out, name, name_len, err);
+    st = fc_feed_parse_json(text, strcmp(path, "-") == 0 ? "standard input" : path, feed_opt, out,
+                            name, name_len, err);
     free(text);
     return st;
 }

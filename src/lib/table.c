@@ -177,8 +177,8 @@ fc_status fc_csv_read(const char *path, size_t ncols, const fc_csv_column *spec,
     FILE *fp = is_stdin ? stdin : fopen(path, "rb");
     if (!fp)
         return fc_error_set(err, FC_EIO, "%s: cannot open: %s", path, strerror(errno));
-    fc_status st =
-        fc_csv_read_stream(fp, is_stdin ? "<stdin>" : path, ncols, spec, opt, cols, nrows, err);
+    fc_status st = fc_csv_read_stream(fp, is_stdin ? "standard input" : path, ncols, spec, opt,
+                                      cols, nrows, err);
     if (!is_stdin)
         fclose(fp);
     return st;
