@@ -109,7 +109,12 @@ static int load_batch(batch *b, const char *dir)
         fclose(mem);
     b->summary = text ? cJSON_Parse(text) : NULL;
     free(text);
-    if (!b->summary || !cJSON_IsNumber(cJSON_GetObjectItemCaseSensitive(b->summary, "omega_opt"))) {
+    if (!b->summary) {
+        fc_cli_errorf(CMD, "%s: not valid JSON (not a feedcov analyze summary)", p);
+        free(p);
+        return FC_EXIT_FORMAT;
+    }
+    if (!cJSON_IsNumber(cJSON_GetObjectItemCaseSensitive(b->summary, "omega_opt"))) {
         fc_cli_errorf(CMD, "%s: not a feedcov analyze summary (no omega_opt)", p);
         free(p);
         return FC_EXIT_FORMAT;
