@@ -1,7 +1,37 @@
-# libFuzzer harnesses (clang only): configure with -DFC_FUZZ=ON and CC=clang.
-foreach(name fuzz_csv fuzz_feed_json fuzz_shapes)
+# libFuzzer harnesses (clang only): configure with -DFC_FUZZ=ON and CC=clang CXX=clang++.
+# The parsers and the predictor:
+foreach(name fuzz_csv fuzz_feed_json fuzz_shapes fuzz_mixture)
   add_executable(${name} ${name}.c)
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_libraries(${name} PRIVATE feedcov PkgConfig::GSL m)
 endforeach()
+
+# The command line: predict, fit and simulate run in-process on the program's own sources
+# (without main.c; without PLplot, so fit --plots is "not in this build").
+add_executable(fuzz_cli fuzz_cli.c
+  ${PROJECT_SOURCE_DIR}/src/cli/cli.c
+  ${PROJECT_SOURCE_DIR}/src/cli/cmd_predict.c
+  ${PROJECT_SOURCE_DIR}/src/cli/cmd_simulate.c
+  ${PROJECT_SOURCE_DIR}/src/cli/cmd_fit.c
+  ${PROJECT_SOURCE_DIR}/src/cli/draw_png.c
+  ${PROJECT_SOURCE_DIR}/src/cli/plot.c)
+target_include_directories(fuzz_cli PRIVATE ${PROJECT_SOURCE_DIR}/src/cli)
+target_compile_options(fuzz_cli PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_options(fuzz_cli PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_libraries(fuzz_cli PRIVATE feedcov PkgConfig::GSL PkgConfig::CJSON m)
+if(PNG_FOUND)
+  target_compile_definitions(fuzz_cli PRIVATE FC_HAVE_PNG=1)
+  target_link_libraries(fuzz_cli PRIVATE PkgConfig::PNG)
+endif()
+
+# The image front end (a build with -DFC_WITH_OPENCV=ON): views and files.
+if(TARGET feedcov_image)
+  foreach(name fuzz_image fuzz_image_file)
+    add_executable(${name} ${name}.c)
+    target_compile_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_link_libraries(${name} PRIVATE feedcov_image m)
+    set_target_properties(${name} PROPERTIES LINKER_LANGUAGE CXX)
+  endforeach()
+endif()

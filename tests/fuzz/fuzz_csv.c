@@ -6,6 +6,7 @@
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include <gsl/gsl_errno.h>
 
@@ -40,6 +41,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     fclose(fp);
     if (st != FC_OK)
         return 0;
+    if (memchr(data, 0, size))
+        abort(); /* a NUL byte anywhere must refuse the table (it would hide text) */
     fc_feed *f;
     if (fc_feed_empirical(n, col[0], col[1], col[2], NULL, &f, &err) == FC_OK) {
         fc_prediction p;
