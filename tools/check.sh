@@ -28,10 +28,14 @@ if command -v clang >/dev/null; then
   cmake --build build-fuzz -j"$jobs" --target fuzz_csv fuzz_feed_json fuzz_shapes
   for f in csv:fuzz_csv json:fuzz_feed_json shapes:fuzz_shapes; do
     corpus=${f%%:*} bin=${f##*:}
-    tmp=$(mktemp -d)
+    tmp=$(mktemp -d) rc=0
+    mkdir "$tmp/new"
+    # the status of the fuzzer itself: under pipefail, "fuzzer | grep || true" left
+    # PIPESTATUS to "true" exactly when the fuzzer failed, so a crash passed
     ./build-fuzz/tests/fuzz/"$bin" -max_total_time="${FUZZ_SECONDS:-30}" -max_len=4096 -print_final_stats=1 \
-      "$tmp" tests/fuzz/corpus/"$corpus" 2>&1 | grep -E "stat::number_of_executed_units|ERROR|SUMMARY" || true
-    rc=${PIPESTATUS[0]}
+      "$tmp/new" tests/fuzz/corpus/"$corpus" >"$tmp/log" 2>&1 || rc=$?
+    grep -E "stat::number_of_executed_units|ERROR|SUMMARY" "$tmp/log" || true
+    [[ $rc -eq 0 ]] || tail -40 "$tmp/log" >&2
     rm -rf "$tmp"
     [[ $rc -eq 0 ]] || { echo "feedcov: $bin found a crash (exit $rc)" >&2; exit 1; }
   done
