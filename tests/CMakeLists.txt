@@ -28,6 +28,14 @@ if(TARGET feedcov_image)
   target_link_libraries(test_image PRIVATE feedcov_image m)
   set_target_properties(test_image PROPERTIES LINKER_LANGUAGE CXX)
   add_test(NAME test_image COMMAND test_image ${CMAKE_CURRENT_BINARY_DIR})
+  # the banded decoding of JPEGs with restart markers, pixel for pixel against imdecode
+  find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+  add_executable(test_jpeg test_jpeg.cpp)
+  target_compile_options(test_jpeg PRIVATE ${FC_WARNINGS})
+  target_include_directories(test_jpeg PRIVATE ${PROJECT_SOURCE_DIR}/src/image)
+  target_include_directories(test_jpeg SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_link_libraries(test_jpeg PRIVATE feedcov_image ${OpenCV_LIBS})
+  add_test(NAME test_jpeg COMMAND test_jpeg ${PROJECT_SOURCE_DIR}/../shared/data)
   add_test(NAME cli_measure COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/measure.sh
            $<TARGET_FILE:feedcov_cli> $<TARGET_FILE:feedcov_synth>
            ${PROJECT_SOURCE_DIR}/data/images ${CMAKE_CURRENT_BINARY_DIR}/cli_measure)

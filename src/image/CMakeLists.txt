@@ -4,6 +4,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 add_library(feedcov_image
   alloc.cpp
   decode.cpp
+  jpeg_rst.cpp
   measure.cpp
 )
 set_target_properties(feedcov_image PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)

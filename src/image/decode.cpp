@@ -190,7 +190,7 @@ void dimensions(kind k, const std::vector<unsigned char> &b, const std::string &
 } // namespace
 
 cv::Mat decode(const std::vector<unsigned char> &buf, const std::string &name,
-               unsigned long long max_pixels)
+               unsigned long long max_pixels, int threads)
 {
     if (buf.empty())
         throw failure{FC_EFORMAT, name + ": empty file (0 bytes)"};
@@ -206,8 +206,11 @@ cv::Mat decode(const std::vector<unsigned char> &buf, const std::string &name,
                                      std::to_string(h) + " pixels exceeds the limit of " +
                                      std::to_string(max_pixels) + " pixels"};
     cv::Mat m;
+    if (k == kind::jpeg && w * h >= (1ull << 20))
+        m = decode_jpeg_parallel(buf, threads > 0 ? threads : cv::getNumThreads());
     try {
-        m = cv::imdecode(cv::_InputArray(buf.data(), (int)buf.size()), cv::IMREAD_UNCHANGED);
+        if (m.empty())
+            m = cv::imdecode(cv::_InputArray(buf.data(), (int)buf.size()), cv::IMREAD_UNCHANGED);
     } catch (const cv::Exception &) {
         m.release();
     }

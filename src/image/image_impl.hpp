@@ -19,9 +19,15 @@ struct failure {
 };
 
 /* Decodes an encoded image (the whole file in buf), checking format, size limit and
- * completeness first. name is used in messages. */
+ * completeness first. name is used in messages. A JPEG of a megapixel or more with
+ * restart markers is decoded on `threads` cores (0: OpenCV's thread count). */
 cv::Mat decode(const std::vector<unsigned char> &buf, const std::string &name,
-               unsigned long long max_pixels);
+               unsigned long long max_pixels, int threads = 1);
+
+/* A JPEG with restart markers decoded in horizontal bands on `threads` cores,
+ * bit-identical to cv::imdecode (jpeg_rst.cpp); an empty Mat if the file is not one it
+ * handles (no restart markers, progressive, ...) or threads < 2. */
+cv::Mat decode_jpeg_parallel(const std::vector<unsigned char> &buf, int threads);
 
 /* Makes OpenCV allocate large pixel buffers on transparent huge pages (alloc.cpp); once
  * per process, and only if the process uses OpenCV's standard allocator. */

@@ -344,9 +344,10 @@ double hull_area(const std::vector<cv::Point2f> &h)
  * the two lines, if that point lies within DMAX px of the chain's chord. A smooth
  * outline (an ellipse) has no straight runs, hence no corner to restore. */
 std::vector<cv::Point2f> sharpen_corners(const std::vector<cv::Point2f> &h,
-                                         const std::vector<cv::Point2f> &pts)
+                                         const std::vector<cv::Point2f> &pts, double blur)
 {
-    const double LMIN = 5.0, CMAX = 6.0, DMAX = 2.0, TOL = 0.1, RMS = 0.1;
+    const double LMIN = 5.0, TOL = 0.1, RMS = 0.1;
+    const double CMAX = 6.0 + 4.0 * blur, DMAX = 2.0 + 1.5 * blur;
     const size_t n = h.size();
     if (n < 4)
         return h;
@@ -754,6 +755,7 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
 
     std::memset(&out, 0, sizeof out);
     blurred = false;
+    double blur_sigma = 0; /* estimated from the edge width where the edge is blurred */
     out.bbox_x = p.box.x;
     out.bbox_y = p.box.y;
     out.bbox_w = p.box.width;
@@ -885,7 +887,7 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
             *outline = keep_outline(iso_outline(g), cv::Point2f(roi.x + 0.5f, roi.y + 0.5f));
         }
         std::vector<cv::Point2f> half; /* 0.5 crossings */
-        double nedge = 0;
+        double nedge = 0, nedge_sloped = 0;
         /* coverage gradient (Sobel: 8 x the derivative) */
         auto cv_at = [&](int yy,
                          int xx) { /* replicated border */
@@ -932,6 +934,10 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
                                  cv_at(y - 1, x - 1) - 2 * cv_at(y - 1, x) - cv_at(y - 1, x + 1)) /
                                 8;
                     double gn = std::hypot(gx, gy);
+                    /* edge pixels for the edge width: not those that noise alone takes
+                     * out of (0.1, 0.9) where the coverage is flat */
+                    if (gn > 0.05)
+                        nedge_sloped += wr[x];
                     if (gn > 0.2) {
                         double nx = -gx / gn, ny = -gy / gn;
                         double a = std::max(std::fabs(nx), std::fabs(ny));
@@ -957,6 +963,11 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
             cv::convexHull(half, hh, false, true);
             double p0 = hull_perimeter(hh);
             if (p0 > 0 && nedge / p0 > 1.6) {
+                /* edge pixels per pixel of outline = the width of the band 0.1 < c < 0.9,
+                 * 2.563 sigma for a Gaussian-blurred box-filtered edge (variance
+                 * sigma^2 + 1/12) */
+                double se = nedge_sloped / p0 / 2.563;
+                blur_sigma = std::sqrt(std::max(se * se - 1.0 / 12, 0.0));
                 pts.swap(half);
                 blurred = true;
             }
@@ -986,7 +997,7 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
     out.aspect_ratio = l2 > 1e-12 ? std::sqrt(l1 / l2) : 1.0;
     cv::convexHull(pts, hull, false, true);
     if (c.subpixel)
-        hull = sharpen_corners(hull, pts);
+        hull = sharpen_corners(hull, pts, blur_sigma);
     double P = hull.size() >= 2 ? hull_perimeter(hull) : 0;
     double Ph = std::sqrt(4 * PI * area);
     raised = false;
@@ -1383,7 +1394,7 @@ fc_status fc_image_measure_file(const char *path, const fc_image_options *opt,
         cv::Mat m;
         {
             std::vector<unsigned char> buf = fc_img::read_file(path);
-            m = fc_img::decode(buf, path, o.max_pixels);
+            m = fc_img::decode(buf, path, o.max_pixels, o.threads);
         }
         double dec = seconds_since(t0);
         return measure_mat(m, &o, out, err, dec, true);

@@ -160,6 +160,7 @@ struct options {
     double ellipse_fraction = 0.5, touching = 0.0;
     double noise = 0.01, blur = 0, lighting = 0;
     int colour = 0, depth = 8, dark_bg = 0, border_cut = 0;
+    int restart_rows = 0; /* JPEG: a restart marker every this many MCU rows */
     double gap = 8;
     const char *out = nullptr, *truth = nullptr;
 };
@@ -183,6 +184,8 @@ void usage()
               "  --depth 8|16              bits per sample (default 8)\n"
               "  --border-cut N            also N particles cut by the image border\n"
               "  --gap G                   least gap between separate particles, px (8)\n"
+              "  --restart-rows R          JPEG: a restart marker every R MCU rows, as camera\n"
+              "                            encoders write them (default 0: none)\n"
               "truth.csv: id,cx,cy,area,hull_perimeter,kind,vertices,partner,border");
 }
 
@@ -332,6 +335,8 @@ int main(int argc, char **argv)
             o.border_cut = (int)v;
         else if (arg(argc, argv, i, "--gap", v))
             o.gap = v;
+        else if (arg(argc, argv, i, "--restart-rows", v))
+            o.restart_rows = (int)v;
         else if (!std::strcmp(argv[i], "--colour") || !std::strcmp(argv[i], "--color"))
             o.colour = 1;
         else if (!std::strcmp(argv[i], "--dark"))
@@ -521,7 +526,10 @@ int main(int argc, char **argv)
         cv::extractChannel(img, g, 0);
         g.convertTo(out, o.depth == 16 ? CV_16U : CV_8U, o.depth == 16 ? 65535.0 : 255.0);
     }
-    if (!cv::imwrite(o.out, out)) {
+    /* 4:2:0 colour has 16-px MCUs, grey 8-px blocks */
+    int mcus = (o.width + (o.colour ? 15 : 7)) / (o.colour ? 16 : 8);
+    std::vector<int> wp = {cv::IMWRITE_JPEG_RST_INTERVAL, o.restart_rows * mcus};
+    if (!cv::imwrite(o.out, out, o.restart_rows > 0 ? wp : std::vector<int>())) {
         std::fprintf(stderr, "feedcov_synth: cannot write %s\n", o.out);
         return 1;
     }

@@ -1,0 +1,125 @@
+/* feedcov tests: the parallel decoding of JPEGs with restart markers (src/image/jpeg_rst.cpp)
+ * against OpenCV's own serial cv::imdecode, pixel for pixel. GPL-3.0-or-later.
+ *
+ * Files: JPEGs encoded here with restart intervals of whole MCU rows (decoded in bands),
+ * of partial rows and without markers (refused: decoded serially by the caller), grey
+ * and colour, odd sizes; and, when ../shared/data is present, the two camera photos
+ * there, whose encoders wrote restart markers. */
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "image_impl.hpp"
+
+static int passed, failed;
+
+static void check(bool ok, const std::string &what)
+{
+    if (ok)
+        passed++;
+    else {
+        failed++;
+        std::printf("FAIL %s\n", what.c_str());
+    }
+}
+
+/* A photo-like test picture: smooth gradients, sharp coloured discs, noise. */
+static cv::Mat picture(int w, int h, int channels, unsigned seed)
+{
+    cv::Mat m(h, w, CV_8UC3);
+    for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++)
+            m.at<cv::Vec3b>(y, x) = cv::Vec3b((uchar)(x * 255 / w), (uchar)(y * 255 / h),
+                                              (uchar)((x + y) * 127 / (w + h)));
+    cv::RNG rng(seed);
+    for (int i = 0; i < 60; i++)
+        cv::circle(m, cv::Point(rng.uniform(0, w), rng.uniform(0, h)), rng.uniform(5, 60),
+                   cv::Scalar(rng.uniform(0, 255), rng.uniform(0, 255), rng.uniform(0, 255)),
+                   cv::FILLED, cv::LINE_AA);
+    cv::Mat noise(h, w, CV_8UC3);
+    rng.fill(noise, cv::RNG::NORMAL, 0, 6);
+    m += noise;
+    if (channels == 1)
+        cv::cvtColor(m, m, cv::COLOR_BGR2GRAY);
+    return m;
+}
+
+static bool same(const cv::Mat &a, const cv::Mat &b)
+{
+    return a.size() == b.size() && a.type() == b.type() && cv::norm(a, b, cv::NORM_INF) == 0;
+}
+
+static void one(const std::vector<unsigned char> &buf, const std::string &name, bool banded)
+{
+    cv::Mat ref = cv::imdecode(buf, cv::IMREAD_UNCHANGED);
+    for (int threads : {2, 3, 4, 7}) {
+        cv::Mat par = fc_img::decode_jpeg_parallel(buf, threads);
+        if (banded)
+            check(!par.empty() && same(par, ref),
+                  name + ": " + std::to_string(threads) + " bands equal imdecode");
+        else
+            check(par.empty(), name + ": refused (decoded serially by the caller)");
+    }
+    check(fc_img::decode_jpeg_parallel(buf, 1).empty(), name + ": one thread: not banded");
+    /* through the module's decode(), which falls back to imdecode */
+    check(same(fc_img::decode(buf, name, 1ull << 40, 2), ref), name + ": decode() equals imdecode");
+}
+
+int main(int argc, char **argv)
+{
+    struct kase {
+        int w, h, ch, rst;
+        bool banded;
+    } cases[] = {
+        {1237, 1031, 3, 78, true},   /* 4:2:0, MCU 16 px: 78 MCUs a row, one row an interval */
+        {1237, 1031, 3, 156, true},  /* two rows */
+        {1237, 1031, 3, 100, false}, /* intervals that are not whole rows */
+        {1237, 1031, 3, 0, false},   /* no restart markers */
+        {1024, 768, 1, 128, true},   /* grey: MCU 8 px, 128 a row */
+        {1001, 999, 1, 126, true},   /* grey, odd size, one row */
+        {640, 72, 3, 40, true},      /* five MCU rows, the last one partial: two bands */
+        {640, 40, 3, 40, false},     /* three intervals: too few to share */
+    };
+    for (const kase &k : cases) {
+        std::vector<unsigned char> buf;
+        std::vector<int> p = {cv::IMWRITE_JPEG_QUALITY, 92, cv::IMWRITE_JPEG_RST_INTERVAL, k.rst};
+        cv::imencode(".jpg", picture(k.w, k.h, k.ch, (unsigned)(k.w + k.rst)), buf, p);
+        one(buf,
+            std::to_string(k.w) + "x" + std::to_string(k.h) + "x" + std::to_string(k.ch) +
+                " restart " + std::to_string(k.rst),
+            k.banded);
+    }
+    /* a progressive JPEG is refused */
+    std::vector<unsigned char> prog;
+    cv::imencode(".jpg", picture(800, 600, 3, 5), prog,
+                 {cv::IMWRITE_JPEG_PROGRESSIVE, 1, cv::IMWRITE_JPEG_RST_INTERVAL, 50});
+    one(prog, "progressive", false);
+    /* a corrupt marker sequence is refused (then imdecode reports what it can) */
+    std::vector<unsigned char> bad;
+    cv::imencode(".jpg", picture(1237, 1031, 3, 9), bad, {cv::IMWRITE_JPEG_RST_INTERVAL, 78});
+    for (size_t i = bad.size() / 2; i + 1 < bad.size(); i++)
+        if (bad[i] == 0xff && bad[i + 1] >= 0xd0 && bad[i + 1] <= 0xd7) {
+            bad[i + 1] = (unsigned char)(0xd0 + ((bad[i + 1] - 0xd0 + 3) & 7));
+            break;
+        }
+    check(fc_img::decode_jpeg_parallel(bad, 2).empty(), "restart markers out of sequence: refused");
+
+    const std::string shared = argc > 1 ? argv[1] : "";
+    for (const char *f : {"grains/barton_creek_image.jpg", "grains/torrey_pines.jpg"}) {
+        std::ifstream in(shared + "/" + f, std::ios::binary);
+        if (!in) {
+            std::printf("skip %s (not found under %s)\n", f, shared.c_str());
+            continue;
+        }
+        std::vector<unsigned char> buf((std::istreambuf_iterator<char>(in)),
+                                       std::istreambuf_iterator<char>());
+        one(buf, f, true);
+    }
+    std::printf("test_jpeg: %d passed, %d failed\n", passed, failed);
+    return failed != 0;
+}
