@@ -68,3 +68,16 @@ endif()
 # Determinism (issue 7): byte-identical outputs across runs and thread counts.
 add_test(NAME cli_determinism COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/determinism.sh
          $<TARGET_FILE:feedcov_cli> ${PROJECT_SOURCE_DIR}/data ${CMAKE_CURRENT_BINARY_DIR}/cli_determinism)
+
+# Bad input across every command (issue 7): exact exit codes and one-line messages, nothing
+# left behind, 10 million rows in bounded memory, SIGINT and SIGTERM in mid-run.
+if(TARGET feedcov_image)
+  if(FC_SANITIZE)
+    set(FC_BADINPUT_SANITIZED 1)
+  else()
+    set(FC_BADINPUT_SANITIZED 0)
+  endif()
+  add_test(NAME cli_badinput COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/badinput.sh
+           $<TARGET_FILE:feedcov_cli> ${PROJECT_SOURCE_DIR}/data
+           ${CMAKE_CURRENT_BINARY_DIR}/cli_badinput ${FC_BADINPUT_SANITIZED})
+endif()
