@@ -6,7 +6,7 @@ set -euo pipefail
 pkgs=(build-essential cmake pkg-config libgsl-dev libcjson-dev libopencv-dev libpng-dev libplplot-dev
       plplot-driver-cairo)
 if [[ "${1:-}" == "--test" ]]; then
-  pkgs+=(clang-format clang libclang-rt-14-dev chromium python3 valgrind)
+  pkgs+=(clang-format clang libclang-rt-14-dev chromium python3 valgrind time)
 fi
 if [[ "${1:-}" == "--tools" ]]; then
   pkgs+=(python3 bc time imagej xvfb xauth openjdk-17-jdk-headless)
