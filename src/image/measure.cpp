@@ -858,6 +858,8 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
             D = std::max(c.threshold, 1e-6);
         for (int k = 0; k < ch; k++)
             u[k] = (fg[k] - bgc[k]) / D;
+        /* the coverage (I - B) . u / D, with one division per particle, not per pixel */
+        double uD[3] = {u[0] / D, u[1] / D, u[2] / D};
         for (int y = 0; y < h; y++) {
             float *wr = wgt.ptr<float>(y), *cr = cov.ptr<float>(y);
             const float *v = f.ptr<float>(y);
@@ -869,8 +871,8 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
                 c.bg->at(roi.x + x + 0.5, roi.y + y + 0.5, b);
                 double s = 0;
                 for (int k = 0; k < ch; k++)
-                    s += (v[(size_t)x * ch + k] - b[k] - off[k]) * u[k];
-                cr[x] = (float)(s / D);
+                    s += (v[(size_t)x * ch + k] - b[k] - off[k]) * uD[k];
+                cr[x] = (float)s;
                 float ww = 0;
                 if (o[x])
                     ww = 1;
