@@ -10,10 +10,15 @@ W=${2:-/tmp/feedcov-bench}
 RUNS=${3:-3}
 HERE=$(cd "$(dirname "$0")" && pwd)
 mkdir -p "$W"
-for ext in png jpg; do
-  [[ -s $W/big.$ext ]] || "$B/src/image/feedcov_synth" -o "$W/big.$ext" -t "$W/big.csv" \
+# the same scene as PNG, as JPEG without restart markers, and as JPEG with a restart marker
+# every MCU row (as camera and phone encoders write them; decoded in bands on all cores)
+for f in png:big.png jpg:big.jpg rst:big-rst.jpg; do
+  name=${f#*:}
+  extra=()
+  [[ ${f%%:*} == rst ]] && extra=(--restart-rows 1)
+  [[ -s $W/$name ]] || "$B/src/image/feedcov_synth" -o "$W/$name" -t "$W/big.csv" \
     --width 6000 --height 4000 --count 5000 --seed 24 --area-median 700 --area-sigma 0.6 \
-    --min-area 150 --colour --gap 6 2>/dev/null
+    --min-area 150 --colour --gap 6 "${extra[@]}" 2>/dev/null
 done
 best() { # label command... : best wall of RUNS, with its CPU time and peak RSS
   local label=$1 bw=999999 line=""
@@ -32,14 +37,16 @@ best() { # label command... : best wall of RUNS, with its CPU time and peak RSS
 }
 javac -cp /usr/share/java/ij.jar -d "$W" "$HERE/imagej/MeasureHull.java" 2>/dev/null || true
 echo "6000 x 4000 colour, $(($(grep -vc '^#' "$W/big.csv") - 1)) particles; decoded 72 MB; 2 cores; load $(cut -d' ' -f1-3 /proc/loadavg)"
-for ext in jpg png; do
-  f=$W/big.$ext
+for name in big-rst.jpg big.jpg big.png; do
+  f=$W/$name
+  ext=$name
   best "OpenCV imread ($ext)" "$B/src/image/feedcov_bench_imread" "$f" 1
   ir=$(cat "$W/last")
   best "feedcov measure ($ext)" "$B/feedcov" measure "$f" -o "$W/m.csv" -q
   fm=$(cat "$W/last")
-  printf '  feedcov / imread = %.2f\n' "$(echo "$fm / $ir" | bc -l)"
-  if [[ $ext == jpg && -x /usr/bin/xvfb-run ]]; then
+  printf '  feedcov / imread = %.2f; %s\n' "$(echo "$fm / $ir" | bc -l)" \
+    "$(python3 "$HERE/score.py" "$W/big.csv" "$W/m.csv" | head -1)"
+  if [[ $ext == *.jpg && -x /usr/bin/xvfb-run ]]; then
     RUNS_SAVE=$RUNS
     RUNS=1
     best "ImageJ Analyze Particles ($ext)" xvfb-run -a java -Xmx8g -cp "/usr/share/java/ij.jar:$W" \
@@ -48,4 +55,3 @@ for ext in jpg png; do
     printf '  ImageJ / feedcov = %.2f\n' "$(echo "$(cat "$W/last") / $fm" | bc -l)"
   fi
 done
-python3 "$HERE/score.py" "$W/big.csv" "$W/m.csv" | head -2
