@@ -35,7 +35,8 @@ if(TARGET feedcov_image)
   target_include_directories(test_jpeg PRIVATE ${PROJECT_SOURCE_DIR}/src/image)
   target_include_directories(test_jpeg SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   target_link_libraries(test_jpeg PRIVATE feedcov_image ${OpenCV_LIBS})
-  add_test(NAME test_jpeg COMMAND test_jpeg ${PROJECT_SOURCE_DIR}/../shared/data)
+  add_test(NAME test_jpeg COMMAND test_jpeg ${PROJECT_SOURCE_DIR}/../shared/data
+           ${PROJECT_SOURCE_DIR}/data/images)
   add_test(NAME cli_measure COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/measure.sh
            $<TARGET_FILE:feedcov_cli> $<TARGET_FILE:feedcov_synth>
            ${PROJECT_SOURCE_DIR}/data/images ${CMAKE_CURRENT_BINARY_DIR}/cli_measure)

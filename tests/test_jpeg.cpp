@@ -3,8 +3,10 @@
  *
  * Files: JPEGs encoded here with restart intervals of whole MCU rows (decoded in bands),
  * of partial rows and without markers (refused: decoded serially by the caller), grey
- * and colour, odd sizes; and, when ../shared/data is present, the two camera photos
- * there, whose encoders wrote restart markers. */
+ * and colour, odd sizes; the photos of data/images; and, when ../shared/data is present,
+ * the two camera photos there, whose encoders wrote restart markers. The serial libjpeg
+ * decoder (jpeg_decode.cpp) is checked on every file the same way, and on damaged data.
+ * Usage: test_jpeg SHARED_DATA_DIR DATA_IMAGES_DIR. */
 #include <cstdio>
 #include <fstream>
 #include <iterator>
@@ -66,6 +68,13 @@ static void one(const std::vector<unsigned char> &buf, const std::string &name, 
             check(par.empty(), name + ": refused (decoded serially by the caller)");
     }
     check(fc_img::decode_jpeg_parallel(buf, 1).empty(), name + ": one thread: not banded");
+    /* the serial libjpeg decoder with its messages kept gives the same pixels */
+    try {
+        check(same(fc_img::decode_jpeg(buf.data(), buf.size(), name), ref),
+              name + ": decode_jpeg equals imdecode");
+    } catch (const fc_img::failure &f) {
+        check(false, name + ": decode_jpeg failed: " + f.msg);
+    }
     /* through the module's decode(), which falls back to imdecode */
     check(same(fc_img::decode(buf, name, 1ull << 40, 2), ref), name + ": decode() equals imdecode");
 }
@@ -109,6 +118,36 @@ int main(int argc, char **argv)
         }
     check(fc_img::decode_jpeg_parallel(bad, 2).empty(), "restart markers out of sequence: refused");
 
+    /* damaged entropy-coded data: refused with libjpeg's message (OpenCV decodes it, the
+     * damage filled in, after printing the warning) */
+    std::vector<unsigned char> dam;
+    cv::imencode(".jpg", picture(800, 600, 3, 11), dam, {cv::IMWRITE_JPEG_QUALITY, 90});
+    for (size_t i = dam.size() / 3; i < dam.size() / 3 + 400; i++)
+        dam[i] = (unsigned char)(i * 37 % 251); /* no 0xff: no marker made */
+    std::string msg;
+    fc_status code = FC_OK;
+    try {
+        fc_img::decode_jpeg(dam.data(), dam.size(), "damaged.jpg");
+    } catch (const fc_img::failure &f) {
+        code = f.status;
+        msg = f.msg;
+    }
+    check(code == FC_EFORMAT && msg.rfind("damaged.jpg: corrupt JPEG: Corrupt JPEG data", 0) == 0,
+          "damaged JPEG refused: '" + msg + "'");
+    check(!cv::imdecode(dam, cv::IMREAD_UNCHANGED).empty(),
+          "(OpenCV alone decodes the damaged JPEG)");
+    /* a JPEG cut short: libjpeg's own error */
+    std::vector<unsigned char> cut(dam.begin(), dam.begin() + (long)(dam.size() / 2));
+    code = FC_OK;
+    try {
+        fc_img::decode_jpeg(cut.data(), cut.size(), "cut.jpg");
+    } catch (const fc_img::failure &f) {
+        code = f.status;
+        msg = f.msg;
+    }
+    check(code == FC_EFORMAT && msg.find("cut.jpg: corrupt JPEG: ") == 0,
+          "truncated JPEG refused: '" + msg + "'");
+
     const std::string shared = argc > 1 ? argv[1] : "";
     for (const char *f : {"grains/barton_creek_image.jpg", "grains/torrey_pines.jpg"}) {
         std::ifstream in(shared + "/" + f, std::ios::binary);
@@ -119,6 +158,18 @@ int main(int argc, char **argv)
         std::vector<unsigned char> buf((std::istreambuf_iterator<char>(in)),
                                        std::istreambuf_iterator<char>());
         one(buf, f, true);
+    }
+    /* the photos in data/images (no restart markers) */
+    const std::string own = argc > 2 ? argv[2] : "";
+    for (const char *f : {"rice-count-50-640x480-IMG_7802.jpg",
+                          "red-beans-count-31_640x480-IMG_7804.jpg", "Cell_Colony.jpg"}) {
+        std::ifstream in(own + "/" + f, std::ios::binary);
+        check((bool)in, std::string(f) + " found under " + own);
+        if (!in)
+            continue;
+        std::vector<unsigned char> buf((std::istreambuf_iterator<char>(in)),
+                                       std::istreambuf_iterator<char>());
+        one(buf, f, false);
     }
     std::printf("test_jpeg: %d passed, %d failed\n", passed, failed);
     return failed != 0;

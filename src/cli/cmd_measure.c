@@ -32,7 +32,7 @@ static void usage(FILE *fp)
           "without a scale). Comment lines (#) report, per image, which stages ran and why.\n"
           "\n"
           "Options:\n"
-          "  --scale MM_PER_PX     pixel size in mm (> 0)\n"
+          "  --scale MM_PER_PX     pixel size in mm (1e-100 to 1e100)\n"
           "  --dpi DPI             scan resolution (> 0): pixel size 25.4 / DPI mm\n"
           "  -o, --output FILE     the CSV (whole or not at all; default standard output)\n"
           "  --overlay FILE        PNG of the photo with kept outlines and ids (green),\n"
@@ -163,6 +163,15 @@ static int parse_args(int argc, char **argv, measure_args *a)
             } else {
                 have_dpi = 1;
                 a->mm_per_px = 25.4 / v;
+            }
+            /* beyond this a particle's area in mm^2 overflows or underflows (as analyze) */
+            if (!(a->mm_per_px >= 1e-100 && a->mm_per_px <= 1e100)) {
+                if (c == OPT_SCALE)
+                    fc_cli_errorf(CMD, "--scale: %g mm per pixel is outside [1e-100, 1e100]", v);
+                else
+                    fc_cli_errorf(CMD, "--dpi: %g gives %g mm per pixel, outside [1e-100, 1e100]",
+                                  v, a->mm_per_px);
+                return FC_EXIT_INVALID;
             }
             break;
         case OPT_OVERLAY:

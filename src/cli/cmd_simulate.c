@@ -294,6 +294,10 @@ static int parse_args(int argc, char **argv, sim_args *a)
         case OPT_PNG_PARTICLES:
             if (!fc_cli_parse_size(CMD, "--png-particles", optarg, 10000000, &a->png_particles))
                 return FC_EXIT_USAGE;
+            if (a->png_particles == 0) {
+                fc_cli_errorf(CMD, "--png-particles: 0: give at least 1");
+                return FC_EXIT_INVALID;
+            }
             break;
         case OPT_PNG_OMEGA:
             if (!fc_cli_parse_double(CMD, "--png-omega", optarg, &a->png_omega))

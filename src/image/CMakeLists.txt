@@ -1,9 +1,14 @@
 # feedcov image front end: C++17 over OpenCV behind the C API of include/feedcov/image.h.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+# libjpeg directly (jpeg_decode.cpp): its messages kept instead of printed
+find_package(JPEG REQUIRED)
+# zlib's crc32 for the PNG chunk check (decode.cpp)
+find_package(ZLIB REQUIRED)
 
 add_library(feedcov_image
   alloc.cpp
   decode.cpp
+  jpeg_decode.cpp
   jpeg_rst.cpp
   measure.cpp
 )
@@ -15,7 +20,7 @@ target_include_directories(feedcov_image PUBLIC
 target_include_directories(feedcov_image SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_options(feedcov_image PRIVATE ${FC_WARNINGS})
 # fc_error_set and fc_strerror come from the core library
-target_link_libraries(feedcov_image PUBLIC feedcov PRIVATE ${OpenCV_LIBS} Threads::Threads)
+target_link_libraries(feedcov_image PUBLIC feedcov PRIVATE ${OpenCV_LIBS} JPEG::JPEG ZLIB::ZLIB Threads::Threads)
 
 # feedcov measure, added to the program defined at the top level
 target_sources(feedcov_cli PRIVATE ${PROJECT_SOURCE_DIR}/src/cli/cmd_measure.c)

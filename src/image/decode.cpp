@@ -7,6 +7,9 @@
 #include <cstdio>
 #include <cstring>
 
+#include <sys/stat.h>
+#include <zlib.h>
+
 #include <opencv2/imgcodecs.hpp>
 
 #include "image_impl.hpp"
@@ -19,6 +22,11 @@ std::vector<unsigned char> read_file(const std::string &path)
     FILE *fp = std::fopen(path.c_str(), "rb");
     if (!fp)
         throw failure{FC_EIO, path + ": cannot open: " + std::strerror(errno)};
+    struct stat st;
+    if (fstat(fileno(fp), &st) == 0 && S_ISDIR(st.st_mode)) {
+        std::fclose(fp);
+        throw failure{FC_EIO, path + ": cannot open: " + std::strerror(EISDIR)};
+    }
     std::vector<unsigned char> buf;
     /* one allocation of the file's size when it can be found, else grow by chunks */
     if (std::fseek(fp, 0, SEEK_END) == 0) {
@@ -90,9 +98,24 @@ void dimensions(kind k, const std::vector<unsigned char> &b, const std::string &
             throw failure{FC_EFORMAT, name + ": malformed PNG: no IHDR header"};
         w = be32(&b[16]);
         h = be32(&b[20]);
+        if (w == 0 || h == 0)
+            throw failure{FC_EFORMAT, name + ": malformed PNG: width or height 0"};
         /* the last chunk must be IEND, else the file was cut short */
         if (n < 45 || std::memcmp(b.data() + n - 8, "IEND", 4) != 0)
             throw failure{FC_EFORMAT, name + ": truncated PNG (no IEND chunk at the end)"};
+        /* every chunk's CRC, so that a damaged file is reported here in one line rather
+         * than by libpng on standard error ("libpng error: IHDR: CRC error") */
+        for (size_t i = 8; i + 12 <= n;) {
+            unsigned long len = be32(&b[i]);
+            if (len > n - i - 12)
+                throw failure{FC_EFORMAT, name + ": malformed PNG: a chunk runs past the end"};
+            unsigned long crc =
+                crc32(crc32(0L, Z_NULL, 0), &b[i + 4], (uInt)(len + 4)); /* type and data */
+            if (crc != be32(&b[i + 8 + len]))
+                throw failure{FC_EFORMAT, name + ": corrupt PNG: CRC error in chunk " +
+                                              std::string((const char *)&b[i + 4], 4)};
+            i += 12 + len;
+        }
         return;
     }
     if (k == kind::jpeg) {
@@ -206,8 +229,12 @@ cv::Mat decode(const std::vector<unsigned char> &buf, const std::string &name,
                                      std::to_string(h) + " pixels exceeds the limit of " +
                                      std::to_string(max_pixels) + " pixels"};
     cv::Mat m;
-    if (k == kind::jpeg && w * h >= (1ull << 20))
-        m = decode_jpeg_parallel(buf, threads > 0 ? threads : cv::getNumThreads());
+    if (k == kind::jpeg) {
+        if (w * h >= (1ull << 20))
+            m = decode_jpeg_parallel(buf, threads > 0 ? threads : cv::getNumThreads());
+        if (m.empty())
+            m = decode_jpeg(buf.data(), buf.size(), name); /* throws on damaged data */
+    }
     try {
         if (m.empty())
             m = cv::imdecode(cv::_InputArray(buf.data(), (int)buf.size()), cv::IMREAD_UNCHANGED);

@@ -24,6 +24,11 @@ struct failure {
 cv::Mat decode(const std::vector<unsigned char> &buf, const std::string &name,
                unsigned long long max_pixels, int threads = 1);
 
+/* A JPEG decoded by libjpeg with its messages kept (jpeg_decode.cpp): pixels as
+ * cv::imdecode's; damaged data throw FC_EFORMAT with libjpeg's message; an empty Mat for
+ * files left to OpenCV (four components). name is used in messages. */
+cv::Mat decode_jpeg(const unsigned char *data, size_t n, const std::string &name);
+
 /* A JPEG with restart markers decoded in horizontal bands on `threads` cores,
  * bit-identical to cv::imdecode (jpeg_rst.cpp); an empty Mat if the file is not one it
  * handles (no restart markers, progressive, ...) or threads < 2. */

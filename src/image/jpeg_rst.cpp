@@ -7,18 +7,15 @@
  * interval is a whole number of MCU rows, the image is cut into horizontal bands of
  * intervals; each band becomes a JPEG of its own (the original header segments, the
  * frame header with the band's height, its intervals with the markers renumbered from
- * RST0, EOI), decoded by OpenCV on its own core. A band is decoded with one interval of
- * its neighbours on either side, whose rows are then dropped: chroma upsampling looks at
- * the neighbouring rows, and this way every kept row sees exactly what it sees in a
- * decode of the whole file, so the result is bit-identical to cv::imdecode (tested).
- * Anything else (progressive or arithmetic coding, several scans, intervals that are
- * not whole MCU rows, a marker out of sequence) gives an empty Mat: the caller decodes
- * serially. */
+ * RST0, EOI), decoded by libjpeg (decode_jpeg) on its own core. A band is decoded with one interval
+ * of its neighbours on either side, whose rows are then dropped: chroma upsampling looks at the
+ * neighbouring rows, and this way every kept row sees exactly what it sees in a decode of the whole
+ * file, so the result is bit-identical to cv::imdecode (tested). Anything else (progressive or
+ * arithmetic coding, several scans, intervals that are not whole MCU rows, a marker out of
+ * sequence) gives an empty Mat: the caller decodes serially. */
 #include <algorithm>
 #include <atomic>
 #include <cstring>
-
-#include <opencv2/imgcodecs.hpp>
 
 #include "image_impl.hpp"
 
@@ -167,9 +164,9 @@ cv::Mat decode_jpeg_parallel(const std::vector<unsigned char> &b, int threads)
             s.push_back(0xff);
             s.push_back(0xd9);
             cv::Mat m;
-            try {
-                m = cv::imdecode(cv::_InputArray(s.data(), (int)s.size()), cv::IMREAD_UNCHANGED);
-            } catch (const cv::Exception &) {
+            try { /* any error: the caller decodes the whole file and reports it */
+                m = decode_jpeg(s.data(), s.size(), "band");
+            } catch (...) {
                 m.release();
             }
             if (m.empty() || m.cols != (int)L.width || m.rows != (int)hh) {

@@ -241,6 +241,13 @@ static int bad_size(double x)
     return !isfinite(x) || !(x > 0.0);
 }
 
+/* Lengths beyond this range would give areas or perimeters that overflow or underflow. */
+static int out_of_range(double x)
+{
+    return !(x >= 1e-100 && x <= 1e100);
+}
+#define RANGE_MSG "must be within [1e-100, 1e100]"
+
 fc_status fc_shape_rect(double w, double h, fc_shape **out, fc_error *err)
 {
     *out = NULL;
@@ -248,6 +255,9 @@ fc_status fc_shape_rect(double w, double h, fc_shape **out, fc_error *err)
         return fc_error_set(err, FC_EINVAL,
                             "rectangle %gx%g is invalid: width and height must be finite and > 0",
                             w, h);
+    if (out_of_range(w) || out_of_range(h))
+        return fc_error_set(err, FC_EINVAL,
+                            "rectangle %gx%g is invalid: width and height " RANGE_MSG, w, h);
     fc_shape *s = shape_alloc(4);
     if (!s)
         return fc_error_set(err, FC_ENOMEM, "out of memory for a shape");
@@ -271,6 +281,8 @@ fc_status fc_shape_disc(double d, fc_shape **out, fc_error *err)
     if (bad_size(d))
         return fc_error_set(err, FC_EINVAL,
                             "disc diameter %g is invalid: it must be finite and > 0", d);
+    if (out_of_range(d))
+        return fc_error_set(err, FC_EINVAL, "disc diameter %g is invalid: it " RANGE_MSG, d);
     fc_shape *s = shape_alloc(0);
     if (!s)
         return fc_error_set(err, FC_ENOMEM, "out of memory for a shape");
@@ -289,6 +301,8 @@ fc_status fc_shape_ellipse(double a, double b, size_t nvert, fc_shape **out, fc_
     if (bad_size(a) || bad_size(b))
         return fc_error_set(err, FC_EINVAL,
                             "ellipse %gx%g is invalid: both axes must be finite and > 0", a, b);
+    if (out_of_range(a) || out_of_range(b))
+        return fc_error_set(err, FC_EINVAL, "ellipse %gx%g is invalid: both axes " RANGE_MSG, a, b);
     if (a == b)
         return fc_shape_disc(a, out, err);
     if (nvert < 8 || nvert > 100000)
@@ -317,6 +331,9 @@ fc_status fc_shape_regular(size_t n, double r, fc_shape **out, fc_error *err)
         return fc_error_set(err, FC_EINVAL,
                             "regular polygon circumradius %g is invalid: it must be finite and > 0",
                             r);
+    if (out_of_range(r))
+        return fc_error_set(err, FC_EINVAL,
+                            "regular polygon circumradius %g is invalid: it " RANGE_MSG, r);
     fc_shape *s = shape_alloc(n);
     if (!s)
         return fc_error_set(err, FC_ENOMEM, "out of memory for a shape");
@@ -338,6 +355,11 @@ fc_status fc_shape_outline(size_t n, const double *xy, int hull, fc_shape **out,
     for (size_t i = 0; i < 2 * n; i++)
         if (!isfinite(xy[i]))
             return fc_error_set(err, FC_EINVAL, "outline vertex %zu is not finite", i / 2);
+        else if (fabs(xy[i]) > 1e100)
+            return fc_error_set(err, FC_EINVAL,
+                                "outline vertex %zu is invalid: coordinates must be within "
+                                "[-1e100, 1e100]",
+                                i / 2);
     double *v = malloc((2 * n + 2) * 2 * sizeof *v);
     if (!v)
         return fc_error_set(err, FC_ENOMEM, "out of memory for an outline of %zu vertices", n);
