@@ -304,10 +304,9 @@ check 3 "feedcov simulate: --polygon 2:1: 2 sides: give a whole number from 3 to
 check 3 "feedcov simulate: --shape-factor 1e+300: shape factor 1e+300 is invalid: it must be in [1, 1e4] (1 is a disc)" -- "$FC" simulate --shape-factor 1e300
 check 5 "feedcov simulate: csv/nan.csv:3: column 'area': 'nan' is not a finite number" -- "$FC" simulate --sample csv/nan.csv
 check 6 "feedcov simulate: /dev/full: write failed: No space left on device" -- "$FC" simulate --rect 1x2 --drops 200 --replicas 2 -o /dev/full
-# needs fix (src/cli/cmd_simulate.c): the message names a mixture type and not the option:
-# check 3 "feedcov simulate: --rect 1e300x1e300: area inf is invalid: it must be finite and > 0" -- "$FC" simulate --rect 1e300x1e300 --drops 100
-# needs fix (src/cli/cmd_simulate.c): --png-particles 0 is reported as "drops = 0":
-# check 3 "feedcov simulate: --png-particles: 0: give at least 1" -- "$FC" simulate --rect 1x2 --drops 100 --png out.png --png-particles 0
+# (these two were "mixture type 1: area inf" and "drops = 0" before 9aeeadb)
+check 3 "feedcov simulate: --rect 1e300x1e300: rectangle 1e+300x1e+300 is invalid: width and height must be within [1e-100, 1e100]" -- "$FC" simulate --rect 1e300x1e300 --drops 100
+check 3 "feedcov simulate: --png-particles: 0: give at least 1" out.png -- "$FC" simulate --rect 1x2 --drops 100 --png out.png --png-particles 0
 
 # ---- measure: image files ----
 # (every failing measure writes to -o out.csv, which must not appear)
@@ -323,14 +322,12 @@ m 5 "feedcov measure: img/trunc.tif: truncated TIFF (image data beyond the end o
 m 5 "feedcov measure: img/width0.tif: malformed TIFF: no image width or height" img/width0.tif
 m 9 "feedcov measure: img/blobs.gif: unsupported image format (GIF): give a PNG, JPEG or TIFF file" img/blobs.gif
 m 4 "feedcov measure: img/none.png: cannot open: No such file or directory" img/none.png
-# needs fix (src/image): libpng prints its own line first ("libpng error: IHDR: CRC error"):
-# m 5 "feedcov measure: img/crc.png: cannot decode the image (corrupt or truncated)" img/crc.png
-# needs fix (src/image): libjpeg prints "Corrupt JPEG data: ..." and the damaged image is measured:
-# m 5 "feedcov measure: img/corrupt.jpg: cannot decode the image (corrupt or truncated)" img/corrupt.jpg
-# needs fix (src/image): a width of 0 is reported as over the pixel limit (exit 8):
-# m 5 "feedcov measure: img/width0.png: malformed PNG: width or height 0" img/width0.png
-# needs fix (src/image): a folder given as an image is reported as "out of memory" (exit 1):
-# m 4 "feedcov measure: img: cannot open: Is a directory" img
+# (before 9aeeadb: libpng's and libjpeg's own lines came first and the damaged JPEG was
+# measured; width 0 was "over the pixel limit" (8); a folder was "out of memory" (1))
+m 5 "feedcov measure: img/crc.png: corrupt PNG: CRC error in chunk IHDR" img/crc.png
+m 5 "feedcov measure: img/corrupt.jpg: corrupt JPEG: Unsupported marker type 0x13" img/corrupt.jpg
+m 5 "feedcov measure: img/width0.png: malformed PNG: width or height 0" img/width0.png
+m 4 "feedcov measure: img: cannot open: Is a directory" img
 # Absurd declared sizes: refused from the header, before a pixel buffer is allocated (the
 # 100000 x 100000 grey image would need 10 GB; here the address space is 500 MB).
 limited() { if [[ $SAN == 1 ]]; then "$@"; else (ulimit -v 500000 && exec "$@"); fi; }
@@ -367,8 +364,7 @@ m 3 "feedcov measure: --ring: 9 is outside 1..8" img/disc.png --ring 9
 m 3 "feedcov measure: --threshold: 0 is outside (0, 1.8) (a fraction of full scale)" img/disc.png --threshold 0
 m 3 "feedcov measure: --min-area: 0 must be >= 1 pixel" img/disc.png --min-area 0
 m 10 "feedcov measure: img/disc.png: no particles found: all 1 blobs rejected: 1 smaller than 1e+300 px, 0 cut by the border" img/disc.png --min-area 1e300
-# needs fix (src/cli/cmd_measure.c): --scale 1e300 writes inf areas (analyze refuses it):
-# m 3 "feedcov measure: --scale: 1e+300 mm per pixel is outside [1e-100, 1e100]" img/disc.png --scale 1e300
+m 3 "feedcov measure: --scale: 1e+300 mm per pixel is outside [1e-100, 1e100]" img/disc.png --scale 1e300
 # Outputs.
 check 6 "feedcov measure: afile/out.csv: cannot write: Not a directory" -- "$FC" measure img/disc.png -o afile/out.csv -q
 check 6 "feedcov measure: /dev/full: write failed: No space left on device" -- "$FC" measure img/disc.png -o /dev/full -q
