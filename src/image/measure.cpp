@@ -835,16 +835,21 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
             for (int x = 0; x < w; x++) {
                 if (!(dO[x] > r + 1.0f && dO[x] <= r + 3.5f) || (dT && dT[x] <= 2.5f))
                     continue;
-                double b[3];
-                c.bg->at(roi.x + x + 0.5, roi.y + y + 0.5, b);
-                for (int k = 0; k < ch; k++)
-                    off[k] += v[(size_t)x * ch + k] - b[k];
+                if (c.bg->surface) {
+                    double b[3];
+                    c.bg->at(roi.x + x + 0.5, roi.y + y + 0.5, b);
+                    for (int k = 0; k < ch; k++)
+                        off[k] += v[(size_t)x * ch + k] - b[k];
+                } else { /* the constant is taken off once, below */
+                    for (int k = 0; k < ch; k++)
+                        off[k] += v[(size_t)x * ch + k];
+                }
                 nband++;
             }
         }
         if (nband >= 8)
             for (int k = 0; k < ch; k++)
-                off[k] /= nband;
+                off[k] = off[k] / nband - (c.bg->surface ? 0.0 : c.bg->c[k]);
         else
             off[0] = off[1] = off[2] = 0;
         c.bg->at(p.box.x + p.box.width / 2.0, p.box.y + p.box.height / 2.0, bgc);
@@ -859,20 +864,36 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
         for (int k = 0; k < ch; k++)
             u[k] = (fg[k] - bgc[k]) / D;
         /* the coverage (I - B) . u / D, with one division per particle, not per pixel */
-        double uD[3] = {u[0] / D, u[1] / D, u[2] / D};
+        double uD[3] = {u[0] / D, u[1] / D, u[2] / D}, base = 0;
+        if (!c.bg->surface)
+            for (int k = 0; k < ch; k++)
+                base += (c.bg->c[k] + off[k]) * uD[k];
         for (int y = 0; y < h; y++) {
             float *wr = wgt.ptr<float>(y), *cr = cov.ptr<float>(y);
             const float *v = f.ptr<float>(y);
             const unsigned char *o = own.ptr<unsigned char>(y), *ot = others.ptr<unsigned char>(y);
             const float *dO = dOwn.ptr<float>(y);
             const float *dT = anyOther ? dOth.ptr<float>(y) : nullptr;
+            if (!c.bg->surface) { /* a uniform background: (I - B) . u / D = I . u / D - B . u / D
+                                   */
+                if (ch == 3)
+                    for (int x = 0; x < w; x++)
+                        cr[x] = (float)(v[3 * x] * uD[0] + v[3 * x + 1] * uD[1] +
+                                        v[3 * x + 2] * uD[2] - base);
+                else
+                    for (int x = 0; x < w; x++)
+                        cr[x] = (float)(v[x] * uD[0] - base);
+            } else {
+                for (int x = 0; x < w; x++) {
+                    double b[3];
+                    c.bg->at(roi.x + x + 0.5, roi.y + y + 0.5, b);
+                    double s = 0;
+                    for (int k = 0; k < ch; k++)
+                        s += (v[(size_t)x * ch + k] - b[k] - off[k]) * uD[k];
+                    cr[x] = (float)s;
+                }
+            }
             for (int x = 0; x < w; x++) {
-                double b[3];
-                c.bg->at(roi.x + x + 0.5, roi.y + y + 0.5, b);
-                double s = 0;
-                for (int k = 0; k < ch; k++)
-                    s += (v[(size_t)x * ch + k] - b[k] - off[k]) * uD[k];
-                cr[x] = (float)s;
                 float ww = 0;
                 if (o[x])
                     ww = 1;
