@@ -43,8 +43,9 @@
 
 enum { SIG_PENDING = 1u, SIG_DEPTH = 4u, TMP_SLOTS = 16, TMP_PATH = 4096 };
 
+_Static_assert(ATOMIC_INT_LOCK_FREE == 2, "the signal handler needs lock-free atomic int");
 static atomic_uint sig_state;
-static volatile sig_atomic_t sig_number;
+static atomic_int sig_number; /* the first signal, set before PENDING */
 static const char *sig_cmd = "";
 
 typedef struct tmp_slot {
@@ -128,8 +129,11 @@ static _Noreturn void sig_cleanup_and_exit(void)
         const char *p = rename(t->path, aside) == 0 ? aside : t->path;
         sig_remove_at(AT_FDCWD, p, 0);
     }
-    int sig = sig_number;
-    const char *name = sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "SIGHUP";
+    int sig = atomic_load(&sig_number);
+    const char *name = sig == SIGINT    ? "SIGINT"
+                       : sig == SIGTERM ? "SIGTERM"
+                       : sig == SIGHUP  ? "SIGHUP"
+                                        : "a signal";
     char msg[256];
     size_t at = sig_append(msg, 0, sizeof msg, "feedcov ");
     at = sig_append(msg, at, sizeof msg, sig_cmd);
@@ -151,8 +155,10 @@ static _Noreturn void sig_wait_for_exit(void)
 static void on_signal(int sig)
 {
     int saved = errno;
+    int none = 0;
+    atomic_compare_exchange_strong(&sig_number, &none, sig); /* the first one is named */
     unsigned old = atomic_load(&sig_state);
-    /* Record the first signal only, and set PENDING. */
+    /* Set PENDING, once. */
     while (!(old & SIG_PENDING) &&
            !atomic_compare_exchange_weak(&sig_state, &old, old | SIG_PENDING))
         ;
@@ -160,7 +166,6 @@ static void on_signal(int sig)
         errno = saved;
         return;
     }
-    sig_number = sig;
     if (old >= SIG_DEPTH) { /* inside a critical section: its end cleans */
         errno = saved;
         return;
