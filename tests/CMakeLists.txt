@@ -67,8 +67,13 @@ if(TARGET feedcov_image)
 endif()
 
 # Determinism (issue 7): byte-identical outputs across runs and thread counts.
+set(FC_SYNTH_FILE "")
+if(TARGET feedcov_synth)
+  set(FC_SYNTH_FILE $<TARGET_FILE:feedcov_synth>)
+endif()
 add_test(NAME cli_determinism COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/determinism.sh
-         $<TARGET_FILE:feedcov_cli> ${PROJECT_SOURCE_DIR}/data ${CMAKE_CURRENT_BINARY_DIR}/cli_determinism)
+         $<TARGET_FILE:feedcov_cli> ${PROJECT_SOURCE_DIR}/data ${CMAKE_CURRENT_BINARY_DIR}/cli_determinism
+         ${FC_SYNTH_FILE})
 
 # Bad input across every command (issue 7): exact exit codes and one-line messages, nothing
 # left behind, 10 million rows in bounded memory, SIGINT and SIGTERM in mid-run.

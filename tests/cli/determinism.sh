@@ -3,7 +3,8 @@
 # and thread counts: predict --json, fit --json (seeded bootstrap), simulate --json
 # (seeded, --threads 1, 2, 3), measure's CSV and analyze's report folder (--threads 1, 2,
 # 0 = all cores, and OpenCV's default pool limited by OPENCV_FOR_THREADS_NUM=1), compare's
-# JSON on reports made with different thread counts.
+# JSON on reports made with different thread counts; with feedcov_synth, also a 1600 x
+# 1200 JPEG with a restart marker every MCU row, which is decoded in bands on all cores.
 #
 # What legitimately differs from run to run, and is normalised before comparing:
 #   - feedcov fit --json: "seconds" of each bootstrap step (bootstrap.steps[].seconds,
@@ -14,11 +15,12 @@
 # column is the same timing, and of simulate, whose first line gives the run time and
 # drops per second; analyze's summary.json, report.html, plots and overlays carry no
 # timings and are compared as they are.)
-# Usage: determinism.sh FEEDCOV DATA_DIR WORK_DIR
+# Usage: determinism.sh FEEDCOV DATA_DIR WORK_DIR [FEEDCOV_SYNTH]
 set -u
 FC=$1
 D=$2
 W=$3
+SYNTH=${4:-}
 rm -rf "$W" && mkdir -p "$W"
 pass=0
 fail=0
@@ -121,6 +123,22 @@ if "$FC" measure --help >/dev/null 2>&1; then
   same "measure --threads 1 vs 0" "$W/m1.csv.norm" "$W/m0.csv.norm"
   same "measure --threads 1 vs OPENCV_FOR_THREADS_NUM=1" "$W/m1.csv.norm" "$W/md.csv.norm"
   if [[ $(grep -vc '^#' "$W/m1.csv") -ge 70 ]]; then ok; else bad "measure: too few rows in $W/m1.csv"; fi
+
+  # a JPEG with restart markers, over a megapixel: the banded parallel decoding
+  if [[ -n "$SYNTH" && -x "$SYNTH" ]]; then
+    if "$SYNTH" -o "$W/rst.jpg" -t "$W/rst_truth.csv" --width 1600 --height 1200 --count 150 \
+      --seed 5 --colour --restart-rows 1 >/dev/null 2>&1; then
+      for t in 1 2 0; do
+        run "$W/j$t.log" "$FC" measure "$W/rst.jpg" --threads "$t" -o "$W/j$t.csv" -q
+        norm_csv "$W/j$t.csv"
+      done
+      same "measure, banded JPEG, --threads 1 vs 2" "$W/j1.csv.norm" "$W/j2.csv.norm"
+      same "measure, banded JPEG, --threads 1 vs 0" "$W/j1.csv.norm" "$W/j0.csv.norm"
+      if [[ $(grep -vc '^#' "$W/j1.csv") -ge 141 ]]; then ok; else bad "banded JPEG: too few rows"; fi
+    else
+      bad "feedcov_synth failed"
+    fi
+  fi
 
   # the report folders: run k in $W/rk/ (relative paths, so that names agree)
   for t in 1 2 0; do
