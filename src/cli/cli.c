@@ -364,8 +364,15 @@ int fc_cli_out_open(fc_cli_out *o, const char *cmd, const char *path)
     o->tmp = NULL;
     o->direct = 0;
     o->reg = 0;
+    o->mem = NULL;
+    o->memlen = 0;
     if (!path || strcmp(path, "-") == 0) {
-        o->fp = stdout;
+        /* held in memory: nothing reaches standard output unless the run succeeds */
+        o->fp = open_memstream(&o->mem, &o->memlen);
+        if (!o->fp) {
+            fc_cli_errorf(cmd, "out of memory for the output");
+            return 0;
+        }
         return 1;
     }
     struct stat sb;
@@ -419,7 +426,24 @@ int fc_cli_out_commit(fc_cli_out *o, const char *cmd)
     const char *shown = o->path ? o->path : "standard output";
     int ok = fflush(o->fp) == 0 && !ferror(o->fp);
     int saved = errno;
-    if (o->path) {
+    if (!o->path) { /* standard output: the text held in memory, written now */
+        if (fclose(o->fp) != 0 && ok) {
+            ok = 0;
+            saved = errno;
+        }
+        o->fp = NULL;
+        if (ok && o->memlen && fwrite(o->mem, 1, o->memlen, stdout) != o->memlen) {
+            ok = 0;
+            saved = errno;
+        }
+        if (ok && (fflush(stdout) != 0 || ferror(stdout))) {
+            ok = 0;
+            saved = errno;
+        }
+        free(o->mem);
+        o->mem = NULL;
+        o->memlen = 0;
+    } else {
         fc_cli_critical_enter(); /* renamed into place and forgotten, or neither */
         if (fclose(o->fp) != 0 && ok) {
             ok = 0;
@@ -450,8 +474,11 @@ int fc_cli_out_commit(fc_cli_out *o, const char *cmd)
 void fc_cli_out_abort(fc_cli_out *o)
 {
     fc_cli_critical_enter();
-    if (o->fp && o->fp != stdout)
+    if (o->fp)
         fclose(o->fp);
+    free(o->mem); /* standard output's text, never written */
+    o->mem = NULL;
+    o->memlen = 0;
     if (o->tmp)
         remove(o->tmp);
     fc_cli_tmp_forget(o->reg - 1);

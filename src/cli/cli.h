@@ -51,13 +51,17 @@ int fc_cli_parse_size(const char *cmd, const char *opt, const char *text, unsign
                       unsigned long long *out);
 
 /* An output that is either standard output or a file written whole or not at all: text
- * goes to a temporary file beside the target, renamed over it on commit. */
+ * goes to a temporary file beside the target, renamed over it on commit; for standard
+ * output it is held in memory and written on commit, so that a failed run prints
+ * nothing. */
 typedef struct fc_cli_out {
     FILE *fp;
     char *path; /* NULL for stdout; a device's path when direct */
     char *tmp;  /* NULL for stdout and devices */
     int direct; /* writing straight to a device or pipe */
     int reg;    /* 1 + the temporary file's slot in the interruption registry; 0: none */
+    char *mem;  /* standard output: the text held in memory until the commit */
+    size_t memlen;
 } fc_cli_out;
 
 /* Opens path ("-" or NULL for stdout). Returns 0 and prints a message on failure. */

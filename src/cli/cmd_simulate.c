@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 #include <time.h>
 
 #include <cjson/cJSON.h>
@@ -371,6 +372,22 @@ static int parse_args(int argc, char **argv, sim_args *a)
     if (a->hull && !a->particles) {
         fc_cli_errorf(CMD, "--hull applies to --particles outlines only");
         return FC_EXIT_USAGE;
+    }
+    /* Each worker holds one replica of drops particles, about 50 bytes each (measured:
+     * 0.5 GB for 10^7); refuse what cannot fit in this machine's memory before trying. */
+    long pages = sysconf(_SC_PHYS_PAGES), psize = sysconf(_SC_PAGESIZE);
+    if (pages > 0 && psize > 0) {
+        unsigned nt = a->opt.threads ? a->opt.threads : 1;
+        if (a->opt.replicas && nt > a->opt.replicas)
+            nt = (unsigned)a->opt.replicas;
+        double need = 50.0 * (double)a->opt.drops * nt, have = (double)pages * (double)psize;
+        if (need > have) {
+            fc_cli_errorf(CMD,
+                          "--drops %zu with %u thread(s) needs about %.1f GB, more than this "
+                          "machine's %.1f GB of memory",
+                          a->opt.drops, nt, need / 1e9, have / 1e9);
+            return FC_EXIT_LIMIT;
+        }
     }
     return -1;
 }

@@ -69,7 +69,7 @@ kind sniff(const std::vector<unsigned char> &b)
     static const unsigned char png[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
     if (b.size() >= 8 && std::memcmp(b.data(), png, 8) == 0)
         return kind::png;
-    if (b.size() >= 3 && b[0] == 0xff && b[1] == 0xd8 && b[2] == 0xff)
+    if (b.size() >= 2 && b[0] == 0xff && b[1] == 0xd8) /* SOI; the rest is checked later */
         return kind::jpeg;
     if (b.size() >= 4 && ((b[0] == 'I' && b[1] == 'I' && b[2] == 42 && b[3] == 0) ||
                           (b[0] == 'M' && b[1] == 'M' && b[2] == 0 && b[3] == 42)))

@@ -123,6 +123,7 @@ save("huge.tif", tiff(100000, 100000, bytes([0x81, 0xFF]) * 8, comp=32773))   # 
 save("width0.tif", tiff(0, 80, pix))
 j = open(sys.argv[2], "rb").read()
 save("zero.jpg", b"")
+save("soi.jpg", b"\xff\xd8")                           # the start-of-image marker alone
 save("trunc.jpg", j[: len(j) // 2])
 i = 2
 while i < len(j):                                        # the frame header: 65535 x 65535
@@ -304,6 +305,8 @@ check 3 "feedcov simulate: --polygon 2:1: 2 sides: give a whole number from 3 to
 check 3 "feedcov simulate: --shape-factor 1e+300: shape factor 1e+300 is invalid: it must be in [1, 1e4] (1 is a disc)" -- "$FC" simulate --shape-factor 1e300
 check 5 "feedcov simulate: csv/nan.csv:3: column 'area': 'nan' is not a finite number" -- "$FC" simulate --sample csv/nan.csv
 check 6 "feedcov simulate: /dev/full: write failed: No space left on device" -- "$FC" simulate --rect 1x2 --drops 200 --replicas 2 -o /dev/full
+# more particles than the machine can hold: refused before allocating (exit 8, not 1)
+check 8 "re:feedcov simulate: --drops 1000000000 with 64 thread\(s\) needs about 3200\.0 GB, more than this machine's [0-9.]+ GB of memory" -- "$FC" simulate --rect 1x2 --drops 1000000000 --threads 64 --replicas 64
 # (these two were "mixture type 1: area inf" and "drops = 0" before 9aeeadb)
 check 3 "feedcov simulate: --rect 1e300x1e300: rectangle 1e+300x1e+300 is invalid: width and height must be within [1e-100, 1e100]" -- "$FC" simulate --rect 1e300x1e300 --drops 100
 check 3 "feedcov simulate: --png-particles: 0: give at least 1" out.png -- "$FC" simulate --rect 1x2 --drops 100 --png out.png --png-particles 0
@@ -316,6 +319,7 @@ m 5 "feedcov measure: img/trunc.png: truncated PNG (no IEND chunk at the end)" i
 m 5 "feedcov measure: img/sig.png: malformed PNG: no IHDR header" img/sig.png
 m 5 "feedcov measure: img/zero.jpg: empty file (0 bytes)" img/zero.jpg
 m 5 "feedcov measure: img/trunc.jpg: truncated JPEG (no end-of-image marker)" img/trunc.jpg
+m 5 "feedcov measure: img/soi.jpg: malformed or truncated JPEG: no frame header" img/soi.jpg
 m 5 "feedcov measure: img/zero.tif: empty file (0 bytes)" img/zero.tif
 m 5 "feedcov measure: img/hdr.tif: truncated TIFF header" img/hdr.tif
 m 5 "feedcov measure: img/trunc.tif: truncated TIFF (image data beyond the end of the file)" img/trunc.tif
@@ -337,6 +341,8 @@ check 8 "feedcov measure: img/huge.tif: image of 100000 x 100000 pixels exceeds 
 m 8 "feedcov measure: img/disc.tif: image of 100 x 80 pixels exceeds the limit of 7999 pixels" img/disc.tif --max-pixels 7999
 # Images with nothing, or too little, to measure.
 m 10 "feedcov measure: img/white.png: no particles found: nothing stands out from the background (largest colour distance 0.0001)" img/white.png
+# without -o: standard output stays empty (the header is held until the table is whole)
+check 10 "feedcov measure: img/white.png: no particles found: nothing stands out from the background (largest colour distance 0.0001)" -- "$FC" measure img/white.png -q
 m 10 "feedcov measure: img/black.png: no particles found: nothing stands out from the background (largest colour distance 0.0001)" img/black.png
 m 10 "feedcov measure: img/pixel.png: no particles found: nothing stands out from the background (largest colour distance 0.0001)" img/pixel.png
 m 10 "feedcov measure: img/row.png: no particles found: all 1 blobs rejected: 1 smaller than 20 px, 0 cut by the border" img/row.png
