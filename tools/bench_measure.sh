@@ -45,7 +45,7 @@ for name in big-rst.jpg big.jpg big.png; do
   best "feedcov measure ($ext)" "$B/feedcov" measure "$f" -o "$W/m.csv" -q
   fm=$(cat "$W/last")
   printf '  feedcov / imread = %.2f; %s\n' "$(echo "$fm / $ir" | bc -l)" \
-    "$(python3 "$HERE/score.py" "$W/big.csv" "$W/m.csv" | head -1)"
+    "$(python3 "$HERE/score.py" "$W/big.csv" "$W/m.csv" | sed -n 1p)"
   if [[ $ext == *.jpg && -x /usr/bin/xvfb-run ]]; then
     RUNS_SAVE=$RUNS
     RUNS=1

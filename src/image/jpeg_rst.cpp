@@ -33,7 +33,7 @@ unsigned be16(const unsigned char *p)
 struct layout {
     size_t sof = 0, sof_len = 0; /* offset of the SOF marker, segment length */
     size_t data = 0;             /* first byte of entropy-coded data */
-    unsigned width = 0, height = 0, mcu_h = 0, mcus_per_row = 0, restart = 0;
+    unsigned width = 0, height = 0, mcu_h = 0, mcus_per_row = 0, restart = 0, ncomp = 0;
     std::vector<std::pair<size_t, size_t>> intervals; /* [begin, end) of each interval */
 };
 
@@ -89,6 +89,9 @@ bool parse(const std::vector<unsigned char> &b, layout &L)
     if (!have_sof || !L.data || !L.restart || !L.width || !L.height)
         return false;
     /* a single-component scan is not interleaved: its MCU is one 8 x 8 block */
+    if (ncomp != 1 && ncomp != 3) /* CMYK and others: left to OpenCV */
+        return false;
+    L.ncomp = ncomp;
     unsigned mw = ncomp == 1 ? 8 : 8 * hmax, mh = ncomp == 1 ? 8 : 8 * vmax;
     L.mcu_h = mh;
     L.mcus_per_row = (L.width + mw - 1) / mw;
@@ -135,8 +138,8 @@ cv::Mat decode_jpeg_parallel(const std::vector<unsigned char> &b, int threads)
     const int bands = (int)std::min<size_t>((size_t)threads, N / 2);
     if (bands < 2)
         return cv::Mat();
-    std::vector<cv::Mat> part((size_t)bands);
-    std::vector<unsigned> keep_from((size_t)bands), keep_rows((size_t)bands);
+    /* each band copies the rows it keeps into place itself (disjoint rows) */
+    cv::Mat out((int)L.height, (int)L.width, L.ncomp == 3 ? CV_8UC3 : CV_8UC1);
     std::atomic<bool> ok{true};
     cv::parallel_for_(cv::Range(0, bands), [&](const cv::Range &r) {
         for (int k = r.start; k < r.end && ok; k++) {
@@ -169,32 +172,17 @@ cv::Mat decode_jpeg_parallel(const std::vector<unsigned char> &b, int threads)
             } catch (...) {
                 m.release();
             }
-            if (m.empty() || m.cols != (int)L.width || m.rows != (int)hh) {
+            if (m.empty() || m.cols != (int)L.width || m.rows != (int)hh ||
+                m.type() != out.type()) {
                 ok = false;
                 continue;
             }
             unsigned from = (unsigned)a * rows_per,
                      to = std::min<unsigned>((unsigned)e * rows_per, L.height);
-            keep_from[(size_t)k] = from - top;
-            keep_rows[(size_t)k] = to - from;
-            part[(size_t)k] = m;
+            m.rowRange((int)(from - top), (int)(to - top)).copyTo(out.rowRange((int)from, (int)to));
         }
     });
     if (!ok)
-        return cv::Mat();
-    for (int k = 1; k < bands; k++)
-        if (part[(size_t)k].type() != part[0].type())
-            return cv::Mat();
-    cv::Mat out((int)L.height, (int)L.width, part[0].type());
-    int row = 0;
-    for (int k = 0; k < bands; k++) {
-        part[(size_t)k]
-            .rowRange((int)keep_from[(size_t)k], (int)(keep_from[(size_t)k] + keep_rows[(size_t)k]))
-            .copyTo(out.rowRange(row, row + (int)keep_rows[(size_t)k]));
-        row += (int)keep_rows[(size_t)k];
-        part[(size_t)k].release();
-    }
-    if (row != (int)L.height)
         return cv::Mat();
     return out;
 }
