@@ -11,6 +11,7 @@
 #include "feedcov/feed.h"
 #include "feedcov/predict.h"
 #include "testutil.h"
+#include "tilted.h"
 
 typedef struct lnref {
     double mu_a, sig_a, mu_s, sig_s;
@@ -270,6 +271,63 @@ static void test_extremes(void)
     CHECK(nonmono == 0, "sigma 0..4: rho_stick monotone (%d decreases)", nonmono);
 }
 
+/* omega from 1e8 to near DBL_MAX (issue 7: --omega 1e20 gave NaN, 1e23 and beyond did
+ * not return): every output finite and in range, and the tilted integrals, in logs,
+ * within their bounds: ln E[exp(-omega c)] <= -omega (c >= 1), >= -omega E[c] (Jensen),
+ * and falling at least as fast as -omega. */
+static void test_huge_omega(void)
+{
+    const double sigs[] = {0, 1e-9, 0.3, 1, 2, 4};
+    int nonfinite = 0, range = 0, bounds = 0, total = 0;
+    for (size_t i = 0; i < 6; i++)
+        for (size_t j = 0; j < 6; j++) {
+            fc_feed *f;
+            fc_error err;
+            if (fc_feed_lognormal(0, sigs[i], -2.1, sigs[j], NULL, &f, &err) != FC_OK) {
+                range++;
+                continue;
+            }
+            double abar = fc_feed_mean_area(f), pbar = fc_feed_mean_perimeter(f);
+            double mean_c = 2.0 + pbar * pbar / (2.0 * M_PI * abar);
+            double prev_w = 0, prev_l[2] = {0, 0}, prev_nstick = INFINITY;
+            for (double lw = 8; lw <= 308.01; lw += 7.5) {
+                double om = lw > 308 ? DBL_MAX / 4 : pow(10, lw);
+                fc_point p;
+                total++;
+                if (fc_predict_at(f, om, &p, &err) != FC_OK || !isfinite(p.rho_free) ||
+                    !isfinite(p.rho_stick) || !isfinite(p.n_free) || !isfinite(p.n_stick)) {
+                    nonfinite++;
+                    continue;
+                }
+                if (!(p.rho_free >= 0 && p.n_free >= 0 && p.n_stick >= 0 &&
+                      p.rho_free <= p.rho_stick && p.n_stick <= prev_nstick && p.rho_stick > 0 &&
+                      p.rho_stick <= 0.25))
+                    range++;
+                prev_nstick = p.n_stick;
+                if (om > 1e300)
+                    continue;
+                for (int aw = 0; aw < 2; aw++) {
+                    double l = fc_tilted_log_integral(f, om, aw);
+                    int ok = isfinite(l) && l <= -om * (1 - 1e-15) &&
+                             (aw || l >= -om * mean_c * (1 + 1e-9)) &&
+                             (prev_w == 0 || l <= prev_l[aw] - (om - prev_w) * (1 - 1e-12));
+                    if (!ok) {
+                        bounds++;
+                        printf("  sigma (%g, %g) omega %g %s: ln integral %.17g\n", sigs[i],
+                               sigs[j], om, aw ? "area-weighted" : "number-weighted", l);
+                    }
+                    prev_l[aw] = l;
+                }
+                prev_w = om;
+            }
+            fc_feed_free(f);
+        }
+    CHECK(nonfinite == 0, "omega 1e8..DBL_MAX/4: %d of %d points not computed or not finite",
+          nonfinite, total);
+    CHECK(range == 0, "omega 1e8..DBL_MAX/4: %d points out of range", range);
+    CHECK(bounds == 0, "omega 1e8..1e300: %d tilted integrals outside their bounds", bounds);
+}
+
 static void test_bad_input(void)
 {
     fc_feed *f;
@@ -303,6 +361,7 @@ int main(int argc, char **argv)
     check_degenerate(1e-9, 3.9);
     check_degenerate(1e-9, -600); /* s = 1 to the last digit */
     test_extremes();
+    test_huge_omega();
     test_bad_input();
     return fc_test_summary("test_lognormal");
 }
