@@ -383,8 +383,12 @@ int fc_cmd_predict(int argc, char **argv)
         if (!om || !curve) {
             st = fc_error_set(&err, FC_ENOMEM, "out of memory for the curve");
         } else {
-            for (size_t i = 0; i < a.curve; i++)
-                om[i] = wmax * (double)i / (double)(a.curve - 1);
+            for (size_t i = 0; i < a.curve; i++) {
+                /* wmax i / (N - 1), without overflow when wmax is near DBL_MAX */
+                double x = wmax * (double)i;
+                om[i] = isfinite(x) ? x / (double)(a.curve - 1)
+                                    : wmax * ((double)i / (double)(a.curve - 1));
+            }
             st = fc_predict_curve(feed, a.curve, om, curve, &err);
         }
         free(om);

@@ -120,9 +120,10 @@ expect_out '"curve"' -- "$FC" predict --shape-factor 1 --curve 5 --json
 expect_out "per type at omega_opt" -- "$FC" predict --mixture "$DATA/paper_mixture.csv" --per-type
 expect_out "omega_opt +20\.9804 %" -- bash -c "cat '$DATA/hdpe_paper.json' | '$FC' predict --feed -"
 # omega near DBL_MAX (issue 7): the lognormal walk at 1e25 did not return, at 1e20 gave
-# null (NaN)
+# null (NaN); a curve to 1.7e308 overflowed its own grid ("omega[2] = inf is invalid")
 expect_out '"n_free":[[:space:]]+0,' -- "$FC" predict --lognormal 3.9,0.6,-2.1,0.62 --omega 1e20 --json
 expect_out '"n_stick":[[:space:]]+2\.47106057255898[0-9]*e-41' -- "$FC" predict --lognormal 3.9,0.6,-2.1,0.62 --omega 1e40 --json
+expect_out '"omega":[[:space:]]+1\.7e\+308' -- "$FC" predict --lognormal 3.9,0.6,-2.1,0.62 --curve 3 --omega-max 1.7e308 --json
 "$FC" predict --shape-factor 1 --json -o "$W/ok.json" && grep -q '"rho_free_max"' "$W/ok.json" &&
   [[ -z $(ls "$W" | grep 'ok.json.tmp') ]] && pass=$((pass + 1)) || { echo "FAIL: -o file"; fail=$((fail + 1)); }
 
