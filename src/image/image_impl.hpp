@@ -29,6 +29,13 @@ cv::Mat decode(const std::vector<unsigned char> &buf, const std::string &name,
  * files left to OpenCV (four components). name is used in messages. */
 cv::Mat decode_jpeg(const unsigned char *data, size_t n, const std::string &name);
 
+/* Decodes the JPEG data (a band cut from a larger file) straight into out: its rows
+ * [skip, skip + rows) become out's rows [to, to + rows); the first skip rows are decoded
+ * and dropped, the rows after skip + rows are not decoded. out must have the file's width
+ * and channels. false on any error or warning (nothing is thrown). */
+bool decode_jpeg_band(const unsigned char *data, size_t n, cv::Mat &out, unsigned skip,
+                      unsigned rows, unsigned to);
+
 /* A JPEG with restart markers decoded in horizontal bands on `threads` cores,
  * bit-identical to cv::imdecode (jpeg_rst.cpp); an empty Mat if the file is not one it
  * handles (no restart markers, progressive, ...) or threads < 2. */

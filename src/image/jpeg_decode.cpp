@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <vector>
 
 #include <jpeglib.h>
 
@@ -58,11 +59,20 @@ extern "C" void on_message(j_common_ptr c, int level)
 
 extern "C" void no_output(j_common_ptr) {}
 
+/* Where the decoded rows go: begin() is told the size once the header is read and
+ * returns 0 to refuse it; row(y) gives the buffer for output row y; rows from `stop` on
+ * are not decoded (the data after them is still there for the upsampling context). */
+struct sink {
+    int (*begin)(void *ctx, int w, int h, int ch);
+    unsigned char *(*row)(void *ctx, unsigned y);
+    void *ctx;
+    unsigned stop;
+};
+
 /* The decoding proper: only trivially destructible locals between setjmp and longjmp.
  * Returns 0 on success, -1 if the file is one to leave to OpenCV, 1 on an error (the
- * message in e->message). out is allocated by the callback once the size is known. */
-int run(const unsigned char *data, size_t n, error_mgr *e,
-        unsigned char *(*alloc)(void *ctx, int w, int h, int ch, size_t *step), void *ctx)
+ * message in e->message). */
+int run(const unsigned char *data, size_t n, error_mgr *e, const sink *k)
 {
     jpeg_decompress_struct d;
     d.err = jpeg_std_error(&e->pub);
@@ -84,50 +94,92 @@ int run(const unsigned char *data, size_t n, error_mgr *e,
     }
     d.out_color_space = d.num_components == 3 ? JCS_EXT_BGR : JCS_GRAYSCALE;
     jpeg_start_decompress(&d);
-    size_t step = 0;
-    unsigned char *px =
-        alloc(ctx, (int)d.output_width, (int)d.output_height, d.output_components, &step);
-    if (!px) {
+    if (!k->begin(k->ctx, (int)d.output_width, (int)d.output_height, d.output_components)) {
         jpeg_destroy_decompress(&d);
         return -1;
     }
-    while (d.output_scanline < d.output_height) {
-        JSAMPROW row = px + step * d.output_scanline;
+    unsigned stop = k->stop < d.output_height ? k->stop : d.output_height;
+    while (d.output_scanline < stop) {
+        JSAMPROW row = k->row(k->ctx, d.output_scanline);
         jpeg_read_scanlines(&d, &row, 1);
     }
-    jpeg_finish_decompress(&d);
+    if (stop == d.output_height)
+        jpeg_finish_decompress(&d);
+    else
+        jpeg_abort_decompress(&d);
     jpeg_destroy_decompress(&d);
     return e->bad_warning ? 1 : 0;
 }
 
-struct target {
+/* A whole image into a new Mat. */
+struct whole {
     cv::Mat m;
+    static int begin(void *ctx, int w, int h, int ch)
+    {
+        try {
+            static_cast<whole *>(ctx)->m.create(h, w, ch == 3 ? CV_8UC3 : CV_8UC1);
+        } catch (...) {
+            return 0;
+        }
+        return 1;
+    }
+    static unsigned char *row(void *ctx, unsigned y)
+    {
+        return static_cast<whole *>(ctx)->m.ptr((int)y);
+    }
 };
 
-unsigned char *allocate(void *ctx, int w, int h, int ch, size_t *step)
-{
-    target *t = static_cast<target *>(ctx);
-    try {
-        t->m.create(h, w, ch == 3 ? CV_8UC3 : CV_8UC1);
-    } catch (...) {
-        return nullptr;
+/* A band: its first `skip` rows (its upper neighbour's) into a scratch row, the next
+ * rows straight into the image at row `to`. */
+struct band {
+    cv::Mat *out;
+    unsigned skip, to;
+    std::vector<unsigned char> scratch;
+    static int begin(void *ctx, int w, int, int ch)
+    {
+        band *b = static_cast<band *>(ctx);
+        if (w != b->out->cols || ch != b->out->channels())
+            return 0;
+        try {
+            b->scratch.resize((size_t)w * (size_t)ch);
+        } catch (...) {
+            return 0;
+        }
+        return 1;
     }
-    *step = t->m.step;
-    return t->m.data;
-}
+    static unsigned char *row(void *ctx, unsigned y)
+    {
+        band *b = static_cast<band *>(ctx);
+        return y < b->skip ? b->scratch.data() : b->out->ptr((int)(b->to + y - b->skip));
+    }
+};
 
 } // namespace
 
 cv::Mat decode_jpeg(const unsigned char *data, size_t n, const std::string &name)
 {
     error_mgr e;
-    target t;
-    int rc = run(data, n, &e, allocate, &t);
+    whole t;
+    sink k{whole::begin, whole::row, &t, ~0u};
+    int rc = run(data, n, &e, &k);
     if (rc < 0)
         return cv::Mat();
     if (rc > 0)
         throw failure{FC_EFORMAT, name + ": corrupt JPEG: " + e.message};
     return t.m;
+}
+
+bool decode_jpeg_band(const unsigned char *data, size_t n, cv::Mat &out, unsigned skip,
+                      unsigned rows, unsigned to)
+{
+    error_mgr e;
+    band b{&out, skip, to, {}};
+    sink k{band::begin, band::row, &b, skip + rows};
+    try {
+        return run(data, n, &e, &k) == 0;
+    } catch (...) {
+        return false;
+    }
 }
 
 } // namespace fc_img

@@ -166,20 +166,11 @@ cv::Mat decode_jpeg_parallel(const std::vector<unsigned char> &b, int threads)
             }
             s.push_back(0xff);
             s.push_back(0xd9);
-            cv::Mat m;
-            try { /* any error: the caller decodes the whole file and reports it */
-                m = decode_jpeg(s.data(), s.size(), "band");
-            } catch (...) {
-                m.release();
-            }
-            if (m.empty() || m.cols != (int)L.width || m.rows != (int)hh ||
-                m.type() != out.type()) {
-                ok = false;
-                continue;
-            }
             unsigned from = (unsigned)a * rows_per,
                      to = std::min<unsigned>((unsigned)e * rows_per, L.height);
-            m.rowRange((int)(from - top), (int)(to - top)).copyTo(out.rowRange((int)from, (int)to));
+            /* its own rows straight into the image; the neighbours' only for context */
+            if (!decode_jpeg_band(s.data(), s.size(), out, from - top, to - from, from))
+                ok = false;
         }
     });
     if (!ok)
