@@ -19,7 +19,7 @@
  * Checks: the commands return an exit code of the documented set other than 1 (internal
  * error), never crash, never
  * leak (LeakSanitizer after each input) and leave no temporary file (NAME.tmp.PID) behind. Give the
- * corpus folders as absolute paths: the harness changes directory when it starts.
+ * corpus folders as absolute paths: the harness changes directory on its first input.
  * GPL-3.0-or-later. */
 #define _GNU_SOURCE
 #include <dirent.h>
@@ -141,10 +141,6 @@ int LLVMFuzzerInitialize(int *argc, char ***argv)
     (void)argc;
     (void)argv;
     gsl_set_error_handler_off();
-    snprintf(dir, sizeof dir, "/tmp/fuzz_cli.XXXXXX");
-    if (!mkdtemp(dir) || chdir(dir) != 0)
-        abort();
-    atexit(cleanup);
     /* two particle tables of 40 rows with spread in area and shape */
     size_t n = (size_t)snprintf(p_csv, sizeof p_csv, "area,hull_perimeter\n");
     size_t m = (size_t)snprintf(q_csv, sizeof q_csv, "id,area,hull_perimeter,weight\n");
@@ -258,6 +254,14 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         argv[argc++] = words[i];
     argv[argc] = NULL;
 
+    /* The temporary directory is made on the first input, not at start: with -jobs the
+     * parent process runs no input and keeps its directory, where fuzz-N.log goes. */
+    if (!dir[0]) {
+        snprintf(dir, sizeof dir, "/tmp/fuzz_cli.XXXXXX");
+        if (!mkdtemp(dir) || chdir(dir) != 0)
+            abort();
+        atexit(cleanup);
+    }
     reset_dir();
     if (!write_file("in", file, file_len) || !freopen("in", "rb", stdin))
         abort();
