@@ -101,8 +101,20 @@ static void reset_dir(void)
         abort();
 }
 
-/* Aborts if a temporary output file was left behind. */
-static void check_no_tmp(void)
+/* Whether name is one of the words, or follows '=' in one (an output named so). */
+static int named(const char *name, char **words, size_t nw)
+{
+    for (size_t i = 0; i < nw; i++) {
+        const char *eq = strchr(words[i], '=');
+        if (strcmp(words[i], name) == 0 || (eq && strcmp(eq + 1, name) == 0))
+            return 1;
+    }
+    return 0;
+}
+
+/* Aborts if a temporary output file was left behind (a file NAME.tmp.PID that the
+ * command line did not ask for by that name). */
+static void check_no_tmp(char **words, size_t nw)
 {
     DIR *d = opendir(".");
     if (!d)
@@ -113,7 +125,7 @@ static void check_no_tmp(void)
     struct dirent *e;
     while ((e = readdir(d)) != NULL) {
         size_t l = strlen(e->d_name);
-        if (l > ls && strcmp(e->d_name + l - ls, suffix) == 0) {
+        if (l > ls && strcmp(e->d_name + l - ls, suffix) == 0 && !named(e->d_name, words, nw)) {
             fprintf(stderr, "fuzz_cli: temporary file %s left behind\n", e->d_name);
             abort();
         }
@@ -277,7 +289,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         fprintf(stderr, "fuzz_cli: exit code %d\n", rc);
         abort();
     }
-    check_no_tmp();
+    check_no_tmp(words, nw);
     free(text);
     return 0;
 }
