@@ -525,6 +525,12 @@ static void test_empty_full_single_and_bad_views(void)
     st = fc_image_measure_view(&v2, &o, &r, &err);
     CHECK(st == FC_EINVAL && strstr(err.msg, "stride"), "short stride: status %d (%s)", st,
           err.msg);
+    /* a 16-bit view whose rows are an odd number of bytes apart (OpenCV's cv::Mat refuses
+     * it: that must be the caller's error, not an internal one) */
+    fc_image_view v3 = {img, W / 4, H / 4, 1, 16, (size_t)(W / 4) * 2 + 1};
+    st = fc_image_measure_view(&v3, &o, &r, &err);
+    CHECK(st == FC_EINVAL && strstr(err.msg, "not a multiple of the 2-byte sample"),
+          "16-bit view with an odd stride: status %d (%s)", st, err.msg);
     unsigned char *png = NULL;
     size_t len = 0;
     CHECK(fc_image_overlay_png(NULL, &png, &len, &err) == FC_EINVAL, "overlay of NULL refused");

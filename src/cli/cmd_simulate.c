@@ -1014,12 +1014,21 @@ int fc_cmd_simulate(int argc, char **argv)
         fprintf(fp, "\n  %8s %10s %9s %10s %10s %10s %9s %10s %10s %7s\n", "omega", "rho_free",
                 "se", "pred", "pred_fin", "rho_stick", "se", "pred", "pred_fin", "max|z|");
         for (size_t g = 0; g < G; g++) {
+            /* z only where there is a standard error (as z_free, z_stick in the JSON) */
             double z1 = (res->rho_free[g] - pf[g].rho_free) / res->rho_free_se[g];
             double z2 = (res->rho_stick[g] - pf[g].rho_stick) / res->rho_stick_se[g];
-            fprintf(fp, "  %8.4f %10.6f %9.6f %10.6f %10.6f %10.6f %9.6f %10.6f %10.6f %7.2f\n",
+            double zm = -1.0;
+            if (isfinite(z1))
+                zm = fabs(z1);
+            if (isfinite(z2))
+                zm = fmax(zm, fabs(z2));
+            char zs[16] = "-";
+            if (zm >= 0.0)
+                snprintf(zs, sizeof zs, "%.2f", zm);
+            fprintf(fp, "  %8.4f %10.6f %9.6f %10.6f %10.6f %10.6f %9.6f %10.6f %10.6f %7s\n",
                     res->omega[g], res->rho_free[g], res->rho_free_se[g], pi[g].rho_free,
                     pf[g].rho_free, res->rho_stick[g], res->rho_stick_se[g], pi[g].rho_stick,
-                    pf[g].rho_stick, fmax(fabs(z1), fabs(z2)));
+                    pf[g].rho_stick, zs);
         }
         for (size_t t = 0; per_type && n > 1 && n <= 8 && t < n; t++) {
             fprintf(fp, "\n  type %zu (%s): eqs. 20 and 27\n  %8s %10s %9s %10s %10s %9s %10s\n",

@@ -1451,6 +1451,10 @@ fc_status fc_image_measure_view(const fc_image_view *v, const fc_image_options *
     if (v->stride < rowb)
         return fc_error_set(err, FC_EINVAL, "image view: stride %zu is below the row size %zu",
                             v->stride, rowb);
+    if (v->stride % (size_t)(v->depth_bits / 8))
+        return fc_error_set(err, FC_EINVAL,
+                            "image view: stride %zu is not a multiple of the %d-byte sample",
+                            v->stride, v->depth_bits / 8);
     try {
         quiet_opencv();
         unsigned long long maxpx = opt ? opt->max_pixels : 250000000ull;

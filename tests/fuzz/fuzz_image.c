@@ -94,16 +94,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     const uint8_t *rest = data + 8;
     size_t nrest = size - 8;
 
-    /* The padding is whole samples, and with bit 5 and FUZZ_IMAGE_ODD_STRIDE=1 in the
-     * environment one byte more: a 16-bit view with an odd stride is refused by
-     * OpenCV's cv::Mat, which fc_image_measure_view reports as FC_EINTERNAL instead of
-     * FC_EINVAL (tests/fuzz/crashes/fuzz_image-odd-stride-16bit; off by default until
-     * that is fixed, so that CI's fuzzing looks for new findings). */
-    static int odd_stride = -1;
-    if (odd_stride < 0) {
-        const char *e = getenv("FUZZ_IMAGE_ODD_STRIDE");
-        odd_stride = e && e[0] == '1';
-    }
+    /* The padding is whole samples, and with bit 5 one byte more: a 16-bit view with an
+     * odd stride must be refused as FC_EINVAL (it was FC_EINTERNAL, OpenCV's cv::Mat
+     * throwing: tests/fuzz/corpus/image/odd-stride-16bit). */
+    const int odd_stride = 1;
     size_t stride = (size_t)(width * channels + pad) * (size_t)bytes +
                     (size_t)(odd_stride && ((data[2] >> 5) & 1));
     uint8_t *img = calloc(stride, (size_t)height);
