@@ -357,6 +357,18 @@ int fc_cli_parse_size(const char *cmd, const char *opt, const char *text, unsign
     return 1;
 }
 
+int fc_cli_check_pixel_size(const char *cmd, int dpi, double v, double mm_per_px)
+{
+    if (mm_per_px >= 1e-100 && mm_per_px <= 1e100)
+        return 1;
+    if (dpi)
+        fc_cli_errorf(cmd, "--dpi: %g gives %g mm per pixel, outside [1e-100, 1e100]", v,
+                      mm_per_px);
+    else
+        fc_cli_errorf(cmd, "--scale: %g mm per pixel is outside [1e-100, 1e100]", v);
+    return 0;
+}
+
 int fc_cli_out_open(fc_cli_out *o, const char *cmd, const char *path)
 {
     o->fp = NULL;

@@ -46,6 +46,11 @@ int fc_cli_parse_double(const char *cmd, const char *opt, const char *text, doub
 /* Parses exactly n comma-separated finite doubles. */
 int fc_cli_parse_doubles(const char *cmd, const char *opt, const char *text, int n, double *out);
 
+/* Checks a pixel size of mm_per_px mm, given as --scale v (dpi 0) or --dpi v (dpi 1):
+ * beyond [1e-100, 1e100] a particle's area in mm^2 overflows or underflows (a table would
+ * carry inf or 0). On failure prints a message naming the option and returns 0. */
+int fc_cli_check_pixel_size(const char *cmd, int dpi, double v, double mm_per_px);
+
 /* Parses a non-negative integer (at most max). */
 int fc_cli_parse_size(const char *cmd, const char *opt, const char *text, unsigned long long max,
                       unsigned long long *out);

@@ -178,16 +178,8 @@ static int parse_args(int argc, char **argv, analyze_args *a)
             if (!positive(c == OPT_SCALE ? "--scale" : "--dpi", v))
                 return FC_EXIT_INVALID;
             a->mm_per_px = c == OPT_SCALE ? v : 25.4 / v;
-            /* beyond this a particle's area in mm^2 overflows or underflows (the table
-             * would carry inf or 0) */
-            if (!(a->mm_per_px >= 1e-100 && a->mm_per_px <= 1e100)) {
-                if (c == OPT_SCALE)
-                    fc_cli_errorf(CMD, "--scale: %g mm per pixel is outside [1e-100, 1e100]", v);
-                else
-                    fc_cli_errorf(CMD, "--dpi: %g gives %g mm per pixel, outside [1e-100, 1e100]",
-                                  v, a->mm_per_px);
+            if (!fc_cli_check_pixel_size(CMD, c == OPT_DPI, v, a->mm_per_px))
                 return FC_EXIT_INVALID;
-            }
             *(c == OPT_SCALE ? &has_scale : &has_dpi) = 1;
             break;
         case OPT_PARTICLES:

@@ -12,6 +12,16 @@
 namespace fc_img
 {
 
+/* Big-endian 16- and 32-bit fields of file headers (PNG, JPEG, TIFF "MM"). */
+inline unsigned be16(const unsigned char *p)
+{
+    return (unsigned)p[0] << 8 | p[1];
+}
+inline unsigned long be32(const unsigned char *p)
+{
+    return (unsigned long)p[0] << 24 | (unsigned long)p[1] << 16 | (unsigned long)p[2] << 8 | p[3];
+}
+
 /* Thrown inside the module, caught at the C boundary. */
 struct failure {
     fc_status status;

@@ -25,11 +25,6 @@ namespace fc_img
 namespace
 {
 
-unsigned be16(const unsigned char *p)
-{
-    return (unsigned)p[0] << 8 | p[1];
-}
-
 struct layout {
     size_t sof = 0, sof_len = 0; /* offset of the SOF marker, segment length */
     size_t data = 0;             /* first byte of entropy-coded data */
