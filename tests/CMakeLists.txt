@@ -37,6 +37,24 @@ if(TARGET feedcov_image)
   target_link_libraries(test_jpeg PRIVATE feedcov_image ${OpenCV_LIBS})
   add_test(NAME test_jpeg COMMAND test_jpeg ${PROJECT_SOURCE_DIR}/../shared/data
            ${PROJECT_SOURCE_DIR}/data/images)
+  # the module's own PNG reader and writer and CMYK JPEGs, against imdecode
+  find_package(PNG REQUIRED)
+  find_package(JPEG REQUIRED)
+  find_package(ZLIB REQUIRED)
+  add_executable(test_codecs test_codecs.cpp)
+  target_compile_options(test_codecs PRIVATE ${FC_WARNINGS})
+  target_include_directories(test_codecs PRIVATE ${PROJECT_SOURCE_DIR}/src/image)
+  target_include_directories(test_codecs SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_link_libraries(test_codecs PRIVATE feedcov_image ${OpenCV_LIBS} PNG::PNG JPEG::JPEG ZLIB::ZLIB)
+  add_test(NAME test_codecs COMMAND test_codecs ${PROJECT_SOURCE_DIR}/data/images)
+  # the module's own TIFF reader against imdecode, on files written by libtiff
+  find_package(TIFF REQUIRED)
+  add_executable(test_tiff test_tiff.cpp)
+  target_compile_options(test_tiff PRIVATE ${FC_WARNINGS})
+  target_include_directories(test_tiff PRIVATE ${PROJECT_SOURCE_DIR}/src/image)
+  target_include_directories(test_tiff SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_link_libraries(test_tiff PRIVATE feedcov_image ${OpenCV_LIBS} TIFF::TIFF)
+  add_test(NAME test_tiff COMMAND test_tiff ${PROJECT_SOURCE_DIR}/data/images)
   add_test(NAME cli_measure COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/measure.sh
            $<TARGET_FILE:feedcov_cli> $<TARGET_FILE:feedcov_synth>
            ${PROJECT_SOURCE_DIR}/data/images ${CMAKE_CURRENT_BINARY_DIR}/cli_measure)

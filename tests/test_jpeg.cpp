@@ -75,7 +75,7 @@ static void one(const std::vector<unsigned char> &buf, const std::string &name, 
     } catch (const fc_img::failure &f) {
         check(false, name + ": decode_jpeg failed: " + f.msg);
     }
-    /* through the module's decode(), which falls back to imdecode */
+    /* through the module's decode() */
     check(same(fc_img::decode(buf, name, 1ull << 40, 2), ref), name + ": decode() equals imdecode");
 }
 

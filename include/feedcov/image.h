@@ -150,6 +150,9 @@ typedef struct fc_image_report {
     fc_image_verdict verdict;
     char verdict_reason[160];
     double seconds_decode, seconds_measure;
+    /* seconds_measure by stage: background and threshold from a subsample, the mask,
+     * the blobs (contours, fill, split), the particles' measurement */
+    double seconds_background, seconds_mask, seconds_blobs, seconds_particles;
 } fc_image_report;
 
 typedef struct fc_image_result fc_image_result;

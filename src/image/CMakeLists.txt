@@ -1,7 +1,14 @@
 # feedcov image front end: C++17 over OpenCV behind the C API of include/feedcov/image.h.
+# The library uses OpenCV's core and imgproc only. Files are read and written with libjpeg,
+# libpng and libtiff directly: their messages are kept instead of printed, and OpenCV's
+# imgcodecs, which loads about 120 more shared libraries at start-up (0.15 s), stays out
+# of the program. The tools and tests below use imgcodecs (imread, imwrite, imdecode as
+# the reference).
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
-# libjpeg directly (jpeg_decode.cpp): its messages kept instead of printed
+set(FC_OPENCV_LIB opencv_core opencv_imgproc)
 find_package(JPEG REQUIRED)
+find_package(PNG REQUIRED)
+find_package(TIFF REQUIRED)
 # zlib's crc32 for the PNG chunk check (decode.cpp)
 find_package(ZLIB REQUIRED)
 
@@ -11,6 +18,8 @@ add_library(feedcov_image
   jpeg_decode.cpp
   jpeg_rst.cpp
   measure.cpp
+  png_codec.cpp
+  tiff_decode.cpp
 )
 set_target_properties(feedcov_image PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
 target_include_directories(feedcov_image PUBLIC
@@ -20,7 +29,8 @@ target_include_directories(feedcov_image PUBLIC
 target_include_directories(feedcov_image SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_options(feedcov_image PRIVATE ${FC_WARNINGS})
 # fc_error_set and fc_strerror come from the core library
-target_link_libraries(feedcov_image PUBLIC feedcov PRIVATE ${OpenCV_LIBS} JPEG::JPEG ZLIB::ZLIB Threads::Threads)
+target_link_libraries(feedcov_image PUBLIC feedcov PRIVATE ${FC_OPENCV_LIB} JPEG::JPEG PNG::PNG
+  TIFF::TIFF ZLIB::ZLIB Threads::Threads)
 
 # feedcov measure, added to the program defined at the top level
 target_sources(feedcov_cli PRIVATE ${PROJECT_SOURCE_DIR}/src/cli/cmd_measure.c)

@@ -75,19 +75,7 @@ class huge_page_allocator : public cv::MatAllocator
   private:
     static void *alloc(size_t bytes)
     {
-        void *p = nullptr;
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-        const size_t huge = (size_t)2 << 20;
-        if (bytes >= 2 * huge) {
-            if (posix_memalign(&p, huge, bytes) != 0)
-                return nullptr;
-            madvise(p, bytes, MADV_HUGEPAGE); /* advice only: failure is harmless */
-            return p;
-        }
-#endif
-        if (posix_memalign(&p, 64, bytes ? bytes : 1) != 0)
-            return nullptr;
-        return p;
+        return fc_img::big_alloc(bytes);
     }
 };
 
@@ -95,6 +83,28 @@ class huge_page_allocator : public cv::MatAllocator
 
 namespace fc_img
 {
+
+void *big_alloc(size_t bytes)
+{
+    void *p = nullptr;
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    const size_t huge = (size_t)2 << 20;
+    if (bytes >= 2 * huge) {
+        if (posix_memalign(&p, huge, bytes) != 0)
+            return nullptr;
+        madvise(p, bytes, MADV_HUGEPAGE); /* advice only: failure is harmless */
+        return p;
+    }
+#endif
+    if (posix_memalign(&p, 64, bytes ? bytes : 1) != 0)
+        return nullptr;
+    return p;
+}
+
+void big_free(void *p)
+{
+    std::free(p);
+}
 
 void use_huge_pages()
 {

@@ -1,53 +1,84 @@
 /* feedcov image front end: reading and checking image files. GPL-3.0-or-later.
  *
- * The header is parsed here, before OpenCV sees the data, so that the size limit is
+ * The header is parsed here, before any decoder sees the data, so that the size limit is
  * enforced before any pixel buffer is allocated and a truncated file is refused
- * instead of being decoded into a partly grey picture. */
+ * instead of being decoded into a partly grey picture. Each format is then decoded by its
+ * own library directly (libjpeg, libpng, libtiff), not through OpenCV's imgcodecs, whose
+ * hundred-odd dependencies took 0.15 s to load at every start of the program. */
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 
+#include <fcntl.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
+#include <unistd.h>
 #include <zlib.h>
-
-#include <opencv2/imgcodecs.hpp>
 
 #include "image_impl.hpp"
 
 namespace fc_img
 {
 
-std::vector<unsigned char> read_file(const std::string &path)
+void file_bytes::reserve(size_t n, const std::string &path)
 {
-    FILE *fp = std::fopen(path.c_str(), "rb");
-    if (!fp)
+    if (n <= cap_)
+        return;
+    void *p = nullptr;
+#if defined(MADV_HUGEPAGE)
+    const size_t huge = (size_t)2 << 20;
+    if (n >= 2 * huge && posix_memalign(&p, huge, n) == 0)
+        madvise(p, n, MADV_HUGEPAGE); /* advice only */
+#endif
+    if (!p)
+        p = std::malloc(n);
+    if (!p)
+        throw failure{FC_ENOMEM, path + ": out of memory reading the file"};
+    if (len_)
+        std::memcpy(p, buf_, len_);
+    std::free(buf_);
+    buf_ = static_cast<unsigned char *>(p);
+    cap_ = n;
+}
+
+file_bytes::file_bytes(const std::string &path)
+{
+    int fd = open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0)
         throw failure{FC_EIO, path + ": cannot open: " + std::strerror(errno)};
     struct stat st;
-    if (fstat(fileno(fp), &st) == 0 && S_ISDIR(st.st_mode)) {
-        std::fclose(fp);
+    if (fstat(fd, &st) == 0 && S_ISDIR(st.st_mode)) {
+        close(fd);
         throw failure{FC_EIO, path + ": cannot open: " + std::strerror(EISDIR)};
     }
-    std::vector<unsigned char> buf;
-    /* one allocation of the file's size when it can be found, else grow by chunks */
-    if (std::fseek(fp, 0, SEEK_END) == 0) {
-        long sz = std::ftell(fp);
-        std::rewind(fp);
-        if (sz > 0) {
-            buf.resize((size_t)sz);
-            size_t got = std::fread(buf.data(), 1, buf.size(), fp);
-            buf.resize(got);
+    try {
+        /* one buffer of the file's size (one byte more, to see the end), else growing */
+        reserve(S_ISREG(st.st_mode) && st.st_size > 0 ? (size_t)st.st_size + 1 : (size_t)1 << 16,
+                path);
+        for (;;) {
+            if (len_ == cap_)
+                reserve(2 * cap_, path);
+            ssize_t got = read(fd, buf_ + len_, cap_ - len_);
+            if (got < 0 && errno == EINTR)
+                continue;
+            if (got < 0)
+                throw failure{FC_EIO, path + ": read error: " + std::strerror(errno)};
+            if (got == 0)
+                break;
+            len_ += (size_t)got;
         }
+    } catch (...) {
+        close(fd);
+        std::free(buf_);
+        throw;
     }
-    unsigned char chunk[1 << 16];
-    size_t n;
-    while ((n = std::fread(chunk, 1, sizeof chunk, fp)) > 0)
-        buf.insert(buf.end(), chunk, chunk + n);
-    bool bad = std::ferror(fp) != 0;
-    int e = errno;
-    std::fclose(fp);
-    if (bad)
-        throw failure{FC_EIO, path + ": read error: " + std::strerror(e)};
-    return buf;
+    close(fd);
+}
+
+file_bytes::~file_bytes()
+{
+    std::free(buf_);
 }
 
 namespace
@@ -55,7 +86,7 @@ namespace
 
 enum class kind { png, jpeg, tiff, unknown };
 
-kind sniff(const std::vector<unsigned char> &b)
+kind sniff(bytes b)
 {
     static const unsigned char png[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
     if (b.size() >= 8 && std::memcmp(b.data(), png, 8) == 0)
@@ -68,7 +99,7 @@ kind sniff(const std::vector<unsigned char> &b)
     return kind::unknown;
 }
 
-std::string describe_unknown(const std::vector<unsigned char> &b)
+std::string describe_unknown(bytes b)
 {
     if (b.size() >= 6 && std::memcmp(b.data(), "GIF8", 4) == 0)
         return "GIF";
@@ -80,8 +111,8 @@ std::string describe_unknown(const std::vector<unsigned char> &b)
 }
 
 /* Width and height from the header; throws on a truncated or malformed header. */
-void dimensions(kind k, const std::vector<unsigned char> &b, const std::string &name,
-                unsigned long long &w, unsigned long long &h)
+void dimensions(kind k, bytes b, const std::string &name, unsigned long long &w,
+                unsigned long long &h)
 {
     const size_t n = b.size();
     if (k == kind::png) {
@@ -203,8 +234,7 @@ void dimensions(kind k, const std::vector<unsigned char> &b, const std::string &
 
 } // namespace
 
-cv::Mat decode(const std::vector<unsigned char> &buf, const std::string &name,
-               unsigned long long max_pixels, int threads)
+cv::Mat decode(bytes buf, const std::string &name, unsigned long long max_pixels, int threads)
 {
     if (buf.empty())
         throw failure{FC_EFORMAT, name + ": empty file (0 bytes)"};
@@ -225,16 +255,17 @@ cv::Mat decode(const std::vector<unsigned char> &buf, const std::string &name,
             m = decode_jpeg_parallel(buf, threads > 0 ? threads : cv::getNumThreads());
         if (m.empty())
             m = decode_jpeg(buf.data(), buf.size(), name); /* throws on damaged data */
-    }
-    try {
-        if (m.empty())
-            m = cv::imdecode(cv::_InputArray(buf.data(), (int)buf.size()), cv::IMREAD_UNCHANGED);
-    } catch (const cv::Exception &) {
-        m.release();
+    } else if (k == kind::png) {
+        m = decode_png(buf.data(), buf.size(), name);
+    } else {
+        m = decode_tiff(buf.data(), buf.size(), name);
     }
     if (m.empty())
         throw failure{FC_EFORMAT, name + ": cannot decode the image (corrupt or truncated)"};
-    if ((unsigned long long)m.cols != w || (unsigned long long)m.rows != h)
+    /* a TIFF with orientation 5 to 8 (transposed) is turned upright, as OpenCV does */
+    bool transposed =
+        k == kind::tiff && (unsigned long long)m.cols == h && (unsigned long long)m.rows == w;
+    if (((unsigned long long)m.cols != w || (unsigned long long)m.rows != h) && !transposed)
         throw failure{FC_EFORMAT, name + ": decoded size differs from the header (corrupt file)"};
     int d = m.depth();
     if (d != CV_8U && d != CV_16U)

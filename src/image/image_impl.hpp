@@ -2,6 +2,7 @@
 #ifndef FEEDCOV_IMAGE_IMPL_HPP
 #define FEEDCOV_IMAGE_IMPL_HPP
 
+#include <new>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,53 @@ inline unsigned long be32(const unsigned char *p)
     return (unsigned long)p[0] << 24 | (unsigned long)p[1] << 16 | (unsigned long)p[2] << 8 | p[3];
 }
 
+/* A read-only view of bytes (a file's contents): what the decoders take. */
+struct bytes {
+    const unsigned char *p = nullptr;
+    size_t n = 0;
+    bytes() = default;
+    bytes(const unsigned char *data, size_t size) : p(data), n(size) {}
+    bytes(const std::vector<unsigned char> &v) : p(v.data()), n(v.size()) {} /* NOLINT */
+    const unsigned char *data() const
+    {
+        return p;
+    }
+    size_t size() const
+    {
+        return n;
+    }
+    bool empty() const
+    {
+        return n == 0;
+    }
+    const unsigned char &operator[](size_t i) const
+    {
+        return p[i];
+    }
+};
+
+/* A whole file's contents, read into memory that large files get on transparent huge
+ * pages (a 7 MB camera JPEG read into ordinary pages cost 1700 page faults, about 20 ms on
+ * a virtual machine; mapping the file instead would crash on SIGBUS if it were cut short
+ * while being read). Throws FC_EIO naming the file, FC_ENOMEM. Not copyable. */
+class file_bytes
+{
+  public:
+    explicit file_bytes(const std::string &path);
+    ~file_bytes();
+    file_bytes(const file_bytes &) = delete;
+    file_bytes &operator=(const file_bytes &) = delete;
+    bytes view() const
+    {
+        return bytes(buf_, len_);
+    }
+
+  private:
+    unsigned char *buf_ = nullptr;
+    size_t len_ = 0, cap_ = 0;
+    void reserve(size_t n, const std::string &path);
+};
+
 /* Thrown inside the module, caught at the C boundary. */
 struct failure {
     fc_status status;
@@ -31,12 +79,12 @@ struct failure {
 /* Decodes an encoded image (the whole file in buf), checking format, size limit and
  * completeness first. name is used in messages. A JPEG of a megapixel or more with
  * restart markers is decoded on `threads` cores (0: OpenCV's thread count). */
-cv::Mat decode(const std::vector<unsigned char> &buf, const std::string &name,
-               unsigned long long max_pixels, int threads = 1);
+cv::Mat decode(bytes buf, const std::string &name, unsigned long long max_pixels, int threads = 1);
 
 /* A JPEG decoded by libjpeg with its messages kept (jpeg_decode.cpp): pixels as
- * cv::imdecode's; damaged data throw FC_EFORMAT with libjpeg's message; an empty Mat for
- * files left to OpenCV (four components). name is used in messages. */
+ * cv::imdecode's (grey, BGR; CMYK and YCCK converted to BGR as OpenCV does); damaged data
+ * throw FC_EFORMAT with libjpeg's message, other component counts FC_EUNSUPPORTED. name is
+ * used in messages. */
 cv::Mat decode_jpeg(const unsigned char *data, size_t n, const std::string &name);
 
 /* Decodes the JPEG data (a band cut from a larger file) straight into out: its rows
@@ -49,14 +97,60 @@ bool decode_jpeg_band(const unsigned char *data, size_t n, cv::Mat &out, unsigne
 /* A JPEG with restart markers decoded in horizontal bands on `threads` cores,
  * bit-identical to cv::imdecode (jpeg_rst.cpp); an empty Mat if the file is not one it
  * handles (no restart markers, progressive, ...) or threads < 2. */
-cv::Mat decode_jpeg_parallel(const std::vector<unsigned char> &buf, int threads);
+cv::Mat decode_jpeg_parallel(bytes buf, int threads);
+
+/* A PNG decoded by libpng (png_codec.cpp), pixels and type as cv::imdecode's with
+ * IMREAD_UNCHANGED: 8 or 16 bit; grey, BGR or BGRA. Throws FC_EFORMAT with libpng's
+ * message on damaged data, FC_ENOMEM. The caller has checked the chunks' CRCs. */
+cv::Mat decode_png(const unsigned char *data, size_t n, const std::string &name);
+
+/* An 8- or 16-bit grey, BGR or BGRA image as a PNG file in memory (png_codec.cpp); fast
+ * compression. Throws failure. */
+std::vector<unsigned char> encode_png(const cv::Mat &m);
+
+/* The first image of a TIFF decoded by libtiff (tiff_decode.cpp), pixels and type as
+ * cv::imdecode's with IMREAD_UNCHANGED; libtiff's messages kept. Throws FC_EFORMAT on
+ * damaged data, FC_EUNSUPPORTED on sample formats other than 8- and 16-bit integers. */
+cv::Mat decode_tiff(const unsigned char *data, size_t n, const std::string &name);
+
+/* Memory for large work arrays: blocks of 4 MB and more on transparent huge pages
+ * (alloc.cpp), others from malloc. big_alloc returns nullptr when out of memory;
+ * big_free(p) frees what big_alloc returned (nullptr is ignored). */
+void *big_alloc(size_t bytes);
+void big_free(void *p);
+
+/* A std allocator over big_alloc, for std::vector work arrays of the whole image
+ * (samples of it, values per tile): 250 000 samples of 20 bytes on ordinary pages cost
+ * 1200 page faults, 15 ms on a virtual machine. */
+template <typename T> struct big_allocator {
+    using value_type = T;
+    big_allocator() = default;
+    template <typename U> big_allocator(const big_allocator<U> &) {} /* NOLINT */
+    T *allocate(size_t n)
+    {
+        void *p = big_alloc(n * sizeof(T));
+        if (!p)
+            throw std::bad_alloc();
+        return static_cast<T *>(p);
+    }
+    void deallocate(T *p, size_t)
+    {
+        big_free(p);
+    }
+    template <typename U> bool operator==(const big_allocator<U> &) const
+    {
+        return true;
+    }
+    template <typename U> bool operator!=(const big_allocator<U> &) const
+    {
+        return false;
+    }
+};
+template <typename T> using big_vector = std::vector<T, big_allocator<T>>;
 
 /* Makes OpenCV allocate large pixel buffers on transparent huge pages (alloc.cpp); once
  * per process, and only if the process uses OpenCV's standard allocator. */
 void use_huge_pages();
-
-/* Reads a whole file. */
-std::vector<unsigned char> read_file(const std::string &path);
 
 } // namespace fc_img
 

@@ -8,8 +8,8 @@
  * FC_EFORMAT with libjpeg's own words; warnings about metadata (an unknown JFIF revision
  * or Adobe transform code, a bad ICC profile marker) are ignored. The settings are
  * OpenCV's for IMREAD_UNCHANGED (libjpeg's defaults, BGR out for three components, grey
- * for one), so the pixels are the same as cv::imdecode's (tested); four-component files
- * (CMYK, YCCK) are left to OpenCV. */
+ * for one, BGR from CMYK and YCCK files by OpenCV's formula), so the pixels are the same as
+ * cv::imdecode's (tested). */
 #include <csetjmp>
 #include <cstdio>
 #include <cstring>
@@ -35,14 +35,14 @@ struct error_mgr {
     int bad_warning; /* a warning that the data are damaged */
 };
 
-extern "C" void on_error(j_common_ptr c)
+extern "C" void jpeg_on_error(j_common_ptr c)
 {
     error_mgr *e = reinterpret_cast<error_mgr *>(c->err);
     (*c->err->format_message)(c, e->message);
     std::longjmp(e->jump, 1);
 }
 
-extern "C" void on_message(j_common_ptr c, int level)
+extern "C" void jpeg_on_message(j_common_ptr c, int level)
 {
     error_mgr *e = reinterpret_cast<error_mgr *>(c->err);
     if (level >= 0)
@@ -57,7 +57,7 @@ extern "C" void on_message(j_common_ptr c, int level)
     e->bad_warning = 1;
 }
 
-extern "C" void no_output(j_common_ptr) {}
+extern "C" void jpeg_no_output(j_common_ptr) {}
 
 /* Where the decoded rows go: begin() is told the size once the header is read and
  * returns 0 to refuse it; row(y) gives the buffer for output row y; rows from `stop` on
@@ -69,16 +69,28 @@ struct sink {
     unsigned stop;
 };
 
+/* CMYK as libjpeg gives it for Adobe files (inverted: 0 is full ink) to BGR, as OpenCV
+ * does it: each colour is k - (255 - ink) k / 256, rounded down. */
+void cmyk_to_bgr(const unsigned char *cmyk, unsigned char *bgr, unsigned w)
+{
+    for (unsigned x = 0; x < w; x++, cmyk += 4, bgr += 3) {
+        int k = cmyk[3];
+        bgr[0] = (unsigned char)(k - ((255 - cmyk[2]) * k >> 8));
+        bgr[1] = (unsigned char)(k - ((255 - cmyk[1]) * k >> 8));
+        bgr[2] = (unsigned char)(k - ((255 - cmyk[0]) * k >> 8));
+    }
+}
+
 /* The decoding proper: only trivially destructible locals between setjmp and longjmp.
- * Returns 0 on success, -1 if the file is one to leave to OpenCV, 1 on an error (the
- * message in e->message). */
+ * Returns 0 on success, -1 if the file is one this reader does not handle (two
+ * components), 1 on an error (the message in e->message). */
 int run(const unsigned char *data, size_t n, error_mgr *e, const sink *k)
 {
     jpeg_decompress_struct d;
     d.err = jpeg_std_error(&e->pub);
-    e->pub.error_exit = on_error;
-    e->pub.emit_message = on_message;
-    e->pub.output_message = no_output;
+    e->pub.error_exit = jpeg_on_error;
+    e->pub.emit_message = jpeg_on_message;
+    e->pub.output_message = jpeg_no_output;
     e->bad_warning = 0;
     e->message[0] = '\0';
     if (setjmp(e->jump)) {
@@ -88,20 +100,31 @@ int run(const unsigned char *data, size_t n, error_mgr *e, const sink *k)
     jpeg_create_decompress(&d);
     jpeg_mem_src(&d, data, (unsigned long)n);
     jpeg_read_header(&d, TRUE);
-    if (d.num_components != 1 && d.num_components != 3) {
+    if (d.num_components != 1 && d.num_components != 3 && d.num_components != 4) {
         jpeg_destroy_decompress(&d);
         return -1;
     }
-    d.out_color_space = d.num_components == 3 ? JCS_EXT_BGR : JCS_GRAYSCALE;
+    const bool cmyk = d.num_components == 4;
+    d.out_color_space = cmyk ? JCS_CMYK : d.num_components == 3 ? JCS_EXT_BGR : JCS_GRAYSCALE;
     jpeg_start_decompress(&d);
-    if (!k->begin(k->ctx, (int)d.output_width, (int)d.output_height, d.output_components)) {
+    if (!k->begin(k->ctx, (int)d.output_width, (int)d.output_height,
+                  cmyk ? 3 : d.output_components)) {
         jpeg_destroy_decompress(&d);
         return -1;
     }
+    /* a CMYK row is decoded into libjpeg's own memory (freed with d), then converted */
+    JSAMPARRAY scratch =
+        cmyk ? (*d.mem->alloc_sarray)((j_common_ptr)&d, JPOOL_IMAGE, d.output_width * 4, 1)
+             : nullptr;
     unsigned stop = k->stop < d.output_height ? k->stop : d.output_height;
     while (d.output_scanline < stop) {
         JSAMPROW row = k->row(k->ctx, d.output_scanline);
-        jpeg_read_scanlines(&d, &row, 1);
+        if (cmyk) {
+            jpeg_read_scanlines(&d, scratch, 1);
+            cmyk_to_bgr(scratch[0], row, d.output_width);
+        } else {
+            jpeg_read_scanlines(&d, &row, 1);
+        }
     }
     if (stop == d.output_height)
         jpeg_finish_decompress(&d);
@@ -163,7 +186,8 @@ cv::Mat decode_jpeg(const unsigned char *data, size_t n, const std::string &name
     sink k{whole::begin, whole::row, &t, ~0u};
     int rc = run(data, n, &e, &k);
     if (rc < 0)
-        return cv::Mat();
+        throw failure{FC_EUNSUPPORTED,
+                      name + ": JPEG with 2 colour components: only grey, colour and CMYK"};
     if (rc > 0)
         throw failure{FC_EFORMAT, name + ": corrupt JPEG: " + e.message};
     return t.m;

@@ -34,7 +34,7 @@ struct layout {
 
 /* Parses the header and finds the restart intervals; false if the file is not one
  * this decoder handles. */
-bool parse(const std::vector<unsigned char> &b, layout &L)
+bool parse(bytes b, layout &L)
 {
     const size_t n = b.size();
     size_t i = 2;
@@ -123,7 +123,7 @@ bool parse(const std::vector<unsigned char> &b, layout &L)
 
 } // namespace
 
-cv::Mat decode_jpeg_parallel(const std::vector<unsigned char> &b, int threads)
+cv::Mat decode_jpeg_parallel(bytes b, int threads)
 {
     layout L;
     if (threads < 2 || !parse(b, L))
@@ -144,20 +144,20 @@ cv::Mat decode_jpeg_parallel(const std::vector<unsigned char> &b, int threads)
             unsigned bottom = std::min<unsigned>((unsigned)e2 * rows_per, L.height);
             std::vector<unsigned char> s;
             s.reserve(L.intervals[e2 - 1].second - L.intervals[a2].first + L.data + 16);
-            s.insert(s.end(), b.begin(), b.begin() + (long)L.sof);
+            s.insert(s.end(), b.data(), b.data() + (long)L.sof);
             size_t sof_end = L.sof + 2 + L.sof_len;
-            s.insert(s.end(), b.begin() + (long)L.sof, b.begin() + (long)sof_end);
+            s.insert(s.end(), b.data() + (long)L.sof, b.data() + (long)sof_end);
             unsigned hh = bottom - top;
             s[L.sof + 5] = (unsigned char)(hh >> 8);
             s[L.sof + 6] = (unsigned char)(hh & 255);
-            s.insert(s.end(), b.begin() + (long)sof_end, b.begin() + (long)L.data);
+            s.insert(s.end(), b.data() + (long)sof_end, b.data() + (long)L.data);
             for (size_t q = a2; q < e2; q++) {
                 if (q > a2) {
                     s.push_back(0xff);
                     s.push_back((unsigned char)(0xd0 + ((q - a2 - 1) & 7)));
                 }
-                s.insert(s.end(), b.begin() + (long)L.intervals[q].first,
-                         b.begin() + (long)L.intervals[q].second);
+                s.insert(s.end(), b.data() + (long)L.intervals[q].first,
+                         b.data() + (long)L.intervals[q].second);
             }
             s.push_back(0xff);
             s.push_back(0xd9);

@@ -12,7 +12,6 @@
 
 #include <opencv2/core.hpp>
 #include <opencv2/core/utils/logger.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "feedcov/simulate.h"
@@ -78,13 +77,18 @@ struct sample {
     int x, y;
 };
 
+double median_of(float *b, float *e)
+{
+    if (b == e)
+        return 0.0;
+    float *m = b + (e - b) / 2;
+    std::nth_element(b, m, e);
+    return *m;
+}
+
 double median_of(std::vector<float> &v)
 {
-    if (v.empty())
-        return 0.0;
-    size_t m = v.size() / 2;
-    std::nth_element(v.begin(), v.begin() + m, v.end());
-    return v[m];
+    return median_of(v.data(), v.data() + v.size());
 }
 
 /* Median of the values get(0..n-1) that lie in [lo, hi], from a 4096-bin histogram with
@@ -116,7 +120,7 @@ template <typename F> double hist_median(size_t n, F get, double lo, double hi)
 }
 
 /* Otsu's threshold of values in [0, vmax]. */
-double otsu(const std::vector<float> &d, double vmax)
+double otsu(const fc_img::big_vector<float> &d, double vmax)
 {
     const int NB = 1024;
     if (d.empty() || !(vmax > 0))
@@ -160,7 +164,7 @@ double dist_to(const background &bg, const sample &s)
 }
 
 template <typename T>
-void take_samples(const cv::Mat &img, int step, double scale, std::vector<sample> &out)
+void take_samples(const cv::Mat &img, int step, double scale, fc_img::big_vector<sample> &out)
 {
     int ch = img.channels();
     for (int y = step / 2; y < img.rows; y += step) {
@@ -177,29 +181,45 @@ void take_samples(const cv::Mat &img, int step, double scale, std::vector<sample
 }
 
 /* Tile medians of the samples classed as background (distance <= t from bg). */
-bool tile_surface(const std::vector<sample> &smp, const std::vector<float> &d, double t, int W,
-                  int H, background &bg)
+bool tile_surface(const fc_img::big_vector<sample> &smp, const fc_img::big_vector<float> &d,
+                  double t, int W, int H, background &bg)
 {
     int tile = std::max(32, (int)std::lround(std::max(W, H) / 24.0));
     int gw = (W + tile - 1) / tile, gh = (H + tile - 1) / tile;
     int ch = bg.ch;
-    std::vector<std::vector<float>> vals((size_t)gw * gh * ch);
-    std::vector<int> all((size_t)gw * gh, 0);
+    /* the background samples' values by tile and channel, in one array: tile g's
+     * channel k are vals[(at[g] * ch + k * nbg[g]) ...][nbg[g]] */
+    const size_t ng = (size_t)gw * gh;
+    std::vector<int> all(ng, 0);
+    std::vector<size_t> nbg(ng, 0), at(ng + 1, 0);
     for (size_t i = 0; i < smp.size(); i++) {
         size_t g = (size_t)(smp[i].y / tile) * gw + smp[i].x / tile;
         all[g]++;
         if (d[i] <= t)
-            for (int k = 0; k < ch; k++)
-                vals[g * ch + k].push_back(smp[i].v[k]);
+            nbg[g]++;
     }
-    std::vector<float> grid((size_t)gw * gh * ch, 0.f);
-    std::vector<char> valid((size_t)gw * gh, 0);
+    for (size_t g = 0; g < ng; g++)
+        at[g + 1] = at[g] + nbg[g];
+    fc_img::big_vector<float> vals(at[ng] * ch);
+    std::vector<size_t> fill(ng, 0);
+    for (size_t i = 0; i < smp.size(); i++) {
+        if (!(d[i] <= t))
+            continue;
+        size_t g = (size_t)(smp[i].y / tile) * gw + smp[i].x / tile;
+        for (int k = 0; k < ch; k++)
+            vals[at[g] * ch + k * nbg[g] + fill[g]] = smp[i].v[k];
+        fill[g]++;
+    }
+    std::vector<float> grid(ng * ch, 0.f);
+    std::vector<char> valid(ng, 0);
     int nvalid = 0;
-    for (size_t g = 0; g < (size_t)gw * gh; g++) {
-        size_t n = vals[g * ch].size();
+    for (size_t g = 0; g < ng; g++) {
+        size_t n = nbg[g];
         if (n >= 8 && n >= (size_t)(0.3 * all[g])) {
-            for (int k = 0; k < ch; k++)
-                grid[g * ch + k] = (float)median_of(vals[g * ch + k]);
+            for (int k = 0; k < ch; k++) {
+                float *b = vals.data() + at[g] * ch + k * n;
+                grid[g * ch + k] = (float)median_of(b, b + n);
+            }
             valid[g] = 1;
             nvalid++;
         }
@@ -1040,7 +1060,7 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
 }
 
 template <typename T>
-void dispatch_samples(const cv::Mat &img, int step, double scale, std::vector<sample> &s)
+void dispatch_samples(const cv::Mat &img, int step, double scale, fc_img::big_vector<sample> &s)
 {
     take_samples<T>(img, step, scale, s);
 }
@@ -1076,7 +1096,7 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
     } threads_for_this_call(o.threads);
 
     /* 1. background colour from a subsample */
-    std::vector<sample> smp;
+    fc_img::big_vector<sample> smp;
     int step = std::max(1, (int)std::sqrt((double)W * H / 2.5e5));
     smp.reserve((size_t)(W / step + 1) * (H / step + 1));
     if (img.depth() == CV_16U)
@@ -1093,7 +1113,7 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
     double lum = ch == 1 ? bg.c[0] : 0.114 * bg.c[0] + 0.587 * bg.c[1] + 0.299 * bg.c[2];
     rep.background_light = lum > 0.5;
 
-    std::vector<float> d(smp.size());
+    fc_img::big_vector<float> d(smp.size());
     double dmax = 0;
     auto distances = [&]() {
         dmax = 0;
@@ -1161,7 +1181,10 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
     double t = o.threshold >= 0 ? o.threshold : std::max(0.5 * t_otsu, rep.noise_floor);
     rep.threshold = t;
 
+    rep.seconds_background = seconds_since(t0);
+
     /* 3. mask */
+    int64 t1 = cv::getTickCount();
     cv::Mat mask(H, W, CV_8U);
     if (img.depth() == CV_16U)
         make_mask<uint16_t>(img, bg, t, scale, mask);
@@ -1170,7 +1193,10 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
     double fgpx = (double)cv::countNonZero(mask);
     rep.foreground_fraction = fgpx / ((double)W * H);
 
+    rep.seconds_mask = seconds_since(t1);
+
     /* 4. blobs */
+    t1 = cv::getTickCount();
     std::vector<std::vector<cv::Point>> cs;
     cv::findContours(mask, cs, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
     rep.blobs = cs.size();
@@ -1265,7 +1291,10 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
         }
     }
 
+    rep.seconds_blobs = seconds_since(t1);
+
     /* 5. measure */
+    t1 = cv::getTickCount();
     measure_ctx ctx{&img, &mask, &bg, scale, t, r, o.subpixel, &blob_cuts};
     res.particles.resize(parts.size());
     std::vector<std::vector<cv::Point2f>> hulls(parts.size());
@@ -1287,6 +1316,7 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
     });
     if (failed)
         throw failure{FC_EINTERNAL, "measurement of a particle failed (please report)"};
+    rep.seconds_particles = seconds_since(t1);
     for (char z : raised)
         rep.perimeter_raised += z;
     for (char z : blurred)
@@ -1416,8 +1446,8 @@ fc_status fc_image_measure_file(const char *path, const fc_image_options *opt,
         int64 t0 = cv::getTickCount();
         cv::Mat m;
         {
-            std::vector<unsigned char> buf = fc_img::read_file(path);
-            m = fc_img::decode(buf, path, o.max_pixels, o.threads);
+            fc_img::file_bytes f(path);
+            m = fc_img::decode(f.view(), path, o.max_pixels, o.threads);
         }
         double dec = seconds_since(t0);
         return measure_mat(m, &o, out, err, dec, true);
@@ -1540,9 +1570,7 @@ fc_status fc_image_overlay_png(const fc_image_result *res, unsigned char **png, 
             cv::putText(o, std::to_string(i + 1), cv::Point((int)p.cx_px - 4, (int)p.cy_px + 4),
                         cv::FONT_HERSHEY_SIMPLEX, fs, cv::Scalar(255, 255, 0), th, cv::LINE_AA);
         }
-        std::vector<unsigned char> buf;
-        if (!cv::imencode(".png", o, buf))
-            return fc_error_set(err, FC_EINTERNAL, "overlay: PNG encoding failed");
+        std::vector<unsigned char> buf = fc_img::encode_png(o);
         unsigned char *b = (unsigned char *)std::malloc(buf.size());
         if (!b)
             return fc_error_set(err, FC_ENOMEM, "overlay: out of memory");
@@ -1552,6 +1580,8 @@ fc_status fc_image_overlay_png(const fc_image_result *res, unsigned char **png, 
         return FC_OK;
     } catch (const std::bad_alloc &) {
         return fc_error_set(err, FC_ENOMEM, "overlay: out of memory");
+    } catch (const failure &f) {
+        return fc_error_set(err, f.status, "overlay: %s", f.msg.c_str());
     } catch (const cv::Exception &e) {
         return fc_error_set(err, FC_EINTERNAL, "overlay: OpenCV error: %s", e.what());
     } catch (...) {

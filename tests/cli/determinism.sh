@@ -10,7 +10,8 @@
 #   - feedcov fit --json: "seconds" of each bootstrap step (bootstrap.steps[].seconds,
 #     CPU time) -> 0;
 #   - feedcov measure CSV and analyze particles.csv: the per-image comment line's
-#     "decode X s, measure Y s" -> "decode - s, measure - s".
+#     "decode X s, measure Y s (background A, mask B, blobs C, particles D)" ->
+#     "decode - s, measure - s (-)".
 # Nothing else is normalised. (Not compared at all: the text tables of fit, whose "cpu s"
 # column is the same timing, and of simulate, whose first line gives the run time and
 # drops per second; analyze's summary.json, report.html, plots and overlays carry no
@@ -50,7 +51,10 @@ run() {
   fi
 }
 norm_fit() { sed -E 's/("seconds":[[:space:]]*)[-+0-9.eE]+/\10/' "$1" >"$1.norm"; }
-norm_csv() { sed -E 's/decode [0-9.]+ s, measure [0-9.]+ s/decode - s, measure - s/' "$1" >"$1.norm"; }
+norm_csv() {
+  sed -E -e 's/decode [0-9.]+ s, measure [0-9.]+ s/decode - s, measure - s/' \
+    -e 's/\(background [0-9.]+, mask [0-9.]+, blobs [0-9.]+, particles [0-9.]+\)/(-)/' "$1" >"$1.norm"
+}
 
 # ---- a particle table (fixed-seed awk) for predict, fit and simulate --sample ----
 awk 'BEGIN { srand(11); pi = atan2(0, -1); print "area,hull_perimeter,weight";
