@@ -3,7 +3,8 @@
 # Usage: tools/deps.sh [--test|--tools]   (--test adds what the test suite and CI use;
 # --tools what the image front end's comparison and benchmark scripts use)
 set -euo pipefail
-pkgs=(build-essential cmake pkg-config libgsl-dev libcjson-dev libopencv-dev libjpeg-dev libpng-dev libplplot-dev
+pkgs=(build-essential cmake pkg-config libgsl-dev libcjson-dev libopencv-dev libjpeg-dev libpng-dev libtiff-dev
+      zlib1g-dev libplplot-dev
       plplot-driver-cairo)
 if [[ "${1:-}" == "--test" ]]; then
   pkgs+=(clang-format clang libclang-rt-14-dev chromium python3 valgrind time)
