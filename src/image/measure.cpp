@@ -976,7 +976,8 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
                            gy = (cv_at(y + 1, x - 1) + 2 * cv_at(y + 1, x) + cv_at(y + 1, x + 1) -
                                  cv_at(y - 1, x - 1) - 2 * cv_at(y - 1, x) - cv_at(y - 1, x + 1)) /
                                 8;
-                    double gn = std::sqrt(gx * gx + gy * gy); /* |g| <= 1.5: no overflow; faster than hypot */
+                    /* sqrt, not hypot (3 % of the run): coverages are small numbers, no overflow */
+                    double gn = std::sqrt(gx * gx + gy * gy);
                     /* edge pixels for the edge width: not those that noise alone takes
                      * out of (0.1, 0.9) where the coverage is flat */
                     if (gn > 0.05)
