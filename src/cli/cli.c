@@ -17,7 +17,7 @@
 #include <sys/syscall.h>
 #endif
 
-/* ---- Interruption: SIGINT, SIGTERM, SIGHUP ----
+/* ---- Interruption: SIGINT, SIGTERM, SIGHUP, SIGPIPE ----
  *
  * Design. The handler itself removes the temporary outputs and ends the program: the
  * long computations run in the library (fits, bootstraps, simulations, image
@@ -39,7 +39,12 @@
  *     second line;
  *   - a temporary folder is first renamed aside, so that a worker thread still writing
  *     overlays into it cannot add entries while it is emptied.
- * The word is a lock-free atomic_uint, safe to use in a handler (C11 7.14.1.1). */
+ * The word is a lock-free atomic_uint, safe to use in a handler (C11 7.14.1.1).
+ *
+ * SIGPIPE (standard output or error into a pipe whose reader has gone, as in
+ * `feedcov measure ... 2>&1 | head -1`) cleans up the same way, silently (there is no one
+ * to read a message), and then ends the program by SIGPIPE itself, as a program killed by
+ * it would end, so that the shell sees what it expects. */
 
 enum { SIG_PENDING = 1u, SIG_DEPTH = 4u, TMP_SLOTS = 16, TMP_PATH = 4096 };
 
@@ -130,6 +135,19 @@ static _Noreturn void sig_cleanup_and_exit(void)
         sig_remove_at(AT_FDCWD, p, 0);
     }
     int sig = atomic_load(&sig_number);
+    if (sig == SIGPIPE) {
+        struct sigaction dfl;
+        memset(&dfl, 0, sizeof dfl);
+        dfl.sa_handler = SIG_DFL;
+        sigemptyset(&dfl.sa_mask);
+        sigaction(SIGPIPE, &dfl, NULL);
+        sigset_t pipe_only;
+        sigemptyset(&pipe_only);
+        sigaddset(&pipe_only, SIGPIPE);
+        sigprocmask(SIG_UNBLOCK, &pipe_only, NULL);
+        kill(getpid(), SIGPIPE);
+        _exit(128 + SIGPIPE); /* if it was not delivered */
+    }
     const char *name = sig == SIGINT    ? "SIGINT"
                        : sig == SIGTERM ? "SIGTERM"
                        : sig == SIGHUP  ? "SIGHUP"
@@ -176,14 +194,14 @@ static void on_signal(int sig)
 void fc_cli_signals_install(const char *cmd)
 {
     sig_cmd = cmd ? cmd : "";
-    static const int sigs[3] = {SIGINT, SIGTERM, SIGHUP};
+    static const int sigs[4] = {SIGINT, SIGTERM, SIGHUP, SIGPIPE};
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_signal;
     sigemptyset(&sa.sa_mask);
-    for (int i = 0; i < 3; i++)
+    for (int i = 0; i < 4; i++)
         sigaddset(&sa.sa_mask, sigs[i]); /* one handler at a time */
-    for (int i = 0; i < 3; i++) {
+    for (int i = 0; i < 4; i++) {
         struct sigaction old;
         if (sigaction(sigs[i], NULL, &old) == 0 && old.sa_handler == SIG_IGN)
             continue; /* ignored by whoever started us: stays ignored */

@@ -77,7 +77,7 @@ int fc_cli_out_commit(fc_cli_out *o, const char *cmd);
 /* Abandons the output: removes the temporary file. */
 void fc_cli_out_abort(fc_cli_out *o);
 
-/* ---- Interruption (SIGINT, SIGTERM, SIGHUP) ----
+/* ---- Interruption (SIGINT, SIGTERM, SIGHUP; SIGPIPE) ----
  * main() installs one handler for the whole run. Temporary outputs are registered while
  * they exist (fc_cli_out_open does it for its file; analyze and compare for their
  * temporary report folders); on a signal the handler removes every registered file and
@@ -86,7 +86,8 @@ void fc_cli_out_abort(fc_cli_out *o);
  * the registry happen inside a critical section (fc_cli_critical_enter/leave): a signal
  * that arrives there is acted on when the section ends, so an output is either whole in
  * place or removed, never half of each. A signal that was ignored when the program started
- * (a background job without job control, nohup) stays ignored. */
+ * (a background job without job control, nohup) stays ignored. SIGPIPE is cleaned up
+ * after the same way, then ends the program by SIGPIPE, without a message. */
 void fc_cli_signals_install(const char *cmd);
 /* Registers path (a file, or with is_dir a folder and what is in it) for removal on a
  * signal. Returns its slot, or -1 (and prints a message) if the registry is full or the

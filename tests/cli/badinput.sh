@@ -502,6 +502,16 @@ interrupt INT "" simulate -- "$FC" simulate --rect 1x2 --drops 20000000 -o sim.j
 interrupt INT "out.csv.tmp.*" measure -- "$FC" measure "${many[@]}" --scale 0.1 -o out.csv -q
 interrupt INT "rs.tmp.*/overlays/002-*" analyze -- "$FC" analyze "${many[@]}" --scale 0.1 -o rs -q
 interrupt TERM "rt.tmp.*" analyze -- "$FC" analyze --particles csv/good.csv -o rt --bootstrap 100000 -q
+# SIGPIPE: standard error into a pipe whose reader has already gone (the sleep lets `true`
+# exit first): the first summary line kills feedcov by SIGPIPE (exit 141), silently, and
+# its temporary CSV is removed first.
+cases=$((cases + 1))
+rm -f out.csv
+(sleep 0.3 && exec env --default-signal=PIPE "$FC" measure "${many[@]:0:5}" -o out.csv 2>&1 >/dev/null) | true
+rc=${PIPESTATUS[0]}
+if [[ $rc -eq 141 && ! -e out.csv && -z $(leftovers) ]]; then pass=$((pass + 1)); else
+  bad "SIGPIPE on standard error: exit $rc (expected 141)$([[ -e out.csv ]] && echo ', out.csv written')$([[ -n $(leftovers) ]] && echo ', temporary files left')"
+fi
 # A background job started without job control has SIGINT ignored: it stays ignored.
 cases=$((cases + 1))
 "$FC" simulate --rect 1x2 --drops 100000 --replicas 4 -o sim.json 2>stderr.txt &
