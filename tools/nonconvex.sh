@@ -62,7 +62,7 @@ def hull(pts):
     return lo[:-1] + up[:-1]
 sol = []
 for line in open(path):
-    v = line.split('#')[0].split()
+    v = [t for t in line.split('#')[0].split() if not t.startswith(':')]  # not the weight :W
     if len(v) >= 6:
         p = list(zip(map(float, v[0::2]), map(float, v[1::2])))
         sol.append(area(p) / area(hull(p)))

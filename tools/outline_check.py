@@ -40,7 +40,8 @@ def main():
     if len(sys.argv) < 3:
         sys.exit(__doc__)
     meas = rows(sys.argv[1])
-    outl = [l.split('#')[0].split() for l in open(sys.argv[2]) if not l.startswith('#')]
+    outl = [[t for t in l.split('#')[0].split() if not t.startswith(':')]  # not the weight :W
+            for l in open(sys.argv[2]) if not l.startswith('#')]
     polys = [list(zip(map(float, v[0::2]), map(float, v[1::2]))) for v in outl]
     if len(polys) != len(meas):
         sys.exit(f"{len(polys)} outlines for {len(meas)} CSV rows")

@@ -41,8 +41,9 @@ static void usage(FILE *fp)
           "                        that gets one IMAGE-NAME.overlay.png per image\n"
           "  --outlines FILE       every kept particle's true (non-convex) outline, one per\n"
           "                        line: x1 y1 x2 y2 ... in mm with a scale, else px (image\n"
-          "                        frame), then '# IMAGE ID' as in the CSV; the 0.5 level of\n"
-          "                        its coverage, as feedcov simulate --particles reads it\n"
+          "                        frame), :W its weight as in the CSV, then '# IMAGE ID' as\n"
+          "                        in the CSV; the 0.5 level of its coverage, as feedcov\n"
+          "                        simulate --particles reads it\n"
           "  --threshold T         colour distance from the background that separates\n"
           "                        particles, as a fraction of full scale (default: Otsu,\n"
           "                        raised above the background noise)\n"
@@ -257,6 +258,7 @@ static void write_outlines(FILE *fp, const char *image, const fc_image_result *r
 {
     double f = mm > 0 ? mm : 1.0;
     size_t n = fc_image_result_count(res);
+    const fc_particle *pt = fc_image_result_particles(res);
     for (size_t i = 0; i < n; i++) {
         const double *xy;
         size_t m = fc_image_result_outline(res, i, &xy);
@@ -266,7 +268,8 @@ static void write_outlines(FILE *fp, const char *image, const fc_image_result *r
         }
         for (size_t k = 0; k < m; k++)
             fprintf(fp, "%s%.9g %.9g", k ? " " : "", f * xy[2 * k], f * xy[2 * k + 1]);
-        fputs(" # ", fp);
+        /* the Miles-Lantuejoul weight, the CSV's: simulate's number fractions */
+        fprintf(fp, " :%.9g # ", pt[i].weight);
         for (const char *c = image; *c; c++) /* one line whatever the file name */
             fputc(*c == '\n' || *c == '\r' ? '?' : *c, fp);
         fprintf(fp, " %zu\n", i + 1);
@@ -352,7 +355,8 @@ int fc_cmd_measure(int argc, char **argv)
         }
         fprintf(olines.fp,
                 "# feedcov measure %s: particle outlines (0.5 level of the coverage), one per "
-                "line: x y pairs in %s, image frame, then # IMAGE ID as in the CSV\n",
+                "line: x y pairs in %s, image frame, :W the edge-correction weight, then "
+                "# IMAGE ID as in the CSV\n",
                 fc_version(), a.mm_per_px > 0 ? "mm" : "px");
     }
     fc_run_csv_header(out.fp, a.mm_per_px, a.opt.subpixel);

@@ -41,11 +41,12 @@ static void usage(FILE *fp)
           "  --disc D[:k]              disc of diameter D (exact)\n"
           "  --polygon N:R[:k]         regular N-gon of circumradius R\n"
           "  --particles FILE          particle outlines, one particle per line: x1 y1 x2 y2\n"
-          "                            ... (at least 3 vertices, blanks or commas between\n"
-          "                            numbers, '#' comments); each particle is one type,\n"
-          "                            all with the same number fraction. Outlines may be\n"
-          "                            non-convex but must be simple: as feedcov measure\n"
-          "                            --outlines writes them\n"
+          "                            ... [:W] (at least 3 vertices, blanks or commas\n"
+          "                            between numbers, '#' comments); each particle is one\n"
+          "                            type, its number fraction W / (sum of W), or all the\n"
+          "                            same without :W. Outlines may be non-convex but must\n"
+          "                            be simple: as feedcov measure --outlines writes them,\n"
+          "                            with their edge-correction weights as W\n"
           "  --hull                    use the convex hull of each --particles outline\n"
           "  --shape-factor S          identical particles of shape factor S >= 1, as in\n"
           "                            feedcov predict (the ellipse polygon of that shape\n"
@@ -498,8 +499,8 @@ static int read_outlines(const sim_args *a, typeset *ts)
         return FC_EXIT_READ;
     }
     char *line = NULL;
-    size_t cap = 0, lineno = 0, ncap = 0;
-    double *xy = NULL;
+    size_t cap = 0, lineno = 0, ncap = 0, weighted = 0, wcap = 0;
+    double *xy = NULL, *w = NULL;
     ssize_t len;
     int rc = -1;
     while (rc < 0 && (len = getline(&line, &cap, fp)) != -1) {
@@ -510,11 +511,32 @@ static int read_outlines(const sim_args *a, typeset *ts)
         if (*p == '#' || *p == '\n' || *p == '\r' || *p == '\0')
             continue;
         size_t n = 0;
+        double wt = -1.0; /* the line's :W, if it has one */
         for (;;) {
             while (*p == ' ' || *p == '\t' || *p == ',')
                 p++;
             if (*p == '\n' || *p == '\r' || *p == '\0' || *p == '#')
                 break;
+            if (*p == ':' && wt < 0) { /* the weight, after the vertices */
+                char *e;
+                errno = 0;
+                double v = strtod(p + 1, &e);
+                const char *q = e;
+                while (*q == ' ' || *q == '\t')
+                    q++;
+                if (e == p + 1 || !isfinite(v) || errno == ERANGE || !(v >= 0) ||
+                    (*q != '\n' && *q != '\r' && *q != '\0' && *q != '#')) {
+                    fc_cli_errorf(CMD,
+                                  "--particles %s line %zu: '%.*s': the weight :W must be a "
+                                  "finite number >= 0 after the last vertex",
+                                  a->particles, lineno, (int)strcspn(p, " \t,\r\n"), p);
+                    rc = FC_EXIT_FORMAT;
+                    break;
+                }
+                wt = v;
+                p = e;
+                continue;
+            }
             char *e;
             errno = 0;
             double v = strtod(p, &e);
@@ -539,6 +561,14 @@ static int read_outlines(const sim_args *a, typeset *ts)
         }
         if (rc >= 0)
             break;
+        if ((wt >= 0) != (weighted == ts->n) && ts->n > 0) {
+            fc_cli_errorf(CMD,
+                          "--particles %s line %zu: give the weight :W on every line or on "
+                          "none",
+                          a->particles, lineno);
+            rc = FC_EXIT_FORMAT;
+            break;
+        }
         if (n % 2 || n < 6) {
             fc_cli_errorf(CMD,
                           "--particles %s line %zu: %zu numbers: give x y pairs of at least 3 "
@@ -557,6 +587,19 @@ static int read_outlines(const sim_args *a, typeset *ts)
         char desc[96];
         snprintf(desc, sizeof desc, "%s line %zu (%zu vertices%s)", a->particles, lineno,
                  fc_shape_vertices(s, &(const double *){NULL}), a->hull ? ", hull" : "");
+        if (ts->n == wcap) {
+            wcap = wcap ? 2 * wcap : 64;
+            double *nw = realloc(w, wcap * sizeof *nw);
+            if (!nw) {
+                fc_shape_free(s);
+                fc_cli_errorf(CMD, "out of memory");
+                rc = FC_EXIT_INTERNAL;
+                break;
+            }
+            w = nw;
+        }
+        w[ts->n] = wt >= 0 ? wt : 1.0;
+        weighted += wt >= 0;
         if (!typeset_push(ts, s, 1.0, desc)) {
             fc_shape_free(s);
             fc_cli_errorf(CMD, "out of memory");
@@ -571,13 +614,22 @@ static int read_outlines(const sim_args *a, typeset *ts)
         fc_cli_errorf(CMD, "--particles %s: no outlines found", a->particles);
         rc = FC_EXIT_FORMAT;
     }
+    double sum = 0.0;
+    for (size_t i = 0; rc < 0 && i < ts->n; i++)
+        sum += w[i];
+    if (rc < 0 && !(sum > 0.0 && isfinite(sum))) {
+        fc_cli_errorf(CMD, "--particles %s: the weights :W sum to %g: at least one must be > 0",
+                      a->particles, sum);
+        rc = FC_EXIT_INVALID;
+    }
     free(line);
     free(xy);
     if (fp != stdin)
         fclose(fp);
-    if (rc < 0)
+    if (rc < 0) /* weighted: W / sum; else the same for all (W = 1) */
         for (size_t i = 0; i < ts->n; i++)
-            ts->k[i] = 1.0 / (double)ts->n;
+            ts->k[i] = w[i] / sum;
+    free(w);
     return rc;
 }
 

@@ -98,16 +98,18 @@ fi
 # outlines: one line per kept particle, in the CSV's order and unit, that the simulator reads
 expect 0 "" -- "$FC" measure "$BEANS" --scale 0.17 -o "$W/ol.csv" --outlines "$W/ol.txt" -q
 check "one outline per CSV row" "[[ \$(grep -vc '^#' $W/ol.txt) -eq \$(grep -vc '^#\\|^image,' $W/ol.csv) ]]"
-check "outlines end in '# IMAGE ID'" "[[ \$(grep -c ' # $BEANS [0-9]*\$' $W/ol.txt) -eq \$(grep -vc '^#' $W/ol.txt) ]]"
+check "outlines end in ':W # IMAGE ID'" "[[ \$(grep -c ' :[0-9.e+-]* # $BEANS [0-9]*\$' $W/ol.txt) -eq \$(grep -vc '^#' $W/ol.txt) ]]"
 if command -v python3 >/dev/null; then
-  check "outline areas within 5% of the CSV's area (mm^2)" "python3 - $W/ol.txt $W/ol.csv <<'PY'
+  check "outline areas within 5% of the CSV's area (mm^2), weights the CSV's" "python3 - $W/ol.txt $W/ol.csv <<'PY'
 import csv, sys
 rows = [r for r in csv.DictReader(l for l in open(sys.argv[2]) if not l.startswith('#'))]
 ols = [l.split('#')[0].split() for l in open(sys.argv[1]) if not l.startswith('#')]
+wts = [float(o.pop()[1:]) for o in ols]  # the trailing :W
 def area(v):
     p = list(zip(map(float, v[0::2]), map(float, v[1::2])))
     return 0.5 * abs(sum(p[i][0] * p[i - 1][1] - p[i - 1][0] * p[i][1] for i in range(len(p))))
-sys.exit(not (len(rows) == len(ols) > 20 and all(abs(area(o) / float(r['area']) - 1) < 0.05 for r, o in zip(rows, ols))))
+sys.exit(not (len(rows) == len(ols) > 20 and all(abs(area(o) / float(r['area']) - 1) < 0.05 for r, o in zip(rows, ols))
+              and all(abs(w / float(r['weight']) - 1) < 1e-6 and w > 1 for r, w in zip(rows, wts))))
 PY"
 fi
 expect 0 "" -- "$FC" simulate --particles "$W/ol.txt" --drops 2000 --replicas 2 --points 2

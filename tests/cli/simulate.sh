@@ -44,6 +44,14 @@ printf '0 0 1 0 1\n' >"$W/odd.txt"
 expect 5 odd_number_count_is_malformed --particles "$W/odd.txt" "${small[@]}"
 printf '0 0 1 0 abc 1\n' >"$W/nan.txt"
 expect 5 non_number_is_malformed --particles "$W/nan.txt" "${small[@]}"
+printf '0 0 2 0 2 1 0 1 :3\n0 0 1 0 1 1 0 1\n' >"$W/w_some.txt"
+expect 5 weight_on_some_outlines_only_is_malformed --particles "$W/w_some.txt" "${small[@]}"
+printf '0 0 2 0 2 1 0 1 :-1\n' >"$W/w_neg.txt"
+expect 5 negative_weight_is_malformed --particles "$W/w_neg.txt" "${small[@]}"
+printf '0 0 2 0 2 1 0 1 :1 5\n' >"$W/w_mid.txt"
+expect 5 weight_before_a_vertex_is_malformed --particles "$W/w_mid.txt" "${small[@]}"
+printf '0 0 2 0 2 1 0 1 :0\n0 0 1 0 1 1 0 1 :0\n' >"$W/w_zero.txt"
+expect 3 weights_summing_to_zero_are_invalid --particles "$W/w_zero.txt" "${small[@]}"
 expect 6 unwritable_output_is_a_write_error --rect 1x2 "${small[@]}" -o "$W/no/such/dir/out.json"
 expect 6 unwritable_png_is_a_write_error --rect 1x2 "${small[@]}" --png "$W/no/such/dir/p.png"
 
@@ -83,6 +91,14 @@ fi
 "$F" simulate --rect 1x2 --drops 5000 --replicas 4 --points 4 --seed 9 --threads 1 --json >"$W/t1.json"
 "$F" simulate --rect 1x2 --drops 5000 --replicas 4 --points 4 --seed 9 --threads 2 --json >"$W/t2.json"
 if cmp -s "$W/t1.json" "$W/t2.json"; then pass json_identical_for_1_and_2_threads; else fail json_identical_for_1_and_2_threads; fi
+
+# Weighted outlines (:W, as feedcov measure --outlines writes edge-correction weights):
+# number fractions W / sum W, a comment after the weight allowed.
+printf '0 0 2 0 2 1 0 1 :3 # a\n0 0 1 0 1 1 0 1 :1\n' >"$W/w.txt"
+"$F" simulate --particles "$W/w.txt" --drops 3000 --replicas 2 --points 2 --json >"$W/w.json" 2>"$W/err"
+if grep -q '"k":[[:space:]]*0.75,' "$W/w.json" && grep -q '"k":[[:space:]]*0.25,' "$W/w.json"; then
+  pass outline_weights_give_the_number_fractions
+else fail "outline_weights_give_the_number_fractions: $(cat "$W/err")"; fi
 
 # Non-convex outlines: reported as such, with the hull option convex.
 printf '# an L and a star\n0 0 2 0 2 1 1 1 1 2 0 2\n1 0 0.3 0.22 0.31 0.95 -0.12 0.38 -0.81 0.59 -0.4 0 -0.81 -0.59 -0.12 -0.38 0.31 -0.95 0.3 -0.22\n' >"$W/outl.txt"
