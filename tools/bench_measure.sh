@@ -2,7 +2,8 @@
 # feedcov: speed and memory of feedcov measure on a 24-megapixel photo with about 5000
 # particles, against OpenCV's own imread of the same file and ImageJ, in the same run.
 # Usage: tools/bench_measure.sh [BUILD_DIR] [WORK_DIR] [RUNS]   (not a test; needs
-# tools/deps.sh --tools). Prints best-of-RUNS wall time, CPU time and peak memory.
+# tools/deps.sh --tools). Prints best-of-RUNS wall time, CPU time and peak memory (ImageJ:
+# best of min(RUNS, 3)).
 # GPL-3.0-or-later.
 set -euo pipefail
 B=${1:-build}
@@ -48,7 +49,7 @@ for name in big-rst.jpg big.jpg big.png; do
     "$(python3 "$HERE/score.py" "$W/big.csv" "$W/m.csv" | sed -n 1p)"
   if [[ $ext == *.jpg && -x /usr/bin/xvfb-run ]]; then
     RUNS_SAVE=$RUNS
-    RUNS=1
+    RUNS=$((RUNS < 3 ? RUNS : 3)) # best of 3 at most: 3 s each
     best "ImageJ Analyze Particles ($ext)" xvfb-run -a java -Xmx8g -cp "/usr/share/java/ij.jar:$W" \
       MeasureHull "$f" Default "$W/ij.csv"
     RUNS=$RUNS_SAVE
