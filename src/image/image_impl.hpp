@@ -148,6 +148,13 @@ template <typename T> struct big_allocator {
 };
 template <typename T> using big_vector = std::vector<T, big_allocator<T>>;
 
+/* OpenCV's 3x3 chamfer distance transform of three masks at once (measure.cpp; see
+ * there): out[0] the distance to the nearest own != 0 pixel, out[1] to the nearest
+ * other != 0 pixel (not computed if other is null), out[2] to the nearest own == 0 pixel;
+ * each w x h floats. temp: 3 (w + 2) (h + 2) + 3 w ints. */
+void chamfer3(const unsigned char *own, const unsigned char *other, size_t step, int w, int h,
+              float *out[3], int *temp);
+
 /* Makes OpenCV allocate large pixel buffers on transparent huge pages (alloc.cpp); once
  * per process, and only if the process uses OpenCV's standard allocator. */
 void use_huge_pages();

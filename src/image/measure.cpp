@@ -1,6 +1,7 @@
 /* feedcov image front end: segmentation and sub-pixel measurement. GPL-3.0-or-later. */
 #include <algorithm>
 #include <atomic>
+#include <climits>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -8,6 +9,7 @@
 #include <mutex>
 #include <new>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -354,6 +356,34 @@ double hull_area(const std::vector<cv::Point2f> &h)
     return std::fabs(s) / 2;
 }
 
+/* The perimeter of the polygon through the points extreme in the 8 directions of the
+ * compass (each maximises x, x + y, y, ...), taken in turn: they lie on the points' convex
+ * hull in this order, so the polygon is convex, inside the hull, and its perimeter at most
+ * the hull's. */
+double inscribed_perimeter(const std::vector<cv::Point2f> &pts)
+{
+    static const int dir[8][2] = {{1, 0},  {1, 1},   {0, 1},  {-1, 1},
+                                  {-1, 0}, {-1, -1}, {0, -1}, {1, -1}};
+    size_t best[8] = {0};
+    double bv[8];
+    for (int k = 0; k < 8; k++)
+        bv[k] = -INFINITY;
+    for (size_t i = 0; i < pts.size(); i++)
+        for (int k = 0; k < 8; k++) {
+            double v = dir[k][0] * (double)pts[i].x + dir[k][1] * (double)pts[i].y;
+            if (v > bv[k]) {
+                bv[k] = v;
+                best[k] = i;
+            }
+        }
+    double p = 0;
+    for (int k = 0; k < 8; k++) {
+        const cv::Point2f &a = pts[best[k]], &b = pts[best[(k + 1) % 8]];
+        p += std::hypot((double)b.x - a.x, (double)b.y - a.y);
+    }
+    return p;
+}
+
 /* Restores polygon corners that the boundary points round off (a pixel that holds a
  * corner does not see a straight edge). The hull is cut into runs: maximal chains of
  * hull vertices within 0.1 px of the chord joining the run's ends, starting at the
@@ -416,7 +446,14 @@ std::vector<cv::Point2f> sharpen_corners(const std::vector<cv::Point2f> &h,
         cv::Point2d a = P(r.s), d = (P(r.e) - a) * (1.0 / r.len), nrm(-d.y, d.x);
         std::vector<cv::Point2d> sel;
         cv::Point2d m(0, 0);
+        /* the points within 0.3 px of the run lie in its box grown by 0.3 (0.31: a margin
+         * for rounding): a cheap test first */
+        const cv::Point2d b = a + r.len * d;
+        const double x0 = std::min(a.x, b.x) - 0.31, x1 = std::max(a.x, b.x) + 0.31,
+                     y0 = std::min(a.y, b.y) - 0.31, y1 = std::max(a.y, b.y) + 0.31;
         for (const cv::Point2f &q : pts) {
+            if (q.x < x0 || q.x > x1 || q.y < y0 || q.y > y1)
+                continue;
             cv::Point2d v = cv::Point2d(q) - a;
             double t = v.dot(d);
             if (t >= 0 && t <= r.len && std::fabs(v.dot(nrm)) <= 0.3) {
@@ -673,13 +710,20 @@ struct part {
     int npx = 0;
 };
 
-/* Splits a blob mask at pairs of deep concavities, recursively. */
+/* Splits a blob mask at pairs of deep concavities, recursively. outer, if not null, is the
+ * mask's outer contour in its own frame (what findContours would trace on it: the
+ * caller's contour of the whole image, shifted; checked identical on every blob of the
+ * test scenes), saving its tracing at the top level. */
 void split_blob(const cv::Mat &m, cv::Point off, double dmin_abs, double dmin_rel, double min_area,
                 int depth, std::vector<cv::Mat> &masks, std::vector<cv::Point> &offs,
-                std::vector<std::pair<cv::Point, cv::Point>> &cuts)
+                std::vector<std::pair<cv::Point, cv::Point>> &cuts,
+                const std::vector<cv::Point> *outer = nullptr)
 {
     std::vector<std::vector<cv::Point>> cs;
-    cv::findContours(m, cs, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+    if (outer)
+        cs.push_back(*outer);
+    else
+        cv::findContours(m, cs, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
     size_t best = 0;
     for (size_t i = 1; i < cs.size(); i++)
         if (cs[i].size() > cs[best].size())
@@ -746,6 +790,169 @@ void split_blob(const cv::Mat &m, cv::Point off, double dmin_abs, double dmin_re
     }
 }
 
+} // namespace
+
+namespace fc_img
+{
+
+/* OpenCV's 3x3 chamfer distance transform (distanceTransform(DIST_L2, DIST_MASK_3): the
+ * weights 0.955 and 1.3693 in 16.16 fixed point, two passes, forward values capped at
+ * INT_MAX / 4, the same arithmetic, so the same floats; tested against it in test_chamfer) of up to
+ * three masks of one size at once, with the buffers the caller owns: out[k][y * w + x] is the
+ * distance from pixel (x, y) to the nearest pixel whose class k is "feature" (distance 0). Class 0:
+ * own != 0; class 1: other != 0 (skipped if other is null); class 2: own == 0. own and other are w
+ * x h bytes, rows `step` bytes apart; temp holds 3 (w + 2) (h + 2) + 3 w ints. Fusing the three
+ * saves two thirds of the passes' overhead and the allocations of cv::distanceTransform,
+ * which took a third of the per-particle time. */
+namespace
+{
+
+/* The three masks' planes side by side in one loop, each pass in two steps: the minimum
+ * over the row already done (above in the forward pass, below in the backward one), a
+ * loop without dependencies that the compiler vectorises, then the scan along the row,
+ * whose chain of dependent minima is one addition and one minimum per pixel. The minima
+ * are those of OpenCV's loops (it skips the backward minimum where a value is already at
+ * most HV, where the minimum cannot lower it): the same integers. */
+inline void rowmin(const int *up, int *t, int w, int HV, int DG)
+{
+    for (int x = 0; x < w; x++) {
+        int m = up[x - 1] + DG, u = up[x] + HV, v = up[x + 1] + DG;
+        m = m < u ? m : u;
+        t[x] = m < v ? m : v;
+    }
+}
+
+template <bool OTHER>
+void chamfer3_run(const unsigned char *own, const unsigned char *other, size_t step, int w, int h,
+                  float *out[3], int *temp)
+{
+    const int HV = cvRound(0.955f * (1 << 16)), DG = cvRound(1.3693f * (1 << 16));
+    const int INF = INT_MAX >> 2;
+    const float scale = 1.f / (1 << 16);
+    const int tw = w + 2, th = h + 2;
+    const size_t plane = (size_t)tw * th;
+    int *T[3] = {temp, temp + plane, temp + 2 * plane};
+    const int nk = 3;
+    for (int k = 0; k < nk; k++) {
+        if (!OTHER && k == 1)
+            continue;
+        for (int x = 0; x < tw; x++)
+            T[k][x] = T[k][(size_t)(th - 1) * tw + x] = INF;
+    }
+    for (int y = 0; y < h; y++) {
+        const unsigned char *o = own + (size_t)y * step;
+        const unsigned char *q = OTHER ? other + (size_t)y * step : o;
+        const size_t r = (size_t)(y + 1) * tw + 1;
+        int *a = T[0] + r, *b = T[1] + r, *c = T[2] + r;
+        for (int k = 0; k < nk; k++) {
+            if (!OTHER && k == 1)
+                continue;
+            int *t = T[k] + r;
+            t[-1] = t[w] = INF;
+            rowmin(t - tw, t, w, HV, DG);
+        }
+        /* the left neighbours' values; OpenCV caps a forward value at INF (INT_MAX / 4),
+         * which a mask without feature pixels shows */
+        int la = INF, lb = INF, lc = INF;
+        for (int x = 0; x < w; x++) {
+            int u = la + HV;
+            u = a[x] < u ? a[x] : u;
+            la = o[x] ? 0 : (u < INF ? u : INF);
+            a[x] = la;
+            if (OTHER) {
+                u = lb + HV;
+                u = b[x] < u ? b[x] : u;
+                lb = q[x] ? 0 : (u < INF ? u : INF);
+                b[x] = lb;
+            }
+            u = lc + HV;
+            u = c[x] < u ? c[x] : u;
+            lc = o[x] ? (u < INF ? u : INF) : 0;
+            c[x] = lc;
+        }
+    }
+    int *B[3] = {temp + 3 * plane, temp + 3 * plane + w, temp + 3 * plane + 2 * (size_t)w};
+    for (int y = h - 1; y >= 0; y--) {
+        const size_t r = (size_t)(y + 1) * tw + 1;
+        for (int k = 0; k < nk; k++)
+            if (OTHER || k != 1)
+                rowmin(T[k] + r + tw, B[k], w, HV, DG);
+        int *a = T[0] + r, *b = T[1] + r, *c = T[2] + r;
+        int ra = INF, rb = INF, rc = INF; /* the right neighbours' values */
+        for (int x = w - 1; x >= 0; x--) {
+            int m = a[x] < B[0][x] ? a[x] : B[0][x], u = ra + HV;
+            ra = a[x] = m < u ? m : u;
+            if (OTHER) {
+                m = b[x] < B[1][x] ? b[x] : B[1][x];
+                u = rb + HV;
+                rb = b[x] = m < u ? m : u;
+            }
+            m = c[x] < B[2][x] ? c[x] : B[2][x];
+            u = rc + HV;
+            rc = c[x] = m < u ? m : u;
+        }
+        for (int k = 0; k < nk; k++) {
+            if (!OTHER && k == 1)
+                continue;
+            const int *t = T[k] + r;
+            float *d = out[k] + (size_t)y * w;
+            for (int x = 0; x < w; x++)
+                d[x] = (float)(t[x] * scale);
+        }
+    }
+}
+
+} // namespace
+
+void chamfer3(const unsigned char *own, const unsigned char *other, size_t step, int w, int h,
+              float *out[3], int *temp)
+{
+    if (other)
+        chamfer3_run<true>(own, other, step, w, h, out, temp);
+    else
+        chamfer3_run<false>(own, other, step, w, h, out, temp);
+}
+
+} // namespace fc_img
+
+namespace
+{
+
+/* One thread's work buffers for measure_part, kept from particle to particle (a
+ * particle's ROI is a few thousand pixels: allocating a dozen of them each time was a
+ * tenth of the per-particle time); a buffer grown past 16 MB for one large particle is
+ * given back after it. */
+struct scratch {
+    std::vector<unsigned char> own, others;
+    std::vector<float> dOwn, dOth, dIn, wgt, cov;
+    std::vector<int> temp;
+    cv::Mat f;
+    template <typename T> static T *sized(std::vector<T> &v, size_t n)
+    {
+        if (v.size() < n)
+            v.resize(n);
+        return v.data();
+    }
+    void trim()
+    {
+        const size_t big = (size_t)16 << 20;
+        auto drop = [&](auto &v) {
+            if (v.capacity() * sizeof(v[0]) > big)
+                std::vector<typename std::decay_t<decltype(v)>::value_type>().swap(v);
+        };
+        drop(own);
+        drop(others);
+        drop(dOwn);
+        drop(dOth);
+        drop(dIn);
+        drop(wgt);
+        drop(cov);
+        drop(temp);
+        if (f.total() * f.elemSize() > big)
+            f.release();
+    }
+};
+
 struct measure_ctx {
     const cv::Mat *img;
     const cv::Mat *mask;
@@ -770,7 +977,16 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
                  p.box.height + 2 * margin);
     roi &= cv::Rect(0, 0, W, H);
     const int w = roi.width, h = roi.height;
-    cv::Mat own = cv::Mat::zeros(h, w, CV_8U);
+    thread_local scratch S;
+    struct trim_at_exit {
+        ~trim_at_exit()
+        {
+            S.trim();
+        }
+    } trim_after;
+    const size_t npx = (size_t)w * h;
+    cv::Mat own(h, w, CV_8U, scratch::sized(S.own, npx));
+    own.setTo(0);
     p.mask.copyTo(own(cv::Rect(p.box.x - roi.x, p.box.y - roi.y, p.box.width, p.box.height)));
 
     std::memset(&out, 0, sizeof out);
@@ -805,42 +1021,70 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
             *outline = keep_outline(iso_outline(g), cv::Point2f(roi.x + 0.5f, roi.y + 0.5f));
         }
     } else {
-        cv::Mat others = (*c.mask)(roi) & ~own;
-        if (p.blob >= 0)
+        /* the other blobs' pixels (the mask's, not this particle's), cut where this blob
+         * was split */
+        cv::Mat others(h, w, CV_8U, scratch::sized(S.others, npx));
+        bool anyOther = false;
+        for (int y = 0; y < h; y++) {
+            const unsigned char *m = c.mask->ptr<unsigned char>(roi.y + y) + roi.x;
+            const unsigned char *o = own.ptr<unsigned char>(y);
+            unsigned char *t = others.ptr<unsigned char>(y);
+            for (int x = 0; x < w; x++) {
+                t[x] = (m[x] && !o[x]) ? 255 : 0;
+                anyOther |= t[x] != 0;
+            }
+        }
+        if (p.blob >= 0) {
             for (const auto &cut : (*c.blob_cuts)[(size_t)p.blob])
                 cv::line(others, cut.first - roi.tl(), cut.second - roi.tl(), cv::Scalar(0), 1,
                          cv::LINE_4);
-        cv::Mat dOwn, dOth;
-        cv::distanceTransform(~own, dOwn, cv::DIST_L2, cv::DIST_MASK_3);
-        bool anyOther = cv::countNonZero(others) > 0;
-        if (anyOther)
-            cv::distanceTransform(~others, dOth, cv::DIST_L2, cv::DIST_MASK_3);
+            anyOther = cv::countNonZero(others) > 0;
+        }
+        /* distances to this particle, to the other blobs, and inside this particle */
+        cv::Mat dOwn(h, w, CV_32F, scratch::sized(S.dOwn, npx)),
+            dOth(h, w, CV_32F, scratch::sized(S.dOth, npx)),
+            dIn(h, w, CV_32F, scratch::sized(S.dIn, npx));
+        {
+            float *outs[3] = {dOwn.ptr<float>(), dOth.ptr<float>(), dIn.ptr<float>()};
+            fc_img::chamfer3(own.ptr<unsigned char>(),
+                             anyOther ? others.ptr<unsigned char>() : nullptr, own.step, w, h, outs,
+                             scratch::sized(S.temp, (size_t)3 * (w + 2) * (h + 2) + 3 * (size_t)w));
+        }
         /* per-pixel weight in this particle: 1 own, ring pixels nearer to it than to any
          * other blob, 0.5 on ties */
-        cv::Mat wgt(h, w, CV_32F), cov(h, w, CV_32F);
-        cv::Mat f;
+        cv::Mat wgt(h, w, CV_32F, scratch::sized(S.wgt, npx)),
+            cov(h, w, CV_32F, scratch::sized(S.cov, npx));
+        cv::Mat &f = S.f;
         img(roi).convertTo(f, CV_32F, c.scale);
         /* the particle's own colour: mean over pixels at least 2.5 px inside the mask
          * (1.5 px, or all of it, for small particles) */
-        cv::Mat dIn, interior;
-        cv::distanceTransform(own, dIn, cv::DIST_L2, cv::DIST_MASK_3);
-        double maxIn = 0;
-        cv::minMaxLoc(dIn, nullptr, &maxIn);
-        interior = dIn >= (float)std::max(2.5, std::min(0.5 * maxIn, 4.0));
-        if (cv::countNonZero(interior) < 5)
-            interior = dIn >= 1.5f;
-        if (cv::countNonZero(interior) == 0)
-            interior = own;
+        const float *din = dIn.ptr<float>();
+        float maxIn = 0;
+        for (size_t i = 0; i < npx; i++)
+            maxIn = std::max(maxIn, din[i]);
+        auto count_from = [&](float t) {
+            size_t n = 0;
+            for (size_t i = 0; i < npx; i++)
+                n += din[i] >= t;
+            return n;
+        };
+        float thr = (float)std::max(2.5, std::min(0.5 * (double)maxIn, 4.0));
+        if (count_from(thr) < 5)
+            thr = 1.5f;
+        const bool all_own = count_from(thr) == 0;
         double fg[3] = {0, 0, 0}, bgc[3];
         int nin = 0;
-        for (int y = 0; y < h; y++)
+        for (int y = 0; y < h; y++) {
+            const float *di = dIn.ptr<float>(y);
+            const unsigned char *o = own.ptr<unsigned char>(y);
             for (int x = 0; x < w; x++)
-                if (interior.at<unsigned char>(y, x)) {
+                if (all_own ? o[x] != 0 : di[x] >= thr) {
                     const float *v = f.ptr<float>(y) + (size_t)x * ch;
                     for (int k = 0; k < ch; k++)
                         fg[k] += v[k];
                     nin++;
                 }
+        }
         for (int k = 0; k < ch; k++)
             fg[k] /= std::max(nin, 1);
         /* local background: the mean departure from the background model over a band
@@ -1002,7 +1246,12 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
          * outline; a blurred one more. There the box model does not hold, and the 0.5
          * level (interpolated between pixel centres) is used instead: a symmetric blur
          * leaves it on a straight edge. */
-        if (half.size() >= 3) {
+        /* the hull of the crossings is needed only if the edge can be blurred: its
+         * perimeter is at least that of the polygon of the crossings extreme in 8
+         * directions (inscribed in it), so a count of edge pixels up to 1.6 times that
+         * polygon's perimeter says "sharp" without the hull (the same verdict: most
+         * particles; the hull was a ninth of the per-particle time) */
+        if (half.size() >= 3 && nedge > 1.6 * (1 - 1e-9) * inscribed_perimeter(half)) {
             std::vector<cv::Point2f> hh;
             cv::convexHull(half, hh, false, true);
             double p0 = hull_perimeter(hh);
@@ -1242,10 +1491,13 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
             }
             std::vector<cv::Mat> ms;
             std::vector<cv::Point> offs;
-            if (o.split != FC_IMAGE_OFF && !border)
+            if (o.split != FC_IMAGE_OFF && !border) {
+                std::vector<cv::Point> outer(c.size());
+                for (size_t i = 0; i < c.size(); i++)
+                    outer[i] = c[i] - b.tl();
                 split_blob(m, b.tl(), dmin_abs, dmin_rel, o.min_area_px, 0, ms, offs,
-                           per_cuts[(size_t)ci]);
-            else {
+                           per_cuts[(size_t)ci], &outer);
+            } else {
                 ms.push_back(m);
                 offs.push_back(b.tl());
             }
@@ -1253,7 +1505,8 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
                 part p;
                 cv::Rect pr = cv::boundingRect(ms[k]);
                 p.box = cv::Rect(offs[k] + pr.tl(), pr.size());
-                p.mask = ms[k](pr).clone();
+                /* a tight mask (the usual case) is kept as it is, not copied */
+                p.mask = pr.size() == ms[k].size() ? ms[k] : ms[k](pr).clone();
                 p.split = ms.size() > 1;
                 p.border = border;
                 p.npx = cv::countNonZero(p.mask);
