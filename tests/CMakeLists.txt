@@ -55,13 +55,13 @@ if(TARGET feedcov_image)
   target_include_directories(test_tiff SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   target_link_libraries(test_tiff PRIVATE feedcov_image ${OpenCV_LIBS} TIFF::TIFF)
   add_test(NAME test_tiff COMMAND test_tiff ${PROJECT_SOURCE_DIR}/data/images)
-  # the per-particle distance transforms against OpenCV's
-  add_executable(test_chamfer test_chamfer.cpp)
-  target_compile_options(test_chamfer PRIVATE ${FC_WARNINGS})
-  target_include_directories(test_chamfer PRIVATE ${PROJECT_SOURCE_DIR}/src/image)
-  target_include_directories(test_chamfer SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-  target_link_libraries(test_chamfer PRIVATE feedcov_image ${OpenCV_LIBS})
-  add_test(NAME test_chamfer COMMAND test_chamfer)
+  # the module's own kernels (distance transforms, banded contour tracing) against OpenCV's
+  add_executable(test_kernels test_kernels.cpp)
+  target_compile_options(test_kernels PRIVATE ${FC_WARNINGS})
+  target_include_directories(test_kernels PRIVATE ${PROJECT_SOURCE_DIR}/src/image)
+  target_include_directories(test_kernels SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_link_libraries(test_kernels PRIVATE feedcov_image ${OpenCV_LIBS})
+  add_test(NAME test_kernels COMMAND test_kernels)
   add_test(NAME cli_measure COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/measure.sh
            $<TARGET_FILE:feedcov_cli> $<TARGET_FILE:feedcov_synth>
            ${PROJECT_SOURCE_DIR}/data/images ${CMAKE_CURRENT_BINARY_DIR}/cli_measure)

@@ -155,6 +155,12 @@ template <typename T> using big_vector = std::vector<T, big_allocator<T>>;
 void chamfer3(const unsigned char *own, const unsigned char *other, size_t step, int w, int h,
               float *out[3], int *temp);
 
+/* The outer contours of a binary mask's blobs, exactly as cv::findContours(mask, cs,
+ * RETR_EXTERNAL, CHAIN_APPROX_NONE) gives them, in its order (measure.cpp): traced in
+ * `threads` horizontal bands at once, the blobs across the cuts traced again in a strip
+ * around each cut. Serial for images under 4 megapixels. */
+void outer_contours(const cv::Mat &mask, std::vector<std::vector<cv::Point>> &cs, int threads);
+
 /* Makes OpenCV allocate large pixel buffers on transparent huge pages (alloc.cpp); once
  * per process, and only if the process uses OpenCV's standard allocator. */
 void use_huge_pages();

@@ -168,18 +168,25 @@ double dist_to(const background &bg, const sample &s)
 template <typename T>
 void take_samples(const cv::Mat &img, int step, double scale, fc_img::big_vector<sample> &out)
 {
-    int ch = img.channels();
-    for (int y = step / 2; y < img.rows; y += step) {
-        const T *row = img.ptr<T>(y);
-        for (int x = step / 2; x < img.cols; x += step) {
-            sample s;
-            for (int k = 0; k < 3; k++)
-                s.v[k] = k < ch ? (float)(row[(size_t)x * ch + k] * scale) : 0.f;
-            s.x = x;
-            s.y = y;
-            out.push_back(s);
+    const int ch = img.channels();
+    const int nx = std::max(0, (img.cols - step / 2 + step - 1) / step),
+              ny = std::max(0, (img.rows - step / 2 + step - 1) / step);
+    out.resize((size_t)nx * ny);
+    /* rows of samples in parallel, each into its place: the order of a serial scan */
+    cv::parallel_for_(cv::Range(0, ny), [&](const cv::Range &r) {
+        for (int j = r.start; j < r.end; j++) {
+            const int y = step / 2 + j * step;
+            const T *row = img.ptr<T>(y);
+            sample *o = out.data() + (size_t)j * nx;
+            for (int i = 0; i < nx; i++) {
+                const int x = step / 2 + i * step;
+                for (int k = 0; k < 3; k++)
+                    o[i].v[k] = k < ch ? (float)(row[(size_t)x * ch + k] * scale) : 0.f;
+                o[i].x = x;
+                o[i].y = y;
+            }
         }
-    }
+    });
 }
 
 /* Tile medians of the samples classed as background (distance <= t from bg). */
@@ -214,18 +221,22 @@ bool tile_surface(const fc_img::big_vector<sample> &smp, const fc_img::big_vecto
     }
     std::vector<float> grid(ng * ch, 0.f);
     std::vector<char> valid(ng, 0);
-    int nvalid = 0;
-    for (size_t g = 0; g < ng; g++) {
-        size_t n = nbg[g];
-        if (n >= 8 && n >= (size_t)(0.3 * all[g])) {
-            for (int k = 0; k < ch; k++) {
-                float *b = vals.data() + at[g] * ch + k * n;
-                grid[g * ch + k] = (float)median_of(b, b + n);
+    /* the tiles' medians in parallel (each tile its own slice of vals) */
+    cv::parallel_for_(cv::Range(0, (int)ng), [&](const cv::Range &r) {
+        for (int gi = r.start; gi < r.end; gi++) {
+            const size_t g = (size_t)gi, n = nbg[g];
+            if (n >= 8 && n >= (size_t)(0.3 * all[g])) {
+                for (int k = 0; k < ch; k++) {
+                    float *b = vals.data() + at[g] * ch + k * n;
+                    grid[g * ch + k] = (float)median_of(b, b + n);
+                }
+                valid[g] = 1;
             }
-            valid[g] = 1;
-            nvalid++;
         }
-    }
+    });
+    int nvalid = 0;
+    for (size_t g = 0; g < ng; g++)
+        nvalid += valid[g];
     if (nvalid == 0)
         return false;
     /* fill tiles without enough background from their neighbours */
@@ -913,6 +924,130 @@ void chamfer3(const unsigned char *own, const unsigned char *other, size_t step,
         chamfer3_run<false>(own, other, step, w, h, out, temp);
 }
 
+namespace
+{
+
+struct span {
+    int top, bottom; /* first and last row */
+};
+
+span rows_of(const std::vector<cv::Point> &c)
+{
+    span s{INT_MAX, INT_MIN};
+    for (const cv::Point &q : c) {
+        s.top = std::min(s.top, q.y);
+        s.bottom = std::max(s.bottom, q.y);
+    }
+    return s;
+}
+
+/* findContours' order: by the first point (the blob's top-left pixel, where the raster
+ * scan meets it), last found first. */
+bool traced_before(const std::vector<cv::Point> &a, const std::vector<cv::Point> &b)
+{
+    return a[0].y > b[0].y || (a[0].y == b[0].y && a[0].x > b[0].x);
+}
+
+} // namespace
+
+void outer_contours(const cv::Mat &mask, std::vector<std::vector<cv::Point>> &cs, int threads)
+{
+    const int H = mask.rows;
+    const int nb = std::max(1, std::min(threads, H / 256));
+    cs.clear();
+    if (nb < 2 || (double)mask.total() < 4e6) {
+        cv::findContours(mask, cs, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+        return;
+    }
+    std::vector<int> cut((size_t)nb + 1);
+    for (int b = 0; b <= nb; b++)
+        cut[(size_t)b] = (int)((long long)H * b / nb);
+    std::vector<std::vector<std::vector<cv::Point>>> band((size_t)nb);
+    cv::parallel_for_(cv::Range(0, nb), [&](const cv::Range &r) {
+        for (int b = r.start; b < r.end; b++)
+            cv::findContours(mask.rowRange(cut[(size_t)b], cut[(size_t)b + 1]), band[(size_t)b],
+                             cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE,
+                             cv::Point(0, cut[(size_t)b]));
+    });
+    /* the pieces that touch a cut, and for each cut k (between bands k - 1 and k) the rows
+     * they span: the core, where blobs are traced again across the cut */
+    std::vector<span> core((size_t)nb + 1, span{INT_MAX, INT_MIN});
+    std::vector<std::vector<char>> touches((size_t)nb);
+    bool simple = true;
+    for (int b = 0; b < nb; b++) {
+        touches[(size_t)b].assign(band[(size_t)b].size(), 0);
+        for (size_t i = 0; i < band[(size_t)b].size(); i++) {
+            span s = rows_of(band[(size_t)b][i]);
+            bool up = b > 0 && s.top == cut[(size_t)b],
+                 down = b + 1 < nb && s.bottom == cut[(size_t)b + 1] - 1;
+            if (up && down)
+                simple = false; /* a blob taller than a band: not handled here */
+            for (int k : {up ? b : -1, down ? b + 1 : -1})
+                if (k > 0) {
+                    core[(size_t)k].top = std::min(core[(size_t)k].top, s.top);
+                    core[(size_t)k].bottom = std::max(core[(size_t)k].bottom, s.bottom);
+                }
+            touches[(size_t)b][i] = up || down;
+        }
+    }
+    for (int k = 1; k + 1 < nb; k++)
+        if (core[(size_t)k].top <= core[(size_t)k].bottom &&
+            core[(size_t)k + 1].top <= core[(size_t)k + 1].bottom &&
+            core[(size_t)k].bottom + 1 >= core[(size_t)k + 1].top)
+            simple = false; /* two cores meet */
+    if (!simple) {
+        cv::findContours(mask, cs, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+        return;
+    }
+    /* each core traced again, one row more on either side, the whole width: its blobs
+     * that lie in the core are whole there, and nested as in the whole image (a blob cut
+     * by the core's edge can only open holes, never close one) */
+    std::vector<std::vector<std::vector<cv::Point>>> again((size_t)nb + 1);
+    for (int k = 1; k < nb; k++) {
+        const span &c = core[(size_t)k];
+        if (c.top > c.bottom)
+            continue;
+        int a = std::max(0, c.top - 1), e = std::min(H, c.bottom + 2);
+        cv::findContours(mask.rowRange(a, e), again[(size_t)k], cv::RETR_EXTERNAL,
+                         cv::CHAIN_APPROX_NONE, cv::Point(0, a));
+    }
+    auto in_core = [&](const span &s) {
+        for (int k = 1; k < nb; k++)
+            if (s.top >= core[(size_t)k].top && s.bottom <= core[(size_t)k].bottom)
+                return k;
+        return 0;
+    };
+    /* the blobs on the two rows at a cut (across it or only touching it), from the
+     * cores' tracing */
+    for (int k = 1; k < nb; k++)
+        for (auto &c : again[(size_t)k]) {
+            span s = rows_of(c);
+            if (s.top <= cut[(size_t)k] && s.bottom >= cut[(size_t)k] - 1 && in_core(s) == k)
+                cs.push_back(std::move(c));
+        }
+    /* the bands' other blobs; one that lies in a core is kept only if the core's tracing
+     * found it too (else it sits in a hole of a blob across the cut) */
+    for (int b = 0; b < nb; b++)
+        for (size_t i = 0; i < band[(size_t)b].size(); i++) {
+            if (touches[(size_t)b][i])
+                continue;
+            auto &c = band[(size_t)b][i];
+            int k = in_core(rows_of(c));
+            if (k) {
+                bool seen = false;
+                for (const auto &d : again[(size_t)k])
+                    if (!d.empty() && d[0] == c[0]) {
+                        seen = true;
+                        break;
+                    }
+                if (!seen)
+                    continue;
+            }
+            cs.push_back(std::move(c));
+        }
+    std::sort(cs.begin(), cs.end(), traced_before);
+}
+
 } // namespace fc_img
 
 namespace
@@ -1348,7 +1483,6 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
     /* 1. background colour from a subsample */
     fc_img::big_vector<sample> smp;
     int step = std::max(1, (int)std::sqrt((double)W * H / 2.5e5));
-    smp.reserve((size_t)(W / step + 1) * (H / step + 1));
     if (img.depth() == CV_16U)
         dispatch_samples<uint16_t>(img, step, scale, smp);
     else
@@ -1365,12 +1499,22 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
 
     fc_img::big_vector<float> d(smp.size());
     double dmax = 0;
-    auto distances = [&]() {
-        dmax = 0;
-        for (size_t i = 0; i < smp.size(); i++) {
-            d[i] = (float)dist_to(bg, smp[i]);
-            dmax = std::max(dmax, (double)d[i]);
-        }
+    auto distances = [&]() { /* in parallel; the maximum is the same in any order */
+                             std::mutex mx;
+                             dmax = 0;
+                             cv::parallel_for_(cv::Range(0, 64), [&](const cv::Range &r) {
+                                 double m = 0;
+                                 for (int part = r.start; part < r.end; part++) {
+                                     size_t a = smp.size() * (size_t)part / 64,
+                                            e = smp.size() * (size_t)(part + 1) / 64;
+                                     for (size_t i = a; i < e; i++) {
+                                         d[i] = (float)dist_to(bg, smp[i]);
+                                         m = std::max(m, (double)d[i]);
+                                     }
+                                 }
+                                 std::lock_guard<std::mutex> lock(mx);
+                                 dmax = std::max(dmax, m);
+                             });
     };
     distances();
     double t_otsu = otsu(d, dmax);
@@ -1448,7 +1592,7 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
     /* 4. blobs */
     t1 = cv::getTickCount();
     std::vector<std::vector<cv::Point>> cs;
-    cv::findContours(mask, cs, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+    fc_img::outer_contours(mask, cs, std::min(cv::getNumThreads(), 8));
     rep.blobs = cs.size();
     const int r = o.ring_px;
     std::vector<part> parts;
