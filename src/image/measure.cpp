@@ -1061,6 +1061,7 @@ struct scratch {
     std::vector<unsigned char> own, others;
     std::vector<float> dOwn, dOth, dIn, wgt, cov;
     std::vector<int> temp;
+    std::vector<cv::Point2f> pts, half;
     cv::Mat f;
     template <typename T> static T *sized(std::vector<T> &v, size_t n)
     {
@@ -1083,6 +1084,8 @@ struct scratch {
         drop(wgt);
         drop(cov);
         drop(temp);
+        drop(pts);
+        drop(half);
         if (f.total() * f.elemSize() > big)
             f.release();
     }
@@ -1134,7 +1137,8 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
     out.split = p.split;
     out.border = p.border;
 
-    std::vector<cv::Point2f> pts;
+    std::vector<cv::Point2f> &pts = S.pts; /* boundary points */
+    pts.clear();
     double area = 0, sx = 0, sy = 0, mxx = 0, myy = 0, mxy = 0, m0 = 0;
     if (!c.subpixel) {
         for (int y = 0; y < h; y++)
@@ -1159,16 +1163,17 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
         /* the other blobs' pixels (the mask's, not this particle's), cut where this blob
          * was split */
         cv::Mat others(h, w, CV_8U, scratch::sized(S.others, npx));
-        bool anyOther = false;
+        unsigned char seen = 0; /* masks hold 0 and 255: m & ~o, vectorised */
         for (int y = 0; y < h; y++) {
             const unsigned char *m = c.mask->ptr<unsigned char>(roi.y + y) + roi.x;
             const unsigned char *o = own.ptr<unsigned char>(y);
             unsigned char *t = others.ptr<unsigned char>(y);
             for (int x = 0; x < w; x++) {
-                t[x] = (m[x] && !o[x]) ? 255 : 0;
-                anyOther |= t[x] != 0;
+                t[x] = (unsigned char)(m[x] & ~o[x]);
+                seen |= t[x];
             }
         }
+        bool anyOther = seen != 0;
         if (p.blob >= 0) {
             for (const auto &cut : (*c.blob_cuts)[(size_t)p.blob])
                 cv::line(others, cut.first - roi.tl(), cut.second - roi.tl(), cv::Scalar(0), 1,
@@ -1197,16 +1202,17 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
         float maxIn = 0;
         for (size_t i = 0; i < npx; i++)
             maxIn = std::max(maxIn, din[i]);
-        auto count_from = [&](float t) {
-            size_t n = 0;
-            for (size_t i = 0; i < npx; i++)
-                n += din[i] >= t;
-            return n;
-        };
         float thr = (float)std::max(2.5, std::min(0.5 * (double)maxIn, 4.0));
-        if (count_from(thr) < 5)
+        size_t n_thr = 0, n_15 = 0; /* pixels at least thr and 1.5 inside, in one pass */
+        for (size_t i = 0; i < npx; i++) {
+            n_thr += din[i] >= thr;
+            n_15 += din[i] >= 1.5f;
+        }
+        if (n_thr < 5) {
             thr = 1.5f;
-        const bool all_own = count_from(thr) == 0;
+            n_thr = n_15;
+        }
+        const bool all_own = n_thr == 0;
         double fg[3] = {0, 0, 0}, bgc[3];
         int nin = 0;
         for (int y = 0; y < h; y++) {
@@ -1308,7 +1314,8 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
             cov.copyTo(g, wgt > 0);
             *outline = keep_outline(iso_outline(g), cv::Point2f(roi.x + 0.5f, roi.y + 0.5f));
         }
-        std::vector<cv::Point2f> half; /* 0.5 crossings */
+        std::vector<cv::Point2f> &half = S.half; /* 0.5 crossings */
+        half.clear();
         double nedge = 0, nedge_sloped = 0;
         /* coverage gradient (Sobel: 8 x the derivative) */
         auto cv_at = [&](int yy,
