@@ -396,6 +396,7 @@ int fc_cli_out_open(fc_cli_out *o, const char *cmd, const char *path)
     o->reg = 0;
     o->mem = NULL;
     o->memlen = 0;
+    o->buf = NULL;
     if (!path || strcmp(path, "-") == 0) {
         /* held in memory: nothing reaches standard output unless the run succeeds */
         o->fp = open_memstream(&o->mem, &o->memlen);
@@ -448,6 +449,11 @@ int fc_cli_out_open(fc_cli_out *o, const char *cmd, const char *path)
         o->path = o->tmp = NULL;
         return 0;
     }
+    /* 256 kB writes instead of 4 kB (a 5000-particle table was 215 write calls); glibc
+     * ignores the size unless given the buffer */
+    o->buf = malloc((size_t)1 << 18);
+    if (o->buf)
+        setvbuf(o->fp, o->buf, _IOFBF, (size_t)1 << 18);
     return 1;
 }
 
@@ -480,6 +486,8 @@ int fc_cli_out_commit(fc_cli_out *o, const char *cmd)
             saved = errno;
         }
         o->fp = NULL;
+        free(o->buf);
+        o->buf = NULL;
         if (ok && o->tmp && rename(o->tmp, o->path) != 0) {
             ok = 0;
             saved = errno;
@@ -506,6 +514,9 @@ void fc_cli_out_abort(fc_cli_out *o)
     fc_cli_critical_enter();
     if (o->fp)
         fclose(o->fp);
+    o->fp = NULL;
+    free(o->buf);
+    o->buf = NULL;
     free(o->mem); /* standard output's text, never written */
     o->mem = NULL;
     o->memlen = 0;

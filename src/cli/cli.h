@@ -67,6 +67,7 @@ typedef struct fc_cli_out {
     int reg;    /* 1 + the temporary file's slot in the interruption registry; 0: none */
     char *mem;  /* standard output: the text held in memory until the commit */
     size_t memlen;
+    char *buf; /* a file's stdio buffer (256 kB), freed after fclose */
 } fc_cli_out;
 
 /* Opens path ("-" or NULL for stdout). Returns 0 and prints a message on failure. */
