@@ -25,24 +25,12 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "check.hpp"
 #include "image_impl.hpp"
 
-static int passed, failed;
+using fc_test::check;
 
-static void check(bool ok, const std::string &what)
-{
-    if (ok)
-        passed++;
-    else {
-        failed++;
-        std::printf("FAIL %s\n", what.c_str());
-    }
-}
-
-static bool same(const cv::Mat &a, const cv::Mat &b)
-{
-    return a.size() == b.size() && a.type() == b.type() && cv::norm(a, b, cv::NORM_INF) == 0;
-}
+using fc_test::same;
 
 static std::string type_name(const cv::Mat &m)
 {
@@ -278,6 +266,5 @@ int main(int argc, char **argv)
                                      cv::imdecode(b, cv::IMREAD_UNCHANGED)),
                   std::string("data/images/") + f + " equals imdecode");
         }
-    std::printf("test_codecs: %d passed, %d failed\n", passed, failed);
-    return failed ? 1 : 0;
+    return fc_test::finish("test_codecs");
 }

@@ -16,19 +16,10 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "check.hpp"
 #include "image_impl.hpp"
 
-static int passed, failed;
-
-static void check(bool ok, const std::string &what)
-{
-    if (ok)
-        passed++;
-    else {
-        failed++;
-        std::printf("FAIL %s\n", what.c_str());
-    }
-}
+using fc_test::check;
 
 /* A photo-like test picture: smooth gradients, sharp coloured discs, noise. */
 static cv::Mat picture(int w, int h, int channels, unsigned seed)
@@ -51,10 +42,7 @@ static cv::Mat picture(int w, int h, int channels, unsigned seed)
     return m;
 }
 
-static bool same(const cv::Mat &a, const cv::Mat &b)
-{
-    return a.size() == b.size() && a.type() == b.type() && cv::norm(a, b, cv::NORM_INF) == 0;
-}
+using fc_test::same;
 
 static void one(const std::vector<unsigned char> &buf, const std::string &name, bool banded)
 {
@@ -171,6 +159,5 @@ int main(int argc, char **argv)
                                        std::istreambuf_iterator<char>());
         one(buf, f, false);
     }
-    std::printf("test_jpeg: %d passed, %d failed\n", passed, failed);
-    return failed != 0;
+    return fc_test::finish("test_jpeg");
 }

@@ -21,19 +21,10 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "check.hpp"
 #include "image_impl.hpp"
 
-static int passed, failed;
-
-static void check(bool ok, const std::string &what)
-{
-    if (ok)
-        passed++;
-    else {
-        failed++;
-        std::printf("FAIL %s\n", what.c_str());
-    }
-}
+using fc_test::check;
 
 static bool same(const cv::Mat &ref, const std::vector<float> &got, int w, int h)
 {
@@ -180,6 +171,5 @@ int main()
         one(own, oth, true, "disc radius " + std::to_string(r));
     }
     contour_cases(rng);
-    std::printf("test_kernels: %d passed, %d failed\n", passed, failed);
-    return failed ? 1 : 0;
+    return fc_test::finish("test_kernels");
 }
