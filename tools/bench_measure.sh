@@ -53,6 +53,8 @@ for name in big-rst.jpg big.jpg big.png; do
     best "ImageJ Analyze Particles ($ext)" xvfb-run -a java -Xmx8g -cp "/usr/share/java/ij.jar:$W" \
       MeasureHull "$f" Default "$W/ij.csv"
     RUNS=$RUNS_SAVE
-    printf '  ImageJ / feedcov = %.2f\n' "$(echo "$(cat "$W/last") / $fm" | bc -l)"
+    printf '  ImageJ / feedcov = %.2f; within ImageJ: %s\n' "$(echo "$(cat "$W/last") / $fm" | bc -l)" \
+      "$(xvfb-run -a java -Xmx8g -cp "/usr/share/java/ij.jar:$W" MeasureHull "$f" Default "$W/ij.csv" 2>/dev/null |
+        sed -n 's/.* particles \([0-9]*\) open \(.*\) s analyze \(.*\) s/reading the file \2 s, the analysis \3 s (\1 blobs)/p')"
   fi
 done

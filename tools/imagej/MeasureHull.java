@@ -6,8 +6,8 @@
 // particles with edge exclusion (8-connected, holes included), and writes per particle
 // X,Y (centroid, pixels), Area (pixel count), Perim. (ImageJ's traced perimeter) and
 // HullPerim (perimeter of the ROI's convex hull, ImageJ's polygon through pixel corners).
-// The time printed covers thresholding, Analyze Particles and the hulls, not start-up or
-// file reading.
+// The times printed: reading the file (IJ.openImage), then thresholding, Analyze Particles
+// and the hulls; not the JVM's start-up.
 import ij.*;
 import ij.gui.*;
 import ij.measure.*;
@@ -19,6 +19,7 @@ import java.io.*;
 
 public class MeasureHull {
   public static void main(String[] a) throws Exception {
+    long tOpen = System.nanoTime();
     ImagePlus imp = IJ.openImage(a[0]);
     if (imp == null) { System.err.println("cannot open " + a[0]); System.exit(1); }
     long t0 = System.nanoTime();
@@ -54,8 +55,9 @@ public class MeasureHull {
             rt.getValue("Y", i), rt.getValue("Area", i), rt.getValue("Perim.", i),
             i < hull.length ? hull[i] : Double.NaN);
     }
-    System.out.printf(java.util.Locale.ROOT, "imagej %s particles %d analyze %.3f s%n", a[0],
-        rt.size(), (t1 - t0) / 1e9);
+    System.out.printf(java.util.Locale.ROOT,
+        "imagej %s particles %d open %.3f s analyze %.3f s%n", a[0], rt.size(),
+        (t0 - tOpen) / 1e9, (t1 - t0) / 1e9);
     System.exit(0);
   }
 }
