@@ -950,12 +950,13 @@ bool traced_before(const std::vector<cv::Point> &a, const std::vector<cv::Point>
 
 } // namespace
 
-void outer_contours(const cv::Mat &mask, std::vector<std::vector<cv::Point>> &cs, int threads)
+void outer_contours(const cv::Mat &mask, std::vector<std::vector<cv::Point>> &cs, int threads,
+                    double min_pixels, int band_rows)
 {
     const int H = mask.rows;
-    const int nb = std::max(1, std::min(threads, H / 256));
+    const int nb = std::max(1, std::min(threads, H / std::max(band_rows, 1)));
     cs.clear();
-    if (nb < 2 || (double)mask.total() < 4e6) {
+    if (nb < 2 || (double)mask.total() < min_pixels) {
         cv::findContours(mask, cs, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
         return;
     }

@@ -34,4 +34,13 @@ if(TARGET feedcov_image)
     target_link_libraries(${name} PRIVATE feedcov_image m)
     set_target_properties(${name} PROPERTIES LINKER_LANGUAGE CXX)
   endforeach()
+  # the module's own kernels (banded contour tracing, fused distance transforms) against
+  # OpenCV's: uses the module's internal C++ functions
+  find_package(OpenCV REQUIRED COMPONENTS core imgproc)
+  add_executable(fuzz_kernels fuzz_kernels.cpp)
+  target_include_directories(fuzz_kernels PRIVATE ${PROJECT_SOURCE_DIR}/src/image)
+  target_include_directories(fuzz_kernels SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_compile_options(fuzz_kernels PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(fuzz_kernels PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(fuzz_kernels PRIVATE feedcov_image opencv_core opencv_imgproc)
 endif()
