@@ -43,29 +43,12 @@ for s in "${samples[@]}"; do
   "$FC" simulate --particles "$file" --hull --drops "$DROPS" --replicas "$REPS" --threads "$(nproc)" --seed 1 \
     --points 20 --omega-max 1 --json -o "$W/simh.json"
   t2=$(date +%s.%N)
-  python3 - "$label" "$file" "$W/sim.json" "$W/simh.json" "$t0" "$t1" "$t2" <<'PY'
+  PYTHONPATH="$here" python3 - "$label" "$file" "$W/sim.json" "$W/simh.json" "$t0" "$t1" "$t2" <<'PY'
 import json, math, statistics, sys
+from outlines import area, hull, read
 label, path, fo, fh, t0, t1, t2 = sys.argv[1:]
 o, h = json.load(open(fo)), json.load(open(fh))
-def area(p):
-    return 0.5 * abs(sum(p[i][0] * p[i - 1][1] - p[i - 1][0] * p[i][1] for i in range(len(p))))
-def hull(pts):
-    pts = sorted(set(pts))
-    cr = lambda o, a, b: (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
-    lo, up = [], []
-    for p in pts:
-        while len(lo) >= 2 and cr(lo[-2], lo[-1], p) <= 0: lo.pop()
-        lo.append(p)
-    for p in reversed(pts):
-        while len(up) >= 2 and cr(up[-2], up[-1], p) <= 0: up.pop()
-        up.append(p)
-    return lo[:-1] + up[:-1]
-sol = []
-for line in open(path):
-    v = [t for t in line.split('#')[0].split() if not t.startswith(':')]  # not the weight :W
-    if len(v) >= 6:
-        p = list(zip(map(float, v[0::2]), map(float, v[1::2])))
-        sol.append(area(p) / area(hull(p)))
+sol = [area(p) / area(hull(p)) for p in read(path) if len(p) >= 3]
 wopt = o['prediction']['omega_opt']
 i = min(range(len(o['points'])), key=lambda k: abs(o['points'][k]['omega'] - wopt))
 p, q = o['points'][i], h['points'][i]

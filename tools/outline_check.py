@@ -8,28 +8,7 @@ import math
 import statistics as st
 import sys
 
-
-def area(p):
-    return 0.5 * abs(sum(p[i][0] * p[i - 1][1] - p[i - 1][0] * p[i][1] for i in range(len(p))))
-
-
-def hull(pts):
-    pts = sorted(set(pts))
-    cr = lambda o, a, b: (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
-    lo, up = [], []
-    for p in pts:
-        while len(lo) >= 2 and cr(lo[-2], lo[-1], p) <= 0:
-            lo.pop()
-        lo.append(p)
-    for p in reversed(pts):
-        while len(up) >= 2 and cr(up[-2], up[-1], p) <= 0:
-            up.pop()
-        up.append(p)
-    return lo[:-1] + up[:-1]
-
-
-def perimeter(p):
-    return sum(math.dist(p[i], p[i - 1]) for i in range(len(p)))
+from outlines import area, hull, perimeter, read
 
 
 def rows(path):
@@ -40,9 +19,7 @@ def main():
     if len(sys.argv) < 3:
         sys.exit(__doc__)
     meas = rows(sys.argv[1])
-    outl = [[t for t in l.split('#')[0].split() if not t.startswith(':')]  # not the weight :W
-            for l in open(sys.argv[2]) if not l.startswith('#')]
-    polys = [list(zip(map(float, v[0::2]), map(float, v[1::2]))) for v in outl]
+    polys = read(sys.argv[2])
     if len(polys) != len(meas):
         sys.exit(f"{len(polys)} outlines for {len(meas)} CSV rows")
     pct = lambda x: '%+.3f %%' % (100 * x)
