@@ -499,8 +499,8 @@ static int read_outlines(const sim_args *a, typeset *ts)
         return FC_EXIT_READ;
     }
     char *line = NULL;
-    size_t cap = 0, lineno = 0, ncap = 0, weighted = 0, wcap = 0;
-    double *xy = NULL, *w = NULL;
+    size_t cap = 0, lineno = 0, ncap = 0, weighted = 0;
+    double *xy = NULL;
     ssize_t len;
     int rc = -1;
     while (rc < 0 && (len = getline(&line, &cap, fp)) != -1) {
@@ -587,20 +587,9 @@ static int read_outlines(const sim_args *a, typeset *ts)
         char desc[96];
         snprintf(desc, sizeof desc, "%s line %zu (%zu vertices%s)", a->particles, lineno,
                  fc_shape_vertices(s, &(const double *){NULL}), a->hull ? ", hull" : "");
-        if (ts->n == wcap) {
-            wcap = wcap ? 2 * wcap : 64;
-            double *nw = realloc(w, wcap * sizeof *nw);
-            if (!nw) {
-                fc_shape_free(s);
-                fc_cli_errorf(CMD, "out of memory");
-                rc = FC_EXIT_INTERNAL;
-                break;
-            }
-            w = nw;
-        }
-        w[ts->n] = wt >= 0 ? wt : 1.0;
         weighted += wt >= 0;
-        if (!typeset_push(ts, s, 1.0, desc)) {
+        /* the weight for now (1 without one), made a number fraction below */
+        if (!typeset_push(ts, s, wt >= 0 ? wt : 1.0, desc)) {
             fc_shape_free(s);
             fc_cli_errorf(CMD, "out of memory");
             rc = FC_EXIT_INTERNAL;
@@ -616,7 +605,7 @@ static int read_outlines(const sim_args *a, typeset *ts)
     }
     double sum = 0.0;
     for (size_t i = 0; rc < 0 && i < ts->n; i++)
-        sum += w[i];
+        sum += ts->k[i];
     if (rc < 0 && !(sum > 0.0 && isfinite(sum))) {
         fc_cli_errorf(CMD, "--particles %s: the weights :W sum to %g: at least one must be > 0",
                       a->particles, sum);
@@ -628,8 +617,7 @@ static int read_outlines(const sim_args *a, typeset *ts)
         fclose(fp);
     if (rc < 0) /* weighted: W / sum; else the same for all (W = 1) */
         for (size_t i = 0; i < ts->n; i++)
-            ts->k[i] = w[i] / sum;
-    free(w);
+            ts->k[i] /= sum;
     return rc;
 }
 
