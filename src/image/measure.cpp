@@ -806,15 +806,6 @@ void split_blob(const cv::Mat &m, cv::Point off, double dmin_abs, double dmin_re
 namespace fc_img
 {
 
-/* OpenCV's 3x3 chamfer distance transform (distanceTransform(DIST_L2, DIST_MASK_3): the
- * weights 0.955 and 1.3693 in 16.16 fixed point, two passes, forward values capped at
- * INT_MAX / 4, the same arithmetic, so the same floats; tested against it in test_chamfer) of up to
- * three masks of one size at once, with the buffers the caller owns: out[k][y * w + x] is the
- * distance from pixel (x, y) to the nearest pixel whose class k is "feature" (distance 0). Class 0:
- * own != 0; class 1: other != 0 (skipped if other is null); class 2: own == 0. own and other are w
- * x h bytes, rows `step` bytes apart; temp holds 3 (w + 2) (h + 2) + 3 w ints. Fusing the three
- * saves two thirds of the passes' overhead and the allocations of cv::distanceTransform,
- * which took a third of the per-particle time. */
 namespace
 {
 
@@ -915,6 +906,16 @@ void chamfer3_run(const unsigned char *own, const unsigned char *other, size_t s
 
 } // namespace
 
+/* OpenCV's 3x3 chamfer distance transform (distanceTransform(DIST_L2, DIST_MASK_3): the
+ * weights 0.955 and 1.3693 in 16.16 fixed point, two passes, forward values capped at
+ * INT_MAX / 4, the same arithmetic, so the same floats; tested against it in test_kernels
+ * and fuzz_kernels) of up to three masks of one size at once, in the caller's buffers:
+ * out[k][y * w + x] is the distance from pixel (x, y) to the nearest pixel of class k.
+ * Class 0: own != 0; class 1: other != 0 (skipped if other is null); class 2: own == 0.
+ * own and other are w x h bytes, rows `step` bytes apart; temp holds
+ * 3 (w + 2) (h + 2) + 3 w ints. Fusing the three saves two thirds of the passes' overhead
+ * and the allocations of cv::distanceTransform, which took a third of the per-particle
+ * time. */
 void chamfer3(const unsigned char *own, const unsigned char *other, size_t step, int w, int h,
               float *out[3], int *temp)
 {
@@ -1507,22 +1508,22 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
 
     fc_img::big_vector<float> d(smp.size());
     double dmax = 0;
-    auto distances = [&]() { /* in parallel; the maximum is the same in any order */
-                             std::mutex mx;
-                             dmax = 0;
-                             cv::parallel_for_(cv::Range(0, 64), [&](const cv::Range &r) {
-                                 double m = 0;
-                                 for (int part = r.start; part < r.end; part++) {
-                                     size_t a = smp.size() * (size_t)part / 64,
-                                            e = smp.size() * (size_t)(part + 1) / 64;
-                                     for (size_t i = a; i < e; i++) {
-                                         d[i] = (float)dist_to(bg, smp[i]);
-                                         m = std::max(m, (double)d[i]);
-                                     }
-                                 }
-                                 std::lock_guard<std::mutex> lock(mx);
-                                 dmax = std::max(dmax, m);
-                             });
+    /* the samples' distances in parallel; their maximum is the same in any order */
+    auto distances = [&]() {
+        std::mutex mx;
+        dmax = 0;
+        cv::parallel_for_(cv::Range(0, 64), [&](const cv::Range &r) {
+            double m = 0;
+            for (int part = r.start; part < r.end; part++) {
+                size_t a = smp.size() * (size_t)part / 64, e = smp.size() * (size_t)(part + 1) / 64;
+                for (size_t i = a; i < e; i++) {
+                    d[i] = (float)dist_to(bg, smp[i]);
+                    m = std::max(m, (double)d[i]);
+                }
+            }
+            std::lock_guard<std::mutex> lock(mx);
+            dmax = std::max(dmax, m);
+        });
     };
     distances();
     double t_otsu = otsu(d, dmax);
@@ -1657,11 +1658,13 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
                 part p;
                 cv::Rect pr = cv::boundingRect(ms[k]);
                 p.box = cv::Rect(offs[k] + pr.tl(), pr.size());
-                /* a tight mask (the usual case) is kept as it is, not copied */
-                p.mask = pr.size() == ms[k].size() ? ms[k] : ms[k](pr).clone();
+                /* a tight mask (the usual case) is kept as it is, not copied; a blob not
+                 * split keeps the pixel count taken above */
+                const bool tight = pr.size() == ms[k].size();
+                p.mask = tight ? ms[k] : ms[k](pr).clone();
                 p.split = ms.size() > 1;
                 p.border = border;
-                p.npx = cv::countNonZero(p.mask);
+                p.npx = tight && ms.size() == 1 ? npx : cv::countNonZero(p.mask);
                 per[(size_t)ci].push_back(std::move(p));
             }
         }
