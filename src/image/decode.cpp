@@ -7,11 +7,9 @@
  * hundred-odd dependencies took 0.15 s to load at every start of the program. */
 #include <cerrno>
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
 
 #include <fcntl.h>
-#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 #include <zlib.h>
@@ -25,19 +23,12 @@ void file_bytes::reserve(size_t n, const std::string &path)
 {
     if (n <= cap_)
         return;
-    void *p = nullptr;
-#if defined(MADV_HUGEPAGE)
-    const size_t huge = (size_t)2 << 20;
-    if (n >= 2 * huge && posix_memalign(&p, huge, n) == 0)
-        madvise(p, n, MADV_HUGEPAGE); /* advice only */
-#endif
-    if (!p)
-        p = std::malloc(n);
+    void *p = big_alloc(n); /* on huge pages when large */
     if (!p)
         throw failure{FC_ENOMEM, path + ": out of memory reading the file"};
     if (len_)
         std::memcpy(p, buf_, len_);
-    std::free(buf_);
+    big_free(buf_);
     buf_ = static_cast<unsigned char *>(p);
     cap_ = n;
 }
@@ -70,7 +61,7 @@ file_bytes::file_bytes(const std::string &path)
         }
     } catch (...) {
         close(fd);
-        std::free(buf_);
+        big_free(buf_);
         throw;
     }
     close(fd);
@@ -78,7 +69,7 @@ file_bytes::file_bytes(const std::string &path)
 
 file_bytes::~file_bytes()
 {
-    std::free(buf_);
+    big_free(buf_);
 }
 
 namespace
