@@ -8,9 +8,10 @@
  * fc_img::decode (the module's entry, which checks CRCs, then decode_png) and by
  * cv::imdecode(IMREAD_UNCHANGED), and the two must agree in size, type and every sample.
  * The CMYK JPEGs are written with libjpeg (plain and Adobe-inverted, as Photoshop writes
- * them). encode_png is checked by decoding its output with OpenCV. Damaged data must be
- * refused with one message and nothing on standard error (checked by the ctest caller).
- * Usage: test_codecs DATA_IMAGES_DIR. */
+ * them), and a 2-component one that must be refused as unsupported. encode_png is checked
+ * by decoding its output with OpenCV. Damaged data must be refused with one message and
+ * nothing on standard error (checked by the ctest caller). Usage: test_codecs
+ * DATA_IMAGES_DIR. */
 #include <csetjmp>
 #include <cstdio>
 #include <cstdlib>
@@ -200,7 +201,9 @@ static void png_encode_cases()
 
 /* ---- CMYK JPEGs written with libjpeg ---- */
 
-static std::vector<unsigned char> write_cmyk_jpeg(int w, int h, bool adobe, unsigned seed)
+/* A JPEG of `comps` components given as in_cs, stored as out_cs, written by libjpeg. */
+static std::vector<unsigned char> write_jpeg(int w, int h, int comps, J_COLOR_SPACE in_cs,
+                                             J_COLOR_SPACE out_cs, unsigned seed)
 {
     jpeg_compress_struct c;
     jpeg_error_mgr e;
@@ -211,15 +214,15 @@ static std::vector<unsigned char> write_cmyk_jpeg(int w, int h, bool adobe, unsi
     jpeg_mem_dest(&c, &mem, &n);
     c.image_width = (JDIMENSION)w;
     c.image_height = (JDIMENSION)h;
-    c.input_components = 4;
-    c.in_color_space = JCS_CMYK;
+    c.input_components = comps;
+    c.in_color_space = in_cs;
     jpeg_set_defaults(&c);
-    jpeg_set_colorspace(&c, adobe ? JCS_YCCK : JCS_CMYK);
-    c.write_Adobe_marker = TRUE;
+    jpeg_set_colorspace(&c, out_cs);
+    c.write_Adobe_marker = comps == 4;
     jpeg_set_quality(&c, 90, TRUE);
     jpeg_start_compress(&c, TRUE);
     cv::RNG rng(seed);
-    std::vector<unsigned char> row((size_t)w * 4);
+    std::vector<unsigned char> row((size_t)w * (size_t)comps);
     while (c.next_scanline < c.image_height) {
         for (size_t i = 0; i < row.size(); i++)
             row[i] = (unsigned char)((i * 3 + c.next_scanline * 5) % 256 ^ rng.uniform(0, 32));
@@ -236,12 +239,26 @@ static std::vector<unsigned char> write_cmyk_jpeg(int w, int h, bool adobe, unsi
 static void cmyk_cases()
 {
     for (int adobe = 0; adobe <= 1; adobe++) {
-        std::vector<unsigned char> f = write_cmyk_jpeg(61, 45, adobe == 1, 3u + (unsigned)adobe);
+        std::vector<unsigned char> f =
+            write_jpeg(61, 45, 4, JCS_CMYK, adobe ? JCS_YCCK : JCS_CMYK, 3u + (unsigned)adobe);
         cv::Mat ref = cv::imdecode(f, cv::IMREAD_UNCHANGED);
         cv::Mat got = fc_img::decode(f, "cmyk", 1ull << 40, 2);
         check(same(got, ref), std::string(adobe ? "YCCK" : "CMYK") + " JPEG (" + type_name(ref) +
                                   ") equals imdecode");
     }
+    /* two components: refused as unsupported, the count named */
+    std::vector<unsigned char> f = write_jpeg(30, 20, 2, JCS_UNKNOWN, JCS_UNKNOWN, 9);
+    std::string msg;
+    fc_status st = FC_OK;
+    try {
+        fc_img::decode(f, "two.jpg", 1ull << 40, 1);
+    } catch (const fc_img::failure &e) {
+        msg = e.msg;
+        st = e.status;
+    }
+    check(st == FC_EUNSUPPORTED &&
+              msg == "two.jpg: JPEG with 2 colour components: only grey, colour and CMYK",
+          "2-component JPEG refused as unsupported (" + msg + ")");
 }
 
 /* ---- the repository's own files ---- */

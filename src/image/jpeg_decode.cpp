@@ -33,6 +33,7 @@ struct error_mgr {
     std::jmp_buf jump;
     char message[JMSG_LENGTH_MAX];
     int bad_warning; /* a warning that the data are damaged */
+    int components;  /* the file's colour components, once its header is read */
 };
 
 extern "C" void jpeg_on_error(j_common_ptr c)
@@ -82,8 +83,9 @@ void cmyk_to_bgr(const unsigned char *cmyk, unsigned char *bgr, unsigned w)
 }
 
 /* The decoding proper: only trivially destructible locals between setjmp and longjmp.
- * Returns 0 on success, -1 if the file is one this reader does not handle (two
- * components), 1 on an error (the message in e->message). */
+ * Returns 0 on success, 1 on an error (the message in e->message), -1 if the file has a
+ * number of components this reader does not handle (in e->components), -2 if the sink
+ * refused the image (out of memory, or a band of another width). */
 int run(const unsigned char *data, size_t n, error_mgr *e, const sink *k)
 {
     jpeg_decompress_struct d;
@@ -92,6 +94,7 @@ int run(const unsigned char *data, size_t n, error_mgr *e, const sink *k)
     e->pub.emit_message = jpeg_on_message;
     e->pub.output_message = jpeg_no_output;
     e->bad_warning = 0;
+    e->components = 0;
     e->message[0] = '\0';
     if (setjmp(e->jump)) {
         jpeg_destroy_decompress(&d);
@@ -100,6 +103,7 @@ int run(const unsigned char *data, size_t n, error_mgr *e, const sink *k)
     jpeg_create_decompress(&d);
     jpeg_mem_src(&d, data, (unsigned long)n);
     jpeg_read_header(&d, TRUE);
+    e->components = d.num_components;
     if (d.num_components != 1 && d.num_components != 3 && d.num_components != 4) {
         jpeg_destroy_decompress(&d);
         return -1;
@@ -110,7 +114,7 @@ int run(const unsigned char *data, size_t n, error_mgr *e, const sink *k)
     if (!k->begin(k->ctx, (int)d.output_width, (int)d.output_height,
                   cmyk ? 3 : d.output_components)) {
         jpeg_destroy_decompress(&d);
-        return -1;
+        return -2;
     }
     /* a CMYK row is decoded into libjpeg's own memory (freed with d), then converted */
     JSAMPARRAY scratch =
@@ -185,9 +189,11 @@ cv::Mat decode_jpeg(const unsigned char *data, size_t n, const std::string &name
     whole t;
     sink k{whole::begin, whole::row, &t, ~0u};
     int rc = run(data, n, &e, &k);
+    if (rc == -2)
+        throw failure{FC_ENOMEM, name + ": out of memory decoding the JPEG"};
     if (rc < 0)
-        throw failure{FC_EUNSUPPORTED,
-                      name + ": JPEG with 2 colour components: only grey, colour and CMYK"};
+        throw failure{FC_EUNSUPPORTED, name + ": JPEG with " + std::to_string(e.components) +
+                                           " colour components: only grey, colour and CMYK"};
     if (rc > 0)
         throw failure{FC_EFORMAT, name + ": corrupt JPEG: " + e.message};
     return t.m;
