@@ -53,3 +53,10 @@ add_executable(feedcov_bench_imread ${PROJECT_SOURCE_DIR}/tools/bench/bench_imre
 target_include_directories(feedcov_bench_imread SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_options(feedcov_bench_imread PRIVATE ${FC_WARNINGS})
 target_link_libraries(feedcov_bench_imread PRIVATE ${OpenCV_LIBS})
+
+# tools (not installed): the per-particle distance transforms against OpenCV's, timed
+add_executable(feedcov_bench_kernels ${PROJECT_SOURCE_DIR}/tools/bench/bench_kernels.cpp)
+target_include_directories(feedcov_bench_kernels PRIVATE ${PROJECT_SOURCE_DIR}/src/image)
+target_include_directories(feedcov_bench_kernels SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_compile_options(feedcov_bench_kernels PRIVATE ${FC_WARNINGS})
+target_link_libraries(feedcov_bench_kernels PRIVATE feedcov_image opencv_core opencv_imgproc)
