@@ -6,6 +6,10 @@
 # Usage: tools/bench_ab.sh BUILD_A BUILD_B IMAGE [RUNS] (default 5). Not a test.
 # GPL-3.0-or-later.
 set -euo pipefail
+if [[ $# -lt 3 || ! -x ${1:-}/feedcov || ! -x ${2:-}/feedcov || ! -r ${3:-} ]]; then
+  echo "usage: tools/bench_ab.sh BUILD_A BUILD_B IMAGE [RUNS] (each BUILD a build folder with feedcov)" >&2
+  exit 2
+fi
 A=$1 B=$2 IMG=$3 RUNS=${4:-5}
 W=$(mktemp -d)
 trap 'rm -rf "$W"' EXIT
