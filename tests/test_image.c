@@ -295,6 +295,81 @@ static void test_separated_scene_is_measured_to_subpixel_accuracy(int bits, int 
     free(s.v);
 }
 
+/* Ellipses under heavy noise (sd 0.03 of full scale, 0.06 of the contrast): the noise
+ * estimate matches the sd drawn; every particle has its boundary points chosen by its
+ * neighbours' coverage (edge_select AUTO), and that removes most of the outward bias
+ * that choosing them by their own coverage (OFF) gives the hull perimeter. */
+static void test_noisy_edges_do_not_inflate_the_hull(void)
+{
+    const int W = 640, H = 480;
+    const double sigma = 0.03;
+    double bg[3] = {0.85, 0.85, 0.85}, col[3] = {0.35, 0.35, 0.35};
+    scene s = scene_new(W, H, 1, bg);
+    truth t[64];
+    int nt = 0;
+    for (int gy = 0; gy < 5; gy++)
+        for (int gx = 0; gx < 7; gx++) {
+            pt p[MAXV];
+            const int n = 200;
+            double area = 800 + 1700 * urand(), aspect = 1.0 + urand();
+            double cx = 50 + gx * 90 + 6 * urand(), cy = 50 + gy * 92 + 6 * urand();
+            regular(p, n, cx, cy, 1, 2 * PI * urand(), aspect);
+            double k = sqrt(area / poly_area(p, n));
+            for (int i = 0; i < n; i++) {
+                p[i].x = cx + (p[i].x - cx) * k;
+                p[i].y = cy + (p[i].y - cy) * k;
+            }
+            draw(&s, p, n, col, bg);
+            t[nt].cx = cx;
+            t[nt].cy = cy;
+            t[nt].area = poly_area(p, n);
+            t[nt].perim = poly_perimeter(p, n);
+            nt++;
+        }
+    void *img = quantise(&s, 8, sigma, NULL);
+    double bias[2] = {0, 0};
+    for (int mode = 0; mode < 2; mode++) {
+        fc_image_options o;
+        fc_image_options_default(&o);
+        o.edge_select = mode == 0 ? FC_IMAGE_AUTO : FC_IMAGE_OFF;
+        fc_error err = {{0}};
+        fc_status st;
+        fc_image_result *r = measure(img, W, H, 1, 8, &o, &st, &err);
+        CHECK(st == FC_OK, "noisy scene: status %d (%s)", st, err.msg);
+        if (st != FC_OK)
+            continue;
+        const fc_image_report *rep = fc_image_result_report(r);
+        if (mode == 0) {
+            CHECK(fabs(rep->noise / sigma - 1) < 0.1, "noise estimate %.4f for sd %.4f", rep->noise,
+                  sigma);
+            CHECK(rep->noisy_edges + rep->blurred_edges == (size_t)nt && rep->blurred_edges == 0,
+                  "%zu noisy and %zu blurred outlines of %d", rep->noisy_edges, rep->blurred_edges,
+                  nt);
+        } else {
+            CHECK(rep->noisy_edges == 0, "edge_select OFF: %zu noisy outlines", rep->noisy_edges);
+        }
+        int matched = 0;
+        for (int i = 0; i < nt; i++) {
+            double d;
+            const fc_particle *q = nearest(r, t[i].cx, t[i].cy, &d);
+            if (!q || d > 3)
+                continue;
+            bias[mode] += q->hull_perimeter_px / t[i].perim - 1;
+            matched++;
+        }
+        CHECK(matched == nt, "noisy scene: %d of %d matched", matched, nt);
+        bias[mode] /= matched > 0 ? matched : 1;
+        fc_image_result_free(r);
+    }
+    CHECK(fabs(bias[0]) < 0.002, "hull perimeter bias %+.3f%% within 0.2%% (edge_select auto)",
+          100 * bias[0]);
+    CHECK(bias[1] - bias[0] > 0.0015,
+          "own-coverage choice biases it by %+.3f%% against %+.3f%% (over 0.15%% more)",
+          100 * bias[1], 100 * bias[0]);
+    free(img);
+    free(s.v);
+}
+
 /* Two squares side by side, touching along part of an edge: split in two by default,
  * kept as one blob with split off. */
 static void test_touching_pair_is_split_only_when_allowed(void)
@@ -779,6 +854,7 @@ int main(int argc, char **argv)
     test_separated_scene_is_measured_to_subpixel_accuracy(8, 0);
     test_separated_scene_is_measured_to_subpixel_accuracy(16, 0);
     test_separated_scene_is_measured_to_subpixel_accuracy(8, 1);
+    test_noisy_edges_do_not_inflate_the_hull();
     test_touching_pair_is_split_only_when_allowed();
     test_border_particles_are_excluded_and_weights_follow_miles_lantuejoul();
     test_uneven_lighting_is_detected_and_corrected();

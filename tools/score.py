@@ -4,6 +4,8 @@
 #
 # Usage: tools/score.py truth.csv measured.csv [--format feedcov|imagej] [--min-area A]
 #                       [--json]
+# Besides the size classes, the errors are also given by kind (polygon, ellipse: the
+# truth's `kind` column).
 # Matching: each truth particle (not cut by the border) takes the nearest unmatched
 # detection whose centroid is within max(3 px, 0.35 sqrt(area)) (greedy, nearest first).
 # Recall = matched / truth, precision = matched / detections (detections whose centroid
@@ -102,6 +104,7 @@ def main(argv):
            'recall_pct': 100.0 * len(tm) / max(1, len(keep)),
            'precision_pct': 100.0 * len(tm) / max(1, ndet)}
     groups = {'all': [], 'separate': [], 'touching': []}
+    kinds = {}
     by_bin = {b: [] for b in bins}
     rec = {'separate': [0, 0], 'touching': [0, 0]}
     for ti, t in enumerate(keep):
@@ -115,6 +118,7 @@ def main(argv):
         ep = (m[3] - float(t['hull_perimeter'])) / float(t['hull_perimeter'])
         groups['all'].append((ea, ep))
         groups[g].append((ea, ep))
+        kinds.setdefault(t.get('kind') or '-', []).append((ea, ep))
         for b in bins:
             if b[0] <= float(t['area']) < b[1]:
                 by_bin[b].append((ea, ep))
@@ -122,6 +126,8 @@ def main(argv):
         res[g] = {'area': stats([e[0] for e in v]), 'hull_perimeter': stats([e[1] for e in v])}
     for g, (a, n) in rec.items():
         res[g]['recall_pct'] = 100.0 * a / n if n else None
+    res['by_kind'] = {k: {'n': len(v), 'area': stats([e[0] for e in v]),
+                          'hull_perimeter': stats([e[1] for e in v])} for k, v in sorted(kinds.items())}
     res['by_size'] = []
     for b in bins:
         v = by_bin[b]
@@ -146,6 +152,9 @@ def main(argv):
     for g in ('all', 'separate', 'touching'):
         if res[g]['area']:
             line(g, res[g]['area']['n'], res[g]['area'], res[g]['hull_perimeter'])
+    if len(res['by_kind']) > 1:
+        for k, v in res['by_kind'].items():
+            line(k, v['n'], v['area'], v['hull_perimeter'])
     return 0
 
 

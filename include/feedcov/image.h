@@ -57,6 +57,10 @@ typedef struct fc_image_options {
      * than max(2 px, 0.15 equivalent radius); ON also cuts shallower ones (>= 1 px);
      * OFF never cuts. Default AUTO. */
     fc_image_switch split;
+    /* Choice of the boundary points by their neighbours' coverage instead of their own,
+     * which noise biases outward: AUTO where the background's noise exceeds 0.03 of a
+     * particle's contrast; ON always; OFF never. Default AUTO. */
+    fc_image_switch edge_select;
     /* 1: keep particles cut by the image border (border = 1, weight = 0). Default 0. */
     int keep_border;
     /* 1: sub-pixel measurement from grey levels (default); 0: plain pixel counts and the
@@ -137,6 +141,7 @@ typedef struct fc_image_report {
     char lighting_reason[160];
     double threshold; /* used, as a fraction of full scale */
     double threshold_otsu, noise_floor;
+    double noise; /* the background's noise: sd per channel (Gaussian estimate) */
     int threshold_manual;
     size_t blobs;           /* outer contours of the mask */
     size_t rejected_small;  /* too small */
@@ -145,6 +150,8 @@ typedef struct fc_image_report {
     size_t split_parts;     /* parts they gave */
     size_t perimeter_raised;
     size_t blurred_edges; /* particles whose outline came from the 0.5 level (blurred) */
+    size_t noisy_edges;   /* particles whose boundary points were chosen by their
+                           * neighbours' coverage: noise over contrast above 0.03 */
     size_t particles;     /* rows in the result */
     double foreground_fraction;
     fc_image_verdict verdict;

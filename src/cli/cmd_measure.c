@@ -52,6 +52,9 @@ static void usage(FILE *fp)
           "                        also at shallow necks, never\n"
           "  --lighting auto|on|off  correct uneven lighting: when detected (default),\n"
           "                        always, never\n"
+          "  --edge-select auto|on|off  choose boundary points by their neighbours'\n"
+          "                        coverage (unbiased by noise): when the noise exceeds\n"
+          "                        0.03 of the contrast (default), always, never\n"
           "  --keep-border         keep particles cut by the border (border=1, weight=0)\n"
           "  --pixel               plain pixel counts and pixel-centre hulls (comparison)\n"
           "  --ring PX             coverage ring width, 1-8 (default 2; more when blurred)\n"
@@ -78,6 +81,7 @@ enum {
     OPT_MIN_AREA,
     OPT_SPLIT,
     OPT_LIGHTING,
+    OPT_EDGE_SELECT,
     OPT_KEEP_BORDER,
     OPT_PIXEL,
     OPT_RING,
@@ -122,6 +126,7 @@ static int parse_args(int argc, char **argv, measure_args *a)
         {"min-area", required_argument, NULL, OPT_MIN_AREA},
         {"split", required_argument, NULL, OPT_SPLIT},
         {"lighting", required_argument, NULL, OPT_LIGHTING},
+        {"edge-select", required_argument, NULL, OPT_EDGE_SELECT},
         {"keep-border", no_argument, NULL, OPT_KEEP_BORDER},
         {"pixel", no_argument, NULL, OPT_PIXEL},
         {"ring", required_argument, NULL, OPT_RING},
@@ -199,6 +204,10 @@ static int parse_args(int argc, char **argv, measure_args *a)
             break;
         case OPT_LIGHTING:
             if (!parse_switch("--lighting", optarg, &a->opt.lighting))
+                return FC_EXIT_USAGE;
+            break;
+        case OPT_EDGE_SELECT:
+            if (!parse_switch("--edge-select", optarg, &a->opt.edge_select))
                 return FC_EXIT_USAGE;
             break;
         case OPT_KEEP_BORDER:

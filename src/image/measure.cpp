@@ -367,6 +367,32 @@ double hull_area(const std::vector<cv::Point2f> &h)
     return std::fabs(s) / 2;
 }
 
+/* The box-filtered straight edge: a pixel (a unit square) whose centre lies at signed
+ * depth z inside a half-plane with unit normal n is covered by edge_coverage(z, a, b),
+ * a = max(|nx|, |ny|), b = min(|nx|, |ny|): linear (0.5 + z / a) while the edge crosses
+ * two opposite sides of the square, quadratic in the corner triangles (|z| > (a - b) / 2),
+ * 0 or 1 beyond |z| = (a + b) / 2. edge_depth inverts it for 0 < c < 1. */
+double edge_coverage(double z, double a, double b)
+{
+    const double u = std::fabs(z), half = (a + b) / 2;
+    double cm; /* the smaller of the two parts */
+    if (u >= half)
+        cm = 0;
+    else if (b > 1e-6 && u >= (a - b) / 2)
+        cm = (half - u) * (half - u) / (2 * a * b);
+    else
+        cm = 0.5 - u / a;
+    return z >= 0 ? 1 - cm : cm;
+}
+
+double edge_depth(double c, double a, double b)
+{
+    const double cm = std::min(c, 1.0 - c);
+    const double sd =
+        b > 1e-6 && cm <= b / (2 * a) ? -(a + b) / 2 + std::sqrt(2 * a * b * cm) : a * (cm - 0.5);
+    return c <= 0.5 ? sd : -sd;
+}
+
 /* The perimeter of the polygon through the points extreme in the 8 directions of the
  * compass (each maximises x, x + y, y, ...), taken in turn: they lie on the points' convex
  * hull in this order, so the polygon is convex, inside the hull, and its perimeter at most
@@ -1063,7 +1089,9 @@ struct scratch {
     std::vector<unsigned char> own, others;
     std::vector<float> dOwn, dOth, dIn, wgt, cov;
     std::vector<int> temp;
-    std::vector<cv::Point2f> pts, half;
+    std::vector<cv::Point2f> pts, half, nrm, kept;
+    std::vector<float> cval;
+    std::vector<int> pix, at;
     cv::Mat f;
     template <typename T> static T *sized(std::vector<T> &v, size_t n)
     {
@@ -1088,6 +1116,11 @@ struct scratch {
         drop(temp);
         drop(pts);
         drop(half);
+        drop(nrm);
+        drop(kept);
+        drop(cval);
+        drop(pix);
+        drop(at);
         if (f.total() * f.elemSize() > big)
             f.release();
     }
@@ -1099,14 +1132,72 @@ struct measure_ctx {
     const background *bg;
     double scale;
     double threshold;
+    double noise; /* the background's noise per channel (fc_image_report.noise) */
+    fc_image_switch edge_select;
     int ring;
     int subpixel;
     const std::vector<std::vector<std::pair<cv::Point, cv::Point>>> *blob_cuts;
 };
 
+/* Keeps the boundary points of the pixels that an edge crosses well inside: those whose
+ * coverage lies in (0.1, 0.9). Choosing them by their own coverage would bias them: noise
+ * that lifts a pixel just outside the edge above 0.1 also moves its point outward, and
+ * the hull takes the outermost points (the hull perimeter of tools/accuracy.sh's 3 %
+ * noise scene read +0.115 % so, -0.033 % with this choice; ellipses alone +0.30 %).
+ * So the coverage a pixel is tested by is predicted from its neighbours instead, which
+ * its own noise does not move: the mean depth of the edge
+ * below its centre, from the points of the pixels within 2 px (coverage in (0.1, 0.9),
+ * normals within 37 degrees), put through edge_coverage. A pixel with fewer than two
+ * such neighbours is tested by its own coverage. On entry pts holds the candidates and
+ * S.nrm, S.cval, S.pix their normals, coverages and pixels (index y * w + x in the
+ * w x h region at origin). */
+void select_points(scratch &S, int w, int h, cv::Point origin, std::vector<cv::Point2f> &pts)
+{
+    const size_t n = pts.size();
+    int *idx = scratch::sized(S.at, (size_t)w * h);
+    std::fill(idx, idx + (size_t)w * h, -1);
+    for (size_t i = 0; i < n; i++)
+        idx[S.pix[i]] = (int)i;
+    S.kept.clear();
+    for (size_t i = 0; i < n; i++) {
+        const int xi = S.pix[i] % w, yi = S.pix[i] / w;
+        const cv::Point2f nv = S.nrm[i];
+        const double cx = origin.x + xi + 0.5, cy = origin.y + yi + 0.5; /* image frame */
+        double sum = 0;
+        int cnt = 0;
+        for (int yy = std::max(yi - 2, 0); yy <= std::min(yi + 2, h - 1); yy++)
+            for (int xx = std::max(xi - 2, 0); xx <= std::min(xi + 2, w - 1); xx++) {
+                const int j = idx[yy * w + xx];
+                if (j < 0 || (size_t)j == i || !(S.cval[j] > 0.1f && S.cval[j] < 0.9f))
+                    continue;
+                const cv::Point2f nj = S.nrm[j];
+                const double dot = (double)nv.x * nj.x + (double)nv.y * nj.y;
+                if (dot < 0.8)
+                    continue;
+                /* along the bisector m of the two normals, the point's offset from the
+                 * centre is the edge's depth below the centre times cos(angle / 2) = m.n,
+                 * on a circular arc to second order (the offset along n alone falls short
+                 * by t^2 / 2R at a tangential distance t) */
+                const double mx = nv.x + nj.x, my = nv.y + nj.y, mn = std::sqrt(mx * mx + my * my);
+                const double cosh = mn / 2; /* m.n = |n + nj| / 2 */
+                sum += (mx * (pts[j].x - cx) + my * (pts[j].y - cy)) / mn / cosh;
+                cnt++;
+            }
+        double c = S.cval[i];
+        if (cnt >= 2) {
+            const double a = std::max(std::fabs(nv.x), std::fabs(nv.y)),
+                         b = std::min(std::fabs(nv.x), std::fabs(nv.y));
+            c = edge_coverage(sum / cnt, a, b);
+        }
+        if (c > 0.1 && c < 0.9)
+            S.kept.push_back(pts[i]);
+    }
+    pts.swap(S.kept);
+}
+
 /* Measures one part: coverage area, centroid, moments, sub-pixel hull. */
 void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
-                  std::vector<cv::Point2f> &hull, bool &raised, bool &blurred,
+                  std::vector<cv::Point2f> &hull, bool &raised, bool &blurred, bool &noisy,
                   std::vector<double> *outline)
 {
     const cv::Mat &img = *c.img;
@@ -1131,6 +1222,7 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
 
     std::memset(&out, 0, sizeof out);
     blurred = false;
+    noisy = false;
     double blur_sigma = 0; /* estimated from the edge width where the edge is blurred */
     out.bbox_x = p.box.x;
     out.bbox_y = p.box.y;
@@ -1318,7 +1410,19 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
         }
         std::vector<cv::Point2f> &half = S.half; /* 0.5 crossings */
         half.clear();
-        double nedge = 0, nedge_sloped = 0;
+        S.nrm.clear();
+        S.cval.clear();
+        S.pix.clear();
+        /* the coverage noise: the background's noise over this particle's contrast D.
+         * Above NOISY the boundary points are chosen by their neighbours (select_points)
+         * from the candidates with coverage in (0.02, 0.98); below, by their own coverage
+         * in (0.1, 0.9) (the 1 % noise scenes of tools/accuracy.sh have a coverage noise
+         * of about 0.02 and no measurable bias from it; the 3 % one 0.06) */
+        const double NOISY = 0.03;
+        noisy =
+            c.edge_select == FC_IMAGE_ON || (c.edge_select == FC_IMAGE_AUTO && c.noise / D > NOISY);
+        const double CLO = noisy ? 0.02 : 0.1;
+        double nedge_sloped = 0; /* edge pixels (coverage in (0.1, 0.9)) on a slope */
         /* coverage gradient (Sobel: 8 x the derivative) */
         auto cv_at = [&](int yy,
                          int xx) { /* replicated border */
@@ -1354,9 +1458,7 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
                     if ((a - 0.5) * (bb - 0.5) < 0)
                         half.push_back(cv::Point2f((float)px, (float)(py + (0.5 - a) / (bb - a))));
                 }
-                if (cv_ > 0.1 && cv_ < 0.9)
-                    nedge += wr[x];
-                if (cv_ > 0.1 && cv_ < 0.9) {
+                if (cv_ > CLO && cv_ < 1 - CLO) {
                     /* 3x3 Sobel, only where it is needed (edge pixels) */
                     double gx = (cv_at(y - 1, x + 1) + 2 * cv_at(y, x + 1) + cv_at(y + 1, x + 1) -
                                  cv_at(y - 1, x - 1) - 2 * cv_at(y, x - 1) - cv_at(y + 1, x - 1)) /
@@ -1368,26 +1470,29 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
                     double gn = std::sqrt(gx * gx + gy * gy);
                     /* edge pixels for the edge width: not those that noise alone takes
                      * out of (0.1, 0.9) where the coverage is flat */
-                    if (gn > 0.05)
+                    if (cv_ > 0.1 && cv_ < 0.9 && gn > 0.05)
                         nedge_sloped += wr[x];
                     if (gn > 0.2) {
                         double nx = -gx / gn, ny = -gy / gn;
                         double a = std::max(std::fabs(nx), std::fabs(ny));
                         double b = std::min(std::fabs(nx), std::fabs(ny));
-                        double cm = std::min(cv_, 1.0 - cv_), sd;
-                        if (b > 1e-6 && cm <= b / (2 * a))
-                            sd = -(a + b) / 2 + std::sqrt(2 * a * b * cm);
-                        else
-                            sd = a * (cm - 0.5);
-                        double depth = cv_ <= 0.5 ? sd : -sd; /* centre's depth inside */
+                        double depth = edge_depth(cv_, a, b); /* centre's depth inside */
                         pts.push_back(
                             cv::Point2f((float)(px + depth * nx), (float)(py + depth * ny)));
+                        if (noisy) {
+                            S.nrm.push_back(cv::Point2f((float)nx, (float)ny));
+                            S.cval.push_back((float)cv_);
+                            S.pix.push_back(y * w + x);
+                        }
                     }
                 }
             }
         }
         /* A box-filtered (sharp) edge has about one pixel with 0.1 < c < 0.9 per pixel of
-         * outline; a blurred one more. There the box model does not hold, and the 0.5
+         * outline; a blurred one more. Only pixels on a slope are counted: noise alone
+         * puts flat pixels into (0.1, 0.9) (at 3 % noise, a fifth of the particles of
+         * tools/accuracy.sh's noise scene counted as blurred). Where the edge is
+         * blurred the box model does not hold, and the 0.5
          * level (interpolated between pixel centres) is used instead: a symmetric blur
          * leaves it on a straight edge. */
         /* the hull of the crossings is needed only if the edge can be blurred: its
@@ -1395,11 +1500,11 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
          * directions (inscribed in it), so a count of edge pixels up to 1.6 times that
          * polygon's perimeter says "sharp" without the hull (the same verdict: most
          * particles; the hull was a ninth of the per-particle time) */
-        if (half.size() >= 3 && nedge > 1.6 * (1 - 1e-9) * inscribed_perimeter(half)) {
+        if (half.size() >= 3 && nedge_sloped > 1.6 * (1 - 1e-9) * inscribed_perimeter(half)) {
             std::vector<cv::Point2f> hh;
             cv::convexHull(half, hh, false, true);
             double p0 = hull_perimeter(hh);
-            if (p0 > 0 && nedge / p0 > 1.6) {
+            if (p0 > 0 && nedge_sloped / p0 > 1.6) {
                 /* edge pixels per pixel of outline = the width of the band 0.1 < c < 0.9,
                  * 2.563 sigma for a Gaussian-blurred box-filtered edge (variance
                  * sigma^2 + 1/12) */
@@ -1409,6 +1514,8 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
                 blurred = true;
             }
         }
+        if (!blurred && noisy)
+            select_points(S, w, h, roi.tl(), pts);
         if (pts.size() < 3) {
             pts.clear();
             for (int y = 0; y < h; y++)
@@ -1580,6 +1687,54 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
     rep.lighting_corrected = correct;
     rep.threshold_otsu = t_otsu;
     rep.noise_floor = noise_floor(t_otsu);
+    /* the noise: per channel, the sd of the background samples' departures from the
+     * background model about their median (which takes off the offset the particles'
+     * share of the samples gives the model), over those within 3.5 robust sd (1.4826
+     * median absolute deviations) of it, leaving out particle edges; the rms over the
+     * channels */
+    {
+        std::vector<float> eall; /* the departures, channel by channel */
+        eall.reserve(smp.size() * (size_t)ch);
+        std::vector<size_t> sel; /* the background samples, at most 32768 of them (an sd
+                                  * to 0.4 %): every stride-th */
+        size_t nbg = 0;
+        for (size_t i = 0; i < smp.size(); i++)
+            nbg += d[i] <= t_otsu;
+        const size_t stride = std::max<size_t>(1, (nbg + 32767) / 32768);
+        for (size_t i = 0, j = 0; i < smp.size(); i++)
+            if (d[i] <= t_otsu && j++ % stride == 0)
+                sel.push_back(i);
+        eall.resize(sel.size() * (size_t)ch);
+        const size_t ns = sel.size();
+        for (size_t j = 0; j < ns; j++) {
+            const sample &q = smp[sel[j]];
+            double b[3];
+            bg.at(q.x + 0.5, q.y + 0.5, b);
+            for (int k = 0; k < ch; k++)
+                eall[(size_t)k * ns + j] = (float)(q.v[k] - b[k]);
+        }
+        double var = 0;
+        for (int k = 0; k < ch; k++) {
+            const float *e = eall.data() + (size_t)k * ns;
+            const double lim = std::max(t_otsu, 1e-9);
+            const double med = hist_median(
+                ns, [&](size_t i) { return (double)e[i]; }, -lim, lim);
+            const double mad = hist_median(
+                ns, [&](size_t i) { return std::fabs(e[i] - med); }, 0.0, 2 * lim);
+            /* then the rms within 3.5 of those sd: the median of quantised values moves
+             * in steps of the quantum, the rms does not */
+            const double cut = 3.5 * 1.4826 * mad;
+            double ss = 0;
+            size_t m = 0;
+            for (size_t i = 0; i < ns; i++)
+                if (std::fabs(e[i] - med) <= cut) {
+                    ss += (e[i] - med) * (e[i] - med);
+                    m++;
+                }
+            var += m ? ss / (double)m : 0.0;
+        }
+        rep.noise = std::sqrt(var / ch);
+    }
     rep.threshold_manual = o.threshold >= 0;
     double t = o.threshold >= 0 ? o.threshold : std::max(0.5 * t_otsu, rep.noise_floor);
     rep.threshold = t;
@@ -1704,20 +1859,22 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
 
     /* 5. measure */
     t1 = cv::getTickCount();
-    measure_ctx ctx{&img, &mask, &bg, scale, t, r, o.subpixel, &blob_cuts};
+    measure_ctx ctx{&img,      &mask,         &bg, scale,      t,
+                    rep.noise, o.edge_select, r,   o.subpixel, &blob_cuts};
     res.particles.resize(parts.size());
     std::vector<std::vector<cv::Point2f>> hulls(parts.size());
-    std::vector<char> raised(parts.size(), 0), blurred(parts.size(), 0);
+    std::vector<char> raised(parts.size(), 0), blurred(parts.size(), 0), noisy(parts.size(), 0);
     std::vector<std::vector<double>> outlines(o.want_outlines ? parts.size() : 0);
     std::atomic<int> failed{0};
     cv::parallel_for_(cv::Range(0, (int)parts.size()), [&](const cv::Range &rg) {
         for (int i = rg.start; i < rg.end; i++) {
             try {
-                bool rz = false, bl = false;
+                bool rz = false, bl = false, nz = false;
                 measure_part(ctx, parts[(size_t)i], res.particles[(size_t)i], hulls[(size_t)i], rz,
-                             bl, o.want_outlines ? &outlines[(size_t)i] : nullptr);
+                             bl, nz, o.want_outlines ? &outlines[(size_t)i] : nullptr);
                 raised[(size_t)i] = rz;
                 blurred[(size_t)i] = bl;
+                noisy[(size_t)i] = nz && !bl;
             } catch (...) {
                 failed++;
             }
@@ -1730,6 +1887,8 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
         rep.perimeter_raised += z;
     for (char z : blurred)
         rep.blurred_edges += z;
+    for (char z : noisy)
+        rep.noisy_edges += z;
     rep.particles = res.particles.size();
     if (keep_image)
         res.hulls.swap(hulls);
@@ -1774,7 +1933,7 @@ void check_options(const fc_image_options &o)
         throw failure{FC_EINVAL, "ring width " + std::to_string(o.ring_px) + " px is outside 1..8"};
     if (o.threads < 0 || o.threads > 1024)
         throw failure{FC_EINVAL, "threads " + std::to_string(o.threads) + " is outside 0..1024"};
-    if ((unsigned)o.lighting > 2u || (unsigned)o.split > 2u)
+    if ((unsigned)o.lighting > 2u || (unsigned)o.split > 2u || (unsigned)o.edge_select > 2u)
         throw failure{FC_EINVAL, "unknown stage switch value"};
 }
 
@@ -1830,6 +1989,7 @@ void fc_image_options_default(fc_image_options *opt)
     opt->min_area_px = 20;
     opt->lighting = FC_IMAGE_AUTO;
     opt->split = FC_IMAGE_AUTO;
+    opt->edge_select = FC_IMAGE_AUTO;
     opt->keep_border = 0;
     opt->subpixel = 1;
     opt->ring_px = 2;
