@@ -814,6 +814,9 @@ int fc_cmd_analyze(int argc, char **argv)
             cJSON_AddNumberToObject(im, "split_blobs", (double)r->split_blobs);
             cJSON_AddNumberToObject(im, "rejected_small", (double)r->rejected_small);
             cJSON_AddNumberToObject(im, "rejected_border", (double)r->rejected_border);
+            cJSON_AddNumberToObject(im, "noise", r->noise);
+            cJSON_AddNumberToObject(im, "blurred_edges", (double)r->blurred_edges);
+            cJSON_AddNumberToObject(im, "noisy_edges", (double)r->noisy_edges);
         }
         if (info[i].overlay) {
             const char *b = strrchr(info[i].overlay, '/');
