@@ -370,6 +370,57 @@ static void test_noisy_edges_do_not_inflate_the_hull(void)
     free(s.v);
 }
 
+/* Squares with one corner cut by a short edge (2.5-4.5 px), at several angles: the cut
+ * is rounded off by the pixels as a corner is, but must not be taken for one (restoring
+ * the corner would add 0.5-1 %); the other three corners must be restored. */
+static void test_short_edges_are_not_taken_for_corners(void)
+{
+    const int W = 400, H = 200;
+    double bg[3] = {0.85, 0.85, 0.85}, col[3] = {0.3, 0.3, 0.3};
+    scene s = scene_new(W, H, 1, bg);
+    truth t[8];
+    int nt = 0;
+    for (int i = 0; i < 8; i++) {
+        const double a = 0.15 + 0.37 * i, cut = 2.5 + 0.3 * i, side = 40;
+        const double cx = 50 + (i % 4) * 100, cy = 50 + (i / 4) * 100;
+        /* the square's corners, counter-clockwise, the first cut by a short edge at 45 deg */
+        const double k = cut / sqrt(2.0);
+        const double lx[5] = {-side / 2 + k, side / 2, side / 2, -side / 2, -side / 2},
+                     ly[5] = {-side / 2, -side / 2, side / 2, side / 2, -side / 2 + k};
+        pt p[5];
+        for (int j = 0; j < 5; j++) {
+            p[j].x = cx + lx[j] * cos(a) - ly[j] * sin(a);
+            p[j].y = cy + lx[j] * sin(a) + ly[j] * cos(a);
+        }
+        draw(&s, p, 5, col, bg);
+        t[nt].cx = cx;
+        t[nt].cy = cy;
+        t[nt].area = poly_area(p, 5);
+        t[nt].perim = poly_perimeter(p, 5);
+        nt++;
+    }
+    void *img = quantise(&s, 8, 0.005, NULL);
+    fc_image_options o;
+    fc_image_options_default(&o);
+    fc_error err = {{0}};
+    fc_status st;
+    fc_image_result *r = measure(img, W, H, 1, 8, &o, &st, &err);
+    CHECK(st == FC_OK, "cut squares: status %d (%s)", st, err.msg);
+    for (int i = 0; st == FC_OK && i < nt; i++) {
+        double d;
+        const fc_particle *q = nearest(r, t[i].cx, t[i].cy, &d);
+        CHECK(q && d < 3, "cut square %d found", i);
+        if (!q || d >= 3)
+            continue;
+        const double e = q->hull_perimeter_px / t[i].perim - 1;
+        CHECK(fabs(e) < 0.002, "cut square %d (cut %.1f px): hull perimeter error %+.3f%%", i,
+              2.5 + 0.3 * i, 100 * e);
+    }
+    fc_image_result_free(r);
+    free(img);
+    free(s.v);
+}
+
 /* Two squares side by side, touching along part of an edge: split in two by default,
  * kept as one blob with split off. */
 static void test_touching_pair_is_split_only_when_allowed(void)
@@ -855,6 +906,7 @@ int main(int argc, char **argv)
     test_separated_scene_is_measured_to_subpixel_accuracy(16, 0);
     test_separated_scene_is_measured_to_subpixel_accuracy(8, 1);
     test_noisy_edges_do_not_inflate_the_hull();
+    test_short_edges_are_not_taken_for_corners();
     test_touching_pair_is_split_only_when_allowed();
     test_border_particles_are_excluded_and_weights_follow_miles_lantuejoul();
     test_uneven_lighting_is_detected_and_corrected();

@@ -421,6 +421,198 @@ double inscribed_perimeter(const std::vector<cv::Point2f> &pts)
     return p;
 }
 
+/* A particle's coverage image, for testing a model of its outline: pixel (x, y) of the
+ * w x h arrays covers [ox + x, ox + x + 1] x [oy + y, oy + y + 1] in the image frame;
+ * only pixels of weight > 0 belong to the particle. */
+struct cov_view {
+    const float *cov, *wgt;
+    int w, h;
+    double ox, oy;
+};
+
+/* A half-plane a x + b y + c >= 0. */
+struct half_plane {
+    double a, b, c;
+};
+
+/* The half-plane bounded by the line through p along d that holds the point g. */
+half_plane side_of(cv::Point2d p, cv::Point2d d, cv::Point2d g)
+{
+    half_plane hp{-d.y, d.x, d.y * p.x - d.x * p.y};
+    if (hp.a * g.x + hp.b * g.y + hp.c < 0)
+        hp = {-hp.a, -hp.b, -hp.c};
+    return hp;
+}
+
+/* Area of the unit square at (x, y) inside all of the half-planes (Sutherland-Hodgman). */
+double square_inside(double x, double y, const half_plane *hps, size_t nh)
+{
+    cv::Point2d buf[2][16];
+    int n = 4;
+    buf[0][0] = {x, y};
+    buf[0][1] = {x + 1, y};
+    buf[0][2] = {x + 1, y + 1};
+    buf[0][3] = {x, y + 1};
+    int cur = 0;
+    for (size_t k = 0; k < nh; k++) {
+        const half_plane &hp = hps[k];
+        /* a plane that leaves the square whole is skipped, one that holds none of it ends
+         * the clipping: only the planes that cut the square clip it */
+        const double s0 = hp.a * x + hp.b * y + hp.c;
+        const double mn = s0 + std::min(hp.a, 0.0) + std::min(hp.b, 0.0),
+                     mx = s0 + std::max(hp.a, 0.0) + std::max(hp.b, 0.0);
+        if (mn >= 0)
+            continue;
+        if (mx <= 0)
+            return 0;
+        const cv::Point2d *in = buf[cur];
+        cv::Point2d *out = buf[1 - cur];
+        int m = 0;
+        for (int i = 0; i < n && m < 15; i++) {
+            const cv::Point2d &u = in[i], &v = in[(i + 1) % n];
+            double su = hp.a * u.x + hp.b * u.y + hp.c, sv = hp.a * v.x + hp.b * v.y + hp.c;
+            if (su >= 0)
+                out[m++] = u;
+            if ((su >= 0) != (sv >= 0))
+                out[m++] = u + (v - u) * (su / (su - sv));
+        }
+        n = m;
+        cur = 1 - cur;
+        if (n < 3)
+            return 0;
+    }
+    double a = 0;
+    for (int i = 0; i < n; i++) {
+        const cv::Point2d &u = buf[cur][i], &v = buf[cur][(i + 1) % n];
+        a += u.x * v.y - v.x * u.y;
+    }
+    return std::fabs(a) / 2;
+}
+
+/* Which outline the pixels round a candidate corner fit best, in squared coverage
+ * residuals over the pixels of the box of the corner and its chain (grown by 1 px):
+ * ROUND, the rounded outline the hull has there (the two edge lines and the chain of
+ * hull vertices between them); SHARP, the two lines meeting at X; or TRUNCATED, the two
+ * lines and a third, fitted to the pixels, cutting the corner (a short edge of the
+ * particle, which the pixels round off at both of its ends as they do a corner), fitted
+ * by parabolic steps in its offset and angle from the chain's chord through its
+ * outermost vertex; tried only where the rounding fits worse than noise explains. The
+ * fitted line's two parameters cost 2 noise^2 each. On TRUNCATED, xa and xb are its
+ * ends. g: a point inside the particle. */
+enum corner_fit { ROUND, SHARP, TRUNCATED };
+
+corner_fit fit_corner(const cov_view &v, cv::Point2d pa, cv::Point2d da, cv::Point2d pb,
+                      cv::Point2d db, const std::vector<cv::Point2d> &chain, cv::Point2d X,
+                      cv::Point2d g, double noise, cv::Point2d &xa, cv::Point2d &xb)
+{
+    const half_plane ha = side_of(pa, da, g), hb = side_of(pb, db, g);
+    std::vector<half_plane> sharp{ha, hb}, round = sharp;
+    for (size_t i = 0; i + 1 < chain.size(); i++) {
+        cv::Point2d d = chain[i + 1] - chain[i];
+        if (d.dot(d) > 1e-12)
+            round.push_back(side_of(chain[i], d, g));
+    }
+    double x0 = X.x, x1 = X.x, y0 = X.y, y1 = X.y;
+    for (const cv::Point2d &q : chain) {
+        x0 = std::min(x0, q.x);
+        x1 = std::max(x1, q.x);
+        y0 = std::min(y0, q.y);
+        y1 = std::max(y1, q.y);
+    }
+    const int xa0 = std::max(0, (int)std::floor(x0 - v.ox) - 1),
+              xb0 = std::min(v.w - 1, (int)std::floor(x1 - v.ox) + 1),
+              ya0 = std::max(0, (int)std::floor(y0 - v.oy) - 1),
+              yb0 = std::min(v.h - 1, (int)std::floor(y1 - v.oy) + 1);
+    auto sse_n = [&](const half_plane *hps, size_t nh) {
+        double e = 0;
+        for (int y = ya0; y <= yb0; y++)
+            for (int x = xa0; x <= xb0; x++) {
+                const size_t i = (size_t)y * v.w + x;
+                if (!(v.wgt[i] > 0))
+                    continue;
+                const double m = square_inside(v.ox + x, v.oy + y, hps, nh) - v.cov[i];
+                e += m * m;
+            }
+        return e;
+    };
+    auto sse = [&](const std::vector<half_plane> &hps) { return sse_n(hps.data(), hps.size()); };
+    const double e_round = sse(round), e_sharp = sse(sharp);
+    if (e_sharp < e_round)
+        return SHARP;
+    /* the truncation: outward normal at angle phi, offset rho (n . q <= rho inside);
+     * started on the chord of the chain through its outermost vertex */
+    if (chain.size() < 2)
+        return ROUND;
+    /* the rounding already fits the pixels as well as noise lets any outline: the sum of
+     * squares expected of the true one is the number of pixels times noise^2 */
+    int npx = 0;
+    for (int y = ya0; y <= yb0; y++)
+        for (int x = xa0; x <= xb0; x++)
+            npx += v.wgt[(size_t)y * v.w + x] > 0;
+    if (e_round < (npx + 4) * noise * noise)
+        return ROUND;
+    cv::Point2d ch = chain.back() - chain.front();
+    if (ch.dot(ch) < 1e-12)
+        return ROUND;
+    cv::Point2d n0(ch.y, -ch.x);
+    n0 *= 1.0 / std::sqrt(n0.dot(n0));
+    if (n0.dot(chain.front() - g) < 0)
+        n0 = -n0;
+    double phi = std::atan2(n0.y, n0.x), rho = -INFINITY;
+    for (const cv::Point2d &q : chain)
+        rho = std::max(rho, n0.dot(q));
+    auto with_cut = [&](double f, double r) {
+        const half_plane t[3] = {ha, hb, {-std::cos(f), -std::sin(f), r}};
+        return sse_n(t, 3);
+    };
+    double e_cut = with_cut(phi, rho);
+    /* a parabola through three values of one parameter, the other held, in turn: rho,
+     * phi, rho (the sum of squares is smooth in both) */
+    for (int k = 0; k < 3; k++) {
+        const bool f = k == 1;
+        const double h = f ? 0.15 : 0.3, xs = f ? phi : rho;
+        const double em = f ? with_cut(xs - h, rho) : with_cut(phi, xs - h),
+                     ep = f ? with_cut(xs + h, rho) : with_cut(phi, xs + h);
+        double best = xs, eb = e_cut;
+        if (em < eb) {
+            best = xs - h;
+            eb = em;
+        }
+        if (ep < eb) {
+            best = xs + h;
+            eb = ep;
+        }
+        const double den = em - 2 * e_cut + ep;
+        if (den > 1e-12) {
+            const double xv = xs + 0.5 * h * (em - ep) / den;
+            if (std::fabs(xv - xs) <= 2 * h) {
+                const double ev = f ? with_cut(xv, rho) : with_cut(phi, xv);
+                if (ev < eb) {
+                    best = xv;
+                    eb = ev;
+                }
+            }
+        }
+        (f ? phi : rho) = best;
+        e_cut = eb;
+    }
+    if (!(e_cut + 4 * noise * noise < e_round))
+        return ROUND;
+    /* the cut's ends on the two lines, each within the box */
+    const cv::Point2d nc(std::cos(phi), std::sin(phi));
+    auto meet = [&](cv::Point2d p, cv::Point2d d, cv::Point2d &out) {
+        const double den = nc.dot(d);
+        if (std::fabs(den) < 1e-6)
+            return false;
+        out = p + d * ((rho - nc.dot(p)) / den);
+        return out.x >= v.ox + xa0 && out.x <= v.ox + xb0 + 1 && out.y >= v.oy + ya0 &&
+               out.y <= v.oy + yb0 + 1;
+    };
+    if (!meet(pa, da, xa) || !meet(pb, db, xb))
+        return ROUND;
+    return TRUNCATED;
+}
+
 /* Restores polygon corners that the boundary points round off (a pixel that holds a
  * corner does not see a straight edge). The hull is cut into runs: maximal chains of
  * hull vertices within 0.1 px of the chord joining the run's ends, starting at the
@@ -429,12 +621,23 @@ double inscribed_perimeter(const std::vector<cv::Point2f> &pts)
  * that total-least-squares fit. Where two straight edges are joined by a chain of
  * other runs of at most CMAX px in all, the chain is replaced by the intersection of
  * the two lines, if that point lies within DMAX px of the chain's chord. A smooth
- * outline (an ellipse) has no straight runs, hence no corner to restore. */
+ * outline (an ellipse) has no straight runs, hence no corner to restore.
+ * With the particle's coverage (view, given for sharp edges that are not noisy), runs
+ * from 3 px and chains up to 8 px are tried, and fit_corner checks every candidate
+ * against the pixels: the intersection where they fit a sharp corner better than the
+ * hull's rounding, the two ends of a fitted cut where they fit a short edge better,
+ * else nothing. Without it a short edge was taken for a rounded corner (up to +1.6 % on
+ * one polygon of tools/accuracy.sh's grey scene) and a slightly curved one for a corner.
+ * noise: the coverage noise, for fit_corner's cost of a fitted line. */
 std::vector<cv::Point2f> sharpen_corners(const std::vector<cv::Point2f> &h,
-                                         const std::vector<cv::Point2f> &pts, double blur)
+                                         const std::vector<cv::Point2f> &pts, double blur,
+                                         const cov_view *view, double noise)
 {
-    const double LMIN = 5.0, TOL = 0.1, RMS = 0.1;
-    const double CMAX = 6.0 + 4.0 * blur, DMAX = 2.0 + 1.5 * blur;
+    /* with the pixels to check each corner against, shorter runs and longer chains are
+     * tried: what is not a corner is told apart by fit_corner */
+    const bool verify = view && blur == 0;
+    const double LMIN = verify ? 3.0 : 5.0, TOL = 0.1, RMS = 0.1;
+    const double CMAX = (verify ? 8.0 : 6.0) + 4.0 * blur, DMAX = 2.0 + 1.5 * blur;
     const size_t n = h.size();
     if (n < 4)
         return h;
@@ -528,6 +731,11 @@ std::vector<cv::Point2f> sharpen_corners(const std::vector<cv::Point2f> &h,
         return h;
     std::vector<char> drop(n, 0);
     std::vector<std::pair<size_t, cv::Point2f>> insert; /* (before vertex index, point) */
+    std::vector<cv::Point2d> verts;                     /* a candidate's chain */
+    cv::Point2d g(0, 0);                                /* a point inside: the centroid */
+    for (size_t v = 0; v < n; v++)
+        g += P(v);
+    g *= 1.0 / (double)n;
     const size_t nr = runs.size();
     for (size_t k = 0; k < nr; k++) {
         if (!runs[k].straight)
@@ -552,9 +760,24 @@ std::vector<cv::Point2f> sharpen_corners(const std::vector<cv::Point2f> &h,
             continue;
         if ((X - A).dot(ra.d) < -0.5 || (X - B).dot(rb.d) > 0.5)
             continue;
+        corner_fit fit = SHARP;
+        cv::Point2d xa, xb;
+        if (verify) {
+            verts.clear();
+            for (size_t v = ra.e; v <= rb.s + (rb.s < ra.e ? n : 0); v++)
+                verts.push_back(P(v));
+            fit = fit_corner(*view, ra.p, ra.d, rb.p, rb.d, verts, X, g, noise, xa, xb);
+        }
+        if (fit == ROUND)
+            continue;
         for (size_t v = ra.e; v <= rb.s + (rb.s < ra.e ? n : 0); v++)
             drop[v % n] = 1;
-        insert.push_back({ra.e % n, cv::Point2f((float)X.x, (float)X.y)});
+        if (fit == SHARP) {
+            insert.push_back({ra.e % n, cv::Point2f((float)X.x, (float)X.y)});
+        } else {
+            insert.push_back({ra.e % n, cv::Point2f((float)xa.x, (float)xa.y)});
+            insert.push_back({ra.e % n, cv::Point2f((float)xb.x, (float)xb.y)});
+        }
     }
     if (insert.empty())
         return h;
@@ -1223,6 +1446,7 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
     std::memset(&out, 0, sizeof out);
     blurred = false;
     noisy = false;
+    double noise_c = 0;    /* the coverage noise: background noise / contrast (sub-pixel) */
     double blur_sigma = 0; /* estimated from the edge width where the edge is blurred */
     out.bbox_x = p.box.x;
     out.bbox_y = p.box.y;
@@ -1419,8 +1643,8 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
          * in (0.1, 0.9) (the 1 % noise scenes of tools/accuracy.sh have a coverage noise
          * of about 0.02 and no measurable bias from it; the 3 % one 0.06) */
         const double NOISY = 0.03;
-        noisy =
-            c.edge_select == FC_IMAGE_ON || (c.edge_select == FC_IMAGE_AUTO && c.noise / D > NOISY);
+        noise_c = c.noise / D;
+        noisy = c.edge_select == FC_IMAGE_ON || (c.edge_select == FC_IMAGE_AUTO && noise_c > NOISY);
         const double CLO = noisy ? 0.02 : 0.1;
         double nedge_sloped = 0; /* edge pixels (coverage in (0.1, 0.9)) on a slope */
         /* coverage gradient (Sobel: 8 x the derivative) */
@@ -1540,8 +1764,13 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
     double l1 = tr / 2 + det, l2 = tr / 2 - det;
     out.aspect_ratio = l2 > 1e-12 ? std::sqrt(l1 / l2) : 1.0;
     cv::convexHull(pts, hull, false, true);
-    if (c.subpixel)
-        hull = sharpen_corners(hull, pts, blur_sigma);
+    if (c.subpixel) {
+        /* the corners are checked against the pixels where the noise allows (below the
+         * noisy-edge level: above it the check rejected true corners, -0.34 % against
+         * -0.20 % on the polygons of tools/accuracy.sh's 3 % noise scene) */
+        const cov_view view{S.cov.data(), S.wgt.data(), w, h, (double)roi.x, (double)roi.y};
+        hull = sharpen_corners(hull, pts, blur_sigma, noisy ? nullptr : &view, noise_c);
+    }
     double P = hull.size() >= 2 ? hull_perimeter(hull) : 0;
     double Ph = std::sqrt(4 * PI * area);
     raised = false;
