@@ -166,6 +166,18 @@ typedef struct {
     double cx, cy, area, perim;
 } truth;
 
+/* Draws the polygon p (n vertices) into s and appends its exact truth to t[*nt]. */
+static void draw_truth(scene *s, const pt *p, int n, const double *col, const double *bg, double cx,
+                       double cy, truth *t, int *nt)
+{
+    draw(s, p, n, col, bg);
+    t[*nt].cx = cx;
+    t[*nt].cy = cy;
+    t[*nt].area = poly_area(p, n);
+    t[*nt].perim = poly_perimeter(p, n);
+    (*nt)++;
+}
+
 static const fc_particle *nearest(const fc_image_result *r, double x, double y, double *dist)
 {
     const fc_particle *p = fc_image_result_particles(r), *best = NULL;
@@ -228,12 +240,7 @@ static void test_separated_scene_is_measured_to_subpixel_accuracy(int bits, int 
             } else {
                 col[0] = col[1] = col[2] = 0.15 + 0.35 * urand();
             }
-            draw(&s, p, n, col, bg);
-            t[nt].cx = cx;
-            t[nt].cy = cy;
-            t[nt].area = poly_area(p, n);
-            t[nt].perim = poly_perimeter(p, n);
-            nt++;
+            draw_truth(&s, p, n, col, bg, cx, cy, t, &nt);
         }
     void *img = quantise(&s, bits, 0.01, NULL);
     fc_image_options o;
@@ -319,12 +326,7 @@ static void test_noisy_edges_do_not_inflate_the_hull(void)
                 p[i].x = cx + (p[i].x - cx) * k;
                 p[i].y = cy + (p[i].y - cy) * k;
             }
-            draw(&s, p, n, col, bg);
-            t[nt].cx = cx;
-            t[nt].cy = cy;
-            t[nt].area = poly_area(p, n);
-            t[nt].perim = poly_perimeter(p, n);
-            nt++;
+            draw_truth(&s, p, n, col, bg, cx, cy, t, &nt);
         }
     void *img = quantise(&s, 8, sigma, NULL);
     double bias[2] = {0, 0};
@@ -392,19 +394,12 @@ static void test_short_edges_are_not_taken_for_corners(void)
             p[j].x = cx + lx[j] * cos(a) - ly[j] * sin(a);
             p[j].y = cy + lx[j] * sin(a) + ly[j] * cos(a);
         }
-        draw(&s, p, 5, col, bg);
-        t[nt].cx = cx;
-        t[nt].cy = cy;
-        t[nt].area = poly_area(p, 5);
-        t[nt].perim = poly_perimeter(p, 5);
-        nt++;
+        draw_truth(&s, p, 5, col, bg, cx, cy, t, &nt);
     }
     void *img = quantise(&s, 8, 0.005, NULL);
-    fc_image_options o;
-    fc_image_options_default(&o);
     fc_error err = {{0}};
     fc_status st;
-    fc_image_result *r = measure(img, W, H, 1, 8, &o, &st, &err);
+    fc_image_result *r = measure(img, W, H, 1, 8, NULL, &st, &err); /* defaults */
     CHECK(st == FC_OK, "cut squares: status %d (%s)", st, err.msg);
     for (int i = 0; st == FC_OK && i < nt; i++) {
         double d;
@@ -521,11 +516,7 @@ static void test_uneven_lighting_is_detected_and_corrected(void)
             pt p[MAXV];
             double cx = 50 + i * 100, cy = 50 + j * 100;
             int n = regular(p, 128, cx, cy, 18 + 3 * urand(), 0, 1.0);
-            draw(&s, p, n, col, bg);
-            t[nt].cx = cx;
-            t[nt].cy = cy;
-            t[nt].area = poly_area(p, n);
-            nt++;
+            draw_truth(&s, p, n, col, bg, cx, cy, t, &nt);
         }
     void *img = quantise(&s, 8, 0.005, gradient_light);
     fc_image_options o;

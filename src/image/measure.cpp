@@ -506,7 +506,8 @@ corner_fit fit_corner(const cov_view &v, cv::Point2d pa, cv::Point2d da, cv::Poi
                       cv::Point2d g, double noise, cv::Point2d &xa, cv::Point2d &xb)
 {
     const half_plane ha = side_of(pa, da, g), hb = side_of(pb, db, g);
-    std::vector<half_plane> sharp{ha, hb}, round = sharp;
+    const half_plane sharp[2] = {ha, hb};
+    std::vector<half_plane> round{ha, hb};
     for (size_t i = 0; i + 1 < chain.size(); i++) {
         cv::Point2d d = chain[i + 1] - chain[i];
         if (d.dot(d) > 1e-12)
@@ -535,8 +536,7 @@ corner_fit fit_corner(const cov_view &v, cv::Point2d pa, cv::Point2d da, cv::Poi
             }
         return e;
     };
-    auto sse = [&](const std::vector<half_plane> &hps) { return sse_n(hps.data(), hps.size()); };
-    const double e_round = sse(round), e_sharp = sse(sharp);
+    const double e_round = sse_n(round.data(), round.size()), e_sharp = sse_n(sharp, 2);
     if (e_sharp < e_round)
         return SHARP;
     /* the truncation: outward normal at angle phi, offset rho (n . q <= rho inside);
@@ -635,7 +635,7 @@ std::vector<cv::Point2f> sharpen_corners(const std::vector<cv::Point2f> &h,
 {
     /* with the pixels to check each corner against, shorter runs and longer chains are
      * tried: what is not a corner is told apart by fit_corner */
-    const bool verify = view && blur == 0;
+    const bool verify = view != nullptr;
     const double LMIN = verify ? 3.0 : 5.0, TOL = 0.1, RMS = 0.1;
     const double CMAX = (verify ? 8.0 : 6.0) + 4.0 * blur, DMAX = 2.0 + 1.5 * blur;
     const size_t n = h.size();
@@ -1401,9 +1401,8 @@ void select_points(scratch &S, int w, int h, cv::Point origin, std::vector<cv::P
                  * centre is the edge's depth below the centre times cos(angle / 2) = m.n,
                  * on a circular arc to second order (the offset along n alone falls short
                  * by t^2 / 2R at a tangential distance t) */
-                const double mx = nv.x + nj.x, my = nv.y + nj.y, mn = std::sqrt(mx * mx + my * my);
-                const double cosh = mn / 2; /* m.n = |n + nj| / 2 */
-                sum += (mx * (pts[j].x - cx) + my * (pts[j].y - cy)) / mn / cosh;
+                const double mx = nv.x + nj.x, my = nv.y + nj.y; /* 2 cos(angle / 2) m */
+                sum += 2 * (mx * (pts[j].x - cx) + my * (pts[j].y - cy)) / (mx * mx + my * my);
                 cnt++;
             }
         double c = S.cval[i];
@@ -1418,7 +1417,9 @@ void select_points(scratch &S, int w, int h, cv::Point origin, std::vector<cv::P
     pts.swap(S.kept);
 }
 
-/* Measures one part: coverage area, centroid, moments, sub-pixel hull. */
+/* Measures one part: coverage area, centroid, moments, sub-pixel hull. raised: the
+ * perimeter was raised to the circle's; blurred: the outline came from the 0.5 level;
+ * noisy: the boundary points were chosen by their neighbours (select_points). */
 void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
                   std::vector<cv::Point2f> &hull, bool &raised, bool &blurred, bool &noisy,
                   std::vector<double> *outline)
@@ -1738,7 +1739,8 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
                 blurred = true;
             }
         }
-        if (!blurred && noisy)
+        noisy = noisy && !blurred; /* the 0.5 level replaced the points */
+        if (noisy)
             select_points(S, w, h, roi.tl(), pts);
         if (pts.size() < 3) {
             pts.clear();
@@ -1769,7 +1771,7 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
          * noisy-edge level: above it the check rejected true corners, -0.34 % against
          * -0.20 % on the polygons of tools/accuracy.sh's 3 % noise scene) */
         const cov_view view{S.cov.data(), S.wgt.data(), w, h, (double)roi.x, (double)roi.y};
-        hull = sharpen_corners(hull, pts, blur_sigma, noisy ? nullptr : &view, noise_c);
+        hull = sharpen_corners(hull, pts, blur_sigma, noisy || blurred ? nullptr : &view, noise_c);
     }
     double P = hull.size() >= 2 ? hull_perimeter(hull) : 0;
     double Ph = std::sqrt(4 * PI * area);
@@ -1923,7 +1925,6 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
      * channels */
     {
         std::vector<float> eall; /* the departures, channel by channel */
-        eall.reserve(smp.size() * (size_t)ch);
         std::vector<size_t> sel; /* the background samples, at most 32768 of them (an sd
                                   * to 0.4 %): every stride-th */
         size_t nbg = 0;
@@ -2103,7 +2104,7 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
                              bl, nz, o.want_outlines ? &outlines[(size_t)i] : nullptr);
                 raised[(size_t)i] = rz;
                 blurred[(size_t)i] = bl;
-                noisy[(size_t)i] = nz && !bl;
+                noisy[(size_t)i] = nz;
             } catch (...) {
                 failed++;
             }
