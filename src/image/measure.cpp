@@ -626,8 +626,9 @@ corner_fit fit_corner(const cov_view &v, cv::Point2d pa, cv::Point2d da, cv::Poi
  * from 3 px and chains up to 8 px are tried, and fit_corner checks every candidate
  * against the pixels: the intersection where they fit a sharp corner better than the
  * hull's rounding, the two ends of a fitted cut where they fit a short edge better,
- * else nothing. Without it a short edge was taken for a rounded corner (up to +1.6 % on
- * one polygon of tools/accuracy.sh's grey scene) and a slightly curved one for a corner.
+ * else nothing. Without it a short edge was taken for a rounded corner (squares with a
+ * corner cut by a 2.5-3.4 px edge read +0.65 to +0.88 %, test_image) and a slightly
+ * curved one for a corner.
  * noise: the coverage noise, for fit_corner's cost of a fitted line. */
 std::vector<cv::Point2f> sharpen_corners(const std::vector<cv::Point2f> &h,
                                          const std::vector<cv::Point2f> &pts, double blur,
@@ -1767,9 +1768,9 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
     out.aspect_ratio = l2 > 1e-12 ? std::sqrt(l1 / l2) : 1.0;
     cv::convexHull(pts, hull, false, true);
     if (c.subpixel) {
-        /* the corners are checked against the pixels where the noise allows (below the
-         * noisy-edge level: above it the check rejected true corners, -0.34 % against
-         * -0.20 % on the polygons of tools/accuracy.sh's 3 % noise scene) */
+        /* the corners are checked against the pixels on sharp edges that are not noisy (a
+         * trial build that checked noisy ones too rejected true corners there: -0.34 %
+         * against -0.20 % on the polygons of tools/accuracy.sh's 3 % noise scene) */
         const cov_view view{S.cov.data(), S.wgt.data(), w, h, (double)roi.x, (double)roi.y};
         hull = sharpen_corners(hull, pts, blur_sigma, noisy || blurred ? nullptr : &view, noise_c);
     }
