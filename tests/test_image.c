@@ -372,6 +372,68 @@ static void test_noisy_edges_do_not_inflate_the_hull(void)
     free(s.v);
 }
 
+/* Small sharp ellipses (60-250 px^2, aspect 1-2.5): their boundary points lie inside the
+ * curved edge by about beta times its curvature, which made the hull perimeter under-read
+ * by about 0.6 % at these sizes; with the curvature correction (the default) the bias is
+ * within 0.15 %, without it (curvature = 0) below -0.3 %. Every outline is corrected by
+ * default, none with the correction off. */
+static void test_curved_edges_are_corrected_for_curvature(void)
+{
+    const int W = 400, H = 300;
+    double bg[3] = {0.85, 0.85, 0.85}, col[3] = {0.3, 0.3, 0.3};
+    scene s = scene_new(W, H, 1, bg);
+    truth t[64];
+    int nt = 0;
+    for (int gy = 0; gy < 6; gy++)
+        for (int gx = 0; gx < 8; gx++) {
+            pt p[MAXV];
+            const int n = 200;
+            double area = 60 + 190 * urand(), aspect = 1.0 + 1.5 * urand();
+            double cx = 30 + gx * 48 + 4 * urand(), cy = 30 + gy * 48 + 4 * urand();
+            regular(p, n, cx, cy, 1, 2 * PI * urand(), aspect);
+            double k = sqrt(area / poly_area(p, n));
+            for (int i = 0; i < n; i++) {
+                p[i].x = cx + (p[i].x - cx) * k;
+                p[i].y = cy + (p[i].y - cy) * k;
+            }
+            draw_truth(&s, p, n, col, bg, cx, cy, t, &nt);
+        }
+    void *img = quantise(&s, 8, 0.005, NULL);
+    double bias[2] = {0, 0};
+    for (int mode = 0; mode < 2; mode++) {
+        fc_image_options o;
+        fc_image_options_default(&o);
+        o.curvature = mode == 0;
+        o.min_area_px = 10;
+        fc_error err = {{0}};
+        fc_status st;
+        fc_image_result *r = measure(img, W, H, 1, 8, &o, &st, &err);
+        CHECK(st == FC_OK, "small ellipses: status %d (%s)", st, err.msg);
+        if (st != FC_OK)
+            continue;
+        const size_t curved = fc_image_result_report(r)->curved_outlines;
+        CHECK(curved == (mode == 0 ? (size_t)nt : 0), "curvature %s: %zu of %d hulls corrected",
+              mode == 0 ? "on" : "off", curved, nt);
+        int matched = 0;
+        for (int i = 0; i < nt; i++) {
+            double d;
+            const fc_particle *q = nearest(r, t[i].cx, t[i].cy, &d);
+            if (!q || d > 3)
+                continue;
+            bias[mode] += q->hull_perimeter_px / t[i].perim - 1;
+            matched++;
+        }
+        CHECK(matched == nt, "small ellipses: %d of %d matched", matched, nt);
+        bias[mode] /= matched > 0 ? matched : 1;
+        fc_image_result_free(r);
+    }
+    CHECK(fabs(bias[0]) < 0.0015, "small ellipses: hull perimeter bias %+.3f%% within 0.15%%",
+          100 * bias[0]);
+    CHECK(bias[1] < -0.003, "without the correction: %+.3f%% (below -0.3%%)", 100 * bias[1]);
+    free(img);
+    free(s.v);
+}
+
 /* Squares with one corner cut by a short edge (2.5-4.5 px), at several angles: the cut
  * is rounded off by the pixels as a corner is, but must not be taken for one (restoring
  * the corner would add 0.5-1 %); the other three corners must be restored. */
@@ -905,6 +967,8 @@ int main(int argc, char **argv)
     test_empty_full_single_and_bad_views();
     test_outlines_follow_non_convex_particles();
     test_files(tmp);
+    /* last: it draws from the shared random sequence, which the scenes above depend on */
+    test_curved_edges_are_corrected_for_curvature();
     printf("test_image: %d passed, %d failed\n", passed, failed);
     return failed != 0;
 }

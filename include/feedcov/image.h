@@ -41,6 +41,12 @@ typedef enum fc_image_switch {
     FC_IMAGE_OFF = 2
 } fc_image_switch;
 
+/* The curvature correction's constant, in px: a boundary point on a convex edge of
+ * curvature k (1/px) lies about FC_IMAGE_CURVATURE_BETA * k px inside it (the
+ * straight-edge inversion of a pixel's coverage, and the hull's chords across the points).
+ * Fitted by tools/curvature_fit.sh on synthetic ellipses (see the README). */
+#define FC_IMAGE_CURVATURE_BETA 0.148
+
 typedef struct fc_image_options {
     /* Largest accepted image, width x height, checked from the file header before any
      * pixel buffer is allocated. Default 250 million. */
@@ -66,6 +72,10 @@ typedef struct fc_image_options {
     /* 1: sub-pixel measurement from grey levels (default); 0: plain pixel counts and the
      * convex hull of pixel centres (for comparison only; under-reads). */
     int subpixel;
+    /* 1: correct the hull of sharp outlines that are not noisy for curvature (default):
+     * each hull vertex on a curved part is moved outward by FC_IMAGE_CURVATURE_BETA times
+     * the local curvature (see fc_particle); 0: the hull as the boundary points give it. */
+    int curvature;
     /* Width in pixels of the ring around a blob over which anti-aliased coverage is
      * summed (1..8). Default 2; use more for blurred images. */
     int ring_px;
@@ -101,8 +111,12 @@ typedef struct fc_image_view {
  *     gives its coverage for a straight box-filtered edge along the coverage gradient;
  *     where the edge is blurred (more than 1.6 edge pixels per pixel of outline), the
  *     0.5 level of the coverage interpolated between pixel centres instead; then
- *     straight edges are refitted and corners between them restored; the perimeter is
- *     raised to sqrt(4 pi area) when noise would make it smaller, so shape_factor >= 1;
+ *     straight edges are refitted and corners between them restored; on sharp outlines
+ *     that are not noisy, every hull vertex between two sides shorter than 3 px (a
+ *     curved part) is moved outward along its bisector by FC_IMAGE_CURVATURE_BETA times
+ *     the curvature there (its turning angle over the mean of its two sides); the
+ *     perimeter is raised to sqrt(4 pi area) when noise would make it smaller, so
+ *     shape_factor >= 1;
  *   feret_max/min_px: largest and smallest caliper width of that hull;
  *   aspect_ratio: major over minor axis of the coverage-moment ellipse (as ImageJ's AR);
  *   weight: Miles-Lantuejoul weight W H / ((W - w) (H - h)), w and h the sizes of the
@@ -149,10 +163,11 @@ typedef struct fc_image_report {
     size_t split_blobs;     /* blobs that were split */
     size_t split_parts;     /* parts they gave */
     size_t perimeter_raised;
-    size_t blurred_edges; /* particles whose outline came from the 0.5 level (blurred) */
-    size_t noisy_edges;   /* particles whose boundary points were chosen by their
-                           * neighbours' coverage: noise over contrast above 0.03 */
-    size_t particles;     /* rows in the result */
+    size_t blurred_edges;   /* particles whose outline came from the 0.5 level (blurred) */
+    size_t noisy_edges;     /* particles whose boundary points were chosen by their
+                             * neighbours' coverage: noise over contrast above 0.03 */
+    size_t curved_outlines; /* particles whose hull was corrected for curvature */
+    size_t particles;       /* rows in the result */
     double foreground_fraction;
     fc_image_verdict verdict;
     char verdict_reason[160];

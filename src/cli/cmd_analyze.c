@@ -817,6 +817,7 @@ int fc_cmd_analyze(int argc, char **argv)
             cJSON_AddNumberToObject(im, "noise", r->noise);
             cJSON_AddNumberToObject(im, "blurred_edges", (double)r->blurred_edges);
             cJSON_AddNumberToObject(im, "noisy_edges", (double)r->noisy_edges);
+            cJSON_AddNumberToObject(im, "curved_outlines", (double)r->curved_outlines);
         }
         if (info[i].overlay) {
             const char *b = strrchr(info[i].overlay, '/');

@@ -55,8 +55,14 @@ static void usage(FILE *fp)
           "  --edge-select auto|on|off  choose boundary points by their neighbours'\n"
           "                        coverage (unbiased by noise): when the noise exceeds\n"
           "                        0.03 of the contrast (default), always, never\n"
-          "  --keep-border         keep particles cut by the border (border=1, weight=0)\n"
-          "  --pixel               plain pixel counts and pixel-centre hulls (comparison)\n"
+          "  --keep-border         keep particles cut by the border (border=1, weight=0)\n",
+          fp);
+    fprintf(fp,
+            "  --no-curvature        leave sharp curved outlines' hulls as the boundary\n"
+            "                        points give them (by default each vertex on a curved\n"
+            "                        part moves out by %g px times the curvature there)\n",
+            FC_IMAGE_CURVATURE_BETA);
+    fputs("  --pixel               plain pixel counts and pixel-centre hulls (comparison)\n"
           "  --ring PX             coverage ring width, 1-8 (default 2; more when blurred)\n"
           "  --max-pixels N        refuse larger images (default 250000000)\n"
           "  --threads N           threads (default: all cores)\n"
@@ -83,6 +89,7 @@ enum {
     OPT_LIGHTING,
     OPT_EDGE_SELECT,
     OPT_KEEP_BORDER,
+    OPT_NO_CURVATURE,
     OPT_PIXEL,
     OPT_RING,
     OPT_MAX_PIXELS,
@@ -128,6 +135,7 @@ static int parse_args(int argc, char **argv, measure_args *a)
         {"lighting", required_argument, NULL, OPT_LIGHTING},
         {"edge-select", required_argument, NULL, OPT_EDGE_SELECT},
         {"keep-border", no_argument, NULL, OPT_KEEP_BORDER},
+        {"no-curvature", no_argument, NULL, OPT_NO_CURVATURE},
         {"pixel", no_argument, NULL, OPT_PIXEL},
         {"ring", required_argument, NULL, OPT_RING},
         {"max-pixels", required_argument, NULL, OPT_MAX_PIXELS},
@@ -212,6 +220,9 @@ static int parse_args(int argc, char **argv, measure_args *a)
             break;
         case OPT_KEEP_BORDER:
             a->opt.keep_border = 1;
+            break;
+        case OPT_NO_CURVATURE:
+            a->opt.curvature = 0;
             break;
         case OPT_PIXEL:
             a->opt.subpixel = 0;

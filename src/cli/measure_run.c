@@ -52,16 +52,18 @@ void fc_run_csv_report(FILE *fp, const char *path, const fc_image_report *r)
             "small, %zu "
             "cut by the border, %zu split into %zu parts; %zu perimeters raised to the "
             "circle's; %zu blurred outlines from the 0.5 level; %zu noisy outlines (points chosen "
-            "by their neighbours); particles %zu; foreground %.2f%%; "
+            "by their neighbours); %zu hulls corrected for curvature; particles %zu; foreground "
+            "%.2f%%; "
             "decode %.3f s, measure %.3f s (background %.3f, mask %.3f, blobs %.3f, "
             "particles %.3f)\n",
             r->width, r->height, r->channels, r->depth_bits, r->background_light ? "light" : "dark",
             r->background[0], r->background[1], r->background[2], r->lighting_reason, r->threshold,
             r->threshold_manual ? "manual" : "automatic", r->threshold_otsu, r->noise_floor,
             r->noise, r->blobs, r->rejected_small, r->rejected_border, r->split_blobs,
-            r->split_parts, r->perimeter_raised, r->blurred_edges, r->noisy_edges, r->particles,
-            100.0 * r->foreground_fraction, r->seconds_decode, r->seconds_measure,
-            r->seconds_background, r->seconds_mask, r->seconds_blobs, r->seconds_particles);
+            r->split_parts, r->perimeter_raised, r->blurred_edges, r->noisy_edges,
+            r->curved_outlines, r->particles, 100.0 * r->foreground_fraction, r->seconds_decode,
+            r->seconds_measure, r->seconds_background, r->seconds_mask, r->seconds_blobs,
+            r->seconds_particles);
 }
 
 void fc_run_csv_rows(FILE *fp, const char *path, const fc_image_result *res, double mm)

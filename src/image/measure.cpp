@@ -795,6 +795,51 @@ std::vector<cv::Point2f> sharpen_corners(const std::vector<cv::Point2f> &h,
     return hh;
 }
 
+/* The boundary points of a curved edge lie inside it, by about beta times its curvature
+ * k: a pixel's coverage is inverted as if the edge were straight, and the arc inside the
+ * pixel covers less than its tangent line would (by the sliver between them, second order
+ * in the distance along the edge); and the hull's sides are chords across the points. Both
+ * scale with k, so the hull's perimeter falls short by beta times the integral of k^2
+ * over the outline: smooth outlines under-read by 0.5-0.7 px^2 over their area (ellipses:
+ * -1.3 % below 50 px^2, -0.07 % at 500-2000 px^2; tools/curvature_fit.sh). Each vertex
+ * whose two sides are both shorter than 3 px is moved outward along its bisector by
+ * beta k, k its turning angle over the mean of its two sides: that adds about beta k^2 ds,
+ * the integral's share of the vertex, to the perimeter. Straight runs are 3 px and more
+ * (sharpen_corners' LMIN), so a restored corner, between two straight sides, is left as
+ * it is. Offsets are taken from the hull as given; the result is made convex again.
+ * moved: the vertices moved. */
+std::vector<cv::Point2f> curvature_correct(const std::vector<cv::Point2f> &h, double beta,
+                                           size_t &moved)
+{
+    const size_t n = h.size();
+    moved = 0;
+    if (n < 3)
+        return h;
+    const double LS = 3.0;
+    std::vector<cv::Point2f> out(h);
+    for (size_t i = 0; i < n; i++) {
+        const cv::Point2d a = h[(i + n - 1) % n], b = h[i], c = h[(i + 1) % n];
+        const cv::Point2d u = b - a, v = c - b;
+        const double lu = std::sqrt(u.dot(u)), lv = std::sqrt(v.dot(v));
+        if (!(lu > 1e-6 && lv > 1e-6) || std::max(lu, lv) >= LS)
+            continue;
+        const cv::Point2d uh = u * (1 / lu), vh = v * (1 / lv), o = uh - vh; /* outward */
+        const double lo = std::sqrt(o.dot(o));
+        if (!(lo > 1e-9))
+            continue; /* no turn */
+        const double phi = std::fabs(std::atan2(uh.x * vh.y - uh.y * vh.x, uh.dot(vh)));
+        const double k = phi / (0.5 * (lu + lv));
+        const cv::Point2d q = b + o * (beta * k / lo);
+        out[i] = cv::Point2f((float)q.x, (float)q.y);
+        moved++;
+    }
+    if (!moved)
+        return out;
+    std::vector<cv::Point2f> hh;
+    cv::convexHull(out, hh, false, true);
+    return hh;
+}
+
 /* Largest and smallest caliper width of a convex polygon (rotating calipers). */
 void feret(const std::vector<cv::Point2f> &h, double &fmax, double &fmin)
 {
@@ -1360,6 +1405,7 @@ struct measure_ctx {
     fc_image_switch edge_select;
     int ring;
     int subpixel;
+    int curvature;
     const std::vector<std::vector<std::pair<cv::Point, cv::Point>>> *blob_cuts;
 };
 
@@ -1418,13 +1464,20 @@ void select_points(scratch &S, int w, int h, cv::Point origin, std::vector<cv::P
     pts.swap(S.kept);
 }
 
-/* Measures one part: coverage area, centroid, moments, sub-pixel hull. raised: the
- * perimeter was raised to the circle's; blurred: the outline came from the 0.5 level;
- * noisy: the boundary points were chosen by their neighbours (select_points). */
+/* What measure_part did to a part's outline. */
+struct part_flags {
+    bool raised;  /* the perimeter was raised to the circle's */
+    bool blurred; /* the outline came from the 0.5 level */
+    bool noisy;   /* the boundary points were chosen by their neighbours (select_points) */
+    bool curved;  /* the hull was corrected for curvature (curvature_correct) */
+};
+
+/* Measures one part: coverage area, centroid, moments, sub-pixel hull. */
 void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
-                  std::vector<cv::Point2f> &hull, bool &raised, bool &blurred, bool &noisy,
-                  std::vector<double> *outline)
+                  std::vector<cv::Point2f> &hull, part_flags &fl, std::vector<double> *outline)
 {
+    bool &raised = fl.raised, &blurred = fl.blurred, &noisy = fl.noisy;
+    fl = part_flags{false, false, false, false};
     const cv::Mat &img = *c.img;
     const int W = img.cols, H = img.rows, ch = img.channels();
     const int r = c.ring;
@@ -1773,6 +1826,13 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
          * against -0.20 % on the polygons of tools/accuracy.sh's 3 % noise scene) */
         const cov_view view{S.cov.data(), S.wgt.data(), w, h, (double)roi.x, (double)roi.y};
         hull = sharpen_corners(hull, pts, blur_sigma, noisy || blurred ? nullptr : &view, noise_c);
+        /* not on blurred outlines (the 0.5 level moves inward by another law, sigma^2 k / 2
+         * and more) nor on noisy ones (noise adds turning to the hull) */
+        if (c.curvature && !noisy && !blurred) {
+            size_t moved = 0;
+            hull = curvature_correct(hull, FC_IMAGE_CURVATURE_BETA, moved);
+            fl.curved = moved > 0;
+        }
     }
     double P = hull.size() >= 2 ? hull_perimeter(hull) : 0;
     double Ph = std::sqrt(4 * PI * area);
@@ -2090,22 +2150,18 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
 
     /* 5. measure */
     t1 = cv::getTickCount();
-    measure_ctx ctx{&img,      &mask,         &bg, scale,      t,
-                    rep.noise, o.edge_select, r,   o.subpixel, &blob_cuts};
+    measure_ctx ctx{&img,          &mask, &bg,        scale,       t,         rep.noise,
+                    o.edge_select, r,     o.subpixel, o.curvature, &blob_cuts};
     res.particles.resize(parts.size());
     std::vector<std::vector<cv::Point2f>> hulls(parts.size());
-    std::vector<char> raised(parts.size(), 0), blurred(parts.size(), 0), noisy(parts.size(), 0);
+    std::vector<part_flags> flags(parts.size());
     std::vector<std::vector<double>> outlines(o.want_outlines ? parts.size() : 0);
     std::atomic<int> failed{0};
     cv::parallel_for_(cv::Range(0, (int)parts.size()), [&](const cv::Range &rg) {
         for (int i = rg.start; i < rg.end; i++) {
             try {
-                bool rz = false, bl = false, nz = false;
-                measure_part(ctx, parts[(size_t)i], res.particles[(size_t)i], hulls[(size_t)i], rz,
-                             bl, nz, o.want_outlines ? &outlines[(size_t)i] : nullptr);
-                raised[(size_t)i] = rz;
-                blurred[(size_t)i] = bl;
-                noisy[(size_t)i] = nz;
+                measure_part(ctx, parts[(size_t)i], res.particles[(size_t)i], hulls[(size_t)i],
+                             flags[(size_t)i], o.want_outlines ? &outlines[(size_t)i] : nullptr);
             } catch (...) {
                 failed++;
             }
@@ -2114,12 +2170,12 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
     if (failed)
         throw failure{FC_EINTERNAL, "measurement of a particle failed (please report)"};
     rep.seconds_particles = seconds_since(t1);
-    for (char z : raised)
-        rep.perimeter_raised += z;
-    for (char z : blurred)
-        rep.blurred_edges += z;
-    for (char z : noisy)
-        rep.noisy_edges += z;
+    for (const part_flags &f : flags) {
+        rep.perimeter_raised += f.raised;
+        rep.blurred_edges += f.blurred;
+        rep.noisy_edges += f.noisy;
+        rep.curved_outlines += f.curved;
+    }
     rep.particles = res.particles.size();
     if (keep_image)
         res.hulls.swap(hulls);
@@ -2223,6 +2279,7 @@ void fc_image_options_default(fc_image_options *opt)
     opt->edge_select = FC_IMAGE_AUTO;
     opt->keep_border = 0;
     opt->subpixel = 1;
+    opt->curvature = 1;
     opt->ring_px = 2;
     opt->threads = 0;
     opt->want_overlay = 0;

@@ -92,6 +92,11 @@ check "one overlay per image" "[[ -s $W/ov/rice-count-50-640x480-IMG_7802.jpg.ov
 
 # accuracy end to end through the CSV, against the generator's truth (needs python3)
 expect 0 "scene.png: [0-9]+ particles" -- "$FC" measure "$W/scene.png" -o "$W/scene.csv"
+# a sharp scene: its curved outlines are corrected, none with --no-curvature
+check "report comment counts the hulls corrected for curvature" "grep -Eq '^# .*; [1-9][0-9]* hulls corrected for curvature;' $W/scene.csv"
+expect 0 "" -- "$FC" measure "$W/scene.png" -o "$W/scene-nc.csv" -q --no-curvature
+check "--no-curvature: no hull corrected, perimeters not longer" \
+  "grep -Eq '^# .*; 0 hulls corrected for curvature;' $W/scene-nc.csv && paste -d, <(grep -v '^#' $W/scene.csv) <(grep -v '^#' $W/scene-nc.csv) | awk -F, 'NR > 1 { if (\$25 > \$6 + 1e-9) bad = 1; if (\$25 < \$6 - 1e-9) shorter++ } END { exit bad || shorter < 10 }'"
 if command -v python3 >/dev/null; then
   python3 "$(dirname "$0")/../../tools/score.py" "$W/truth.csv" "$W/scene.csv" --json >"$W/score.json"
   check "scorer: recall and precision 100%, median area error < 0.2%" \
