@@ -434,6 +434,65 @@ static void test_curved_edges_are_corrected_for_curvature(void)
     free(s.v);
 }
 
+/* Small sharp polygons (5-8 sides, 100-250 px^2): sides of 4-8 px leave straight runs
+ * of 2.5-3 px between the rounded corners, which are restored (runs from 2.5 px fitted
+ * to 3 points: -0.07 %, median |error| 0.09 %; with runs from 3 px fitted to 4 points
+ * this scene read -0.25 % and 0.23 %). The hull perimeter's bias must lie within
+ * (-0.15 %, +0.1 %), its median |error| below 0.15 %. */
+static void test_small_polygons_keep_their_corners(void)
+{
+    const int W = 400, H = 300;
+    double bg[3] = {0.85, 0.85, 0.85}, col[3] = {0.3, 0.3, 0.3};
+    scene s = scene_new(W, H, 1, bg);
+    truth t[64];
+    int nt = 0;
+    for (int gy = 0; gy < 6; gy++)
+        for (int gx = 0; gx < 8; gx++) {
+            pt p[MAXV];
+            const int n = 5 + (gx + gy) % 4;
+            double area = 100 + 150 * urand();
+            double cx = 30 + gx * 48 + 4 * urand(), cy = 30 + gy * 48 + 4 * urand();
+            regular(p, n, cx, cy, 1, 2 * PI * urand(), 1.0 + 0.3 * urand());
+            double k = sqrt(area / poly_area(p, n));
+            for (int i = 0; i < n; i++) {
+                p[i].x = cx + (p[i].x - cx) * k;
+                p[i].y = cy + (p[i].y - cy) * k;
+            }
+            draw_truth(&s, p, n, col, bg, cx, cy, t, &nt);
+        }
+    void *img = quantise(&s, 8, 0.005, NULL);
+    fc_image_options o;
+    fc_image_options_default(&o);
+    o.min_area_px = 10;
+    fc_error err = {{0}};
+    fc_status st;
+    fc_image_result *r = measure(img, W, H, 1, 8, &o, &st, &err);
+    CHECK(st == FC_OK, "small polygons: status %d (%s)", st, err.msg);
+    double bias = 0, ae[64];
+    int matched = 0;
+    for (int i = 0; st == FC_OK && i < nt; i++) {
+        double d;
+        const fc_particle *q = nearest(r, t[i].cx, t[i].cy, &d);
+        if (!q || d > 3)
+            continue;
+        const double e = q->hull_perimeter_px / t[i].perim - 1;
+        bias += e;
+        ae[matched++] = fabs(e);
+    }
+    CHECK(matched == nt, "small polygons: %d of %d matched", matched, nt);
+    if (matched > 0) {
+        qsort(ae, (size_t)matched, sizeof ae[0], cmp_double);
+        bias /= matched;
+        CHECK(bias > -0.0015 && bias < 0.001, "small polygons: hull perimeter bias %+.3f%%",
+              100 * bias);
+        CHECK(ae[matched / 2] < 0.0015, "small polygons: median |hull perimeter error| %.3f%%",
+              100 * ae[matched / 2]);
+    }
+    fc_image_result_free(r);
+    free(img);
+    free(s.v);
+}
+
 /* Squares with one corner cut by a short edge (2.5-4.5 px), at several angles: the cut
  * is rounded off by the pixels as a corner is, but must not be taken for one (restoring
  * the corner would add 0.5-1 %); the other three corners must be restored. */
@@ -967,8 +1026,9 @@ int main(int argc, char **argv)
     test_empty_full_single_and_bad_views();
     test_outlines_follow_non_convex_particles();
     test_files(tmp);
-    /* last: it draws from the shared random sequence, which the scenes above depend on */
+    /* last: these draw from the shared random sequence, which the scenes above depend on */
     test_curved_edges_are_corrected_for_curvature();
+    test_small_polygons_keep_their_corners();
     printf("test_image: %d passed, %d failed\n", passed, failed);
     return failed != 0;
 }

@@ -45,7 +45,7 @@ typedef enum fc_image_switch {
  * curvature k (1/px) lies about FC_IMAGE_CURVATURE_BETA * k px inside it (the
  * straight-edge inversion of a pixel's coverage, and the hull's chords across the points).
  * Fitted by tools/curvature_fit.sh on synthetic ellipses (see the README). */
-#define FC_IMAGE_CURVATURE_BETA 0.148
+#define FC_IMAGE_CURVATURE_BETA 0.147
 
 typedef struct fc_image_options {
     /* Largest accepted image, width x height, checked from the file header before any

@@ -613,6 +613,10 @@ corner_fit fit_corner(const cov_view &v, cv::Point2d pa, cv::Point2d da, cv::Poi
     return TRUNCATED;
 }
 
+/* The shortest straight run of the hull that sharpen_corners tries when it can check
+ * corners against the pixels, in px. */
+const double RUN_MIN = 2.5;
+
 /* Restores polygon corners that the boundary points round off (a pixel that holds a
  * corner does not see a straight edge). The hull is cut into runs: maximal chains of
  * hull vertices within 0.1 px of the chord joining the run's ends, starting at the
@@ -623,7 +627,8 @@ corner_fit fit_corner(const cov_view &v, cv::Point2d pa, cv::Point2d da, cv::Poi
  * the two lines, if that point lies within DMAX px of the chain's chord. A smooth
  * outline (an ellipse) has no straight runs, hence no corner to restore.
  * With the particle's coverage (view, given for sharp edges that are not noisy), runs
- * from 3 px and chains up to 8 px are tried, and fit_corner checks every candidate
+ * from RUN_MIN (2.5 px) whose line is fitted to 3 points or more (else 4) and chains up
+ * to 8 px are tried, and fit_corner checks every candidate
  * against the pixels: the intersection where they fit a sharp corner better than the
  * hull's rounding, the two ends of a fitted cut where they fit a short edge better,
  * else nothing. Without it a short edge was taken for a rounded corner (squares with a
@@ -637,7 +642,8 @@ std::vector<cv::Point2f> sharpen_corners(const std::vector<cv::Point2f> &h,
     /* with the pixels to check each corner against, shorter runs and longer chains are
      * tried: what is not a corner is told apart by fit_corner */
     const bool verify = view != nullptr;
-    const double LMIN = verify ? 3.0 : 5.0, TOL = 0.1, RMS = 0.1;
+    const double LMIN = verify ? RUN_MIN : 5.0, TOL = 0.1, RMS = 0.1;
+    const size_t NMIN = verify ? 3 : 4; /* boundary points to fit a run's line to */
     const double CMAX = (verify ? 8.0 : 6.0) + 4.0 * blur, DMAX = 2.0 + 1.5 * blur;
     const size_t n = h.size();
     if (n < 4)
@@ -702,7 +708,7 @@ std::vector<cv::Point2f> sharpen_corners(const std::vector<cv::Point2f> &h,
                 m += cv::Point2d(q);
             }
         }
-        if (sel.size() < 4)
+        if (sel.size() < NMIN)
             continue;
         m *= 1.0 / (double)sel.size();
         double cxx = 0, cyy = 0, cxy = 0;
@@ -804,10 +810,12 @@ std::vector<cv::Point2f> sharpen_corners(const std::vector<cv::Point2f> &h,
  * -1.3 % below 50 px^2, -0.07 % at 500-2000 px^2; tools/curvature_fit.sh). Each vertex
  * whose two sides are both shorter than 3 px is moved outward along its bisector by
  * beta k, k its turning angle over the mean of its two sides: that adds about beta k^2 ds,
- * the integral's share of the vertex, to the perimeter. Straight runs are 3 px and more
- * (sharpen_corners' LMIN), so a restored corner, between two straight sides, is left as
- * it is. Offsets are taken from the hull as given; the result is made convex again.
- * moved: the vertices moved. */
+ * the integral's share of the vertex, to the perimeter. A curved outline's hull has
+ * sides of 1-2 px; a restored corner lies between two straight sides, of RUN_MIN
+ * (sharpen_corners) and more, and is left as it is when one of them reaches 3 px (with
+ * 2.5 px here, ellipses below 100 px^2 read 0.02-0.07 % lower, polygons of 100-200 px^2
+ * 0.06 % lower: tools/curvature_fit.sh). Offsets are taken from the hull as given; the result is
+ * made convex again. moved: the vertices moved. */
 std::vector<cv::Point2f> curvature_correct(const std::vector<cv::Point2f> &h, double beta,
                                            size_t &moved)
 {
