@@ -34,6 +34,13 @@
 extern "C" {
 #endif
 
+/* The functions below are the only symbols libfeedcov_image exports. */
+#if defined(FC_IMAGE_BUILDING) && defined(__GNUC__)
+#define FC_IMAGE_API __attribute__((visibility("default")))
+#else
+#define FC_IMAGE_API
+#endif
+
 /* A three-way switch for a stage: decide from the image, always, never. */
 typedef enum fc_image_switch {
     FC_IMAGE_AUTO = 0,
@@ -89,7 +96,7 @@ typedef struct fc_image_options {
 } fc_image_options;
 
 /* Fills opt with the defaults above. */
-void fc_image_options_default(fc_image_options *opt);
+FC_IMAGE_API void fc_image_options_default(fc_image_options *opt);
 
 /* A caller-owned image in memory: 8- or 16-bit samples, 1 (grey), 3 (BGR) or 4 (BGRA,
  * alpha ignored) channels, rows stride bytes apart. */
@@ -185,19 +192,19 @@ typedef struct fc_image_result fc_image_result;
  * FC_EUNSUPPORTED, an image over opt->max_pixels is FC_ELIMIT (found from the header,
  * before decoding), an unreadable file FC_EIO. opt may be NULL (defaults). On success
  * the caller frees *out with fc_image_result_free(). */
-fc_status fc_image_measure_file(const char *path, const fc_image_options *opt,
-                                fc_image_result **out, fc_error *err);
+FC_IMAGE_API fc_status fc_image_measure_file(const char *path, const fc_image_options *opt,
+                                             fc_image_result **out, fc_error *err);
 
 /* The same for an image in memory (not copied; not kept after the call unless
  * opt->want_overlay, in which case a copy is kept). */
-fc_status fc_image_measure_view(const fc_image_view *view, const fc_image_options *opt,
-                                fc_image_result **out, fc_error *err);
+FC_IMAGE_API fc_status fc_image_measure_view(const fc_image_view *view, const fc_image_options *opt,
+                                             fc_image_result **out, fc_error *err);
 
 /* The particles, in order of id (id = index + 1), and their count. The array belongs
  * to the result. */
-size_t fc_image_result_count(const fc_image_result *res);
-const fc_particle *fc_image_result_particles(const fc_image_result *res);
-const fc_image_report *fc_image_result_report(const fc_image_result *res);
+FC_IMAGE_API size_t fc_image_result_count(const fc_image_result *res);
+FC_IMAGE_API const fc_particle *fc_image_result_particles(const fc_image_result *res);
+FC_IMAGE_API const fc_image_report *fc_image_result_report(const fc_image_result *res);
 
 /* The outline of particle i (0-based, as in fc_image_result_particles): the number of
  * vertices n, and in *xy (if xy is not NULL) n pairs x, y in image pixel coordinates.
@@ -208,17 +215,18 @@ const fc_image_report *fc_image_result_report(const fc_image_result *res);
  * measurement it runs through the midpoints of the boundary pixels' outer edges. 0 and
  * *xy = NULL if the image was measured without opt->want_outlines, i is out of range,
  * or no valid outline was found. The array belongs to the result. */
-size_t fc_image_result_outline(const fc_image_result *res, size_t i, const double **xy);
+FC_IMAGE_API size_t fc_image_result_outline(const fc_image_result *res, size_t i,
+                                            const double **xy);
 
 /* Encodes the overlay as PNG: the photo with every kept particle's hull outline in
  * green and its id, blobs rejected as too small in red, those cut by the border in
  * orange, and split cuts in magenta. Needs opt->want_overlay. On success *png is a
  * malloc'd buffer of *len bytes that the caller frees with free(). */
-fc_status fc_image_overlay_png(const fc_image_result *res, unsigned char **png, size_t *len,
-                               fc_error *err);
+FC_IMAGE_API fc_status fc_image_overlay_png(const fc_image_result *res, unsigned char **png,
+                                            size_t *len, fc_error *err);
 
 /* Frees a result; NULL is harmless. */
-void fc_image_result_free(fc_image_result *res);
+FC_IMAGE_API void fc_image_result_free(fc_image_result *res);
 
 #ifdef __cplusplus
 }

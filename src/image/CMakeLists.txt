@@ -12,7 +12,11 @@ find_package(TIFF REQUIRED)
 # zlib's crc32 for the PNG chunk check (decode.cpp)
 find_package(ZLIB REQUIRED)
 
-add_library(feedcov_image
+# The module's code, compiled once: into libfeedcov_image, which exports only the C API
+# of include/feedcov/image.h (FC_IMAGE_API; everything else, the fc_img:: internals and
+# the OpenCV and standard-library code instantiated here, is hidden), and linked directly
+# into the tests, fuzzers and benchmarks that check the internal kernels and decoders.
+add_library(feedcov_image_objects OBJECT
   alloc.cpp
   decode.cpp
   jpeg_decode.cpp
@@ -21,16 +25,32 @@ add_library(feedcov_image
   png_codec.cpp
   tiff_decode.cpp
 )
+set_target_properties(feedcov_image_objects PROPERTIES POSITION_INDEPENDENT_CODE ON
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+target_compile_definitions(feedcov_image_objects PRIVATE FC_IMAGE_BUILDING=1)
+target_include_directories(feedcov_image_objects PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>)
+target_include_directories(feedcov_image_objects SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_compile_options(feedcov_image_objects PRIVATE ${FC_WARNINGS})
+# fc_error_set and fc_strerror come from the core library
+target_link_libraries(feedcov_image_objects PUBLIC feedcov ${FC_OPENCV_LIB} JPEG::JPEG PNG::PNG
+  TIFF::TIFF ZLIB::ZLIB Threads::Threads)
+
+add_library(feedcov_image $<TARGET_OBJECTS:feedcov_image_objects>)
 set_target_properties(feedcov_image PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
 target_include_directories(feedcov_image PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_include_directories(feedcov_image SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-target_compile_options(feedcov_image PRIVATE ${FC_WARNINGS})
-# fc_error_set and fc_strerror come from the core library
 target_link_libraries(feedcov_image PUBLIC feedcov PRIVATE ${FC_OPENCV_LIB} JPEG::JPEG PNG::PNG
   TIFF::TIFF ZLIB::ZLIB Threads::Threads)
+if(BUILD_SHARED_LIBS AND CMAKE_SYSTEM_NAME STREQUAL "Linux")
+  target_link_options(feedcov_image PRIVATE
+    "LINKER:--version-script=${CMAKE_CURRENT_SOURCE_DIR}/feedcov_image.map")
+  set_property(TARGET feedcov_image APPEND PROPERTY LINK_DEPENDS
+    ${CMAKE_CURRENT_SOURCE_DIR}/feedcov_image.map)
+endif()
 
 # feedcov measure, added to the program defined at the top level
 target_sources(feedcov_cli PRIVATE ${PROJECT_SOURCE_DIR}/src/cli/cmd_measure.c)
@@ -59,4 +79,4 @@ add_executable(feedcov_bench_kernels ${PROJECT_SOURCE_DIR}/tools/bench/bench_ker
 target_include_directories(feedcov_bench_kernels PRIVATE ${PROJECT_SOURCE_DIR}/src/image)
 target_include_directories(feedcov_bench_kernels SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_options(feedcov_bench_kernels PRIVATE ${FC_WARNINGS})
-target_link_libraries(feedcov_bench_kernels PRIVATE feedcov_image opencv_core opencv_imgproc)
+target_link_libraries(feedcov_bench_kernels PRIVATE feedcov_image_objects opencv_core opencv_imgproc)

@@ -32,4 +32,15 @@ out=$("$W/ex")
 for h in status.h feed.h predict.h io.h version.h; do
   [[ -f "$W/inst/include/feedcov/$h" ]] || { echo "FAIL: $h not installed"; exit 1; }
 done
-echo "cli_install: 4 passed, 0 failed"
+n=4
+# the image front end's shared library exports its C API and nothing else
+for so in "$W"/inst/lib*/libfeedcov_image.so.*.*; do
+  [[ -f $so ]] || continue
+  if command -v nm >/dev/null; then
+    others=$(nm -D --defined-only "$so" | awk '{print $3}' | grep -v '^fc_image_' || true)
+    [[ -z $others ]] || { echo "FAIL: $so exports $(echo "$others" | head -3 | tr '\n' ' ')"; exit 1; }
+    [[ $(nm -D --defined-only "$so" | grep -c ' fc_image_') -ge 9 ]] || { echo "FAIL: $so lacks the C API"; exit 1; }
+    n=$((n + 1))
+  fi
+done
+echo "cli_install: $n passed, 0 failed"
