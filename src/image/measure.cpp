@@ -444,50 +444,109 @@ half_plane side_of(cv::Point2d p, cv::Point2d d, cv::Point2d g)
     return hp;
 }
 
-/* Area of the unit square at (x, y) inside all of the half-planes (Sutherland-Hodgman). */
-double square_inside(double x, double y, const half_plane *hps, size_t nh)
-{
-    cv::Point2d buf[2][16];
-    int n = 4;
-    buf[0][0] = {x, y};
-    buf[0][1] = {x + 1, y};
-    buf[0][2] = {x + 1, y + 1};
-    buf[0][3] = {x, y + 1};
-    int cur = 0;
-    for (size_t k = 0; k < nh; k++) {
-        const half_plane &hp = hps[k];
-        /* a plane that leaves the square whole is skipped, one that holds none of it ends
-         * the clipping: only the planes that cut the square clip it */
-        const double s0 = hp.a * x + hp.b * y + hp.c;
-        const double mn = s0 + std::min(hp.a, 0.0) + std::min(hp.b, 0.0),
-                     mx = s0 + std::max(hp.a, 0.0) + std::max(hp.b, 0.0);
-        if (mn >= 0)
-            continue;
-        if (mx <= 0)
-            return 0;
-        const cv::Point2d *in = buf[cur];
-        cv::Point2d *out = buf[1 - cur];
-        int m = 0;
-        for (int i = 0; i < n && m < 15; i++) {
-            const cv::Point2d &u = in[i], &v = in[(i + 1) % n];
-            double su = hp.a * u.x + hp.b * u.y + hp.c, sv = hp.a * v.x + hp.b * v.y + hp.c;
-            if (su >= 0)
-                out[m++] = u;
-            if ((su >= 0) != (sv >= 0))
-                out[m++] = u + (v - u) * (su / (su - sv));
+/* A unit square clipped by half-planes in turn (Sutherland-Hodgman): a plane that leaves
+ * the square whole is skipped, one that holds none of it empties it, only the planes
+ * that cut the square clip it. fit_corner clips each pixel by the two edge lines once and
+ * each model's further planes from there (clipping by ha, hb, then others is the same
+ * arithmetic whether or not it stops in between). Plain doubles, not cv::Point2d, whose
+ * constructor zeroed 512 bytes per call (2 % of the run time, perf by source line). */
+struct clipped_square {
+    struct xy {
+        double x, y;
+    };
+    double x, y; /* the square [x, x + 1] x [y, y + 1] */
+    int n;       /* vertices left; 0: nothing */
+    xy p[16];
+
+    clipped_square(double x0, double y0) : x(x0), y(y0), n(4)
+    {
+        p[0] = {x0, y0};
+        p[1] = {x0 + 1, y0};
+        p[2] = {x0 + 1, y0 + 1};
+        p[3] = {x0, y0 + 1};
+    }
+
+    /* Clips by hps[0..nh), from src (this square's vertices, n of them) into out;
+     * returns the vertices left. */
+    int clip(const xy *src, int n0, const half_plane *hps, size_t nh, xy *out) const
+    {
+        xy buf[2][16];
+        const xy *in = src;
+        int m0 = n0;
+        bool copied = false;
+        for (size_t k = 0; k < nh && m0 > 0; k++) {
+            const half_plane &hp = hps[k];
+            const double s0 = hp.a * x + hp.b * y + hp.c;
+            const double mn = s0 + std::min(hp.a, 0.0) + std::min(hp.b, 0.0),
+                         mx = s0 + std::max(hp.a, 0.0) + std::max(hp.b, 0.0);
+            if (mn >= 0)
+                continue;
+            if (mx <= 0)
+                return 0;
+            xy *o = buf[in == buf[0] ? 1 : 0];
+            int m = 0;
+            for (int i = 0; i < m0 && m < 15; i++) {
+                const xy &u = in[i], &v = in[(i + 1) % m0];
+                double su = hp.a * u.x + hp.b * u.y + hp.c, sv = hp.a * v.x + hp.b * v.y + hp.c;
+                if (su >= 0)
+                    o[m++] = u;
+                if ((su >= 0) != (sv >= 0)) {
+                    const double t = su / (su - sv);
+                    o[m++] = {u.x + (v.x - u.x) * t, u.y + (v.y - u.y) * t};
+                }
+            }
+            if (m < 3)
+                return 0;
+            in = o;
+            m0 = m;
+            copied = true;
         }
-        n = m;
-        cur = 1 - cur;
-        if (n < 3)
+        if (!copied)
+            return -m0; /* unchanged: the caller keeps src */
+        std::copy(in, in + m0, out);
+        return m0;
+    }
+
+    /* Clips this square itself by hps[0..nh). */
+    void clip_by(const half_plane *hps, size_t nh)
+    {
+        if (n == 0)
+            return;
+        xy out[16];
+        const int m = clip(p, n, hps, nh, out);
+        if (m > 0) {
+            std::copy(out, out + m, p);
+            n = m;
+        } else if (m == 0) {
+            n = 0;
+        }
+    }
+
+    static double area_of(const xy *q, int m)
+    {
+        double a = 0;
+        for (int i = 0; i < m; i++) {
+            const xy &u = q[i], &v = q[(i + 1) % m];
+            a += u.x * v.y - v.x * u.y;
+        }
+        return std::fabs(a) / 2;
+    }
+
+    double area() const
+    {
+        return n >= 3 ? area_of(p, n) : 0.0;
+    }
+
+    /* The area left after clipping by hps[0..nh) too (this square is not changed). */
+    double area_with(const half_plane *hps, size_t nh) const
+    {
+        if (n == 0)
             return 0;
+        xy out[16];
+        const int m = clip(p, n, hps, nh, out);
+        return m > 0 ? area_of(out, m) : m == 0 ? 0.0 : area_of(p, n);
     }
-    double a = 0;
-    for (int i = 0; i < n; i++) {
-        const cv::Point2d &u = buf[cur][i], &v = buf[cur][(i + 1) % n];
-        a += u.x * v.y - v.x * u.y;
-    }
-    return std::fabs(a) / 2;
-}
+};
 
 /* Which outline the pixels round a candidate corner fit best, in squared coverage
  * residuals over the pixels of the box of the corner and its chain (grown by 1 px):
@@ -524,19 +583,30 @@ corner_fit fit_corner(const cov_view &v, cv::Point2d pa, cv::Point2d da, cv::Poi
               xb0 = std::min(v.w - 1, (int)std::floor(x1 - v.ox) + 1),
               ya0 = std::max(0, (int)std::floor(y0 - v.oy) - 1),
               yb0 = std::min(v.h - 1, (int)std::floor(y1 - v.oy) + 1);
+    /* the box's pixels, each clipped by the two edge lines once */
+    thread_local std::vector<clipped_square> base;
+    thread_local std::vector<double> cov;
+    base.clear();
+    cov.clear();
+    for (int y = ya0; y <= yb0; y++)
+        for (int x = xa0; x <= xb0; x++) {
+            const size_t i = (size_t)y * v.w + x;
+            if (!(v.wgt[i] > 0))
+                continue;
+            base.emplace_back(v.ox + x, v.oy + y);
+            base.back().clip_by(sharp, 2);
+            cov.push_back(v.cov[i]);
+        }
+    /* squared residuals of the model: the two edge lines and hps[0..nh) */
     auto sse_n = [&](const half_plane *hps, size_t nh) {
         double e = 0;
-        for (int y = ya0; y <= yb0; y++)
-            for (int x = xa0; x <= xb0; x++) {
-                const size_t i = (size_t)y * v.w + x;
-                if (!(v.wgt[i] > 0))
-                    continue;
-                const double m = square_inside(v.ox + x, v.oy + y, hps, nh) - v.cov[i];
-                e += m * m;
-            }
+        for (size_t k = 0; k < base.size(); k++) {
+            const double m = (nh ? base[k].area_with(hps, nh) : base[k].area()) - cov[k];
+            e += m * m;
+        }
         return e;
     };
-    const double e_round = sse_n(round.data(), round.size()), e_sharp = sse_n(sharp, 2);
+    const double e_round = sse_n(round.data() + 2, round.size() - 2), e_sharp = sse_n(nullptr, 0);
     if (e_sharp < e_round)
         return SHARP;
     /* the truncation: outward normal at angle phi, offset rho (n . q <= rho inside);
@@ -545,10 +615,7 @@ corner_fit fit_corner(const cov_view &v, cv::Point2d pa, cv::Point2d da, cv::Poi
         return ROUND;
     /* the rounding already fits the pixels as well as noise lets any outline: the sum of
      * squares expected of the true one is the number of pixels times noise^2 */
-    int npx = 0;
-    for (int y = ya0; y <= yb0; y++)
-        for (int x = xa0; x <= xb0; x++)
-            npx += v.wgt[(size_t)y * v.w + x] > 0;
+    const size_t npx = base.size(); /* the box's pixels of the particle */
     if (e_round < (npx + 4) * noise * noise)
         return ROUND;
     cv::Point2d ch = chain.back() - chain.front();
@@ -562,8 +629,8 @@ corner_fit fit_corner(const cov_view &v, cv::Point2d pa, cv::Point2d da, cv::Poi
     for (const cv::Point2d &q : chain)
         rho = std::max(rho, n0.dot(q));
     auto with_cut = [&](double f, double r) {
-        const half_plane t[3] = {ha, hb, {-std::cos(f), -std::sin(f), r}};
-        return sse_n(t, 3);
+        const half_plane t = {-std::cos(f), -std::sin(f), r};
+        return sse_n(&t, 1);
     };
     double e_cut = with_cut(phi, rho);
     /* a parabola through three values of one parameter, the other held, in turn: rho,
