@@ -162,6 +162,18 @@ static int regular(pt *p, int n, double cx, double cy, double r, double rot, dou
     return n;
 }
 
+/* A regular n-gon (n = 200: an ellipse) of the given area and aspect ratio at (cx, cy),
+ * at a random rotation (one urand()). */
+static void scaled_shape(pt *p, int n, double cx, double cy, double area, double aspect)
+{
+    regular(p, n, cx, cy, 1, 2 * PI * urand(), aspect);
+    const double k = sqrt(area / poly_area(p, n));
+    for (int i = 0; i < n; i++) {
+        p[i].x = cx + (p[i].x - cx) * k;
+        p[i].y = cy + (p[i].y - cy) * k;
+    }
+}
+
 typedef struct {
     double cx, cy, area, perim;
 } truth;
@@ -225,12 +237,7 @@ static void test_separated_scene_is_measured_to_subpixel_accuracy(int bits, int 
             double area = 500 + 2500 * urand();
             double aspect = kind == 0 ? 1.0 : 1.0 + urand();
             double cx = 50 + gx * 90 + 6 * urand(), cy = 50 + gy * 92 + 6 * urand();
-            regular(p, n, cx, cy, 1, 2 * PI * urand(), aspect);
-            double a1 = poly_area(p, n), k = sqrt(area / a1);
-            for (int i = 0; i < n; i++) {
-                p[i].x = cx + (p[i].x - cx) * k;
-                p[i].y = cy + (p[i].y - cy) * k;
-            }
+            scaled_shape(p, n, cx, cy, area, aspect);
             double col[3];
             if (colour) {
                 /* flakes of any colour, also light ones: pale yellow, dark blue, red */
@@ -320,12 +327,7 @@ static void test_noisy_edges_do_not_inflate_the_hull(void)
             const int n = 200;
             double area = 800 + 1700 * urand(), aspect = 1.0 + urand();
             double cx = 50 + gx * 90 + 6 * urand(), cy = 50 + gy * 92 + 6 * urand();
-            regular(p, n, cx, cy, 1, 2 * PI * urand(), aspect);
-            double k = sqrt(area / poly_area(p, n));
-            for (int i = 0; i < n; i++) {
-                p[i].x = cx + (p[i].x - cx) * k;
-                p[i].y = cy + (p[i].y - cy) * k;
-            }
+            scaled_shape(p, n, cx, cy, area, aspect);
             draw_truth(&s, p, n, col, bg, cx, cy, t, &nt);
         }
     void *img = quantise(&s, 8, sigma, NULL);
@@ -390,12 +392,7 @@ static void test_curved_edges_are_corrected_for_curvature(void)
             const int n = 200;
             double area = 60 + 190 * urand(), aspect = 1.0 + 1.5 * urand();
             double cx = 30 + gx * 48 + 4 * urand(), cy = 30 + gy * 48 + 4 * urand();
-            regular(p, n, cx, cy, 1, 2 * PI * urand(), aspect);
-            double k = sqrt(area / poly_area(p, n));
-            for (int i = 0; i < n; i++) {
-                p[i].x = cx + (p[i].x - cx) * k;
-                p[i].y = cy + (p[i].y - cy) * k;
-            }
+            scaled_shape(p, n, cx, cy, area, aspect);
             draw_truth(&s, p, n, col, bg, cx, cy, t, &nt);
         }
     void *img = quantise(&s, 8, 0.005, NULL);
@@ -452,12 +449,8 @@ static void test_small_polygons_keep_their_corners(void)
             const int n = 5 + (gx + gy) % 4;
             double area = 100 + 150 * urand();
             double cx = 30 + gx * 48 + 4 * urand(), cy = 30 + gy * 48 + 4 * urand();
-            regular(p, n, cx, cy, 1, 2 * PI * urand(), 1.0 + 0.3 * urand());
-            double k = sqrt(area / poly_area(p, n));
-            for (int i = 0; i < n; i++) {
-                p[i].x = cx + (p[i].x - cx) * k;
-                p[i].y = cy + (p[i].y - cy) * k;
-            }
+            const double aspect = 1.0 + 0.3 * urand();
+            scaled_shape(p, n, cx, cy, area, aspect);
             draw_truth(&s, p, n, col, bg, cx, cy, t, &nt);
         }
     void *img = quantise(&s, 8, 0.005, NULL);
