@@ -157,10 +157,11 @@ void chamfer3(const unsigned char *own, const unsigned char *other, size_t step,
 
 /* The outer contours of a binary mask's blobs, exactly as cv::findContours(mask, cs,
  * RETR_EXTERNAL, CHAIN_APPROX_NONE) gives them, in its order (measure.cpp): traced in
- * `threads` horizontal bands at once, each at least band_rows rows, the blobs across the
- * cuts traced again in a strip around each cut. Serial for masks under min_pixels (the
- * tests and the fuzzer lower both limits). */
-void outer_contours(const cv::Mat &mask, std::vector<std::vector<cv::Point>> &cs, int threads,
+ * `bands` horizontal bands (on all of OpenCV's threads), each at least band_rows rows,
+ * the blobs across the cuts traced again in a strip around each cut (the strips in
+ * parallel too). Serial for masks under min_pixels (the tests and the fuzzer lower both
+ * limits). */
+void outer_contours(const cv::Mat &mask, std::vector<std::vector<cv::Point>> &cs, int bands,
                     double min_pixels = 4e6, int band_rows = 256);
 
 /* Makes OpenCV allocate large pixel buffers on transparent huge pages (alloc.cpp); once

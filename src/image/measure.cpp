@@ -1325,11 +1325,11 @@ bool traced_before(const std::vector<cv::Point> &a, const std::vector<cv::Point>
 
 } // namespace
 
-void outer_contours(const cv::Mat &mask, std::vector<std::vector<cv::Point>> &cs, int threads,
+void outer_contours(const cv::Mat &mask, std::vector<std::vector<cv::Point>> &cs, int bands,
                     double min_pixels, int band_rows)
 {
     const int H = mask.rows;
-    const int nb = std::max(1, std::min(threads, H / std::max(band_rows, 1)));
+    const int nb = std::max(1, std::min(bands, H / std::max(band_rows, 1)));
     cs.clear();
     if (nb < 2 || (double)mask.total() < min_pixels) {
         cv::findContours(mask, cs, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
@@ -1379,14 +1379,16 @@ void outer_contours(const cv::Mat &mask, std::vector<std::vector<cv::Point>> &cs
      * that lie in the core are whole there, and nested as in the whole image (a blob cut
      * by the core's edge can only open holes, never close one) */
     std::vector<std::vector<std::vector<cv::Point>>> again((size_t)nb + 1);
-    for (int k = 1; k < nb; k++) {
-        const span &c = core[(size_t)k];
-        if (c.top > c.bottom)
-            continue;
-        int a = std::max(0, c.top - 1), e = std::min(H, c.bottom + 2);
-        cv::findContours(mask.rowRange(a, e), again[(size_t)k], cv::RETR_EXTERNAL,
-                         cv::CHAIN_APPROX_NONE, cv::Point(0, a));
-    }
+    cv::parallel_for_(cv::Range(1, nb), [&](const cv::Range &rk) {
+        for (int k = rk.start; k < rk.end; k++) {
+            const span &c = core[(size_t)k];
+            if (c.top > c.bottom)
+                continue;
+            int a = std::max(0, c.top - 1), e = std::min(H, c.bottom + 2);
+            cv::findContours(mask.rowRange(a, e), again[(size_t)k], cv::RETR_EXTERNAL,
+                             cv::CHAIN_APPROX_NONE, cv::Point(0, a));
+        }
+    });
     auto in_core = [&](const span &s) {
         for (int k = 1; k < nb; k++)
             if (s.top >= core[(size_t)k].top && s.bottom <= core[(size_t)k].bottom)
@@ -2126,7 +2128,11 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
     /* 4. blobs */
     t1 = cv::getTickCount();
     std::vector<std::vector<cv::Point>> cs;
-    fc_img::outer_contours(mask, cs, std::min(cv::getNumThreads(), 8));
+    /* two bands per thread: cv::findContours copies its input, and a thread's second band
+     * reuses the memory of its first's copy instead of faulting in fresh pages (24 Mpx
+     * bench: the blobs stage 0.066-0.096 s with one band per thread, 0.053-0.061 s with
+     * two, 0.070-0.077 s with four, where more rows are traced again round the cuts) */
+    fc_img::outer_contours(mask, cs, std::min(2 * cv::getNumThreads(), 8));
     rep.blobs = cs.size();
     const int r = o.ring_px;
     std::vector<part> parts;
