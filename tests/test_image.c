@@ -530,6 +530,70 @@ static void test_short_edges_are_not_taken_for_corners(void)
     free(s.v);
 }
 
+/* An ellipse whose end touches the side of another (the pair of beans 7 and 8 of the bean
+ * photo): one neck is deep, the other shallow, so the rule of two deep concavities does not
+ * cut it; the cut from the deep one to the shallow one, which leaves two convex parts, does
+ * (split auto). A crescent (a disc less an offset disc), one particle with one deep
+ * concavity, is not cut: its pieces would not be convex. */
+static void test_end_to_side_pair_is_split_and_a_crescent_is_not(void)
+{
+    const int W = 320, H = 160;
+    double bg[1] = {0.9}, col[1] = {0.2};
+    scene s = scene_new(W, H, 1, bg);
+    pt e1[MAXV], e2[MAXV], cr[MAXV];
+    const int n = 200;
+    {
+        /* both 24 x 12 px; the second's end overlaps the first's upper side by 4 px at the
+         * point of parameter 30 degrees, its axis at 60 degrees (the build before this
+         * rule keeps the pair whole; it splits it with the end at 35 degrees) */
+        const double th = 60 * PI / 180, ph = 30 * PI / 180, ov = 4;
+        const double px = 60.3 + 24 * cos(ph), py = 80.2 - 12 * sin(ph); /* on e1, above */
+        const double ux = cos(th), uy = -sin(th);
+        const double cx2 = px + (24 - ov) * ux, cy2 = py + (24 - ov) * uy;
+        for (int i = 0; i < n; i++) {
+            const double t = 2 * PI * i / n, x = 24 * cos(t), y = 12 * sin(t);
+            e1[i].x = 60.3 + x;
+            e1[i].y = 80.2 + y;
+            e2[i].x = cx2 + x * ux - y * uy;
+            e2[i].y = cy2 + x * uy + y * ux;
+        }
+    }
+    /* the crescent: the disc of radius 28 at (230, 80) less the disc of radius 22 at
+     * (242, 80), as one polygon (outer arc, then the inner arc back) */
+    int m = 0;
+    const double dx = 12, R = 28, r = 22;
+    const double xi = (R * R - r * r + dx * dx) / (2 * dx), yi = sqrt(R * R - xi * xi);
+    const double ta = atan2(yi, xi), tb = atan2(yi, xi - dx);
+    for (int i = 0; i <= 100; i++) { /* outer arc from ta to 2 pi - ta */
+        const double t = ta + (2 * PI - 2 * ta) * i / 100;
+        cr[m].x = 230.4 + R * cos(t);
+        cr[m++].y = 80.3 + R * sin(t);
+    }
+    for (int i = 1; i < 100; i++) { /* inner arc back from -tb to tb */
+        const double t = -tb + 2 * tb * i / 100;
+        cr[m].x = 230.4 + dx + r * cos(t);
+        cr[m++].y = 80.3 - r * sin(t);
+    }
+    draw(&s, e1, n, col, bg);
+    draw(&s, e2, n, col, bg);
+    draw(&s, cr, m, col, bg);
+    void *img = quantise(&s, 8, 0.005, NULL);
+    fc_image_options o;
+    fc_image_options_default(&o);
+    fc_error err = {{0}};
+    fc_status st;
+    fc_image_result *res = measure(img, W, H, 1, 8, &o, &st, &err);
+    CHECK(st == FC_OK, "end-to-side pair and crescent: status %d (%s)", st, err.msg);
+    int left = 0, right = 0;
+    for (size_t i = 0; st == FC_OK && i < fc_image_result_count(res); i++)
+        *(fc_image_result_particles(res)[i].cx_px < 160 ? &left : &right) += 1;
+    CHECK(left == 2, "end-to-side pair: %d particles (want 2)", left);
+    CHECK(right == 1, "crescent: %d particles (want 1)", right);
+    fc_image_result_free(res);
+    free(img);
+    free(s.v);
+}
+
 /* Two squares side by side, touching along part of an edge: split in two by default,
  * kept as one blob with split off. */
 static void test_touching_pair_is_split_only_when_allowed(void)
@@ -1022,6 +1086,7 @@ int main(int argc, char **argv)
     /* last: these draw from the shared random sequence, which the scenes above depend on */
     test_curved_edges_are_corrected_for_curvature();
     test_small_polygons_keep_their_corners();
+    test_end_to_side_pair_is_split_and_a_crescent_is_not();
     printf("test_image: %d passed, %d failed\n", passed, failed);
     return failed != 0;
 }

@@ -1095,13 +1095,38 @@ struct part {
     int npx = 0;
 };
 
+/* Solidity of a mask's largest blob: its outline's area over its hull's (pixel-centre
+ * polygons). */
+double mask_solidity(const cv::Mat &m)
+{
+    std::vector<std::vector<cv::Point>> cs;
+    cv::findContours(m, cs, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+    double best = 0, sol = 1;
+    for (const auto &c : cs) {
+        const double a = cv::contourArea(c);
+        if (a <= best)
+            continue;
+        std::vector<cv::Point> h;
+        cv::convexHull(c, h);
+        const double ah = cv::contourArea(h);
+        best = a;
+        sol = ah > 0 ? a / ah : 1;
+    }
+    return sol;
+}
+
 /* Splits a blob mask at pairs of deep concavities, recursively. outer, if not null, is the
  * mask's outer contour in its own frame (what findContours would trace on it: the
  * caller's contour of the whole image, shifted; checked identical on every blob of the
- * test scenes), saving its tracing at the top level. */
+ * test scenes), saving its tracing at the top level.
+ * With check_parts (--split auto), where only one concavity is deep, a cut is also tried
+ * from it to a shallow one (at least 1 px), if the cut is short (at most twice their
+ * summed depth: a touching pair whose second neck is shallow), and kept only if every
+ * part it leaves is nearly convex (solidity 0.9 and more), so that a crescent, one
+ * non-convex particle with one deep concavity, is not cut into horns. */
 void split_blob(const cv::Mat &m, cv::Point off, double dmin_abs, double dmin_rel, double min_area,
-                int depth, std::vector<cv::Mat> &masks, std::vector<cv::Point> &offs,
-                std::vector<std::pair<cv::Point, cv::Point>> &cuts,
+                bool check_parts, int depth, std::vector<cv::Mat> &masks,
+                std::vector<cv::Point> &offs, std::vector<std::pair<cv::Point, cv::Point>> &cuts,
                 const std::vector<cv::Point> *outer = nullptr)
 {
     std::vector<std::vector<cv::Point>> cs;
@@ -1128,11 +1153,15 @@ void split_blob(const cv::Mat &m, cv::Point off, double dmin_abs, double dmin_re
     }
     double area = (double)cv::countNonZero(m);
     double dmin = std::max(dmin_abs, dmin_rel * std::sqrt(area / PI));
-    std::vector<std::pair<double, cv::Point>> deep;
-    for (const cv::Vec4i &d : defects)
+    std::vector<std::pair<double, cv::Point>> deep, shallow;
+    for (const cv::Vec4i &d : defects) {
         if (d[3] / 256.0 >= dmin)
             deep.push_back({d[3] / 256.0, cs[best][(size_t)d[2]]});
-    if (done || deep.size() < 2) {
+        else if (check_parts && d[3] / 256.0 >= 1.0)
+            shallow.push_back({d[3] / 256.0, cs[best][(size_t)d[2]]});
+    }
+    const bool one_deep = check_parts && deep.size() == 1 && !shallow.empty();
+    if (done || (deep.size() < 2 && !one_deep)) {
         masks.push_back(m);
         offs.push_back(off);
         return;
@@ -1153,6 +1182,22 @@ void split_blob(const cv::Mat &m, cv::Point off, double dmin_abs, double dmin_re
                 pb = deep[j].second;
             }
         }
+    if (one_deep) { /* the deep concavity and the shallow one with the shortest cut per depth */
+        for (const auto &sh : shallow) {
+            double len = cv::norm(deep[0].second - sh.second);
+            double q = len / (deep[0].first + sh.first);
+            if (q < bestq) {
+                bestq = q;
+                pa = deep[0].second;
+                pb = sh.second;
+            }
+        }
+        if (!(bestq <= 2.0)) {
+            masks.push_back(m);
+            offs.push_back(off);
+            return;
+        }
+    }
     cv::Mat cut = m.clone();
     cv::line(cut, pa, pb, cv::Scalar(0), 1, cv::LINE_4);
     cv::Mat lab, stats, cent;
@@ -1166,13 +1211,23 @@ void split_blob(const cv::Mat &m, cv::Point off, double dmin_abs, double dmin_re
         offs.push_back(off);
         return;
     }
-    cuts.push_back({pa + off, pb + off});
+    std::vector<cv::Mat> pms;
+    std::vector<cv::Rect> prs;
     for (int l : big) {
         cv::Rect r(stats.at<int>(l, cv::CC_STAT_LEFT), stats.at<int>(l, cv::CC_STAT_TOP),
                    stats.at<int>(l, cv::CC_STAT_WIDTH), stats.at<int>(l, cv::CC_STAT_HEIGHT));
-        cv::Mat pm = (lab(r) == l);
-        split_blob(pm, off + r.tl(), dmin_abs, dmin_rel, min_area, depth + 1, masks, offs, cuts);
+        pms.push_back(lab(r) == l);
+        prs.push_back(r);
+        if (one_deep && mask_solidity(pms.back()) < 0.9) {
+            masks.push_back(m);
+            offs.push_back(off);
+            return;
+        }
     }
+    cuts.push_back({pa + off, pb + off});
+    for (size_t k = 0; k < pms.size(); k++)
+        split_blob(pms[k], off + prs[k].tl(), dmin_abs, dmin_rel, min_area, check_parts, depth + 1,
+                   masks, offs, cuts);
 }
 
 } // namespace
@@ -2179,8 +2234,8 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
                 std::vector<cv::Point> outer(c.size());
                 for (size_t i = 0; i < c.size(); i++)
                     outer[i] = c[i] - b.tl();
-                split_blob(m, b.tl(), dmin_abs, dmin_rel, o.min_area_px, 0, ms, offs,
-                           per_cuts[(size_t)ci], &outer);
+                split_blob(m, b.tl(), dmin_abs, dmin_rel, o.min_area_px, o.split == FC_IMAGE_AUTO,
+                           0, ms, offs, per_cuts[(size_t)ci], &outer);
             } else {
                 ms.push_back(m);
                 offs.push_back(b.tl());
