@@ -431,20 +431,21 @@ static void test_curved_edges_are_corrected_for_curvature(void)
     free(s.v);
 }
 
-/* Small sharp polygons (5-8 sides, 100-250 px^2): sides of 4-8 px leave straight runs
- * of 2.5-3 px between the rounded corners, which are restored (runs from 2.5 px fitted
- * to 3 points: -0.07 %, median |error| 0.09 %; with runs from 3 px fitted to 4 points
- * this scene read -0.25 % and 0.23 %). The hull perimeter's bias must lie within
- * (-0.15 %, +0.1 %), its median |error| below 0.15 %. */
+/* 192 small sharp polygons (5-8 sides, 100-250 px^2): sides of 4-8 px leave straight
+ * runs of 2.5-3 px between the rounded corners, which are restored (runs from 2.5 px
+ * fitted to 3 points). The hull perimeter's bias must lie within (-0.13 %, +0.1 %), its
+ * median |error| below 0.2 %. Over 12 draws of this scene (other seeds of the shared
+ * random sequence) the bias read -0.03 to -0.11 % and the median 0.12-0.16 %; with runs
+ * from 3 px fitted to 4 points, -0.16 to -0.31 % and 0.15-0.22 % (a trial build). */
 static void test_small_polygons_keep_their_corners(void)
 {
-    const int W = 400, H = 300;
+    const int W = 800, H = 600;
     double bg[3] = {0.85, 0.85, 0.85}, col[3] = {0.3, 0.3, 0.3};
     scene s = scene_new(W, H, 1, bg);
-    truth t[64];
+    truth t[192];
     int nt = 0;
-    for (int gy = 0; gy < 6; gy++)
-        for (int gx = 0; gx < 8; gx++) {
+    for (int gy = 0; gy < 12; gy++)
+        for (int gx = 0; gx < 16; gx++) {
             pt p[MAXV];
             const int n = 5 + (gx + gy) % 4;
             double area = 100 + 150 * urand();
@@ -461,7 +462,7 @@ static void test_small_polygons_keep_their_corners(void)
     fc_status st;
     fc_image_result *r = measure(img, W, H, 1, 8, &o, &st, &err);
     CHECK(st == FC_OK, "small polygons: status %d (%s)", st, err.msg);
-    double bias = 0, ae[64];
+    double bias = 0, ae[192];
     int matched = 0;
     for (int i = 0; st == FC_OK && i < nt; i++) {
         double d;
@@ -476,9 +477,9 @@ static void test_small_polygons_keep_their_corners(void)
     if (matched > 0) {
         qsort(ae, (size_t)matched, sizeof ae[0], cmp_double);
         bias /= matched;
-        CHECK(bias > -0.0015 && bias < 0.001, "small polygons: hull perimeter bias %+.3f%%",
+        CHECK(bias > -0.0013 && bias < 0.001, "small polygons: hull perimeter bias %+.3f%%",
               100 * bias);
-        CHECK(ae[matched / 2] < 0.0015, "small polygons: median |hull perimeter error| %.3f%%",
+        CHECK(ae[matched / 2] < 0.002, "small polygons: median |hull perimeter error| %.3f%%",
               100 * ae[matched / 2]);
     }
     fc_image_result_free(r);
