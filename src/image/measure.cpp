@@ -474,7 +474,7 @@ struct clipped_square {
         const xy *in = src;
         int m0 = n0;
         bool copied = false;
-        for (size_t k = 0; k < nh && m0 > 0; k++) {
+        for (size_t k = 0; k < nh; k++) {
             const half_plane &hp = hps[k];
             const double s0 = hp.a * x + hp.b * y + hp.c;
             const double mn = s0 + std::min(hp.a, 0.0) + std::min(hp.b, 0.0),
@@ -566,7 +566,7 @@ corner_fit fit_corner(const cov_view &v, cv::Point2d pa, cv::Point2d da, cv::Poi
 {
     const half_plane ha = side_of(pa, da, g), hb = side_of(pb, db, g);
     const half_plane sharp[2] = {ha, hb};
-    std::vector<half_plane> round{ha, hb};
+    std::vector<half_plane> round; /* the chain's sides; with ha and hb, the rounding */
     for (size_t i = 0; i + 1 < chain.size(); i++) {
         cv::Point2d d = chain[i + 1] - chain[i];
         if (d.dot(d) > 1e-12)
@@ -606,7 +606,7 @@ corner_fit fit_corner(const cov_view &v, cv::Point2d pa, cv::Point2d da, cv::Poi
         }
         return e;
     };
-    const double e_round = sse_n(round.data() + 2, round.size() - 2), e_sharp = sse_n(nullptr, 0);
+    const double e_round = sse_n(round.data(), round.size()), e_sharp = sse_n(nullptr, 0);
     if (e_sharp < e_round)
         return SHARP;
     /* the truncation: outward normal at angle phi, offset rho (n . q <= rho inside);
@@ -870,19 +870,20 @@ std::vector<cv::Point2f> sharpen_corners(const std::vector<cv::Point2f> &h,
 
 /* The boundary points of a curved edge lie inside it, by about beta times its curvature
  * k: a pixel's coverage is inverted as if the edge were straight, and the arc inside the
- * pixel covers less than its tangent line would (by the sliver between them, second order
- * in the distance along the edge); and the hull's sides are chords across the points. Both
- * scale with k, so the hull's perimeter falls short by beta times the integral of k^2
- * over the outline: smooth outlines under-read by 0.5-0.7 px^2 over their area (ellipses:
- * -1.3 % below 50 px^2, -0.07 % at 500-2000 px^2; tools/curvature_fit.sh). Each vertex
- * whose two sides are both shorter than 3 px is moved outward along its bisector by
- * beta k, k its turning angle over the mean of its two sides: that adds about beta k^2 ds,
- * the integral's share of the vertex, to the perimeter. A curved outline's hull has
- * sides of 1-2 px; a restored corner lies between two straight sides, of RUN_MIN
- * (sharpen_corners) and more, and is left as it is when one of them reaches 3 px (with
- * 2.5 px here, ellipses below 100 px^2 read 0.02-0.07 % lower, polygons of 100-200 px^2
- * 0.06 % lower: tools/curvature_fit.sh). Offsets are taken from the hull as given; the result is
- * made convex again. moved: the vertices moved. */
+ * pixel covers less than its tangent line would (by the sliver between them, second
+ * order in the distance along the edge); and the hull's sides are chords across the
+ * points. Both scale with k, so the hull's perimeter falls short by beta times the
+ * integral of k^2 over the outline: smooth outlines under-read by 0.5-0.7 px^2 over
+ * their area (ellipses: -1.3 % below 50 px^2, -0.07 % at 500-2000 px^2;
+ * tools/curvature_fit.sh). Each vertex whose two sides are both shorter than 3 px is
+ * moved outward along its bisector by beta k, k its turning angle over the mean of its
+ * two sides: that adds about beta k^2 ds, the integral's share of the vertex, to the
+ * perimeter. A curved outline's hull has sides of 1-2 px; a restored corner lies between
+ * two straight sides, of RUN_MIN (sharpen_corners) and more, and is left as it is when
+ * one of them reaches 3 px (with 2.5 px here, ellipses below 100 px^2 read 0.02-0.07 %
+ * lower, polygons of 100-200 px^2 0.06 % lower: tools/curvature_fit.sh). Offsets are
+ * taken from the hull as given; the result is made convex again. moved: the vertices
+ * moved. */
 std::vector<cv::Point2f> curvature_correct(const std::vector<cv::Point2f> &h, double beta,
                                            size_t &moved)
 {
@@ -1129,6 +1130,10 @@ void split_blob(const cv::Mat &m, cv::Point off, double dmin_abs, double dmin_re
                 std::vector<cv::Point> &offs, std::vector<std::pair<cv::Point, cv::Point>> &cuts,
                 const std::vector<cv::Point> *outer = nullptr)
 {
+    auto keep_whole = [&]() { /* the blob, not cut */
+                              masks.push_back(m);
+                              offs.push_back(off);
+    };
     std::vector<std::vector<cv::Point>> cs;
     if (outer)
         cs.push_back(*outer);
@@ -1162,9 +1167,7 @@ void split_blob(const cv::Mat &m, cv::Point off, double dmin_abs, double dmin_re
     }
     const bool one_deep = check_parts && deep.size() == 1 && !shallow.empty();
     if (done || (deep.size() < 2 && !one_deep)) {
-        masks.push_back(m);
-        offs.push_back(off);
-        return;
+        return keep_whole();
     }
     std::sort(deep.begin(), deep.end(),
               [](const auto &a, const auto &b) { return a.first > b.first; });
@@ -1193,9 +1196,7 @@ void split_blob(const cv::Mat &m, cv::Point off, double dmin_abs, double dmin_re
             }
         }
         if (!(bestq <= 2.0)) {
-            masks.push_back(m);
-            offs.push_back(off);
-            return;
+            return keep_whole();
         }
     }
     cv::Mat cut = m.clone();
@@ -1207,9 +1208,7 @@ void split_blob(const cv::Mat &m, cv::Point off, double dmin_abs, double dmin_re
         if (stats.at<int>(l, cv::CC_STAT_AREA) >= min_area)
             big.push_back(l);
     if (big.size() < 2) {
-        masks.push_back(m);
-        offs.push_back(off);
-        return;
+        return keep_whole();
     }
     std::vector<cv::Mat> pms;
     std::vector<cv::Rect> prs;
@@ -1219,9 +1218,7 @@ void split_blob(const cv::Mat &m, cv::Point off, double dmin_abs, double dmin_re
         pms.push_back(lab(r) == l);
         prs.push_back(r);
         if (one_deep && mask_solidity(pms.back()) < 0.9) {
-            masks.push_back(m);
-            offs.push_back(off);
-            return;
+            return keep_whole();
         }
     }
     cuts.push_back({pa + off, pb + off});
