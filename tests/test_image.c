@@ -214,6 +214,29 @@ static fc_image_result *measure(const void *data, int w, int h, int ch, int bits
     return r;
 }
 
+/* The relative hull perimeter error of each drawn particle (t[0..nt)) that a measured
+ * particle's centroid lies within 3 px of, into e[]; returns how many. */
+static int perimeter_errors(const fc_image_result *r, const truth *t, int nt, double *e)
+{
+    int matched = 0;
+    for (int i = 0; i < nt; i++) {
+        double d;
+        const fc_particle *q = nearest(r, t[i].cx, t[i].cy, &d);
+        if (!q || d > 3)
+            continue;
+        e[matched++] = q->hull_perimeter_px / t[i].perim - 1;
+    }
+    return matched;
+}
+
+static double mean_of(const double *e, int n)
+{
+    double sum = 0;
+    for (int i = 0; i < n; i++)
+        sum += e[i];
+    return sum / (n > 0 ? n : 1);
+}
+
 static int cmp_double(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;
@@ -352,17 +375,10 @@ static void test_noisy_edges_do_not_inflate_the_hull(void)
         } else {
             CHECK(rep->noisy_edges == 0, "edge_select OFF: %zu noisy outlines", rep->noisy_edges);
         }
-        int matched = 0;
-        for (int i = 0; i < nt; i++) {
-            double d;
-            const fc_particle *q = nearest(r, t[i].cx, t[i].cy, &d);
-            if (!q || d > 3)
-                continue;
-            bias[mode] += q->hull_perimeter_px / t[i].perim - 1;
-            matched++;
-        }
+        double e[64];
+        const int matched = perimeter_errors(r, t, nt, e);
         CHECK(matched == nt, "noisy scene: %d of %d matched", matched, nt);
-        bias[mode] /= matched > 0 ? matched : 1;
+        bias[mode] = mean_of(e, matched);
         fc_image_result_free(r);
     }
     CHECK(fabs(bias[0]) < 0.002, "hull perimeter bias %+.3f%% within 0.2%% (edge_select auto)",
@@ -411,17 +427,10 @@ static void test_curved_edges_are_corrected_for_curvature(void)
         const size_t curved = fc_image_result_report(r)->curved_outlines;
         CHECK(curved == (mode == 0 ? (size_t)nt : 0), "curvature %s: %zu of %d hulls corrected",
               mode == 0 ? "on" : "off", curved, nt);
-        int matched = 0;
-        for (int i = 0; i < nt; i++) {
-            double d;
-            const fc_particle *q = nearest(r, t[i].cx, t[i].cy, &d);
-            if (!q || d > 3)
-                continue;
-            bias[mode] += q->hull_perimeter_px / t[i].perim - 1;
-            matched++;
-        }
+        double e[64];
+        const int matched = perimeter_errors(r, t, nt, e);
         CHECK(matched == nt, "small ellipses: %d of %d matched", matched, nt);
-        bias[mode] /= matched > 0 ? matched : 1;
+        bias[mode] = mean_of(e, matched);
         fc_image_result_free(r);
     }
     CHECK(fabs(bias[0]) < 0.0015, "small ellipses: hull perimeter bias %+.3f%% within 0.15%%",
@@ -462,21 +471,14 @@ static void test_small_polygons_keep_their_corners(void)
     fc_status st;
     fc_image_result *r = measure(img, W, H, 1, 8, &o, &st, &err);
     CHECK(st == FC_OK, "small polygons: status %d (%s)", st, err.msg);
-    double bias = 0, ae[192];
-    int matched = 0;
-    for (int i = 0; st == FC_OK && i < nt; i++) {
-        double d;
-        const fc_particle *q = nearest(r, t[i].cx, t[i].cy, &d);
-        if (!q || d > 3)
-            continue;
-        const double e = q->hull_perimeter_px / t[i].perim - 1;
-        bias += e;
-        ae[matched++] = fabs(e);
-    }
+    double e[192], ae[192];
+    const int matched = st == FC_OK ? perimeter_errors(r, t, nt, e) : 0;
     CHECK(matched == nt, "small polygons: %d of %d matched", matched, nt);
     if (matched > 0) {
+        const double bias = mean_of(e, matched);
+        for (int i = 0; i < matched; i++)
+            ae[i] = fabs(e[i]);
         qsort(ae, (size_t)matched, sizeof ae[0], cmp_double);
-        bias /= matched;
         CHECK(bias > -0.0013 && bias < 0.001, "small polygons: hull perimeter bias %+.3f%%",
               100 * bias);
         CHECK(ae[matched / 2] < 0.002, "small polygons: median |hull perimeter error| %.3f%%",
