@@ -444,8 +444,8 @@ static void test_curved_edges_are_corrected_for_curvature(void)
  * runs of 2.5-3 px between the rounded corners, which are restored (runs from 2.5 px
  * fitted to 3 points). The hull perimeter's bias must lie within (-0.13 %, +0.1 %), its
  * median |error| below 0.2 %. Over 12 draws of this scene (other seeds of the shared
- * random sequence) the bias read -0.03 to -0.11 % and the median 0.12-0.16 %; with runs
- * from 3 px fitted to 4 points, -0.16 to -0.31 % and 0.15-0.22 % (a trial build). */
+ * random sequence) the bias read +0.00 to -0.11 % and the median 0.10-0.16 %; with runs
+ * from 3 px fitted to 4 points, -0.13 to -0.28 % and 0.15-0.21 % (a trial build). */
 static void test_small_polygons_keep_their_corners(void)
 {
     const int W = 800, H = 600;
