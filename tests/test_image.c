@@ -4,6 +4,9 @@
  * Scenes are rendered here, independently of the library: every particle is a polygon
  * (convex but for the outline test) and every pixel gets the exact area of the polygon inside it
  * (clipping), so the true area and perimeter are known exactly. Noise comes from a fixed-seed LCG.
+ * FC_TEST_VERBOSE=1 prints every check with its figure; FC_TEST_SEED=N starts the LCG at N
+ * instead, to see how the checks' figures spread over other draws of the scenes (ctest
+ * runs the default seed).
  */
 #include <math.h>
 #include <stdint.h>
@@ -1076,6 +1079,8 @@ static void test_outlines_follow_non_convex_particles(void)
 
 int main(int argc, char **argv)
 {
+    if (getenv("FC_TEST_SEED"))
+        lcg = strtoull(getenv("FC_TEST_SEED"), NULL, 10);
     const char *tmp = argc > 1 ? argv[1] : "/tmp";
     test_separated_scene_is_measured_to_subpixel_accuracy(8, 0);
     test_separated_scene_is_measured_to_subpixel_accuracy(16, 0);
