@@ -1,18 +1,22 @@
-/* feedcov image front end: large pixel buffers on transparent huge pages.
+/* feedcov image front end: large buffers on transparent huge pages.
  * GPL-3.0-or-later.
  *
  * A 24-megapixel photo decodes into 72 MB, and its mask and work images add as much
- * again; every 4 kB page of them is faulted in on first touch, which on a virtual machine
- * was the largest single cost of `feedcov measure` after decoding (15 % of its CPU time,
- * perf). OpenCV allocates every cv::Mat through its default MatAllocator, so one that asks
- * the kernel for transparent huge pages (madvise, advice only) for buffers of 4 MB and more
- * cuts those faults by a factor of 512. It allocates exactly as OpenCV's standard allocator
- * does otherwise (the same steps and sizes, posix_memalign with 64-byte alignment for small
- * buffers). It is installed once, and only if the process still uses OpenCV's standard
- * allocator, so a program that set its own keeps it. */
+ * again. Every 4 kB page of them is faulted in on first touch, and on a virtual machine
+ * a 4 kB fault costs about 14 us (0.28 GB/s), a 2 MB one about 3 ms the first time and
+ * 0.12 ms when the kernel hands back a page the process has just freed (17 GB/s). So
+ * every buffer of 1 MB and more is mapped on its own, rounded up to whole 2 MB pages and
+ * aligned to them, with madvise(MADV_HUGEPAGE) (advice only), and unmapped when freed.
+ * Through malloc, as this file had them before, the pages were not always huge: glibc
+ * raises its mmap threshold to the size of the last large block freed, and then serves
+ * blocks from its heap on 4 kB pages. Buffers under 1 MB come from malloc (posix_memalign, 64-byte
+ * alignment, as OpenCV's standard allocator). OpenCV allocates every cv::Mat through its
+ * default MatAllocator; the one here is installed once, and only if the process still uses
+ * OpenCV's standard allocator, so a program that set its own keeps it. */
 #if !defined(_DEFAULT_SOURCE)
 #define _DEFAULT_SOURCE
 #endif
+#include <cstdint>
 #include <cstdlib>
 #include <mutex>
 #include <new>
@@ -66,7 +70,7 @@ class huge_page_allocator : public cv::MatAllocator
         if (!u)
             return;
         if (!(u->flags & cv::UMatData::USER_ALLOCATED)) {
-            std::free(u->origdata);
+            fc_img::big_free(u->origdata, u->size);
             u->origdata = nullptr;
         }
         delete u;
@@ -84,26 +88,103 @@ class huge_page_allocator : public cv::MatAllocator
 namespace fc_img
 {
 
+/* Under AddressSanitizer every buffer comes from malloc, so that overruns of the large
+ * ones are caught too. */
+#if defined(__SANITIZE_ADDRESS__)
+#define FC_MAP_HUGE 0
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define FC_MAP_HUGE 0
+#endif
+#endif
+#if !defined(FC_MAP_HUGE) && defined(__linux__) && defined(MADV_HUGEPAGE)
+#define FC_MAP_HUGE 1
+#endif
+
+namespace
+{
+#if FC_MAP_HUGE
+const size_t HUGE_PAGE = (size_t)2 << 20;
+const size_t MAPPED_MIN = (size_t)1 << 20; /* mapped on huge pages from this size on */
+size_t mapped_length(size_t bytes)
+{
+    return (bytes + HUGE_PAGE - 1) / HUGE_PAGE * HUGE_PAGE;
+}
+#endif
+} // namespace
+
 void *big_alloc(size_t bytes)
 {
-    void *p = nullptr;
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-    const size_t huge = (size_t)2 << 20;
-    if (bytes >= 2 * huge) {
-        if (posix_memalign(&p, huge, bytes) != 0)
+#if FC_MAP_HUGE
+    if (bytes >= MAPPED_MIN) {
+        const size_t len = mapped_length(bytes);
+        if (len < bytes || len > SIZE_MAX - HUGE_PAGE)
             return nullptr;
-        madvise(p, bytes, MADV_HUGEPAGE); /* advice only: failure is harmless */
-        return p;
+        /* one huge page more than needed, then the ends cut off so that it is aligned */
+        void *m = mmap(nullptr, len + HUGE_PAGE, PROT_READ | PROT_WRITE,
+                       MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+        if (m == MAP_FAILED)
+            return nullptr;
+        const uintptr_t at = (uintptr_t)m, aligned = (at + HUGE_PAGE - 1) & ~(HUGE_PAGE - 1);
+        if (aligned > at)
+            munmap(m, aligned - at);
+        if (at + HUGE_PAGE > aligned)
+            munmap((void *)(aligned + len), at + HUGE_PAGE - aligned);
+        madvise((void *)aligned, len, MADV_HUGEPAGE); /* advice only: failure is harmless */
+        return (void *)aligned;
     }
 #endif
+    void *p = nullptr;
     if (posix_memalign(&p, 64, bytes ? bytes : 1) != 0)
         return nullptr;
     return p;
 }
 
-void big_free(void *p)
+void big_free(void *p, size_t bytes)
 {
+    if (!p)
+        return;
+#if FC_MAP_HUGE
+    if (bytes >= MAPPED_MIN) {
+        munmap(p, mapped_length(bytes));
+        return;
+    }
+#endif
+    (void)bytes;
     std::free(p);
+}
+
+block_pool::~block_pool()
+{
+    for (auto &b : blocks_)
+        big_free(b.first, b.second);
+}
+
+unsigned char *block_pool::take(size_t n)
+{
+    const size_t BLOCK = (size_t)2 << 20;
+    n = (n + 63) & ~(size_t)63;
+    if (n > BLOCK / 4) { /* a large one gets a block of its own */
+        blocks_.reserve(blocks_.size() + 1);
+        void *p = big_alloc(n);
+        if (!p)
+            throw std::bad_alloc();
+        blocks_.emplace_back(static_cast<unsigned char *>(p), n);
+        return static_cast<unsigned char *>(p);
+    }
+    if (!cur_ || size_ - used_ < n) {
+        blocks_.reserve(blocks_.size() + 1);
+        void *p = big_alloc(BLOCK);
+        if (!p)
+            throw std::bad_alloc();
+        blocks_.emplace_back(static_cast<unsigned char *>(p), BLOCK);
+        cur_ = static_cast<unsigned char *>(p);
+        used_ = 0;
+        size_ = BLOCK;
+    }
+    unsigned char *p = cur_ + used_;
+    used_ += n;
+    return p;
 }
 
 void use_huge_pages()

@@ -28,7 +28,7 @@ void file_bytes::reserve(size_t n, const std::string &path)
         throw failure{FC_ENOMEM, path + ": out of memory reading the file"};
     if (len_)
         std::memcpy(p, buf_, len_);
-    big_free(buf_);
+    big_free(buf_, cap_);
     buf_ = static_cast<unsigned char *>(p);
     cap_ = n;
 }
@@ -61,7 +61,7 @@ file_bytes::file_bytes(const std::string &path)
         }
     } catch (...) {
         close(fd);
-        big_free(buf_);
+        big_free(buf_, cap_);
         throw;
     }
     close(fd);
@@ -69,7 +69,7 @@ file_bytes::file_bytes(const std::string &path)
 
 file_bytes::~file_bytes()
 {
-    big_free(buf_);
+    big_free(buf_, cap_);
 }
 
 namespace

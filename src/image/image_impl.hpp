@@ -113,11 +113,12 @@ std::vector<unsigned char> encode_png(const cv::Mat &m);
  * damaged data, FC_EUNSUPPORTED on sample formats other than 8- and 16-bit integers. */
 cv::Mat decode_tiff(const unsigned char *data, size_t n, const std::string &name);
 
-/* Memory for large work arrays: blocks of 4 MB and more on transparent huge pages
- * (alloc.cpp), others from malloc. big_alloc returns nullptr when out of memory;
- * big_free(p) frees what big_alloc returned (nullptr is ignored). */
+/* Memory for large work arrays: blocks of 1 MB and more mapped on transparent huge
+ * pages (alloc.cpp), others from malloc. big_alloc returns nullptr when out of memory;
+ * big_free(p, bytes) frees what big_alloc(bytes) returned, given the same size (nullptr
+ * is ignored). */
 void *big_alloc(size_t bytes);
-void big_free(void *p);
+void big_free(void *p, size_t bytes);
 
 /* A std allocator over big_alloc, for std::vector work arrays of the whole image
  * (samples of it, values per tile): 250 000 samples of 20 bytes on ordinary pages cost
@@ -133,9 +134,9 @@ template <typename T> struct big_allocator {
             throw std::bad_alloc();
         return static_cast<T *>(p);
     }
-    void deallocate(T *p, size_t)
+    void deallocate(T *p, size_t n)
     {
-        big_free(p);
+        big_free(p, n * sizeof(T));
     }
     template <typename U> bool operator==(const big_allocator<U> &) const
     {
@@ -147,6 +148,28 @@ template <typename T> struct big_allocator {
     }
 };
 template <typename T> using big_vector = std::vector<T, big_allocator<T>>;
+
+/* Memory for many small buffers that all live until the same moment (the parts' masks,
+ * kept from the blobs stage until they are measured): carved one after another from 2 MB
+ * blocks of big_alloc and given back all at once when the pool is destroyed. One by one
+ * from malloc, they grew its heap a 4 kB page (and page fault) at a time: the 24 Mpx
+ * bench's 5000 masks took 15 ms of the blobs stage so. Not thread-safe: one pool per
+ * thread. take(n) returns 64-byte aligned memory for n bytes, uninitialised, or throws
+ * std::bad_alloc; it is the pool's, not the caller's, to free. */
+class block_pool
+{
+  public:
+    block_pool() = default;
+    ~block_pool();
+    block_pool(const block_pool &) = delete;
+    block_pool &operator=(const block_pool &) = delete;
+    unsigned char *take(size_t n);
+
+  private:
+    std::vector<std::pair<unsigned char *, size_t>> blocks_; /* every block and its size */
+    unsigned char *cur_ = nullptr;                           /* the block being carved */
+    size_t used_ = 0, size_ = 0;                             /* of cur_ */
+};
 
 /* OpenCV's 3x3 chamfer distance transform of three masks at once (measure.cpp; see
  * there): out[0] the distance to the nearest own != 0 pixel, out[1] to the nearest

@@ -142,7 +142,7 @@ cv::Mat decode_jpeg_parallel(bytes b, int threads)
             size_t a2 = a ? a - 1 : 0, e2 = std::min(e + 1, N); /* with one neighbour each */
             unsigned top = (unsigned)a2 * rows_per;
             unsigned bottom = std::min<unsigned>((unsigned)e2 * rows_per, L.height);
-            std::vector<unsigned char> s;
+            big_vector<unsigned char> s; /* 1 MB and more: on huge pages */
             s.reserve(L.intervals[e2 - 1].second - L.intervals[a2].first + L.data + 16);
             s.insert(s.end(), b.data(), b.data() + (long)L.sof);
             size_t sof_end = L.sof + 2 + L.sof_len;

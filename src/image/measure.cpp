@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <mutex>
+#include <memory>
 #include <new>
 #include <string>
 #include <type_traits>
@@ -2187,6 +2188,24 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
     fc_img::outer_contours(mask, cs, std::min(2 * cv::getNumThreads(), 8));
     rep.blobs = cs.size();
     const int r = o.ring_px;
+    /* the parts' masks, in one pool per thread (declared before parts, so destroyed after
+     * them); a thread takes its pool from the registry the first time it works for this
+     * call */
+    static std::atomic<unsigned long> calls{0};
+    const unsigned long call = ++calls;
+    std::mutex pools_mx;
+    std::vector<std::unique_ptr<fc_img::block_pool>> pools;
+    auto pool_of_thread = [&]() -> fc_img::block_pool & {
+        thread_local unsigned long tl_call = 0;
+        thread_local fc_img::block_pool *tl_pool = nullptr;
+        if (tl_call != call) {
+            std::lock_guard<std::mutex> lock(pools_mx);
+            pools.push_back(std::make_unique<fc_img::block_pool>());
+            tl_pool = pools.back().get();
+            tl_call = call;
+        }
+        return *tl_pool;
+    };
     std::vector<part> parts;
     std::vector<std::vector<std::pair<cv::Point, cv::Point>>> blob_cuts;
     std::vector<int> candidates;
@@ -2207,6 +2226,7 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
     double dmin_abs = o.split == FC_IMAGE_ON ? 1.0 : 2.0,
            dmin_rel = o.split == FC_IMAGE_ON ? 0.0 : 0.15;
     cv::parallel_for_(cv::Range(0, (int)candidates.size()), [&](const cv::Range &rg) {
+        fc_img::block_pool &pool = pool_of_thread();
         for (int ci = rg.start; ci < rg.end; ci++) {
             const std::vector<cv::Point> &c = cs[(size_t)candidates[(size_t)ci]];
             cv::Rect b = cv::boundingRect(c);
@@ -2241,10 +2261,11 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
                 part p;
                 cv::Rect pr = cv::boundingRect(ms[k]);
                 p.box = cv::Rect(offs[k] + pr.tl(), pr.size());
-                /* a tight mask (the usual case) is kept as it is, not copied; a blob not
-                 * split keeps the pixel count taken above */
+                /* a blob not split keeps the pixel count taken above */
                 const bool tight = pr.size() == ms[k].size();
-                p.mask = tight ? ms[k] : ms[k](pr).clone();
+                p.mask = cv::Mat(pr.height, pr.width, CV_8U,
+                                 pool.take((size_t)pr.width * (size_t)pr.height));
+                ms[k](pr).copyTo(p.mask);
                 p.split = ms.size() > 1;
                 p.border = border;
                 p.npx = tight && ms.size() == 1 ? npx : cv::countNonZero(p.mask);
