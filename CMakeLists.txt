@@ -84,9 +84,11 @@ add_executable(feedcov_cli
   src/cli/draw_png.c
   src/cli/cmd_fit.c
   src/cli/plot.c
+  src/cli/fmt.cpp
 )
 set_target_properties(feedcov_cli PROPERTIES OUTPUT_NAME feedcov)
-target_compile_options(feedcov_cli PRIVATE ${FC_C_WARNINGS})
+target_compile_options(feedcov_cli PRIVATE $<$<COMPILE_LANGUAGE:C>:${FC_C_WARNINGS}>
+                                           $<$<COMPILE_LANGUAGE:CXX>:${FC_WARNINGS}>)
 target_link_libraries(feedcov_cli PRIVATE feedcov PkgConfig::GSL PkgConfig::CJSON m)
 # feedcov simulate --png: libpng, for the CLI's drawing only (not the numerical core).
 pkg_check_modules(PNG IMPORTED_TARGET libpng)

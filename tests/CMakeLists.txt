@@ -7,6 +7,13 @@ function(fc_add_test name)
   add_test(NAME ${name} COMMAND ${name})
 endfunction()
 fc_add_test(test_predict)
+# The CLI's number formatting, against snprintf.
+add_executable(test_fmt test_fmt.c ${PROJECT_SOURCE_DIR}/src/cli/fmt.cpp)
+target_compile_options(test_fmt PRIVATE $<$<COMPILE_LANGUAGE:C>:${FC_C_WARNINGS}>
+                                        $<$<COMPILE_LANGUAGE:CXX>:${FC_WARNINGS}>)
+target_include_directories(test_fmt PRIVATE ${PROJECT_SOURCE_DIR}/src/cli)
+target_link_libraries(test_fmt PRIVATE PkgConfig::GSL m)
+add_test(NAME test_fmt COMMAND test_fmt)
 fc_add_test(test_lognormal)
 # The CSV reader (issue 7): NUL bytes, line ends, blocks, the line limit.
 fc_add_test(test_table)

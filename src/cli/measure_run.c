@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "fmt.h"
 #include "feedcov/version.h"
 
 void fc_run_csv_header(FILE *csv, double mm_per_px, int subpixel)
@@ -71,19 +72,50 @@ void fc_run_csv_rows(FILE *fp, const char *path, const fc_image_result *res, dou
     size_t n = fc_image_result_count(res);
     const fc_particle *p = fc_image_result_particles(res);
     double s = mm > 0 ? mm : 1.0;
+    /* a row's numbers, as "%.4f" etc. would print them (fmt.h: a third of the time) */
+    char row[20 * (FC_FMT_MAX + 1)];
     for (size_t i = 0; i < n; i++) {
         const fc_particle *q = &p[i];
+        char *e = row;
+        e += snprintf(e, 24, ",%zu,", i + 1);
+        e = fc_fmt_f(e, q->cx_px, 4);
+        *e++ = ',';
+        e = fc_fmt_f(e, q->cy_px, 4);
+        *e++ = ',';
+        e = fc_fmt_f(e, q->area_px, 4);
+        *e++ = ',';
+        e = fc_fmt_f(e, q->hull_perimeter_px, 4);
+        *e++ = ',';
+        if (mm > 0) {
+            e = fc_fmt_g(e, q->area_px * mm * mm, 17);
+            *e++ = ',';
+            e = fc_fmt_g(e, q->hull_perimeter_px * mm, 17);
+        } else {
+            *e++ = ',';
+        }
+        *e++ = ',';
+        e = fc_fmt_g(e, q->area_px * s * s, 17);
+        *e++ = ',';
+        e = fc_fmt_g(e, q->hull_perimeter_px * s, 17);
+        *e++ = ',';
+        e = fc_fmt_f(e, q->shape_factor, 6);
+        *e++ = ',';
+        e = fc_fmt_g(e, q->hull_area_px * s * s, 9);
+        *e++ = ',';
+        e = fc_fmt_f(e, q->solidity, 6);
+        *e++ = ',';
+        e = fc_fmt_g(e, q->feret_max_px * s, 9);
+        *e++ = ',';
+        e = fc_fmt_g(e, q->feret_min_px * s, 9);
+        *e++ = ',';
+        e = fc_fmt_g(e, q->eq_diameter_px * s, 9);
+        *e++ = ',';
+        e = fc_fmt_f(e, q->aspect_ratio, 6);
+        e += snprintf(e, 16, ",%d,", q->border);
+        e = fc_fmt_f(e, q->weight, 6);
+        *e++ = '\n';
         put_field(fp, path);
-        fprintf(fp, ",%zu,%.4f,%.4f,%.4f,%.4f,", i + 1, q->cx_px, q->cy_px, q->area_px,
-                q->hull_perimeter_px);
-        if (mm > 0)
-            fprintf(fp, "%.17g,%.17g,", q->area_px * mm * mm, q->hull_perimeter_px * mm);
-        else
-            fputs(",,", fp);
-        fprintf(fp, "%.17g,%.17g,%.6f,%.9g,%.6f,%.9g,%.9g,%.9g,%.6f,%d,%.6f\n", q->area_px * s * s,
-                q->hull_perimeter_px * s, q->shape_factor, q->hull_area_px * s * s, q->solidity,
-                q->feret_max_px * s, q->feret_min_px * s, q->eq_diameter_px * s, q->aspect_ratio,
-                q->border, q->weight);
+        fwrite(row, 1, (size_t)(e - row), fp);
     }
 }
 

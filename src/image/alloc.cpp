@@ -100,6 +100,9 @@ namespace fc_img
 #if !defined(FC_MAP_HUGE) && defined(__linux__) && defined(MADV_HUGEPAGE)
 #define FC_MAP_HUGE 1
 #endif
+#if !defined(FC_MAP_HUGE)
+#define FC_MAP_HUGE 0
+#endif
 
 namespace
 {

@@ -1,6 +1,7 @@
 /* feedcov image front end: segmentation and sub-pixel measurement. GPL-3.0-or-later. */
 #include <algorithm>
 #include <atomic>
+#include <cfloat>
 #include <climits>
 #include <cmath>
 #include <cstdio>
@@ -457,6 +458,7 @@ struct clipped_square {
     };
     double x, y; /* the square [x, x + 1] x [y, y + 1] */
     int n;       /* vertices left; 0: nothing */
+    double a;    /* their area (area_of, kept: the sums of squares ask for it often) */
     xy p[16];
 
     clipped_square(double x0, double y0) : x(x0), y(y0), n(4)
@@ -465,6 +467,7 @@ struct clipped_square {
         p[1] = {x0 + 1, y0};
         p[2] = {x0 + 1, y0 + 1};
         p[3] = {x0, y0 + 1};
+        a = area_of(p, 4);
     }
 
     /* Clips by hps[0..nh), from src (this square's vertices, n of them) into out;
@@ -487,7 +490,7 @@ struct clipped_square {
             xy *o = buf[in == buf[0] ? 1 : 0];
             int m = 0;
             for (int i = 0; i < m0 && m < 15; i++) {
-                const xy &u = in[i], &v = in[(i + 1) % m0];
+                const xy &u = in[i], &v = in[i + 1 < m0 ? i + 1 : 0];
                 double su = hp.a * u.x + hp.b * u.y + hp.c, sv = hp.a * v.x + hp.b * v.y + hp.c;
                 if (su >= 0)
                     o[m++] = u;
@@ -518,24 +521,26 @@ struct clipped_square {
         if (m > 0) {
             std::copy(out, out + m, p);
             n = m;
+            a = area_of(p, n);
         } else if (m == 0) {
             n = 0;
+            a = 0;
         }
     }
 
     static double area_of(const xy *q, int m)
     {
-        double a = 0;
-        for (int i = 0; i < m; i++) {
-            const xy &u = q[i], &v = q[(i + 1) % m];
-            a += u.x * v.y - v.x * u.y;
-        }
-        return std::fabs(a) / 2;
+        double s = 0; /* the shoelace sum, the closing side last */
+        for (int i = 0; i + 1 < m; i++)
+            s += q[i].x * q[i + 1].y - q[i + 1].x * q[i].y;
+        if (m > 0)
+            s += q[m - 1].x * q[0].y - q[0].x * q[m - 1].y;
+        return std::fabs(s) / 2;
     }
 
     double area() const
     {
-        return n >= 3 ? area_of(p, n) : 0.0;
+        return n >= 3 ? a : 0.0;
     }
 
     /* The area left after clipping by hps[0..nh) too (this square is not changed). */
@@ -545,7 +550,7 @@ struct clipped_square {
             return 0;
         xy out[16];
         const int m = clip(p, n, hps, nh, out);
-        return m > 0 ? area_of(out, m) : m == 0 ? 0.0 : area_of(p, n);
+        return m > 0 ? area_of(out, m) : m == 0 ? 0.0 : a;
     }
 };
 
@@ -565,6 +570,11 @@ corner_fit fit_corner(const cov_view &v, cv::Point2d pa, cv::Point2d da, cv::Poi
                       cv::Point2d db, const std::vector<cv::Point2d> &chain, cv::Point2d X,
                       cv::Point2d g, double noise, cv::Point2d &xa, cv::Point2d &xb)
 {
+    /* a chain of one vertex has no sides: its rounding is the sharp model itself, which
+     * then does not fit better than it, and there is nothing to cut (two thirds of the
+     * candidates of the 24 Mpx bench) */
+    if (chain.size() < 2)
+        return ROUND;
     const half_plane ha = side_of(pa, da, g), hb = side_of(pb, db, g);
     const half_plane sharp[2] = {ha, hb};
     std::vector<half_plane> round; /* the chain's sides; with ha and hb, the rounding */
@@ -612,8 +622,6 @@ corner_fit fit_corner(const cov_view &v, cv::Point2d pa, cv::Point2d da, cv::Poi
         return SHARP;
     /* the truncation: outward normal at angle phi, offset rho (n . q <= rho inside);
      * started on the chord of the chain through its outermost vertex */
-    if (chain.size() < 2)
-        return ROUND;
     /* the rounding already fits the pixels as well as noise lets any outline: the sum of
      * squares expected of the true one is the number of pixels times noise^2 */
     const size_t npx = base.size(); /* the box's pixels of the particle */
@@ -754,19 +762,44 @@ std::vector<cv::Point2f> sharpen_corners(const std::vector<cv::Point2f> &h,
         runs.push_back(r);
         s0 = e;
     }
+    /* The points come in about raster order. The running maximum of their y from the
+     * front and the running minimum from the back bound the stretch of them that can lie
+     * in a run's rows: before it every y is below the rows, after it every y above. Only
+     * that stretch is scanned, in the same order as the whole (the 24 Mpx bench: the
+     * scans were a third of this function's time). */
+    thread_local std::vector<float> ymax_front, ymin_back;
+    thread_local std::vector<cv::Point2d> sel;
+    const size_t np = pts.size();
+    ymax_front.resize(np);
+    ymin_back.resize(np);
+    {
+        float m = -FLT_MAX;
+        for (size_t i = 0; i < np; i++)
+            ymax_front[i] = m = std::max(m, pts[i].y);
+        m = FLT_MAX;
+        for (size_t i = np; i-- > 0;)
+            ymin_back[i] = m = std::min(m, pts[i].y);
+    }
     size_t nstraight = 0;
     for (run &r : runs) {
         if (r.len < LMIN)
             continue;
         cv::Point2d a = P(r.s), d = (P(r.e) - a) * (1.0 / r.len), nrm(-d.y, d.x);
-        std::vector<cv::Point2d> sel;
+        sel.clear();
         cv::Point2d m(0, 0);
         /* the points within 0.3 px of the run lie in its box grown by 0.3 (0.31: a margin
          * for rounding): a cheap test first */
         const cv::Point2d b = a + r.len * d;
         const double x0 = std::min(a.x, b.x) - 0.31, x1 = std::max(a.x, b.x) + 0.31,
                      y0 = std::min(a.y, b.y) - 0.31, y1 = std::max(a.y, b.y) + 0.31;
-        for (const cv::Point2f &q : pts) {
+        const size_t i0 = (size_t)(std::lower_bound(ymax_front.begin(), ymax_front.end(), y0,
+                                                    [](float v, double y) { return v < y; }) -
+                                   ymax_front.begin()),
+                     i1 = (size_t)(std::upper_bound(ymin_back.begin(), ymin_back.end(), y1,
+                                                    [](double y, float v) { return y < v; }) -
+                                   ymin_back.begin());
+        for (size_t i = i0; i < i1; i++) {
+            const cv::Point2f &q = pts[i];
             if (q.x < x0 || q.x > x1 || q.y < y0 || q.y > y1)
                 continue;
             cv::Point2d v = cv::Point2d(q) - a;
