@@ -401,20 +401,26 @@ double edge_depth(double c, double a, double b)
  * the hull's. */
 double inscribed_perimeter(const std::vector<cv::Point2f> &pts)
 {
-    static const int dir[8][2] = {{1, 0},  {1, 1},   {0, 1},  {-1, 1},
-                                  {-1, 0}, {-1, -1}, {0, -1}, {1, -1}};
+    /* the directions (1, 0), (1, 1), (0, 1), (-1, 1) and their opposites: the
+     * projections on an opposite are the negatives, exactly */
     size_t best[8] = {0};
     double bv[8];
     for (int k = 0; k < 8; k++)
         bv[k] = -INFINITY;
-    for (size_t i = 0; i < pts.size(); i++)
-        for (int k = 0; k < 8; k++) {
-            double v = dir[k][0] * (double)pts[i].x + dir[k][1] * (double)pts[i].y;
-            if (v > bv[k]) {
-                bv[k] = v;
+    for (size_t i = 0; i < pts.size(); i++) {
+        const double x = pts[i].x, y = pts[i].y;
+        const double v[4] = {x, x + y, y, -x + y};
+        for (int k = 0; k < 4; k++) {
+            if (v[k] > bv[k]) {
+                bv[k] = v[k];
                 best[k] = i;
             }
+            if (-v[k] > bv[k + 4]) {
+                bv[k + 4] = -v[k];
+                best[k + 4] = i;
+            }
         }
+    }
     double p = 0;
     for (int k = 0; k < 8; k++) {
         const cv::Point2f &a = pts[best[k]], &b = pts[best[(k + 1) % 8]];
@@ -1523,12 +1529,11 @@ namespace
  * given back after it. */
 struct scratch {
     std::vector<unsigned char> own, others;
-    std::vector<float> dOwn, dOth, dIn, wgt, cov;
+    std::vector<float> dOwn, dOth, dIn, wgt, cov, fbuf;
     std::vector<int> temp;
     std::vector<cv::Point2f> pts, half, nrm, kept;
     std::vector<float> cval;
     std::vector<int> pix, at;
-    cv::Mat f;
     template <typename T> static T *sized(std::vector<T> &v, size_t n)
     {
         if (v.size() < n)
@@ -1549,6 +1554,7 @@ struct scratch {
         drop(dIn);
         drop(wgt);
         drop(cov);
+        drop(fbuf);
         drop(temp);
         drop(pts);
         drop(half);
@@ -1557,8 +1563,6 @@ struct scratch {
         drop(cval);
         drop(pix);
         drop(at);
-        if (f.total() * f.elemSize() > big)
-            f.release();
     }
 };
 
@@ -1734,7 +1738,9 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
          * other blob, 0.5 on ties */
         cv::Mat wgt(h, w, CV_32F, scratch::sized(S.wgt, npx)),
             cov(h, w, CV_32F, scratch::sized(S.cov, npx));
-        cv::Mat &f = S.f;
+        /* in the scratch buffer: a cv::Mat of another size would be allocated afresh for
+         * every particle, and from 128 kB on by mmap, page by page */
+        cv::Mat f(h, w, CV_32FC(ch), scratch::sized(S.fbuf, npx * (size_t)ch));
         img(roi).convertTo(f, CV_32F, c.scale);
         /* the particle's own colour: mean over pixels at least 2.5 px inside the mask
          * (1.5 px, or all of it, for small particles) */
@@ -2306,6 +2312,12 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
             }
         }
     });
+    {
+        size_t np = 0; /* reserved: grown by doubling, parts were copied and faulted in */
+        for (size_t ci = 0; ci < candidates.size(); ci++)
+            np += per[ci].size();
+        parts.reserve(np);
+    }
     for (size_t ci = 0; ci < candidates.size(); ci++) {
         const std::vector<cv::Point> &c = cs[(size_t)candidates[ci]];
         if (per_small[ci]) {
