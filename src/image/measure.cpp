@@ -1157,9 +1157,12 @@ double mask_solidity(const cv::Mat &m)
 }
 
 /* Splits a blob mask at pairs of deep concavities, recursively. outer, if not null, is the
- * mask's outer contour in its own frame (what findContours would trace on it: the
- * caller's contour of the whole image, shifted; checked identical on every blob of the
- * test scenes), saving its tracing at the top level.
+ * mask's outer contour shifted by outer_off (the caller's contour of the whole image,
+ * outer_off the mask's origin: what findContours would trace on the mask, checked
+ * identical on every blob of the test scenes), saving its tracing at the top level; it
+ * is used as it is, not copied (the hull and the defects' depths, from differences of
+ * integer points, do not depend on the shift). area, if not negative, is the mask's
+ * pixel count.
  * With check_parts (--split auto), where only one concavity is deep, a cut is also tried
  * from it to a shallow one (at least 1 px), if the cut is short (at most twice their
  * summed depth: a touching pair whose second neck is shallow), and kept only if every
@@ -1168,42 +1171,47 @@ double mask_solidity(const cv::Mat &m)
 void split_blob(const cv::Mat &m, cv::Point off, double dmin_abs, double dmin_rel, double min_area,
                 bool check_parts, int depth, std::vector<cv::Mat> &masks,
                 std::vector<cv::Point> &offs, std::vector<std::pair<cv::Point, cv::Point>> &cuts,
-                const std::vector<cv::Point> *outer = nullptr)
+                const std::vector<cv::Point> *outer = nullptr, cv::Point outer_off = {},
+                double area = -1)
 {
     auto keep_whole = [&]() { /* the blob, not cut */
                               masks.push_back(m);
                               offs.push_back(off);
     };
     std::vector<std::vector<cv::Point>> cs;
-    if (outer)
-        cs.push_back(*outer);
-    else
+    const std::vector<cv::Point> *cb = outer; /* the largest outer contour */
+    cv::Point shift = outer_off;
+    if (!outer) {
         cv::findContours(m, cs, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
-    size_t best = 0;
-    for (size_t i = 1; i < cs.size(); i++)
-        if (cs[i].size() > cs[best].size())
-            best = i;
-    bool done = depth >= 5 || cs.empty() || cs[best].size() < 12;
+        size_t best = 0;
+        for (size_t i = 1; i < cs.size(); i++)
+            if (cs[i].size() > cs[best].size())
+                best = i;
+        cb = cs.empty() ? nullptr : &cs[best];
+        shift = cv::Point(0, 0);
+    }
+    bool done = depth >= 5 || !cb || cb->size() < 12;
     std::vector<cv::Vec4i> defects;
     if (!done) {
         std::vector<int> hull;
-        cv::convexHull(cs[best], hull, false, false);
+        cv::convexHull(*cb, hull, false, false);
         if (hull.size() >= 3) {
             try {
-                cv::convexityDefects(cs[best], hull, defects);
+                cv::convexityDefects(*cb, hull, defects);
             } catch (const cv::Exception &) {
                 defects.clear();
             }
         }
     }
-    double area = (double)cv::countNonZero(m);
+    if (area < 0)
+        area = (double)cv::countNonZero(m);
     double dmin = std::max(dmin_abs, dmin_rel * std::sqrt(area / PI));
     std::vector<std::pair<double, cv::Point>> deep, shallow;
     for (const cv::Vec4i &d : defects) {
         if (d[3] / 256.0 >= dmin)
-            deep.push_back({d[3] / 256.0, cs[best][(size_t)d[2]]});
+            deep.push_back({d[3] / 256.0, (*cb)[(size_t)d[2]] - shift});
         else if (check_parts && d[3] / 256.0 >= 1.0)
-            shallow.push_back({d[3] / 256.0, cs[best][(size_t)d[2]]});
+            shallow.push_back({d[3] / 256.0, (*cb)[(size_t)d[2]] - shift});
     }
     const bool one_deep = check_parts && deep.size() == 1 && !shallow.empty();
     if (done || (deep.size() < 2 && !one_deep)) {
@@ -2287,11 +2295,8 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
             std::vector<cv::Mat> ms;
             std::vector<cv::Point> offs;
             if (o.split != FC_IMAGE_OFF && !border) {
-                std::vector<cv::Point> outer(c.size());
-                for (size_t i = 0; i < c.size(); i++)
-                    outer[i] = c[i] - b.tl();
                 split_blob(m, b.tl(), dmin_abs, dmin_rel, o.min_area_px, o.split == FC_IMAGE_AUTO,
-                           0, ms, offs, per_cuts[(size_t)ci], &outer);
+                           0, ms, offs, per_cuts[(size_t)ci], &c, b.tl(), (double)npx);
             } else {
                 ms.push_back(m);
                 offs.push_back(b.tl());
