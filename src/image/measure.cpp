@@ -299,7 +299,7 @@ void make_mask(const cv::Mat &img, const background &bg, double t, double scale,
 {
     const int ch = img.channels();
     const double t2 = t * t;
-    std::vector<float> lut;
+    std::vector<float> lut, lut01;
     if (!bg.surface && sizeof(T) == 1) {
         lut.resize(256 * 3);
         for (int k = 0; k < ch; k++)
@@ -307,6 +307,12 @@ void make_mask(const cv::Mat &img, const background &bg, double t, double scale,
                 double d = v * scale - bg.c[k];
                 lut[(size_t)k * 256 + v] = (float)(d * d);
             }
+        if (ch == 3) {
+            lut01.resize(256 * 256);
+            for (int a = 0; a < 256; a++)
+                for (int b = 0; b < 256; b++)
+                    lut01[(size_t)a << 8 | (size_t)b] = lut[(size_t)a] + lut[256 + (size_t)b];
+        }
     }
     cv::parallel_for_(cv::Range(0, img.rows), [&](const cv::Range &r) {
         std::vector<double> brow((size_t)img.cols * ch);
@@ -322,8 +328,9 @@ void make_mask(const cv::Mat &img, const background &bg, double t, double scale,
                 }
             }
             if (!lut.empty()) {
-                /* constant background, 8 bit: squared differences from a table */
-                const float *L = lut.data();
+                /* constant background, 8 bit: squared differences from a table, the first
+                 * two channels' sum from a table of pairs (the same float additions) */
+                const float *L = lut.data(), *L01 = lut01.data();
                 const float t2f = (float)t2;
                 if (ch == 1)
                     for (int x = 0; x < img.cols; x++)
@@ -331,7 +338,7 @@ void make_mask(const cv::Mat &img, const background &bg, double t, double scale,
                 else
                     for (int x = 0; x < img.cols; x++) {
                         const T *v = row + (size_t)x * 3;
-                        m[x] = L[v[0]] + L[256 + v[1]] + L[512 + v[2]] > t2f ? 255 : 0;
+                        m[x] = L01[(size_t)v[0] << 8 | v[1]] + L[512 + v[2]] > t2f ? 255 : 0;
                     }
                 continue;
             }
