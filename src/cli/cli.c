@@ -4,6 +4,7 @@
 
 #include <errno.h>
 #include <fcntl.h>
+#include <getopt.h>
 #include <math.h>
 #include <signal.h>
 #include <stdarg.h>
@@ -302,6 +303,47 @@ void fc_cli_errorf(const char *cmd, const char *fmt, ...)
     vfprintf(stderr, fmt, ap);
     va_end(ap);
     fputc('\n', stderr);
+}
+
+void fc_cli_bad_option(const char *cmd, const struct option *longopts, const char *arg)
+{
+    if (arg && strncmp(arg, "--", 2) == 0 && arg[2]) {
+        const char *name = arg + 2, *eq = strchr(name, '=');
+        const size_t n = eq ? (size_t)(eq - name) : strlen(name);
+        const struct option *hit = NULL;
+        int hits = 0, exact = 0;
+        for (const struct option *o = longopts; o && o->name; o++)
+            if (strncmp(o->name, name, n) == 0) {
+                if (strlen(o->name) == n) { /* an exact name wins over abbreviations */
+                    hit = o;
+                    hits = 1;
+                    exact = 1;
+                    break;
+                }
+                hit = o;
+                hits++;
+            }
+        if (hits > 1 && !exact) { /* the options it abbreviates, in the help's order */
+            char names[256] = "";
+            size_t len = 0;
+            for (const struct option *o = longopts; o->name && len < sizeof names - 1; o++)
+                if (strncmp(o->name, name, n) == 0) {
+                    int w = snprintf(names + len, sizeof names - len, "%s--%s", len ? ", " : "",
+                                     o->name);
+                    len = w < 0 ? sizeof names - 1 : len + (size_t)w;
+                }
+            fc_cli_errorf(cmd, "ambiguous option '%.*s': it abbreviates %s (see feedcov %s --help)",
+                          (int)n + 2, arg, names, cmd);
+            return;
+        }
+        if (hits == 1 && eq && hit->has_arg == no_argument) {
+            fc_cli_errorf(cmd,
+                          "option '--%s' takes no value, '%s' gives one (see feedcov %s --help)",
+                          hit->name, arg, cmd);
+            return;
+        }
+    }
+    fc_cli_errorf(cmd, "unknown option '%s' (see feedcov %s --help)", arg ? arg : "", cmd);
 }
 
 int fc_cli_fail(const char *cmd, fc_status st, const fc_error *err)

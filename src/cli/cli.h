@@ -33,6 +33,12 @@ void fc_cli_errorf(const char *cmd, const char *fmt, ...)
 #endif
     ;
 
+/* Reports an option getopt_long refused (it returned '?'; arg is argv[optind - 1]) in one
+ * line: a value given to an option that takes none ("--no-curvature=1"), an abbreviation
+ * that fits several options, else an unknown option; each pointing to feedcov CMD --help. */
+struct option;
+void fc_cli_bad_option(const char *cmd, const struct option *longopts, const char *arg);
+
 /* Reports a library error on stderr and returns its exit code. */
 int fc_cli_fail(const char *cmd, fc_status st, const fc_error *err);
 

@@ -352,8 +352,7 @@ int fc_cmd_compare(int argc, char **argv)
                           argv[optind - 1]);
             return FC_EXIT_USAGE;
         default:
-            fc_cli_errorf(CMD, "unknown option '%s' (see feedcov compare --help)",
-                          argv[optind - 1]);
+            fc_cli_bad_option(CMD, longopts, argv[optind - 1]);
             return FC_EXIT_USAGE;
         }
     }

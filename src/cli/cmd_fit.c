@@ -150,7 +150,7 @@ static int parse_args(int argc, char **argv, fit_args *a)
                           argv[optind - 1]);
             return FC_EXIT_USAGE;
         default:
-            fc_cli_errorf(CMD, "unknown option '%s' (see feedcov fit --help)", argv[optind - 1]);
+            fc_cli_bad_option(CMD, longopts, argv[optind - 1]);
             return FC_EXIT_USAGE;
         }
     }

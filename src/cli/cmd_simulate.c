@@ -347,8 +347,7 @@ static int parse_args(int argc, char **argv, sim_args *a)
                           argv[optind - 1]);
             return FC_EXIT_USAGE;
         default:
-            fc_cli_errorf(CMD, "unknown option '%s' (see feedcov simulate --help)",
-                          argv[optind - 1]);
+            fc_cli_bad_option(CMD, longopts, argv[optind - 1]);
             return FC_EXIT_USAGE;
         }
     }
