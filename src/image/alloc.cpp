@@ -3,8 +3,8 @@
  *
  * A 24-megapixel photo decodes into 72 MB, and its mask and work images add as much
  * again. Every 4 kB page of them is faulted in on first touch, and on a virtual machine
- * a 4 kB fault costs about 14 us (0.28 GB/s), a 2 MB one about 3 ms the first time and
- * 0.12 ms when the kernel hands back a page the process has just freed (17 GB/s). So
+ * a 4 kB fault costs 10 to 11 us, a 2 MB one 3.2 to 3.7 ms the first time and 0.11 to
+ * 0.15 ms when the kernel hands back a page the process has just freed (bench_faults). So
  * every buffer of 1 MB and more is mapped on its own, rounded up to whole 2 MB pages and
  * aligned to them, with madvise(MADV_HUGEPAGE) (advice only), and unmapped when freed.
  * Through malloc, as this file had them before, the pages were not always huge: glibc
