@@ -494,7 +494,11 @@ static void test_small_polygons_keep_their_corners(void)
 
 /* Squares with one corner cut by a short edge (2.5-4.5 px), at several angles: the cut
  * is rounded off by the pixels as a corner is, but must not be taken for one (restoring
- * the corner would add 0.5-1 %); the other three corners must be restored. */
+ * the corner would add 0.5-1 %); the other three corners must be restored. Checked on the
+ * shared random sequence's draw of the noise and on 7 draws of their own (which leave the
+ * shared sequence where it was): at 93 degrees the noise can bend the end of a side into
+ * a short straight run of its own, and before sharpen_corners knew such bent ends, the
+ * square lost a corner on 5 of 12 draws (-0.32 to -0.60 %). */
 static void test_short_edges_are_not_taken_for_corners(void)
 {
     const int W = 400, H = 200;
@@ -516,23 +520,44 @@ static void test_short_edges_are_not_taken_for_corners(void)
         }
         draw_truth(&s, p, 5, col, bg, cx, cy, t, &nt);
     }
-    void *img = quantise(&s, 8, 0.005, NULL);
-    fc_error err = {{0}};
-    fc_status st;
-    fc_image_result *r = measure(img, W, H, 1, 8, NULL, &st, &err); /* defaults */
-    CHECK(st == FC_OK, "cut squares: status %d (%s)", st, err.msg);
-    for (int i = 0; st == FC_OK && i < nt; i++) {
-        double d;
-        const fc_particle *q = nearest(r, t[i].cx, t[i].cy, &d);
-        CHECK(q && d < 3, "cut square %d found", i);
-        if (!q || d >= 3)
-            continue;
-        const double e = q->hull_perimeter_px / t[i].perim - 1;
-        CHECK(fabs(e) < 0.002, "cut square %d (cut %.1f px): hull perimeter error %+.3f%%", i,
-              2.5 + 0.3 * i, 100 * e);
+    uint64_t after_shared = 0;
+    for (int draw = 0; draw < 8; draw++) {
+        if (draw > 0)
+            lcg = 0x9e3779b97f4a7c15ull * (uint64_t)draw + 12345;
+        void *img = quantise(&s, 8, 0.005, NULL);
+        if (draw == 0)
+            after_shared = lcg;
+        fc_error err = {{0}};
+        fc_status st;
+        fc_image_result *r = measure(img, W, H, 1, 8, NULL, &st, &err); /* defaults */
+        CHECK(st == FC_OK, "cut squares, draw %d: status %d (%s)", draw, st, err.msg);
+        double worst = 0;
+        int worst_i = -1, found = 0;
+        for (int i = 0; st == FC_OK && i < nt; i++) {
+            double d;
+            const fc_particle *q = nearest(r, t[i].cx, t[i].cy, &d);
+            if (!q || d >= 3)
+                continue;
+            found++;
+            const double e = q->hull_perimeter_px / t[i].perim - 1;
+            if (draw == 0)
+                CHECK(fabs(e) < 0.002, "cut square %d (cut %.1f px): hull perimeter error %+.3f%%",
+                      i, 2.5 + 0.3 * i, 100 * e);
+            if (fabs(e) >= fabs(worst)) {
+                worst = e;
+                worst_i = i;
+            }
+        }
+        CHECK(found == nt, "cut squares, draw %d: %d of %d found", draw, found, nt);
+        if (draw > 0)
+            CHECK(fabs(worst) < 0.002,
+                  "cut squares, own noise draw %d: largest hull perimeter error %+.3f%% (square "
+                  "%d)",
+                  draw, 100 * worst, worst_i);
+        fc_image_result_free(r);
+        free(img);
     }
-    fc_image_result_free(r);
-    free(img);
+    lcg = after_shared; /* the later scenes draw as before */
     free(s.v);
 }
 

@@ -753,6 +753,7 @@ std::vector<cv::Point2f> sharpen_corners(const std::vector<cv::Point2f> &h,
         size_t s, e; /* vertex indices (e may exceed n: take mod n) */
         double len;
         bool straight;
+        bool bent; /* straight but the end of a long side bent by the rounding (below) */
         cv::Point2d p, d;
     };
     std::vector<run> runs;
@@ -771,7 +772,7 @@ std::vector<cv::Point2f> sharpen_corners(const std::vector<cv::Point2f> &h,
                 break;
             e++;
         }
-        run r{s0, e, cv::norm(P(e) - P(s0)), false, {}, {}};
+        run r{s0, e, cv::norm(P(e) - P(s0)), false, false, {}, {}};
         runs.push_back(r);
         s0 = e;
     }
@@ -848,6 +849,35 @@ std::vector<cv::Point2f> sharpen_corners(const std::vector<cv::Point2f> &h,
         r.d = fd;
         nstraight++;
     }
+    /* A short straight run next to a long one (3 times as long) and within 10 degrees of
+     * it may be the long side's end bent by the corner's rounding rather than a side of
+     * its own: a run of a few px that takes in the rounding, about 0.5 px deep, turns by
+     * 6-10 degrees. As a side it put the corner on its tilted line, or left no chain to
+     * check (test_image's square 4 on 5 of 12 draws of its noise: a side split into runs
+     * of 5.2 and 29.0 px, 5 degrees apart, the corner lost). Such a run is marked bent:
+     * the corner beyond it is tried across it first, then, if the pixels keep the
+     * rounding there, with it as a side (below). */
+    if (verify && runs.size() >= 3) {
+        const double COS_BENT = std::cos(10.0 * PI / 180);
+        const size_t nr0 = runs.size();
+        std::vector<char> bent(nr0, 0);
+        for (size_t i = 0; i < nr0; i++) {
+            const run &r = runs[i];
+            if (!r.straight || r.len > CMAX)
+                continue;
+            for (size_t nb : {(i + nr0 - 1) % nr0, (i + 1) % nr0}) {
+                const run &q = runs[nb];
+                if (q.straight && q.len >= 3 * r.len && r.d.dot(q.d) > COS_BENT)
+                    bent[i] = 1;
+            }
+        }
+        for (size_t i = 0; i < nr0; i++)
+            if (bent[i]) {
+                runs[i].straight = false;
+                runs[i].bent = true;
+                nstraight--;
+            }
+    }
     if (nstraight < 2)
         return h;
     std::vector<char> drop(n, 0);
@@ -858,29 +888,20 @@ std::vector<cv::Point2f> sharpen_corners(const std::vector<cv::Point2f> &h,
         g += P(v);
     g *= 1.0 / (double)n;
     const size_t nr = runs.size();
-    for (size_t k = 0; k < nr; k++) {
-        if (!runs[k].straight)
-            continue;
-        size_t j = (k + 1) % nr;
-        double chain = 0;
-        while (!runs[j].straight && chain <= CMAX) {
-            chain += runs[j].len;
-            j = (j + 1) % nr;
-        }
-        if (chain > CMAX || j == k)
-            continue;
-        const run &ra = runs[k], &rb = runs[j];
+    /* The candidate corner between straight runs ra and rb, the hull vertices from the end
+     * of ra to the start of rb its chain: returns whether it changed the outline. */
+    auto try_corner = [&](const run &ra, const run &rb, double dmax) {
         double den = ra.d.x * rb.d.y - ra.d.y * rb.d.x;
         if (std::fabs(den) < 1e-6)
-            continue;
+            return false;
         double t = ((rb.p.x - ra.p.x) * rb.d.y - (rb.p.y - ra.p.y) * rb.d.x) / den;
         cv::Point2d X = ra.p + t * ra.d, A = P(ra.e), B = P(rb.s), ab = B - A;
         double L2 = ab.dot(ab),
                sp = L2 > 0 ? std::min(1.0, std::max(0.0, (X - A).dot(ab) / L2)) : 0;
-        if (cv::norm(X - (A + sp * ab)) > DMAX)
-            continue;
+        if (cv::norm(X - (A + sp * ab)) > dmax)
+            return false;
         if ((X - A).dot(ra.d) < -0.5 || (X - B).dot(rb.d) > 0.5)
-            continue;
+            return false;
         corner_fit fit = SHARP;
         cv::Point2d xa, xb;
         if (verify) {
@@ -890,7 +911,7 @@ std::vector<cv::Point2f> sharpen_corners(const std::vector<cv::Point2f> &h,
             fit = fit_corner(*view, ra.p, ra.d, rb.p, rb.d, verts, X, g, noise, xa, xb);
         }
         if (fit == ROUND)
-            continue;
+            return false;
         for (size_t v = ra.e; v <= rb.s + (rb.s < ra.e ? n : 0); v++)
             drop[v % n] = 1;
         if (fit == SHARP) {
@@ -898,6 +919,44 @@ std::vector<cv::Point2f> sharpen_corners(const std::vector<cv::Point2f> &h,
         } else {
             insert.push_back({ra.e % n, cv::Point2f((float)xa.x, (float)xa.y)});
             insert.push_back({ra.e % n, cv::Point2f((float)xb.x, (float)xb.y)});
+        }
+        return true;
+    };
+    std::vector<size_t> seq; /* a straight run, the bent ends after it, the next straight */
+    for (size_t k = 0; k < nr; k++) {
+        if (!runs[k].straight)
+            continue;
+        seq.assign(1, k);
+        size_t j = (k + 1) % nr;
+        double chain = 0;
+        while (!runs[j].straight && j != k) {
+            chain += runs[j].len;
+            if (runs[j].bent)
+                seq.push_back(j);
+            j = (j + 1) % nr;
+        }
+        if (j == k)
+            continue;
+        if (seq.size() == 1) {
+            if (chain <= CMAX)
+                try_corner(runs[k], runs[j], DMAX);
+            continue;
+        }
+        /* across the bent ends first: the chain's chord is longer then, and a sharp
+         * corner's tip lies farther from it (0.8 times the chord at 63 degrees), so up to
+         * the chord's length, the pixels to judge */
+        if (chain <= CMAX &&
+            try_corner(runs[k], runs[j], std::max(DMAX, cv::norm(P(runs[j].s) - P(runs[k].e)))))
+            continue;
+        /* where the pixels keep the rounding, the bent ends may be short sides after all:
+         * the corners with them as sides, as without this rule */
+        seq.push_back(j);
+        for (size_t q = 0; q + 1 < seq.size(); q++) {
+            double gap = 0;
+            for (size_t i = (seq[q] + 1) % nr; i != seq[q + 1]; i = (i + 1) % nr)
+                gap += runs[i].len;
+            if (gap <= CMAX)
+                try_corner(runs[seq[q]], runs[seq[q + 1]], DMAX);
         }
     }
     if (insert.empty())
