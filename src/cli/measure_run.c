@@ -67,6 +67,14 @@ void fc_run_csv_report(FILE *fp, const char *path, const fc_image_report *r)
             r->seconds_particles);
 }
 
+/* One number as printf's "%.{prec}f" (conv 'f') or "%.{prec}g" writes it, then a comma. */
+static char *csv_number(char *e, double v, char conv, int prec)
+{
+    e = conv == 'g' ? fc_fmt_g(e, v, prec) : fc_fmt_f(e, v, prec);
+    *e++ = ',';
+    return e;
+}
+
 void fc_run_csv_rows(FILE *fp, const char *path, const fc_image_result *res, double mm)
 {
     size_t n = fc_image_result_count(res);
@@ -78,40 +86,27 @@ void fc_run_csv_rows(FILE *fp, const char *path, const fc_image_result *res, dou
         const fc_particle *q = &p[i];
         char *e = row;
         e += snprintf(e, 24, ",%zu,", i + 1);
-        e = fc_fmt_f(e, q->cx_px, 4);
-        *e++ = ',';
-        e = fc_fmt_f(e, q->cy_px, 4);
-        *e++ = ',';
-        e = fc_fmt_f(e, q->area_px, 4);
-        *e++ = ',';
-        e = fc_fmt_f(e, q->hull_perimeter_px, 4);
-        *e++ = ',';
+        e = csv_number(e, q->cx_px, 'f', 4);
+        e = csv_number(e, q->cy_px, 'f', 4);
+        e = csv_number(e, q->area_px, 'f', 4);
+        e = csv_number(e, q->hull_perimeter_px, 'f', 4);
         if (mm > 0) {
-            e = fc_fmt_g(e, q->area_px * mm * mm, 17);
-            *e++ = ',';
-            e = fc_fmt_g(e, q->hull_perimeter_px * mm, 17);
+            e = csv_number(e, q->area_px * mm * mm, 'g', 17);
+            e = csv_number(e, q->hull_perimeter_px * mm, 'g', 17);
         } else {
             *e++ = ',';
+            *e++ = ',';
         }
-        *e++ = ',';
-        e = fc_fmt_g(e, q->area_px * s * s, 17);
-        *e++ = ',';
-        e = fc_fmt_g(e, q->hull_perimeter_px * s, 17);
-        *e++ = ',';
-        e = fc_fmt_f(e, q->shape_factor, 6);
-        *e++ = ',';
-        e = fc_fmt_g(e, q->hull_area_px * s * s, 9);
-        *e++ = ',';
-        e = fc_fmt_f(e, q->solidity, 6);
-        *e++ = ',';
-        e = fc_fmt_g(e, q->feret_max_px * s, 9);
-        *e++ = ',';
-        e = fc_fmt_g(e, q->feret_min_px * s, 9);
-        *e++ = ',';
-        e = fc_fmt_g(e, q->eq_diameter_px * s, 9);
-        *e++ = ',';
-        e = fc_fmt_f(e, q->aspect_ratio, 6);
-        e += snprintf(e, 16, ",%d,", q->border);
+        e = csv_number(e, q->area_px * s * s, 'g', 17);
+        e = csv_number(e, q->hull_perimeter_px * s, 'g', 17);
+        e = csv_number(e, q->shape_factor, 'f', 6);
+        e = csv_number(e, q->hull_area_px * s * s, 'g', 9);
+        e = csv_number(e, q->solidity, 'f', 6);
+        e = csv_number(e, q->feret_max_px * s, 'g', 9);
+        e = csv_number(e, q->feret_min_px * s, 'g', 9);
+        e = csv_number(e, q->eq_diameter_px * s, 'g', 9);
+        e = csv_number(e, q->aspect_ratio, 'f', 6);
+        e += snprintf(e, 16, "%d,", q->border);
         e = fc_fmt_f(e, q->weight, 6);
         *e++ = '\n';
         put_field(fp, path);

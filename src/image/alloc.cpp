@@ -9,10 +9,11 @@
  * aligned to them, with madvise(MADV_HUGEPAGE) (advice only), and unmapped when freed.
  * Through malloc, as this file had them before, the pages were not always huge: glibc
  * raises its mmap threshold to the size of the last large block freed, and then serves
- * blocks from its heap on 4 kB pages. Buffers under 1 MB come from malloc (posix_memalign, 64-byte
- * alignment, as OpenCV's standard allocator). OpenCV allocates every cv::Mat through its
- * default MatAllocator; the one here is installed once, and only if the process still uses
- * OpenCV's standard allocator, so a program that set its own keeps it. */
+ * blocks from its heap on 4 kB pages. Buffers under 1 MB come from malloc
+ * (posix_memalign, 64-byte alignment, as OpenCV's standard allocator). OpenCV allocates
+ * every cv::Mat through its default MatAllocator; the one here is installed once, and only
+ * if the process still uses OpenCV's standard allocator, so a program that set its own
+ * keeps it. */
 #if !defined(_DEFAULT_SOURCE)
 #define _DEFAULT_SOURCE
 #endif
@@ -163,27 +164,24 @@ block_pool::~block_pool()
         big_free(b.first, b.second);
 }
 
+unsigned char *block_pool::block(size_t n)
+{
+    blocks_.reserve(blocks_.size() + 1); /* before allocating: nothing leaks if it throws */
+    void *p = big_alloc(n);
+    if (!p)
+        throw std::bad_alloc();
+    blocks_.emplace_back(static_cast<unsigned char *>(p), n);
+    return static_cast<unsigned char *>(p);
+}
+
 unsigned char *block_pool::take(size_t n)
 {
-    const size_t BLOCK = (size_t)2 << 20;
     n = (n + 63) & ~(size_t)63;
-    if (n > BLOCK / 4) { /* a large one gets a block of its own */
-        blocks_.reserve(blocks_.size() + 1);
-        void *p = big_alloc(n);
-        if (!p)
-            throw std::bad_alloc();
-        blocks_.emplace_back(static_cast<unsigned char *>(p), n);
-        return static_cast<unsigned char *>(p);
-    }
-    if (!cur_ || size_ - used_ < n) {
-        blocks_.reserve(blocks_.size() + 1);
-        void *p = big_alloc(BLOCK);
-        if (!p)
-            throw std::bad_alloc();
-        blocks_.emplace_back(static_cast<unsigned char *>(p), BLOCK);
-        cur_ = static_cast<unsigned char *>(p);
+    if (n > BLOCK / 4) /* a large one gets a block of its own */
+        return block(n);
+    if (!cur_ || BLOCK - used_ < n) {
+        cur_ = block(BLOCK);
         used_ = 0;
-        size_ = BLOCK;
     }
     unsigned char *p = cur_ + used_;
     used_ += n;

@@ -166,9 +166,11 @@ class block_pool
     unsigned char *take(size_t n);
 
   private:
+    static const size_t BLOCK = (size_t)2 << 20;
+    unsigned char *block(size_t n);                          /* a new block of n bytes, recorded */
     std::vector<std::pair<unsigned char *, size_t>> blocks_; /* every block and its size */
-    unsigned char *cur_ = nullptr;                           /* the block being carved */
-    size_t used_ = 0, size_ = 0;                             /* of cur_ */
+    unsigned char *cur_ = nullptr; /* the BLOCK-sized block being carved */
+    size_t used_ = 0;              /* of cur_ */
 };
 
 /* OpenCV's 3x3 chamfer distance transform of three masks at once (measure.cpp; see

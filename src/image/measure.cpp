@@ -923,16 +923,22 @@ std::vector<cv::Point2f> sharpen_corners(const std::vector<cv::Point2f> &h,
         return true;
     };
     std::vector<size_t> seq; /* a straight run, the bent ends after it, the next straight */
+    std::vector<double> gap; /* the chain between seq[q] and seq[q + 1] */
     for (size_t k = 0; k < nr; k++) {
         if (!runs[k].straight)
             continue;
         seq.assign(1, k);
+        gap.assign(1, 0.0);
         size_t j = (k + 1) % nr;
         double chain = 0;
         while (!runs[j].straight && j != k) {
             chain += runs[j].len;
-            if (runs[j].bent)
+            if (runs[j].bent) {
                 seq.push_back(j);
+                gap.push_back(0.0);
+            } else {
+                gap.back() += runs[j].len;
+            }
             j = (j + 1) % nr;
         }
         if (j == k)
@@ -951,13 +957,9 @@ std::vector<cv::Point2f> sharpen_corners(const std::vector<cv::Point2f> &h,
         /* where the pixels keep the rounding, the bent ends may be short sides after all:
          * the corners with them as sides, as without this rule */
         seq.push_back(j);
-        for (size_t q = 0; q + 1 < seq.size(); q++) {
-            double gap = 0;
-            for (size_t i = (seq[q] + 1) % nr; i != seq[q + 1]; i = (i + 1) % nr)
-                gap += runs[i].len;
-            if (gap <= CMAX)
+        for (size_t q = 0; q + 1 < seq.size(); q++)
+            if (gap[q] <= CMAX)
                 try_corner(runs[seq[q]], runs[seq[q + 1]], DMAX);
-        }
     }
     if (insert.empty())
         return h;
@@ -1223,8 +1225,8 @@ double mask_solidity(const cv::Mat &m)
 }
 
 /* Splits a blob mask at pairs of deep concavities, recursively. outer, if not null, is the
- * mask's outer contour shifted by outer_off (the caller's contour of the whole image,
- * outer_off the mask's origin: what findContours would trace on the mask, checked
+ * mask's outer contour in the frame where the mask's origin is off (the caller's contour
+ * of the whole image: what findContours would trace on the mask, shifted by off, checked
  * identical on every blob of the test scenes), saving its tracing at the top level; it
  * is used as it is, not copied (the hull and the defects' depths, from differences of
  * integer points, do not depend on the shift). area, if not negative, is the mask's
@@ -1237,8 +1239,7 @@ double mask_solidity(const cv::Mat &m)
 void split_blob(const cv::Mat &m, cv::Point off, double dmin_abs, double dmin_rel, double min_area,
                 bool check_parts, int depth, std::vector<cv::Mat> &masks,
                 std::vector<cv::Point> &offs, std::vector<std::pair<cv::Point, cv::Point>> &cuts,
-                const std::vector<cv::Point> *outer = nullptr, cv::Point outer_off = {},
-                double area = -1)
+                const std::vector<cv::Point> *outer = nullptr, double area = -1)
 {
     auto keep_whole = [&]() { /* the blob, not cut */
                               masks.push_back(m);
@@ -1246,7 +1247,7 @@ void split_blob(const cv::Mat &m, cv::Point off, double dmin_abs, double dmin_re
     };
     std::vector<std::vector<cv::Point>> cs;
     const std::vector<cv::Point> *cb = outer; /* the largest outer contour */
-    cv::Point shift = outer_off;
+    cv::Point shift = off;
     if (!outer) {
         cv::findContours(m, cs, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
         size_t best = 0;
@@ -2362,7 +2363,7 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
             std::vector<cv::Point> offs;
             if (o.split != FC_IMAGE_OFF && !border) {
                 split_blob(m, b.tl(), dmin_abs, dmin_rel, o.min_area_px, o.split == FC_IMAGE_AUTO,
-                           0, ms, offs, per_cuts[(size_t)ci], &c, b.tl(), (double)npx);
+                           0, ms, offs, per_cuts[(size_t)ci], &c, (double)npx);
             } else {
                 ms.push_back(m);
                 offs.push_back(b.tl());
