@@ -32,7 +32,8 @@ if(TARGET feedcov_image)
   add_executable(test_image test_image.c)
   target_compile_options(test_image PRIVATE ${FC_C_WARNINGS})
   target_compile_definitions(test_image PRIVATE FC_TEST_DATA="${PROJECT_SOURCE_DIR}/data/images")
-  target_link_libraries(test_image PRIVATE feedcov_image m)
+  find_package(JPEG REQUIRED) # to write the chroma test's JPEGs
+  target_link_libraries(test_image PRIVATE feedcov_image JPEG::JPEG m)
   set_target_properties(test_image PROPERTIES LINKER_LANGUAGE CXX)
   add_test(NAME test_image COMMAND test_image ${CMAKE_CURRENT_BINARY_DIR})
   # the banded decoding of JPEGs with restart markers, pixel for pixel against imdecode

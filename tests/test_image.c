@@ -14,6 +14,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <jpeglib.h>
+
 #include "feedcov/image.h"
 #include "feedcov/simulate.h"
 
@@ -1102,6 +1104,194 @@ static void test_outlines_follow_non_convex_particles(void)
     free(s.v);
 }
 
+/* An 8-bit BGR image as a baseline JPEG of the given quality, its luma sampled hs x vs
+ * times as finely as its chroma (2 2: 4:2:0, 1 1: 4:4:4), by libjpeg itself. */
+static int write_jpeg(const char *path, const unsigned char *bgr, int w, int h, int quality, int hs,
+                      int vs)
+{
+    FILE *fp = fopen(path, "wb");
+    if (!fp)
+        return 0;
+    struct jpeg_compress_struct c;
+    struct jpeg_error_mgr e;
+    c.err = jpeg_std_error(&e);
+    jpeg_create_compress(&c);
+    jpeg_stdio_dest(&c, fp);
+    c.image_width = (JDIMENSION)w;
+    c.image_height = (JDIMENSION)h;
+    c.input_components = 3;
+    c.in_color_space = JCS_EXT_BGR;
+    jpeg_set_defaults(&c);
+    jpeg_set_quality(&c, quality, TRUE);
+    c.comp_info[0].h_samp_factor = hs;
+    c.comp_info[0].v_samp_factor = vs;
+    for (int k = 1; k < 3; k++)
+        c.comp_info[k].h_samp_factor = c.comp_info[k].v_samp_factor = 1;
+    jpeg_start_compress(&c, TRUE);
+    while (c.next_scanline < c.image_height) {
+        JSAMPROW row = (JSAMPROW)(bgr + (size_t)c.next_scanline * (size_t)w * 3);
+        jpeg_write_scanlines(&c, &row, 1);
+    }
+    jpeg_finish_compress(&c);
+    jpeg_destroy_compress(&c);
+    return fclose(fp) == 0;
+}
+
+/* Colour flakes saved as JPEG. With 4:2:0 chroma the colour edges are blurred by the
+ * chroma's upsampling and the hull of the colour coverage's boundary points lies outward
+ * (ellipses read +0.2 %); luma_edges AUTO finds the subsampling in the file and locates
+ * the edges in the luma, for the flakes with luma contrast (not the pale yellow ones);
+ * the area still comes from the colour coverage, so it does not move. With 4:4:4 chroma
+ * and in grey files nothing changes. Its own random draws (the shared sequence is left
+ * as it was; other ones with FC_TEST_SEED). The pale yellow flakes, without luma
+ * contrast, keep the colour coverage and its blur: open. */
+static void test_subsampled_chroma_edges_come_from_luma(const char *tmpdir)
+{
+    const uint64_t saved = lcg;
+    lcg = getenv("FC_TEST_SEED") ? saved ^ 20261214ull : 20261214ull;
+    const int W = 800, H = 600;
+    double bg[3] = {0.85, 0.85, 0.85};
+    scene s = scene_new(W, H, 3, bg);
+    truth t[64];
+    int nt = 0, pale = 0, is_pale[64];
+    /* dark blue, red, green, pale yellow (luma contrast 0.08 of its colour distance) */
+    static const double pal[4][3] = {
+        {0.5, 0.1, 0.05}, {0.15, 0.2, 0.85}, {0.2, 0.55, 0.1}, {0.35, 0.95, 0.98}};
+    for (int gy = 0; gy < 6; gy++)
+        for (int gx = 0; gx < 8; gx++) {
+            pt p[MAXV];
+            const int kind = (gx + gy) % 3, k = (gx + 3 * gy) % 4;
+            const int n = kind == 0 ? 4 + (gx % 4) : 200;
+            const double area = 500 + 2000 * urand(), aspect = kind == 0 ? 1.0 : 1.0 + urand();
+            const double cx = 50 + gx * 100 + 6 * urand(), cy = 50 + gy * 100 + 6 * urand();
+            scaled_shape(p, n, cx, cy, area, aspect);
+            is_pale[nt] = k == 3;
+            pale += k == 3;
+            draw_truth(&s, p, n, pal[k], bg, cx, cy, t, &nt);
+        }
+    unsigned char *img = quantise(&s, 8, 0.005, NULL);
+    char path[3][1024];
+    static const int samp[3][2] = {{2, 2}, {1, 1}, {2, 1}};
+    static const char *const name[3] = {"4:2:0", "4:4:4", "4:2:2"};
+    for (int j = 0; j < 3; j++) {
+        snprintf(path[j], sizeof path[j], "%s/chroma-%d%d.jpg", tmpdir, samp[j][0], samp[j][1]);
+        CHECK(write_jpeg(path[j], img, W, H, 95, samp[j][0], samp[j][1]), "wrote %s", path[j]);
+    }
+    fc_image_options o;
+    fc_image_options_default(&o);
+    fc_error err = {{0}};
+    /* [file][AUTO, OFF] mean relative errors: hull perimeter of the flakes with luma
+     * contrast, area of all */
+    double bias[3][2], area_bias[3][2], perr[3][2][64];
+    for (int j = 0; j < 3; j++)
+        for (int mode = 0; mode < 2; mode++) {
+            o.luma_edges = mode == 0 ? FC_IMAGE_AUTO : FC_IMAGE_OFF;
+            fc_image_result *r = NULL;
+            fc_status st = fc_image_measure_file(path[j], &o, &r, &err);
+            CHECK(st == FC_OK && fc_image_result_count(r) == (size_t)nt,
+                  "%s, luma_edges %s: status %d, %zu particles of %d (%s)", name[j],
+                  mode ? "off" : "auto", st, st == FC_OK ? fc_image_result_count(r) : 0, nt,
+                  err.msg);
+            bias[j][mode] = area_bias[j][mode] = NAN;
+            if (st != FC_OK)
+                continue;
+            const fc_image_report *rep = fc_image_result_report(r);
+            CHECK(rep->chroma_sampling[0] == samp[j][0] && rep->chroma_sampling[1] == samp[j][1],
+                  "%s: chroma sampling %d x %d read from the file", name[j],
+                  rep->chroma_sampling[0], rep->chroma_sampling[1]);
+            const size_t want = mode == 0 && j != 1 ? (size_t)(nt - pale) : 0;
+            CHECK(rep->luma_edges == want, "%s, luma_edges %s: %zu edges in the luma, want %zu",
+                  name[j], mode ? "off" : "auto", rep->luma_edges, want);
+            double ep = 0, ea = 0;
+            int m = 0;
+            for (int i = 0; i < nt; i++) {
+                double d;
+                const fc_particle *q = nearest(r, t[i].cx, t[i].cy, &d);
+                if (!q || d > 3)
+                    continue;
+                m++;
+                ea += q->area_px / t[i].area - 1;
+                perr[j][mode][i] = q->hull_perimeter_px / t[i].perim - 1;
+                ep += is_pale[i] ? 0 : perr[j][mode][i];
+            }
+            bias[j][mode] = m == nt ? ep / (nt - pale) : NAN;
+            area_bias[j][mode] = m == nt ? ea / nt : NAN;
+            fc_image_result_free(r);
+        }
+    /* against the 4:4:4 file's, whose colour edges are sharp, flake by flake: the mean
+     * difference, its standard error, and the mean absolute difference (the chroma's blur
+     * moves an ellipse's hull outward and rounds a polygon's corners: the two cancel in the
+     * mean) */
+    double dm[3][2], dse[3][2], dabs[3][2];
+    for (int f = 0; f < 3; f++)
+        for (int mode = 0; mode < 2; mode++) {
+            double s1 = 0, s2 = 0, sa = 0;
+            for (int i = 0; i < nt; i++)
+                if (!is_pale[i]) {
+                    const double d = perr[f][mode][i] - perr[1][0][i];
+                    s1 += d;
+                    s2 += d * d;
+                    sa += fabs(d);
+                }
+            const int n = nt - pale;
+            dm[f][mode] = s1 / n;
+            dse[f][mode] = sqrt(fmax(s2 / n - dm[f][mode] * dm[f][mode], 0) / (n - 1));
+            dabs[f][mode] = sa / n;
+        }
+    CHECK(dabs[0][1] > 0.001,
+          "4:2:0 from the colour coverage: hull perimeters %.3f%% from 4:4:4's on average "
+          "(mean %+.3f%%; the chroma's blur: over 0.1%%)",
+          100 * dabs[0][1], 100 * dm[0][1]);
+    for (int f = 0; f < 3; f += 2)
+        CHECK(dabs[f][0] < 0.25 * dabs[0][1] && fabs(dm[f][0]) < 3 * dse[f][0] &&
+                  fabs(bias[f][0]) < 0.001,
+              "%s in the luma: hull perimeters %.3f%% from 4:4:4's on average (under a quarter "
+              "of the colour coverage's), mean %+.3f%% +- %.3f%% (within 3 standard errors); "
+              "bias %+.3f%% within 0.1%%",
+              name[f], 100 * dabs[f][0], 100 * dm[f][0], 100 * dse[f][0], 100 * bias[f][0]);
+    /* the pale flakes keep the colour coverage, and its blur (open) */
+    double pabs = 0;
+    int psame = 1;
+    for (int i = 0; i < nt; i++)
+        if (is_pale[i]) {
+            pabs += fabs(perr[0][0][i] - perr[1][0][i]) / pale;
+            psame &= perr[0][0][i] == perr[0][1][i];
+        }
+    CHECK(psame,
+          "4:2:0, pale flakes: the colour coverage either way (hulls %.3f%% from 4:4:4's "
+          "on average)",
+          100 * pabs);
+    CHECK(bias[1][0] == bias[1][1], "4:4:4: the same perimeters either way (bias %+.3f%%)",
+          100 * bias[1][0]);
+    CHECK(area_bias[0][0] == area_bias[0][1] && fabs(area_bias[0][0]) < 0.001,
+          "4:2:0: area from the colour coverage either way (bias %+.3f%%, within 0.1%%)",
+          100 * area_bias[0][0]);
+    /* grey files have no chroma */
+    snprintf(path[0], sizeof path[0], "%s/Cell_Colony.jpg", FC_TEST_DATA);
+    fc_image_options_default(&o);
+    fc_image_result *r = NULL;
+    fc_status st = fc_image_measure_file(path[0], &o, &r, &err);
+    const fc_image_report *rep = st == FC_OK ? fc_image_result_report(r) : NULL;
+    CHECK(rep && rep->chroma_sampling[0] == 1 && rep->chroma_sampling[1] == 1 &&
+              rep->luma_edges == 0,
+          "grey JPEG: chroma 1 x 1, no edges in the luma (status %d)", st);
+    fc_image_result_free(r);
+    /* ON: a view in memory, whose file is unknown, in the luma too */
+    o.luma_edges = FC_IMAGE_ON;
+    r = measure(img, W, H, 3, 8, &o, &st, &err);
+    rep = st == FC_OK ? fc_image_result_report(r) : NULL;
+    CHECK(rep && rep->luma_edges == (size_t)(nt - pale) && rep->chroma_sampling[0] == 1,
+          "luma_edges ON on a view: %zu edges in the luma, want %d", rep ? rep->luma_edges : 0,
+          nt - pale);
+    fc_image_result_free(r);
+    o.luma_edges = (fc_image_switch)7;
+    r = measure(img, W, H, 3, 8, &o, &st, &err);
+    CHECK(st == FC_EINVAL && r == NULL, "luma_edges 7 refused: status %d (%s)", st, err.msg);
+    free(img);
+    free(s.v);
+    lcg = saved;
+}
+
 int main(int argc, char **argv)
 {
     if (getenv("FC_TEST_SEED"))
@@ -1123,6 +1313,7 @@ int main(int argc, char **argv)
     test_curved_edges_are_corrected_for_curvature();
     test_small_polygons_keep_their_corners();
     test_end_to_side_pair_is_split_and_a_crescent_is_not();
+    test_subsampled_chroma_edges_come_from_luma(tmp);
     printf("test_image: %d passed, %d failed\n", passed, failed);
     return failed != 0;
 }

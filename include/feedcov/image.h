@@ -74,6 +74,14 @@ typedef struct fc_image_options {
      * which noise biases outward: AUTO where the background's noise exceeds 0.03 of a
      * particle's contrast; ON always; OFF never. Default AUTO. */
     fc_image_switch edge_select;
+    /* Which coverage locates the edges of colour particles: AUTO the luma's (brightness,
+     * Y = 0.299 R + 0.587 G + 0.114 B) where the file stores the chroma coarser than the
+     * luma (JPEG 4:2:0 or 4:2:2: upsampling blurs the colour edges, the luma keeps them
+     * sharp), else the colour distance's; ON the luma's for every colour image; OFF never.
+     * The luma's only for a particle whose luma contrast is at least a quarter of its
+     * colour distance from the background; area and moments always come from the colour
+     * coverage, which a blur does not bias. Default AUTO. */
+    fc_image_switch luma_edges;
     /* 1: keep particles cut by the image border (border = 1, weight = 0). Default 0. */
     int keep_border;
     /* 1: sub-pixel measurement from grey levels (default); 0: plain pixel counts and the
@@ -115,7 +123,8 @@ typedef struct fc_image_view {
  *     distance from B (1 inside, 0 on background, the covered fraction on the edge);
  *   hull_perimeter_px, hull_area_px: of the convex hull of sub-pixel boundary points:
  *     one per edge pixel (0.1 < coverage < 0.9), at the distance from its centre that
- *     gives its coverage for a straight box-filtered edge along the coverage gradient;
+ *     gives its coverage for a straight box-filtered edge along the coverage gradient
+ *     (the luma's coverage instead where luma_edges says so);
  *     where the edge is blurred (more than 1.6 edge pixels per pixel of outline), the
  *     0.5 level of the coverage interpolated between pixel centres instead; then
  *     straight edges are refitted and corners between them restored; on sharp outlines
@@ -174,7 +183,11 @@ typedef struct fc_image_report {
     size_t noisy_edges;     /* particles whose boundary points were chosen by their
                              * neighbours' coverage: noise over contrast above 0.03 */
     size_t curved_outlines; /* particles whose hull was corrected for curvature */
-    size_t particles;       /* rows in the result */
+    /* a JPEG's chroma resolution below its luma's, across and down: 2 2 for 4:2:0, 1 1
+     * for full resolution, grey images and other formats */
+    int chroma_sampling[2];
+    size_t luma_edges; /* particles whose edges were located in the luma (luma_edges) */
+    size_t particles;  /* rows in the result */
     double foreground_fraction;
     fc_image_verdict verdict;
     char verdict_reason[160];

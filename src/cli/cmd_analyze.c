@@ -817,6 +817,10 @@ int fc_cmd_analyze(int argc, char **argv)
             cJSON_AddNumberToObject(im, "blurred_edges", (double)r->blurred_edges);
             cJSON_AddNumberToObject(im, "noisy_edges", (double)r->noisy_edges);
             cJSON_AddNumberToObject(im, "curved_outlines", (double)r->curved_outlines);
+            cJSON *cs = cJSON_AddArrayToObject(im, "chroma_sampling");
+            cJSON_AddItemToArray(cs, cJSON_CreateNumber(r->chroma_sampling[0]));
+            cJSON_AddItemToArray(cs, cJSON_CreateNumber(r->chroma_sampling[1]));
+            cJSON_AddNumberToObject(im, "luma_edges", (double)r->luma_edges);
         }
         if (info[i].overlay) {
             const char *b = strrchr(info[i].overlay, '/');

@@ -55,6 +55,9 @@ static void usage(FILE *fp)
           "  --edge-select auto|on|off  choose boundary points by their neighbours'\n"
           "                        coverage (unbiased by noise): when the noise exceeds\n"
           "                        0.03 of the contrast (default), always, never\n"
+          "  --luma-edges auto|on|off  locate colour particles' edges in the luma\n"
+          "                        (brightness): when the JPEG stores the colour at a\n"
+          "                        lower resolution, as 4:2:0 does (default), always, never\n"
           "  --keep-border         keep particles cut by the border (border=1, weight=0)\n",
           fp);
     fprintf(fp,
@@ -88,6 +91,7 @@ enum {
     OPT_SPLIT,
     OPT_LIGHTING,
     OPT_EDGE_SELECT,
+    OPT_LUMA_EDGES,
     OPT_KEEP_BORDER,
     OPT_NO_CURVATURE,
     OPT_PIXEL,
@@ -134,6 +138,7 @@ static int parse_args(int argc, char **argv, measure_args *a)
         {"split", required_argument, NULL, OPT_SPLIT},
         {"lighting", required_argument, NULL, OPT_LIGHTING},
         {"edge-select", required_argument, NULL, OPT_EDGE_SELECT},
+        {"luma-edges", required_argument, NULL, OPT_LUMA_EDGES},
         {"keep-border", no_argument, NULL, OPT_KEEP_BORDER},
         {"no-curvature", no_argument, NULL, OPT_NO_CURVATURE},
         {"pixel", no_argument, NULL, OPT_PIXEL},
@@ -216,6 +221,10 @@ static int parse_args(int argc, char **argv, measure_args *a)
             break;
         case OPT_EDGE_SELECT:
             if (!parse_switch("--edge-select", optarg, &a->opt.edge_select))
+                return FC_EXIT_USAGE;
+            break;
+        case OPT_LUMA_EDGES:
+            if (!parse_switch("--luma-edges", optarg, &a->opt.luma_edges))
                 return FC_EXIT_USAGE;
             break;
         case OPT_KEEP_BORDER:

@@ -44,6 +44,14 @@ static void put_field(FILE *fp, const char *s)
 void fc_run_csv_report(FILE *fp, const char *path, const fc_image_report *r)
 {
     /* newlines in a path would break the comment line */
+    char chroma[64];
+    if (r->channels == 1)
+        snprintf(chroma, sizeof chroma, "no chroma (grey)");
+    else if (r->chroma_sampling[0] > 1 || r->chroma_sampling[1] > 1)
+        snprintf(chroma, sizeof chroma, "chroma subsampled %dx%d (JPEG)", r->chroma_sampling[0],
+                 r->chroma_sampling[1]);
+    else
+        snprintf(chroma, sizeof chroma, "chroma at full resolution");
     fputs("# ", fp);
     for (const char *s = path; *s; s++)
         fputc(*s == '\n' || *s == '\r' ? '?' : *s, fp);
@@ -53,7 +61,8 @@ void fc_run_csv_report(FILE *fp, const char *path, const fc_image_report *r)
             "small, %zu "
             "cut by the border, %zu split into %zu parts; %zu perimeters raised to the "
             "circle's; %zu blurred outlines from the 0.5 level; %zu noisy outlines (points chosen "
-            "by their neighbours); %zu hulls corrected for curvature; particles %zu; foreground "
+            "by their neighbours); %zu hulls corrected for curvature; %s; %zu edges located "
+            "in the luma; particles %zu; foreground "
             "%.2f%%; "
             "decode %.3f s, measure %.3f s (background %.3f, mask %.3f, blobs %.3f, "
             "particles %.3f)\n",
@@ -62,9 +71,9 @@ void fc_run_csv_report(FILE *fp, const char *path, const fc_image_report *r)
             r->threshold_manual ? "manual" : "automatic", r->threshold_otsu, r->noise_floor,
             r->noise, r->blobs, r->rejected_small, r->rejected_border, r->split_blobs,
             r->split_parts, r->perimeter_raised, r->blurred_edges, r->noisy_edges,
-            r->curved_outlines, r->particles, 100.0 * r->foreground_fraction, r->seconds_decode,
-            r->seconds_measure, r->seconds_background, r->seconds_mask, r->seconds_blobs,
-            r->seconds_particles);
+            r->curved_outlines, chroma, r->luma_edges, r->particles, 100.0 * r->foreground_fraction,
+            r->seconds_decode, r->seconds_measure, r->seconds_background, r->seconds_mask,
+            r->seconds_blobs, r->seconds_particles);
 }
 
 /* One number as printf's "%.{prec}f" (conv 'f') or "%.{prec}g" writes it, then a comma. */

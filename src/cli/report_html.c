@@ -316,9 +316,11 @@ int fc_report_html(const char *dir, const cJSON *s, int have_plots, char *msg, s
             fprintf(fp, "; threshold %.3f; %g blobs, %g split, %g too small, %g at the border",
                     num(im, "threshold"), num(im, "blobs"), num(im, "split_blobs"),
                     num(im, "rejected_small"), num(im, "rejected_border"));
-            fprintf(fp, "; noise %.4f; outlines: %g blurred, %g noisy, %g corrected for curvature",
+            fprintf(fp,
+                    "; noise %.4f; outlines: %g blurred, %g noisy, %g corrected for curvature, "
+                    "%g located in the luma",
                     num(im, "noise"), num(im, "blurred_edges"), num(im, "noisy_edges"),
-                    num(im, "curved_outlines"));
+                    num(im, "curved_outlines"), num(im, "luma_edges"));
         }
         fputs("</td></tr>\n", fp);
     }

@@ -225,8 +225,11 @@ void dimensions(kind k, bytes b, const std::string &name, unsigned long long &w,
 
 } // namespace
 
-cv::Mat decode(bytes buf, const std::string &name, unsigned long long max_pixels, int threads)
+cv::Mat decode(bytes buf, const std::string &name, unsigned long long max_pixels, int threads,
+               chroma_sampling *chroma)
 {
+    if (chroma)
+        *chroma = chroma_sampling{};
     if (buf.empty())
         throw failure{FC_EFORMAT, name + ": empty file (0 bytes)"};
     kind k = sniff(buf);
@@ -246,6 +249,8 @@ cv::Mat decode(bytes buf, const std::string &name, unsigned long long max_pixels
             m = decode_jpeg_parallel(buf, threads > 0 ? threads : cv::getNumThreads());
         if (m.empty())
             m = decode_jpeg(buf.data(), buf.size(), name); /* throws on damaged data */
+        if (chroma && m.channels() == 3)
+            *chroma = jpeg_chroma_sampling(buf.data(), buf.size());
     } else if (k == kind::png) {
         m = decode_png(buf.data(), buf.size(), name);
     } else {

@@ -76,16 +76,27 @@ struct failure {
     std::string msg;
 };
 
+/* How much coarser a JPEG stores its chroma than its luma, across (h) and down (v): 2 and
+ * 2 for 4:2:0, 2 and 1 for 4:2:2, 1 and 1 for 4:4:4 and for files without luma and chroma
+ * (grey, RGB, CMYK) or whose header libjpeg cannot read (the decoder reports those). */
+struct chroma_sampling {
+    int h = 1, v = 1;
+};
+
 /* Decodes an encoded image (the whole file in buf), checking format, size limit and
  * completeness first. name is used in messages. A JPEG of a megapixel or more with
- * restart markers is decoded on `threads` cores (0: OpenCV's thread count). */
-cv::Mat decode(bytes buf, const std::string &name, unsigned long long max_pixels, int threads = 1);
+ * restart markers is decoded on `threads` cores (0: OpenCV's thread count). chroma, if
+ * not null, gets a JPEG's chroma sampling (1, 1 for other formats). */
+cv::Mat decode(bytes buf, const std::string &name, unsigned long long max_pixels, int threads = 1,
+               chroma_sampling *chroma = nullptr);
 
 /* A JPEG decoded by libjpeg with its messages kept (jpeg_decode.cpp): pixels as
  * cv::imdecode's (grey, BGR; CMYK and YCCK converted to BGR as OpenCV does); damaged data
  * throw FC_EFORMAT with libjpeg's message, other component counts FC_EUNSUPPORTED. name is
  * used in messages. */
 cv::Mat decode_jpeg(const unsigned char *data, size_t n, const std::string &name);
+
+chroma_sampling jpeg_chroma_sampling(const unsigned char *data, size_t n);
 
 /* Decodes the JPEG data (a band cut from a larger file) straight into out: its rows
  * [skip, skip + rows) become out's rows [to, to + rows); the first skip rows are decoded

@@ -199,6 +199,41 @@ cv::Mat decode_jpeg(const unsigned char *data, size_t n, const std::string &name
     return t.m;
 }
 
+chroma_sampling jpeg_chroma_sampling(const unsigned char *data, size_t n)
+{
+    chroma_sampling cs;
+    error_mgr e;
+    jpeg_decompress_struct d;
+    d.err = jpeg_std_error(&e.pub);
+    e.pub.error_exit = jpeg_on_error;
+    e.pub.emit_message = jpeg_on_message;
+    e.pub.output_message = jpeg_no_output;
+    e.bad_warning = 0;
+    if (setjmp(e.jump)) {
+        jpeg_destroy_decompress(&d);
+        return chroma_sampling{};
+    }
+    jpeg_create_decompress(&d);
+    jpeg_mem_src(&d, data, (unsigned long)n);
+    jpeg_read_header(&d, TRUE);
+    /* libjpeg's reading of the colour space: YCbCr from the JFIF marker, an Adobe
+     * transform of 1 or the component ids; RGB files (Adobe transform 0, ids 'R' 'G' 'B')
+     * have no luma to take apart */
+    if (d.num_components == 3 && d.jpeg_color_space == JCS_YCbCr) {
+        const jpeg_component_info *c = d.comp_info;
+        const int ch = c[1].h_samp_factor < c[2].h_samp_factor ? c[1].h_samp_factor
+                                                               : c[2].h_samp_factor,
+                  cv_ = c[1].v_samp_factor < c[2].v_samp_factor ? c[1].v_samp_factor
+                                                                : c[2].v_samp_factor;
+        if (ch > 0 && cv_ > 0) {
+            cs.h = c[0].h_samp_factor > ch ? c[0].h_samp_factor / ch : 1;
+            cs.v = c[0].v_samp_factor > cv_ ? c[0].v_samp_factor / cv_ : 1;
+        }
+    }
+    jpeg_destroy_decompress(&d);
+    return cs;
+}
+
 bool decode_jpeg_band(const unsigned char *data, size_t n, cv::Mat &out, unsigned skip,
                       unsigned rows, unsigned to)
 {

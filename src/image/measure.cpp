@@ -1604,7 +1604,7 @@ namespace
  * given back after it. */
 struct scratch {
     std::vector<unsigned char> own, others;
-    std::vector<float> dOwn, dOth, dIn, wgt, cov, fbuf;
+    std::vector<float> dOwn, dOth, dIn, wgt, cov, covA, fbuf;
     std::vector<int> temp;
     std::vector<cv::Point2f> pts, half, nrm, kept;
     std::vector<float> cval;
@@ -1629,6 +1629,7 @@ struct scratch {
         drop(dIn);
         drop(wgt);
         drop(cov);
+        drop(covA);
         drop(fbuf);
         drop(temp);
         drop(pts);
@@ -1649,6 +1650,7 @@ struct measure_ctx {
     double threshold;
     double noise; /* the background's noise per channel (fc_image_report.noise) */
     fc_image_switch edge_select;
+    int luma; /* locate colour edges in the luma's coverage (fc_image_options.luma_edges) */
     int ring;
     int subpixel;
     int curvature;
@@ -1716,6 +1718,7 @@ struct part_flags {
     bool blurred; /* the outline came from the 0.5 level */
     bool noisy;   /* the boundary points were chosen by their neighbours (select_points) */
     bool curved;  /* the hull was corrected for curvature (curvature_correct) */
+    bool luma;    /* the edges were located in the luma's coverage */
 };
 
 /* Measures one part: coverage area, centroid, moments, sub-pixel hull. */
@@ -1723,7 +1726,7 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
                   std::vector<cv::Point2f> &hull, part_flags &fl, std::vector<double> *outline)
 {
     bool &raised = fl.raised, &blurred = fl.blurred, &noisy = fl.noisy;
-    fl = part_flags{false, false, false, false};
+    fl = part_flags{false, false, false, false, false};
     const cv::Mat &img = *c.img;
     const int W = img.cols, H = img.rows, ch = img.channels();
     const int r = c.ring;
@@ -1891,32 +1894,69 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
             u[k] = (fg[k] - bgc[k]) / D;
         /* the coverage (I - B) . u / D, with one division per particle, not per pixel */
         double uD[3] = {u[0] / D, u[1] / D, u[2] / D}, base = 0;
+        /* A JPEG with subsampled chroma (4:2:0) blurs the colour edges: its chroma is
+         * upsampled from half resolution, while the luma keeps the full one. The edges
+         * are then located in the luma's coverage (I - B) . w / (F - B) . w, w the luma
+         * weights; area and moments still come from the colour coverage, whose sum a blur
+         * does not change and whose noise is lower (uA, baseA). Only where the luma
+         * contrast is at least a quarter of the colour distance (a flake that differs
+         * from the background in hue alone has none): 0.1 to 0.3 gave the same figures
+         * on colour JPEG scenes (feedcov_synth --colour, 4:2:0; trial builds). The 24 Mpx bench's
+         * ellipses read +0.21 % in hull perimeter from the colour coverage, +0.04 % so. */
+        double uA[3] = {uD[0], uD[1], uD[2]}, baseA = 0; /* the colour coverage */
+        bool luma = false;
+        if (c.luma && ch == 3) {
+            const double lw[3] = {0.114, 0.587, 0.299}; /* B, G, R (JPEG's YCbCr) */
+            double dY = 0;
+            for (int k = 0; k < 3; k++)
+                dY += lw[k] * (fg[k] - bgc[k]);
+            if (std::fabs(dY) >= 0.25 * D) {
+                luma = true;
+                for (int k = 0; k < 3; k++)
+                    uD[k] = lw[k] / dY;
+                D = std::fabs(dY); /* the contrast the coverage noise is relative to */
+            }
+        }
+        fl.luma = luma;
         if (!c.bg->surface)
-            for (int k = 0; k < ch; k++)
+            for (int k = 0; k < ch; k++) {
                 base += (c.bg->c[k] + off[k]) * uD[k];
+                baseA += (c.bg->c[k] + off[k]) * uA[k];
+            }
+        /* the colour coverage: its own array only where the edges come from the luma */
+        cv::Mat covA = luma ? cv::Mat(h, w, CV_32F, scratch::sized(S.covA, npx)) : cov;
         for (int y = 0; y < h; y++) {
-            float *wr = wgt.ptr<float>(y), *cr = cov.ptr<float>(y);
+            float *wr = wgt.ptr<float>(y), *cr = cov.ptr<float>(y), *ca = covA.ptr<float>(y);
             const float *v = f.ptr<float>(y);
             const unsigned char *o = own.ptr<unsigned char>(y), *ot = others.ptr<unsigned char>(y);
             const float *dO = dOwn.ptr<float>(y);
             const float *dT = anyOther ? dOth.ptr<float>(y) : nullptr;
             if (!c.bg->surface) { /* a uniform background: (I - B) . u / D = I . u / D - B . u / D
                                    */
-                if (ch == 3)
+                if (ch == 3) {
                     for (int x = 0; x < w; x++)
                         cr[x] = (float)(v[3 * x] * uD[0] + v[3 * x + 1] * uD[1] +
                                         v[3 * x + 2] * uD[2] - base);
-                else
+                    if (luma)
+                        for (int x = 0; x < w; x++)
+                            ca[x] = (float)(v[3 * x] * uA[0] + v[3 * x + 1] * uA[1] +
+                                            v[3 * x + 2] * uA[2] - baseA);
+                } else
                     for (int x = 0; x < w; x++)
                         cr[x] = (float)(v[x] * uD[0] - base);
             } else {
                 for (int x = 0; x < w; x++) {
                     double b[3];
                     c.bg->at(roi.x + x + 0.5, roi.y + y + 0.5, b);
-                    double s = 0;
-                    for (int k = 0; k < ch; k++)
-                        s += (v[(size_t)x * ch + k] - b[k] - off[k]) * uD[k];
+                    double s = 0, sa = 0;
+                    for (int k = 0; k < ch; k++) {
+                        const double dv = v[(size_t)x * ch + k] - b[k] - off[k];
+                        s += dv * uD[k];
+                        sa += dv * uA[k];
+                    }
                     cr[x] = (float)s;
+                    if (luma)
+                        ca[x] = (float)sa;
                 }
             }
             for (int x = 0; x < w; x++) {
@@ -1957,13 +1997,13 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
                                                                 std::min(std::max(xx, 0), w - 1));
         };
         for (int y = 0; y < h; y++) {
-            const float *wr = wgt.ptr<float>(y), *cr = cov.ptr<float>(y);
+            const float *wr = wgt.ptr<float>(y), *cr = cov.ptr<float>(y), *ca = covA.ptr<float>(y);
             for (int x = 0; x < w; x++) {
                 if (wr[x] == 0)
                     continue;
                 double px = roi.x + x + 0.5, py = roi.y + y + 0.5;
-                area += wr[x] * cr[x];
-                double cc = std::min(std::max((double)cr[x], 0.0), 1.0) * wr[x];
+                area += wr[x] * ca[x];
+                double cc = std::min(std::max((double)ca[x], 0.0), 1.0) * wr[x];
                 m0 += cc;
                 sx += cc * px;
                 sy += cc * py;
@@ -2106,7 +2146,8 @@ void dispatch_samples(const cv::Mat &img, int step, double scale, fc_img::big_ve
     take_samples<T>(img, step, scale, s);
 }
 
-void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res, bool keep_image)
+void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res, bool keep_image,
+         fc_img::chroma_sampling chroma)
 {
     fc_image_report &rep = res.rep;
     cv::Mat img = img_in;
@@ -2121,6 +2162,10 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
     rep.height = H;
     rep.channels = img_in.channels();
     rep.depth_bits = img.depth() == CV_16U ? 16 : 8;
+    rep.chroma_sampling[0] = chroma.h;
+    rep.chroma_sampling[1] = chroma.v;
+    const bool luma = ch == 3 && (o.luma_edges == FC_IMAGE_ON || (o.luma_edges == FC_IMAGE_AUTO &&
+                                                                  (chroma.h > 1 || chroma.v > 1)));
     int64 t0 = cv::getTickCount();
     /* OpenCV's thread count is process-wide: set it for this call only */
     struct thread_guard {
@@ -2425,8 +2470,8 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
 
     /* 5. measure */
     t1 = cv::getTickCount();
-    measure_ctx ctx{&img,          &mask, &bg,        scale,       t,         rep.noise,
-                    o.edge_select, r,     o.subpixel, o.curvature, &blob_cuts};
+    measure_ctx ctx{&img,          &mask, &bg, scale,      t,           rep.noise,
+                    o.edge_select, luma,  r,   o.subpixel, o.curvature, &blob_cuts};
     res.particles.resize(parts.size());
     std::vector<std::vector<cv::Point2f>> hulls(parts.size());
     std::vector<part_flags> flags(parts.size());
@@ -2450,6 +2495,7 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
         rep.blurred_edges += f.blurred;
         rep.noisy_edges += f.noisy;
         rep.curved_outlines += f.curved;
+        rep.luma_edges += f.luma;
     }
     rep.particles = res.particles.size();
     if (keep_image)
@@ -2495,7 +2541,8 @@ void check_options(const fc_image_options &o)
         throw failure{FC_EINVAL, "ring width " + std::to_string(o.ring_px) + " px is outside 1..8"};
     if (o.threads < 0 || o.threads > 1024)
         throw failure{FC_EINVAL, "threads " + std::to_string(o.threads) + " is outside 0..1024"};
-    if ((unsigned)o.lighting > 2u || (unsigned)o.split > 2u || (unsigned)o.edge_select > 2u)
+    if ((unsigned)o.lighting > 2u || (unsigned)o.split > 2u || (unsigned)o.edge_select > 2u ||
+        (unsigned)o.luma_edges > 2u)
         throw failure{FC_EINVAL, "unknown stage switch value"};
 }
 
@@ -2513,7 +2560,8 @@ fc_status fail(fc_error *err, fc_status st, const std::string &msg)
 }
 
 fc_status measure_mat(const cv::Mat &m, const fc_image_options *opt, fc_image_result **out,
-                      fc_error *err, double decode_s, bool owned)
+                      fc_error *err, double decode_s, bool owned,
+                      fc_img::chroma_sampling chroma = {})
 {
     fc_image_options o;
     if (opt)
@@ -2524,7 +2572,7 @@ fc_status measure_mat(const cv::Mat &m, const fc_image_options *opt, fc_image_re
     fc_image_result *res = new fc_image_result();
     std::memset(&res->rep, 0, sizeof res->rep);
     try {
-        run(m, o, *res, o.want_overlay != 0);
+        run(m, o, *res, o.want_overlay != 0, chroma);
         res->rep.seconds_decode = decode_s;
         if (o.want_overlay)
             res->image = owned ? m : m.clone();
@@ -2552,6 +2600,7 @@ void fc_image_options_default(fc_image_options *opt)
     opt->lighting = FC_IMAGE_AUTO;
     opt->split = FC_IMAGE_AUTO;
     opt->edge_select = FC_IMAGE_AUTO;
+    opt->luma_edges = FC_IMAGE_AUTO;
     opt->keep_border = 0;
     opt->subpixel = 1;
     opt->curvature = 1;
@@ -2577,12 +2626,13 @@ fc_status fc_image_measure_file(const char *path, const fc_image_options *opt,
         check_options(o);
         int64 t0 = cv::getTickCount();
         cv::Mat m;
+        fc_img::chroma_sampling chroma;
         {
             fc_img::file_bytes f(path);
-            m = fc_img::decode(f.view(), path, o.max_pixels, o.threads);
+            m = fc_img::decode(f.view(), path, o.max_pixels, o.threads, &chroma);
         }
         double dec = seconds_since(t0);
-        return measure_mat(m, &o, out, err, dec, true);
+        return measure_mat(m, &o, out, err, dec, true, chroma);
     } catch (const failure &f) {
         return fail(err, f.status, f.msg);
     } catch (const std::bad_alloc &) {

@@ -49,6 +49,8 @@ expect 3 "--dpi: -300 is not positive" -- "$FC" measure --dpi -300 "$RICE"
 expect 2 "--split: 'maybe'" -- "$FC" measure --split maybe "$RICE"
 expect 2 "--edge-select: 'sometimes' is not one of auto, on, off" -- "$FC" measure --edge-select sometimes "$RICE" -o "$W/es.csv"
 check "no output after a bad --edge-select" "[[ ! -e $W/es.csv ]]"
+expect 2 "--luma-edges: 'yes' is not one of auto, on, off" -- "$FC" measure --luma-edges yes "$RICE" -o "$W/le.csv"
+check "no output after a bad --luma-edges" "[[ ! -e $W/le.csv ]]"
 expect 3 "--ring: 9" -- "$FC" measure --ring 9 "$RICE"
 expect 2 "--overlay .*directory" -- "$FC" measure "$RICE" "$BEANS" --overlay "$W/nodir.png"
 # bad files, each with its own code and one line naming the file
@@ -80,6 +82,13 @@ check "area = area_px * 0.01 (mm^2)" \
 check "report comment names the stages" "grep -q '^# .*background .*lighting: .*threshold .*split' $W/rice.csv"
 check "report comment gives the noise and the noisy outlines" "grep -Eq '^# .*; noise [0-9.]+; .* [0-9]+ noisy outlines' $W/rice.csv"
 check "overlay is a PNG" "head -c 4 $W/rice.png | grep -q PNG"
+# the photo is a 4:2:0 JPEG: its edges are located in the luma; the areas do not depend on it
+check "report comment gives the chroma and the luma's edges" \
+  "grep -q '^# .*; chroma subsampled 2x2 (JPEG); 50 edges located in the luma;' $W/rice.csv"
+expect 0 "" -- "$FC" measure "$RICE" --scale 0.1 -o "$W/rice-off.csv" --luma-edges off -q
+check "--luma-edges off: none in the luma" "grep -q '; 0 edges located in the luma;' $W/rice-off.csv"
+check "--luma-edges off: the same areas" "cmp -s <(grep -v '^#' $W/rice.csv | cut -d, -f1-5) <(grep -v '^#' $W/rice-off.csv | cut -d, -f1-5)"
+check "--luma-edges off: other perimeters" "! cmp -s <(grep -v '^#' $W/rice.csv | cut -d, -f6) <(grep -v '^#' $W/rice-off.csv | cut -d, -f6)"
 expect 0 "" -- "$FC" predict --particles "$W/rice.csv"
 check "predict printed omega_opt" "grep -q omega_opt $W/out"
 
