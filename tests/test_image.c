@@ -1104,6 +1104,124 @@ static void test_outlines_follow_non_convex_particles(void)
     free(s.v);
 }
 
+/* The scene blurred in place by a Gaussian of sd sigma px (separable, to 4 sigma, the
+ * border replicated). */
+static void blur_scene(scene *s, double sigma)
+{
+    const int R = (int)ceil(4 * sigma), W = s->w, H = s->h, C = s->ch;
+    double k[64], sum = 0;
+    for (int i = -R; i <= R; i++)
+        sum += k[i + R] = exp(-0.5 * i * i / (sigma * sigma));
+    for (int i = 0; i <= 2 * R; i++)
+        k[i] /= sum;
+    double *t = malloc(sizeof(double) * (size_t)W * H * C);
+    for (int pass = 0; pass < 2; pass++) {
+        const double *src = pass ? t : s->v;
+        double *dst = pass ? s->v : t;
+        for (int y = 0; y < H; y++)
+            for (int x = 0; x < W; x++)
+                for (int c = 0; c < C; c++) {
+                    double v = 0;
+                    for (int i = -R; i <= R; i++) {
+                        int xx = pass ? x : x + i, yy = pass ? y + i : y;
+                        xx = xx < 0 ? 0 : xx >= W ? W - 1 : xx;
+                        yy = yy < 0 ? 0 : yy >= H ? H - 1 : yy;
+                        v += k[i + R] * src[((size_t)yy * W + xx) * C + c];
+                    }
+                    dst[((size_t)y * W + x) * C + c] = v;
+                }
+    }
+    free(t);
+}
+
+/* Small ellipses blurred as a slightly out-of-focus photo gives them: 150-600 px^2 by
+ * 1 px, 100-400 px^2 by 0.7 px. Every outline is blurred (the 0.5 level), the area stays
+ * within the targets, and the hull is offset for the 0.5 level's inward shift on curved
+ * edges (the README's blurred size scene read -1.3 % at 100-200 px^2 and sigma 1 without
+ * it); curvature off leaves the shortfall. The correction's constants were fitted on
+ * feedcov_synth's ellipses (aspect ratios 1 to 3, tools/curvature_fit.sh); these are
+ * rounder (1 to 1.6) and drawn here. Its own random draws. */
+static void test_blurred_ellipses_are_corrected(void)
+{
+    const uint64_t saved = lcg;
+    lcg = getenv("FC_TEST_SEED") ? saved ^ 1000003ull : 1000003ull;
+    static const struct {
+        double sigma, amin, amax;
+        int ring;
+    } cfg[2] = {{1.0, 150, 600, 4}, {0.7, 100, 400, 3}};
+    for (int c = 0; c < 2; c++) {
+        const int W = 720, H = 480;
+        double bg[1] = {0.85};
+        scene s = scene_new(W, H, 1, bg);
+        truth t[64];
+        int nt = 0;
+        for (int gy = 0; gy < 6; gy++)
+            for (int gx = 0; gx < 9; gx++) {
+                pt p[MAXV];
+                const double area = cfg[c].amin + (cfg[c].amax - cfg[c].amin) * urand(),
+                             aspect = 1.0 + 0.6 * urand();
+                const double cx = 40 + gx * 80 + 4 * urand(), cy = 40 + gy * 80 + 4 * urand();
+                const double col[1] = {0.2 + 0.2 * urand()};
+                scaled_shape(p, 200, cx, cy, area, aspect);
+                draw_truth(&s, p, 200, col, bg, cx, cy, t, &nt);
+            }
+        blur_scene(&s, cfg[c].sigma);
+        void *img = quantise(&s, 8, 0.005, NULL);
+        fc_image_options o;
+        fc_image_options_default(&o);
+        o.ring_px = cfg[c].ring; /* 3 sigma + 1 and more, as the README advises */
+        fc_error err = {{0}};
+        double ea[2] = {0, 0}, ep[2] = {0, 0}, sp[2] = {0, 0};
+        int m[2] = {0, 0};
+        for (int mode = 0; mode < 2; mode++) {
+            o.curvature = mode == 0;
+            fc_status st;
+            fc_image_result *r = measure(img, W, H, 1, 8, &o, &st, &err);
+            const fc_image_report *rep = st == FC_OK ? fc_image_result_report(r) : NULL;
+            CHECK(rep && fc_image_result_count(r) == (size_t)nt && rep->blurred_edges == (size_t)nt,
+                  "sigma %.1f, curvature %s: status %d, %zu particles and %zu blurred outlines "
+                  "of %d",
+                  cfg[c].sigma, mode ? "off" : "on", st, rep ? fc_image_result_count(r) : 0,
+                  rep ? rep->blurred_edges : 0, nt);
+            for (int i = 0; i < nt && rep; i++) {
+                double d;
+                const fc_particle *q = nearest(r, t[i].cx, t[i].cy, &d);
+                if (!q || d > 3)
+                    continue;
+                const double e = q->hull_perimeter_px / t[i].perim - 1;
+                ea[mode] += q->area_px / t[i].area - 1;
+                ep[mode] += e;
+                sp[mode] += e * e;
+                m[mode]++;
+            }
+            fc_image_result_free(r);
+        }
+        for (int mode = 0; mode < 2; mode++) {
+            ea[mode] /= m[mode] > 0 ? m[mode] : 1;
+            ep[mode] /= m[mode] > 0 ? m[mode] : 1;
+            sp[mode] = m[mode] > 1
+                           ? sqrt(fmax(sp[mode] / m[mode] - ep[mode] * ep[mode], 0) / (m[mode] - 1))
+                           : 1;
+        }
+        CHECK(m[0] == nt && fabs(ea[0]) < 0.001,
+              "blurred ellipses, sigma %.1f: area bias %+.3f%% within 0.1%% (%d matched)",
+              cfg[c].sigma, 100 * ea[0], m[0]);
+        CHECK(ea[0] == ea[1], "sigma %.1f: the area does not depend on the curvature correction",
+              cfg[c].sigma);
+        CHECK(ep[1] < -0.0025,
+              "blurred ellipses, sigma %.1f, curvature off: hull perimeter bias %+.3f%% (the 0.5 "
+              "level's inward shift, beyond -0.25%%)",
+              cfg[c].sigma, 100 * ep[1]);
+        CHECK(fabs(ep[0]) < 0.001 + 3 * sp[0] && fabs(ep[0]) < 0.25 * fabs(ep[1]),
+              "blurred ellipses, sigma %.1f, corrected: hull perimeter bias %+.3f%% +- %.3f%% "
+              "within 0.1%% and 3 standard errors, under a quarter of the uncorrected",
+              cfg[c].sigma, 100 * ep[0], 100 * sp[0]);
+        free(img);
+        free(s.v);
+    }
+    lcg = saved;
+}
+
 /* An 8-bit BGR image as a baseline JPEG of the given quality, its luma sampled hs x vs
  * times as finely as its chroma (2 2: 4:2:0, 1 1: 4:4:4), by libjpeg itself. */
 static int write_jpeg(const char *path, const unsigned char *bgr, int w, int h, int quality, int hs,
@@ -1314,6 +1432,7 @@ int main(int argc, char **argv)
     test_small_polygons_keep_their_corners();
     test_end_to_side_pair_is_split_and_a_crescent_is_not();
     test_subsampled_chroma_edges_come_from_luma(tmp);
+    test_blurred_ellipses_are_corrected();
     printf("test_image: %d passed, %d failed\n", passed, failed);
     return failed != 0;
 }

@@ -54,6 +54,16 @@ typedef enum fc_image_switch {
  * Fitted by tools/curvature_fit.sh on synthetic ellipses (see the README). */
 #define FC_IMAGE_CURVATURE_BETA 0.147
 
+/* The blurred outlines' curvature correction's constants: the 0.5 level of a curved edge
+ * blurred by sigma px lies inside it by about sigma^2 k / 2, so a smooth blurred outline
+ * (no corner restored) of hull perimeter P, at least 3 sigma in equivalent radius, is
+ * offset outward by (K - C sigma) J pi sigma^2 / P px, sigma estimated from its edge
+ * width, J the integral of the curvature squared of the ellipse of its moments over a
+ * circle's (1 to 3 for aspect ratios 1 to 3).
+ * Fitted by tools/curvature_fit.sh on blurred synthetic ellipses (see the README). */
+#define FC_IMAGE_BLUR_CURVATURE_K 1.806
+#define FC_IMAGE_BLUR_CURVATURE_C 0.759
+
 typedef struct fc_image_options {
     /* Largest accepted image, width x height, checked from the file header before any
      * pixel buffer is allocated. Default 250 million. */

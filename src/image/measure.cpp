@@ -723,11 +723,15 @@ const double RUN_MIN = 2.5;
  * else nothing. Without it a short edge was taken for a rounded corner (squares with a
  * corner cut by a 2.5-3.4 px edge read +0.65 to +0.88 %, test_image) and a slightly
  * curved one for a corner.
- * noise: the coverage noise, for fit_corner's cost of a fitted line. */
+ * noise: the coverage noise, for fit_corner's cost of a fitted line. restored, if not
+ * null, says whether a corner or cut was put in (else the hull is returned as it was). */
 std::vector<cv::Point2f> sharpen_corners(const std::vector<cv::Point2f> &h,
                                          const std::vector<cv::Point2f> &pts, double blur,
-                                         const cov_view *view, double noise)
+                                         const cov_view *view, double noise,
+                                         bool *restored = nullptr)
 {
+    if (restored)
+        *restored = false;
     /* with the pixels to check each corner against, shorter runs and longer chains are
      * tried: what is not a corner is told apart by fit_corner */
     const bool verify = view != nullptr;
@@ -973,6 +977,8 @@ std::vector<cv::Point2f> sharpen_corners(const std::vector<cv::Point2f> &h,
     }
     std::vector<cv::Point2f> hh;
     cv::convexHull(out, hh, false, true);
+    if (restored)
+        *restored = true;
     return hh;
 }
 
@@ -1026,6 +1032,64 @@ std::vector<cv::Point2f> curvature_correct(const std::vector<cv::Point2f> &h, do
     std::vector<cv::Point2f> hh;
     cv::convexHull(out, hh, false, true);
     return hh;
+}
+
+/* For an ellipse of the given aspect ratio (>= 1), the integral of its curvature squared
+ * over its outline times its perimeter over 4 pi^2: 1 for a circle, 1.63 at 2, 2.97 at 3
+ * (the hull's shortfall on a blurred edge goes with the integral, which a circle's
+ * 4 pi^2 / P understates for elongated outlines). Midpoint rule on the smooth periodic
+ * integrands; aspect ratios above 3 are taken as 3, the most the correction was fitted on
+ * (an irregular elongated blob is not an ellipse). */
+double ellipse_k2(double aspect)
+{
+    const double a = std::min(std::max(aspect, 1.0), 3.0);
+    const int n = 256;
+    double I = 0, P = 0;
+    for (int i = 0; i < n; i++) {
+        const double t = 2 * PI * (i + 0.5) / n, st = std::sin(t), ct = std::cos(t);
+        const double q = a * a * st * st + ct * ct; /* semi-axes a and 1 */
+        I += a * a / (q * q * std::sqrt(q));
+        P += std::sqrt(q);
+    }
+    const double dt = 2 * PI / n;
+    return I * dt * P * dt / (4 * PI * PI);
+}
+
+/* The convex polygon h with every side moved outward by d px (each vertex to where its two
+ * sides' offset lines meet: d (n1 + n2) / (1 + n1 . n2), n1 and n2 their unit outward
+ * normals); the perimeter grows by d times the sum over the vertices of 2 tan(turn / 2),
+ * 2 pi d to second order in the turns. A vertex with a side shorter than 1e-9 px stays. */
+std::vector<cv::Point2f> offset_hull(const std::vector<cv::Point2f> &h, double d)
+{
+    const size_t n = h.size();
+    if (n < 3)
+        return h;
+    const double sgn = [&] { /* +1 for a counter-clockwise polygon in the y-down frame */
+                             double a = 0;
+                             for (size_t i = 0; i < n; i++)
+                                 a += (double)h[i].x * h[(i + 1) % n].y -
+                                      (double)h[(i + 1) % n].x * h[i].y;
+                             return a >= 0 ? 1.0 : -1.0;
+    }();
+    std::vector<cv::Point2f> o(n);
+    for (size_t i = 0; i < n; i++) {
+        const cv::Point2d a = h[(i + n - 1) % n], b = h[i], c = h[(i + 1) % n];
+        cv::Point2d e1 = b - a, e2 = c - b;
+        const double l1 = std::sqrt(e1.dot(e1)), l2 = std::sqrt(e2.dot(e2));
+        o[i] = h[i];
+        if (!(l1 > 1e-9 && l2 > 1e-9))
+            continue;
+        e1 *= 1 / l1;
+        e2 *= 1 / l2;
+        /* outward: to the right of the direction of travel for sgn > 0 */
+        const cv::Point2d n1(sgn * e1.y, -sgn * e1.x), n2(sgn * e2.y, -sgn * e2.x);
+        const double den = 1 + n1.dot(n2);
+        if (!(den > 1e-6))
+            continue;
+        const cv::Point2d m = (n1 + n2) * (d / den);
+        o[i] = cv::Point2f((float)(b.x + m.x), (float)(b.y + m.y));
+    }
+    return o;
 }
 
 /* Largest and smallest caliper width of a convex polygon (rotating calipers). */
@@ -2113,13 +2177,39 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
          * trial build that checked noisy ones too rejected true corners there: -0.34 %
          * against -0.20 % on the polygons of tools/accuracy.sh's 3 % noise scene) */
         const cov_view view{S.cov.data(), S.wgt.data(), w, h, (double)roi.x, (double)roi.y};
-        hull = sharpen_corners(hull, pts, blur_sigma, noisy || blurred ? nullptr : &view, noise_c);
-        /* not on blurred outlines (the 0.5 level moves inward by another law, sigma^2 k / 2
-         * and more) nor on noisy ones (noise adds turning to the hull) */
+        bool restored = false;
+        hull = sharpen_corners(hull, pts, blur_sigma, noisy || blurred ? nullptr : &view, noise_c,
+                               &restored);
+        /* not on blurred outlines (the 0.5 level moves inward by another law, below) nor on
+         * noisy ones (noise adds turning to the hull) */
         if (c.curvature && !noisy && !blurred) {
             size_t moved = 0;
             hull = curvature_correct(hull, FC_IMAGE_CURVATURE_BETA, moved);
             fl.curved = moved > 0;
+        }
+        /* A blur of sigma moves the 0.5 level of a curved edge inward by about sigma^2 k / 2
+         * (k its curvature), and the hull's perimeter by sigma^2 / 2 times the integral of
+         * k^2 over the outline, which is 4 pi^2 / P for a circle and not much more for a
+         * smooth convex outline. Curvature estimated vertex by vertex is too noisy on the
+         * 0.5 level's hull (a trial of that over-corrected 500-2000 px^2 ellipses by
+         * +0.27 %); so a smooth outline (no corner restored) is offset outward as a whole,
+         * by F J pi sigma^2 / P, which adds 2 F J pi^2 sigma^2 / P to its perimeter, J the
+         * integral of k^2 of the ellipse of the particle's moments relative to a circle's
+         * (ellipse_k2: 1 to 3 for aspect ratios 1 to 3). The factor
+         * F = K - C sigma (FC_IMAGE_BLUR_CURVATURE_K, _C) is fitted on blurred ellipses of
+         * 0.7 to 1.5 px and at least 3 sigma in equivalent radius, as the sharp
+         * correction's beta is (tools/curvature_fit.sh); it takes in the hull's chords
+         * across the crossings too (F is 1 for the 0.5 level alone), and is applied where
+         * it was fitted. An outline with restored corners is left as it is: its curvature
+         * lies in the corners, which the restoration made sharp. */
+        if (c.curvature && blurred && !restored && hull.size() >= 3 && blur_sigma > 0 && area > 0) {
+            const double P0 = hull_perimeter(hull), s2 = blur_sigma * blur_sigma,
+                         factor =
+                             FC_IMAGE_BLUR_CURVATURE_K - FC_IMAGE_BLUR_CURVATURE_C * blur_sigma;
+            if (P0 > 0 && factor > 0 && area >= PI * 9 * s2) { /* R >= 3 sigma: as fitted */
+                hull = offset_hull(hull, factor * ellipse_k2(out.aspect_ratio) * PI * s2 / P0);
+                fl.curved = true;
+            }
         }
     }
     double P = hull.size() >= 2 ? hull_perimeter(hull) : 0;
