@@ -97,9 +97,11 @@ typedef struct fc_image_options {
     /* 1: sub-pixel measurement from grey levels (default); 0: plain pixel counts and the
      * convex hull of pixel centres (for comparison only; under-reads). */
     int subpixel;
-    /* 1: correct the hull of sharp outlines that are not noisy for curvature (default):
+    /* 1: correct the hull for curvature (default): on sharp outlines that are not noisy,
      * each hull vertex on a curved part is moved outward by FC_IMAGE_CURVATURE_BETA times
-     * the local curvature (see fc_particle); 0: the hull as the boundary points give it. */
+     * the local curvature; blurred smooth outlines are offset outward as a whole
+     * (FC_IMAGE_BLUR_CURVATURE_K, _C; see fc_particle); 0: the hull as the boundary points
+     * give it. */
     int curvature;
     /* Width in pixels of the ring around a blob over which anti-aliased coverage is
      * summed (1..8). Default 2; use more for blurred images. */
@@ -140,9 +142,10 @@ typedef struct fc_image_view {
  *     straight edges are refitted and corners between them restored; on sharp outlines
  *     that are not noisy, every hull vertex between two sides shorter than 3 px (a
  *     curved part) is moved outward along its bisector by FC_IMAGE_CURVATURE_BETA times
- *     the curvature there (its turning angle over the mean of its two sides); the
- *     perimeter is raised to sqrt(4 pi area) when noise would make it smaller, so
- *     shape_factor >= 1;
+ *     the curvature there (its turning angle over the mean of its two sides); on a
+ *     blurred outline where no corner was restored, the hull is offset outward by
+ *     (K - C sigma) J pi sigma^2 / P (FC_IMAGE_BLUR_CURVATURE_K, _C); the perimeter is
+ *     raised to sqrt(4 pi area) when noise would make it smaller, so shape_factor >= 1;
  *   feret_max/min_px: largest and smallest caliper width of that hull;
  *   aspect_ratio: major over minor axis of the coverage-moment ellipse (as ImageJ's AR);
  *   weight: Miles-Lantuejoul weight W H / ((W - w) (H - h)), w and h the sizes of the
@@ -232,7 +235,8 @@ FC_IMAGE_API const fc_image_report *fc_image_result_report(const fc_image_result
 /* The outline of particle i (0-based, as in fc_image_result_particles): the number of
  * vertices n, and in *xy (if xy is not NULL) n pairs x, y in image pixel coordinates.
  * It is the true, generally non-convex outline: the 0.5 level of the particle's own
- * anti-aliased coverage (the same coverage that gives area_px), traced by marching
+ * anti-aliased coverage (the same coverage that gives area_px, or with luma_edges the
+ * luma's, which locates the edges), traced by marching
  * squares between pixel centres and simplified by Douglas-Peucker to within 0.05 px; a
  * simple polygon (fc_shape_outline in feedcov/simulate.h accepts it). Without sub-pixel
  * measurement it runs through the midpoints of the boundary pixels' outer edges. 0 and
