@@ -1402,9 +1402,9 @@ static void test_subsampled_chroma_edges_come_from_luma(const char *tmpdir)
           "luma_edges ON on a view: %zu edges in the luma, want %d", rep ? rep->luma_edges : 0,
           nt - pale);
     fc_image_result_free(r);
-    o.luma_edges = (fc_image_switch)7;
+    o.luma_edges = (fc_image_switch)3; /* in the enum's range, not one of its values */
     r = measure(img, W, H, 3, 8, &o, &st, &err);
-    CHECK(st == FC_EINVAL && r == NULL, "luma_edges 7 refused: status %d (%s)", st, err.msg);
+    CHECK(st == FC_EINVAL && r == NULL, "luma_edges 3 refused: status %d (%s)", st, err.msg);
     free(img);
     free(s.v);
     lcg = saved;
