@@ -1038,9 +1038,9 @@ std::vector<cv::Point2f> curvature_correct(const std::vector<cv::Point2f> &h, do
  * over its outline times its perimeter over 4 pi^2: 1 for a circle, 1.63 at 2, 2.97 at 3
  * (the hull's shortfall on a blurred edge goes with the integral, which a circle's
  * 4 pi^2 / P understates for elongated outlines). Midpoint rule on the smooth periodic
- * integrands, 96 points: within 1e-12 of 1024 points for aspect ratios 1 to 3, 1.6 us a
- * call (256 points took 4.4 us); aspect ratios above 3 are taken as 3, the most the
- * correction was fitted on (an irregular elongated blob is not an ellipse). */
+ * integrands, 96 points (it converges geometrically on them: 1024 points agreed to about
+ * 1e-12 at aspect ratios 1 to 3, a one-off check); aspect ratios above 3 are taken as 3,
+ * the most the correction was fitted on (an irregular elongated blob is not an ellipse). */
 double ellipse_k2(double aspect)
 {
     const double a = std::min(std::max(aspect, 1.0), 3.0);
