@@ -1169,7 +1169,7 @@ static void test_blurred_ellipses_are_corrected(void)
         void *img = quantise(&s, 8, 0.005, NULL);
         fc_image_options o;
         fc_image_options_default(&o);
-        o.ring_px = cfg[c].ring; /* 3 sigma + 1 and more, as the README advises */
+        o.ring_px = cfg[c].ring; /* at least 3 sigma, as the README advises */
         fc_error err = {{0}};
         double ea[2] = {0, 0}, ep[2] = {0, 0}, sp[2] = {0, 0};
         int m[2] = {0, 0};

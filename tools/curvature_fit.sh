@@ -29,7 +29,7 @@ S="--count 1500 --area-median 400 --area-sigma 1.2 --min-area 30 --max-area 3000
 scene fit 701 2 $E
 scene check 702 2 $E
 scene sizes 1011 2 $S
-# blurred: rings of 3 sigma + 1 px and more (the README's advice)
+# blurred: rings of at least 3 sigma (the README's advice)
 scene bfit07 801 3 $E --blur 0.7
 scene bfit10 801 4 $E --blur 1
 scene bfit15 801 6 $E --blur 1.5
