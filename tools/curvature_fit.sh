@@ -69,13 +69,11 @@ def matched(name):
         if best:
             out.append((t['kind'], A, float(t['hull_perimeter']), best[2], best[3]))
     return out
-def lsq(rows, c0):
-    g = [(pon - poff) / c0 for k, a, p, poff, pon in rows]
-    y = [p - poff for k, a, p, poff, pon in rows]
-    return sum(gi * yi for gi, yi in zip(g, y)) / sum(gi * gi for gi in g)
 fit = [r for r in matched('fit') if r[0] == 'ellipse']
-print('built-in beta %.4f px; fitted on %d ellipses (seed 701): beta %.4f px' %
-      (beta0, len(fit), lsq(fit, beta0)))
+g = [(pon - poff) / beta0 for k, a, p, poff, pon in fit]
+y = [p - poff for k, a, p, poff, pon in fit]
+beta = sum(gi * yi for gi, yi in zip(g, y)) / sum(gi * gi for gi in g)
+print('built-in beta %.4f px; fitted on %d ellipses (seed 701): beta %.4f px' % (beta0, len(fit), beta))
 # blurred: P_true - P_off = (K - C sigma) g, sigma the scene's blur, g the perimeter the
 # built-in correction added per unit of its factor K - C sigma: linear least squares in K
 # and C over the corrected ellipses at least 3 sigma in equivalent radius

@@ -82,6 +82,19 @@ void cmyk_to_bgr(const unsigned char *cmyk, unsigned char *bgr, unsigned w)
     }
 }
 
+/* d's errors and warnings into e, kept, not printed (before setjmp and
+ * jpeg_create_decompress). */
+void keep_messages(jpeg_decompress_struct &d, error_mgr &e)
+{
+    d.err = jpeg_std_error(&e.pub);
+    e.pub.error_exit = jpeg_on_error;
+    e.pub.emit_message = jpeg_on_message;
+    e.pub.output_message = jpeg_no_output;
+    e.bad_warning = 0;
+    e.components = 0;
+    e.message[0] = '\0';
+}
+
 /* The decoding proper: only trivially destructible locals between setjmp and longjmp.
  * Returns 0 on success, 1 on an error (the message in e->message), -1 if the file has a
  * number of components this reader does not handle (in e->components), -2 if the sink
@@ -89,13 +102,7 @@ void cmyk_to_bgr(const unsigned char *cmyk, unsigned char *bgr, unsigned w)
 int run(const unsigned char *data, size_t n, error_mgr *e, const sink *k)
 {
     jpeg_decompress_struct d;
-    d.err = jpeg_std_error(&e->pub);
-    e->pub.error_exit = jpeg_on_error;
-    e->pub.emit_message = jpeg_on_message;
-    e->pub.output_message = jpeg_no_output;
-    e->bad_warning = 0;
-    e->components = 0;
-    e->message[0] = '\0';
+    keep_messages(d, *e);
     if (setjmp(e->jump)) {
         jpeg_destroy_decompress(&d);
         return 1;
@@ -204,11 +211,7 @@ chroma_sampling jpeg_chroma_sampling(const unsigned char *data, size_t n)
     chroma_sampling cs;
     error_mgr e;
     jpeg_decompress_struct d;
-    d.err = jpeg_std_error(&e.pub);
-    e.pub.error_exit = jpeg_on_error;
-    e.pub.emit_message = jpeg_on_message;
-    e.pub.output_message = jpeg_no_output;
-    e.bad_warning = 0;
+    keep_messages(d, e);
     if (setjmp(e.jump)) {
         jpeg_destroy_decompress(&d);
         return chroma_sampling{};

@@ -723,15 +723,13 @@ const double RUN_MIN = 2.5;
  * else nothing. Without it a short edge was taken for a rounded corner (squares with a
  * corner cut by a 2.5-3.4 px edge read +0.65 to +0.88 %, test_image) and a slightly
  * curved one for a corner.
- * noise: the coverage noise, for fit_corner's cost of a fitted line. restored, if not
- * null, says whether a corner or cut was put in (else the hull is returned as it was). */
+ * noise: the coverage noise, for fit_corner's cost of a fitted line. restored: whether a
+ * corner or cut was put in (else the hull is returned as it was). */
 std::vector<cv::Point2f> sharpen_corners(const std::vector<cv::Point2f> &h,
                                          const std::vector<cv::Point2f> &pts, double blur,
-                                         const cov_view *view, double noise,
-                                         bool *restored = nullptr)
+                                         const cov_view *view, double noise, bool &restored)
 {
-    if (restored)
-        *restored = false;
+    restored = false;
     /* with the pixels to check each corner against, shorter runs and longer chains are
      * tried: what is not a corner is told apart by fit_corner */
     const bool verify = view != nullptr;
@@ -977,8 +975,7 @@ std::vector<cv::Point2f> sharpen_corners(const std::vector<cv::Point2f> &h,
     }
     std::vector<cv::Point2f> hh;
     cv::convexHull(out, hh, false, true);
-    if (restored)
-        *restored = true;
+    restored = true;
     return hh;
 }
 
@@ -2013,11 +2010,12 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
                 for (int x = 0; x < w; x++) {
                     double b[3];
                     c.bg->at(roi.x + x + 0.5, roi.y + y + 0.5, b);
-                    double s = 0, sa = 0;
+                    double s = 0, sa = 0; /* sa: the colour coverage, needed with luma only */
                     for (int k = 0; k < ch; k++) {
                         const double dv = v[(size_t)x * ch + k] - b[k] - off[k];
                         s += dv * uD[k];
-                        sa += dv * uA[k];
+                        if (luma)
+                            sa += dv * uA[k];
                     }
                     cr[x] = (float)s;
                     if (luma)
@@ -2180,7 +2178,7 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
         const cov_view view{S.cov.data(), S.wgt.data(), w, h, (double)roi.x, (double)roi.y};
         bool restored = false;
         hull = sharpen_corners(hull, pts, blur_sigma, noisy || blurred ? nullptr : &view, noise_c,
-                               &restored);
+                               restored);
         /* not on blurred outlines (the 0.5 level moves inward by another law, below) nor on
          * noisy ones (noise adds turning to the hull) */
         if (c.curvature && !noisy && !blurred) {
