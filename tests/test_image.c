@@ -841,9 +841,9 @@ static void test_empty_full_single_and_bad_views(void)
     CHECK(st == FC_ELIMIT && r == NULL, "30000 px over a 1000 px limit: status %d (%s)", st,
           err.msg);
     fc_image_options_default(&o);
-    o.ring_px = 0;
+    o.ring_px = 9;
     r = measure(img, W, H, 1, 8, &o, &st, &err);
-    CHECK(st == FC_EINVAL && strstr(err.msg, "ring"), "ring 0: status %d (%s)", st, err.msg);
+    CHECK(st == FC_EINVAL && strstr(err.msg, "ring"), "ring 9: status %d (%s)", st, err.msg);
     fc_image_options_default(&o);
     fc_image_view v = {img, W, H, 2, 8, (size_t)W};
     st = fc_image_measure_view(&v, &o, &r, &err);
@@ -1255,6 +1255,78 @@ static int write_jpeg(const char *path, const unsigned char *bgr, int w, int h, 
     return fclose(fp) == 0;
 }
 
+/* Blurred particles' interiors and the automatic ring. The pixels a blurred particle's
+ * own colour is taken from are blurred too, and every coverage read high by the factor
+ * the measurement divides back (blurred_interior): before that, small ellipses at 1 px
+ * read +1.5 to +3 % in area, larger ones at 1.7 px +0.8 % (tools' scenes). With ring_px
+ * 0 the ring is chosen from the outlines' median blur; unblurred, it stays 2. Its own
+ * random draws, as test_blurred_ellipses_are_corrected's. */
+static void test_blurred_interiors_and_the_automatic_ring(void)
+{
+    const uint64_t saved = lcg;
+    lcg = getenv("FC_TEST_SEED") ? saved ^ 2000003ull : 2000003ull;
+    static const struct {
+        double sigma, amin, amax, tol;
+    } cfg[3] = {{1.0, 60, 250, 0.0025}, {1.7, 600, 1500, 0.0015}, {0.0, 60, 250, 0.0025}};
+    for (int c = 0; c < 3; c++) {
+        const int W = 720, H = 480;
+        double bg[1] = {0.85};
+        scene s = scene_new(W, H, 1, bg);
+        truth t[64];
+        int nt = 0;
+        for (int gy = 0; gy < 6; gy++)
+            for (int gx = 0; gx < 9; gx++) {
+                pt p[MAXV];
+                const double area = cfg[c].amin + (cfg[c].amax - cfg[c].amin) * urand(),
+                             aspect = 1.0 + 0.6 * urand();
+                const double cx = 40 + gx * 80 + 4 * urand(), cy = 40 + gy * 80 + 4 * urand();
+                const double col[1] = {0.2 + 0.2 * urand()};
+                scaled_shape(p, 200, cx, cy, area, aspect);
+                draw_truth(&s, p, 200, col, bg, cx, cy, t, &nt);
+            }
+        if (cfg[c].sigma > 0)
+            blur_scene(&s, cfg[c].sigma);
+        void *img = quantise(&s, 8, 0.005, NULL);
+        fc_image_options o;
+        fc_image_options_default(&o); /* ring_px 0: automatic */
+        fc_error err = {{0}};
+        fc_status st;
+        fc_image_result *r = measure(img, W, H, 1, 8, &o, &st, &err);
+        const fc_image_report *rep = st == FC_OK ? fc_image_result_report(r) : NULL;
+        const int want_ring =
+            cfg[c].sigma > 0 && rep ? (int)ceil(3 * rep->blur_sigma_median - 0.05) : 2;
+        CHECK(rep && fc_image_result_count(r) == (size_t)nt && rep->ring_auto &&
+                  rep->ring_px == want_ring &&
+                  (cfg[c].sigma > 0 ? fabs(rep->blur_sigma_median / cfg[c].sigma - 1) < 0.1
+                                    : rep->blurred_edges == 0),
+              "sigma %.1f: status %d, %zu particles of %d, ring %d px (automatic %d; %d wanted), "
+              "blur sigma %.3f px median",
+              cfg[c].sigma, st, rep ? fc_image_result_count(r) : 0, nt, rep ? rep->ring_px : 0,
+              rep ? rep->ring_auto : 0, want_ring, rep ? rep->blur_sigma_median : 0);
+        double ea = 0, sa = 0;
+        int m = 0;
+        for (int i = 0; i < nt && rep; i++) {
+            double d;
+            const fc_particle *q = nearest(r, t[i].cx, t[i].cy, &d);
+            if (!q || d > 3)
+                continue;
+            const double e = q->area_px / t[i].area - 1;
+            ea += e;
+            sa += e * e;
+            m++;
+        }
+        ea /= m > 0 ? m : 1;
+        const double se = m > 1 ? sqrt(fmax(sa / m - ea * ea, 0) / (m - 1)) : 1;
+        CHECK(m == nt && fabs(ea) < cfg[c].tol,
+              "sigma %.1f, %g-%g px^2: area bias %+.3f%% (se %.3f%%) within %.2f%% (%d matched)",
+              cfg[c].sigma, cfg[c].amin, cfg[c].amax, 100 * ea, 100 * se, 100 * cfg[c].tol, m);
+        fc_image_result_free(r);
+        free(img);
+        free(s.v);
+    }
+    lcg = saved;
+}
+
 /* Colour flakes saved as JPEG. With 4:2:0 chroma the colour edges are blurred by the
  * chroma's upsampling and the hull of the colour coverage's boundary points lies outward
  * (ellipses read +0.2 %); luma_edges AUTO finds the subsampling in the file and locates
@@ -1433,6 +1505,7 @@ int main(int argc, char **argv)
     test_end_to_side_pair_is_split_and_a_crescent_is_not();
     test_subsampled_chroma_edges_come_from_luma(tmp);
     test_blurred_ellipses_are_corrected();
+    test_blurred_interiors_and_the_automatic_ring();
     printf("test_image: %d passed, %d failed\n", passed, failed);
     return failed != 0;
 }

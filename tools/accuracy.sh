@@ -39,7 +39,8 @@ run grey-16bit         ""          -- $S $((SB + 2)) --depth 16
 run grey-dark-bg       ""          -- $S $((SB + 3)) --dark
 run colour-incl-pale   ""          -- $S $((SB + 4)) --colour
 run noise-3pct         ""          -- $S $((SB + 5)) --noise 0.03
-run blur-1px-ring4     "--ring 4"  -- $S $((SB + 6)) --blur 1
+run blur-1px           ""          -- $S $((SB + 6)) --blur 1
+run blur-1.5px         ""          -- $S $((SB + 12)) --blur 1.5
 run lighting-40pct     ""          -- $S $((SB + 7)) --lighting 0.4
 run touching-20pct     ""          -- $S $((SB + 8)) --touching 0.2
 run touching-colour    ""          -- $S $((SB + 9)) --touching 0.2 --colour

@@ -61,8 +61,8 @@ typedef enum fc_image_switch {
  * width, J the integral of the curvature squared of the ellipse of its moments over a
  * circle's (1 to 3 for aspect ratios 1 to 3).
  * Fitted by tools/curvature_fit.sh on blurred synthetic ellipses (see the README). */
-#define FC_IMAGE_BLUR_CURVATURE_K 1.806
-#define FC_IMAGE_BLUR_CURVATURE_C 0.759
+#define FC_IMAGE_BLUR_CURVATURE_K 1.848
+#define FC_IMAGE_BLUR_CURVATURE_C 0.812
 
 typedef struct fc_image_options {
     /* Largest accepted image, width x height, checked from the file header before any
@@ -104,7 +104,9 @@ typedef struct fc_image_options {
      * give it. */
     int curvature;
     /* Width in pixels of the ring around a blob over which anti-aliased coverage is
-     * summed (1..8). Default 2; use more for blurred images. */
+     * summed (1..8), or 0: automatic (default): 2, and where most particles' outlines are
+     * blurred, ceil(3 sigma - 0.05) of their median blur sigma (at most 8), the particles
+     * then measured again with it (fc_image_report.ring_px says which). */
     int ring_px;
     /* Threads for the per-particle stage; 0: all cores. Default 0. */
     int threads;
@@ -199,8 +201,12 @@ typedef struct fc_image_report {
     /* a JPEG's chroma resolution below its luma's, across and down: 2 2 for 4:2:0, 1 1
      * for full resolution, grey images and other formats */
     int chroma_sampling[2];
-    size_t luma_edges; /* particles whose edges were located in the luma (luma_edges) */
-    size_t particles;  /* rows in the result */
+    size_t luma_edges;        /* particles whose edges were located in the luma (luma_edges) */
+    int ring_px;              /* the ring the particles were measured with */
+    int ring_auto;            /* 1: chosen automatically (fc_image_options.ring_px 0) */
+    double blur_sigma_median; /* of the blurred outlines (0: none), px, with ring 2 or the
+                               * ring asked for */
+    size_t particles;         /* rows in the result */
     double foreground_fraction;
     fc_image_verdict verdict;
     char verdict_reason[160];

@@ -66,7 +66,8 @@ static void usage(FILE *fp)
             "                        part moves out by %g px times the curvature there)\n",
             FC_IMAGE_CURVATURE_BETA);
     fputs("  --pixel               plain pixel counts and pixel-centre hulls (comparison)\n"
-          "  --ring PX             coverage ring width, 1-8 (default 2; more when blurred)\n"
+          "  --ring PX|auto        coverage ring width, 1-8 (default auto: 2, or about 3x the\n"
+          "                        blur sigma where most outlines are blurred)\n"
           "  --max-pixels N        refuse larger images (default 250000000)\n"
           "  --threads N           threads (default: all cores)\n"
           "  -q, --quiet           no per-image summary on standard error\n"
@@ -237,6 +238,10 @@ static int parse_args(int argc, char **argv, measure_args *a)
             a->opt.subpixel = 0;
             break;
         case OPT_RING:
+            if (strcmp(optarg, "auto") == 0) {
+                a->opt.ring_px = 0;
+                break;
+            }
             if (!fc_cli_parse_size(CMD, "--ring", optarg, 1000, &u))
                 return FC_EXIT_USAGE;
             if (u < 1 || u > 8) {

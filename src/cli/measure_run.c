@@ -52,28 +52,36 @@ void fc_run_csv_report(FILE *fp, const char *path, const fc_image_report *r)
                  r->chroma_sampling[1]);
     else
         snprintf(chroma, sizeof chroma, "chroma at full resolution");
+    char ring[96];
+    if (r->blur_sigma_median > 0)
+        snprintf(ring, sizeof ring, "ring %d px (%s; blur sigma %.2f px median)", r->ring_px,
+                 r->ring_auto ? "automatic" : "given", r->blur_sigma_median);
+    else
+        snprintf(ring, sizeof ring, "ring %d px (%s)", r->ring_px,
+                 r->ring_auto ? "automatic" : "given");
     fputs("# ", fp);
     for (const char *s = path; *s; s++)
         fputc(*s == '\n' || *s == '\r' ? '?' : *s, fp);
-    fprintf(fp,
-            ": %dx%d, %d channel(s), %d bit; background %s (%.4f,%.4f,%.4f BGR); lighting: %s; "
-            "threshold %.4f (%s; Otsu %.4f, noise floor %.4f); noise %.4f; blobs %zu: %zu too "
-            "small, %zu "
-            "cut by the border, %zu split into %zu parts; %zu perimeters raised to the "
-            "circle's; %zu blurred outlines from the 0.5 level; %zu noisy outlines (points chosen "
-            "by their neighbours); %zu hulls corrected for curvature; %s; %zu edges located "
-            "in the luma; particles %zu; foreground "
-            "%.2f%%; "
-            "decode %.3f s, measure %.3f s (background %.3f, mask %.3f, blobs %.3f, "
-            "particles %.3f)\n",
-            r->width, r->height, r->channels, r->depth_bits, r->background_light ? "light" : "dark",
-            r->background[0], r->background[1], r->background[2], r->lighting_reason, r->threshold,
-            r->threshold_manual ? "manual" : "automatic", r->threshold_otsu, r->noise_floor,
-            r->noise, r->blobs, r->rejected_small, r->rejected_border, r->split_blobs,
-            r->split_parts, r->perimeter_raised, r->blurred_edges, r->noisy_edges,
-            r->curved_outlines, chroma, r->luma_edges, r->particles, 100.0 * r->foreground_fraction,
-            r->seconds_decode, r->seconds_measure, r->seconds_background, r->seconds_mask,
-            r->seconds_blobs, r->seconds_particles);
+    fprintf(
+        fp,
+        ": %dx%d, %d channel(s), %d bit; background %s (%.4f,%.4f,%.4f BGR); lighting: %s; "
+        "threshold %.4f (%s; Otsu %.4f, noise floor %.4f); noise %.4f; blobs %zu: %zu too "
+        "small, %zu "
+        "cut by the border, %zu split into %zu parts; %zu perimeters raised to the "
+        "circle's; %zu blurred outlines from the 0.5 level; %s; %zu noisy outlines (points chosen "
+        "by their neighbours); %zu hulls corrected for curvature; %s; %zu edges located "
+        "in the luma; particles %zu; foreground "
+        "%.2f%%; "
+        "decode %.3f s, measure %.3f s (background %.3f, mask %.3f, blobs %.3f, "
+        "particles %.3f)\n",
+        r->width, r->height, r->channels, r->depth_bits, r->background_light ? "light" : "dark",
+        r->background[0], r->background[1], r->background[2], r->lighting_reason, r->threshold,
+        r->threshold_manual ? "manual" : "automatic", r->threshold_otsu, r->noise_floor, r->noise,
+        r->blobs, r->rejected_small, r->rejected_border, r->split_blobs, r->split_parts,
+        r->perimeter_raised, r->blurred_edges, ring, r->noisy_edges, r->curved_outlines, chroma,
+        r->luma_edges, r->particles, 100.0 * r->foreground_fraction, r->seconds_decode,
+        r->seconds_measure, r->seconds_background, r->seconds_mask, r->seconds_blobs,
+        r->seconds_particles);
 }
 
 /* One number as printf's "%.{prec}f" (conv 'f') or "%.{prec}g" writes it, then a comma. */

@@ -1090,6 +1090,73 @@ std::vector<cv::Point2f> offset_hull(const std::vector<cv::Point2f> &h, double d
     return o;
 }
 
+/* On a blurred outline the pixels the particle's own colour is taken from (those at
+ * least thr inside the mask) are themselves blurred: a pixel at depth z inside the edge
+ * holds the fraction Phi(z / s) of that colour, s^2 = sigma^2 + 1/12 (the blur and the
+ * pixel's box), so the measured colour lies short of it by the mean of Phi over those
+ * pixels, m, the contrast D with it, and every coverage (I - B) . u / D reads 1 / m too
+ * high. Returns m, the depth z of each pixel centre taken in the convex hull h: the least
+ * of its signed distances to the sides' lines (inward positive), which inside a convex
+ * polygon is the distance to its boundary, every line lying at least that far. The
+ * pixels are those of the w x h frame at (ox, oy) with din[i] >= thr (own[i] != 0 where
+ * all_own), as measure_part takes the colour from, din the chamfer distance inside the
+ * mask, own the mask. Where 0.94 din - 1 - 2.5 s exceeds ZMAX s, Phi is 1 to within 3e-7
+ * and the sides are not scanned (the chamfer distance is within 5 % of the Euclidean, the
+ * mask's edge within 1 px of its pixels' centres, and the 0.5 level within 2.5 s inside
+ * it); for the others, only the sides whose rows come within ZMAX s of the pixel's: a
+ * nearer side's segment, hence its rows, would lie within that distance. */
+double blurred_interior(const std::vector<cv::Point2f> &h, double s, const unsigned char *own,
+                        const float *din, float thr, bool all_own, int w, int hh, double ox,
+                        double oy)
+{
+    const double ZMAX = 5.0;
+    const size_t n = h.size();
+    if (n < 3 || !(s > 0))
+        return 1.0;
+    double a2 = 0;
+    for (size_t i = 0; i < n; i++)
+        a2 += (double)h[i].x * h[(i + 1) % n].y - (double)h[(i + 1) % n].x * h[i].y;
+    const double sg = a2 >= 0 ? 1.0 : -1.0;
+    struct side {
+        double ax, ay, ex, ey, y0, y1;
+    };
+    thread_local std::vector<side> sides;
+    sides.clear();
+    for (size_t i = 0; i < n; i++) {
+        const cv::Point2d a = h[i], b = h[(i + 1) % n];
+        const double ex = b.x - a.x, ey = b.y - a.y, L = std::sqrt(ex * ex + ey * ey);
+        if (L > 1e-9)
+            sides.push_back({a.x, a.y, ex / L, ey / L, std::min(a.y, b.y), std::max(a.y, b.y)});
+    }
+    const double R = ZMAX * s, k = 1 / (s * std::sqrt(2.0)), slack = 1 + 2.5 * s;
+    thread_local std::vector<const side *> near;
+    double sum = 0;
+    size_t cnt = 0;
+    for (int y = 0; y < hh; y++) {
+        const double py = oy + y + 0.5;
+        near.clear();
+        for (const side &q : sides)
+            if (q.y0 - R <= py && py <= q.y1 + R)
+                near.push_back(&q);
+        for (int x = 0; x < w; x++) {
+            const size_t i = (size_t)y * w + x;
+            if (!(all_own ? own[i] != 0 : din[i] >= thr))
+                continue;
+            cnt++;
+            if (0.94 * din[i] - slack > R) {
+                sum += 1;
+                continue;
+            }
+            const double px = ox + x + 0.5;
+            double z = R;
+            for (const side *q : near)
+                z = std::min(z, sg * (q->ex * (py - q->ay) - q->ey * (px - q->ax)));
+            sum += 0.5 * std::erfc(-z * k);
+        }
+    }
+    return cnt ? sum / (double)cnt : 1.0;
+}
+
 /* Largest and smallest caliper width of a convex polygon (rotating calipers). */
 void feret(const std::vector<cv::Point2f> &h, double &fmax, double &fmin)
 {
@@ -1776,11 +1843,13 @@ void select_points(scratch &S, int w, int h, cv::Point origin, std::vector<cv::P
 
 /* What measure_part did to a part's outline. */
 struct part_flags {
-    bool raised;  /* the perimeter was raised to the circle's */
-    bool blurred; /* the outline came from the 0.5 level */
-    bool noisy;   /* the boundary points were chosen by their neighbours (select_points) */
-    bool curved;  /* the hull was corrected for curvature (curvature_correct) */
-    bool luma;    /* the edges were located in the luma's coverage */
+    bool raised;     /* the perimeter was raised to the circle's */
+    bool blurred;    /* the outline came from the 0.5 level */
+    bool noisy;      /* the boundary points were chosen by their neighbours (select_points) */
+    bool curved;     /* the hull was corrected for curvature (curvature_correct) */
+    bool luma;       /* the edges were located in the luma's coverage */
+    double interior; /* blurred: the own colour's share of its pixels (blurred_interior) */
+    double sigma;    /* blurred: the blur estimated from the edge width, px */
 };
 
 /* Measures one part: coverage area, centroid, moments, sub-pixel hull. */
@@ -1788,7 +1857,7 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
                   std::vector<cv::Point2f> &hull, part_flags &fl, std::vector<double> *outline)
 {
     bool &raised = fl.raised, &blurred = fl.blurred, &noisy = fl.noisy;
-    fl = part_flags{false, false, false, false, false};
+    fl = part_flags{false, false, false, false, false, 1.0, 0.0};
     const cv::Mat &img = *c.img;
     const int W = img.cols, H = img.rows, ch = img.channels();
     const int r = c.ring;
@@ -1823,6 +1892,8 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
 
     std::vector<cv::Point2f> &pts = S.pts; /* boundary points */
     pts.clear();
+    float fg_thr = 0;        /* the own colour's pixels: at least fg_thr inside the mask, */
+    bool fg_all_own = false; /* or all of it */
     double area = 0, sx = 0, sy = 0, mxx = 0, myy = 0, mxy = 0, m0 = 0;
     if (!c.subpixel) {
         for (int y = 0; y < h; y++)
@@ -1899,6 +1970,8 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
             n_thr = n_15;
         }
         const bool all_own = n_thr == 0;
+        fg_thr = thr;
+        fg_all_own = all_own;
         double fg[3] = {0, 0, 0}, bgc[3];
         int nin = 0;
         for (int y = 0; y < h; y++) {
@@ -2142,6 +2215,7 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
                 blur_sigma = std::sqrt(std::max(se * se - 1.0 / 12, 0.0));
                 pts.swap(half);
                 blurred = true;
+                fl.sigma = blur_sigma;
             }
         }
         noisy = noisy && !blurred; /* the 0.5 level replaced the points */
@@ -2179,6 +2253,19 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
         bool restored = false;
         hull = sharpen_corners(hull, pts, blur_sigma, noisy || blurred ? nullptr : &view, noise_c,
                                restored);
+        /* the own colour of a blurred particle, taken from pixels the blur reaches, lies
+         * short of the true one by the factor m (blurred_interior), and the coverage sum
+         * reads 1 / m too high: +0.51 % at 100-500 px^2 and +3.3 % below 100 px^2 at 1 px
+         * (ring 3), +0.78 % at 500-2000 px^2 at 1.7 px (ring 6) before this correction.
+         * The area is divided back; the outline, located at the coverage's 0.5 level with
+         * the same colour, keeps the law its blurred-curvature factor was fitted with. */
+        if (blurred && blur_sigma > 0 && hull.size() >= 3) {
+            fl.interior =
+                blurred_interior(hull, std::sqrt(blur_sigma * blur_sigma + 1.0 / 12), S.own.data(),
+                                 S.dIn.data(), fg_thr, fg_all_own, w, h, roi.x, roi.y);
+            area *= fl.interior;
+            out.area_px = area;
+        }
         /* not on blurred outlines (the 0.5 level moves inward by another law, below) nor on
          * noisy ones (noise adds turning to the hull) */
         if (c.curvature && !noisy && !blurred) {
@@ -2435,156 +2522,194 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
      * two, 0.070-0.077 s with four, where more rows are traced again round the cuts) */
     fc_img::outer_contours(mask, cs, std::min(2 * cv::getNumThreads(), 8));
     rep.blobs = cs.size();
-    const int r = o.ring_px;
-    /* the parts' masks, in one pool per thread (declared before parts, so destroyed after
-     * them); a thread takes its pool from the registry the first time it works for this
-     * call */
-    static std::atomic<unsigned long> calls{0};
-    const unsigned long call = ++calls;
-    std::mutex pools_mx;
-    std::vector<std::unique_ptr<fc_img::block_pool>> pools;
-    auto pool_of_thread = [&]() -> fc_img::block_pool & {
-        thread_local unsigned long tl_call = 0;
-        thread_local fc_img::block_pool *tl_pool = nullptr;
-        if (tl_call != call) {
-            std::lock_guard<std::mutex> lock(pools_mx);
-            pools.push_back(std::make_unique<fc_img::block_pool>());
-            tl_pool = pools.back().get();
-            tl_call = call;
-        }
-        return *tl_pool;
-    };
-    std::vector<part> parts;
-    std::vector<std::vector<std::pair<cv::Point, cv::Point>>> blob_cuts;
-    std::vector<int> candidates;
-    for (size_t i = 0; i < cs.size(); i++) {
-        cv::Rect b = cv::boundingRect(cs[i]);
-        if ((double)b.width * b.height < o.min_area_px) {
-            rep.rejected_small++;
-            if (keep_image)
-                res.small.push_back(cs[i]);
-            continue;
-        }
-        candidates.push_back((int)i);
-    }
-    /* fill and split in parallel, collect in order */
-    std::vector<std::vector<part>> per(candidates.size());
-    std::vector<std::vector<std::pair<cv::Point, cv::Point>>> per_cuts(candidates.size());
-    std::vector<int> per_small(candidates.size(), 0), per_border(candidates.size(), 0);
-    double dmin_abs = o.split == FC_IMAGE_ON ? 1.0 : 2.0,
-           dmin_rel = o.split == FC_IMAGE_ON ? 0.0 : 0.15;
-    cv::parallel_for_(cv::Range(0, (int)candidates.size()), [&](const cv::Range &rg) {
-        fc_img::block_pool &pool = pool_of_thread();
-        for (int ci = rg.start; ci < rg.end; ci++) {
-            const std::vector<cv::Point> &c = cs[(size_t)candidates[(size_t)ci]];
-            cv::Rect b = cv::boundingRect(c);
-            cv::Mat m = cv::Mat::zeros(b.height, b.width, CV_8U);
-            std::vector<std::vector<cv::Point>> one(1, c);
-            cv::drawContours(m, one, 0, cv::Scalar(255), cv::FILLED, cv::LINE_8, cv::noArray(), 0,
-                             -b.tl());
-            int npx = cv::countNonZero(m);
-            if (npx < o.min_area_px) {
-                per_small[(size_t)ci] = 1;
-                continue;
-            }
-            bool border = b.x < r || b.y < r || b.x + b.width - 1 + r > W - 1 ||
-                          b.y + b.height - 1 + r > H - 1;
-            if (border && !o.keep_border) {
-                per_border[(size_t)ci] = 1;
-                continue;
-            }
-            std::vector<cv::Mat> ms;
-            std::vector<cv::Point> offs;
-            if (o.split != FC_IMAGE_OFF && !border) {
-                split_blob(m, b.tl(), dmin_abs, dmin_rel, o.min_area_px, o.split == FC_IMAGE_AUTO,
-                           0, ms, offs, per_cuts[(size_t)ci], &c, (double)npx);
-            } else {
-                ms.push_back(m);
-                offs.push_back(b.tl());
-            }
-            for (size_t k = 0; k < ms.size(); k++) {
-                part p;
-                cv::Rect pr = cv::boundingRect(ms[k]);
-                p.box = cv::Rect(offs[k] + pr.tl(), pr.size());
-                /* a blob not split keeps the pixel count taken above */
-                const bool tight = pr.size() == ms[k].size();
-                p.mask = cv::Mat(pr.height, pr.width, CV_8U,
-                                 pool.take((size_t)pr.width * (size_t)pr.height));
-                ms[k](pr).copyTo(p.mask);
-                p.split = ms.size() > 1;
-                p.border = border;
-                p.npx = tight && ms.size() == 1 ? npx : cv::countNonZero(p.mask);
-                per[(size_t)ci].push_back(std::move(p));
-            }
-        }
-    });
-    {
-        size_t np = 0; /* reserved: grown by doubling, parts were copied and faulted in */
-        for (size_t ci = 0; ci < candidates.size(); ci++)
-            np += per[ci].size();
-        parts.reserve(np);
-    }
-    for (size_t ci = 0; ci < candidates.size(); ci++) {
-        const std::vector<cv::Point> &c = cs[(size_t)candidates[ci]];
-        if (per_small[ci]) {
-            rep.rejected_small++;
-            if (keep_image)
-                res.small.push_back(c);
-            continue;
-        }
-        if (per_border[ci]) {
-            rep.rejected_border++;
-            if (keep_image)
-                res.border.push_back(c);
-            continue;
-        }
-        int bi = -1;
-        if (per[ci].size() > 1) {
-            rep.split_blobs++;
-            rep.split_parts += per[ci].size();
-            bi = (int)blob_cuts.size();
-            blob_cuts.push_back(per_cuts[ci]);
-            if (keep_image)
-                res.cuts.insert(res.cuts.end(), per_cuts[ci].begin(), per_cuts[ci].end());
-        } else if (per[ci].size() == 1 && per[ci][0].border && keep_image) {
-            res.border.push_back(c);
-        }
-        for (part &p : per[ci]) {
-            p.blob = bi;
-            parts.push_back(std::move(p));
-        }
-    }
-
     rep.seconds_blobs = seconds_since(t1);
-
-    /* 5. measure */
-    t1 = cv::getTickCount();
-    measure_ctx ctx{&img,          &mask, &bg, scale,      t,           rep.noise,
-                    o.edge_select, luma,  r,   o.subpixel, o.curvature, &blob_cuts};
-    res.particles.resize(parts.size());
-    std::vector<std::vector<cv::Point2f>> hulls(parts.size());
-    std::vector<part_flags> flags(parts.size());
-    std::vector<std::vector<double>> outlines(o.want_outlines ? parts.size() : 0);
-    std::atomic<int> failed{0};
-    cv::parallel_for_(cv::Range(0, (int)parts.size()), [&](const cv::Range &rg) {
-        for (int i = rg.start; i < rg.end; i++) {
-            try {
-                measure_part(ctx, parts[(size_t)i], res.particles[(size_t)i], hulls[(size_t)i],
-                             flags[(size_t)i], o.want_outlines ? &outlines[(size_t)i] : nullptr);
-            } catch (...) {
-                failed++;
+    rep.seconds_particles = 0;
+    std::vector<std::vector<cv::Point2f>> hulls;
+    std::vector<part_flags> flags;
+    std::vector<std::vector<double>> outlines;
+    /* 4b, 5: the blobs' parts and their measurement, with a ring of r px */
+    auto with_ring = [&](const int r) {
+        t1 = cv::getTickCount();
+        rep.ring_px = r;
+        rep.rejected_small = rep.rejected_border = rep.split_blobs = rep.split_parts = 0;
+        res.small.clear();
+        res.border.clear();
+        res.cuts.clear();
+        /* the parts' masks, in one pool per thread (declared before parts, so destroyed after
+         * them); a thread takes its pool from the registry the first time it works for this
+         * call */
+        static std::atomic<unsigned long> calls{0};
+        const unsigned long call = ++calls;
+        std::mutex pools_mx;
+        std::vector<std::unique_ptr<fc_img::block_pool>> pools;
+        auto pool_of_thread = [&]() -> fc_img::block_pool & {
+            thread_local unsigned long tl_call = 0;
+            thread_local fc_img::block_pool *tl_pool = nullptr;
+            if (tl_call != call) {
+                std::lock_guard<std::mutex> lock(pools_mx);
+                pools.push_back(std::make_unique<fc_img::block_pool>());
+                tl_pool = pools.back().get();
+                tl_call = call;
+            }
+            return *tl_pool;
+        };
+        std::vector<part> parts;
+        std::vector<std::vector<std::pair<cv::Point, cv::Point>>> blob_cuts;
+        std::vector<int> candidates;
+        for (size_t i = 0; i < cs.size(); i++) {
+            cv::Rect b = cv::boundingRect(cs[i]);
+            if ((double)b.width * b.height < o.min_area_px) {
+                rep.rejected_small++;
+                if (keep_image)
+                    res.small.push_back(cs[i]);
+                continue;
+            }
+            candidates.push_back((int)i);
+        }
+        /* fill and split in parallel, collect in order */
+        std::vector<std::vector<part>> per(candidates.size());
+        std::vector<std::vector<std::pair<cv::Point, cv::Point>>> per_cuts(candidates.size());
+        std::vector<int> per_small(candidates.size(), 0), per_border(candidates.size(), 0);
+        double dmin_abs = o.split == FC_IMAGE_ON ? 1.0 : 2.0,
+               dmin_rel = o.split == FC_IMAGE_ON ? 0.0 : 0.15;
+        cv::parallel_for_(cv::Range(0, (int)candidates.size()), [&](const cv::Range &rg) {
+            fc_img::block_pool &pool = pool_of_thread();
+            for (int ci = rg.start; ci < rg.end; ci++) {
+                const std::vector<cv::Point> &c = cs[(size_t)candidates[(size_t)ci]];
+                cv::Rect b = cv::boundingRect(c);
+                cv::Mat m = cv::Mat::zeros(b.height, b.width, CV_8U);
+                std::vector<std::vector<cv::Point>> one(1, c);
+                cv::drawContours(m, one, 0, cv::Scalar(255), cv::FILLED, cv::LINE_8, cv::noArray(),
+                                 0, -b.tl());
+                int npx = cv::countNonZero(m);
+                if (npx < o.min_area_px) {
+                    per_small[(size_t)ci] = 1;
+                    continue;
+                }
+                bool border = b.x < r || b.y < r || b.x + b.width - 1 + r > W - 1 ||
+                              b.y + b.height - 1 + r > H - 1;
+                if (border && !o.keep_border) {
+                    per_border[(size_t)ci] = 1;
+                    continue;
+                }
+                std::vector<cv::Mat> ms;
+                std::vector<cv::Point> offs;
+                if (o.split != FC_IMAGE_OFF && !border) {
+                    split_blob(m, b.tl(), dmin_abs, dmin_rel, o.min_area_px,
+                               o.split == FC_IMAGE_AUTO, 0, ms, offs, per_cuts[(size_t)ci], &c,
+                               (double)npx);
+                } else {
+                    ms.push_back(m);
+                    offs.push_back(b.tl());
+                }
+                for (size_t k = 0; k < ms.size(); k++) {
+                    part p;
+                    cv::Rect pr = cv::boundingRect(ms[k]);
+                    p.box = cv::Rect(offs[k] + pr.tl(), pr.size());
+                    /* a blob not split keeps the pixel count taken above */
+                    const bool tight = pr.size() == ms[k].size();
+                    p.mask = cv::Mat(pr.height, pr.width, CV_8U,
+                                     pool.take((size_t)pr.width * (size_t)pr.height));
+                    ms[k](pr).copyTo(p.mask);
+                    p.split = ms.size() > 1;
+                    p.border = border;
+                    p.npx = tight && ms.size() == 1 ? npx : cv::countNonZero(p.mask);
+                    per[(size_t)ci].push_back(std::move(p));
+                }
+            }
+        });
+        {
+            size_t np = 0; /* reserved: grown by doubling, parts were copied and faulted in */
+            for (size_t ci = 0; ci < candidates.size(); ci++)
+                np += per[ci].size();
+            parts.reserve(np);
+        }
+        for (size_t ci = 0; ci < candidates.size(); ci++) {
+            const std::vector<cv::Point> &c = cs[(size_t)candidates[ci]];
+            if (per_small[ci]) {
+                rep.rejected_small++;
+                if (keep_image)
+                    res.small.push_back(c);
+                continue;
+            }
+            if (per_border[ci]) {
+                rep.rejected_border++;
+                if (keep_image)
+                    res.border.push_back(c);
+                continue;
+            }
+            int bi = -1;
+            if (per[ci].size() > 1) {
+                rep.split_blobs++;
+                rep.split_parts += per[ci].size();
+                bi = (int)blob_cuts.size();
+                blob_cuts.push_back(per_cuts[ci]);
+                if (keep_image)
+                    res.cuts.insert(res.cuts.end(), per_cuts[ci].begin(), per_cuts[ci].end());
+            } else if (per[ci].size() == 1 && per[ci][0].border && keep_image) {
+                res.border.push_back(c);
+            }
+            for (part &p : per[ci]) {
+                p.blob = bi;
+                parts.push_back(std::move(p));
             }
         }
-    });
-    if (failed)
-        throw failure{FC_EINTERNAL, "measurement of a particle failed (please report)"};
-    rep.seconds_particles = seconds_since(t1);
-    for (const part_flags &f : flags) {
-        rep.perimeter_raised += f.raised;
-        rep.blurred_edges += f.blurred;
-        rep.noisy_edges += f.noisy;
-        rep.curved_outlines += f.curved;
-        rep.luma_edges += f.luma;
+
+        rep.seconds_blobs += seconds_since(t1);
+
+        /* 5. measure */
+        t1 = cv::getTickCount();
+        measure_ctx ctx{&img,          &mask, &bg, scale,      t,           rep.noise,
+                        o.edge_select, luma,  r,   o.subpixel, o.curvature, &blob_cuts};
+        res.particles.assign(parts.size(), fc_particle{});
+        hulls.assign(parts.size(), {});
+        flags.assign(parts.size(), part_flags{});
+        outlines.assign(o.want_outlines ? parts.size() : 0, {});
+        std::atomic<int> failed{0};
+        cv::parallel_for_(cv::Range(0, (int)parts.size()), [&](const cv::Range &rg) {
+            for (int i = rg.start; i < rg.end; i++) {
+                try {
+                    measure_part(ctx, parts[(size_t)i], res.particles[(size_t)i], hulls[(size_t)i],
+                                 flags[(size_t)i],
+                                 o.want_outlines ? &outlines[(size_t)i] : nullptr);
+                } catch (...) {
+                    failed++;
+                }
+            }
+        });
+        if (failed)
+            throw failure{FC_EINTERNAL, "measurement of a particle failed (please report)"};
+        rep.seconds_particles += seconds_since(t1);
+        rep.perimeter_raised = rep.blurred_edges = rep.noisy_edges = rep.curved_outlines =
+            rep.luma_edges = 0;
+        for (const part_flags &f : flags) {
+            rep.perimeter_raised += f.raised;
+            rep.blurred_edges += f.blurred;
+            rep.noisy_edges += f.noisy;
+            rep.curved_outlines += f.curved;
+            rep.luma_edges += f.luma;
+        }
+    };
+    /* The ring: o.ring_px, or automatic (0): 2 px, and where most outlines are blurred,
+     * about 3 sigma, rounded up (ceil(3 sigma - 0.05)), their median sigma: the width over
+     * which a blurred edge's coverage is summed whole (README: area bias by ring), the
+     * particles measured again with it (the blurred scenes only pay for it) */
+    rep.ring_auto = o.ring_px == 0;
+    rep.blur_sigma_median = 0;
+    with_ring(o.ring_px > 0 ? o.ring_px : 2);
+    {
+        std::vector<float> sig;
+        for (const part_flags &f : flags)
+            if (f.blurred && f.sigma > 0)
+                sig.push_back((float)f.sigma);
+        if (!sig.empty())
+            rep.blur_sigma_median = median_of(sig);
+        if (rep.ring_auto && 2 * sig.size() > flags.size()) {
+            const int r2 =
+                std::min(8, std::max(2, (int)std::ceil(3 * rep.blur_sigma_median - 0.05)));
+            if (r2 != rep.ring_px)
+                with_ring(r2);
+        }
     }
     rep.particles = res.particles.size();
     if (keep_image)
@@ -2626,8 +2751,9 @@ void check_options(const fc_image_options &o)
     if (!(o.min_area_px >= 1) || !std::isfinite(o.min_area_px))
         throw failure{FC_EINVAL,
                       "minimum area " + std::to_string(o.min_area_px) + " px must be >= 1"};
-    if (o.ring_px < 1 || o.ring_px > 8)
-        throw failure{FC_EINVAL, "ring width " + std::to_string(o.ring_px) + " px is outside 1..8"};
+    if (o.ring_px < 0 || o.ring_px > 8)
+        throw failure{FC_EINVAL, "ring width " + std::to_string(o.ring_px) +
+                                     " px is outside 1..8 (0: automatic)"};
     if (o.threads < 0 || o.threads > 1024)
         throw failure{FC_EINVAL, "threads " + std::to_string(o.threads) + " is outside 0..1024"};
     if ((unsigned)o.lighting > 2u || (unsigned)o.split > 2u || (unsigned)o.edge_select > 2u ||
@@ -2693,7 +2819,7 @@ void fc_image_options_default(fc_image_options *opt)
     opt->keep_border = 0;
     opt->subpixel = 1;
     opt->curvature = 1;
-    opt->ring_px = 2;
+    opt->ring_px = 0;
     opt->threads = 0;
     opt->want_overlay = 0;
     opt->want_outlines = 0;

@@ -52,6 +52,9 @@ check "no output after a bad --edge-select" "[[ ! -e $W/es.csv ]]"
 expect 2 "--luma-edges: 'yes' is not one of auto, on, off" -- "$FC" measure --luma-edges yes "$RICE" -o "$W/le.csv"
 check "no output after a bad --luma-edges" "[[ ! -e $W/le.csv ]]"
 expect 3 "--ring: 9" -- "$FC" measure --ring 9 "$RICE"
+expect 3 "--ring: 0 is outside 1..8" -- "$FC" measure --ring 0 "$RICE"
+expect 0 "" -- "$FC" measure --ring 5 "$RICE" -o "$W/ring5.csv" -q
+check "--ring 5: given, in the report" "grep -q '; ring 5 px (given; blur sigma' $W/ring5.csv"
 expect 2 "--overlay .*directory" -- "$FC" measure "$RICE" "$BEANS" --overlay "$W/nodir.png"
 # bad files, each with its own code and one line naming the file
 expect 4 "no-such.png: cannot open" -- "$FC" measure "$W/no-such.png" -o "$W/x.csv"
@@ -80,6 +83,8 @@ check "50 rows" "[[ \$(grep -c '^$RICE,' $W/rice.csv) -eq 50 ]]"
 check "area = area_px * 0.01 (mm^2)" \
   "awk -F, '/^[^#i]/ { if (\$9 < 0.0099*\$5 || \$9 > 0.0101*\$5 || \$7 != \$9) bad=1 } END { exit bad }' $W/rice.csv"
 check "report comment names the stages" "grep -q '^# .*background .*lighting: .*threshold .*split' $W/rice.csv"
+check "report comment gives the automatic ring and the blur" \
+  "grep -Eq '^# .*; ring 3 px \\(automatic; blur sigma 0\\.[0-9]+ px median\\);' $W/rice.csv"
 check "report comment gives the noise and the noisy outlines" "grep -Eq '^# .*; noise [0-9.]+; .* [0-9]+ noisy outlines' $W/rice.csv"
 check "overlay is a PNG" "head -c 4 $W/rice.png | grep -q PNG"
 # the photo is a 4:2:0 JPEG: its edges are located in the luma; the areas do not depend on it
@@ -87,7 +92,11 @@ check "report comment gives the chroma and the luma's edges" \
   "grep -q '^# .*; chroma subsampled 2x2 (JPEG); 50 edges located in the luma;' $W/rice.csv"
 expect 0 "" -- "$FC" measure "$RICE" --scale 0.1 -o "$W/rice-off.csv" --luma-edges off -q
 check "--luma-edges off: none in the luma" "grep -q '; 0 edges located in the luma;' $W/rice-off.csv"
-check "--luma-edges off: the same areas" "cmp -s <(grep -v '^#' $W/rice.csv | cut -d, -f1-5) <(grep -v '^#' $W/rice-off.csv | cut -d, -f1-5)"
+# the areas come from the colour coverage either way; only the blurred outlines' interior
+# correction sees the edges (measured: at most 0.003 % apart)
+check "--luma-edges off: the same particles" "cmp -s <(grep -v '^#' $W/rice.csv | cut -d, -f1-2) <(grep -v '^#' $W/rice-off.csv | cut -d, -f1-2)"
+check "--luma-edges off: areas within 0.01 %" \
+  "paste -d, <(grep -v '^#' $W/rice.csv | cut -d, -f5 | tail -n +2) <(grep -v '^#' $W/rice-off.csv | cut -d, -f5 | tail -n +2) | awk -F, '{ d = \$1 / \$2 - 1; if (d > 1e-4 || d < -1e-4) bad = 1 } END { exit bad || NR != 50 }'"
 check "--luma-edges off: other perimeters" "! cmp -s <(grep -v '^#' $W/rice.csv | cut -d, -f6) <(grep -v '^#' $W/rice-off.csv | cut -d, -f6)"
 expect 0 "" -- "$FC" predict --particles "$W/rice.csv"
 check "predict printed omega_opt" "grep -q omega_opt $W/out"
