@@ -817,6 +817,9 @@ int fc_cmd_analyze(int argc, char **argv)
             cJSON_AddNumberToObject(im, "blurred_edges", (double)r->blurred_edges);
             cJSON_AddNumberToObject(im, "noisy_edges", (double)r->noisy_edges);
             cJSON_AddNumberToObject(im, "curved_outlines", (double)r->curved_outlines);
+            cJSON_AddNumberToObject(im, "ring_px", r->ring_px);
+            cJSON_AddBoolToObject(im, "ring_automatic", r->ring_auto);
+            cJSON_AddNumberToObject(im, "blur_sigma_median", r->blur_sigma_median);
             cJSON *cs = cJSON_AddArrayToObject(im, "chroma_sampling");
             cJSON_AddItemToArray(cs, cJSON_CreateNumber(r->chroma_sampling[0]));
             cJSON_AddItemToArray(cs, cJSON_CreateNumber(r->chroma_sampling[1]));

@@ -321,6 +321,13 @@ int fc_report_html(const char *dir, const cJSON *s, int have_plots, char *msg, s
                     "%g located in the luma",
                     num(im, "noise"), num(im, "blurred_edges"), num(im, "noisy_edges"),
                     num(im, "curved_outlines"), num(im, "luma_edges"));
+            if (obj(im, "ring_px")) {
+                fprintf(fp, "; ring %g px (%s", num(im, "ring_px"),
+                        cJSON_IsTrue(obj(im, "ring_automatic")) ? "automatic" : "given");
+                if (num(im, "blur_sigma_median") > 0)
+                    fprintf(fp, "; blur sigma %.2f px median", num(im, "blur_sigma_median"));
+                fputs(")", fp);
+            }
         }
         fputs("</td></tr>\n", fp);
     }

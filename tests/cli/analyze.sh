@@ -25,6 +25,8 @@ done
 for k in n_particles omega_opt omega_opt_ci rho_free_max rho_free_max_ci rho_stick_max rho_stick_max_ci capacity at_opt free_kg_per_h stick_particles_per_s recirculated_share free_share_of_sorter_capacity; do
   grep -q "\"$k\"" "$W/r1/summary.json" && ok || bad "summary.json lacks $k"
 done
+grep -q '"ring_px":' "$W/r1/summary.json" && grep -q '"blur_sigma_median":' "$W/r1/summary.json" && ok || bad "summary.json lacks the ring"
+grep -Eq 'ring [0-9] px \(automatic; blur sigma [0-9.]+ px median\)' "$W/r1/report.html" && ok || bad "report lacks the ring"
 grep -q "<title>feedcov feeder-capacity report</title>" "$W/r1/report.html" && ok || bad "report title"
 n_img=$(grep -o '<img alt=' "$W/r1/report.html" | wc -l)
 n_data=$(grep -o 'src="data:image/png;base64,' "$W/r1/report.html" | wc -l)
