@@ -44,7 +44,8 @@ static cv::Mat picture(int w, int h, int channels, unsigned seed)
 
 using fc_test::same;
 
-static void one(const std::vector<unsigned char> &buf, const std::string &name, bool banded)
+static void one(const std::vector<unsigned char> &buf, const std::string &name, bool banded,
+                bool split)
 {
     cv::Mat ref = cv::imdecode(buf, cv::IMREAD_UNCHANGED);
     for (int threads : {2, 3, 4, 7}) {
@@ -63,24 +64,39 @@ static void one(const std::vector<unsigned char> &buf, const std::string &name, 
     } catch (const fc_img::failure &f) {
         check(false, name + ": decode_jpeg failed: " + f.msg);
     }
+    /* in parts, each skipping the rows above it (jpeg_decode.cpp): sequential files that
+     * are tall enough; never other pixels */
+    for (int threads : {2, 3, 4, 7}) {
+        cv::Mat sp = fc_img::decode_jpeg_split(buf.data(), buf.size(), threads);
+        if (split)
+            check(!sp.empty() && same(sp, ref),
+                  name + ": " + std::to_string(threads) + " skipping parts equal imdecode");
+        else
+            check(sp.empty(), name + ": not cut into skipping parts");
+    }
+    check(fc_img::decode_jpeg_split(buf.data(), buf.size(), 1).empty(),
+          name + ": one thread: not cut into parts");
     /* through the module's decode() */
     check(same(fc_img::decode(buf, name, 1ull << 40, 2), ref), name + ": decode() equals imdecode");
 }
 
 int main(int argc, char **argv)
 {
+    /* split: cut into skipping parts too (sequential, each part at least 4 MCU rows) */
     struct kase {
         int w, h, ch, rst;
-        bool banded;
+        bool banded, split;
     } cases[] = {
-        {1237, 1031, 3, 78, true},   /* 4:2:0, MCU 16 px: 78 MCUs a row, one row an interval */
-        {1237, 1031, 3, 156, true},  /* two rows */
-        {1237, 1031, 3, 100, false}, /* intervals that are not whole rows */
-        {1237, 1031, 3, 0, false},   /* no restart markers */
-        {1024, 768, 1, 128, true},   /* grey: MCU 8 px, 128 a row */
-        {1001, 999, 1, 126, true},   /* grey, odd size, one row */
-        {640, 72, 3, 40, true},      /* five MCU rows, the last one partial: two bands */
-        {640, 40, 3, 40, false},     /* three intervals: too few to share */
+        {1237, 1031, 3, 78, true, true},  /* 4:2:0, MCU 16 px: 78 MCUs a row, one row an interval */
+        {1237, 1031, 3, 156, true, true}, /* two rows */
+        {1237, 1031, 3, 100, false, true}, /* intervals that are not whole rows */
+        {1237, 1031, 3, 0, false, true},   /* no restart markers */
+        {1024, 768, 1, 128, true, true},   /* grey: MCU 8 px, 128 a row */
+        {1001, 999, 1, 126, true, true},   /* grey, odd size, one row */
+        {1001, 999, 1, 0, false, true},    /* grey, odd size, no markers */
+        {640, 72, 3, 40, true, false},     /* five MCU rows, the last one partial: two bands */
+        {640, 40, 3, 40, false, false},    /* three intervals: too few to share */
+        {640, 168, 3, 0, false, true},     /* 10.5 MCU rows: two parts, the last row partial */
     };
     for (const kase &k : cases) {
         std::vector<unsigned char> buf;
@@ -89,13 +105,13 @@ int main(int argc, char **argv)
         one(buf,
             std::to_string(k.w) + "x" + std::to_string(k.h) + "x" + std::to_string(k.ch) +
                 " restart " + std::to_string(k.rst),
-            k.banded);
+            k.banded, k.split);
     }
     /* a progressive JPEG is refused */
     std::vector<unsigned char> prog;
     cv::imencode(".jpg", picture(800, 600, 3, 5), prog,
                  {cv::IMWRITE_JPEG_PROGRESSIVE, 1, cv::IMWRITE_JPEG_RST_INTERVAL, 50});
-    one(prog, "progressive", false);
+    one(prog, "progressive", false, false);
     /* a corrupt marker sequence is refused (then imdecode reports what it can) */
     std::vector<unsigned char> bad;
     cv::imencode(".jpg", picture(1237, 1031, 3, 9), bad, {cv::IMWRITE_JPEG_RST_INTERVAL, 78});
@@ -145,7 +161,7 @@ int main(int argc, char **argv)
         }
         std::vector<unsigned char> buf((std::istreambuf_iterator<char>(in)),
                                        std::istreambuf_iterator<char>());
-        one(buf, f, true);
+        one(buf, f, true, true);
     }
     /* the photos in data/images (no restart markers) */
     const std::string own = argc > 2 ? argv[2] : "";
@@ -157,7 +173,7 @@ int main(int argc, char **argv)
             continue;
         std::vector<unsigned char> buf((std::istreambuf_iterator<char>(in)),
                                        std::istreambuf_iterator<char>());
-        one(buf, f, false);
+        one(buf, f, false, true);
     }
     return fc_test::finish("test_jpeg");
 }

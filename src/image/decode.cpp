@@ -245,8 +245,12 @@ cv::Mat decode(bytes buf, const std::string &name, unsigned long long max_pixels
                                      std::to_string(max_pixels) + " pixels"};
     cv::Mat m;
     if (k == kind::jpeg) {
-        if (w * h >= (1ull << 20))
-            m = decode_jpeg_parallel(buf, threads > 0 ? threads : cv::getNumThreads());
+        if (w * h >= (1ull << 20)) {
+            const int t = threads > 0 ? threads : cv::getNumThreads();
+            m = decode_jpeg_parallel(buf, t);
+            if (m.empty())
+                m = decode_jpeg_split(buf.data(), buf.size(), t);
+        }
         if (m.empty())
             m = decode_jpeg(buf.data(), buf.size(), name); /* throws on damaged data */
         if (chroma && m.channels() == 3)

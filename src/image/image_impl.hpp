@@ -84,8 +84,9 @@ struct chroma_sampling {
 };
 
 /* Decodes an encoded image (the whole file in buf), checking format, size limit and
- * completeness first. name is used in messages. A JPEG of a megapixel or more with
- * restart markers is decoded on `threads` cores (0: OpenCV's thread count). chroma, if
+ * completeness first. name is used in messages. A JPEG of a megapixel or more is decoded on
+ * `threads` cores (0: OpenCV's thread count): in bands between restart markers where it
+ * has them, else in skipping parts where it is sequential. chroma, if
  * not null, gets a JPEG's chroma sampling (1, 1 for other formats). */
 cv::Mat decode(bytes buf, const std::string &name, unsigned long long max_pixels, int threads = 1,
                chroma_sampling *chroma = nullptr);
@@ -109,6 +110,15 @@ bool decode_jpeg_band(const unsigned char *data, size_t n, cv::Mat &out, unsigne
  * bit-identical to cv::imdecode (jpeg_rst.cpp); an empty Mat if the file is not one it
  * handles (no restart markers, progressive, ...) or threads < 2. */
 cv::Mat decode_jpeg_parallel(bytes buf, int threads);
+
+/* A sequential JPEG without restart markers decoded in `threads` parts on as many cores,
+ * bit-identical to decode_jpeg: each part skips the rows above it with
+ * jpeg_skip_scanlines (entropy decoding only), decodes two MCU rows of context and then
+ * its own rows, the parts sized so that each costs the same (jpeg_decode.cpp). An empty
+ * Mat if the file is progressive, has several scans or 4 components, if threads < 2 or
+ * the image is too short to cut, and on any error or warning: the caller then decodes
+ * serially, which gives the message. */
+cv::Mat decode_jpeg_split(const unsigned char *data, size_t n, int threads);
 
 /* A PNG decoded by libpng (png_codec.cpp), pixels and type as cv::imdecode's with
  * IMREAD_UNCHANGED: 8 or 16 bit; grey, BGR or BGRA. Throws FC_EFORMAT with libpng's

@@ -10,6 +10,8 @@
  * OpenCV's for IMREAD_UNCHANGED (libjpeg's defaults, BGR out for three components, grey
  * for one, BGR from CMYK and YCCK files by OpenCV's formula), so the pixels are the same as
  * cv::imdecode's (tested). */
+#include <algorithm>
+#include <atomic>
 #include <csetjmp>
 #include <cstdio>
 #include <cstring>
@@ -62,12 +64,14 @@ extern "C" void jpeg_no_output(j_common_ptr) {}
 
 /* Where the decoded rows go: begin() is told the size once the header is read and
  * returns 0 to refuse it; row(y) gives the buffer for output row y; rows from `stop` on
- * are not decoded (the data after them is still there for the upsampling context). */
+ * are not decoded (the data after them is still there for the upsampling context); rows
+ * before `from` are skipped (jpeg_skip_scanlines: entropy-decoded only). */
 struct sink {
     int (*begin)(void *ctx, int w, int h, int ch);
     unsigned char *(*row)(void *ctx, unsigned y);
     void *ctx;
     unsigned stop;
+    unsigned from;
 };
 
 /* CMYK as libjpeg gives it for Adobe files (inverted: 0 is full ink) to BGR, as OpenCV
@@ -128,6 +132,8 @@ int run(const unsigned char *data, size_t n, error_mgr *e, const sink *k)
         cmyk ? (*d.mem->alloc_sarray)((j_common_ptr)&d, JPOOL_IMAGE, d.output_width * 4, 1)
              : nullptr;
     unsigned stop = k->stop < d.output_height ? k->stop : d.output_height;
+    if (k->from > 0 && k->from < stop)
+        jpeg_skip_scanlines(&d, k->from);
     while (d.output_scanline < stop) {
         JSAMPROW row = k->row(k->ctx, d.output_scanline);
         if (cmyk) {
@@ -194,7 +200,7 @@ cv::Mat decode_jpeg(const unsigned char *data, size_t n, const std::string &name
 {
     error_mgr e;
     whole t;
-    sink k{whole::begin, whole::row, &t, ~0u};
+    sink k{whole::begin, whole::row, &t, ~0u, 0};
     int rc = run(data, n, &e, &k);
     if (rc == -2)
         throw failure{FC_ENOMEM, name + ": out of memory decoding the JPEG"};
@@ -242,12 +248,89 @@ bool decode_jpeg_band(const unsigned char *data, size_t n, cv::Mat &out, unsigne
 {
     error_mgr e;
     band b{&out, skip, to, {}};
-    sink k{band::begin, band::row, &b, skip + rows};
+    sink k{band::begin, band::row, &b, skip + rows, 0};
     try {
         return run(data, n, &e, &k) == 0;
     } catch (...) {
         return false;
     }
+}
+
+cv::Mat decode_jpeg_split(const unsigned char *data, size_t n, int threads)
+{
+    if (threads < 2)
+        return cv::Mat();
+    /* the header: a single sequential scan, grey or YCbCr colour */
+    unsigned W = 0, H = 0, mcu_h = 8, ch = 0;
+    {
+        error_mgr e;
+        jpeg_decompress_struct d;
+        keep_messages(d, e);
+        if (setjmp(e.jump)) {
+            jpeg_destroy_decompress(&d);
+            return cv::Mat();
+        }
+        jpeg_create_decompress(&d);
+        jpeg_mem_src(&d, data, (unsigned long)n);
+        jpeg_read_header(&d, TRUE);
+        const bool ok = !d.progressive_mode && !jpeg_has_multiple_scans(&d) &&
+                        (d.num_components == 1 || d.num_components == 3);
+        W = d.image_width;
+        H = d.image_height;
+        mcu_h = 8 * (unsigned)d.max_v_samp_factor;
+        ch = (unsigned)d.num_components;
+        jpeg_destroy_decompress(&d);
+        if (!ok)
+            return cv::Mat();
+    }
+    /* part k decodes rows [s_k, s_k+1) after skipping s_k rows, which costs about F of
+     * decoding them (the entropy decoding without the inverse DCT, upsampling and colour
+     * conversion: 0.40 on the 24 Mpx bench, 0.066 s for all rows against 0.164 s);
+     * equal parts: s_k+1 = s_1 + (1 - F) s_k */
+    const double F = 0.40;
+    /* each part decodes two MCU rows before its own for the upsampling's context (their
+     * output dropped), as the restart bands do: its rows are then those of a serial
+     * decode. Parts of fewer than twice that many rows are not worth it: fewer parts */
+    const unsigned context = 2 * mcu_h;
+    std::vector<unsigned> at;
+    for (int parts = std::min(threads, 8); parts >= 2 && at.empty(); parts--) {
+        std::vector<double> cut(1, 0.0);
+        for (int k = 0; k < parts; k++)
+            cut.push_back(1.0 + (1 - F) * cut.back());
+        at.assign((size_t)parts + 1, H);
+        for (int k = 0; k < parts; k++) /* whole MCU rows */
+            at[(size_t)k] = (unsigned)(cut[(size_t)k] / cut.back() * H / mcu_h) * mcu_h;
+        for (int k = 1; k <= parts && !at.empty(); k++)
+            if (at[(size_t)k] < at[(size_t)k - 1] + 2 * context)
+                at.clear();
+    }
+    if (at.empty())
+        return cv::Mat();
+    const int parts = (int)at.size() - 1;
+    cv::Mat out;
+    try {
+        out.create((int)H, (int)W, ch == 3 ? CV_8UC3 : CV_8UC1);
+    } catch (...) {
+        return cv::Mat();
+    }
+    std::atomic<bool> ok{true};
+    cv::parallel_for_(cv::Range(0, parts), [&](const cv::Range &r) {
+        for (int k = r.start; k < r.end && ok; k++) {
+            const unsigned a = at[(size_t)k], e = at[(size_t)k + 1];
+            error_mgr em;
+            band b{&out, a, a, {}};
+            sink sk{band::begin, band::row, &b, e, a > context ? a - context : 0};
+            try {
+                if (run(data, n, &em, &sk) != 0)
+                    ok = false;
+            } catch (...) {
+                ok = false;
+            }
+        }
+    });
+    if (!ok)
+        return cv::Mat();
+    return out;
 }
 
 } // namespace fc_img
