@@ -105,8 +105,10 @@ typedef struct fc_image_options {
     int curvature;
     /* Width in pixels of the ring around a blob over which anti-aliased coverage is
      * summed (1..8), or 0: automatic (default): 2, and where most particles' outlines are
-     * blurred, ceil(3 sigma - 0.05) of their median blur sigma (at most 8), the particles
-     * then measured again with it (fc_image_report.ring_px says which). */
+     * blurred, ceil(3 sigma - 0.05) of their median blur sigma (at most 8), judged on a
+     * sample of 256 particles spread over the image (all of them below 512) measured with
+     * 2 px, the particles then measured with the ring chosen (fc_image_report.ring_px
+     * says which). */
     int ring_px;
     /* Threads for the per-particle stage; 0: all cores. Default 0. */
     int threads;
@@ -205,7 +207,8 @@ typedef struct fc_image_report {
     int ring_px;              /* the ring the particles were measured with */
     int ring_auto;            /* 1: chosen automatically (fc_image_options.ring_px 0) */
     double blur_sigma_median; /* of the blurred outlines (0: none), px, with ring 2 or the
-                               * ring asked for */
+                               * ring asked for; with the automatic ring, those of the
+                               * sample it was chosen on */
     size_t particles;         /* rows in the result */
     double foreground_fraction;
     fc_image_verdict verdict;

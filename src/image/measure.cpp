@@ -2528,20 +2528,25 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
     std::vector<part_flags> flags;
     std::vector<std::vector<double>> outlines;
     /* 4b, 5: the blobs' parts and their measurement, with a ring of r px */
-    auto with_ring = [&](const int r) {
+    /* the parts' masks, in one pool per thread (declared before parts, so destroyed after
+     * them); a thread takes its pool from the registry the first time it works for this
+     * build of the parts */
+    std::mutex pools_mx;
+    std::vector<std::unique_ptr<fc_img::block_pool>> pools;
+    std::vector<part> parts;
+    std::vector<std::vector<std::pair<cv::Point, cv::Point>>> blob_cuts;
+    auto build_parts = [&](const int r) {
         t1 = cv::getTickCount();
         rep.ring_px = r;
         rep.rejected_small = rep.rejected_border = rep.split_blobs = rep.split_parts = 0;
         res.small.clear();
         res.border.clear();
         res.cuts.clear();
-        /* the parts' masks, in one pool per thread (declared before parts, so destroyed after
-         * them); a thread takes its pool from the registry the first time it works for this
-         * call */
+        parts.clear();
+        blob_cuts.clear();
+        pools.clear();
         static std::atomic<unsigned long> calls{0};
         const unsigned long call = ++calls;
-        std::mutex pools_mx;
-        std::vector<std::unique_ptr<fc_img::block_pool>> pools;
         auto pool_of_thread = [&]() -> fc_img::block_pool & {
             thread_local unsigned long tl_call = 0;
             thread_local fc_img::block_pool *tl_pool = nullptr;
@@ -2553,8 +2558,6 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
             }
             return *tl_pool;
         };
-        std::vector<part> parts;
-        std::vector<std::vector<std::pair<cv::Point, cv::Point>>> blob_cuts;
         std::vector<int> candidates;
         for (size_t i = 0; i < cs.size(); i++) {
             cv::Rect b = cv::boundingRect(cs[i]);
@@ -2656,18 +2659,22 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
         }
 
         rep.seconds_blobs += seconds_since(t1);
-
-        /* 5. measure */
-        t1 = cv::getTickCount();
-        measure_ctx ctx{&img,          &mask, &bg, scale,      t,           rep.noise,
-                        o.edge_select, luma,  r,   o.subpixel, o.curvature, &blob_cuts};
         res.particles.assign(parts.size(), fc_particle{});
         hulls.assign(parts.size(), {});
         flags.assign(parts.size(), part_flags{});
         outlines.assign(o.want_outlines ? parts.size() : 0, {});
+    };
+    /* 5. measure the parts: every one (stride 0), those whose index is a multiple of
+     * stride (sample), or the others */
+    auto measure_parts = [&](size_t stride, bool sample) {
+        t1 = cv::getTickCount();
+        measure_ctx ctx{&img,          &mask, &bg,         scale,      t,           rep.noise,
+                        o.edge_select, luma,  rep.ring_px, o.subpixel, o.curvature, &blob_cuts};
         std::atomic<int> failed{0};
         cv::parallel_for_(cv::Range(0, (int)parts.size()), [&](const cv::Range &rg) {
             for (int i = rg.start; i < rg.end; i++) {
+                if (stride > 0 && ((size_t)i % stride == 0) != sample)
+                    continue;
                 try {
                     measure_part(ctx, parts[(size_t)i], res.particles[(size_t)i], hulls[(size_t)i],
                                  flags[(size_t)i],
@@ -2692,23 +2699,38 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
     };
     /* The ring: o.ring_px, or automatic (0): 2 px, and where most outlines are blurred,
      * about 3 sigma, rounded up (ceil(3 sigma - 0.05)), their median sigma: the width over
-     * which a blurred edge's coverage is summed whole (README: area bias by ring), the
-     * particles measured again with it (the blurred scenes only pay for it) */
+     * which a blurred edge's coverage is summed whole (README: area bias by ring). The
+     * choice is made on a sample of AUTO_SAMPLE parts spread over the list (all of them
+     * if there are fewer) measured with 2 px; if it stays 2 px the others are measured,
+     * else the parts are built again with the new ring and all measured with it. */
+    const size_t AUTO_SAMPLE = 256;
     rep.ring_auto = o.ring_px == 0;
     rep.blur_sigma_median = 0;
-    with_ring(o.ring_px > 0 ? o.ring_px : 2);
+    build_parts(o.ring_px > 0 ? o.ring_px : 2);
+    const size_t stride = rep.ring_auto && parts.size() >= 2 * AUTO_SAMPLE
+                              ? parts.size() / AUTO_SAMPLE
+                              : 0; /* 0: all at once */
+    measure_parts(stride, true);
     {
         std::vector<float> sig;
-        for (const part_flags &f : flags)
-            if (f.blurred && f.sigma > 0)
-                sig.push_back((float)f.sigma);
+        size_t n = 0;
+        for (size_t i = 0; i < flags.size(); i++) {
+            if (stride > 0 && i % stride != 0)
+                continue;
+            n++;
+            if (flags[i].blurred && flags[i].sigma > 0)
+                sig.push_back((float)flags[i].sigma);
+        }
         if (!sig.empty())
             rep.blur_sigma_median = median_of(sig);
-        if (rep.ring_auto && 2 * sig.size() > flags.size()) {
-            const int r2 =
-                std::min(8, std::max(2, (int)std::ceil(3 * rep.blur_sigma_median - 0.05)));
-            if (r2 != rep.ring_px)
-                with_ring(r2);
+        int r2 = rep.ring_px;
+        if (rep.ring_auto && 2 * sig.size() > n)
+            r2 = std::min(8, std::max(2, (int)std::ceil(3 * rep.blur_sigma_median - 0.05)));
+        if (r2 != rep.ring_px) {
+            build_parts(r2);
+            measure_parts(0, true);
+        } else if (stride > 0) {
+            measure_parts(stride, false);
         }
     }
     rep.particles = res.particles.size();
