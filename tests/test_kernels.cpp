@@ -16,6 +16,7 @@
  * and of a ring beside it, a blob taller than a band, cores of two cuts that meet, random
  * discs and rings by the thousand, empty and full masks. Usage: test_kernels. */
 #include <cstdio>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -171,5 +172,19 @@ int main()
         one(own, oth, true, "disc radius " + std::to_string(r));
     }
     contour_cases(rng);
+    /* the tabulated normal distribution function of blurred_interior against erfc, on a
+     * grid finer than its table's (1/64) and off it, across and beyond its range */
+    double worst = 0, worst_t = 0;
+    for (int i = -6 * 1000; i <= 6 * 1000; i++) {
+        const double t = i / 1000.0 + 1e-4 * std::sin(i);
+        const double e = std::fabs(fc_img::phi_table(t) - 0.5 * std::erfc(-t / std::sqrt(2.0)));
+        if (e > worst) {
+            worst = e;
+            worst_t = t;
+        }
+    }
+    std::printf("phi_table: worst |error| %.3g at %.4f\n", worst, worst_t);
+    check(worst < 2e-10, "phi_table within 2e-10 of erfc on [-6, 6] (worst " +
+                             std::to_string(worst) + " at " + std::to_string(worst_t) + ")");
     return fc_test::finish("test_kernels");
 }

@@ -194,6 +194,10 @@ class block_pool
     size_t used_ = 0;              /* of cur_ */
 };
 
+/* The standard normal distribution function, tabulated with cubic Hermite interpolation
+ * for |t| < 5 (within 2e-10 of 0.5 erfc(-t / sqrt 2)), erfc beyond (measure.cpp). */
+double phi_table(double t);
+
 /* OpenCV's 3x3 chamfer distance transform of three masks at once (measure.cpp; see
  * there): out[0] the distance to the nearest own != 0 pixel, out[1] to the nearest
  * other != 0 pixel (not computed if other is null), out[2] to the nearest own == 0 pixel;

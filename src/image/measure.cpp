@@ -1128,7 +1128,7 @@ double blurred_interior(const std::vector<cv::Point2f> &h, double s, const unsig
         if (L > 1e-9)
             sides.push_back({a.x, a.y, ex / L, ey / L, std::min(a.y, b.y), std::max(a.y, b.y)});
     }
-    const double R = ZMAX * s, k = 1 / (s * std::sqrt(2.0)), slack = 1 + 2.5 * s;
+    const double R = ZMAX * s, is = 1 / s, slack = 1 + 2.5 * s;
     thread_local std::vector<const side *> near;
     double sum = 0;
     size_t cnt = 0;
@@ -1151,7 +1151,7 @@ double blurred_interior(const std::vector<cv::Point2f> &h, double s, const unsig
             double z = R;
             for (const side *q : near)
                 z = std::min(z, sg * (q->ex * (py - q->ay) - q->ey * (px - q->ax)));
-            sum += 0.5 * std::erfc(-z * k);
+            sum += z < R ? fc_img::phi_table(z * is) : 1.0; /* as above: 1 within 3e-7 */
         }
     }
     return cnt ? sum / (double)cnt : 1.0;
@@ -1575,6 +1575,40 @@ void chamfer3_run(const unsigned char *own, const unsigned char *other, size_t s
 }
 
 } // namespace
+
+/* The standard normal distribution function Phi(t) for |t| <= 5 from a table of Phi and
+ * its derivative at steps of 1/64, by cubic Hermite interpolation: within 2e-10 of
+ * 0.5 erfc(-t / sqrt 2) (the fourth derivative of Phi is below 1.2; test_image checks it
+ * against erfc in test_kernels), a tenth of erfc's time, which was a quarter of blurred_interior's.
+ */
+double phi_table(double t)
+{
+    const int N = 64 * 10;
+    struct table {
+        double p[N + 1], d[N + 1];
+        table()
+        {
+            for (int i = 0; i <= N; i++) {
+                const double x = -5.0 + i / 64.0;
+                p[i] = 0.5 * std::erfc(-x / std::sqrt(2.0));
+                /* the derivative per step: exp(-x^2 / 2) / sqrt(2 pi) / 64 */
+                d[i] = std::exp(-0.5 * x * x) * 0.3989422804014327 / 64.0;
+            }
+        }
+    };
+    static const table T;
+    if (!(t > -5.0))
+        return 0.5 * std::erfc(-t / std::sqrt(2.0));
+    if (!(t < 5.0))
+        return 0.5 * std::erfc(-t / std::sqrt(2.0));
+    const double u = (t + 5.0) * 64.0;
+    int i = (int)u;
+    if (i >= N)
+        i = N - 1;
+    const double f = u - i, f2 = f * f, f3 = f2 * f;
+    return (2 * f3 - 3 * f2 + 1) * T.p[i] + (f3 - 2 * f2 + f) * T.d[i] +
+           (-2 * f3 + 3 * f2) * T.p[i + 1] + (f3 - f2) * T.d[i + 1];
+}
 
 /* OpenCV's 3x3 chamfer distance transform (distanceTransform(DIST_L2, DIST_MASK_3): the
  * weights 0.955 and 1.3693 in 16.16 fixed point, two passes, forward values capped at
