@@ -2569,92 +2569,117 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
     std::vector<std::unique_ptr<fc_img::block_pool>> pools;
     std::vector<part> parts;
     std::vector<std::vector<std::pair<cv::Point, cv::Point>>> blob_cuts;
+    /* per blob of at least min_area_px in its box (candidates, indices into cs): its
+     * parts (filled, split), cuts, and whether it was too small or reached the border
+     * (with the ring it was filled for) */
+    std::vector<int> candidates, tiny;
+    std::vector<std::vector<part>> per;
+    std::vector<std::vector<std::pair<cv::Point, cv::Point>>> per_cuts;
+    std::vector<int> per_small, per_border;
+    for (size_t i = 0; i < cs.size(); i++) {
+        cv::Rect b = cv::boundingRect(cs[i]);
+        if ((double)b.width * b.height < o.min_area_px)
+            tiny.push_back((int)i);
+        else
+            candidates.push_back((int)i);
+    }
+    per.resize(candidates.size());
+    per_cuts.resize(candidates.size());
+    per_small.assign(candidates.size(), 0);
+    per_border.assign(candidates.size(), 0);
+    static std::atomic<unsigned long> calls{0};
+    const unsigned long call = ++calls;
+    auto pool_of_thread = [&]() -> fc_img::block_pool & {
+        thread_local unsigned long tl_call = 0;
+        thread_local fc_img::block_pool *tl_pool = nullptr;
+        if (tl_call != call) {
+            std::lock_guard<std::mutex> lock(pools_mx);
+            pools.push_back(std::make_unique<fc_img::block_pool>());
+            tl_pool = pools.back().get();
+            tl_call = call;
+        }
+        return *tl_pool;
+    };
+    const double dmin_abs = o.split == FC_IMAGE_ON ? 1.0 : 2.0,
+                 dmin_rel = o.split == FC_IMAGE_ON ? 0.0 : 0.15;
+    auto at_border = [&](const cv::Rect &b, int r) {
+        return b.x < r || b.y < r || b.x + b.width - 1 + r > W - 1 ||
+               b.y + b.height - 1 + r > H - 1;
+    };
+    /* fills (and splits) candidate ci for a ring of r px */
+    auto fill = [&](size_t ci, int r) {
+        fc_img::block_pool &pool = pool_of_thread();
+        per[ci].clear();
+        per_cuts[ci].clear();
+        per_small[ci] = per_border[ci] = 0;
+        const std::vector<cv::Point> &c = cs[(size_t)candidates[ci]];
+        cv::Rect b = cv::boundingRect(c);
+        cv::Mat m = cv::Mat::zeros(b.height, b.width, CV_8U);
+        std::vector<std::vector<cv::Point>> one(1, c);
+        cv::drawContours(m, one, 0, cv::Scalar(255), cv::FILLED, cv::LINE_8, cv::noArray(), 0,
+                         -b.tl());
+        int npx = cv::countNonZero(m);
+        if (npx < o.min_area_px) {
+            per_small[ci] = 1;
+            return;
+        }
+        const bool border = at_border(b, r);
+        per_border[ci] = border;
+        if (border && !o.keep_border)
+            return;
+        std::vector<cv::Mat> ms;
+        std::vector<cv::Point> offs;
+        if (o.split != FC_IMAGE_OFF && !border) {
+            split_blob(m, b.tl(), dmin_abs, dmin_rel, o.min_area_px, o.split == FC_IMAGE_AUTO, 0,
+                       ms, offs, per_cuts[ci], &c, (double)npx);
+        } else {
+            ms.push_back(m);
+            offs.push_back(b.tl());
+        }
+        for (size_t k = 0; k < ms.size(); k++) {
+            part p;
+            cv::Rect pr = cv::boundingRect(ms[k]);
+            p.box = cv::Rect(offs[k] + pr.tl(), pr.size());
+            /* a blob not split keeps the pixel count taken above */
+            const bool tight = pr.size() == ms[k].size();
+            p.mask = cv::Mat(pr.height, pr.width, CV_8U,
+                             pool.take((size_t)pr.width * (size_t)pr.height));
+            ms[k](pr).copyTo(p.mask);
+            p.split = ms.size() > 1;
+            p.border = border;
+            p.npx = tight && ms.size() == 1 ? npx : cv::countNonZero(p.mask);
+            per[ci].push_back(std::move(p));
+        }
+    };
+    /* the parts for a ring of r px: every candidate filled the first time; afterwards
+     * (another ring) only those whose border test the new ring changes, the rest kept */
+    bool filled = false;
     auto build_parts = [&](const int r) {
         t1 = cv::getTickCount();
+        if (!filled) {
+            cv::parallel_for_(cv::Range(0, (int)candidates.size()), [&](const cv::Range &rg) {
+                for (int ci = rg.start; ci < rg.end; ci++)
+                    fill((size_t)ci, r);
+            });
+            filled = true;
+        } else {
+            for (size_t ci = 0; ci < candidates.size(); ci++)
+                if (!per_small[ci] && at_border(cv::boundingRect(cs[(size_t)candidates[ci]]), r) !=
+                                          (bool)per_border[ci])
+                    fill(ci, r);
+        }
+        /* collect in order */
         rep.ring_px = r;
-        rep.rejected_small = rep.rejected_border = rep.split_blobs = rep.split_parts = 0;
+        rep.rejected_small = tiny.size();
+        rep.rejected_border = rep.split_blobs = rep.split_parts = 0;
         res.small.clear();
         res.border.clear();
         res.cuts.clear();
         parts.clear();
         blob_cuts.clear();
-        pools.clear();
-        static std::atomic<unsigned long> calls{0};
-        const unsigned long call = ++calls;
-        auto pool_of_thread = [&]() -> fc_img::block_pool & {
-            thread_local unsigned long tl_call = 0;
-            thread_local fc_img::block_pool *tl_pool = nullptr;
-            if (tl_call != call) {
-                std::lock_guard<std::mutex> lock(pools_mx);
-                pools.push_back(std::make_unique<fc_img::block_pool>());
-                tl_pool = pools.back().get();
-                tl_call = call;
-            }
-            return *tl_pool;
-        };
-        std::vector<int> candidates;
-        for (size_t i = 0; i < cs.size(); i++) {
-            cv::Rect b = cv::boundingRect(cs[i]);
-            if ((double)b.width * b.height < o.min_area_px) {
-                rep.rejected_small++;
-                if (keep_image)
-                    res.small.push_back(cs[i]);
-                continue;
-            }
-            candidates.push_back((int)i);
-        }
-        /* fill and split in parallel, collect in order */
-        std::vector<std::vector<part>> per(candidates.size());
-        std::vector<std::vector<std::pair<cv::Point, cv::Point>>> per_cuts(candidates.size());
-        std::vector<int> per_small(candidates.size(), 0), per_border(candidates.size(), 0);
-        double dmin_abs = o.split == FC_IMAGE_ON ? 1.0 : 2.0,
-               dmin_rel = o.split == FC_IMAGE_ON ? 0.0 : 0.15;
-        cv::parallel_for_(cv::Range(0, (int)candidates.size()), [&](const cv::Range &rg) {
-            fc_img::block_pool &pool = pool_of_thread();
-            for (int ci = rg.start; ci < rg.end; ci++) {
-                const std::vector<cv::Point> &c = cs[(size_t)candidates[(size_t)ci]];
-                cv::Rect b = cv::boundingRect(c);
-                cv::Mat m = cv::Mat::zeros(b.height, b.width, CV_8U);
-                std::vector<std::vector<cv::Point>> one(1, c);
-                cv::drawContours(m, one, 0, cv::Scalar(255), cv::FILLED, cv::LINE_8, cv::noArray(),
-                                 0, -b.tl());
-                int npx = cv::countNonZero(m);
-                if (npx < o.min_area_px) {
-                    per_small[(size_t)ci] = 1;
-                    continue;
-                }
-                bool border = b.x < r || b.y < r || b.x + b.width - 1 + r > W - 1 ||
-                              b.y + b.height - 1 + r > H - 1;
-                if (border && !o.keep_border) {
-                    per_border[(size_t)ci] = 1;
-                    continue;
-                }
-                std::vector<cv::Mat> ms;
-                std::vector<cv::Point> offs;
-                if (o.split != FC_IMAGE_OFF && !border) {
-                    split_blob(m, b.tl(), dmin_abs, dmin_rel, o.min_area_px,
-                               o.split == FC_IMAGE_AUTO, 0, ms, offs, per_cuts[(size_t)ci], &c,
-                               (double)npx);
-                } else {
-                    ms.push_back(m);
-                    offs.push_back(b.tl());
-                }
-                for (size_t k = 0; k < ms.size(); k++) {
-                    part p;
-                    cv::Rect pr = cv::boundingRect(ms[k]);
-                    p.box = cv::Rect(offs[k] + pr.tl(), pr.size());
-                    /* a blob not split keeps the pixel count taken above */
-                    const bool tight = pr.size() == ms[k].size();
-                    p.mask = cv::Mat(pr.height, pr.width, CV_8U,
-                                     pool.take((size_t)pr.width * (size_t)pr.height));
-                    ms[k](pr).copyTo(p.mask);
-                    p.split = ms.size() > 1;
-                    p.border = border;
-                    p.npx = tight && ms.size() == 1 ? npx : cv::countNonZero(p.mask);
-                    per[(size_t)ci].push_back(std::move(p));
-                }
-            }
-        });
+        if (keep_image)
+            for (int i : tiny)
+                res.small.push_back(cs[(size_t)i]);
         {
             size_t np = 0; /* reserved: grown by doubling, parts were copied and faulted in */
             for (size_t ci = 0; ci < candidates.size(); ci++)
@@ -2669,7 +2694,7 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
                     res.small.push_back(c);
                 continue;
             }
-            if (per_border[ci]) {
+            if (per_border[ci] && !o.keep_border) {
                 rep.rejected_border++;
                 if (keep_image)
                     res.border.push_back(c);
@@ -2686,9 +2711,9 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
             } else if (per[ci].size() == 1 && per[ci][0].border && keep_image) {
                 res.border.push_back(c);
             }
-            for (part &p : per[ci]) {
-                p.blob = bi;
-                parts.push_back(std::move(p));
+            for (const part &q : per[ci]) {
+                parts.push_back(q); /* a copy: per keeps its parts for another ring */
+                parts.back().blob = bi;
             }
         }
 
