@@ -1134,6 +1134,24 @@ static void blur_scene(scene *s, double sigma)
     free(t);
 }
 
+/* 54 grey ellipses (areas uniform in [amin, amax], aspect ratios 1 to 1.6, shades 0.2 to
+ * 0.4) on a 9 x 6 grid of 80 px cells of s (720 x 480, background bg), their truth in t
+ * (64 rows); returns how many. */
+static int ellipse_grid(scene *s, const double *bg, double amin, double amax, truth *t)
+{
+    int nt = 0;
+    for (int gy = 0; gy < 6; gy++)
+        for (int gx = 0; gx < 9; gx++) {
+            pt p[MAXV];
+            const double area = amin + (amax - amin) * urand(), aspect = 1.0 + 0.6 * urand();
+            const double cx = 40 + gx * 80 + 4 * urand(), cy = 40 + gy * 80 + 4 * urand();
+            const double col[1] = {0.2 + 0.2 * urand()};
+            scaled_shape(p, 200, cx, cy, area, aspect);
+            draw_truth(s, p, 200, col, bg, cx, cy, t, &nt);
+        }
+    return nt;
+}
+
 /* Small ellipses blurred as a slightly out-of-focus photo gives them: 150-600 px^2 by
  * 1 px, 100-400 px^2 by 0.7 px. Every outline is blurred (the 0.5 level), the area stays
  * within the targets, and the hull is offset for the 0.5 level's inward shift on curved
@@ -1154,17 +1172,7 @@ static void test_blurred_ellipses_are_corrected(void)
         double bg[1] = {0.85};
         scene s = scene_new(W, H, 1, bg);
         truth t[64];
-        int nt = 0;
-        for (int gy = 0; gy < 6; gy++)
-            for (int gx = 0; gx < 9; gx++) {
-                pt p[MAXV];
-                const double area = cfg[c].amin + (cfg[c].amax - cfg[c].amin) * urand(),
-                             aspect = 1.0 + 0.6 * urand();
-                const double cx = 40 + gx * 80 + 4 * urand(), cy = 40 + gy * 80 + 4 * urand();
-                const double col[1] = {0.2 + 0.2 * urand()};
-                scaled_shape(p, 200, cx, cy, area, aspect);
-                draw_truth(&s, p, 200, col, bg, cx, cy, t, &nt);
-            }
+        const int nt = ellipse_grid(&s, bg, cfg[c].amin, cfg[c].amax, t);
         blur_scene(&s, cfg[c].sigma);
         void *img = quantise(&s, 8, 0.005, NULL);
         fc_image_options o;
@@ -1273,17 +1281,7 @@ static void test_blurred_interiors_and_the_automatic_ring(void)
         double bg[1] = {0.85};
         scene s = scene_new(W, H, 1, bg);
         truth t[64];
-        int nt = 0;
-        for (int gy = 0; gy < 6; gy++)
-            for (int gx = 0; gx < 9; gx++) {
-                pt p[MAXV];
-                const double area = cfg[c].amin + (cfg[c].amax - cfg[c].amin) * urand(),
-                             aspect = 1.0 + 0.6 * urand();
-                const double cx = 40 + gx * 80 + 4 * urand(), cy = 40 + gy * 80 + 4 * urand();
-                const double col[1] = {0.2 + 0.2 * urand()};
-                scaled_shape(p, 200, cx, cy, area, aspect);
-                draw_truth(&s, p, 200, col, bg, cx, cy, t, &nt);
-            }
+        const int nt = ellipse_grid(&s, bg, cfg[c].amin, cfg[c].amax, t);
         if (cfg[c].sigma > 0)
             blur_scene(&s, cfg[c].sigma);
         void *img = quantise(&s, 8, 0.005, NULL);
