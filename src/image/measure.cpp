@@ -1576,11 +1576,12 @@ void chamfer3_run(const unsigned char *own, const unsigned char *other, size_t s
 
 } // namespace
 
-/* The standard normal distribution function Phi(t) for |t| <= 5 from a table of Phi and
- * its derivative at steps of 1/64, by cubic Hermite interpolation: within 2e-10 of
- * 0.5 erfc(-t / sqrt 2) (the fourth derivative of Phi is below 1.2; test_image checks it
- * against erfc in test_kernels), a tenth of erfc's time, which was a quarter of blurred_interior's.
- */
+/* The standard normal distribution function Phi(t) for |t| < 5 from a table of Phi and
+ * its derivative at steps of h = 1/64, by cubic Hermite interpolation, whose error is at
+ * most h^4 / 384 times the largest fourth derivative of Phi (0.55, near t = 0.74): 8.6e-11
+ * (test_kernels measures 8.5e-11 at t = 0.742 against 0.5 erfc(-t / sqrt 2) and checks
+ * 2e-10). erfc and its exp took 6 % of perf's samples on the 24 Mpx blurred scene, the
+ * table 0.9 %. */
 double phi_table(double t)
 {
     const int N = 64 * 10;
@@ -1877,13 +1878,12 @@ void select_points(scratch &S, int w, int h, cv::Point origin, std::vector<cv::P
 
 /* What measure_part did to a part's outline. */
 struct part_flags {
-    bool raised;     /* the perimeter was raised to the circle's */
-    bool blurred;    /* the outline came from the 0.5 level */
-    bool noisy;      /* the boundary points were chosen by their neighbours (select_points) */
-    bool curved;     /* the hull was corrected for curvature (curvature_correct) */
-    bool luma;       /* the edges were located in the luma's coverage */
-    double interior; /* blurred: the own colour's share of its pixels (blurred_interior) */
-    double sigma;    /* blurred: the blur estimated from the edge width, px */
+    bool raised;  /* the perimeter was raised to the circle's */
+    bool blurred; /* the outline came from the 0.5 level */
+    bool noisy;   /* the boundary points were chosen by their neighbours (select_points) */
+    bool curved;  /* the hull was corrected for curvature (curvature_correct) */
+    bool luma;    /* the edges were located in the luma's coverage */
+    double sigma; /* blurred: the blur estimated from the edge width, px */
 };
 
 /* Measures one part: coverage area, centroid, moments, sub-pixel hull. */
@@ -1891,7 +1891,7 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
                   std::vector<cv::Point2f> &hull, part_flags &fl, std::vector<double> *outline)
 {
     bool &raised = fl.raised, &blurred = fl.blurred, &noisy = fl.noisy;
-    fl = part_flags{false, false, false, false, false, 1.0, 0.0};
+    fl = part_flags{false, false, false, false, false, 0.0};
     const cv::Mat &img = *c.img;
     const int W = img.cols, H = img.rows, ch = img.channels();
     const int r = c.ring;
@@ -2291,13 +2291,13 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
          * short of the true one by the factor m (blurred_interior), and the coverage sum
          * reads 1 / m too high: +0.51 % at 100-500 px^2 and +3.3 % below 100 px^2 at 1 px
          * (ring 3), +0.78 % at 500-2000 px^2 at 1.7 px (ring 6) before this correction.
-         * The area is divided back; the outline, located at the coverage's 0.5 level with
+         * The area is multiplied by m; the outline, located at the coverage's 0.5 level with
          * the same colour, keeps the law its blurred-curvature factor was fitted with. */
         if (blurred && blur_sigma > 0 && hull.size() >= 3) {
-            fl.interior =
+            const double m =
                 blurred_interior(hull, std::sqrt(blur_sigma * blur_sigma + 1.0 / 12), S.own.data(),
                                  S.dIn.data(), fg_thr, fg_all_own, w, h, roi.x, roi.y);
-            area *= fl.interior;
+            area *= m;
             out.area_px = area;
         }
         /* not on blurred outlines (the 0.5 level moves inward by another law, below) nor on
@@ -2561,10 +2561,10 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
     std::vector<std::vector<cv::Point2f>> hulls;
     std::vector<part_flags> flags;
     std::vector<std::vector<double>> outlines;
-    /* 4b, 5: the blobs' parts and their measurement, with a ring of r px */
+    /* 4b, 5: the blobs' parts for a ring, and their measurement */
     /* the parts' masks, in one pool per thread (declared before parts, so destroyed after
      * them); a thread takes its pool from the registry the first time it works for this
-     * build of the parts */
+     * call */
     std::mutex pools_mx;
     std::vector<std::unique_ptr<fc_img::block_pool>> pools;
     std::vector<part> parts;
