@@ -1325,6 +1325,78 @@ static void test_blurred_interiors_and_the_automatic_ring(void)
     lcg = saved;
 }
 
+/* The automatic ring widened on a blurred scene moves the border test with it: a disc
+ * whose blob starts 4 px from the left edge is kept with a 2 px ring and cut by the
+ * border with the wider automatic one (filled again, not the whole scene rebuilt); with
+ * keep_border it stays, flagged, weight 0, and the others do not move. */
+static void test_a_wider_ring_moves_the_border_test(void)
+{
+    const int W = 480, H = 320;
+    double bg[1] = {0.85}, col[1] = {0.3};
+    scene s = scene_new(W, H, 1, bg);
+    int n = 0;
+    for (int gy = 0; gy < 3; gy++)
+        for (int gx = 0; gx < 4; gx++) {
+            pt p[MAXV];
+            /* the first disc: true edge 5 px from the left, its blob (threshold below the
+             * 0.5 level) from column 4 */
+            const double cx = gx == 0 && gy == 0 ? 5 + 14 : 90 + gx * 100, cy = 60 + gy * 100;
+            scaled_shape(p, 200, cx, cy, PI * 14 * 14, 1.0);
+            draw(&s, p, 200, col, bg);
+            n++;
+        }
+    blur_scene(&s, 1.7);
+    void *img = quantise(&s, 8, 0.005, NULL);
+    fc_image_options o;
+    fc_error err = {{0}};
+    fc_status st;
+    double areas[2][16];
+    int bx[2][16];
+    size_t counts[2] = {0, 0};
+    for (int mode = 0; mode < 2; mode++) {
+        fc_image_options_default(&o);
+        o.ring_px = mode == 0 ? 2 : 0;
+        fc_image_result *r = measure(img, W, H, 1, 8, &o, &st, &err);
+        const fc_image_report *rep = st == FC_OK ? fc_image_result_report(r) : NULL;
+        counts[mode] = rep ? fc_image_result_count(r) : 0;
+        for (size_t i = 0; i < counts[mode] && i < 16; i++) {
+            areas[mode][i] = fc_image_result_particles(r)[i].area_px;
+            bx[mode][i] = fc_image_result_particles(r)[i].bbox_x * 1000 +
+                          fc_image_result_particles(r)[i].bbox_y;
+        }
+        CHECK(rep && (mode == 0
+                          ? rep->ring_px == 2 && counts[0] == (size_t)n && rep->rejected_border == 0
+                          : rep->ring_px >= 5 && counts[1] == (size_t)n - 1 &&
+                                rep->rejected_border == 1),
+              "ring %s: status %d, ring %d px, %zu particles of %d, %zu cut by the border",
+              mode ? "automatic" : "2 px", st, rep ? rep->ring_px : 0, counts[mode], n,
+              rep ? rep->rejected_border : 0);
+        fc_image_result_free(r);
+    }
+    fc_image_options_default(&o);
+    o.keep_border = 1;
+    fc_image_result *r = measure(img, W, H, 1, 8, &o, &st, &err);
+    int nb = 0, same = st == FC_OK && counts[1] + 1 == fc_image_result_count(r);
+    for (size_t i = 0; st == FC_OK && i < fc_image_result_count(r); i++) {
+        const fc_particle *q = &fc_image_result_particles(r)[i];
+        nb += q->border == 1 && q->weight == 0.0;
+        /* the others as without keep_border (matched by their boxes) */
+        if (q->border)
+            continue;
+        int found = 0;
+        for (size_t j = 0; j < counts[1] && j < 16; j++)
+            found |= bx[1][j] == q->bbox_x * 1000 + q->bbox_y && areas[1][j] == q->area_px;
+        same &= found;
+    }
+    CHECK(st == FC_OK && fc_image_result_count(r) == (size_t)n && nb == 1 && same,
+          "automatic ring, keep_border: %zu rows, %d with border=1 weight=0, the others' areas "
+          "%s",
+          st == FC_OK ? fc_image_result_count(r) : 0, nb, same ? "unchanged" : "CHANGED");
+    fc_image_result_free(r);
+    free(img);
+    free(s.v);
+}
+
 /* Colour flakes saved as JPEG. With 4:2:0 chroma the colour edges are blurred by the
  * chroma's upsampling and the hull of the colour coverage's boundary points lies outward
  * (ellipses read +0.2 %); luma_edges AUTO finds the subsampling in the file and locates
@@ -1504,6 +1576,7 @@ int main(int argc, char **argv)
     test_subsampled_chroma_edges_come_from_luma(tmp);
     test_blurred_ellipses_are_corrected();
     test_blurred_interiors_and_the_automatic_ring();
+    test_a_wider_ring_moves_the_border_test();
     printf("test_image: %d passed, %d failed\n", passed, failed);
     return failed != 0;
 }
