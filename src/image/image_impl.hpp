@@ -99,12 +99,14 @@ cv::Mat decode_jpeg(const unsigned char *data, size_t n, const std::string &name
 
 chroma_sampling jpeg_chroma_sampling(const unsigned char *data, size_t n);
 
-/* Decodes the JPEG data (a band cut from a larger file) straight into out: its rows
- * [skip, skip + rows) become out's rows [to, to + rows); the first skip rows are decoded
- * and dropped, the rows after skip + rows are not decoded. out must have the file's width
- * and channels. false on any error or warning (nothing is thrown). */
+/* Decodes the JPEG data (a band cut from a larger file, or the whole file) straight into
+ * out: its rows [skip, skip + rows) become out's rows [to, to + rows); the first `from`
+ * rows (at most skip) are skipped (jpeg_skip_scanlines: entropy-decoded only), the rest
+ * of the first skip decoded and dropped, the rows after skip + rows not decoded. out
+ * must have the file's width and channels. false on any error or warning (nothing is
+ * thrown). */
 bool decode_jpeg_band(const unsigned char *data, size_t n, cv::Mat &out, unsigned skip,
-                      unsigned rows, unsigned to);
+                      unsigned rows, unsigned to, unsigned from = 0);
 
 /* A JPEG with restart markers decoded in horizontal bands on `threads` cores,
  * bit-identical to cv::imdecode (jpeg_rst.cpp); an empty Mat if the file is not one it

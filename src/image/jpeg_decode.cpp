@@ -99,6 +99,26 @@ void keep_messages(jpeg_decompress_struct &d, error_mgr &e)
     e.message[0] = '\0';
 }
 
+/* Reads the header of the JPEG data and gives the decompressor to f (which must not
+ * call libjpeg in a way that can fail: an error there would jump past its frame); false
+ * if the header could not be read, f not called. */
+template <typename F> bool with_header(const unsigned char *data, size_t n, F &&f)
+{
+    error_mgr e;
+    jpeg_decompress_struct d;
+    keep_messages(d, e);
+    if (setjmp(e.jump)) {
+        jpeg_destroy_decompress(&d);
+        return false;
+    }
+    jpeg_create_decompress(&d);
+    jpeg_mem_src(&d, data, (unsigned long)n);
+    jpeg_read_header(&d, TRUE);
+    f(d);
+    jpeg_destroy_decompress(&d);
+    return true;
+}
+
 /* The decoding proper: only trivially destructible locals between setjmp and longjmp.
  * Returns 0 on success, 1 on an error (the message in e->message), -1 if the file has a
  * number of components this reader does not handle (in e->components), -2 if the sink
@@ -215,40 +235,31 @@ cv::Mat decode_jpeg(const unsigned char *data, size_t n, const std::string &name
 chroma_sampling jpeg_chroma_sampling(const unsigned char *data, size_t n)
 {
     chroma_sampling cs;
-    error_mgr e;
-    jpeg_decompress_struct d;
-    keep_messages(d, e);
-    if (setjmp(e.jump)) {
-        jpeg_destroy_decompress(&d);
-        return chroma_sampling{};
-    }
-    jpeg_create_decompress(&d);
-    jpeg_mem_src(&d, data, (unsigned long)n);
-    jpeg_read_header(&d, TRUE);
-    /* libjpeg's reading of the colour space: YCbCr from the JFIF marker, an Adobe
-     * transform of 1 or the component ids; RGB files (Adobe transform 0, ids 'R' 'G' 'B')
-     * have no luma to take apart */
-    if (d.num_components == 3 && d.jpeg_color_space == JCS_YCbCr) {
-        const jpeg_component_info *c = d.comp_info;
-        const int ch = c[1].h_samp_factor < c[2].h_samp_factor ? c[1].h_samp_factor
-                                                               : c[2].h_samp_factor,
-                  cv_ = c[1].v_samp_factor < c[2].v_samp_factor ? c[1].v_samp_factor
-                                                                : c[2].v_samp_factor;
-        if (ch > 0 && cv_ > 0) {
-            cs.h = c[0].h_samp_factor > ch ? c[0].h_samp_factor / ch : 1;
-            cs.v = c[0].v_samp_factor > cv_ ? c[0].v_samp_factor / cv_ : 1;
+    with_header(data, n, [&](jpeg_decompress_struct &d) {
+        /* libjpeg's reading of the colour space: YCbCr from the JFIF marker, an Adobe
+         * transform of 1 or the component ids; RGB files (Adobe transform 0, ids 'R' 'G'
+         * 'B') have no luma to take apart */
+        if (d.num_components == 3 && d.jpeg_color_space == JCS_YCbCr) {
+            const jpeg_component_info *c = d.comp_info;
+            const int ch = c[1].h_samp_factor < c[2].h_samp_factor ? c[1].h_samp_factor
+                                                                   : c[2].h_samp_factor,
+                      cv_ = c[1].v_samp_factor < c[2].v_samp_factor ? c[1].v_samp_factor
+                                                                    : c[2].v_samp_factor;
+            if (ch > 0 && cv_ > 0) {
+                cs.h = c[0].h_samp_factor > ch ? c[0].h_samp_factor / ch : 1;
+                cs.v = c[0].v_samp_factor > cv_ ? c[0].v_samp_factor / cv_ : 1;
+            }
         }
-    }
-    jpeg_destroy_decompress(&d);
+    });
     return cs;
 }
 
 bool decode_jpeg_band(const unsigned char *data, size_t n, cv::Mat &out, unsigned skip,
-                      unsigned rows, unsigned to)
+                      unsigned rows, unsigned to, unsigned from)
 {
     error_mgr e;
     band b{&out, skip, to, {}};
-    sink k{band::begin, band::row, &b, skip + rows, 0};
+    sink k{band::begin, band::row, &b, skip + rows, from};
     try {
         return run(data, n, &e, &k) == 0;
     } catch (...) {
@@ -262,27 +273,17 @@ cv::Mat decode_jpeg_split(const unsigned char *data, size_t n, int threads)
         return cv::Mat();
     /* the header: a single sequential scan, grey or YCbCr colour */
     unsigned W = 0, H = 0, mcu_h = 8, ch = 0;
-    {
-        error_mgr e;
-        jpeg_decompress_struct d;
-        keep_messages(d, e);
-        if (setjmp(e.jump)) {
-            jpeg_destroy_decompress(&d);
-            return cv::Mat();
-        }
-        jpeg_create_decompress(&d);
-        jpeg_mem_src(&d, data, (unsigned long)n);
-        jpeg_read_header(&d, TRUE);
-        const bool ok = !d.progressive_mode && !jpeg_has_multiple_scans(&d) &&
-                        (d.num_components == 1 || d.num_components == 3);
+    bool ok = false;
+    const bool read = with_header(data, n, [&](jpeg_decompress_struct &d) {
+        ok = !d.progressive_mode && !jpeg_has_multiple_scans(&d) &&
+             (d.num_components == 1 || d.num_components == 3);
         W = d.image_width;
         H = d.image_height;
         mcu_h = 8 * (unsigned)d.max_v_samp_factor;
         ch = (unsigned)d.num_components;
-        jpeg_destroy_decompress(&d);
-        if (!ok)
-            return cv::Mat();
-    }
+    });
+    if (!read || !ok)
+        return cv::Mat();
     /* part k decodes rows [s_k, s_k+1) after skipping s_k rows, which costs about F of
      * decoding them (the entropy decoding without the inverse DCT, upsampling and colour
      * conversion: 0.40 on the 24 Mpx bench, 0.066 s for all rows against 0.164 s);
@@ -313,22 +314,15 @@ cv::Mat decode_jpeg_split(const unsigned char *data, size_t n, int threads)
     } catch (...) {
         return cv::Mat();
     }
-    std::atomic<bool> ok{true};
+    std::atomic<bool> all{true};
     cv::parallel_for_(cv::Range(0, parts), [&](const cv::Range &r) {
-        for (int k = r.start; k < r.end && ok; k++) {
+        for (int k = r.start; k < r.end && all; k++) {
             const unsigned a = at[(size_t)k], e = at[(size_t)k + 1];
-            error_mgr em;
-            band b{&out, a, a, {}};
-            sink sk{band::begin, band::row, &b, e, a > context ? a - context : 0};
-            try {
-                if (run(data, n, &em, &sk) != 0)
-                    ok = false;
-            } catch (...) {
-                ok = false;
-            }
+            if (!decode_jpeg_band(data, n, out, a, e - a, a, a > context ? a - context : 0))
+                all = false;
         }
     });
-    if (!ok)
+    if (!all)
         return cv::Mat();
     return out;
 }
