@@ -1134,12 +1134,14 @@ static void blur_scene(scene *s, double sigma)
     free(t);
 }
 
-/* 54 grey ellipses (areas uniform in [amin, amax], aspect ratios 1 to 1.6, shades 0.2 to
- * 0.4) on a 9 x 6 grid of 80 px cells of s (720 x 480, background bg), their truth in t
- * (64 rows); returns how many. */
-static int ellipse_grid(scene *s, const double *bg, double amin, double amax, truth *t)
+/* A 720 x 480 grey scene (background 0.85) of 54 ellipses (areas uniform in [amin, amax],
+ * aspect ratios 1 to 1.6, shades 0.2 to 0.4) on a 9 x 6 grid of 80 px cells, their truth
+ * in t (64 rows) and their number in *nt. The caller frees s.v. */
+static scene ellipse_grid(double amin, double amax, truth *t, int *nt)
 {
-    int nt = 0;
+    const double bg[1] = {0.85};
+    scene s = scene_new(720, 480, 1, bg);
+    *nt = 0;
     for (int gy = 0; gy < 6; gy++)
         for (int gx = 0; gx < 9; gx++) {
             pt p[MAXV];
@@ -1147,9 +1149,9 @@ static int ellipse_grid(scene *s, const double *bg, double amin, double amax, tr
             const double cx = 40 + gx * 80 + 4 * urand(), cy = 40 + gy * 80 + 4 * urand();
             const double col[1] = {0.2 + 0.2 * urand()};
             scaled_shape(p, 200, cx, cy, area, aspect);
-            draw_truth(s, p, 200, col, bg, cx, cy, t, &nt);
+            draw_truth(&s, p, 200, col, bg, cx, cy, t, nt);
         }
-    return nt;
+    return s;
 }
 
 /* Small ellipses blurred as a slightly out-of-focus photo gives them: 150-600 px^2 by
@@ -1168,11 +1170,10 @@ static void test_blurred_ellipses_are_corrected(void)
         int ring;
     } cfg[2] = {{1.0, 150, 600, 4}, {0.7, 100, 400, 3}};
     for (int c = 0; c < 2; c++) {
-        const int W = 720, H = 480;
-        double bg[1] = {0.85};
-        scene s = scene_new(W, H, 1, bg);
         truth t[64];
-        const int nt = ellipse_grid(&s, bg, cfg[c].amin, cfg[c].amax, t);
+        int nt;
+        scene s = ellipse_grid(cfg[c].amin, cfg[c].amax, t, &nt);
+        const int W = s.w, H = s.h;
         blur_scene(&s, cfg[c].sigma);
         void *img = quantise(&s, 8, 0.005, NULL);
         fc_image_options o;
@@ -1277,11 +1278,10 @@ static void test_blurred_interiors_and_the_automatic_ring(void)
         double sigma, amin, amax, tol;
     } cfg[3] = {{1.0, 60, 250, 0.0025}, {1.7, 600, 1500, 0.0015}, {0.0, 60, 250, 0.0025}};
     for (int c = 0; c < 3; c++) {
-        const int W = 720, H = 480;
-        double bg[1] = {0.85};
-        scene s = scene_new(W, H, 1, bg);
         truth t[64];
-        const int nt = ellipse_grid(&s, bg, cfg[c].amin, cfg[c].amax, t);
+        int nt;
+        scene s = ellipse_grid(cfg[c].amin, cfg[c].amax, t, &nt);
+        const int W = s.w, H = s.h;
         if (cfg[c].sigma > 0)
             blur_scene(&s, cfg[c].sigma);
         void *img = quantise(&s, 8, 0.005, NULL);

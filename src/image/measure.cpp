@@ -2761,7 +2761,8 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
      * which a blurred edge's coverage is summed whole (README: area bias by ring). The
      * choice is made on a sample of AUTO_SAMPLE parts spread over the list (all of them
      * if there are fewer) measured with 2 px; if it stays 2 px the others are measured,
-     * else the parts are built again with the new ring and all measured with it. */
+     * else the blobs whose border test the new ring changes are filled again (build_parts)
+     * and all parts measured with it. */
     const size_t AUTO_SAMPLE = 256;
     rep.ring_auto = o.ring_px == 0;
     rep.blur_sigma_median = 0;
