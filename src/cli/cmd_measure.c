@@ -242,6 +242,11 @@ static int parse_args(int argc, char **argv, measure_args *a)
                 a->opt.ring_px = 0;
                 break;
             }
+            if (strspn(optarg, "0123456789") != strlen(optarg) || !*optarg) {
+                fc_cli_errorf(CMD, "--ring: '%s' is not auto or a whole number of px (1..8)",
+                              optarg);
+                return FC_EXIT_USAGE;
+            }
             if (!fc_cli_parse_size(CMD, "--ring", optarg, 1000, &u))
                 return FC_EXIT_USAGE;
             if (u < 1 || u > 8) {

@@ -53,6 +53,8 @@ expect 2 "--luma-edges: 'yes' is not one of auto, on, off" -- "$FC" measure --lu
 check "no output after a bad --luma-edges" "[[ ! -e $W/le.csv ]]"
 expect 3 "--ring: 9" -- "$FC" measure --ring 9 "$RICE"
 expect 3 "--ring: 0 is outside 1..8" -- "$FC" measure --ring 0 "$RICE"
+expect 2 "--ring: 'wide' is not auto or a whole number of px \\(1..8\\)" -- "$FC" measure --ring wide "$RICE" -o "$W/rw.csv"
+check "no output after a bad --ring" "[[ ! -e $W/rw.csv ]]"
 expect 0 "" -- "$FC" measure --ring 5 "$RICE" -o "$W/ring5.csv" -q
 check "--ring 5: given, in the report" "grep -q '; ring 5 px (given; blur sigma' $W/ring5.csv"
 expect 2 "--overlay .*directory" -- "$FC" measure "$RICE" "$BEANS" --overlay "$W/nodir.png"
