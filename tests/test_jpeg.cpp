@@ -96,7 +96,7 @@ int main(int argc, char **argv)
         {1001, 999, 1, 0, false, true},    /* grey, odd size, no markers */
         {640, 72, 3, 40, true, false},     /* five MCU rows, the last one partial: two bands */
         {640, 40, 3, 40, false, false},    /* three intervals: too few to share */
-        {640, 168, 3, 0, false, true},     /* 10.5 MCU rows: two parts, the last row partial */
+        {640, 200, 3, 0, false, true},     /* 12.5 MCU rows: two parts, the last row partial */
     };
     for (const kase &k : cases) {
         std::vector<unsigned char> buf;

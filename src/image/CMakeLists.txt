@@ -74,6 +74,11 @@ target_include_directories(feedcov_bench_imread SYSTEM PRIVATE ${OpenCV_INCLUDE_
 target_compile_options(feedcov_bench_imread PRIVATE ${FC_WARNINGS})
 target_link_libraries(feedcov_bench_imread PRIVATE ${OpenCV_LIBS})
 
+# tools (not installed): what jpeg_skip_scanlines costs against decoding (the split decoder)
+add_executable(feedcov_bench_jpeg_skip ${PROJECT_SOURCE_DIR}/tools/bench/bench_jpeg_skip.cpp)
+target_compile_options(feedcov_bench_jpeg_skip PRIVATE ${FC_WARNINGS})
+target_link_libraries(feedcov_bench_jpeg_skip PRIVATE JPEG::JPEG)
+
 # tools (not installed): the per-particle distance transforms against OpenCV's, timed
 add_executable(feedcov_bench_kernels ${PROJECT_SOURCE_DIR}/tools/bench/bench_kernels.cpp)
 target_include_directories(feedcov_bench_kernels PRIVATE ${PROJECT_SOURCE_DIR}/src/image)
