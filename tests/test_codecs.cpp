@@ -1,4 +1,4 @@
-/* feedcov tests: the module's own PNG reader and writer (src/image/png_codec.cpp) and its
+/* feedcov tests: the module's own PNG reader and writer (src/image/codec/png_codec.cpp) and its
  * CMYK JPEG path (jpeg_decode.cpp) against OpenCV's cv::imdecode, pixel for pixel.
  * GPL-3.0-or-later.
  *

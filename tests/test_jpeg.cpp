@@ -1,4 +1,4 @@
-/* feedcov tests: the parallel decoding of JPEGs with restart markers (src/image/jpeg_rst.cpp)
+/* feedcov tests: the parallel decoding of JPEGs with restart markers (src/image/codec/jpeg_rst.cpp)
  * against OpenCV's own serial cv::imdecode, pixel for pixel. GPL-3.0-or-later.
  *
  * Files: JPEGs encoded here with restart intervals of whole MCU rows (decoded in bands),

@@ -1,4 +1,4 @@
-/* feedcov tests: the libtiff TIFF decoder (src/image/tiff_decode.cpp) against OpenCV 4.6's
+/* feedcov tests: the libtiff TIFF decoder (src/image/codec/tiff_decode.cpp) against OpenCV 4.6's
  * cv::imdecode(IMREAD_UNCHANGED), pixel for pixel. GPL-3.0-or-later.
  *
  * The files are written here, in memory, by libtiff itself: 8 and 16 bits; grey (min-is-

@@ -17,13 +17,31 @@ find_package(ZLIB REQUIRED)
 # the OpenCV and standard-library code instantiated here, is hidden), and linked directly
 # into the tests, fuzzers and benchmarks that check the internal kernels and decoders.
 add_library(feedcov_image_objects OBJECT
-  alloc.cpp
-  decode.cpp
-  jpeg_decode.cpp
-  jpeg_rst.cpp
-  measure.cpp
-  png_codec.cpp
-  tiff_decode.cpp
+  api.cpp
+  pipeline.cpp
+  overlay.cpp
+  codec/decode.cpp
+  codec/jpeg_decode.cpp
+  codec/jpeg_rst.cpp
+  codec/png_codec.cpp
+  codec/tiff_decode.cpp
+  kernel/alloc.cpp
+  kernel/chamfer3.cpp
+  kernel/contours.cpp
+  kernel/phi_table.cpp
+  kernel/stats.cpp
+  segment/samples.cpp
+  segment/lighting.cpp
+  segment/mask.cpp
+  segment/split.cpp
+  measure/part.cpp
+  measure/edge_model.cpp
+  measure/edge_select.cpp
+  measure/corners.cpp
+  measure/curvature.cpp
+  measure/blurred_interior.cpp
+  measure/hull.cpp
+  measure/outline.cpp
 )
 set_target_properties(feedcov_image_objects PROPERTIES POSITION_INDEPENDENT_CODE ON
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
@@ -31,6 +49,7 @@ target_compile_definitions(feedcov_image_objects PRIVATE FC_IMAGE_BUILDING=1)
 target_include_directories(feedcov_image_objects PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>)
+target_include_directories(feedcov_image_objects PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(feedcov_image_objects SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_options(feedcov_image_objects PRIVATE ${FC_WARNINGS})
 # fc_error_set and fc_strerror come from the core library

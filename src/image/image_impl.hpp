@@ -13,6 +13,8 @@
 namespace fc_img
 {
 
+constexpr double PI = 3.14159265358979323846;
+
 /* Big-endian 16- and 32-bit fields of file headers (PNG, JPEG, TIFF "MM"). */
 inline unsigned be16(const unsigned char *p)
 {
@@ -197,10 +199,10 @@ class block_pool
 };
 
 /* The standard normal distribution function, tabulated with cubic Hermite interpolation
- * for |t| < 5 (within 2e-10 of 0.5 erfc(-t / sqrt 2)), erfc beyond (measure.cpp). */
+ * for |t| < 5 (within 2e-10 of 0.5 erfc(-t / sqrt 2)), erfc beyond (kernel/phi_table.cpp). */
 double phi_table(double t);
 
-/* OpenCV's 3x3 chamfer distance transform of three masks at once (measure.cpp; see
+/* OpenCV's 3x3 chamfer distance transform of three masks at once (kernel/chamfer3.cpp; see
  * there): out[0] the distance to the nearest own != 0 pixel, out[1] to the nearest
  * other != 0 pixel (not computed if other is null), out[2] to the nearest own == 0 pixel;
  * each w x h floats. temp: 3 (w + 2) (h + 2) + 3 w ints. */
@@ -208,7 +210,7 @@ void chamfer3(const unsigned char *own, const unsigned char *other, size_t step,
               float *out[3], int *temp);
 
 /* The outer contours of a binary mask's blobs, exactly as cv::findContours(mask, cs,
- * RETR_EXTERNAL, CHAIN_APPROX_NONE) gives them, in its order (measure.cpp): traced in
+ * RETR_EXTERNAL, CHAIN_APPROX_NONE) gives them, in its order (kernel/contours.cpp): traced in
  * `bands` horizontal bands (on all of OpenCV's threads), each at least band_rows rows,
  * the blobs across the cuts traced again in a strip around each cut (the strips in
  * parallel too). Serial for masks under min_pixels (the tests and the fuzzer lower both

@@ -1,5 +1,5 @@
 /* feedcov_bench_faults: what first touching memory costs on this machine, the figures
- * behind src/image/alloc.cpp's choices. Maps MB megabytes three times in a row, on 4 kB
+ * behind src/image/kernel/alloc.cpp's choices. Maps MB megabytes three times in a row, on 4 kB
  * pages or with MADV_HUGEPAGE, writes one byte per 4 kB, unmaps, and prints each round's
  * time: the first round faults in fresh memory, the later ones memory the kernel has just
  * had back. Usage: feedcov_bench_faults [MB] (default 134, about feedcov measure's peak on

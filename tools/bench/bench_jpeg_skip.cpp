@@ -1,6 +1,6 @@
 /* feedcov_bench_jpeg_skip: what skipping rows costs against decoding them, with libjpeg
  * (best of N of each, the file in memory): the fraction F that the split decoder of JPEGs
- * without restart markers (src/image/jpeg_decode.cpp) sizes its parts by. Not a test.
+ * without restart markers (src/image/codec/jpeg_decode.cpp) sizes its parts by. Not a test.
  * Usage: feedcov_bench_jpeg_skip FILE.jpg [RUNS]. GPL-3.0-or-later. */
 #include <chrono>
 #include <cstdio>

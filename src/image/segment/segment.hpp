@@ -1,0 +1,97 @@
+/* feedcov image front end: the segmentation stages (src/image/segment/). Internal (C++
+ * only). GPL-3.0-or-later.
+ *
+ * From a decoded image to the parts the measurement takes, each stage one file:
+ *   samples.cpp   the subsample the background is estimated from;
+ *   lighting.cpp  a background surface over tiles, for uneven lighting;
+ *   mask.cpp      the pixels whose colour distance from the background exceeds t;
+ *   split.cpp     blobs of touching particles cut at pairs of concavities.
+ * pipeline.cpp runs them in order. Every function is reentrant: it touches only its
+ * arguments (the parallel loops inside use OpenCV's thread pool). */
+#ifndef FEEDCOV_IMAGE_SEGMENT_HPP
+#define FEEDCOV_IMAGE_SEGMENT_HPP
+
+#include <algorithm>
+#include <utility>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "image_impl.hpp"
+
+namespace fc_img
+{
+
+/* The background: a constant colour or a bilinear surface over tile centres. */
+struct background {
+    int ch = 1;
+    double c[3] = {0, 0, 0}; /* median colour, fraction of full scale */
+    bool surface = false;
+    int tile = 1, gw = 1, gh = 1;
+    std::vector<float> grid; /* gh x gw x ch */
+
+    void at(double x, double y, double out[3]) const
+    {
+        if (!surface) {
+            for (int k = 0; k < ch; k++)
+                out[k] = c[k];
+            return;
+        }
+        double gx = x / tile - 0.5, gy = y / tile - 0.5;
+        gx = std::min(std::max(gx, 0.0), (double)(gw - 1));
+        gy = std::min(std::max(gy, 0.0), (double)(gh - 1));
+        int x0 = std::min((int)gx, gw - 1), y0 = std::min((int)gy, gh - 1);
+        int x1 = std::min(x0 + 1, gw - 1), y1 = std::min(y0 + 1, gh - 1);
+        double fx = gx - x0, fy = gy - y0;
+        for (int k = 0; k < ch; k++) {
+            double a = grid[((size_t)y0 * gw + x0) * ch + k],
+                   b = grid[((size_t)y0 * gw + x1) * ch + k];
+            double cc = grid[((size_t)y1 * gw + x0) * ch + k],
+                   d = grid[((size_t)y1 * gw + x1) * ch + k];
+            out[k] = (1 - fy) * ((1 - fx) * a + fx * b) + fy * ((1 - fx) * cc + fx * d);
+        }
+    }
+};
+
+struct sample {
+    float v[3];
+    int x, y;
+};
+
+/* A part to measure: one blob, or one piece of a split blob. */
+struct part {
+    cv::Rect box;  /* of mask, image coordinates */
+    cv::Mat mask;  /* box-sized, 255 inside */
+    int blob = -1; /* index into blob cuts */
+    bool split = false;
+    bool border = false;
+    int npx = 0;
+};
+
+/* Every step-th pixel of every step-th row (from step / 2), as fractions of full scale
+ * (scale: 1 / 255 or 1 / 65535), in raster order; grey images fill v[0] only. */
+void take_samples(const cv::Mat &img, int step, double scale, big_vector<sample> &out);
+
+/* The Euclidean colour distance of a sample from the background at its pixel centre. */
+double dist_to(const background &bg, const sample &s);
+
+/* Tile medians of the samples classed as background (distance d <= t from bg): tiles of
+ * about 1/24 of the image's larger side, those without enough background filled from
+ * their neighbours, then a 3x3 median of the grid. Sets bg's grid, tile and grid size
+ * (not bg.surface); false if no tile has enough background. */
+bool tile_surface(const big_vector<sample> &smp, const big_vector<float> &d, double t, int W, int H,
+                  background &bg);
+
+/* mask (H x W, CV_8U, allocated by the caller): 255 where the colour distance from the
+ * background exceeds t, else 0. img: 8 or 16 bit, 1 or 3 channels. */
+void make_mask(const cv::Mat &img, const background &bg, double t, double scale, cv::Mat &mask);
+
+/* Splits a blob mask at pairs of deep concavities, recursively (see split.cpp). */
+void split_blob(const cv::Mat &m, cv::Point off, double dmin_abs, double dmin_rel, double min_area,
+                bool check_parts, int depth, std::vector<cv::Mat> &masks,
+                std::vector<cv::Point> &offs, std::vector<std::pair<cv::Point, cv::Point>> &cuts,
+                const std::vector<cv::Point> *outer = nullptr, double area = -1);
+
+} // namespace fc_img
+
+#endif
