@@ -30,9 +30,12 @@ add_library(feedcov_image_objects OBJECT
   kernel/contours.cpp
   kernel/phi_table.cpp
   kernel/stats.cpp
+  segment/background.cpp
   segment/samples.cpp
+  segment/noise.cpp
   segment/lighting.cpp
   segment/mask.cpp
+  segment/blobs.cpp
   segment/split.cpp
   measure/part.cpp
   measure/edge_model.cpp

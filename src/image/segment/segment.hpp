@@ -2,21 +2,27 @@
  * only). GPL-3.0-or-later.
  *
  * From a decoded image to the parts the measurement takes, each stage one file:
- *   samples.cpp   the subsample the background is estimated from;
+ *   background.cpp  the background colour, lighting and threshold (stage 1), with
+ *   samples.cpp   the subsample it is estimated from,
+ *   noise.cpp     the background's noise;
  *   lighting.cpp  a background surface over tiles, for uneven lighting;
  *   mask.cpp      the pixels whose colour distance from the background exceeds t;
- *   split.cpp     blobs of touching particles cut at pairs of concavities.
+ *   blobs.cpp     the mask's blobs filled, tested against the border, split by
+ *   split.cpp     cuts at pairs of concavities (touching particles).
  * pipeline.cpp runs them in order. Every function is reentrant: it touches only its
  * arguments (the parallel loops inside use OpenCV's thread pool). */
 #ifndef FEEDCOV_IMAGE_SEGMENT_HPP
 #define FEEDCOV_IMAGE_SEGMENT_HPP
 
 #include <algorithm>
+#include <memory>
+#include <mutex>
 #include <utility>
 #include <vector>
 
 #include <opencv2/core.hpp>
 
+#include "feedcov/image.h"
 #include "image_impl.hpp"
 
 namespace fc_img
@@ -68,6 +74,21 @@ struct part {
     int npx = 0;
 };
 
+/* Stage 1 (background.cpp): the background's median colour from a subsample, the
+ * lighting surface where it varies (o.lighting), the noise and the threshold: fills the
+ * report's background, lighting, threshold and noise fields, bg, and dmax, the largest
+ * colour distance of a sample; returns the threshold on the colour distance. */
+double estimate_background(const cv::Mat &img, double scale, const fc_image_options &o,
+                           fc_image_report &rep, background &bg, double &dmax);
+
+/* The background's noise (noise.cpp): per channel, the sd of the background samples'
+ * (d <= t_otsu) departures from the background model about their median (which takes
+ * off the offset the particles' share of the samples gives the model), over those within
+ * 3.5 robust sd (1.4826 median absolute deviations) of it, leaving out particle edges;
+ * the rms over the channels. */
+double background_noise(const big_vector<sample> &smp, const big_vector<float> &d, double t_otsu,
+                        const background &bg);
+
 /* Every step-th pixel of every step-th row (from step / 2), as fractions of full scale
  * (scale: 1 / 255 or 1 / 65535), in raster order; grey images fill v[0] only. */
 void take_samples(const cv::Mat &img, int step, double scale, big_vector<sample> &out);
@@ -91,6 +112,58 @@ void split_blob(const cv::Mat &m, cv::Point off, double dmin_abs, double dmin_re
                 bool check_parts, int depth, std::vector<cv::Mat> &masks,
                 std::vector<cv::Point> &offs, std::vector<std::pair<cv::Point, cv::Point>> &cuts,
                 const std::vector<cv::Point> *outer = nullptr, double area = -1);
+
+/* Stage 4 (blobs.cpp): the outer contours of the mask, each filled (holes closed),
+ * tested against the border for a ring and split (split.cpp) into parts. */
+using cut_list = std::vector<std::pair<cv::Point, cv::Point>>;
+
+/* The parts for one ring, in the contours' order, and what was left out. */
+struct blob_parts {
+    std::vector<part> parts;         /* their masks belong to the blob_set */
+    std::vector<cut_list> blob_cuts; /* per split blob (part.blob indexes it) */
+    size_t rejected_small = 0, rejected_border = 0, split_blobs = 0, split_parts = 0;
+    /* with keep_image, for the overlay: the contours too small, cut by the border, and
+     * every cut */
+    std::vector<std::vector<cv::Point>> small, border;
+    cut_list cuts;
+};
+
+/* The blobs of one mask. Their parts can be asked for with one ring, then another: only
+ * the blobs whose border test the new ring changes are filled again. Not copyable; one
+ * thread calls it (its loops run on OpenCV's threads). */
+class blob_set
+{
+  public:
+    blob_set(const cv::Mat &mask, const fc_image_options &o);
+    ~blob_set();
+    blob_set(const blob_set &) = delete;
+    blob_set &operator=(const blob_set &) = delete;
+    size_t count() const
+    {
+        return cs_.size();
+    }
+    void parts_for_ring(int r, bool keep_image, blob_parts &out);
+
+  private:
+    const fc_image_options o_;
+    const int W_, H_;
+    std::vector<std::vector<cv::Point>> cs_;
+    /* per blob of at least min_area_px in its box (candidates_, indices into cs_): its
+     * parts (filled, split), cuts, and whether it was too small or reached the border
+     * (with the ring it was filled for) */
+    std::vector<int> candidates_, tiny_;
+    std::vector<std::vector<part>> per_;
+    std::vector<cut_list> per_cuts_;
+    std::vector<int> per_small_, per_border_;
+    bool filled_ = false;
+    /* the parts' masks, in one pool per thread */
+    std::mutex pools_mx_;
+    std::vector<std::unique_ptr<block_pool>> pools_;
+    unsigned long call_ = 0;
+    block_pool &pool_of_thread();
+    bool at_border(const cv::Rect &b, int r) const;
+    void fill(size_t ci, int r);
+};
 
 } // namespace fc_img
 

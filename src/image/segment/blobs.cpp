@@ -1,0 +1,167 @@
+/* feedcov image front end: the mask's blobs and their parts (filled, split, tested against
+ * the border). GPL-3.0-or-later. */
+#include <algorithm>
+#include <atomic>
+#include <memory>
+#include <mutex>
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
+
+#include "segment/segment.hpp"
+
+namespace fc_img
+{
+
+blob_set::blob_set(const cv::Mat &mask, const fc_image_options &o)
+    : o_(o), W_(mask.cols), H_(mask.rows)
+{
+    /* two bands per thread: cv::findContours copies its input, and a thread's second band
+     * reuses the memory of its first's copy instead of faulting in fresh pages (24 Mpx
+     * bench: the blobs stage 0.066-0.096 s with one band per thread, 0.053-0.061 s with
+     * two, 0.070-0.077 s with four, where more rows are traced again round the cuts) */
+    outer_contours(mask, cs_, std::min(2 * cv::getNumThreads(), 8));
+    for (size_t i = 0; i < cs_.size(); i++) {
+        cv::Rect b = cv::boundingRect(cs_[i]);
+        if ((double)b.width * b.height < o.min_area_px)
+            tiny_.push_back((int)i);
+        else
+            candidates_.push_back((int)i);
+    }
+    per_.resize(candidates_.size());
+    per_cuts_.resize(candidates_.size());
+    per_small_.assign(candidates_.size(), 0);
+    per_border_.assign(candidates_.size(), 0);
+    static std::atomic<unsigned long> calls{0};
+    call_ = ++calls;
+}
+
+blob_set::~blob_set() = default;
+
+/* The pool of the calling thread for this blob set: a thread takes its pool from the
+ * registry the first time it works for this set. */
+block_pool &blob_set::pool_of_thread()
+{
+    thread_local unsigned long tl_call = 0;
+    thread_local block_pool *tl_pool = nullptr;
+    if (tl_call != call_) {
+        std::lock_guard<std::mutex> lock(pools_mx_);
+        pools_.push_back(std::make_unique<block_pool>());
+        tl_pool = pools_.back().get();
+        tl_call = call_;
+    }
+    return *tl_pool;
+}
+
+bool blob_set::at_border(const cv::Rect &b, int r) const
+{
+    return b.x < r || b.y < r || b.x + b.width - 1 + r > W_ - 1 || b.y + b.height - 1 + r > H_ - 1;
+}
+
+/* Fills (and splits) candidate ci for a ring of r px. */
+void blob_set::fill(size_t ci, int r)
+{
+    const double dmin_abs = o_.split == FC_IMAGE_ON ? 1.0 : 2.0,
+                 dmin_rel = o_.split == FC_IMAGE_ON ? 0.0 : 0.15;
+    block_pool &pool = pool_of_thread();
+    per_[ci].clear();
+    per_cuts_[ci].clear();
+    per_small_[ci] = per_border_[ci] = 0;
+    const std::vector<cv::Point> &c = cs_[(size_t)candidates_[ci]];
+    cv::Rect b = cv::boundingRect(c);
+    cv::Mat m = cv::Mat::zeros(b.height, b.width, CV_8U);
+    std::vector<std::vector<cv::Point>> one(1, c);
+    cv::drawContours(m, one, 0, cv::Scalar(255), cv::FILLED, cv::LINE_8, cv::noArray(), 0, -b.tl());
+    int npx = cv::countNonZero(m);
+    if (npx < o_.min_area_px) {
+        per_small_[ci] = 1;
+        return;
+    }
+    const bool border = at_border(b, r);
+    per_border_[ci] = border;
+    if (border && !o_.keep_border)
+        return;
+    std::vector<cv::Mat> ms;
+    std::vector<cv::Point> offs;
+    if (o_.split != FC_IMAGE_OFF && !border) {
+        split_blob(m, b.tl(), dmin_abs, dmin_rel, o_.min_area_px, o_.split == FC_IMAGE_AUTO, 0, ms,
+                   offs, per_cuts_[ci], &c, (double)npx);
+    } else {
+        ms.push_back(m);
+        offs.push_back(b.tl());
+    }
+    for (size_t k = 0; k < ms.size(); k++) {
+        part p;
+        cv::Rect pr = cv::boundingRect(ms[k]);
+        p.box = cv::Rect(offs[k] + pr.tl(), pr.size());
+        /* a blob not split keeps the pixel count taken above */
+        const bool tight = pr.size() == ms[k].size();
+        p.mask =
+            cv::Mat(pr.height, pr.width, CV_8U, pool.take((size_t)pr.width * (size_t)pr.height));
+        ms[k](pr).copyTo(p.mask);
+        p.split = ms.size() > 1;
+        p.border = border;
+        p.npx = tight && ms.size() == 1 ? npx : cv::countNonZero(p.mask);
+        per_[ci].push_back(std::move(p));
+    }
+}
+
+void blob_set::parts_for_ring(int r, bool keep_image, blob_parts &out)
+{
+    if (!filled_) {
+        cv::parallel_for_(cv::Range(0, (int)candidates_.size()), [&](const cv::Range &rg) {
+            for (int ci = rg.start; ci < rg.end; ci++)
+                fill((size_t)ci, r);
+        });
+        filled_ = true;
+    } else {
+        for (size_t ci = 0; ci < candidates_.size(); ci++)
+            if (!per_small_[ci] && at_border(cv::boundingRect(cs_[(size_t)candidates_[ci]]), r) !=
+                                       (bool)per_border_[ci])
+                fill(ci, r);
+    }
+    /* collect in order */
+    out = blob_parts();
+    out.rejected_small = tiny_.size();
+    if (keep_image)
+        for (int i : tiny_)
+            out.small.push_back(cs_[(size_t)i]);
+    {
+        size_t np = 0; /* reserved: grown by doubling, parts were copied and faulted in */
+        for (size_t ci = 0; ci < candidates_.size(); ci++)
+            np += per_[ci].size();
+        out.parts.reserve(np);
+    }
+    for (size_t ci = 0; ci < candidates_.size(); ci++) {
+        const std::vector<cv::Point> &c = cs_[(size_t)candidates_[ci]];
+        if (per_small_[ci]) {
+            out.rejected_small++;
+            if (keep_image)
+                out.small.push_back(c);
+            continue;
+        }
+        if (per_border_[ci] && !o_.keep_border) {
+            out.rejected_border++;
+            if (keep_image)
+                out.border.push_back(c);
+            continue;
+        }
+        int bi = -1;
+        if (per_[ci].size() > 1) {
+            out.split_blobs++;
+            out.split_parts += per_[ci].size();
+            bi = (int)out.blob_cuts.size();
+            out.blob_cuts.push_back(per_cuts_[ci]);
+            if (keep_image)
+                out.cuts.insert(out.cuts.end(), per_cuts_[ci].begin(), per_cuts_[ci].end());
+        } else if (per_[ci].size() == 1 && per_[ci][0].border && keep_image) {
+            out.border.push_back(c);
+        }
+        for (const part &q : per_[ci]) {
+            out.parts.push_back(q); /* a copy: per_ keeps its parts for another ring */
+            out.parts.back().blob = bi;
+        }
+    }
+}
+
+} // namespace fc_img
