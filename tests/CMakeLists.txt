@@ -36,6 +36,12 @@ if(TARGET feedcov_image)
   target_link_libraries(test_image PRIVATE feedcov_image JPEG::JPEG m)
   set_target_properties(test_image PROPERTIES LINKER_LANGUAGE CXX)
   add_test(NAME test_image COMMAND test_image ${CMAKE_CURRENT_BINARY_DIR})
+  # the segmentation stages that photos need
+  add_executable(test_segment test_segment.c)
+  target_compile_options(test_segment PRIVATE ${FC_C_WARNINGS})
+  target_link_libraries(test_segment PRIVATE feedcov_image PkgConfig::GSL m)
+  set_target_properties(test_segment PROPERTIES LINKER_LANGUAGE CXX)
+  add_test(NAME test_segment COMMAND test_segment)
   # the banded decoding of JPEGs with restart markers, pixel for pixel against imdecode
   find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
   add_executable(test_jpeg test_jpeg.cpp)

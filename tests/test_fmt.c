@@ -80,6 +80,40 @@ int main(int argc, char **argv)
     int m3 = mismatches - m0 - m1 - m2;
     CHECK(m3 == 0, "40000 random bit patterns: %d mismatches", m3);
 
+    /* the shortest round trip: strtod reads it back as the same double, and no shortest
+     * exact %g text (the fewest digits, %.{d}g) is shorter; the specials as %g writes them */
+    {
+        int bad_back = 0, not_short = 0;
+        for (int k = 0; k < 100000; k++) {
+            double v = k < 50000 ? exp(log(1e-9) + fc_test_uniform() * (log(1e9) - log(1e-9)))
+                                 : from_bits(fc_test_rand64());
+            if (!isfinite(v))
+                continue;
+            char got[FC_FMT_MAX + 1], g[400];
+            *fc_fmt_r(got, v) = '\0';
+            if (strtod(got, NULL) != v && bad_back++ < 5)
+                printf("  r %a: \"%s\" reads back as %a\n", v, got, strtod(got, NULL));
+            for (int d = 1; d <= 17; d++) {
+                snprintf(g, sizeof g, "%.*g", d, v);
+                if (strtod(g, NULL) == v)
+                    break;
+            }
+            if (strlen(g) < strlen(got) && not_short++ < 5)
+                printf("  r %a: \"%s\" but \"%s\" reads back too\n", v, got, g);
+        }
+        CHECK(bad_back == 0, "fc_fmt_r: 100000 values read back exactly: %d do not", bad_back);
+        CHECK(not_short == 0, "fc_fmt_r: no shortest %%g text is shorter: %d are", not_short);
+        const double sp[] = {NAN, -NAN, INFINITY, -INFINITY};
+        int sm = 0;
+        for (int i = 0; i < 4; i++) {
+            char want[32], got[FC_FMT_MAX + 1];
+            snprintf(want, sizeof want, "%g", sp[i]);
+            *fc_fmt_r(got, sp[i]) = '\0';
+            sm += strcmp(want, got) != 0;
+        }
+        CHECK(sm == 0, "fc_fmt_r: nan and inf as %%g writes them: %d differ", sm);
+    }
+
     /* an out-of-range precision writes "?" */
     char b[FC_FMT_MAX + 1];
     *fc_fmt_f(b, 1.0, 21) = '\0';

@@ -73,6 +73,12 @@ typedef struct fc_image_options {
     double threshold;
     /* Blobs with fewer thresholded pixels are rejected as too small. Default 20. */
     double min_area_px;
+    /* Which colour is the background: AUTO the median colour, unless another main colour
+     * of the smooth parts of the image clearly looks like the background (its complement
+     * falls apart into compact islands, the particles, where the median's does not: a
+     * tray more than half covered); ON the colour that looks most like it; OFF the median.
+     * Default AUTO. */
+    fc_image_switch background;
     /* Uneven-lighting correction: AUTO corrects only when the background varies by more
      * than a quarter of the threshold. Default AUTO. */
     fc_image_switch lighting;
@@ -149,7 +155,8 @@ typedef struct fc_image_view {
  *     the curvature there (its turning angle over the mean of its two sides); on a
  *     blurred outline where no corner was restored, the hull is offset outward by
  *     (K - C sigma) J pi sigma^2 / P (FC_IMAGE_BLUR_CURVATURE_K, _C); the perimeter is
- *     raised to sqrt(4 pi area) when noise would make it smaller, so shape_factor >= 1;
+ *     raised to sqrt(4 pi area) when noise would make it smaller, so shape_factor >= 1,
+ *     and the hull area to the area, so solidity <= 1;
  *   feret_max/min_px: largest and smallest caliper width of that hull;
  *   aspect_ratio: major over minor axis of the coverage-moment ellipse (as ImageJ's AR);
  *   weight: Miles-Lantuejoul weight W H / ((W - w) (H - h)), w and h the sizes of the
@@ -160,7 +167,7 @@ typedef struct fc_particle {
     double area_px;
     double hull_perimeter_px;
     double hull_area_px;
-    double solidity; /* area_px / hull_area_px */
+    double solidity; /* area_px / hull_area_px, <= 1 */
     double feret_max_px, feret_min_px;
     double eq_diameter_px; /* sqrt(4 area / pi) */
     double aspect_ratio;
@@ -181,25 +188,33 @@ typedef enum fc_image_verdict {
 /* What the pipeline found and did. Colours are fractions of full scale, B, G, R order. */
 typedef struct fc_image_report {
     int width, height, channels, depth_bits;
-    double background[3];  /* the median background colour (grey: all three equal) */
-    int background_light;  /* 1: lighter than mid-grey */
-    double lighting_range; /* largest tile background's distance from the median */
+    double background[3];         /* the median background colour (grey: all three equal) */
+    int background_light;         /* 1: lighter than mid-grey */
+    int background_by_appearance; /* 1: not the median colour (fc_image_options.background) */
+    char background_reason[96];   /* how it was chosen */
+    double lighting_range;        /* largest tile background's distance from the median */
     int lighting_corrected;
     char lighting_reason[160];
     double threshold; /* used, as a fraction of full scale */
     double threshold_otsu, noise_floor;
     double noise; /* the background's noise: sd per channel (Gaussian estimate) */
     int threshold_manual;
-    size_t blobs;           /* outer contours of the mask */
-    size_t rejected_small;  /* too small */
-    size_t rejected_border; /* cut by the border (left out) */
-    size_t split_blobs;     /* blobs that were split */
-    size_t split_parts;     /* parts they gave */
+    size_t blobs;               /* outer contours of the mask */
+    size_t rejected_small;      /* too small */
+    size_t rejected_border;     /* cut by the border (left out) */
+    size_t split_blobs;         /* blobs that were split */
+    size_t split_parts;         /* parts they gave */
+    size_t rejected_degenerate; /* measured as no particle can be, left out: a value not
+                                 * finite, an area not positive, the own colour (inside the
+                                 * blob) within half the threshold of the background, or a
+                                 * coverage area below a quarter of the blob's pixels or
+                                 * above twice its pixels and ring */
     size_t perimeter_raised;
-    size_t blurred_edges;   /* particles whose outline came from the 0.5 level (blurred) */
-    size_t noisy_edges;     /* particles whose boundary points were chosen by their
-                             * neighbours' coverage: noise over contrast above 0.03 */
-    size_t curved_outlines; /* particles whose hull was corrected for curvature */
+    size_t hull_area_raised; /* hull areas raised to the area (solidity <= 1) */
+    size_t blurred_edges;    /* particles whose outline came from the 0.5 level (blurred) */
+    size_t noisy_edges;      /* particles whose boundary points were chosen by their
+                              * neighbours' coverage: noise over contrast above 0.03 */
+    size_t curved_outlines;  /* particles whose hull was corrected for curvature */
     /* a JPEG's chroma resolution below its luma's, across and down: 2 2 for 4:2:0, 1 1
      * for full resolution, grey images and other formats */
     int chroma_sampling[2];

@@ -50,6 +50,10 @@ static void usage(FILE *fp)
           "  --min-area PX         reject blobs of fewer pixels (default 20)\n"
           "  --split auto|on|off   split touching particles: where evident (default),\n"
           "                        also at shallow necks, never\n"
+          "  --background auto|on|off  which colour is the background: the median colour,\n"
+          "                        unless another clearly looks like it (the particles\n"
+          "                        are islands in it: a tray more than half covered;\n"
+          "                        default), the colour that looks most like it, the median\n"
           "  --lighting auto|on|off  correct uneven lighting: when detected (default),\n"
           "                        always, never\n"
           "  --edge-select auto|on|off  choose boundary points by their neighbours'\n"
@@ -90,6 +94,7 @@ enum {
     OPT_THRESHOLD,
     OPT_MIN_AREA,
     OPT_SPLIT,
+    OPT_BACKGROUND,
     OPT_LIGHTING,
     OPT_EDGE_SELECT,
     OPT_LUMA_EDGES,
@@ -137,6 +142,7 @@ static int parse_args(int argc, char **argv, measure_args *a)
         {"threshold", required_argument, NULL, OPT_THRESHOLD},
         {"min-area", required_argument, NULL, OPT_MIN_AREA},
         {"split", required_argument, NULL, OPT_SPLIT},
+        {"background", required_argument, NULL, OPT_BACKGROUND},
         {"lighting", required_argument, NULL, OPT_LIGHTING},
         {"edge-select", required_argument, NULL, OPT_EDGE_SELECT},
         {"luma-edges", required_argument, NULL, OPT_LUMA_EDGES},
@@ -214,6 +220,10 @@ static int parse_args(int argc, char **argv, measure_args *a)
             break;
         case OPT_SPLIT:
             if (!parse_switch("--split", optarg, &a->opt.split))
+                return FC_EXIT_USAGE;
+            break;
+        case OPT_BACKGROUND:
+            if (!parse_switch("--background", optarg, &a->opt.background))
                 return FC_EXIT_USAGE;
             break;
         case OPT_LIGHTING:

@@ -47,3 +47,13 @@ extern "C" char *fc_fmt_g(char *p, double v, int prec)
 {
     return convert(p, v, prec, std::chars_format::general);
 }
+
+extern "C" char *fc_fmt_r(char *p, double v)
+{
+    if (!std::isfinite(v))
+        return special(p, v);
+    const std::to_chars_result r = std::to_chars(p, p + FC_FMT_MAX, v);
+    if (r.ec != std::errc())
+        return put(p, "?"); /* cannot happen within FC_FMT_MAX */
+    return r.ptr;
+}

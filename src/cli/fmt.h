@@ -20,6 +20,9 @@ extern "C" {
 
 char *fc_fmt_f(char *p, double v, int prec);
 char *fc_fmt_g(char *p, double v, int prec);
+/* The shortest text that reads back (strtod) as v exactly: std::to_chars without a
+ * precision; nan and inf as fc_fmt_g writes them. */
+char *fc_fmt_r(char *p, double v);
 
 #ifdef __cplusplus
 }

@@ -64,30 +64,32 @@ void fc_run_csv_report(FILE *fp, const char *path, const fc_image_report *r)
         fputc(*s == '\n' || *s == '\r' ? '?' : *s, fp);
     fprintf(
         fp,
-        ": %dx%d, %d channel(s), %d bit; background %s (%.4f,%.4f,%.4f BGR); lighting: %s; "
+        ": %dx%d, %d channel(s), %d bit; background %s (%.4f,%.4f,%.4f BGR; %s); lighting: %s; "
         "threshold %.4f (%s; Otsu %.4f, noise floor %.4f); noise %.4f; blobs %zu: %zu too "
         "small, %zu "
-        "cut by the border, %zu split into %zu parts; %zu perimeters raised to the "
-        "circle's; %zu blurred outlines from the 0.5 level; %s; %zu noisy outlines (points chosen "
+        "cut by the border, %zu split into %zu parts, %zu degenerate; %zu perimeters raised to the "
+        "circle's, %zu hull areas to the area; %zu blurred outlines from the 0.5 level; %s; %zu "
+        "noisy outlines (points chosen "
         "by their neighbours); %zu hulls corrected for curvature; %s; %zu edges located "
         "in the luma; particles %zu; foreground "
         "%.2f%%; "
         "decode %.3f s, measure %.3f s (background %.3f, mask %.3f, blobs %.3f, "
         "particles %.3f)\n",
         r->width, r->height, r->channels, r->depth_bits, r->background_light ? "light" : "dark",
-        r->background[0], r->background[1], r->background[2], r->lighting_reason, r->threshold,
-        r->threshold_manual ? "manual" : "automatic", r->threshold_otsu, r->noise_floor, r->noise,
-        r->blobs, r->rejected_small, r->rejected_border, r->split_blobs, r->split_parts,
-        r->perimeter_raised, r->blurred_edges, ring, r->noisy_edges, r->curved_outlines, chroma,
-        r->luma_edges, r->particles, 100.0 * r->foreground_fraction, r->seconds_decode,
-        r->seconds_measure, r->seconds_background, r->seconds_mask, r->seconds_blobs,
-        r->seconds_particles);
+        r->background[0], r->background[1], r->background[2], r->background_reason,
+        r->lighting_reason, r->threshold, r->threshold_manual ? "manual" : "automatic",
+        r->threshold_otsu, r->noise_floor, r->noise, r->blobs, r->rejected_small,
+        r->rejected_border, r->split_blobs, r->split_parts, r->rejected_degenerate,
+        r->perimeter_raised, r->hull_area_raised, r->blurred_edges, ring, r->noisy_edges,
+        r->curved_outlines, chroma, r->luma_edges, r->particles, 100.0 * r->foreground_fraction,
+        r->seconds_decode, r->seconds_measure, r->seconds_background, r->seconds_mask,
+        r->seconds_blobs, r->seconds_particles);
 }
 
-/* One number as printf's "%.{prec}f" (conv 'f') or "%.{prec}g" writes it, then a comma. */
-static char *csv_number(char *e, double v, char conv, int prec)
+/* One number as the shortest text that reads back exactly, then a comma. */
+static char *csv_number(char *e, double v)
 {
-    e = conv == 'g' ? fc_fmt_g(e, v, prec) : fc_fmt_f(e, v, prec);
+    e = fc_fmt_r(e, v);
     *e++ = ',';
     return e;
 }
@@ -97,34 +99,34 @@ void fc_run_csv_rows(FILE *fp, const char *path, const fc_image_result *res, dou
     size_t n = fc_image_result_count(res);
     const fc_particle *p = fc_image_result_particles(res);
     double s = mm > 0 ? mm : 1.0;
-    /* a row's numbers, as "%.4f" etc. would print them (fmt.h: a third of the time) */
+    /* a row's numbers (fmt.h: a third of the time with fprintf) */
     char row[20 * (FC_FMT_MAX + 1)];
     for (size_t i = 0; i < n; i++) {
         const fc_particle *q = &p[i];
         char *e = row;
         e += snprintf(e, 24, ",%zu,", i + 1);
-        e = csv_number(e, q->cx_px, 'f', 4);
-        e = csv_number(e, q->cy_px, 'f', 4);
-        e = csv_number(e, q->area_px, 'f', 4);
-        e = csv_number(e, q->hull_perimeter_px, 'f', 4);
+        e = csv_number(e, q->cx_px);
+        e = csv_number(e, q->cy_px);
+        e = csv_number(e, q->area_px);
+        e = csv_number(e, q->hull_perimeter_px);
         if (mm > 0) {
-            e = csv_number(e, q->area_px * mm * mm, 'g', 17);
-            e = csv_number(e, q->hull_perimeter_px * mm, 'g', 17);
+            e = csv_number(e, q->area_px * mm * mm);
+            e = csv_number(e, q->hull_perimeter_px * mm);
         } else {
             *e++ = ',';
             *e++ = ',';
         }
-        e = csv_number(e, q->area_px * s * s, 'g', 17);
-        e = csv_number(e, q->hull_perimeter_px * s, 'g', 17);
-        e = csv_number(e, q->shape_factor, 'f', 6);
-        e = csv_number(e, q->hull_area_px * s * s, 'g', 9);
-        e = csv_number(e, q->solidity, 'f', 6);
-        e = csv_number(e, q->feret_max_px * s, 'g', 9);
-        e = csv_number(e, q->feret_min_px * s, 'g', 9);
-        e = csv_number(e, q->eq_diameter_px * s, 'g', 9);
-        e = csv_number(e, q->aspect_ratio, 'f', 6);
+        e = csv_number(e, q->area_px * s * s);
+        e = csv_number(e, q->hull_perimeter_px * s);
+        e = csv_number(e, q->shape_factor);
+        e = csv_number(e, q->hull_area_px * s * s);
+        e = csv_number(e, q->solidity);
+        e = csv_number(e, q->feret_max_px * s);
+        e = csv_number(e, q->feret_min_px * s);
+        e = csv_number(e, q->eq_diameter_px * s);
+        e = csv_number(e, q->aspect_ratio);
         e += snprintf(e, 16, "%d,", q->border);
-        e = fc_fmt_f(e, q->weight, 6);
+        e = fc_fmt_r(e, q->weight);
         *e++ = '\n';
         put_field(fp, path);
         fwrite(row, 1, (size_t)(e - row), fp);

@@ -31,6 +31,7 @@ add_library(feedcov_image_objects OBJECT
   kernel/phi_table.cpp
   kernel/stats.cpp
   segment/background.cpp
+  segment/background_class.cpp
   segment/samples.cpp
   segment/noise.cpp
   segment/lighting.cpp

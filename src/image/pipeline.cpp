@@ -55,15 +55,43 @@ void measure_parts(const measure_ctx &ctx, const std::vector<part> &parts, size_
 /* The report's counts of what the measurement did. */
 void count_flags(const std::vector<part_flags> &flags, fc_image_report &rep)
 {
-    rep.perimeter_raised = rep.blurred_edges = rep.noisy_edges = rep.curved_outlines =
-        rep.luma_edges = 0;
+    rep.perimeter_raised = rep.hull_area_raised = rep.blurred_edges = rep.noisy_edges =
+        rep.curved_outlines = rep.luma_edges = 0;
     for (const part_flags &f : flags) {
         rep.perimeter_raised += f.raised;
+        rep.hull_area_raised += f.hull_raised;
         rep.blurred_edges += f.blurred;
         rep.noisy_edges += f.noisy;
         rep.curved_outlines += f.curved;
         rep.luma_edges += f.luma;
     }
+}
+
+/* Leaves the degenerate particles out (part_flags.degenerate; counted in
+ * rep.rejected_degenerate), keeping the order of the others. */
+void drop_degenerate(std::vector<part_flags> &flags, std::vector<fc_particle> &particles,
+                     std::vector<std::vector<cv::Point2f>> &hulls,
+                     std::vector<std::vector<double>> &outlines, fc_image_report &rep)
+{
+    size_t k = 0;
+    rep.rejected_degenerate = 0;
+    for (size_t i = 0; i < particles.size(); i++) {
+        if (flags[i].degenerate) {
+            rep.rejected_degenerate++;
+            continue;
+        }
+        particles[k] = particles[i];
+        flags[k] = flags[i];
+        hulls[k].swap(hulls[i]);
+        if (!outlines.empty())
+            outlines[k].swap(outlines[i]);
+        k++;
+    }
+    particles.resize(k);
+    flags.resize(k);
+    hulls.resize(k);
+    if (!outlines.empty())
+        outlines.resize(k);
 }
 
 /* The ring the parts are to be measured with, from those measured (every stride-th, or
@@ -204,6 +232,8 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
     } else if (stride > 0) {
         measure(stride, false);
     }
+    drop_degenerate(flags, res.particles, hulls, outlines, rep);
+    count_flags(flags, rep);
     rep.particles = res.particles.size();
     if (keep_image)
         res.hulls.swap(hulls);

@@ -151,12 +151,16 @@ struct measure_ctx {
 
 /* What measure_part did to a part's outline. */
 struct part_flags {
-    bool raised;  /* the perimeter was raised to the circle's */
-    bool blurred; /* the outline came from the 0.5 level */
-    bool noisy;   /* the boundary points were chosen by their neighbours (select_points) */
-    bool curved;  /* the hull was corrected for curvature (curvature_correct) */
-    bool luma;    /* the edges were located in the luma's coverage */
-    double sigma; /* blurred: the blur estimated from the edge width, px */
+    bool raised;      /* the perimeter was raised to the circle's */
+    bool hull_raised; /* the hull area was raised to the area */
+    bool blurred;     /* the outline came from the 0.5 level */
+    bool noisy;       /* the boundary points were chosen by their neighbours (select_points) */
+    bool curved;      /* the hull was corrected for curvature (curvature_correct) */
+    bool luma;        /* the edges were located in the luma's coverage */
+    bool degenerate;  /* measured as no particle can be: its own colour within half the
+                       * threshold of the background, a coverage area below a quarter of its
+                       * pixels or above twice its pixels and ring, or a value not finite */
+    double sigma;     /* blurred: the blur estimated from the edge width, px */
 };
 
 /* Keeps the boundary points whose coverage, predicted from their neighbours' points,

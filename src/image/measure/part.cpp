@@ -37,6 +37,7 @@ struct frame {
     cv::Mat dOwn, dOth, dIn; /* distances to the part, to the other blobs, inside the part */
     cv::Mat f;               /* the pixels as floats, fractions of full scale */
     cv::Mat wgt, cov, covA;  /* per pixel: weight in the part, edge coverage, area coverage */
+    double wsum = 0;         /* the weights' sum: the part's pixels and its share of the ring */
 };
 
 /* The particle's own colour and the coverage that measures against it. */
@@ -46,6 +47,7 @@ struct colours {
     double fg[3] = {0, 0, 0};
     double off[3] = {0, 0, 0};           /* the local background's departure from the model */
     double D = 0;                        /* the contrast the coverage noise is relative to */
+    double contrast = 0;                 /* the own colour's distance from the local background */
     double uD[3] = {0, 0, 0}, base = 0;  /* edge coverage: I . uD - base */
     double uA[3] = {0, 0, 0}, baseA = 0; /* area coverage (the colour's) */
     bool luma = false;
@@ -196,6 +198,7 @@ void coverage_direction(const measure_ctx &c, const part &p, colours &K, int ch)
     for (int k = 0; k < ch; k++)
         D += (K.fg[k] - bgc[k]) * (K.fg[k] - bgc[k]);
     D = std::sqrt(D);
+    K.contrast = D;
     if (!(D > 1e-9))
         D = std::max(c.threshold, 1e-6);
     for (int k = 0; k < ch; k++)
@@ -278,6 +281,7 @@ void coverage_maps(const measure_ctx &c, const colours &K, scratch &S, frame &F)
                 ww = dO[x] < dt - 0.01f ? 1.f : (dO[x] <= dt + 0.01f ? 0.5f : 0.f);
             }
             wr[x] = ww;
+            F.wsum += ww;
         }
     }
 }
@@ -499,7 +503,7 @@ void subpixel_measure(const measure_ctx &c, const part &p, scratch &S, frame &F,
 void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
                   std::vector<cv::Point2f> &hull, part_flags &fl, std::vector<double> *outline)
 {
-    fl = part_flags{false, false, false, false, false, 0.0};
+    fl = part_flags{false, false, false, false, false, false, false, 0.0};
     const cv::Mat &img = *c.img;
     const int W = img.cols, H = img.rows;
     const int r = c.ring;
@@ -571,7 +575,14 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
         fl.raised = true;
     }
     out.hull_perimeter_px = P;
+    /* the hull contains the particle: where the boundary points' hull encloses less than
+     * the coverage area (noise; within 1 % on clean scenes) the area is its least area */
     out.hull_area_px = hull.size() >= 3 ? hull_area(hull) : 0;
+    fl.hull_raised = false;
+    if (out.hull_area_px < area && area > 0) {
+        out.hull_area_px = area;
+        fl.hull_raised = true;
+    }
     out.solidity = out.hull_area_px > 0 ? area / out.hull_area_px : 1.0;
     feret(hull, out.feret_max_px, out.feret_min_px);
     out.eq_diameter_px = std::sqrt(4 * area / PI);
@@ -579,6 +590,15 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
     /* Miles-Lantuejoul: the kept zone is the box grown by the ring on every side */
     double zw = p.box.width + 2.0 * r - 1, zh = p.box.height + 2.0 * r - 1;
     out.weight = p.border ? 0.0 : ((double)W * H) / ((W - zw) * (H - zh));
+    const double v[] = {
+        out.cx_px,          out.cy_px,        out.area_px,      out.hull_perimeter_px,
+        out.hull_area_px,   out.solidity,     out.feret_max_px, out.feret_min_px,
+        out.eq_diameter_px, out.aspect_ratio, out.shape_factor, out.weight};
+    for (double x : v)
+        fl.degenerate = fl.degenerate || !std::isfinite(x);
+    fl.degenerate = fl.degenerate || !(area > 0) ||
+                    (c.subpixel &&
+                     (K.contrast < 0.5 * c.threshold || area < 0.25 * p.npx || area > 2 * F.wsum));
 }
 
 } // namespace fc_img

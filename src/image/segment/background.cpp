@@ -26,6 +26,20 @@ double estimate_background(const cv::Mat &img, double scale, const fc_image_opti
     for (int k = 0; k < ch; k++)
         bg.c[k] = hist_median(
             smp.size(), [&](size_t i) { return smp[i].v[k]; }, 0.0, 1.0);
+    /* the median is the background's only where the background covers most of the
+     * image: the colour whose complement falls apart into compact islands is taken where
+     * it clearly differs (background_class.cpp) */
+    rep.background_by_appearance = 0;
+    if (o.background != FC_IMAGE_OFF) {
+        const int nx = std::max(0, (W - step / 2 + step - 1) / step),
+                  ny = std::max(0, (H - step / 2 + step - 1) / step);
+        rep.background_by_appearance =
+            background_by_appearance(smp, nx, ny, ch, 0.04, o.background == FC_IMAGE_ON, bg.c,
+                                     rep.background_reason, sizeof rep.background_reason);
+    } else {
+        std::snprintf(rep.background_reason, sizeof rep.background_reason,
+                      "median colour (switched)");
+    }
     for (int k = 0; k < 3; k++)
         rep.background[k] = bg.c[ch == 1 ? 0 : k];
     double lum = ch == 1 ? bg.c[0] : 0.114 * bg.c[0] + 0.587 * bg.c[1] + 0.299 * bg.c[2];

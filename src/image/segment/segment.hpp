@@ -81,6 +81,19 @@ struct part {
 double estimate_background(const cv::Mat &img, double scale, const fc_image_options &o,
                            fc_image_report &rep, background &bg, double &dmax);
 
+/* The background colour judged by appearance (background_class.cpp): among the main
+ * colours of the smooth samples (nx x ny of them, on a grid, in raster order), the one
+ * whose complement falls apart into compact islands, where it clearly beats the colour in
+ * c (the median), or wherever it is best (always); then c is its class's median colour
+ * and true is returned; else c is left. why gets a short note either way. */
+bool background_by_appearance(const big_vector<sample> &smp, int nx, int ny, int ch, double min_t,
+                              bool always, double c[3], char *why, size_t whylen);
+
+/* The share of the complement of the class of colour c (colour distance above max(Otsu,
+ * min_t)) in g that lies in compact islands (solidity >= 0.75, below a quarter of the
+ * image); the class as a mask in *bgmask if not null. */
+double islands_score(const cv::Mat &g, const cv::Vec3d &c, double min_t, cv::Mat *bgmask);
+
 /* The background's noise (noise.cpp): per channel, the sd of the background samples'
  * (d <= t_otsu) departures from the background model about their median (which takes
  * off the offset the particles' share of the samples gives the model), over those within
