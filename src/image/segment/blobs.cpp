@@ -77,13 +77,14 @@ void blob_set::fill(size_t ci, int r)
         per_small_[ci] = 1;
         return;
     }
+    /* a blob that reaches the border is split too: its parts that do not are whole
+     * particles (a cluster of touching particles reaches the border far more often than
+     * any one of them) */
     const bool border = at_border(b, r);
     per_border_[ci] = border;
-    if (border && !o_.keep_border)
-        return;
     std::vector<cv::Mat> ms;
     std::vector<cv::Point> offs;
-    if (o_.split != FC_IMAGE_OFF && !border) {
+    if (o_.split != FC_IMAGE_OFF) {
         split_blob(m, b.tl(), dmin_abs, dmin_rel, o_.min_area_px, o_.split == FC_IMAGE_AUTO, 0, ms,
                    offs, per_cuts_[ci], &c, (double)npx);
     } else {
@@ -94,13 +95,19 @@ void blob_set::fill(size_t ci, int r)
         part p;
         cv::Rect pr = cv::boundingRect(ms[k]);
         p.box = cv::Rect(offs[k] + pr.tl(), pr.size());
+        p.border = border && at_border(p.box, r);
+        if (p.border && !o_.keep_border) {
+            /* left out, but listed: the part's pixels, for the overlay and the count */
+            p.mask = ms[k](pr).clone();
+            per_[ci].push_back(std::move(p));
+            continue;
+        }
         /* a blob not split keeps the pixel count taken above */
         const bool tight = pr.size() == ms[k].size();
         p.mask =
             cv::Mat(pr.height, pr.width, CV_8U, pool.take((size_t)pr.width * (size_t)pr.height));
         ms[k](pr).copyTo(p.mask);
         p.split = ms.size() > 1;
-        p.border = border;
         p.npx = tight && ms.size() == 1 ? npx : cv::countNonZero(p.mask);
         per_[ci].push_back(std::move(p));
     }
@@ -115,9 +122,11 @@ void blob_set::parts_for_ring(int r, bool keep_image, blob_parts &out)
         });
         filled_ = true;
     } else {
+        /* another ring: the blobs near the border, for this ring or the one they were
+         * filled for, filled again (their parts' border tests change) */
         for (size_t ci = 0; ci < candidates_.size(); ci++)
-            if (!per_small_[ci] && at_border(cv::boundingRect(cs_[(size_t)candidates_[ci]]), r) !=
-                                       (bool)per_border_[ci])
+            if (!per_small_[ci] &&
+                (per_border_[ci] || at_border(cv::boundingRect(cs_[(size_t)candidates_[ci]]), r)))
                 fill(ci, r);
     }
     /* collect in order */
@@ -140,8 +149,11 @@ void blob_set::parts_for_ring(int r, bool keep_image, blob_parts &out)
                 out.small.push_back(c);
             continue;
         }
-        if (per_border_[ci] && !o_.keep_border) {
-            out.rejected_border++;
+        size_t kept = 0;
+        for (const part &q : per_[ci])
+            kept += !(q.border && !o_.keep_border);
+        if (kept == 0) {
+            out.rejected_border += per_[ci].size();
             if (keep_image)
                 out.border.push_back(c);
             continue;
@@ -154,10 +166,20 @@ void blob_set::parts_for_ring(int r, bool keep_image, blob_parts &out)
             out.blob_cuts.push_back(per_cuts_[ci]);
             if (keep_image)
                 out.cuts.insert(out.cuts.end(), per_cuts_[ci].begin(), per_cuts_[ci].end());
-        } else if (per_[ci].size() == 1 && per_[ci][0].border && keep_image) {
+        } else if (per_[ci][0].border && keep_image) {
             out.border.push_back(c);
         }
         for (const part &q : per_[ci]) {
+            if (q.border && !o_.keep_border) {
+                out.rejected_border++;
+                if (keep_image) {
+                    std::vector<std::vector<cv::Point>> pc;
+                    cv::findContours(q.mask, pc, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE,
+                                     q.box.tl());
+                    out.border.insert(out.border.end(), pc.begin(), pc.end());
+                }
+                continue;
+            }
             out.parts.push_back(q); /* a copy: per_ keeps its parts for another ring */
             out.parts.back().blob = bi;
         }
