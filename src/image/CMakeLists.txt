@@ -91,6 +91,12 @@ target_include_directories(feedcov_synth SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_options(feedcov_synth PRIVATE ${FC_WARNINGS})
 target_link_libraries(feedcov_synth PRIVATE ${OpenCV_LIBS})
 
+# tools (not installed): photo-like scenes (texture, shading, shadows, camera) with exact truth
+add_executable(feedcov_photo ${PROJECT_SOURCE_DIR}/tools/synth/photo.cpp)
+target_include_directories(feedcov_photo SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_compile_options(feedcov_photo PRIVATE ${FC_WARNINGS})
+target_link_libraries(feedcov_photo PRIVATE ${OpenCV_LIBS})
+
 # tools (not installed): OpenCV's own decoding time, the speed reference
 add_executable(feedcov_bench_imread ${PROJECT_SOURCE_DIR}/tools/bench/bench_imread.cpp)
 target_include_directories(feedcov_bench_imread SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

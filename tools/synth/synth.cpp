@@ -21,129 +21,12 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "geometry.hpp"
+
 namespace
 {
 
-const double PI = 3.14159265358979323846;
-
-struct pt {
-    double x, y;
-};
-using poly = std::vector<pt>;
-
-double shoelace(const poly &p)
-{
-    double s = 0;
-    for (size_t i = 0; i < p.size(); i++) {
-        const pt &a = p[i], &b = p[(i + 1) % p.size()];
-        s += a.x * b.y - b.x * a.y;
-    }
-    return s / 2;
-}
-
-double perimeter(const poly &p)
-{
-    double s = 0;
-    for (size_t i = 0; i < p.size(); i++) {
-        const pt &a = p[i], &b = p[(i + 1) % p.size()];
-        s += std::hypot(b.x - a.x, b.y - a.y);
-    }
-    return s;
-}
-
-pt centroid(const poly &p)
-{
-    double a = 0, cx = 0, cy = 0;
-    for (size_t i = 0; i < p.size(); i++) {
-        const pt &u = p[i], &v = p[(i + 1) % p.size()];
-        double c = u.x * v.y - v.x * u.y;
-        a += c;
-        cx += (u.x + v.x) * c;
-        cy += (u.y + v.y) * c;
-    }
-    return {cx / (3 * a), cy / (3 * a)};
-}
-
-/* Keeps the part of p with s * coord >= s * v (coord x if axis 0, else y). */
-poly clip(const poly &p, int axis, double v, double s)
-{
-    poly o;
-    size_t n = p.size();
-    for (size_t i = 0; i < n; i++) {
-        const pt &a = p[i], &b = p[(i + 1) % n];
-        double da = s * ((axis ? a.y : a.x) - v), db = s * ((axis ? b.y : b.x) - v);
-        if (da >= 0)
-            o.push_back(a);
-        if ((da >= 0) != (db >= 0)) {
-            double t = da / (da - db);
-            o.push_back({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)});
-        }
-    }
-    return o;
-}
-
-/* Convex hull (monotone chain), counter-clockwise in y-up terms. */
-poly hull(poly p)
-{
-    std::sort(p.begin(), p.end(),
-              [](const pt &a, const pt &b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
-    auto cr = [](const pt &o, const pt &a, const pt &b) {
-        return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
-    };
-    poly h(2 * p.size());
-    size_t k = 0;
-    for (size_t i = 0; i < p.size(); i++) {
-        while (k >= 2 && cr(h[k - 2], h[k - 1], p[i]) <= 0)
-            k--;
-        h[k++] = p[i];
-    }
-    for (size_t i = p.size() - 1, t = k + 1; i-- > 0;) {
-        while (k >= t && cr(h[k - 2], h[k - 1], p[i]) <= 0)
-            k--;
-        h[k++] = p[i];
-    }
-    h.resize(k - 1);
-    return h;
-}
-
-/* Distance between two convex polygons that do not overlap (0 if they do). */
-double seg_pt(const pt &a, const pt &b, const pt &p)
-{
-    double dx = b.x - a.x, dy = b.y - a.y, L = dx * dx + dy * dy;
-    double t = L > 0 ? ((p.x - a.x) * dx + (p.y - a.y) * dy) / L : 0;
-    t = std::min(1.0, std::max(0.0, t));
-    return std::hypot(a.x + t * dx - p.x, a.y + t * dy - p.y);
-}
-bool inside(const poly &q, const pt &p)
-{
-    double s0 = 0;
-    for (size_t i = 0; i < q.size(); i++) {
-        const pt &a = q[i], &b = q[(i + 1) % q.size()];
-        double c = (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x);
-        if (i == 0)
-            s0 = c;
-        else if (c * s0 < 0)
-            return false;
-    }
-    return true;
-}
-double poly_dist(const poly &a, const poly &b)
-{
-    for (const pt &p : a)
-        if (inside(b, p))
-            return 0;
-    for (const pt &p : b)
-        if (inside(a, p))
-            return 0;
-    double d = INFINITY;
-    for (size_t i = 0; i < a.size(); i++)
-        for (const pt &p : b)
-            d = std::min(d, seg_pt(a[i], a[(i + 1) % a.size()], p));
-    for (size_t i = 0; i < b.size(); i++)
-        for (const pt &p : a)
-            d = std::min(d, seg_pt(b[i], b[(i + 1) % b.size()], p));
-    return d;
-}
+using namespace fc_geom;
 
 struct particle {
     poly p;
@@ -201,92 +84,14 @@ bool arg(int argc, char **argv, int &i, const char *name, double &v)
     return true;
 }
 
-poly make_shape(std::mt19937_64 &rng, int kind, double area)
-{
-    std::uniform_real_distribution<double> U(0, 1);
-    double aspect = kind ? 1 + 2 * U(rng) : 1 + 1.2 * U(rng);
-    double rot = 2 * PI * U(rng);
-    poly p;
-    if (kind) {
-        for (int i = 0; i < 256; i++) {
-            double t = 2 * PI * i / 256;
-            p.push_back({std::cos(t) * aspect, std::sin(t)});
-        }
-    } else {
-        int n = 5 + (int)(U(rng) * 6);
-        for (;;) {
-            std::vector<double> ang;
-            for (int i = 0; i < n; i++)
-                ang.push_back(2 * PI * U(rng));
-            std::sort(ang.begin(), ang.end());
-            double maxgap = 0;
-            for (int i = 0; i < n; i++)
-                maxgap = std::max(maxgap, (i + 1 < n ? ang[i + 1] : ang[0] + 2 * PI) - ang[i]);
-            if (maxgap > 0.75 * PI) /* avoid slivers */
-                continue;
-            p.clear();
-            for (double a : ang)
-                p.push_back({std::cos(a) * aspect, std::sin(a)});
-            p = hull(p);
-            if (p.size() >= 4)
-                break;
-        }
-    }
-    double c = std::cos(rot), s = std::sin(rot);
-    for (pt &q : p)
-        q = {c * q.x - s * q.y, s * q.x + c * q.y};
-    double k = std::sqrt(area / std::fabs(shoelace(p)));
-    for (pt &q : p)
-        q = {q.x * k, q.y * k};
-    if (shoelace(p) < 0)
-        std::reverse(p.begin(), p.end());
-    return p;
-}
-
-void translate(poly &p, double dx, double dy)
-{
-    for (pt &q : p) {
-        q.x += dx;
-        q.y += dy;
-    }
-}
-
-void bbox(const poly &p, double &x0, double &y0, double &x1, double &y1)
-{
-    x0 = y0 = INFINITY;
-    x1 = y1 = -INFINITY;
-    for (const pt &q : p) {
-        x0 = std::min(x0, q.x);
-        y0 = std::min(y0, q.y);
-        x1 = std::max(x1, q.x);
-        y1 = std::max(y1, q.y);
-    }
-}
-
 /* Adds the exact coverage of p times colour - bg into img (CV_32FC3). */
 void render(const poly &p, const double *col, const double *bg, cv::Mat &img)
 {
-    double x0, y0, x1, y1;
-    bbox(p, x0, y0, x1, y1);
-    int ya = std::max(0, (int)std::floor(y0)), yb = std::min(img.rows - 1, (int)std::floor(y1));
-    for (int y = ya; y <= yb; y++) {
-        poly s = clip(clip(p, 1, y, 1), 1, y + 1, -1);
-        if (s.size() < 3)
-            continue;
-        double sx0, sy0, sx1, sy1;
-        bbox(s, sx0, sy0, sx1, sy1);
-        int xa = std::max(0, (int)std::floor(sx0)),
-            xb = std::min(img.cols - 1, (int)std::floor(sx1));
-        cv::Vec3f *row = img.ptr<cv::Vec3f>(y);
-        for (int x = xa; x <= xb; x++) {
-            poly q = clip(clip(s, 0, x, 1), 0, x + 1, -1);
-            if (q.size() < 3)
-                continue;
-            double a = std::fabs(shoelace(q));
-            for (int k = 0; k < 3; k++)
-                row[x][k] += (float)(a * (col[k] - bg[k]));
-        }
-    }
+    coverage(p, img.cols, 0, img.rows, false, [&](int x, int y, double a) {
+        cv::Vec3f &px = img.ptr<cv::Vec3f>(y)[x];
+        for (int k = 0; k < 3; k++)
+            px[k] += (float)(a * (col[k] - bg[k]));
+    });
 }
 
 } // namespace
@@ -353,6 +158,7 @@ int main(int argc, char **argv)
     std::mt19937_64 rng(o.seed);
     std::uniform_real_distribution<double> U(0, 1);
     std::normal_distribution<double> N(0, 1);
+    auto uni = [&]() { return U(rng); };
     double bg[3];
     for (int k = 0; k < 3; k++)
         bg[k] = o.dark_bg ? 0.12 : 0.85;
@@ -418,13 +224,13 @@ int main(int argc, char **argv)
         bool pair = o.touching > 0 && npaired < o.touching * (double)(ps.size() + 2);
         particle a;
         a.kind = U(rng) < o.ellipse_fraction;
-        a.p = make_shape(rng, a.kind, draw_area());
+        a.p = make_shape(uni, a.kind, draw_area());
         draw_colour(a.colour);
         std::vector<particle> group(1, a);
         if (pair) {
             particle b;
             b.kind = U(rng) < o.ellipse_fraction;
-            b.p = make_shape(rng, b.kind, draw_area());
+            b.p = make_shape(uni, b.kind, draw_area());
             draw_colour(b.colour);
             /* place b in a random direction, then move it straight towards a until the
              * gap is below 0.01 px */
@@ -479,7 +285,7 @@ int main(int argc, char **argv)
     for (int i = 0, tries2 = 0; i < o.border_cut && tries2 < 1000 * (o.border_cut + 1); tries2++) {
         particle a;
         a.kind = U(rng) < o.ellipse_fraction;
-        a.p = make_shape(rng, a.kind, draw_area());
+        a.p = make_shape(uni, a.kind, draw_area());
         draw_colour(a.colour);
         a.border = true;
         int side = (int)(U(rng) * 4);
