@@ -104,6 +104,36 @@ FC_SCENE_UNUSED static void draw(scene *s, const pt *p, int n, const double *col
     }
 }
 
+/* Draws the polygon over whatever the scene holds: each pixel becomes (1 - a) v + a col, a
+ * the exact area of the polygon in it (a particle over a shadowed tray). */
+FC_SCENE_UNUSED static void draw_over(scene *s, const pt *p, int n, const double *col)
+{
+    double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+    for (int i = 0; i < n; i++) {
+        x0 = fmin(x0, p[i].x);
+        x1 = fmax(x1, p[i].x);
+        y0 = fmin(y0, p[i].y);
+        y1 = fmax(y1, p[i].y);
+    }
+    pt a[MAXV + 8], b[MAXV + 8], c[MAXV + 8], d[MAXV + 8];
+    for (int y = (int)fmax(0, floor(y0)); y <= (int)fmin(s->h - 1, floor(y1)); y++) {
+        int na = clip(p, n, 1, y, 1, a);
+        int nb = clip(a, na, 1, y + 1, -1, b);
+        if (nb < 3)
+            continue;
+        for (int x = (int)fmax(0, floor(x0)); x <= (int)fmin(s->w - 1, floor(x1)); x++) {
+            int nc = clip(b, nb, 0, x, 1, c);
+            int nd = clip(c, nc, 0, x + 1, -1, d);
+            if (nd < 3)
+                continue;
+            const double cov = poly_area(d, nd);
+            double *v = &s->v[((size_t)y * s->w + x) * s->ch];
+            for (int k = 0; k < s->ch; k++)
+                v[k] = (1 - cov) * v[k] + cov * col[k];
+        }
+    }
+}
+
 static uint64_t lcg = 88172645463325252ull;
 FC_SCENE_UNUSED static double urand(void)
 {
@@ -117,7 +147,8 @@ FC_SCENE_UNUSED static double nrand(void)
 }
 
 /* Quantises a scene to 8 or 16 bits with Gaussian noise of sd sigma (full scale 1). */
-FC_SCENE_UNUSED static void *quantise(const scene *s, int bits, double sigma, double (*light)(int, int))
+FC_SCENE_UNUSED static void *quantise(const scene *s, int bits, double sigma,
+                                      double (*light)(int, int))
 {
     size_t n = (size_t)s->w * s->h * s->ch;
     double full = bits == 16 ? 65535.0 : 255.0;
@@ -135,7 +166,8 @@ FC_SCENE_UNUSED static void *quantise(const scene *s, int bits, double sigma, do
     return out;
 }
 
-FC_SCENE_UNUSED static int regular(pt *p, int n, double cx, double cy, double r, double rot, double aspect)
+FC_SCENE_UNUSED static int regular(pt *p, int n, double cx, double cy, double r, double rot,
+                                   double aspect)
 {
     for (int i = 0; i < n; i++) {
         double t = rot + 2 * SCENE_PI * i / n;
@@ -149,7 +181,8 @@ FC_SCENE_UNUSED static int regular(pt *p, int n, double cx, double cy, double r,
 
 /* A regular n-gon (n = 200: an ellipse) of the given area and aspect ratio at (cx, cy),
  * at a random rotation (one urand()). */
-FC_SCENE_UNUSED static void scaled_shape(pt *p, int n, double cx, double cy, double area, double aspect)
+FC_SCENE_UNUSED static void scaled_shape(pt *p, int n, double cx, double cy, double area,
+                                         double aspect)
 {
     regular(p, n, cx, cy, 1, 2 * SCENE_PI * urand(), aspect);
     const double k = sqrt(area / poly_area(p, n));
@@ -164,8 +197,8 @@ typedef struct {
 } truth;
 
 /* Draws the polygon p (n vertices) into s and appends its exact truth to t[*nt]. */
-FC_SCENE_UNUSED static void draw_truth(scene *s, const pt *p, int n, const double *col, const double *bg, double cx,
-                       double cy, truth *t, int *nt)
+FC_SCENE_UNUSED static void draw_truth(scene *s, const pt *p, int n, const double *col,
+                                       const double *bg, double cx, double cy, truth *t, int *nt)
 {
     draw(s, p, n, col, bg);
     t[*nt].cx = cx;
@@ -175,7 +208,8 @@ FC_SCENE_UNUSED static void draw_truth(scene *s, const pt *p, int n, const doubl
     (*nt)++;
 }
 
-FC_SCENE_UNUSED static const fc_particle *nearest(const fc_image_result *r, double x, double y, double *dist)
+FC_SCENE_UNUSED static const fc_particle *nearest(const fc_image_result *r, double x, double y,
+                                                  double *dist)
 {
     const fc_particle *p = fc_image_result_particles(r), *best = NULL;
     double bd = 1e300;
@@ -191,7 +225,8 @@ FC_SCENE_UNUSED static const fc_particle *nearest(const fc_image_result *r, doub
 }
 
 FC_SCENE_UNUSED static fc_image_result *measure(const void *data, int w, int h, int ch, int bits,
-                                const fc_image_options *opt, fc_status *st, fc_error *err)
+                                                const fc_image_options *opt, fc_status *st,
+                                                fc_error *err)
 {
     fc_image_view v = {data, w, h, ch, bits, (size_t)w * ch * (size_t)(bits / 8)};
     fc_image_result *r = NULL;

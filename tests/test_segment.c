@@ -136,13 +136,189 @@ static void test_degenerate_blob_is_left_out(void)
         for (size_t i = 0; i < fc_image_result_count(r); i++) {
             CHECK(isfinite(p[i].area_px) && p[i].area_px > 0 && p[i].hull_area_px >= p[i].area_px &&
                       p[i].solidity <= 1,
-                  "kept particle %zu: area %.3f, hull area %.3f, solidity %.6f", i + 1, p[i].area_px,
-                  p[i].hull_area_px, p[i].solidity);
+                  "kept particle %zu: area %.3f, hull area %.3f, solidity %.6f", i + 1,
+                  p[i].area_px, p[i].hull_area_px, p[i].solidity);
             CHECK(fabs(p[i].cx_px - 220) < 0.5 && fabs(p[i].area_px / t[0].area - 1) < 0.005,
                   "the disc: area %.2f, exact %.2f", p[i].area_px, t[0].area);
         }
     }
     fc_image_result_free(r);
+    free(s.v);
+}
+
+/* Faint particles (contrast 0.06 on a grey tray with 1 % noise) beside strong ones: the
+ * threshold (half of Otsu's, set by the strong ones) misses them, the smoothed image finds
+ * them, and their areas come out of the coverage as the strong ones' do. */
+static void test_faint_particles_are_found(void)
+{
+    const double bg[1] = {0.5}, strong[1] = {0.1}, faint[1] = {0.56};
+    scene s = scene_new(640, 400, 1, bg);
+    truth t[32];
+    int n = 0, nfaint = 0;
+    for (int j = 0; j < 3; j++)
+        for (int i = 0; i < 6; i++) {
+            pt p[200];
+            const double cx = 55 + 105 * i, cy = 70 + 130 * j;
+            scaled_shape(p, 200, cx, cy, 1400 + 400 * urand(), 1.3);
+            const int f = (i + j) % 2;
+            draw_truth(&s, p, 200, f ? faint : strong, bg, cx, cy, t, &n);
+            nfaint += f;
+        }
+    fc_image_options o;
+    fc_image_options_default(&o);
+    fc_status st;
+    fc_error err = {0};
+    fc_image_result *r = measure_scene(&s, 8, 0.01, &o, &st, &err);
+    CHECK(st == FC_OK, "faint: status %d (%s)", st, err.msg);
+    if (st == FC_OK) {
+        const fc_image_report *rep = fc_image_result_report(r);
+        CHECK(rep->faint_threshold > 0 && rep->faint_threshold < rep->threshold,
+              "faint threshold %.4f below the threshold %.4f", rep->faint_threshold,
+              rep->threshold);
+        int found = 0;
+        double worst = 0;
+        const fc_particle *p = fc_image_result_particles(r);
+        for (int k = 0; k < n; k++)
+            for (size_t q = 0; q < fc_image_result_count(r); q++)
+                if (hypot(p[q].cx_px - t[k].cx, p[q].cy_px - t[k].cy) < 2) {
+                    found++;
+                    worst = fmax(worst, fabs(p[q].area_px / t[k].area - 1));
+                }
+        CHECK(found == n && fc_image_result_count(r) == (size_t)n,
+              "faint: %d of %d found (%zu particles)", found, n, fc_image_result_count(r));
+        CHECK(worst < 0.03, "faint and strong: worst |area error| %.2f%% < 3%%", 100 * worst);
+    }
+    fc_image_result_free(r);
+    o.faint = FC_IMAGE_OFF;
+    r = measure_scene(&s, 8, 0.01, &o, &st, &err);
+    CHECK(st == FC_OK && fc_image_result_count(r) == (size_t)(n - nfaint),
+          "faint off: %zu particles, the %d strong ones",
+          st == FC_OK ? fc_image_result_count(r) : 0, n - nfaint);
+    fc_image_result_free(r);
+    free(s.v);
+}
+
+/* Dark grey discs casting soft shadows on a light grey tray (the tray darkened by 35 %
+ * under each disc shifted by 6 px, the shadow's edge blurred): the threshold takes the
+ * shadows in; the measurement sees through them. */
+static void test_cast_shadow_is_not_counted(int colour)
+{
+    const double tray[3] = {0.78, 0.8, 0.82}, grey[3] = {0.33, 0.35, 0.36},
+                 red[3] = {0.12, 0.1, 0.45};
+    const int ch = colour ? 3 : 1, W = 560, H = 300;
+    scene s = scene_new(W, H, ch, tray);
+    truth t[16];
+    int n = 0;
+    pt shade[16][200];
+    double rr[16];
+    for (int i = 0; i < 8; i++) {
+        const double cx = 50 + 65 * i, cy = 80 + 140 * (i % 2), r0 = 18 + 6 * urand();
+        regular(shade[i], 200, cx + 6, cy + 6, r0, 0, 1);
+        rr[i] = r0;
+        t[n].cx = cx;
+        t[n].cy = cy;
+        n++;
+    }
+    /* the shadows: the coverage of the shifted discs, blurred (a Gaussian of 1.5 px, by
+     * sums over a 9 x 9 window), darkening the tray */
+    double *cov = calloc((size_t)W * H, sizeof(double)),
+           *blur = calloc((size_t)W * H, sizeof(double));
+    scene one = scene_new(W, H, 1, (const double[1]){0});
+    for (int i = 0; i < 8; i++)
+        draw(&one, shade[i], 200, (const double[1]){1}, (const double[1]){0});
+    for (size_t q = 0; q < (size_t)W * H; q++)
+        cov[q] = fmin(one.v[q], 1);
+    for (int y = 0; y < H; y++)
+        for (int x = 0; x < W; x++) {
+            double a = 0, wsum = 0;
+            for (int dy = -4; dy <= 4; dy++)
+                for (int dx = -4; dx <= 4; dx++) {
+                    const int yy = y + dy, xx = x + dx;
+                    if (yy < 0 || xx < 0 || yy >= H || xx >= W)
+                        continue;
+                    const double g = exp(-(dx * dx + dy * dy) / (2 * 1.5 * 1.5));
+                    a += g * cov[(size_t)yy * W + xx];
+                    wsum += g;
+                }
+            blur[(size_t)y * W + x] = a / wsum;
+        }
+    for (size_t q = 0; q < (size_t)W * H; q++)
+        for (int k = 0; k < ch; k++)
+            s.v[q * ch + k] *= 1 - 0.35 * blur[q];
+    for (int i = 0; i < 8; i++) {
+        pt p[200];
+        regular(p, 200, t[i].cx, t[i].cy, rr[i], 0, 1);
+        draw_over(&s, p, 200, colour && i % 2 ? red : grey);
+        t[i].area = poly_area(p, 200);
+    }
+    double err_on = 0, err_off = 0;
+    for (int mode = 0; mode < 2; mode++) {
+        fc_image_options o;
+        fc_image_options_default(&o);
+        o.shadows = mode ? FC_IMAGE_OFF : FC_IMAGE_AUTO;
+        fc_status st;
+        fc_error err = {0};
+        fc_image_result *r = measure_scene(&s, 8, 0.005, &o, &st, &err);
+        CHECK(st == FC_OK && fc_image_result_count(r) == 8,
+              "%s shadows %s: %zu particles, %zu measured by chroma, %zu against the shadow (%s)",
+              colour ? "colour" : "grey", mode ? "off" : "auto",
+              st == FC_OK ? fc_image_result_count(r) : 0,
+              st == FC_OK ? fc_image_result_report(r)->chroma_coverage : 0,
+              st == FC_OK ? fc_image_result_report(r)->field_coverage : 0, err.msg);
+        double worst = 0;
+        if (st == FC_OK) {
+            const fc_particle *p = fc_image_result_particles(r);
+            for (int i = 0; i < n; i++)
+                for (size_t q = 0; q < fc_image_result_count(r); q++)
+                    if (hypot(p[q].cx_px - t[i].cx, p[q].cy_px - t[i].cy) < 3)
+                        worst = fmax(worst, fabs(p[q].area_px / t[i].area - 1));
+        }
+        *(mode ? &err_off : &err_on) = worst;
+        fc_image_result_free(r);
+    }
+    CHECK(err_on < 0.02, "%s discs in their shadows: worst |area error| %.2f%% < 2%%",
+          colour ? "colour" : "grey", 100 * err_on);
+    CHECK(err_off > 0.04, "%s, shadows off: worst |area error| %.2f%% (the shadow counted)",
+          colour ? "colour" : "grey", 100 * err_off);
+    free(cov);
+    free(blur);
+    free(one.v);
+    free(s.v);
+}
+
+/* Three touching discs in a row, the first cut by the image border: the blob reaches the
+ * border, and its two other parts are whole particles, kept. */
+static void test_touching_cluster_at_border_is_split(void)
+{
+    const double bg[1] = {0.8}, fg[1] = {0.25};
+    scene s = scene_new(300, 160, 1, bg);
+    truth t[4];
+    int n = 0;
+    const double r = 30;
+    for (int i = 0; i < 3; i++) {
+        pt p[200];
+        const double cx = 10 + 2 * r * i, cy = 80;
+        regular(p, 200, cx, cy, r, 0, 1);
+        draw_truth(&s, p, 200, fg, bg, cx, cy, t, &n);
+    }
+    fc_status st;
+    fc_error err = {0};
+    fc_image_result *res = measure_scene(&s, 8, 0.01, NULL, &st, &err);
+    CHECK(st == FC_OK, "cluster at the border: status %d (%s)", st, err.msg);
+    if (st == FC_OK) {
+        const fc_particle *p = fc_image_result_particles(res);
+        int kept = 0;
+        for (size_t q = 0; q < fc_image_result_count(res); q++)
+            for (int i = 1; i < 3; i++)
+                if (hypot(p[q].cx_px - t[i].cx, p[q].cy_px - t[i].cy) < 1 &&
+                    fabs(p[q].area_px / t[i].area - 1) < 0.01)
+                    kept++;
+        CHECK(kept == 2 && fc_image_result_count(res) == 2,
+              "cluster at the border: the 2 whole discs kept (%d matched, %zu particles, %zu "
+              "cut by the border)",
+              kept, fc_image_result_count(res), fc_image_result_report(res)->rejected_border);
+    }
+    fc_image_result_free(res);
     free(s.v);
 }
 
@@ -154,5 +330,9 @@ int main(int argc, char **argv)
     test_mostly_covered_tray_keeps_its_background();
     test_sparse_tray_keeps_the_median();
     test_degenerate_blob_is_left_out();
+    test_faint_particles_are_found();
+    test_cast_shadow_is_not_counted(0);
+    test_cast_shadow_is_not_counted(1);
+    test_touching_cluster_at_border_is_split();
     return fc_test_summary("test_segment");
 }

@@ -82,6 +82,20 @@ typedef struct fc_image_options {
     /* Uneven-lighting correction: AUTO corrects only when the background varies by more
      * than a quarter of the threshold. Default AUTO. */
     fc_image_switch lighting;
+    /* Faint particles: AUTO and ON look for them in the image smoothed by a Gaussian of
+     * 1 px, whose colour distance from the background exceeds 4.5 times the smoothed
+     * background's noise (4 for grey), away from the particles over the threshold; OFF
+     * only the threshold. Default AUTO. */
+    fc_image_switch faint;
+    /* Cast shadows: AUTO and ON (1) measure a particle whose blob holds a cast shadow (a
+     * plateau of coverage between 0.12 and 0.7 on at least 8 % of its pixels and ring) by
+     * its colour orthogonal to the tray's (colour images, where that is a good part of its
+     * contrast: a shadow is the tray's colour, darker) or else against a local background
+     * field (the mean of the flat background-like pixels within about 2 px), and (2) where
+     * shadows join particles into a blob that is not convex, take the blob's shadow-like
+     * pixels (colour images) in thin regions reaching its outline off to part them; OFF
+     * neither. Default AUTO. */
+    fc_image_switch shadows;
     /* Splitting of touching particles: AUTO cuts only blobs with two concavities deeper
      * than max(2 px, 0.15 equivalent radius); ON also cuts shallower ones (>= 1 px);
      * OFF never cuts. Default AUTO. */
@@ -191,19 +205,23 @@ typedef struct fc_image_report {
     double background[3];         /* the median background colour (grey: all three equal) */
     int background_light;         /* 1: lighter than mid-grey */
     int background_by_appearance; /* 1: not the median colour (fc_image_options.background) */
-    char background_reason[96];   /* how it was chosen */
+    char background_reason[160];  /* how it was chosen */
     double lighting_range;        /* largest tile background's distance from the median */
     int lighting_corrected;
     char lighting_reason[160];
     double threshold; /* used, as a fraction of full scale */
     double threshold_otsu, noise_floor;
-    double noise; /* the background's noise: sd per channel (Gaussian estimate) */
+    double noise;           /* the background's noise: sd per channel (Gaussian estimate) */
+    double faint_threshold; /* on the smoothed colour distance for faint particles; 0:
+                             * none looked for */
     int threshold_manual;
     size_t blobs;               /* outer contours of the mask */
     size_t rejected_small;      /* too small */
     size_t rejected_border;     /* cut by the border (left out) */
     size_t split_blobs;         /* blobs that were split */
     size_t split_parts;         /* parts they gave */
+    size_t shadows_removed;     /* blobs whose cast shadow was taken off */
+    double shadow_tolerance;    /* of the shadow test (0: no shadows looked for) */
     size_t rejected_degenerate; /* measured as no particle can be, left out: a value not
                                  * finite, an area not positive, the own colour (inside the
                                  * blob) within half the threshold of the background, or a
@@ -219,6 +237,10 @@ typedef struct fc_image_report {
      * for full resolution, grey images and other formats */
     int chroma_sampling[2];
     size_t luma_edges;        /* particles whose edges were located in the luma (luma_edges) */
+    size_t chroma_coverage;   /* particles in a cast shadow measured by the colour orthogonal
+                               * to the tray's, which the shadow does not change */
+    size_t field_coverage;    /* particles in a cast shadow measured against a local
+                               * background field */
     int ring_px;              /* the ring the particles were measured with */
     int ring_auto;            /* 1: chosen automatically (fc_image_options.ring_px 0) */
     double blur_sigma_median; /* of the blurred outlines (0: none), px, with ring 2 or the

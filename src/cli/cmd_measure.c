@@ -54,6 +54,11 @@ static void usage(FILE *fp)
           "                        unless another clearly looks like it (the particles\n"
           "                        are islands in it: a tray more than half covered;\n"
           "                        default), the colour that looks most like it, the median\n"
+          "  --faint auto|on|off   look for particles too faint for the threshold in the\n"
+          "                        image smoothed by 1 px (default and on), or not\n"
+          "  --shadows auto|on|off measure particles that hold a cast shadow against the\n"
+          "                        shadow and part particles that shadows join (default\n"
+          "                        and on), or not\n"
           "  --lighting auto|on|off  correct uneven lighting: when detected (default),\n"
           "                        always, never\n"
           "  --edge-select auto|on|off  choose boundary points by their neighbours'\n"
@@ -96,6 +101,8 @@ enum {
     OPT_SPLIT,
     OPT_BACKGROUND,
     OPT_LIGHTING,
+    OPT_FAINT,
+    OPT_SHADOWS,
     OPT_EDGE_SELECT,
     OPT_LUMA_EDGES,
     OPT_KEEP_BORDER,
@@ -144,6 +151,8 @@ static int parse_args(int argc, char **argv, measure_args *a)
         {"split", required_argument, NULL, OPT_SPLIT},
         {"background", required_argument, NULL, OPT_BACKGROUND},
         {"lighting", required_argument, NULL, OPT_LIGHTING},
+        {"faint", required_argument, NULL, OPT_FAINT},
+        {"shadows", required_argument, NULL, OPT_SHADOWS},
         {"edge-select", required_argument, NULL, OPT_EDGE_SELECT},
         {"luma-edges", required_argument, NULL, OPT_LUMA_EDGES},
         {"keep-border", no_argument, NULL, OPT_KEEP_BORDER},
@@ -224,6 +233,14 @@ static int parse_args(int argc, char **argv, measure_args *a)
             break;
         case OPT_BACKGROUND:
             if (!parse_switch("--background", optarg, &a->opt.background))
+                return FC_EXIT_USAGE;
+            break;
+        case OPT_FAINT:
+            if (!parse_switch("--faint", optarg, &a->opt.faint))
+                return FC_EXIT_USAGE;
+            break;
+        case OPT_SHADOWS:
+            if (!parse_switch("--shadows", optarg, &a->opt.shadows))
                 return FC_EXIT_USAGE;
             break;
         case OPT_LIGHTING:

@@ -36,10 +36,13 @@ add_library(feedcov_image_objects OBJECT
   segment/noise.cpp
   segment/lighting.cpp
   segment/mask.cpp
+  segment/weak.cpp
   segment/blobs.cpp
   segment/split.cpp
+  segment/shadow.cpp
   measure/part.cpp
   measure/edge_model.cpp
+  measure/edge_trace.cpp
   measure/edge_select.cpp
   measure/corners.cpp
   measure/curvature.cpp

@@ -38,8 +38,9 @@ void check_options(const fc_image_options &o)
                                      " px is outside 1..8 (0: automatic)"};
     if (o.threads < 0 || o.threads > 1024)
         throw failure{FC_EINVAL, "threads " + std::to_string(o.threads) + " is outside 0..1024"};
-    if ((unsigned)o.background > 2u || (unsigned)o.lighting > 2u || (unsigned)o.split > 2u ||
-        (unsigned)o.edge_select > 2u || (unsigned)o.luma_edges > 2u)
+    if ((unsigned)o.background > 2u || (unsigned)o.lighting > 2u || (unsigned)o.faint > 2u ||
+        (unsigned)o.shadows > 2u || (unsigned)o.split > 2u || (unsigned)o.edge_select > 2u ||
+        (unsigned)o.luma_edges > 2u)
         throw failure{FC_EINVAL, "unknown stage switch value"};
 }
 
@@ -96,6 +97,8 @@ void fc_image_options_default(fc_image_options *opt)
     opt->min_area_px = 20;
     opt->background = FC_IMAGE_AUTO;
     opt->lighting = FC_IMAGE_AUTO;
+    opt->faint = FC_IMAGE_AUTO;
+    opt->shadows = FC_IMAGE_AUTO;
     opt->split = FC_IMAGE_AUTO;
     opt->edge_select = FC_IMAGE_AUTO;
     opt->luma_edges = FC_IMAGE_AUTO;

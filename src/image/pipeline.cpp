@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <mutex>
 #include <vector>
@@ -56,7 +57,7 @@ void measure_parts(const measure_ctx &ctx, const std::vector<part> &parts, size_
 void count_flags(const std::vector<part_flags> &flags, fc_image_report &rep)
 {
     rep.perimeter_raised = rep.hull_area_raised = rep.blurred_edges = rep.noisy_edges =
-        rep.curved_outlines = rep.luma_edges = 0;
+        rep.curved_outlines = rep.luma_edges = rep.chroma_coverage = rep.field_coverage = 0;
     for (const part_flags &f : flags) {
         rep.perimeter_raised += f.raised;
         rep.hull_area_raised += f.hull_raised;
@@ -64,6 +65,8 @@ void count_flags(const std::vector<part_flags> &flags, fc_image_report &rep)
         rep.noisy_edges += f.noisy;
         rep.curved_outlines += f.curved;
         rep.luma_edges += f.luma;
+        rep.chroma_coverage += f.chroma;
+        rep.field_coverage += f.field;
     }
 }
 
@@ -164,6 +167,21 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
     int64 t1 = cv::getTickCount();
     cv::Mat mask(H, W, CV_8U);
     make_mask(img, bg, t, scale, mask);
+    /* the image smoothed against noise, for faint particles and shadows */
+    cv::Mat sm;
+    if (o.faint != FC_IMAGE_OFF || (o.shadows != FC_IMAGE_OFF && ch == 3))
+        cv::GaussianBlur(img, sm, cv::Size(0, 0), 1.0, 1.0, cv::BORDER_REPLICATE);
+    rep.faint_threshold = 0;
+    if (o.faint != FC_IMAGE_OFF)
+        add_weak_particles(sm, bg, scale, t, mask, rep.faint_threshold);
+    shadow_ctx sc{&img, scale, &bg, 0, 0.2, 1.0, std::max(o.min_area_px, 16.0)};
+    if (o.shadows != FC_IMAGE_OFF && ch == 3) {
+        sc.eps = shadow_tolerance(sm, bg, scale, std::min(t, 4 * std::sqrt(3.0) * rep.noise));
+        const double tb = std::sqrt(bg.c[0] * bg.c[0] + bg.c[1] * bg.c[1] + bg.c[2] * bg.c[2]);
+        sc.kmax = std::min(0.9, 1 - 4 * rep.noise / std::max(tb, 1e-6));
+    }
+    rep.shadow_tolerance = sc.eps;
+    sm.release();
     double fgpx = (double)cv::countNonZero(mask);
     rep.foreground_fraction = fgpx / ((double)W * H);
 
@@ -171,7 +189,7 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
 
     /* 4. blobs */
     t1 = cv::getTickCount();
-    blob_set blobs(mask, o);
+    blob_set blobs(mask, o, sc.eps > 0 ? &sc : nullptr);
     rep.blobs = blobs.count();
     rep.seconds_blobs = seconds_since(t1);
     rep.seconds_particles = 0;
@@ -188,6 +206,7 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
         rep.rejected_border = bp.rejected_border;
         rep.split_blobs = bp.split_blobs;
         rep.split_parts = bp.split_parts;
+        rep.shadows_removed = bp.shadows;
         res.small.swap(bp.small);
         res.border.swap(bp.border);
         res.cuts.swap(bp.cuts);
@@ -197,8 +216,20 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
         flags.assign(bp.parts.size(), part_flags{});
         outlines.assign(o.want_outlines ? bp.parts.size() : 0, {});
     };
-    const measure_ctx ctx{&img,          &mask, &bg, scale,      t,           rep.noise,
-                          o.edge_select, luma,  0,   o.subpixel, o.curvature, &bp.blob_cuts};
+    measure_ctx ctx{};
+    ctx.img = &img;
+    ctx.mask = &mask;
+    ctx.bg = &bg;
+    ctx.scale = scale;
+    ctx.threshold = t;
+    ctx.noise = rep.noise;
+    ctx.edge_select = o.edge_select;
+    ctx.luma = luma;
+    ctx.subpixel = o.subpixel;
+    ctx.curvature = o.curvature;
+    ctx.blob_cuts = &bp.blob_cuts;
+    ctx.shadows = o.shadows != FC_IMAGE_OFF;
+    ctx.shadow_eps = rep.shadow_tolerance;
     /* 5. measure the parts: every one (stride 0), those whose index is a multiple of
      * stride (sample), or the others */
     auto measure = [&](size_t stride, bool sample) {

@@ -96,7 +96,7 @@ struct scratch {
     std::vector<unsigned char> own, others;
     std::vector<float> dOwn, dOth, dIn, wgt, cov, covA, fbuf;
     std::vector<int> temp;
-    std::vector<cv::Point2f> pts, half, nrm, kept;
+    std::vector<cv::Point2f> pts, half, nrm, kept, traced;
     std::vector<float> cval;
     std::vector<int> pix, at;
     template <typename T> static T *sized(std::vector<T> &v, size_t n)
@@ -123,6 +123,7 @@ struct scratch {
         drop(fbuf);
         drop(temp);
         drop(pts);
+        drop(traced);
         drop(half);
         drop(nrm);
         drop(kept);
@@ -142,7 +143,10 @@ struct measure_ctx {
     double threshold;
     double noise; /* the background's noise per channel (fc_image_report.noise) */
     fc_image_switch edge_select;
-    int luma; /* locate colour edges in the luma's coverage (fc_image_options.luma_edges) */
+    int luma;    /* locate colour edges in the luma's coverage (fc_image_options.luma_edges) */
+    int shadows; /* particles holding a cast shadow measured against it */
+    double shadow_eps; /* colour: a shadow's largest distance from the tray's line
+                          (shadow_tolerance) */
     int ring;
     int subpixel;
     int curvature;
@@ -157,11 +161,21 @@ struct part_flags {
     bool noisy;       /* the boundary points were chosen by their neighbours (select_points) */
     bool curved;      /* the hull was corrected for curvature (curvature_correct) */
     bool luma;        /* the edges were located in the luma's coverage */
+    bool chroma;      /* the coverage came from the colour orthogonal to the tray's (shadows) */
+    bool field;       /* the coverage against a local background field */
+    bool traced;      /* the outline traced at the edge's steepest step (edge_trace.cpp) */
     bool degenerate;  /* measured as no particle can be: its own colour within half the
                        * threshold of the background, a coverage area below a quarter of its
                        * pixels or above twice its pixels and ring, or a value not finite */
     double sigma;     /* blurred: the blur estimated from the edge width, px */
 };
+
+/* The outline of a particle whose edge borders a cast shadow: along rays from the centre
+ * of its inner pixels (din >= 1.5), the steepest descent of the coverage cov within a few
+ * pixels of the part's mask own, in image coordinates (the grids' origin at origin).
+ * False where fewer than 80 % of the rays found a step (edge_trace.cpp). */
+bool trace_outline(const cv::Mat &cov, const cv::Mat &own, const cv::Mat &din, cv::Point2d origin,
+                   std::vector<cv::Point2f> &outline);
 
 /* Keeps the boundary points whose coverage, predicted from their neighbours' points,
  * lies in (0.1, 0.9) (edge_select.cpp; see there). On entry pts holds the candidates and

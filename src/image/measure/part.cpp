@@ -6,6 +6,7 @@
  * measure_part runs them in order. */
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <vector>
 
@@ -51,6 +52,7 @@ struct colours {
     double uD[3] = {0, 0, 0}, base = 0;  /* edge coverage: I . uD - base */
     double uA[3] = {0, 0, 0}, baseA = 0; /* area coverage (the colour's) */
     bool luma = false;
+    bool chroma = false; /* the coverage from the colour orthogonal to the tray's */
 };
 
 /* Plain pixel counts and pixel centres (fc_image_options.subpixel 0). */
@@ -188,7 +190,7 @@ void local_background(const measure_ctx &c, const frame &F, colours &K)
  * still come from the colour coverage, whose sum a blur does not change and whose noise
  * is lower (uA, baseA). Only where the luma contrast is at least a quarter of the colour
  * distance (a flake that differs from the background in hue alone has none). */
-void coverage_direction(const measure_ctx &c, const part &p, colours &K, int ch)
+void coverage_direction(const measure_ctx &c, const part &p, colours &K, int ch, bool chroma)
 {
     double bgc[3];
     c.bg->at(p.box.x + p.box.width / 2.0, p.box.y + p.box.height / 2.0, bgc);
@@ -218,6 +220,30 @@ void coverage_direction(const measure_ctx &c, const part &p, colours &K, int ch)
             for (int k = 0; k < 3; k++)
                 K.uD[k] = lw[k] / dY;
             D = std::fabs(dY);
+        }
+    }
+    K.chroma = false;
+    if (ch == 3 && chroma) {
+        /* In a cast shadow the tray is k T: the colour orthogonal to T does not see it. The
+         * coverage is then (I - T) . w / (F - T) . w with w the own colour's difference
+         * from T orthogonal to T: exact at an edge on the shadowed tray too, where the
+         * plain coverage reads the shadow as part covered. Only where that difference is
+         * a good part of the contrast and well above the noise. */
+        const double tt = bgc[0] * bgc[0] + bgc[1] * bgc[1] + bgc[2] * bgc[2];
+        double dv[3], dd = 0, dp = 0;
+        for (int k = 0; k < 3; k++)
+            dd += (K.fg[k] - bgc[k]) * bgc[k];
+        for (int k = 0; k < 3; k++) {
+            dv[k] = K.fg[k] - bgc[k] - (tt > 0 ? dd / tt : 0) * bgc[k];
+            dp += dv[k] * dv[k];
+        }
+        const double Dp = std::sqrt(dp);
+        if (Dp >= 0.3 * K.contrast && Dp >= 5 * c.noise) {
+            K.chroma = true;
+            K.luma = false;
+            for (int k = 0; k < 3; k++)
+                K.uD[k] = K.uA[k] = dv[k] / dp;
+            D = Dp;
         }
     }
     K.D = D;
@@ -282,6 +308,177 @@ void coverage_maps(const measure_ctx &c, const colours &K, scratch &S, frame &F)
             }
             wr[x] = ww;
             F.wsum += ww;
+        }
+    }
+}
+
+/* Whether the coverage c is flat at (x, y): the slope of its 3 x 3 means across the pixel
+ * below 0.1 per px (a cast shadow's ramp; a blurred edge slopes more steeply towards the
+ * particle, 0.22 at coverage 0.3 for a blur of 1.5 px). */
+bool flat(const cv::Mat &c, int x, int y)
+{
+    const double FLAT = 0.1;
+    const int w = c.cols, h = c.rows;
+    auto mean3 = [&](int cx, int cy) {
+        double s = 0;
+        int n = 0;
+        for (int yy = std::max(cy - 1, 0); yy <= std::min(cy + 1, h - 1); yy++)
+            for (int xx = std::max(cx - 1, 0); xx <= std::min(cx + 1, w - 1); xx++) {
+                s += c.at<float>(yy, xx);
+                n++;
+            }
+        return s / n;
+    };
+    const int x0 = std::max(x - 1, 0), x1 = std::min(x + 1, w - 1), y0 = std::max(y - 1, 0),
+              y1 = std::min(y + 1, h - 1);
+    if (x1 == x0 || y1 == y0)
+        return false;
+    const double gx = (mean3(x1, y) - mean3(x0, y)) / (x1 - x0),
+                 gy = (mean3(x, y1) - mean3(x, y0)) / (y1 - y0);
+    return gx * gx + gy * gy < FLAT * FLAT;
+}
+
+/* Whether pixel (x, y) of the frame has a shadow's colour: the tray's there darkened, I =
+ * k T with k in [0.2, 0.95] and, in colour, I within the shadow tolerance (plus the noise
+ * of one unsmoothed pixel) of the line through T. A particle's rim lighter than the tray
+ * or of another hue is no shadow. */
+bool shadow_coloured(const measure_ctx &c, const frame &F, const colours &K, int x, int y)
+{
+    double t[3];
+    c.bg->at(F.roi.x + x + 0.5, F.roi.y + y + 0.5, t);
+    const float *v = F.f.ptr<float>(y) + (size_t)x * F.ch;
+    double tt = 0, vt = 0;
+    for (int k = 0; k < F.ch; k++) {
+        t[k] += K.off[k];
+        tt += t[k] * t[k];
+        vt += v[k] * t[k];
+    }
+    const double kk = tt > 0 ? vt / tt : 1.0;
+    if (!(kk >= 0.2 && kk <= 0.95))
+        return false;
+    if (F.ch != 3)
+        return true;
+    double q = 0;
+    for (int k = 0; k < 3; k++)
+        q += (v[k] - kk * t[k]) * (v[k] - kk * t[k]);
+    return std::sqrt(q) <= c.shadow_eps + 2 * std::sqrt(3.0) * c.noise;
+}
+
+/* Whether a cast shadow lies beside the particle: at least 8 % of its pixels within 6 px
+ * of its edge and those within r + 3.5 px outside it (away from other blobs) on a plateau
+ * of coverage between 0.12 and 0.8 (neither tray nor particle; the blob holds its shadow
+ * where the threshold took it in; a blurred edge's tail is not flat) in a shadow's colour
+ * (shadow_coloured). */
+bool shadow_plateau(const measure_ctx &c, const frame &F, const colours &K)
+{
+    const int r = c.ring;
+    size_t n = 0, shade = 0;
+    for (int y = 0; y < F.h; y++) {
+        const float *dO = F.dOwn.ptr<float>(y), *ca = F.covA.ptr<float>(y);
+        const float *dT = F.any_other ? F.dOth.ptr<float>(y) : nullptr;
+        const unsigned char *o = F.own.ptr<unsigned char>(y);
+        const float *di = F.dIn.ptr<float>(y);
+        for (int x = 0; x < F.w; x++) {
+            if (!((o[x] && di[x] < 6.0f) || (!o[x] && dO[x] <= r + 3.5f)) || (dT && dT[x] <= 2.5f))
+                continue;
+            n++;
+            shade += ca[x] > 0.12f && ca[x] < 0.8f && flat(F.covA, x, y) &&
+                     shadow_coloured(c, F, K, x, y);
+        }
+    }
+    return n > 0 && shade >= 0.08 * n;
+}
+
+/* The coverage against a local background field (cast shadows, uneven trays): B(x) the
+ * mean colour of the background-like pixels within about 2 px (Gaussian weights), those
+ * whose coverage against the tray is below 0.8 on a gentle slope (a shadow's penumbra is
+ * wide, a particle's edge steep) outside the particle's core (most of the 5 x 5 pixels
+ * round them below 0.8); then every pixel's coverage
+ * (I - B(x)) . (F - B(x)) / |F - B(x)|^2, in the luma where the edges are located there.
+ * A pixel at the particle's edge beside its shadow is measured against the shadow, one in
+ * the shadow reads 0. Where no background-like pixel is near, the tray's model stays. */
+void field_coverage(const frame &F, const colours &K, const double *tray)
+{
+    const int w = F.w, h = F.h, ch = F.ch;
+    /* the particle's core: coverage 0.8 and more; a background-like pixel has fewer than
+     * half of its 5 x 5 neighbours there */
+    cv::Mat core = F.covA >= 0.8f, share;
+    cv::boxFilter(core, share, CV_32F, cv::Size(5, 5), cv::Point(-1, -1), true,
+                  cv::BORDER_REPLICATE);
+    cv::Mat bgm = cv::Mat::zeros(h, w, CV_32F);
+    for (int y = 0; y < h; y++) {
+        const float *cr = F.covA.ptr<float>(y), *sh = share.ptr<float>(y);
+        float *b = bgm.ptr<float>(y);
+        for (int x = 0; x < w; x++) {
+            if (!(cr[x] < 0.8f) || sh[x] >= 0.5f * 255)
+                continue;
+            if (flat(F.covA, x, y))
+                b[x] = 1.f;
+        }
+    }
+    /* the background-like pixels' colours, smoothed over about a pixel where they are
+     * (den > 0.3), then carried to every other pixel from the nearest such one: at the
+     * particle's edge beside its shadow, the shadow's colour next to it, not an average
+     * that reaches the lit tray beyond */
+    cv::Mat den;
+    std::vector<cv::Mat> planes;
+    cv::split(F.f, planes);
+    cv::GaussianBlur(bgm, den, cv::Size(0, 0), 1.0, 1.0, cv::BORDER_REPLICATE);
+    std::vector<cv::Mat> nb((size_t)ch);
+    for (int k = 0; k < ch; k++) {
+        cv::Mat t = planes[(size_t)k].mul(bgm);
+        cv::GaussianBlur(t, nb[(size_t)k], cv::Size(0, 0), 1.0, 1.0, cv::BORDER_REPLICATE);
+    }
+    cv::Mat known = den > 0.3f, far, lab;
+    if (cv::countNonZero(known) == 0)
+        return;
+    cv::distanceTransform(~known, far, lab, cv::DIST_L2, 3, cv::DIST_LABEL_PIXEL);
+    /* the label of each known pixel: its colour */
+    std::vector<cv::Vec3f> col(1, cv::Vec3f(0, 0, 0));
+    {
+        std::vector<int> seen;
+        for (int y = 0; y < h; y++)
+            for (int x = 0; x < w; x++)
+                if (known.at<unsigned char>(y, x)) {
+                    const int l = lab.at<int>(y, x);
+                    if ((int)col.size() <= l)
+                        col.resize((size_t)l + 1);
+                    cv::Vec3f c3(0, 0, 0);
+                    for (int k = 0; k < ch; k++)
+                        c3[k] = nb[(size_t)k].at<float>(y, x) / den.at<float>(y, x);
+                    col[(size_t)l] = c3;
+                }
+    }
+    const double lw[3] = {0.114, 0.587, 0.299};
+    for (int y = 0; y < h; y++) {
+        const float *v = F.f.ptr<float>(y);
+        cv::Mat cov = F.cov, covA = F.covA; /* headers: the data are the frame's */
+        float *cr = cov.ptr<float>(y), *ca = covA.ptr<float>(y);
+        for (int x = 0; x < w; x++) {
+            double b[3];
+            const int l = lab.at<int>(y, x);
+            for (int k = 0; k < ch; k++)
+                b[k] = l > 0 && l < (int)col.size() ? col[(size_t)l][k] : tray[k];
+            double num_a = 0, den_a = 0;
+            for (int k = 0; k < ch; k++) {
+                const double d = K.fg[k] - b[k];
+                num_a += (v[(size_t)x * ch + k] - b[k]) * d;
+                den_a += d * d;
+            }
+            const float a = den_a > 1e-12 ? (float)(num_a / den_a) : ca[x];
+            if (K.luma) {
+                double yi = 0, yb = 0, yf = 0;
+                for (int k = 0; k < 3; k++) {
+                    yi += lw[k] * v[(size_t)x * 3 + k];
+                    yb += lw[k] * b[k];
+                    yf += lw[k] * K.fg[k];
+                }
+                ca[x] = a;
+                cr[x] = std::fabs(yf - yb) > 1e-9 ? (float)((yi - yb) / (yf - yb)) : cr[x];
+            } else {
+                ca[x] = a;
+                cr[x] = a;
+            }
         }
     }
 }
@@ -447,6 +644,24 @@ void correct_hull(const measure_ctx &c, const frame &F, const colours &K, scratc
     }
 }
 
+/* A closed polygon's area and centroid (the shoelace formula). */
+void traced_measure(const std::vector<cv::Point2f> &q, double &area, double &cx, double &cy)
+{
+    double a = 0, sx = 0, sy = 0;
+    for (size_t i = 0, n = q.size(); i < n; i++) {
+        const cv::Point2f &u = q[i], &v = q[(i + 1) % n];
+        const double x = (double)u.x * v.y - (double)v.x * u.y;
+        a += x;
+        sx += (u.x + v.x) * x;
+        sy += (u.y + v.y) * x;
+    }
+    area = std::fabs(a) / 2;
+    if (a != 0) {
+        cx = sx / (3 * a);
+        cy = sy / (3 * a);
+    }
+}
+
 /* The sub-pixel path: coverage, area, moments and boundary points; fills fl's blurred and
  * noisy flags, the blur sigma and the coverage noise. */
 void subpixel_measure(const measure_ctx &c, const part &p, scratch &S, frame &F, colours &K,
@@ -462,10 +677,31 @@ void subpixel_measure(const measure_ctx &c, const part &p, scratch &S, frame &F,
     (*c.img)(F.roi).convertTo(F.f, CV_32F, c.scale);
     own_colour(F, K);
     local_background(c, F, K);
-    coverage_direction(c, p, K, F.ch);
-    fl.luma = K.luma;
+    coverage_direction(c, p, K, F.ch, false);
     coverage_maps(c, K, S, F);
-    if (outline) { /* the 0.5 level of this particle's own coverage */
+    /* a cast shadow in the blob: measured by the colour the shadow does not change, or
+     * against the shadow */
+    if (c.shadows && shadow_plateau(c, F, K)) {
+        if (F.ch == 3) {
+            coverage_direction(c, p, K, F.ch, true);
+            if (K.chroma)
+                coverage_maps(c, K, S, F);
+        }
+        if (!K.chroma) {
+            double tray[3];
+            c.bg->at(p.box.x + p.box.width / 2.0, p.box.y + p.box.height / 2.0, tray);
+            for (int k = 0; k < F.ch; k++)
+                tray[k] += K.off[k];
+            field_coverage(F, K, tray);
+            fl.field = true;
+        }
+        fl.traced = trace_outline(F.covA, F.own, F.dIn, cv::Point2d(F.roi.x, F.roi.y), S.traced);
+    }
+    fl.luma = K.luma;
+    fl.chroma = K.chroma;
+    if (outline && fl.traced)
+        *outline = keep_outline(S.traced, cv::Point2f(0, 0));
+    else if (outline) { /* the 0.5 level of this particle's own coverage */
         cv::Mat g = cv::Mat::zeros(F.h, F.w, CV_32F);
         F.cov.copyTo(g, F.wgt > 0);
         *outline = keep_outline(iso_outline(g), cv::Point2f(F.roi.x + 0.5f, F.roi.y + 0.5f));
@@ -503,7 +739,7 @@ void subpixel_measure(const measure_ctx &c, const part &p, scratch &S, frame &F,
 void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
                   std::vector<cv::Point2f> &hull, part_flags &fl, std::vector<double> *outline)
 {
-    fl = part_flags{false, false, false, false, false, false, false, 0.0};
+    fl = part_flags{false, false, false, false, false, false, false, false, false, false, 0.0};
     const cv::Mat &img = *c.img;
     const int W = img.cols, H = img.rows;
     const int r = c.ring;
@@ -564,9 +800,15 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
            det = std::sqrt(std::max(0.0, (vxx - vyy) * (vxx - vyy) / 4 + vxy * vxy));
     double l1 = tr / 2 + det, l2 = tr / 2 - det;
     out.aspect_ratio = l2 > 1e-12 ? std::sqrt(l1 / l2) : 1.0;
-    cv::convexHull(S.pts, hull, false, true);
-    if (c.subpixel)
-        correct_hull(c, F, K, S, blur_sigma, noise_c, fl, area, out, hull);
+    if (fl.traced) { /* the traced outline's own area, centroid and hull */
+        traced_measure(S.traced, area, out.cx_px, out.cy_px);
+        out.area_px = area;
+        cv::convexHull(S.traced, hull, false, true);
+    } else {
+        cv::convexHull(S.pts, hull, false, true);
+        if (c.subpixel)
+            correct_hull(c, F, K, S, blur_sigma, noise_c, fl, area, out, hull);
+    }
     double P = hull.size() >= 2 ? hull_perimeter(hull) : 0;
     double Ph = std::sqrt(4 * PI * area);
     fl.raised = false;

@@ -64,8 +64,13 @@ cv::Mat gradient(const cv::Mat &g)
 /* The main colours of the smooth pixels: the local maxima of their colour histogram
  * (NB bins per channel, smoothed over 3 bins each way) holding at least 2 % of them,
  * largest first, at most `most`; each the mean colour of the smooth pixels in the peak's
- * 3-bin neighbourhood. */
-std::vector<cv::Vec3d> main_colours(const cv::Mat &g, const cv::Mat &smooth, int most)
+ * 3-bin neighbourhood, and their share of the smooth pixels. */
+struct colour_peak {
+    cv::Vec3d c;
+    double share; /* of the smooth pixels, in the peak's neighbourhood */
+};
+
+std::vector<colour_peak> main_colours(const cv::Mat &g, const cv::Mat &smooth, int most)
 {
     const int ch = g.channels(), NB = ch == 1 ? 64 : 16;
     const int n1 = NB, n2 = ch == 1 ? 1 : NB, n3 = ch == 1 ? 1 : NB;
@@ -141,10 +146,39 @@ std::vector<cv::Vec3d> main_colours(const cv::Mat &g, const cv::Mat &smooth, int
             }
     std::sort(peaks.begin(), peaks.end(),
               [](const peak &p, const peak &q) { return p.mass > q.mass; });
-    std::vector<cv::Vec3d> out;
+    std::vector<colour_peak> out;
     for (size_t i = 0; i < peaks.size() && (int)out.size() < most; i++)
-        out.push_back(peaks[i].c);
+        out.push_back({peaks[i].c, total > 0 ? peaks[i].mass / total : 0.0});
     return out;
+}
+
+/* The share of 8 x 8 tiles of g in which at least 3 % of the smooth samples lie within
+ * 2 min_t of colour c. */
+double ubiquity(const cv::Mat &g, const cv::Mat &smooth, const cv::Vec3d &c, double min_t)
+{
+    const int ch = g.channels(), T = 8;
+    int hit = 0;
+    for (int ty = 0; ty < T; ty++)
+        for (int tx = 0; tx < T; tx++) {
+            const int x0 = g.cols * tx / T, x1 = g.cols * (tx + 1) / T, y0 = g.rows * ty / T,
+                      y1 = g.rows * (ty + 1) / T;
+            size_t n = 0, near = 0;
+            for (int y = y0; y < y1; y++) {
+                const float *row = g.ptr<float>(y);
+                const unsigned char *s = smooth.ptr<unsigned char>(y);
+                for (int x = x0; x < x1; x++) {
+                    if (!s[x])
+                        continue;
+                    n++;
+                    double q = 0;
+                    for (int k = 0; k < ch; k++)
+                        q += (row[(size_t)x * ch + k] - c[k]) * (row[(size_t)x * ch + k] - c[k]);
+                    near += q <= 4 * min_t * min_t;
+                }
+            }
+            hit += n > 0 && near >= 0.03 * n;
+        }
+    return hit / (double)(T * T);
 }
 
 /* Otsu's threshold of the values of d in [0, max]. */
@@ -180,14 +214,19 @@ double islands_score(const cv::Mat &g, const cv::Vec3d &c, double min_t, cv::Mat
     cv::morphologyEx(fg, fg, cv::MORPH_OPEN, cv::Mat::ones(3, 3, CV_8U));
     if (bgmask)
         *bgmask = fg == 0;
+    /* touching particles meet along short contacts, which an erosion opens: a tray
+     * densely covered is still a sea around islands then, a particle colour not */
+    cv::erode(fg, fg, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5)));
     const double N = (double)g.total();
     std::vector<std::vector<cv::Point>> cs;
     cv::findContours(fg, cs, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
     double all = 0, compact = 0;
     for (const auto &q : cs) {
         const double a = cv::contourArea(q);
+        if (a < 6) /* below the grid's resolution: no shape to judge */
+            continue;
         all += a;
-        if (a < 6 || a > 0.25 * N)
+        if (a > 0.25 * N)
             continue;
         std::vector<cv::Point> h;
         cv::convexHull(q, h);
@@ -215,38 +254,58 @@ bool background_by_appearance(const big_vector<sample> &smp, int nx, int ny, int
     std::vector<float> gv(grad.begin<float>(), grad.end<float>());
     const double gmed = median_of(gv);
     const cv::Mat smooth = grad <= gmed;
-    const std::vector<cv::Vec3d> cand = main_colours(g, smooth, 6);
+    const std::vector<colour_peak> cand = main_colours(g, smooth, 6);
     double best = s_med;
     int bi = -1;
     for (size_t i = 0; i < cand.size(); i++) {
-        const double s = islands_score(g, cand[i], min_t, nullptr);
+        const double s = islands_score(g, cand[i].c, min_t, nullptr);
         if (s > best) {
             best = s;
             bi = (int)i;
         }
     }
-    /* only a clear verdict against the median: its complement far less compact */
-    if (bi < 0 || (!always && !(best >= 0.5 && best > s_med + 0.25))) {
-        std::snprintf(why, whylen, "median colour (islands %.2f)", s_med);
-        return false;
-    }
-    cv::Mat bgm;
-    islands_score(g, cand[(size_t)bi], min_t, &bgm);
-    /* the chosen class's median colour */
-    for (int k = 0; k < ch; k++) {
-        std::vector<float> v;
-        for (int y = 0; y < g.rows; y++) {
-            const float *row = g.ptr<float>(y);
-            const unsigned char *m = bgm.ptr<unsigned char>(y);
-            for (int x = 0; x < g.cols; x++)
-                if (m[x])
-                    v.push_back(row[(size_t)x * ch + k]);
+    /* a clear verdict against the median: its complement far less compact */
+    if (bi >= 0 && (always || (best >= 0.5 && best > s_med + 0.25))) {
+        cv::Mat bgm;
+        islands_score(g, cand[(size_t)bi].c, min_t, &bgm);
+        /* the chosen class's median colour */
+        for (int k = 0; k < ch; k++) {
+            std::vector<float> v;
+            for (int y = 0; y < g.rows; y++) {
+                const float *row = g.ptr<float>(y);
+                const unsigned char *m = bgm.ptr<unsigned char>(y);
+                for (int x = 0; x < g.cols; x++)
+                    if (m[x])
+                        v.push_back(row[(size_t)x * ch + k]);
+            }
+            c[k] = v.empty() ? cand[(size_t)bi].c[k] : median_of(v);
         }
-        c[k] = v.empty() ? cand[(size_t)bi][k] : median_of(v);
+        std::snprintf(why, whylen, "by appearance (islands %.2f; the median colour's %.2f)", best,
+                      s_med);
+        return true;
     }
-    std::snprintf(why, whylen, "by appearance (islands %.2f; the median colour's %.2f)", best,
-                  s_med);
-    return true;
+    /* Touching particles on a densely covered tray join into a network that no colour's
+     * complement breaks into islands. The tray is then the dominant smooth colour: the
+     * largest peak of the smooth samples' colours, present all over the image, where the
+     * median (a mixture of the tray and the particles) lies far from it. */
+    if (!cand.empty() && cand[0].share >= 0.3) {
+        double dm = 0;
+        for (int k = 0; k < ch; k++)
+            dm += (cand[0].c[k] - med[k]) * (cand[0].c[k] - med[k]);
+        dm = std::sqrt(dm);
+        const double u = ubiquity(g, smooth, cand[0].c, min_t);
+        if (dm > 2 * min_t && u >= 0.8) {
+            for (int k = 0; k < ch; k++)
+                c[k] = cand[0].c[k];
+            std::snprintf(why, whylen,
+                          "by appearance (the dominant smooth colour: %.0f%% of the smooth "
+                          "samples, in %.0f%% of the image's tiles; islands %.2f)",
+                          100 * cand[0].share, 100 * u, s_med);
+            return true;
+        }
+    }
+    std::snprintf(why, whylen, "median colour (islands %.2f)", s_med);
+    return false;
 }
 
 } // namespace fc_img

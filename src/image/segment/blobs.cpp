@@ -13,8 +13,8 @@
 namespace fc_img
 {
 
-blob_set::blob_set(const cv::Mat &mask, const fc_image_options &o)
-    : o_(o), W_(mask.cols), H_(mask.rows)
+blob_set::blob_set(const cv::Mat &mask, const fc_image_options &o, const shadow_ctx *sc)
+    : o_(o), mask_(mask), sc_(sc), W_(mask.cols), H_(mask.rows)
 {
     /* two bands per thread: cv::findContours copies its input, and a thread's second band
      * reuses the memory of its first's copy instead of faulting in fresh pages (24 Mpx
@@ -32,6 +32,7 @@ blob_set::blob_set(const cv::Mat &mask, const fc_image_options &o)
     per_cuts_.resize(candidates_.size());
     per_small_.assign(candidates_.size(), 0);
     per_border_.assign(candidates_.size(), 0);
+    per_shadow_.assign(candidates_.size(), 0);
     static std::atomic<unsigned long> calls{0};
     call_ = ++calls;
 }
@@ -58,6 +59,32 @@ bool blob_set::at_border(const cv::Rect &b, int r) const
     return b.x < r || b.y < r || b.x + b.width - 1 + r > W_ - 1 || b.y + b.height - 1 + r > H_ - 1;
 }
 
+/* A filled contour's solidity: its pixel count over its hull's pixels (the hull of the
+ * contour's pixel centres grown by half a pixel). */
+static double contour_solidity(const std::vector<cv::Point> &c, int npx)
+{
+    std::vector<cv::Point> h;
+    cv::convexHull(c, h);
+    if (h.size() < 3)
+        return 1.0;
+    return std::min(1.0, npx / (cv::contourArea(h) + cv::arcLength(h, true) / 2 + 1));
+}
+
+/* The highest mask value in the blob (filled mask m over box b): MASK_ON, a pixel over the
+ * threshold; MASK_WEAK_SURE, a faint particle's; MASK_WEAK, noise only. */
+unsigned char blob_set::level(const cv::Rect &b, const cv::Mat &m) const
+{
+    unsigned char top = 0;
+    for (int y = 0; y < b.height; y++) {
+        const unsigned char *a = mask_.ptr<unsigned char>(b.y + y) + b.x,
+                            *f = m.ptr<unsigned char>(y);
+        for (int x = 0; x < b.width; x++)
+            if (f[x])
+                top = std::max(top, a[x]);
+    }
+    return top;
+}
+
 /* Fills (and splits) candidate ci for a ring of r px. */
 void blob_set::fill(size_t ci, int r)
 {
@@ -73,7 +100,8 @@ void blob_set::fill(size_t ci, int r)
     std::vector<std::vector<cv::Point>> one(1, c);
     cv::drawContours(m, one, 0, cv::Scalar(255), cv::FILLED, cv::LINE_8, cv::noArray(), 0, -b.tl());
     int npx = cv::countNonZero(m);
-    if (npx < o_.min_area_px) {
+    const unsigned char lev = level(b, m);
+    if (npx < o_.min_area_px || lev < MASK_WEAK_SURE) {
         per_small_[ci] = 1;
         return;
     }
@@ -84,12 +112,35 @@ void blob_set::fill(size_t ci, int r)
     per_border_[ci] = border;
     std::vector<cv::Mat> ms;
     std::vector<cv::Point> offs;
-    if (o_.split != FC_IMAGE_OFF) {
-        split_blob(m, b.tl(), dmin_abs, dmin_rel, o_.min_area_px, o_.split == FC_IMAGE_AUTO, 0, ms,
-                   offs, per_cuts_[ci], &c, (double)npx);
+    /* the cast shadow off, where colour tells it (shadow.cpp) */
+    std::vector<cv::Mat> pm;
+    std::vector<cv::Point> po;
+    per_shadow_[ci] = 0;
+    /* a convex blob is one particle, its shadow or not: the measurement sees through
+     * the shadow (part.cpp); only shadows that join particles into a blob that is not
+     * convex are taken off */
+    const bool whole =
+        !(sc_ && contour_solidity(c, npx) < 0.9 && remove_shadow(*sc_, m, b.tl(), pm, po));
+    if (whole) {
+        pm.assign(1, m);
+        po.assign(1, b.tl());
     } else {
-        ms.push_back(m);
-        offs.push_back(b.tl());
+        per_shadow_[ci] = 1;
+        if (pm.empty()) {
+            per_small_[ci] = 1;
+            return;
+        }
+    }
+    for (size_t q = 0; q < pm.size(); q++) {
+        const int n = whole ? npx : cv::countNonZero(pm[q]);
+        /* a faint blob's outline is ragged with noise: its concavities are not evidence */
+        if (o_.split != FC_IMAGE_OFF && lev == MASK_ON) {
+            split_blob(pm[q], po[q], dmin_abs, dmin_rel, o_.min_area_px, o_.split == FC_IMAGE_AUTO,
+                       0, ms, offs, per_cuts_[ci], whole ? &c : nullptr, (double)n);
+        } else {
+            ms.push_back(pm[q]);
+            offs.push_back(po[q]);
+        }
     }
     for (size_t k = 0; k < ms.size(); k++) {
         part p;
@@ -108,7 +159,7 @@ void blob_set::fill(size_t ci, int r)
             cv::Mat(pr.height, pr.width, CV_8U, pool.take((size_t)pr.width * (size_t)pr.height));
         ms[k](pr).copyTo(p.mask);
         p.split = ms.size() > 1;
-        p.npx = tight && ms.size() == 1 ? npx : cv::countNonZero(p.mask);
+        p.npx = tight && ms.size() == 1 && whole ? npx : cv::countNonZero(p.mask);
         per_[ci].push_back(std::move(p));
     }
 }
@@ -143,6 +194,7 @@ void blob_set::parts_for_ring(int r, bool keep_image, blob_parts &out)
     }
     for (size_t ci = 0; ci < candidates_.size(); ci++) {
         const std::vector<cv::Point> &c = cs_[(size_t)candidates_[ci]];
+        out.shadows += per_shadow_[ci];
         if (per_small_[ci]) {
             out.rejected_small++;
             if (keep_image)

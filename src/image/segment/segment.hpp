@@ -116,6 +116,18 @@ double dist_to(const background &bg, const sample &s);
 bool tile_surface(const big_vector<sample> &smp, const big_vector<float> &d, double t, int W, int H,
                   background &bg);
 
+/* The mask's values: a pixel over the threshold, a faint particle's pixel (weak.cpp),
+ * one well above the noise of the smoothed image; 0 elsewhere. */
+const unsigned char MASK_ON = 255, MASK_WEAK = 64, MASK_WEAK_SURE = 128;
+
+/* Faint particles (weak.cpp): pixels whose colour distance in sm, the image smoothed by a
+ * Gaussian of 1 px, exceeds t_weak, 4.5 (grey: 4) times the smoothed background's noise,
+ * marked MASK_WEAK (MASK_WEAK_SURE beyond twice that) in mask where no pixel of the mask
+ * lies within 3 px. Nothing is marked (0 returned, t_weak 0) where t_weak would not lie
+ * below the threshold t. */
+size_t add_weak_particles(const cv::Mat &sm, const background &bg, double scale, double t,
+                          cv::Mat &mask, double &t_weak);
+
 /* mask (H x W, CV_8U, allocated by the caller): 255 where the colour distance from the
  * background exceeds t, else 0. img: 8 or 16 bit, 1 or 3 channels. */
 void make_mask(const cv::Mat &img, const background &bg, double t, double scale, cv::Mat &mask);
@@ -126,6 +138,33 @@ void split_blob(const cv::Mat &m, cv::Point off, double dmin_abs, double dmin_re
                 std::vector<cv::Point> &offs, std::vector<std::pair<cv::Point, cv::Point>> &cuts,
                 const std::vector<cv::Point> *outer = nullptr, double area = -1);
 
+/* What remove_shadow reads besides the blob (shadow.cpp). */
+struct shadow_ctx {
+    const cv::Mat *img; /* 8 or 16 bit, 3 channels (grey images have no shadow test) */
+    double scale;
+    const background *bg; /* the tray's colour T */
+    double eps;           /* the largest distance of a shadow's colour from the line of T */
+    double kmin, kmax;    /* the brightness ratios k of I = k T taken for shadow */
+    double min_area;      /* pieces smaller are dropped */
+};
+
+/* eps for shadow_ctx: 1.5 times the 99th percentile of the tray pixels' distance from the
+ * line through their background colour, in the smoothed image sm, over a grid of about
+ * 65 000 pixels whose colour distance from the background is at most t (a few times the
+ * noise: the tray's own pixels); 0 for grey images
+ * or too few tray pixels. */
+double shadow_tolerance(const cv::Mat &sm, const background &bg, double scale, double t);
+
+/* Parts blob m (at off) where cast shadows join particles (shadow.cpp): its shadow-like
+ * pixels (colour k T within eps of the line through the tray's colour T, kmin <= k <
+ * kmax), in thin regions where they reach its outline, are taken off; if that leaves two
+ * parts or more (outlines filled, at least min_area pixels), true, with the parts, grown
+ * back over the shadow-like pixels within 3 px, appended; true and nothing appended if it
+ * leaves no part; else false (the blob stays whole, as it also does where the rest would
+ * be less than 40 % of it). */
+bool remove_shadow(const shadow_ctx &c, const cv::Mat &m, cv::Point off,
+                   std::vector<cv::Mat> &pieces, std::vector<cv::Point> &offs);
+
 /* Stage 4 (blobs.cpp): the outer contours of the mask, each filled (holes closed),
  * tested against the border for a ring and split (split.cpp) into parts. */
 using cut_list = std::vector<std::pair<cv::Point, cv::Point>>;
@@ -135,6 +174,7 @@ struct blob_parts {
     std::vector<part> parts;         /* their masks belong to the blob_set */
     std::vector<cut_list> blob_cuts; /* per split blob (part.blob indexes it) */
     size_t rejected_small = 0, rejected_border = 0, split_blobs = 0, split_parts = 0;
+    size_t shadows = 0; /* blobs whose cast shadow was taken off */
     /* with keep_image, for the overlay: the contours too small, cut by the border, and
      * every cut */
     std::vector<std::vector<cv::Point>> small, border;
@@ -147,7 +187,8 @@ struct blob_parts {
 class blob_set
 {
   public:
-    blob_set(const cv::Mat &mask, const fc_image_options &o);
+    /* sc: the shadow test, or null for none */
+    blob_set(const cv::Mat &mask, const fc_image_options &o, const shadow_ctx *sc);
     ~blob_set();
     blob_set(const blob_set &) = delete;
     blob_set &operator=(const blob_set &) = delete;
@@ -159,6 +200,8 @@ class blob_set
 
   private:
     const fc_image_options o_;
+    const cv::Mat &mask_;
+    const shadow_ctx *sc_;
     const int W_, H_;
     std::vector<std::vector<cv::Point>> cs_;
     /* per blob of at least min_area_px in its box (candidates_, indices into cs_): its
@@ -167,7 +210,7 @@ class blob_set
     std::vector<int> candidates_, tiny_;
     std::vector<std::vector<part>> per_;
     std::vector<cut_list> per_cuts_;
-    std::vector<int> per_small_, per_border_;
+    std::vector<int> per_small_, per_border_, per_shadow_;
     bool filled_ = false;
     /* the parts' masks, in one pool per thread */
     std::mutex pools_mx_;
@@ -175,6 +218,7 @@ class blob_set
     unsigned long call_ = 0;
     block_pool &pool_of_thread();
     bool at_border(const cv::Rect &b, int r) const;
+    unsigned char level(const cv::Rect &b, const cv::Mat &m) const;
     void fill(size_t ci, int r);
 };
 

@@ -67,7 +67,7 @@ void split_blob(const cv::Mat &m, cv::Point off, double dmin_abs, double dmin_re
         cb = cs.empty() ? nullptr : &cs[best];
         shift = cv::Point(0, 0);
     }
-    bool done = depth >= 5 || !cb || cb->size() < 12;
+    bool done = depth >= 12 || !cb || cb->size() < 12;
     std::vector<cv::Vec4i> defects;
     if (!done) {
         std::vector<int> hull;

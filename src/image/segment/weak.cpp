@@ -1,0 +1,149 @@
+/* feedcov image front end: particles too faint for the threshold, found in a smoothed
+ * image. GPL-3.0-or-later.
+ *
+ * The threshold of mask.cpp is half of Otsu's where particles stand out well: right for
+ * the particles that make Otsu's value, too high for the faint ones among them (dark grey
+ * flakes on a dark belt, pale ones on a light tray). Averaged over a few pixels, the
+ * background's noise falls by a factor of three or more while a particle's contrast
+ * stays, so a faint particle stands out of a smoothed image (Gaussian, sigma 1 px) where
+ * its pixels alone do not. Its pixels are added to the mask as weak (WEAK, or WEAK_SURE
+ * where they lie well above the noise), away from the particles already found (a
+ * smoothed edge's tail reaches a few px beyond it: 3 px off, the mask does not grow round
+ * them nor bridge their gaps); a blob of weak pixels only is a particle if it holds a
+ * sure one (blobs.cpp). */
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
+
+#include "kernel/stats.hpp"
+#include "segment/segment.hpp"
+
+namespace fc_img
+{
+
+namespace
+{
+
+/* The colour distance of pixel x of a row (T samples, ch channels) from b. */
+template <typename T>
+inline double dist_px(const T *row, int x, int ch, const double *b, double scale)
+{
+    double q = 0;
+    for (int k = 0; k < ch; k++) {
+        const double v = row[(size_t)x * ch + k] * scale - b[k];
+        q += v * v;
+    }
+    return std::sqrt(q);
+}
+
+template <typename T>
+double smoothed_noise(const cv::Mat &sm, const background &bg, double scale, double &t_otsu)
+{
+    /* a grid of at most about 65 000 pixels */
+    const int ch = sm.channels();
+    const int step = std::max(1, (int)std::sqrt((double)sm.total() / 65536.0));
+    big_vector<float> d;
+    std::vector<float> dev[3];
+    std::vector<cv::Point> at;
+    for (int y = step / 2; y < sm.rows; y += step) {
+        const T *row = sm.ptr<T>(y);
+        for (int x = step / 2; x < sm.cols; x += step) {
+            double b[3];
+            bg.at(x + 0.5, y + 0.5, b);
+            d.push_back((float)dist_px(row, x, ch, b, scale));
+            at.push_back(cv::Point(x, y));
+        }
+    }
+    double mx = 0;
+    for (float v : d)
+        mx = std::max(mx, (double)v);
+    t_otsu = otsu(d, mx);
+    /* per channel, the robust sd (1.4826 median absolute deviations) of the background
+     * pixels' departures from the model */
+    for (size_t i = 0; i < d.size(); i++) {
+        if (!(d[i] <= t_otsu))
+            continue;
+        const T *row = sm.ptr<T>(at[i].y);
+        double b[3];
+        bg.at(at[i].x + 0.5, at[i].y + 0.5, b);
+        for (int k = 0; k < ch; k++)
+            dev[k].push_back((float)(row[(size_t)at[i].x * ch + k] * scale - b[k]));
+    }
+    double var = 0;
+    for (int k = 0; k < ch; k++) {
+        if (dev[k].empty())
+            return 0;
+        const double med = median_of(dev[k]);
+        for (float &v : dev[k])
+            v = (float)std::fabs(v - med);
+        const double s = 1.4826 * median_of(dev[k]);
+        var += s * s;
+    }
+    return std::sqrt(var / ch);
+}
+
+template <typename T>
+void mark_weak(const cv::Mat &sm, const background &bg, double scale, double t_weak, double t_sure,
+               const cv::Mat &near, cv::Mat &mask)
+{
+    const int ch = sm.channels();
+    cv::parallel_for_(cv::Range(0, sm.rows), [&](const cv::Range &r) {
+        for (int y = r.start; y < r.end; y++) {
+            const T *row = sm.ptr<T>(y);
+            const unsigned char *n = near.ptr<unsigned char>(y);
+            unsigned char *m = mask.ptr<unsigned char>(y);
+            for (int x = 0; x < sm.cols; x++) {
+                if (n[x])
+                    continue;
+                double b[3];
+                bg.at(x + 0.5, y + 0.5, b);
+                const double dd = dist_px(row, x, ch, b, scale);
+                if (dd > t_weak)
+                    m[x] = dd > t_sure ? MASK_WEAK_SURE : MASK_WEAK;
+            }
+        }
+    });
+}
+
+} // namespace
+
+size_t add_weak_particles(const cv::Mat &sm, const background &bg, double scale, double t,
+                          cv::Mat &mask, double &t_weak)
+{
+    const int ch = sm.channels();
+    double t_otsu = 0;
+    const double s = sm.depth() == CV_16U ? smoothed_noise<uint16_t>(sm, bg, scale, t_otsu)
+                                          : smoothed_noise<uint8_t>(sm, bg, scale, t_otsu);
+    /* the distance of background pixels is chi-distributed: beyond 4.5 sd (3 channels),
+     * 4 sd (grey) for fewer than 1 in 1000 of them; sure at twice that */
+    t_weak = std::max((ch == 1 ? 4.0 : 4.5) * s, 2.5 * scale);
+    if (!(t_weak < t)) {
+        t_weak = 0;
+        return 0;
+    }
+    cv::Mat near;
+    cv::dilate(mask, near, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(7, 7)));
+    cv::Mat weak = cv::Mat::zeros(mask.size(), CV_8U);
+    if (sm.depth() == CV_16U)
+        mark_weak<uint16_t>(sm, bg, scale, t_weak, 2 * t_weak, near, weak);
+    else
+        mark_weak<uint8_t>(sm, bg, scale, t_weak, 2 * t_weak, near, weak);
+    /* a faint particle's pixels pass the threshold in patches: gaps up to 4 px closed
+     * (away from the particles already found), so that it is one blob, not fragments */
+    cv::Mat closed;
+    cv::morphologyEx(weak, closed, cv::MORPH_CLOSE,
+                     cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5)));
+    for (int y = 0; y < mask.rows; y++) {
+        const unsigned char *n = near.ptr<unsigned char>(y), *w = weak.ptr<unsigned char>(y),
+                            *c = closed.ptr<unsigned char>(y);
+        unsigned char *m = mask.ptr<unsigned char>(y);
+        for (int x = 0; x < mask.cols; x++)
+            if (!n[x] && (w[x] || c[x]))
+                m[x] = w[x] ? w[x] : MASK_WEAK;
+    }
+    return 1;
+}
+
+} // namespace fc_img
