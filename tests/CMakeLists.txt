@@ -42,6 +42,13 @@ if(TARGET feedcov_image)
   target_link_libraries(test_segment PRIVATE feedcov_image PkgConfig::GSL m)
   set_target_properties(test_segment PROPERTIES LINKER_LANGUAGE CXX)
   add_test(NAME test_segment COMMAND test_segment)
+  # two images measured at once from two threads, and one image on 1 and 3 threads
+  find_package(Threads REQUIRED)
+  add_executable(test_threads test_threads.c)
+  target_compile_options(test_threads PRIVATE ${FC_C_WARNINGS})
+  target_link_libraries(test_threads PRIVATE feedcov_image Threads::Threads m)
+  set_target_properties(test_threads PROPERTIES LINKER_LANGUAGE CXX)
+  add_test(NAME test_threads COMMAND test_threads)
   # the banded decoding of JPEGs with restart markers, pixel for pixel against imdecode
   find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
   add_executable(test_jpeg test_jpeg.cpp)

@@ -82,6 +82,46 @@ static void test_mostly_covered_tray_keeps_its_background(void)
     free(s.v);
 }
 
+/* A grey tray covered by a network of touching discs of many greys, darker and lighter,
+ * so that no grey's complement breaks into islands; the tray, 45 % of the frame and
+ * textured by noise, is the dominant smooth grey and is found as such. */
+static void test_dense_grey_network_finds_the_tray(void)
+{
+    const double bg[1] = {0.72};
+    const int W = 640, H = 480;
+    scene s = scene_new(W, H, 1, bg);
+    double drawn = 0;
+    int n = 0;
+    truth t[256];
+    /* chains of discs along rows, each touching the next, rows linked by discs between */
+    for (int j = 0; j < 8; j++)
+        for (int i = 0; i < 14; i++) {
+            pt p[200];
+            const double r = 20 + 2 * urand(), cx = 25 + i * 42.5 + (j % 2) * 21,
+                         cy = 30 + j * 58 + 2 * (urand() - 0.5);
+            const double g[1] = {urand() < 0.5 ? 0.2 + 0.25 * urand() : 0.45 + 0.15 * urand()};
+            regular(p, 200, cx, cy, r, 0, 1);
+            draw_truth(&s, p, 200, g, bg, cx, cy, t, &n);
+            drawn += t[n - 1].area;
+        }
+    CHECK(drawn / (W * H) > 0.45, "discs cover %.1f%% of the tray", 100 * drawn / (W * H));
+    fc_image_options o;
+    fc_image_options_default(&o);
+    fc_status st;
+    fc_error err = {0};
+    fc_image_result *r = measure_scene(&s, 8, 0.025, &o, &st, &err);
+    CHECK(st == FC_OK, "grey network: status %d (%s)", st, err.msg);
+    if (st == FC_OK) {
+        const fc_image_report *rep = fc_image_result_report(r);
+        CHECK(rep->background_by_appearance == 1 && strstr(rep->background_reason, "dominant"),
+              "grey network: background by its dominant smooth grey (%s)", rep->background_reason);
+        CHECK(fabs(rep->background[0] - bg[0]) < 0.02, "grey network: background %.4f, drawn %.4f",
+              rep->background[0], bg[0]);
+    }
+    fc_image_result_free(r);
+    free(s.v);
+}
+
 /* A clean scene with the tray the majority keeps the median colour. */
 static void test_sparse_tray_keeps_the_median(void)
 {
@@ -328,6 +368,7 @@ int main(int argc, char **argv)
     (void)argv;
     fc_test_verbose = getenv("FC_TEST_VERBOSE") != NULL;
     test_mostly_covered_tray_keeps_its_background();
+    test_dense_grey_network_finds_the_tray();
     test_sparse_tray_keeps_the_median();
     test_degenerate_blob_is_left_out();
     test_faint_particles_are_found();

@@ -258,6 +258,27 @@ typedef struct fc_image_report {
 
 typedef struct fc_image_result fc_image_result;
 
+/* Threads and process-wide state. Measuring changes nothing that belongs to the process:
+ * the per-particle stage and the front end's other parallel loops run on threads of the
+ * call's own (opt->threads), never on OpenCV's pool, whose size stays as the program set
+ * it; OpenCV's own image kernels (blur, distance transform) follow that setting. Any
+ * number of threads may measure at once, each with its own options and result; a result
+ * may be read from several threads at once and freed by one. fc_image_setup is the only
+ * function that changes process-wide state, and only when a program asks for it. */
+
+/* fc_image_setup's flags. */
+#define FC_IMAGE_SETUP_QUIET 1u /* OpenCV's log messages off (its default prints some) */
+#define FC_IMAGE_SETUP_HUGE_PAGES                                                                  \
+    2u /* cv::Mat memory from a transparent-huge-page arena                                        \
+        * (large images: fewer page faults), where OpenCV's                                        \
+        * default allocator is still in place */
+
+/* Sets OpenCV's process-wide state for a program built on this library: the flags above,
+ * and OpenCV's thread count if opencv_threads > 0 (cv::setNumThreads; 0 leaves it). Not
+ * thread-safe: call it once, before any measurement starts, or not at all (the
+ * measurements are the same either way). The feedcov program calls it with both flags. */
+FC_IMAGE_API fc_status fc_image_setup(unsigned flags, int opencv_threads, fc_error *err);
+
 /* Reads the image file at path (PNG, JPEG or TIFF; 8 or 16 bit; grey or colour) and
  * measures it. The file is checked first: a zero-size or truncated file and content
  * that cannot be decoded are FC_EFORMAT, a format other than PNG/JPEG/TIFF is

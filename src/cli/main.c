@@ -5,6 +5,9 @@
 #include <gsl/gsl_errno.h>
 
 #include "cli.h"
+#ifdef FC_HAVE_IMAGE
+#include "feedcov/image.h"
+#endif
 #include "feedcov/version.h"
 
 typedef struct command {
@@ -51,6 +54,10 @@ int main(int argc, char **argv)
 {
     /* The library checks every GSL status; GSL must never abort the program. */
     gsl_set_error_handler_off();
+#ifdef FC_HAVE_IMAGE
+    /* the program owns the process: OpenCV quiet, large images on huge pages */
+    (void)fc_image_setup(FC_IMAGE_SETUP_QUIET | FC_IMAGE_SETUP_HUGE_PAGES, 0, NULL);
+#endif
     if (argc < 2) {
         usage(stderr);
         return FC_EXIT_USAGE;

@@ -293,10 +293,9 @@ int fc_run_measure(const char *cmd, char *const *images, int n, const fc_image_o
         }
         return 0;
     }
-    /* One image at a time, each measured on `threads` cores (0: all): the image front end
-     * sets OpenCV's thread pool, which is process-wide, for the duration of a call, so two
-     * images measured at once on different threads race on it (seen as a livelock in TBB).
-     * The worker thread keeps the progress line and the ordered table. */
+    /* One image at a time, each measured on `threads` cores (0: all), which keeps the
+     * memory to one decoded image. The worker thread keeps the progress line and the
+     * ordered table. */
     int nt = 1;
     fc_image_options o = *opt;
     o.threads = threads;

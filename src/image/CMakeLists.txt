@@ -28,6 +28,7 @@ add_library(feedcov_image_objects OBJECT
   kernel/alloc.cpp
   kernel/chamfer3.cpp
   kernel/contours.cpp
+  kernel/parallel.cpp
   kernel/phi_table.cpp
   kernel/stats.cpp
   segment/background.cpp

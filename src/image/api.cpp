@@ -1,5 +1,6 @@
 /* feedcov image front end: the C API (include/feedcov/image.h): options, measuring a
  * file or a view, the result's accessors. No exception leaves it. GPL-3.0-or-later. */
+#include <thread>
 #include <cmath>
 #include <cstring>
 #include <mutex>
@@ -9,6 +10,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/core/utils/logger.hpp>
 
+#include "kernel/parallel.hpp"
 #include "image_impl.hpp"
 #include "result.hpp"
 
@@ -44,12 +46,10 @@ void check_options(const fc_image_options &o)
         throw failure{FC_EINVAL, "unknown stage switch value"};
 }
 
-void quiet_opencv()
+/* The threads a measurement with options o runs on: o.threads, or every core. */
+int threads_of(const fc_image_options &o)
 {
-    static std::once_flag once;
-    std::call_once(once,
-                   [] { cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT); });
-    fc_img::use_huge_pages();
+    return o.threads > 0 ? o.threads : std::max(1, (int)std::thread::hardware_concurrency());
 }
 
 fc_status fail(fc_error *err, fc_status st, const std::string &msg)
@@ -67,6 +67,7 @@ fc_status measure_mat(const cv::Mat &m, const fc_image_options *opt, fc_image_re
     else
         fc_image_options_default(&o);
     check_options(o);
+    fc_img::thread_budget budget(threads_of(o));
     fc_image_result *res = new fc_image_result();
     std::memset(&res->rep, 0, sizeof res->rep);
     try {
@@ -86,6 +87,26 @@ fc_status measure_mat(const cv::Mat &m, const fc_image_options *opt, fc_image_re
 } // namespace
 
 extern "C" {
+
+fc_status fc_image_setup(unsigned flags, int opencv_threads, fc_error *err)
+{
+    if (flags & ~(FC_IMAGE_SETUP_QUIET | FC_IMAGE_SETUP_HUGE_PAGES))
+        return fc_error_set(err, FC_EINVAL, "fc_image_setup: unknown flags 0x%x", flags);
+    if (opencv_threads < 0 || opencv_threads > 1024)
+        return fc_error_set(err, FC_EINVAL, "fc_image_setup: threads %d is outside 0..1024",
+                            opencv_threads);
+    try {
+        if (flags & FC_IMAGE_SETUP_QUIET)
+            cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+        if (flags & FC_IMAGE_SETUP_HUGE_PAGES)
+            fc_img::use_huge_pages();
+        if (opencv_threads > 0)
+            cv::setNumThreads(opencv_threads);
+    } catch (...) {
+        return fc_error_set(err, FC_EINTERNAL, "fc_image_setup: OpenCV failed");
+    }
+    return FC_OK;
+}
 
 void fc_image_options_default(fc_image_options *opt)
 {
@@ -118,13 +139,13 @@ fc_status fc_image_measure_file(const char *path, const fc_image_options *opt,
         return fc_error_set(err, FC_EINVAL, "fc_image_measure_file: NULL argument");
     *out = nullptr;
     try {
-        quiet_opencv();
         fc_image_options o;
         if (opt)
             o = *opt;
         else
             fc_image_options_default(&o);
         check_options(o);
+        fc_img::thread_budget budget(threads_of(o));
         int64 t0 = cv::getTickCount();
         cv::Mat m;
         fc_img::chroma_sampling chroma;
@@ -169,7 +190,6 @@ fc_status fc_image_measure_view(const fc_image_view *v, const fc_image_options *
                             "image view: stride %zu is not a multiple of the %d-byte sample",
                             v->stride, v->depth_bits / 8);
     try {
-        quiet_opencv();
         unsigned long long maxpx = opt ? opt->max_pixels : 250000000ull;
         if ((unsigned long long)v->width * (unsigned long long)v->height > maxpx)
             return fc_error_set(err, FC_ELIMIT,

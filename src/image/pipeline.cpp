@@ -12,6 +12,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "kernel/parallel.hpp"
 #include "kernel/stats.hpp"
 #include "measure/measure.hpp"
 #include "result.hpp"
@@ -28,16 +29,17 @@ double seconds_since(int64 t0)
     return (double)(cv::getTickCount() - t0) / cv::getTickFrequency();
 }
 
-/* Measures parts[i] into particles[i], hulls[i], flags[i] (and outlines[i]) on OpenCV's
- * threads: every part (stride 0), those whose index is a multiple of stride (sample),
- * or the others. */
+/* Measures parts[i] into particles[i], hulls[i], flags[i] (and outlines[i]) in parallel
+ * (parallel_ranges): every part (stride 0), those whose index is a multiple of stride
+ * (sample), or the others. Each part is measured alone, so the results do not depend on
+ * the number of threads. */
 void measure_parts(const measure_ctx &ctx, const std::vector<part> &parts, size_t stride,
                    bool sample, std::vector<fc_particle> &particles,
                    std::vector<std::vector<cv::Point2f>> &hulls, std::vector<part_flags> &flags,
                    std::vector<std::vector<double>> *outlines)
 {
     std::atomic<int> failed{0};
-    cv::parallel_for_(cv::Range(0, (int)parts.size()), [&](const cv::Range &rg) {
+    parallel_ranges(cv::Range(0, (int)parts.size()), [&](const cv::Range &rg) {
         for (int i = rg.start; i < rg.end; i++) {
             if (stride > 0 && ((size_t)i % stride == 0) != sample)
                 continue;
@@ -142,20 +144,6 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
     const bool luma = ch == 3 && (o.luma_edges == FC_IMAGE_ON || (o.luma_edges == FC_IMAGE_AUTO &&
                                                                   (chroma.h > 1 || chroma.v > 1)));
     int64 t0 = cv::getTickCount();
-    /* OpenCV's thread count is process-wide: set it for this call only */
-    struct thread_guard {
-        int prev;
-        explicit thread_guard(int n) : prev(cv::getNumThreads())
-        {
-            if (n > 0)
-                cv::setNumThreads(n);
-        }
-        ~thread_guard()
-        {
-            cv::setNumThreads(prev);
-        }
-    } threads_for_this_call(o.threads);
-
     /* 1. background colour, lighting, noise and threshold from a subsample */
     background bg;
     double dmax = 0;

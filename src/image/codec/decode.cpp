@@ -14,6 +14,7 @@
 #include <unistd.h>
 #include <zlib.h>
 
+#include "kernel/parallel.hpp"
 #include "image_impl.hpp"
 
 namespace fc_img
@@ -246,7 +247,7 @@ cv::Mat decode(bytes buf, const std::string &name, unsigned long long max_pixels
     cv::Mat m;
     if (k == kind::jpeg) {
         if (w * h >= (1ull << 20)) {
-            const int t = threads > 0 ? threads : cv::getNumThreads();
+            const int t = threads > 0 ? threads : thread_budget::current();
             m = decode_jpeg_parallel(buf, t);
             if (m.empty())
                 m = decode_jpeg_split(buf.data(), buf.size(), t);

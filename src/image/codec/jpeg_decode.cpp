@@ -22,6 +22,7 @@
 
 #include <jerror.h>
 
+#include "kernel/parallel.hpp"
 #include "image_impl.hpp"
 
 namespace fc_img
@@ -316,7 +317,7 @@ cv::Mat decode_jpeg_split(const unsigned char *data, size_t n, int threads)
         return cv::Mat();
     }
     std::atomic<bool> all{true};
-    cv::parallel_for_(cv::Range(0, parts), [&](const cv::Range &r) {
+    parallel_ranges(cv::Range(0, parts), [&](const cv::Range &r) {
         for (int k = r.start; k < r.end && all; k++) {
             const unsigned a = at[(size_t)k], e = at[(size_t)k + 1];
             if (!decode_jpeg_band(data, n, out, a, e - a, a, a > context ? a - context : 0))

@@ -17,6 +17,7 @@
 #include <atomic>
 #include <cstring>
 
+#include "kernel/parallel.hpp"
 #include "image_impl.hpp"
 
 namespace fc_img
@@ -136,7 +137,7 @@ cv::Mat decode_jpeg_parallel(bytes b, int threads)
     /* each band copies the rows it keeps into place itself (disjoint rows) */
     cv::Mat out((int)L.height, (int)L.width, L.ncomp == 3 ? CV_8UC3 : CV_8UC1);
     std::atomic<bool> ok{true};
-    cv::parallel_for_(cv::Range(0, bands), [&](const cv::Range &r) {
+    parallel_ranges(cv::Range(0, bands), [&](const cv::Range &r) {
         for (int k = r.start; k < r.end && ok; k++) {
             size_t a = N * (size_t)k / (size_t)bands, e = N * (size_t)(k + 1) / (size_t)bands;
             size_t a2 = a ? a - 1 : 0, e2 = std::min(e + 1, N); /* with one neighbour each */

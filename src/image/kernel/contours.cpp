@@ -4,6 +4,7 @@
 #include <vector>
 #include <climits>
 #include <opencv2/imgproc.hpp>
+#include "kernel/parallel.hpp"
 #include "image_impl.hpp"
 
 namespace fc_img
@@ -49,7 +50,7 @@ void outer_contours(const cv::Mat &mask, std::vector<std::vector<cv::Point>> &cs
     for (int b = 0; b <= nb; b++)
         cut[(size_t)b] = (int)((long long)H * b / nb);
     std::vector<std::vector<std::vector<cv::Point>>> band((size_t)nb);
-    cv::parallel_for_(cv::Range(0, nb), [&](const cv::Range &r) {
+    parallel_ranges(cv::Range(0, nb), [&](const cv::Range &r) {
         for (int b = r.start; b < r.end; b++)
             cv::findContours(mask.rowRange(cut[(size_t)b], cut[(size_t)b + 1]), band[(size_t)b],
                              cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE,
@@ -89,7 +90,7 @@ void outer_contours(const cv::Mat &mask, std::vector<std::vector<cv::Point>> &cs
      * that lie in the core are whole there, and nested as in the whole image (a blob cut
      * by the core's edge can only open holes, never close one) */
     std::vector<std::vector<std::vector<cv::Point>>> again((size_t)nb + 1);
-    cv::parallel_for_(cv::Range(1, nb), [&](const cv::Range &rk) {
+    parallel_ranges(cv::Range(1, nb), [&](const cv::Range &rk) {
         for (int k = rk.start; k < rk.end; k++) {
             const span &c = core[(size_t)k];
             if (c.top > c.bottom)

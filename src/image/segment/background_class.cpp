@@ -152,6 +152,29 @@ std::vector<colour_peak> main_colours(const cv::Mat &g, const cv::Mat &smooth, i
     return out;
 }
 
+/* The share of the smooth samples of g within `half` of c in every channel: a peak's
+ * mass measured alike for grey and colour images (main_colours' bins are 1/64 of the
+ * range wide in grey, 1/16 in colour). */
+double share_near(const cv::Mat &g, const cv::Mat &smooth, const cv::Vec3d &c, double half)
+{
+    const int ch = g.channels();
+    double n = 0, in = 0;
+    for (int y = 0; y < g.rows; y++) {
+        const float *row = g.ptr<float>(y);
+        const unsigned char *s = smooth.ptr<unsigned char>(y);
+        for (int x = 0; x < g.cols; x++) {
+            if (!s[x])
+                continue;
+            n++;
+            bool near = true;
+            for (int k = 0; k < ch; k++)
+                near = near && std::fabs(row[(size_t)x * ch + k] - c[k]) <= half;
+            in += near;
+        }
+    }
+    return n > 0 ? in / n : 0.0;
+}
+
 /* The share of 8 x 8 tiles of g in which at least 3 % of the smooth samples lie within
  * 2 min_t of colour c. */
 double ubiquity(const cv::Mat &g, const cv::Mat &smooth, const cv::Vec3d &c, double min_t)
@@ -245,19 +268,18 @@ bool background_by_appearance(const big_vector<sample> &smp, int nx, int ny, int
     const cv::Mat g = sample_image(smp, nx, ny, ch);
     cv::Vec3d med(c[0], c[1], c[2]);
     const double s_med = islands_score(g, med, min_t, nullptr);
-    /* the particles are islands in the median colour already: nothing to look for */
-    if (!always && s_med >= 0.9) {
-        std::snprintf(why, whylen, "median colour (islands %.2f)", s_med);
-        return false;
-    }
     const cv::Mat grad = gradient(g);
     std::vector<float> gv(grad.begin<float>(), grad.end<float>());
     const double gmed = median_of(gv);
     const cv::Mat smooth = grad <= gmed;
     const std::vector<colour_peak> cand = main_colours(g, smooth, 6);
+    /* where the particles are islands in the median colour already, no other colour is
+     * looked for by its islands (but the dominant smooth colour still is, below: on a
+     * tray covered by particles darker than it, the median is a mixture, and the
+     * particles are islands in it too) */
     double best = s_med;
     int bi = -1;
-    for (size_t i = 0; i < cand.size(); i++) {
+    for (size_t i = 0; i < cand.size() && (always || s_med < 0.9); i++) {
         const double s = islands_score(g, cand[i].c, min_t, nullptr);
         if (s > best) {
             best = s;
@@ -286,9 +308,11 @@ bool background_by_appearance(const big_vector<sample> &smp, int nx, int ny, int
     }
     /* Touching particles on a densely covered tray join into a network that no colour's
      * complement breaks into islands. The tray is then the dominant smooth colour: the
-     * largest peak of the smooth samples' colours, present all over the image, where the
+     * largest peak of the smooth samples' colours (holding 30 % of them within 1.5 / 16 of
+     * the range in every channel), present all over the image, where the
      * median (a mixture of the tray and the particles) lies far from it. */
-    if (!cand.empty() && cand[0].share >= 0.3) {
+    const double share = cand.empty() ? 0.0 : share_near(g, smooth, cand[0].c, 1.5 / 16);
+    if (share >= 0.3) {
         double dm = 0;
         for (int k = 0; k < ch; k++)
             dm += (cand[0].c[k] - med[k]) * (cand[0].c[k] - med[k]);
@@ -300,7 +324,7 @@ bool background_by_appearance(const big_vector<sample> &smp, int nx, int ny, int
             std::snprintf(why, whylen,
                           "by appearance (the dominant smooth colour: %.0f%% of the smooth "
                           "samples, in %.0f%% of the image's tiles; islands %.2f)",
-                          100 * cand[0].share, 100 * u, s_med);
+                          100 * share, 100 * u, s_med);
             return true;
         }
     }

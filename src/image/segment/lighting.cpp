@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <vector>
+#include "kernel/parallel.hpp"
 #include "kernel/stats.hpp"
 #include "segment/segment.hpp"
 
@@ -41,7 +42,7 @@ bool tile_surface(const big_vector<sample> &smp, const big_vector<float> &d, dou
     std::vector<float> grid(ng * ch, 0.f);
     std::vector<char> valid(ng, 0);
     /* the tiles' medians in parallel (each tile its own slice of vals) */
-    cv::parallel_for_(cv::Range(0, (int)ng), [&](const cv::Range &r) {
+    parallel_ranges(cv::Range(0, (int)ng), [&](const cv::Range &r) {
         for (int gi = r.start; gi < r.end; gi++) {
             const size_t g = (size_t)gi, n = nbg[g];
             if (n >= 8 && n >= (size_t)(0.3 * all[g])) {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <vector>
 #include <cstdint>
+#include "kernel/parallel.hpp"
 #include "segment/segment.hpp"
 
 namespace fc_img
@@ -19,7 +20,7 @@ void take_samples_t(const cv::Mat &img, int step, double scale, big_vector<sampl
               ny = std::max(0, (img.rows - step / 2 + step - 1) / step);
     out.resize((size_t)nx * ny);
     /* rows of samples in parallel, each into its place: the order of a serial scan */
-    cv::parallel_for_(cv::Range(0, ny), [&](const cv::Range &r) {
+    parallel_ranges(cv::Range(0, ny), [&](const cv::Range &r) {
         for (int j = r.start; j < r.end; j++) {
             const int y = step / 2 + j * step;
             const T *row = img.ptr<T>(y);

@@ -17,6 +17,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "kernel/parallel.hpp"
 #include "kernel/stats.hpp"
 #include "segment/segment.hpp"
 
@@ -89,7 +90,7 @@ void mark_weak(const cv::Mat &sm, const background &bg, double scale, double t_w
                const cv::Mat &near, cv::Mat &mask)
 {
     const int ch = sm.channels();
-    cv::parallel_for_(cv::Range(0, sm.rows), [&](const cv::Range &r) {
+    parallel_ranges(cv::Range(0, sm.rows), [&](const cv::Range &r) {
         for (int y = r.start; y < r.end; y++) {
             const T *row = sm.ptr<T>(y);
             const unsigned char *n = near.ptr<unsigned char>(y);
