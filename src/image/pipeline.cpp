@@ -166,7 +166,7 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
     if (o.shadows != FC_IMAGE_OFF && ch == 3) {
         sc.eps = shadow_tolerance(sm, bg, scale, std::min(t, 4 * std::sqrt(3.0) * rep.noise));
         const double tb = std::sqrt(bg.c[0] * bg.c[0] + bg.c[1] * bg.c[1] + bg.c[2] * bg.c[2]);
-        sc.kmax = std::min(0.9, 1 - 4 * rep.noise / std::max(tb, 1e-6));
+        sc.kmax = std::min(0.97, 1 - 4 * rep.noise / std::max(tb, 1e-6));
     }
     rep.shadow_tolerance = sc.eps;
     sm.release();

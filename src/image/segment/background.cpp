@@ -8,6 +8,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "kernel/parallel.hpp"
 #include "kernel/stats.hpp"
 #include "segment/segment.hpp"
 
@@ -51,7 +52,7 @@ double estimate_background(const cv::Mat &img, double scale, const fc_image_opti
     auto distances = [&]() {
         std::mutex mx;
         dmax = 0;
-        cv::parallel_for_(cv::Range(0, 64), [&](const cv::Range &r) {
+        parallel_ranges(cv::Range(0, 64), [&](const cv::Range &r) {
             double m = 0;
             for (int part = r.start; part < r.end; part++) {
                 size_t a = smp.size() * (size_t)part / 64, e = smp.size() * (size_t)(part + 1) / 64;

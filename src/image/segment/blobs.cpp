@@ -8,6 +8,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "kernel/parallel.hpp"
 #include "segment/segment.hpp"
 
 namespace fc_img
@@ -20,7 +21,7 @@ blob_set::blob_set(const cv::Mat &mask, const fc_image_options &o, const shadow_
      * reuses the memory of its first's copy instead of faulting in fresh pages (24 Mpx
      * bench: the blobs stage 0.066-0.096 s with one band per thread, 0.053-0.061 s with
      * two, 0.070-0.077 s with four, where more rows are traced again round the cuts) */
-    outer_contours(mask, cs_, std::min(2 * cv::getNumThreads(), 8));
+    outer_contours(mask, cs_, std::min(2 * thread_budget::current(), 8));
     for (size_t i = 0; i < cs_.size(); i++) {
         cv::Rect b = cv::boundingRect(cs_[i]);
         if ((double)b.width * b.height < o.min_area_px)
@@ -167,7 +168,7 @@ void blob_set::fill(size_t ci, int r)
 void blob_set::parts_for_ring(int r, bool keep_image, blob_parts &out)
 {
     if (!filled_) {
-        cv::parallel_for_(cv::Range(0, (int)candidates_.size()), [&](const cv::Range &rg) {
+        parallel_ranges(cv::Range(0, (int)candidates_.size()), [&](const cv::Range &rg) {
             for (int ci = rg.start; ci < rg.end; ci++)
                 fill((size_t)ci, r);
         });

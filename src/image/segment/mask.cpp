@@ -3,6 +3,7 @@
 #include <cmath>
 #include <vector>
 #include <cstdint>
+#include "kernel/parallel.hpp"
 #include "segment/segment.hpp"
 
 namespace fc_img
@@ -32,7 +33,7 @@ void make_mask_t(const cv::Mat &img, const background &bg, double t, double scal
                     lut01[(size_t)a << 8 | (size_t)b] = lut[(size_t)a] + lut[256 + (size_t)b];
         }
     }
-    cv::parallel_for_(cv::Range(0, img.rows), [&](const cv::Range &r) {
+    parallel_ranges(cv::Range(0, img.rows), [&](const cv::Range &r) {
         std::vector<double> brow((size_t)img.cols * ch);
         for (int y = r.start; y < r.end; y++) {
             const T *row = img.ptr<T>(y);

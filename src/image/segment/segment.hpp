@@ -160,7 +160,7 @@ double shadow_tolerance(const cv::Mat &sm, const background &bg, double scale, d
  * kmax), in thin regions where they reach its outline, are taken off; if that leaves two
  * parts or more (outlines filled, at least min_area pixels), true, with the parts, grown
  * back over the shadow-like pixels within 3 px, appended; true and nothing appended if it
- * leaves no part; else false (the blob stays whole, as it also does where the rest would
+ * leaves no part or the blob is thin shadow but for less than 20 % of it; else false (the blob stays whole, as it also does where the rest would
  * be less than 40 % of it). */
 bool remove_shadow(const shadow_ctx &c, const cv::Mat &m, cv::Point off,
                    std::vector<cv::Mat> &pieces, std::vector<cv::Point> &offs);

@@ -114,8 +114,9 @@ bool remove_shadow(const shadow_ctx &c, const cv::Mat &m, cv::Point off,
             }
         }
     }
-    if (ncore == npx || ncore < 0.4 * npx)
+    if (ncore == npx)
         return false;
+    const int ncore0 = ncore;
     /* A shadow is a thin crescent beside its particle (or a bridge between two), as wide as
      * the particle is high: a shadow-like region wider than 2 THIN px is a particle as
      * grey as the tray's shadow, and stays. */
@@ -145,7 +146,13 @@ bool remove_shadow(const shadow_ctx &c, const cv::Mat &m, cv::Point off,
         ncore += kept;
         if (ncore == npx)
             return false;
+        /* a blob that is all thin shadow (a particle as pale as the tray leaves only its
+         * shadow to the threshold): no particle, nothing appended */
+        if (kept == 0 && ncore0 < 0.2 * npx)
+            return true;
     }
+    if (ncore0 < 0.4 * npx)
+        return false;
     /* the core's outlines filled: the shadow-like pixels it encloses are its own */
     std::vector<std::vector<cv::Point>> cs;
     cv::findContours(core, cs, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
