@@ -122,6 +122,58 @@ static void test_dense_grey_network_finds_the_tray(void)
     free(s.v);
 }
 
+/* Discs of speckled particles: 3 x 3 px dots of grey 0.3 on the tray's 0.55, parted by
+ * lines of tray 1 px wide (56 % of each disc dotted): the threshold finds dots, each below
+ * the least area; smoothed by 2 px each disc is one region, filled whole. */
+static void test_textured_particles_are_whole(void)
+{
+    const double bg[1] = {0.55}, fg[1] = {0.3};
+    const int W = 640, H = 400;
+    scene s = scene_new(W, H, 1, bg);
+    truth t[32];
+    int n = 0;
+    for (int j = 0; j < 3; j++)
+        for (int i = 0; i < 6; i++) {
+            pt p[200];
+            const double cx = 60 + i * 104, cy = 70 + j * 130, r = 28 + 4 * urand();
+            regular(p, 200, cx, cy, r, 0, 1);
+            draw_truth(&s, p, 200, fg, bg, cx, cy, t, &n);
+        }
+    for (int y = 0; y < H; y++)
+        for (int x = 0; x < W; x++)
+            if (x % 4 == 3 || y % 4 == 3)
+                s.v[(size_t)y * W + x] = bg[0];
+    size_t found[2] = {0, 0}, count[2] = {0, 0}, filled = 0;
+    for (int mode = 0; mode < 2; mode++) {
+        fc_image_options o;
+        fc_image_options_default(&o);
+        o.texture = mode ? FC_IMAGE_OFF : FC_IMAGE_AUTO;
+        fc_status st;
+        fc_error err = {0};
+        fc_image_result *r = measure_scene(&s, 8, 0.004, &o, &st, &err);
+        CHECK(st == FC_OK, "speckled discs, texture %s: status %d (%s)", mode ? "off" : "auto", st,
+              err.msg);
+        if (st != FC_OK)
+            continue;
+        count[mode] = fc_image_result_count(r);
+        const fc_particle *p = fc_image_result_particles(r);
+        for (int k = 0; k < n; k++)
+            for (size_t q = 0; q < count[mode]; q++)
+                if (hypot(p[q].cx_px - t[k].cx, p[q].cy_px - t[k].cy) < 2 &&
+                    p[q].area_px > 0.4 * t[k].area && p[q].area_px < 1.1 * t[k].area)
+                    found[mode]++;
+        if (mode == 0)
+            filled = fc_image_result_report(r)->textured_filled;
+        fc_image_result_free(r);
+    }
+    CHECK(filled == (size_t)n && found[0] == (size_t)n && count[0] == (size_t)n,
+          "texture auto: %zu regions filled, %zu of %d discs found whole, %zu particles", filled,
+          found[0], n, count[0]);
+    CHECK(found[1] == 0, "texture off: %zu of %d discs whole (%zu particles): dots only", found[1],
+          n, count[1]);
+    free(s.v);
+}
+
 /* A clean scene with the tray the majority keeps the median colour. */
 static void test_sparse_tray_keeps_the_median(void)
 {
@@ -375,5 +427,6 @@ int main(int argc, char **argv)
     test_cast_shadow_is_not_counted(0);
     test_cast_shadow_is_not_counted(1);
     test_touching_cluster_at_border_is_split();
+    test_textured_particles_are_whole();
     return fc_test_summary("test_segment");
 }

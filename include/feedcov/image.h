@@ -87,6 +87,12 @@ typedef struct fc_image_options {
      * background's noise (4 for grey), away from the particles over the threshold; OFF
      * only the threshold. Default AUTO. */
     fc_image_switch faint;
+    /* Textured particles: AUTO and ON fill whole each region of the image smoothed by 2 px
+     * (thresholded at 4.5 times its background noise, 4 for grey) that holds three pieces
+     * of the threshold's mask or more and that the mask covers by less than 60 %: a particle whose
+     * texture reaches the background's colour, found in pieces; OFF leaves the pieces. Default
+     * AUTO. */
+    fc_image_switch texture;
     /* Cast shadows: AUTO and ON (1) measure a particle whose blob holds a cast shadow (a
      * plateau of coverage between 0.12 and 0.7 on at least 8 % of its pixels and ring) by
      * its colour orthogonal to the tray's (colour images, where that is a good part of its
@@ -211,9 +217,12 @@ typedef struct fc_image_report {
     char lighting_reason[160];
     double threshold; /* used, as a fraction of full scale */
     double threshold_otsu, noise_floor;
-    double noise;           /* the background's noise: sd per channel (Gaussian estimate) */
-    double faint_threshold; /* on the smoothed colour distance for faint particles; 0:
-                             * none looked for */
+    double noise;             /* the background's noise: sd per channel (Gaussian estimate) */
+    double faint_threshold;   /* on the smoothed colour distance for faint particles; 0:
+                               * none looked for */
+    size_t textured_filled;   /* regions filled whole as textured particles */
+    double texture_threshold; /* on the colour distance of the image smoothed by 2 px; 0:
+                               * none looked for */
     int threshold_manual;
     size_t blobs;               /* outer contours of the mask */
     size_t rejected_small;      /* too small */

@@ -56,6 +56,9 @@ static void usage(FILE *fp)
           "                        default), the colour that looks most like it, the median\n"
           "  --faint auto|on|off   look for particles too faint for the threshold in the\n"
           "                        image smoothed by 1 px (default and on), or not\n"
+          "  --texture auto|on|off fill whole the textured particles the threshold finds in\n"
+          "                        pieces, from the image smoothed by 2 px (default and\n"
+          "                        on), or not\n"
           "  --shadows auto|on|off measure particles that hold a cast shadow against the\n"
           "                        shadow and part particles that shadows join (default\n"
           "                        and on), or not\n"
@@ -102,6 +105,7 @@ enum {
     OPT_BACKGROUND,
     OPT_LIGHTING,
     OPT_FAINT,
+    OPT_TEXTURE,
     OPT_SHADOWS,
     OPT_EDGE_SELECT,
     OPT_LUMA_EDGES,
@@ -152,6 +156,7 @@ static int parse_args(int argc, char **argv, measure_args *a)
         {"background", required_argument, NULL, OPT_BACKGROUND},
         {"lighting", required_argument, NULL, OPT_LIGHTING},
         {"faint", required_argument, NULL, OPT_FAINT},
+        {"texture", required_argument, NULL, OPT_TEXTURE},
         {"shadows", required_argument, NULL, OPT_SHADOWS},
         {"edge-select", required_argument, NULL, OPT_EDGE_SELECT},
         {"luma-edges", required_argument, NULL, OPT_LUMA_EDGES},
@@ -237,6 +242,10 @@ static int parse_args(int argc, char **argv, measure_args *a)
             break;
         case OPT_FAINT:
             if (!parse_switch("--faint", optarg, &a->opt.faint))
+                return FC_EXIT_USAGE;
+            break;
+        case OPT_TEXTURE:
+            if (!parse_switch("--texture", optarg, &a->opt.texture))
                 return FC_EXIT_USAGE;
             break;
         case OPT_SHADOWS:

@@ -66,7 +66,8 @@ void fc_run_csv_report(FILE *fp, const char *path, const fc_image_report *r)
         fp,
         ": %dx%d, %d channel(s), %d bit; background %s (%.4f,%.4f,%.4f BGR; %s); lighting: %s; "
         "threshold %.4f (%s; Otsu %.4f, noise floor %.4f); noise %.4f; faint particles %.4f "
-        "(smoothed; 0: none looked for); blobs %zu: %zu too "
+        "(smoothed; 0: none looked for); textured particles %zu filled (threshold %.4f); "
+        "blobs %zu: %zu too "
         "small, %zu "
         "cut by the border, %zu split into %zu parts, %zu degenerate; %zu perimeters raised to the "
         "circle's, %zu hull areas to the area; %zu blurred outlines from the 0.5 level; %s; %zu "
@@ -81,12 +82,12 @@ void fc_run_csv_report(FILE *fp, const char *path, const fc_image_report *r)
         r->width, r->height, r->channels, r->depth_bits, r->background_light ? "light" : "dark",
         r->background[0], r->background[1], r->background[2], r->background_reason,
         r->lighting_reason, r->threshold, r->threshold_manual ? "manual" : "automatic",
-        r->threshold_otsu, r->noise_floor, r->noise, r->faint_threshold, r->blobs,
-        r->rejected_small, r->rejected_border, r->split_blobs, r->split_parts,
-        r->rejected_degenerate, r->perimeter_raised, r->hull_area_raised, r->blurred_edges, ring,
-        r->noisy_edges, r->curved_outlines, chroma, r->luma_edges, r->shadows_removed,
-        r->chroma_coverage, r->field_coverage, r->shadow_tolerance, r->particles,
-        100.0 * r->foreground_fraction, r->seconds_decode, r->seconds_measure,
+        r->threshold_otsu, r->noise_floor, r->noise, r->faint_threshold, r->textured_filled,
+        r->texture_threshold, r->blobs, r->rejected_small, r->rejected_border, r->split_blobs,
+        r->split_parts, r->rejected_degenerate, r->perimeter_raised, r->hull_area_raised,
+        r->blurred_edges, ring, r->noisy_edges, r->curved_outlines, chroma, r->luma_edges,
+        r->shadows_removed, r->chroma_coverage, r->field_coverage, r->shadow_tolerance,
+        r->particles, 100.0 * r->foreground_fraction, r->seconds_decode, r->seconds_measure,
         r->seconds_background, r->seconds_mask, r->seconds_blobs, r->seconds_particles);
 }
 

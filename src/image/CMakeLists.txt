@@ -38,6 +38,7 @@ add_library(feedcov_image_objects OBJECT
   segment/lighting.cpp
   segment/mask.cpp
   segment/weak.cpp
+  segment/texture.cpp
   segment/blobs.cpp
   segment/split.cpp
   segment/shadow.cpp

@@ -155,6 +155,11 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
     int64 t1 = cv::getTickCount();
     cv::Mat mask(H, W, CV_8U);
     make_mask(img, bg, t, scale, mask);
+    rep.textured_filled = 0;
+    rep.texture_threshold = 0;
+    if (o.texture != FC_IMAGE_OFF)
+        rep.textured_filled = fill_textured(img, bg, scale, t, std::max(o.min_area_px, 16.0), mask,
+                                            rep.texture_threshold);
     /* the image smoothed against noise, for faint particles and shadows */
     cv::Mat sm;
     if (o.faint != FC_IMAGE_OFF || (o.shadows != FC_IMAGE_OFF && ch == 3))

@@ -128,6 +128,19 @@ const unsigned char MASK_ON = 255, MASK_WEAK = 64, MASK_WEAK_SURE = 128;
 size_t add_weak_particles(const cv::Mat &sm, const background &bg, double scale, double t,
                           cv::Mat &mask, double &t_weak);
 
+/* The background's noise in the smoothed image sm: per channel, the robust sd of the
+ * departures from the model of the pixels below Otsu's threshold, on a grid of about
+ * 65 000 (weak.cpp). */
+double smoothed_noise(const cv::Mat &sm, const background &bg, double scale);
+
+/* Fills the textured particles that mask holds in pieces: each region of at least
+ * min_area pixels of the mask of img smoothed by 2 px (thresholded at 4.5 of its noise's
+ * sd, 4 in grey, at most t) that holds three pieces of mask or more and that mask
+ * covers by less than 60 % is set whole
+ * (texture.cpp). Returns the number of regions filled; t_s, the threshold used. */
+size_t fill_textured(const cv::Mat &img, const background &bg, double scale, double t,
+                     double min_area, cv::Mat &mask, double &t_s);
+
 /* mask (H x W, CV_8U, allocated by the caller): 255 where the colour distance from the
  * background exceeds t, else 0. img: 8 or 16 bit, 1 or 3 channels. */
 void make_mask(const cv::Mat &img, const background &bg, double t, double scale, cv::Mat &mask);
@@ -160,8 +173,8 @@ double shadow_tolerance(const cv::Mat &sm, const background &bg, double scale, d
  * kmax), in thin regions where they reach its outline, are taken off; if that leaves two
  * parts or more (outlines filled, at least min_area pixels), true, with the parts, grown
  * back over the shadow-like pixels within 3 px, appended; true and nothing appended if it
- * leaves no part or the blob is thin shadow but for less than 20 % of it; else false (the blob stays whole, as it also does where the rest would
- * be less than 40 % of it). */
+ * leaves no part or the blob is thin shadow but for less than 20 % of it; else false (the blob
+ * stays whole, as it also does where the rest would be less than 40 % of it). */
 bool remove_shadow(const shadow_ctx &c, const cv::Mat &m, cv::Point off,
                    std::vector<cv::Mat> &pieces, std::vector<cv::Point> &offs);
 

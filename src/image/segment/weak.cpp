@@ -110,6 +110,13 @@ void mark_weak(const cv::Mat &sm, const background &bg, double scale, double t_w
 
 } // namespace
 
+double smoothed_noise(const cv::Mat &sm, const background &bg, double scale)
+{
+    double t_otsu = 0;
+    return sm.depth() == CV_16U ? smoothed_noise<uint16_t>(sm, bg, scale, t_otsu)
+                                : smoothed_noise<uint8_t>(sm, bg, scale, t_otsu);
+}
+
 size_t add_weak_particles(const cv::Mat &sm, const background &bg, double scale, double t,
                           cv::Mat &mask, double &t_weak)
 {
