@@ -91,6 +91,8 @@ endif()
 fc_add_test(test_fit)
 add_test(NAME test_fit_bootstrap COMMAND test_fit --slow)
 set_tests_properties(test_fit_bootstrap PROPERTIES LABELS slow)
+# The library never lets GSL call the error handler: 50,001 particles, no handler set off.
+fc_add_test(test_gsl_handler)
 add_test(NAME cli_fit COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/fit.sh $<TARGET_FILE:feedcov_cli>
          ${CMAKE_CURRENT_BINARY_DIR}/cli_fit)
 

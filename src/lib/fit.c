@@ -30,12 +30,20 @@ void fc_fit_options_default(fc_fit_options *opt)
     fc_predict_options_default(&opt->predict);
 }
 
-/* One random stream per (seed, stream): MT19937 seeded by a splitmix64 hash of both. */
+/* One random stream per (seed, stream): MT19937 seeded by a splitmix64 hash of both.
+ * The generator is allocated here, not by gsl_rng_alloc, which reports a failed malloc
+ * through the caller's GSL error handler (abort by default); gsl_rng_free frees it. */
 static gsl_rng *stream_alloc(unsigned long seed, unsigned long stream)
 {
-    gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng *r = malloc(sizeof *r);
     if (!r)
         return NULL;
+    r->type = gsl_rng_mt19937;
+    r->state = calloc(1, r->type->size);
+    if (!r->state) {
+        free(r);
+        return NULL;
+    }
     uint64_t z = (uint64_t)seed * 0x9E3779B97F4A7C15ull + (uint64_t)stream + 1;
     z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
     z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
@@ -57,18 +65,123 @@ static fc_status check_options(const fc_fit_options *o, fc_error *err)
     return FC_OK;
 }
 
-/* Quantile of chi-square with df degrees of freedom. GSL's inversion fails (NaN) for
- * df above about 5e4; there the Wilson-Hilferty form
- *   df (1 - 2 / (9 df) + z_p sqrt(2 / (9 df)))^3
- * is used, whose relative error is 1.5e-8 at df = 2e4 and falls with df. */
+/* The library never lets GSL call the caller's error handler (abort by default).
+ * gsl_cdf_chisq_Pinv calls it when its Newton iteration fails to converge, which happens
+ * from df = 2157 on (p = 0.975) and for most df above 5e4; gsl_cdf_tdist_Pinv can too.
+ * Below FC_GSL_QUANTILE_DF neither was seen to fail on a dense grid of df (ratio 1.0007)
+ * and p (1e-15 to 0.5 and their complements; tests/test_gsl_handler.c repeats a sample of
+ * it), so GSL's values, and every output of earlier versions, are kept there; above it
+ * the quantiles are computed here, without GSL's inversions. */
+#define FC_GSL_QUANTILE_DF 2000.0
+#define FC_GSL_QUANTILE_P 1e-15
+
+/* ln(x^a e^-x / Gamma(a)) for a >= 1000, x > 0, without the cancellation of its three
+ * large terms: with x = a (1 + t) and Stirling's series for ln Gamma(a) (the first omitted
+ * term is below 1e-22), a (ln(1 + t) - t) + ln(a) / 2 - ln(2 pi) / 2 - series. */
+static double gamma_log_prefactor(double a, double x)
+{
+    double t = (x - a) / a, r = 1.0 / a, r2 = r * r;
+    double series = r * (1.0 / 12.0 - r2 * (1.0 / 360.0 - r2 * (1.0 / 1260.0 - r2 / 1680.0)));
+    return a * (log1p(t) - t) + 0.5 * log(a) - 0.91893853320467274178 - series;
+}
+
+/* Regularized incomplete gamma P(a, x) (lower = 1) or Q(a, x) (lower = 0) for a >= 1000,
+ * x > 0: the series for x < a + 1, Lentz's continued fraction otherwise. NaN if neither
+ * converges in 100000 terms. */
+static double gamma_inc_big(double a, double x, int lower)
+{
+    double lpre = gamma_log_prefactor(a, x);
+    if (x < a + 1.0) {
+        double term = 1.0 / a, sum = term;
+        for (int n = 1; n < 100000; n++) {
+            term *= x / (a + n);
+            sum += term;
+            if (term < sum * 1e-17) {
+                double P = exp(lpre) * sum;
+                return lower ? P : 1.0 - P;
+            }
+        }
+        return NAN;
+    }
+    const double tiny = 1e-300;
+    double b = x + 1.0 - a, c = 1.0 / tiny, d = 1.0 / b, h = d;
+    for (int i = 1; i < 100000; i++) {
+        double an = -i * (i - a);
+        b += 2.0;
+        d = an * d + b;
+        if (fabs(d) < tiny)
+            d = tiny;
+        c = b + an / c;
+        if (fabs(c) < tiny)
+            c = tiny;
+        d = 1.0 / d;
+        double del = d * c;
+        h *= del;
+        if (fabs(del - 1.0) < 1e-16) {
+            double Q = exp(lpre) * h;
+            return lower ? 1.0 - Q : Q;
+        }
+    }
+    return NAN;
+}
+
+/* Quantile of chi-square with df >= FC_GSL_QUANTILE_DF degrees of freedom: Newton's
+ * method on P (p < 1/2) or Q (p >= 1/2), to 1e-14, from the Wilson-Hilferty value
+ *   df (1 - 2 / (9 df) + z_p sqrt(2 / (9 df)))^3;
+ * NaN if it does not converge. */
+static double chisq_quantile_big(double p, double df)
+{
+    double a = df / 2.0, z = gsl_cdf_ugaussian_Pinv(p), c = 2.0 / (9.0 * df);
+    double b = 1.0 - c + z * sqrt(c);
+    double x = df * b * b * b / 2.0; /* in units of the gamma(a, 1) variable */
+    if (!(x > 0.0) || !isfinite(x))
+        return NAN;
+    int lower = p < 0.5;
+    double target = lower ? p : 1.0 - p;
+    for (int it = 0; it < 60; it++) {
+        double F = gamma_inc_big(a, x, lower);
+        if (!isfinite(F))
+            return NAN;
+        double pdf = exp(gamma_log_prefactor(a, x)) / x;
+        if (!(pdf > 0.0))
+            return NAN;
+        double step = (lower ? target - F : F - target) / pdf;
+        double xn = x + step;
+        if (!(xn > 0.0))
+            xn = x / 2.0;
+        if (fabs(xn - x) <= 1e-14 * x)
+            return 2.0 * xn;
+        x = xn;
+    }
+    return NAN;
+}
+
+/* Quantile of chi-square with df degrees of freedom (NaN if it cannot be computed). */
 static double chisq_quantile(double p, double df)
 {
-    double q = gsl_cdf_chisq_Pinv(p, df);
-    if (isfinite(q) && q > 0.0)
-        return q;
-    double z = gsl_cdf_ugaussian_Pinv(p), c = 2.0 / (9.0 * df);
-    double b = 1.0 - c + z * sqrt(c);
-    return df * b * b * b;
+    if (df < FC_GSL_QUANTILE_DF && p >= FC_GSL_QUANTILE_P && p <= 1.0 - FC_GSL_QUANTILE_P)
+        return gsl_cdf_chisq_Pinv(p, df);
+    if (df < FC_GSL_QUANTILE_DF)
+        return NAN;
+    return chisq_quantile_big(p, df);
+}
+
+/* Quantile of Student's t with df degrees of freedom. Above FC_GSL_QUANTILE_DF, the
+ * Cornish-Fisher expansion in 1/df to the fourth order (its first omitted term is below
+ * 1e-11 relative there for |z| <= 6). */
+static double t_quantile(double p, double df)
+{
+    if (df < FC_GSL_QUANTILE_DF && p >= FC_GSL_QUANTILE_P && p <= 1.0 - FC_GSL_QUANTILE_P)
+        return gsl_cdf_tdist_Pinv(p, df);
+    if (df < FC_GSL_QUANTILE_DF)
+        return NAN;
+    double z = gsl_cdf_ugaussian_Pinv(p), z2 = z * z;
+    double g1 = z * (z2 + 1.0) / 4.0;
+    double g2 = z * (3.0 + z2 * (16.0 + 5.0 * z2)) / 96.0;
+    double g3 = z * (-15.0 + z2 * (17.0 + z2 * (19.0 + 3.0 * z2))) / 384.0;
+    double g4 = z * (-945.0 + z2 * (-1920.0 + z2 * (1482.0 + z2 * (776.0 + 79.0 * z2)))) / 92160.0;
+    double r = 1.0 / df;
+    return z + r * (g1 + r * (g2 + r * (g3 + r * g4)));
 }
 
 /* Weighted moments of y: sum w, n_eff, mean and the MLE variance. w NULL: equal. */
@@ -111,7 +224,9 @@ static int cmp_zw(const void *a, const void *b)
 /* ln Phi(z), accurate in both tails. */
 static double log_phi(double z)
 {
-    return gsl_sf_log_erfc(-z / M_SQRT2) - M_LN2;
+    gsl_sf_result r; /* the _e form: no error-handler call (none arises for finite z) */
+    gsl_sf_log_erfc_e(-z / M_SQRT2, &r);
+    return r.val - M_LN2;
 }
 
 /* KS distance and AD A^2 of the standardised values z[i] (weights w[i], summing to 1,
@@ -244,7 +359,7 @@ fc_status fc_fit_lognormal(size_t n, const double *x, const double *w, const fc_
      *   sigma^2 in [(n_eff-1) s^2 / chi2_{1-a/2}, (n_eff-1) s^2 / chi2_{a/2}]. */
     double a = 1.0 - opt->level, df = m.neff - 1.0;
     double s2 = m.var * m.neff / df;
-    double t = gsl_cdf_tdist_Pinv(1.0 - a / 2.0, df);
+    double t = t_quantile(1.0 - a / 2.0, df);
     double h = t * sqrt(s2 / m.neff);
     out->mu_ci[0] = m.mean - h;
     out->mu_ci[1] = m.mean + h;

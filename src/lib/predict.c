@@ -4,6 +4,7 @@
 
 #include <float.h>
 #include <math.h>
+#include <stdlib.h>
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_roots.h>
@@ -98,12 +99,44 @@ static double free_slope(const fc_feed *f, int exact, double omega, double *E)
 typedef struct slope_ctx {
     const fc_feed *f;
     int exact;
+    int bad; /* set when the slope was not finite at a point the root finder asked for */
 } slope_ctx;
 
 static double slope_fn(double omega, void *params)
 {
     const slope_ctx *ctx = params;
     return free_slope(ctx->f, ctx->exact, omega, NULL);
+}
+
+/* The slope as the root finder sees it: GSL's Brent solver reports a non-finite value
+ * through the caller's GSL error handler (abort by default), so such a value is replaced
+ * by 0 and flagged, and the search fails with the message it always gave. */
+static double slope_fn_guarded(double omega, void *params)
+{
+    slope_ctx *ctx = params;
+    double v = free_slope(ctx->f, ctx->exact, omega, NULL);
+    if (!isfinite(v)) {
+        ctx->bad = 1;
+        return 0.0;
+    }
+    return v;
+}
+
+/* A Brent solver allocated here, not by gsl_root_fsolver_alloc, which reports a failed
+ * malloc through the GSL error handler; gsl_root_fsolver_free frees it. */
+static gsl_root_fsolver *brent_alloc(void)
+{
+    gsl_root_fsolver *s = malloc(sizeof *s);
+    if (!s)
+        return NULL;
+    s->type = gsl_root_fsolver_brent;
+    s->function = NULL;
+    s->state = malloc(s->type->size);
+    if (!s->state) {
+        free(s);
+        return NULL;
+    }
+    return s;
 }
 
 /* Grid step in ln(omega) for the sign scan of the slope. Each type contributes a bump
@@ -197,9 +230,9 @@ fc_status fc_predict(const fc_feed *f, const fc_predict_options *opt, fc_predict
         int nstep = (int)ceil((xhi - xlo) / FC_SCAN_STEP);
         if (nstep < 1)
             nstep = 1;
-        slope_ctx ctx = {f, opt->exact};
-        gsl_function F = {slope_fn, &ctx};
-        gsl_root_fsolver *solver = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
+        slope_ctx ctx = {f, opt->exact, 0};
+        gsl_function F = {slope_fn_guarded, &ctx};
+        gsl_root_fsolver *solver = brent_alloc();
         if (!solver)
             return fc_error_set(err, FC_ENOMEM, "out of memory for the root finder");
         double best_w = hi, best_val = -1.0;
@@ -214,10 +247,13 @@ fc_status fc_predict(const fc_feed *f, const fc_predict_options *opt, fc_predict
                 if (hb == 0.0) {
                     root = b;
                 } else {
+                    /* ha > 0 > hb, both finite: the bracket is valid */
                     gsl_root_fsolver_set(solver, &F, a, b);
                     int status = GSL_CONTINUE;
                     for (int it = 0; it < 300 && status == GSL_CONTINUE; it++) {
                         status = gsl_root_fsolver_iterate(solver);
+                        if (ctx.bad)
+                            status = GSL_EBADFUNC;
                         if (status != GSL_SUCCESS)
                             break;
                         status = gsl_root_test_interval(gsl_root_fsolver_x_lower(solver),
