@@ -60,6 +60,7 @@ add_library(feedcov
   src/lib/geometry.c
   src/lib/simulate.c
   src/lib/fit.c
+  src/capacity/capacity.c
 )
 set_target_properties(feedcov PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
 target_include_directories(feedcov PUBLIC

@@ -18,6 +18,7 @@
 #include <gsl/gsl_statistics_double.h>
 
 #include "cli.h"
+#include "feedcov/capacity.h"
 #include "feedcov/feed.h"
 #include "feedcov/fit.h"
 #include "feedcov/image.h"
@@ -336,85 +337,25 @@ static int parse_args(int argc, char **argv, analyze_args *a)
     return -1;
 }
 
-/* Capacity figures at the optimum (omega = q[Q_OMEGA_OPT]) or at a given omega. */
+/* A capacity figure (the library's capacity model) from the quantities q of one sample
+ * or resample, at the optimum (omega = q[Q_OMEGA_OPT]) or at a given omega. */
 typedef struct cap_ctx {
-    double Q;       /* plane area per second, m^2/s */
-    double density; /* kg per m^2 of particle area (0: unknown) */
-    double omega;   /* < 0: the optimum of each resample */
-    int idx[4];     /* rho_free, rho_stick, n_free, n_stick */
-    double sorter;  /* the sorter's capacity as monolayer coverage (1 when not given) */
-    int what;
+    fc_capacity_feeder feeder;
+    double omega; /* < 0: the optimum of each resample */
+    int idx[4];   /* rho_free, rho_stick, n_free, n_stick */
+    fc_capacity_figure what;
 } cap_ctx;
-
-enum {
-    C_FEED_AREA,
-    C_FEED_PARTICLES,
-    C_FEED_KG,
-    C_FREE_AREA,
-    C_FREE_COV,
-    C_FREE_PARTICLES,
-    C_FREE_KG,
-    C_STICK_AREA,
-    C_STICK_COV,
-    C_STICK_PARTICLES,
-    C_STICK_KG,
-    C_RECIRC,
-    C_FREE_SORTER,
-    C_STICK_SORTER,
-    C_COUNT
-};
-
-static const char *const CAP_KEYS[C_COUNT] = {"feed_area_m2_per_s",
-                                              "feed_particles_per_s",
-                                              "feed_kg_per_h",
-                                              "free_area_m2_per_s",
-                                              "free_coverage",
-                                              "free_particles_per_s",
-                                              "free_kg_per_h",
-                                              "stick_area_m2_per_s",
-                                              "stick_coverage",
-                                              "stick_particles_per_s",
-                                              "stick_kg_per_h",
-                                              "recirculated_share",
-                                              "free_share_of_sorter_capacity",
-                                              "stick_share_of_sorter_capacity"};
 
 static double cap_value(const double *q, const void *vctx)
 {
     const cap_ctx *c = vctx;
-    double w = c->omega < 0 ? q[Q_OMEGA_OPT] : c->omega;
-    double fr = q[c->idx[0]], sr = q[c->idx[1]], nf = q[c->idx[2]], ns = q[c->idx[3]];
-    double particles = w * c->Q / (q[Q_MEAN_AREA] * 1e-6); /* fed particles per second */
-    switch (c->what) {
-    case C_FEED_AREA:
-        return w * c->Q;
-    case C_FEED_PARTICLES:
-        return particles;
-    case C_FEED_KG:
-        return w * c->Q * c->density * 3600.0;
-    case C_FREE_AREA:
-        return fr * c->Q;
-    case C_FREE_COV:
-        return fr;
-    case C_FREE_PARTICLES:
-        return nf * particles;
-    case C_FREE_KG:
-        return fr * c->Q * c->density * 3600.0;
-    case C_STICK_AREA:
-        return sr * c->Q;
-    case C_STICK_COV:
-        return sr;
-    case C_STICK_PARTICLES:
-        return ns * particles;
-    case C_STICK_KG:
-        return sr * c->Q * c->density * 3600.0;
-    case C_RECIRC: /* the share of the fed area (and mass) that is not in the bottom layer */
-        return w > 0 ? 1.0 - sr / w : 0.0;
-    case C_FREE_SORTER:
-        return fr / c->sorter;
-    default:
-        return sr / c->sorter;
-    }
+    fc_capacity_point pt = {c->omega < 0 ? q[Q_OMEGA_OPT] : c->omega,
+                            q[c->idx[0]],
+                            q[c->idx[1]],
+                            q[c->idx[2]],
+                            q[c->idx[3]],
+                            q[Q_MEAN_AREA]};
+    return fc_capacity_value(&c->feeder, &pt, c->what);
 }
 
 /* ---- JSON helpers ---- */
@@ -474,12 +415,10 @@ static cJSON *capacity_at(const analyze_args *a, double omega, const int idx[4],
                           const double *val, const boot *bt)
 {
     cJSON *o = cJSON_CreateObject();
-    cap_ctx c = {a->plane_rate,
-                 density,
+    cap_ctx c = {{a->plane_rate, density > 0 ? density : 0.0, a->has_sorter ? a->sorter : 0.0},
                  omega,
                  {idx[0], idx[1], idx[2], idx[3]},
-                 a->has_sorter ? a->sorter : 1.0,
-                 0};
+                 FC_CAP_FEED_AREA};
     double ci[2];
     if (omega < 0) {
         int k = Q_OMEGA_OPT;
@@ -488,18 +427,16 @@ static cJSON *capacity_at(const analyze_args *a, double omega, const int idx[4],
     } else {
         cJSON_AddNumberToObject(o, "omega", omega);
     }
-    for (int w = 0; w < C_COUNT; w++) {
-        if ((w == C_FEED_KG || w == C_FREE_KG || w == C_STICK_KG) && !(density > 0))
+    for (int w = 0; w < FC_CAP_COUNT; w++) {
+        c.what = (fc_capacity_figure)w;
+        if (!fc_capacity_applies(&c.feeder, c.what))
             continue;
-        if ((w == C_FREE_SORTER || w == C_STICK_SORTER) && !a->has_sorter)
-            continue;
-        if (w == C_FEED_AREA && omega >= 0) { /* fixed by the given omega: no interval */
-            cJSON_AddNumberToObject(o, CAP_KEYS[w], omega * a->plane_rate);
+        if (c.what == FC_CAP_FEED_AREA && omega >= 0) { /* fixed by the given omega: no interval */
+            cJSON_AddNumberToObject(o, fc_capacity_key(c.what), omega * a->plane_rate);
             continue;
         }
-        c.what = w;
         fc_boot_ci(bt, cap_value, &c, ci);
-        fc_batch_add_ci(o, CAP_KEYS[w], cap_value(val, &c), ci);
+        fc_batch_add_ci(o, fc_capacity_key(c.what), cap_value(val, &c), ci);
     }
     return o;
 }
