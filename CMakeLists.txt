@@ -61,6 +61,8 @@ add_library(feedcov
   src/lib/simulate.c
   src/lib/fit.c
   src/capacity/capacity.c
+  src/io/outline.c
+  src/stats/ksample.c
 )
 set_target_properties(feedcov PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
 target_include_directories(feedcov PUBLIC

@@ -11,9 +11,6 @@
 #include <unistd.h>
 
 #include <cjson/cJSON.h>
-#include <gsl/gsl_permutation.h>
-#include <gsl/gsl_randist.h>
-#include <gsl/gsl_rng.h>
 #include <gsl/gsl_sort.h>
 #include <gsl/gsl_statistics_double.h>
 
@@ -21,6 +18,7 @@
 #include "cli.h"
 #include "feedcov/feed.h"
 #include "feedcov/io.h"
+#include "feedcov/ksample.h"
 #include "feedcov/predict.h"
 #include "feedcov/version.h"
 #include "plot.h"
@@ -147,53 +145,7 @@ static int load_batch(batch *b, const char *dir)
     return 0;
 }
 
-/* ---- two-sample and k-sample tests with permutation p-values ---- */
-
-typedef struct pooled {
-    size_t N;
-    int k;
-    double *z;   /* sorted values */
-    int *label;  /* batch of each sorted value */
-    size_t *nk;  /* sizes */
-    long *count; /* scratch: k */
-} pooled;
-
-/* Kolmogorov-Smirnov distance between batches a and b of the pooled labels, evaluated
- * after each run of equal values. */
-static double ks_stat(const pooled *P, const int *label, int a, int b)
-{
-    long ca = 0, cb = 0;
-    double d = 0;
-    for (size_t j = 0; j < P->N; j++) {
-        ca += label[j] == a;
-        cb += label[j] == b;
-        if (j + 1 < P->N && P->z[j + 1] == P->z[j])
-            continue;
-        double diff = fabs((double)ca / (double)P->nk[a] - (double)cb / (double)P->nk[b]);
-        if (diff > d)
-            d = diff;
-    }
-    return d;
-}
-
-/* Scholz & Stephens (1987) k-sample Anderson-Darling statistic
- *   A2 = 1/N sum_i 1/n_i sum_{j=1}^{N-1} (N M_ij - j n_i)^2 / (j (N - j)),
- * M_ij the number of sample i among the j smallest pooled values. */
-static double ad_stat(const pooled *P, const int *label)
-{
-    for (int i = 0; i < P->k; i++)
-        P->count[i] = 0;
-    double A = 0, N = (double)P->N;
-    for (size_t j = 1; j < P->N; j++) {
-        P->count[label[j - 1]]++;
-        double jj = (double)j, denom = jj * (N - jj);
-        for (int i = 0; i < P->k; i++) {
-            double t = N * (double)P->count[i] - jj * (double)P->nk[i];
-            A += t * t / (denom * (double)P->nk[i]);
-        }
-    }
-    return A / N;
-}
+/* ---- two-sample and k-sample tests with permutation p-values (the library's) ---- */
 
 typedef struct tests {
     double ks_p[16]; /* batch i against the first (0 for i = 0) */
@@ -201,60 +153,16 @@ typedef struct tests {
     double ad, ad_p; /* k-sample */
 } tests;
 
-static int run_tests(batch *B, int nb, int use_shape, size_t perms, gsl_rng *rng, tests *out)
+static int run_tests(batch *B, int nb, int use_shape, size_t perms, fc_stream *rng, tests *out)
 {
-    pooled P = {0, nb, NULL, NULL, NULL, NULL};
-    for (int i = 0; i < nb; i++)
-        P.N += B[i].n;
-    double *v = malloc(P.N * sizeof *v);
-    size_t *idx = malloc(P.N * sizeof *idx);
-    int *lab0 = malloc(P.N * sizeof *lab0);
-    P.z = malloc(P.N * sizeof *P.z);
-    P.label = malloc(P.N * sizeof *P.label);
-    P.nk = malloc((size_t)nb * sizeof *P.nk);
-    P.count = malloc((size_t)nb * sizeof *P.count);
-    int *perm = malloc(P.N * sizeof *perm);
-    int ok = v && idx && lab0 && P.z && P.label && P.nk && P.count && perm;
-    if (ok) {
-        size_t m = 0;
-        for (int i = 0; i < nb; i++) {
-            P.nk[i] = B[i].n;
-            for (size_t j = 0; j < B[i].n; j++, m++) {
-                v[m] = use_shape ? B[i].s[j] : B[i].area[j];
-                lab0[m] = i;
-            }
-        }
-        gsl_sort_index(idx, v, 1, P.N);
-        for (size_t j = 0; j < P.N; j++) {
-            P.z[j] = v[idx[j]];
-            P.label[j] = lab0[idx[j]];
-        }
-        out->ad = ad_stat(&P, P.label);
-        long ge_ad = 0, ge_ks[16] = {0};
-        for (int i = 1; i < nb; i++)
-            out->ks[i] = ks_stat(&P, P.label, 0, i);
-        memcpy(perm, P.label, P.N * sizeof *perm);
-        for (size_t r = 0; r < perms; r++) {
-            gsl_ran_shuffle(rng, perm, P.N, sizeof *perm);
-            ge_ad += ad_stat(&P, perm) >= out->ad * (1 - 1e-12);
-            for (int i = 1; i < nb; i++)
-                ge_ks[i] += ks_stat(&P, perm, 0, i) >= out->ks[i] * (1 - 1e-12);
-        }
-        out->ad_p = (1.0 + (double)ge_ad) / (1.0 + (double)perms);
-        out->ks_p[0] = 1.0;
-        out->ks[0] = 0.0;
-        for (int i = 1; i < nb; i++)
-            out->ks_p[i] = (1.0 + (double)ge_ks[i]) / (1.0 + (double)perms);
+    size_t n[16];
+    const double *x[16];
+    for (int i = 0; i < nb; i++) {
+        n[i] = B[i].n;
+        x[i] = use_shape ? B[i].s : B[i].area;
     }
-    free(v);
-    free(idx);
-    free(lab0);
-    free(P.z);
-    free(P.label);
-    free(P.nk);
-    free(P.count);
-    free(perm);
-    return ok;
+    return fc_ksample_tests((size_t)nb, n, x, perms, rng, out->ks, out->ks_p, &out->ad, &out->ad_p,
+                            NULL) == FC_OK;
 }
 
 /* ---- differences from the first batch ---- */
@@ -382,10 +290,11 @@ int fc_cmd_compare(int argc, char **argv)
     int tmp_slot = -1;
     cJSON *root = NULL;
     double *work = malloc((size_t)boots * sizeof *work);
-    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    fc_stream *rng = NULL;
     if (rc != 0)
         goto done;
-    if (!work || !rng || asprintf(&tmp, "%s.tmp.%ld", outdir, (long)getpid()) < 0) {
+    if (!work || fc_stream_new((unsigned long)seed, &rng, NULL) != FC_OK ||
+        asprintf(&tmp, "%s.tmp.%ld", outdir, (long)getpid()) < 0) {
         fc_cli_errorf(CMD, "out of memory");
         rc = FC_EXIT_INTERNAL;
         goto done;
@@ -412,7 +321,6 @@ int fc_cmd_compare(int argc, char **argv)
         }
     }
     tests ta, ts;
-    gsl_rng_set(rng, (unsigned long)seed);
     if (!run_tests(B, nb, 0, (size_t)perms, rng, &ta) ||
         !run_tests(B, nb, 1, (size_t)perms, rng, &ts)) {
         fc_cli_errorf(CMD, "out of memory for the tests");
@@ -669,6 +577,6 @@ done:
         batch_free(&B[i]);
     cJSON_Delete(root);
     free(work);
-    gsl_rng_free(rng);
+    fc_stream_free(rng);
     return rc;
 }

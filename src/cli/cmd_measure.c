@@ -10,6 +10,7 @@
 #include "cli.h"
 #include "measure_run.h"
 #include "feedcov/image.h"
+#include "feedcov/outline.h"
 #include "feedcov/version.h"
 
 static const char *CMD = "measure";
@@ -318,7 +319,8 @@ static int parse_args(int argc, char **argv, measure_args *a)
     return -1;
 }
 
-/* The outlines of one image's particles, one per line (see --outlines). */
+/* The outlines of one image's particles, one per line (see --outlines), in the library's
+ * outline format (include/feedcov/outline.h); write errors are seen at the commit. */
 static void write_outlines(FILE *fp, const char *image, const fc_image_result *res, double mm)
 {
     double f = mm > 0 ? mm : 1.0;
@@ -327,17 +329,8 @@ static void write_outlines(FILE *fp, const char *image, const fc_image_result *r
     for (size_t i = 0; i < n; i++) {
         const double *xy;
         size_t m = fc_image_result_outline(res, i, &xy);
-        if (m == 0) {
-            fprintf(fp, "# %s %zu: no valid outline\n", image, i + 1);
-            continue;
-        }
-        for (size_t k = 0; k < m; k++)
-            fprintf(fp, "%s%.9g %.9g", k ? " " : "", f * xy[2 * k], f * xy[2 * k + 1]);
         /* the Miles-Lantuejoul weight, the CSV's: simulate's number fractions */
-        fprintf(fp, " :%.9g # ", pt[i].weight);
-        for (const char *c = image; *c; c++) /* one line whatever the file name */
-            fputc(*c == '\n' || *c == '\r' ? '?' : *c, fp);
-        fprintf(fp, " %zu\n", i + 1);
+        fc_outline_write(fp, m, xy, f, pt[i].weight, image, i + 1, NULL);
     }
 }
 
@@ -418,11 +411,7 @@ int fc_cmd_measure(int argc, char **argv)
             fc_cli_out_abort(&out);
             return FC_EXIT_WRITE;
         }
-        fprintf(olines.fp,
-                "# feedcov measure %s: particle outlines (0.5 level of the coverage), one per "
-                "line: x y pairs in %s, image frame, :W the edge-correction weight, then "
-                "# IMAGE ID as in the CSV\n",
-                fc_version(), a.mm_per_px > 0 ? "mm" : "px");
+        fc_outline_write_header(olines.fp, fc_version(), a.mm_per_px > 0 ? "mm" : "px", NULL);
     }
     fc_run_csv_header(out.fp, a.mm_per_px, a.opt.subpixel);
     int first_fail = 0, measured = 0;

@@ -16,6 +16,7 @@
 #include "draw_png.h"
 #include "feedcov/feed.h"
 #include "feedcov/io.h"
+#include "feedcov/outline.h"
 #include "feedcov/predict.h"
 #include "feedcov/simulate.h"
 
@@ -489,96 +490,42 @@ static int typeset_push(typeset *t, fc_shape *s, double k, const char *desc)
     return 1;
 }
 
-/* Reads the outline file: one particle per line. Returns an exit code or -1. */
+/* Reads the outline file (the library's outline format, include/feedcov/outline.h):
+ * one particle per line. Returns an exit code or -1. */
 static int read_outlines(const sim_args *a, typeset *ts)
 {
-    FILE *fp = strcmp(a->particles, "-") == 0 ? stdin : fopen(a->particles, "r");
-    if (!fp) {
-        fc_cli_errorf(CMD, "--particles %s: cannot open: %s", a->particles, strerror(errno));
+    fc_error err = {{0}};
+    fc_outline_reader *rd;
+    fc_status st = fc_outline_reader_open(a->particles, &rd, &err);
+    if (st != FC_OK) {
+        if (st == FC_ENOMEM) {
+            fc_cli_errorf(CMD, "out of memory");
+            return FC_EXIT_INTERNAL;
+        }
+        fc_cli_errorf(CMD, "--particles %s: %s", a->particles, err.msg);
         return FC_EXIT_READ;
     }
-    char *line = NULL;
-    size_t cap = 0, lineno = 0, ncap = 0, weighted = 0;
-    double *xy = NULL;
-    ssize_t len;
     int rc = -1;
-    while (rc < 0 && (len = getline(&line, &cap, fp)) != -1) {
-        lineno++;
-        char *p = line;
-        while (*p == ' ' || *p == '\t')
-            p++;
-        if (*p == '#' || *p == '\n' || *p == '\r' || *p == '\0')
-            continue;
-        size_t n = 0;
-        double wt = -1.0; /* the line's :W, if it has one */
-        for (;;) {
-            while (*p == ' ' || *p == '\t' || *p == ',')
-                p++;
-            if (*p == '\n' || *p == '\r' || *p == '\0' || *p == '#')
-                break;
-            if (*p == ':' && wt < 0) { /* the weight, after the vertices */
-                char *e;
-                errno = 0;
-                double v = strtod(p + 1, &e);
-                const char *q = e;
-                while (*q == ' ' || *q == '\t')
-                    q++;
-                if (e == p + 1 || !isfinite(v) || errno == ERANGE || !(v >= 0) ||
-                    (*q != '\n' && *q != '\r' && *q != '\0' && *q != '#')) {
-                    fc_cli_errorf(CMD,
-                                  "--particles %s line %zu: '%.*s': the weight :W must be a "
-                                  "finite number >= 0 after the last vertex",
-                                  a->particles, lineno, (int)strcspn(p, " \t,\r\n"), p);
-                    rc = FC_EXIT_FORMAT;
-                    break;
-                }
-                wt = v;
-                p = e;
-                continue;
+    for (;;) {
+        size_t n, lineno;
+        const double *xy;
+        double wt;
+        st = fc_outline_reader_next(rd, &n, &xy, &wt, &lineno, &err);
+        if (st != FC_OK) {
+            if (st == FC_ENOMEM) {
+                fc_cli_errorf(CMD, "out of memory");
+                rc = FC_EXIT_INTERNAL;
+            } else {
+                fc_cli_errorf(CMD, "--particles %s%s%s", a->particles, st == FC_EIO ? ": " : " ",
+                              err.msg);
+                rc = st == FC_EIO ? FC_EXIT_READ : FC_EXIT_FORMAT;
             }
-            char *e;
-            errno = 0;
-            double v = strtod(p, &e);
-            if (e == p || !isfinite(v) || errno == ERANGE) {
-                fc_cli_errorf(CMD, "--particles %s line %zu: '%.*s' is not a finite number",
-                              a->particles, lineno, (int)strcspn(p, " \t,\r\n"), p);
-                rc = FC_EXIT_FORMAT;
-                break;
-            }
-            if (n == ncap) {
-                ncap = ncap ? 2 * ncap : 64;
-                double *nx = realloc(xy, ncap * sizeof *nx);
-                if (!nx) {
-                    fc_cli_errorf(CMD, "out of memory");
-                    rc = FC_EXIT_INTERNAL;
-                    break;
-                }
-                xy = nx;
-            }
-            xy[n++] = v;
-            p = e;
-        }
-        if (rc >= 0)
-            break;
-        if ((wt >= 0) != (weighted == ts->n) && ts->n > 0) {
-            fc_cli_errorf(CMD,
-                          "--particles %s line %zu: give the weight :W on every line or on "
-                          "none",
-                          a->particles, lineno);
-            rc = FC_EXIT_FORMAT;
             break;
         }
-        if (n % 2 || n < 6) {
-            fc_cli_errorf(CMD,
-                          "--particles %s line %zu: %zu numbers: give x y pairs of at least 3 "
-                          "vertices",
-                          a->particles, lineno, n);
-            rc = FC_EXIT_FORMAT;
+        if (n == 0)
             break;
-        }
         fc_shape *s;
-        fc_error err = {{0}};
-        if (fc_shape_outline(n / 2, xy, a->hull, &s, &err) != FC_OK) {
+        if (fc_shape_outline(n, xy, a->hull, &s, &err) != FC_OK) {
             fc_cli_errorf(CMD, "--particles %s line %zu: %s", a->particles, lineno, err.msg);
             rc = FC_EXIT_INVALID;
             break;
@@ -586,18 +533,15 @@ static int read_outlines(const sim_args *a, typeset *ts)
         char desc[96];
         snprintf(desc, sizeof desc, "%s line %zu (%zu vertices%s)", a->particles, lineno,
                  fc_shape_vertices(s, &(const double *){NULL}), a->hull ? ", hull" : "");
-        weighted += wt >= 0;
         /* the weight for now (1 without one), made a number fraction below */
         if (!typeset_push(ts, s, wt >= 0 ? wt : 1.0, desc)) {
             fc_shape_free(s);
             fc_cli_errorf(CMD, "out of memory");
             rc = FC_EXIT_INTERNAL;
+            break;
         }
     }
-    if (rc < 0 && ferror(fp)) {
-        fc_cli_errorf(CMD, "--particles %s: read error", a->particles);
-        rc = FC_EXIT_READ;
-    }
+    fc_outline_reader_close(rd);
     if (rc < 0 && ts->n == 0) {
         fc_cli_errorf(CMD, "--particles %s: no outlines found", a->particles);
         rc = FC_EXIT_FORMAT;
@@ -610,10 +554,6 @@ static int read_outlines(const sim_args *a, typeset *ts)
                       a->particles, sum);
         rc = FC_EXIT_INVALID;
     }
-    free(line);
-    free(xy);
-    if (fp != stdin)
-        fclose(fp);
     if (rc < 0) /* weighted: W / sum; else the same for all (W = 1) */
         for (size_t i = 0; i < ts->n; i++)
             ts->k[i] /= sum;
