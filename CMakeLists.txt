@@ -63,13 +63,14 @@ add_library(feedcov
   src/capacity/capacity.c
   src/io/outline.c
   src/stats/ksample.c
+  src/stats/resample.c
 )
 set_target_properties(feedcov PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
 target_include_directories(feedcov PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_include_directories(feedcov PRIVATE src/lib)
+target_include_directories(feedcov PRIVATE src/lib src/stats)
 target_compile_options(feedcov PRIVATE ${FC_C_WARNINGS})
 # The simulator's numbers must not depend on the compiler's choice to fuse a * b + c.
 set_source_files_properties(src/lib/geometry.c src/lib/simulate.c PROPERTIES

@@ -3,8 +3,8 @@
  *
  * Copyright (C) 2026 the feedcov authors. GPL-3.0-or-later.
  *
- * Memory: fc_stream_new allocates a stream, fc_stream_free frees it; every other argument
- * is owned by the caller (the results go into the caller's arrays).
+ * Memory: every argument is owned by the caller (the results go into the caller's arrays);
+ * the random stream is an fc_stream (feedcov/resample.h).
  * Threads: no global state; a stream is used by one thread at a time, and different
  * streams may be used concurrently.
  */
@@ -13,20 +13,12 @@
 
 #include <stddef.h>
 
+#include "feedcov/resample.h"
 #include "feedcov/status.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
-
-/* A random stream (MT19937) for the permutations. */
-typedef struct fc_stream fc_stream;
-
-/* A stream seeded with seed. Errors: FC_ENOMEM. */
-fc_status fc_stream_new(unsigned long seed, fc_stream **out, fc_error *err);
-
-/* Frees a stream; s may be NULL. */
-void fc_stream_free(fc_stream *s);
 
 /* The k >= 2 samples x[i][0..n[i]) (each n[i] >= 1) pooled and sorted, then:
  *   ks[i]: the Kolmogorov-Smirnov distance between sample i and sample 0 (ks[0] = 0);

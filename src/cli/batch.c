@@ -11,13 +11,13 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <gsl/gsl_rng.h>
 #include <gsl/gsl_sort.h>
 #include <gsl/gsl_statistics_double.h>
 
 #include "cli.h"
 #include "feedcov/feed.h"
 #include "feedcov/predict.h"
+#include "feedcov/resample.h"
 
 /* ---- the report folder, written whole or not at all ---- */
 
@@ -72,8 +72,8 @@ fc_status fc_batch_quantities(size_t n, const double *area, const double *perim,
     return st;
 }
 
-/* The quantities of B particle resamples (with replacement, weights carried along, as
- * fc_fit_sample does for its three): qs[b * Q_COUNT + k], malloc'd into *out. */
+/* The quantities of B particle resamples (fc_resample, the resampler of fc_fit_sample's
+ * bootstrap, on a stream of its own): qs[b * Q_COUNT + k], malloc'd into *out. */
 fc_status fc_batch_bootstrap(size_t n, const double *area, const double *perim,
                              const double *weight, double omega, size_t B, unsigned long seed,
                              double **out, fc_error *err)
@@ -81,27 +81,19 @@ fc_status fc_batch_bootstrap(size_t n, const double *area, const double *perim,
     double *ra = malloc(n * sizeof *ra), *rp = malloc(n * sizeof *rp);
     double *rw = weight ? malloc(n * sizeof *rw) : NULL;
     double *qs = malloc(B * Q_COUNT * sizeof *qs);
-    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    fc_stream *rng = NULL;
     fc_status st = FC_OK;
     *out = NULL;
-    if (!ra || !rp || (weight && !rw) || !qs || !rng) {
+    if (!ra || !rp || (weight && !rw) || !qs ||
+        fc_stream_new(seed * 7919ul + 17ul, &rng, NULL) != FC_OK) {
         st = fc_error_set(err, FC_ENOMEM, "out of memory for the bootstrap");
         goto done;
     }
-    gsl_rng_set(rng, seed * 7919ul + 17ul);
-    for (size_t b = 0; b < B && st == FC_OK;) {
-        double wsum = 0;
-        for (size_t i = 0; i < n; i++) {
-            size_t j = (size_t)gsl_rng_uniform_int(rng, (unsigned long)n);
-            ra[i] = area[j];
-            rp[i] = perim[j];
-            if (rw)
-                wsum += rw[i] = weight[j];
-        }
-        if (rw && !(wsum > 0)) /* only zero-weight particles drawn: draw again */
-            continue;
-        st = fc_batch_quantities(n, ra, rp, rw, omega, qs + b * Q_COUNT, err);
-        b++;
+    /* the library's resampler, the one fc_fit_sample's bootstrap uses */
+    for (size_t b = 0; b < B && st == FC_OK; b++) {
+        st = fc_resample(rng, n, area, perim, weight, ra, rp, rw, err);
+        if (st == FC_OK)
+            st = fc_batch_quantities(n, ra, rp, rw, omega, qs + b * Q_COUNT, err);
     }
     if (st == FC_OK) {
         *out = qs;
@@ -112,7 +104,7 @@ done:
     free(rp);
     free(rw);
     free(qs);
-    gsl_rng_free(rng);
+    fc_stream_free(rng);
     return st;
 }
 

@@ -18,6 +18,8 @@
 #include <gsl/gsl_sort.h>
 #include <gsl/gsl_statistics_double.h>
 
+#include "stats_impl.h"
+
 void fc_fit_options_default(fc_fit_options *opt)
 {
     opt->level = 0.95;
@@ -531,29 +533,6 @@ static double rel_half(const double ci[2], double est)
     return est != 0.0 ? 0.5 * (ci[1] - ci[0]) / fabs(est) : 0.0;
 }
 
-/* One bootstrap resample: n particles drawn with replacement, weights carried along;
- * drawn again while every weight is 0 (only possible with zero weights). */
-static fc_status resample(gsl_rng *rng, size_t n, const double *area, const double *perim,
-                          const double *weight, double *ba, double *bp, double *bw, fc_error *err)
-{
-    for (int tries = 0; tries <= 1000; tries++) {
-        double sw = 0;
-        for (size_t i = 0; i < n; i++) {
-            size_t j = (size_t)gsl_rng_uniform_int(rng, (unsigned long)n);
-            ba[i] = area[j];
-            bp[i] = perim[j];
-            if (bw) {
-                bw[i] = weight[j];
-                sw += bw[i];
-            }
-        }
-        if (!bw || sw > 0.0)
-            return FC_OK;
-    }
-    return fc_error_set(err, FC_ENUMERIC,
-                        "bootstrap: resamples keep drawing only particles of weight 0");
-}
-
 fc_status fc_fit_sample(size_t n, const double *area, const double *hull_perimeter,
                         const double *weight, const fc_fit_options *opt, fc_fit_result *out,
                         fc_error *err)
@@ -710,7 +689,7 @@ fc_status fc_fit_sample(size_t n, const double *area, const double *hull_perimet
     clock_t t0 = clock();
     size_t next = 25;
     for (size_t b = 0; b < B; b++) {
-        st = resample(rng, n, area, hull_perimeter, weight, ba, bp, bw, err);
+        st = fc_resample_rng(rng, n, area, hull_perimeter, weight, ba, bp, bw, err);
         if (st != FC_OK)
             goto done;
         fc_fit_prediction pb;
@@ -808,7 +787,7 @@ fc_status fc_fit_bootstrap_curves(size_t n, const double *area, const double *hu
         goto done;
     }
     for (size_t b = 0; b < resamples; b++) {
-        st = resample(rng, n, area, hull_perimeter, weight, ba, bp, bw, err);
+        st = fc_resample_rng(rng, n, area, hull_perimeter, weight, ba, bp, bw, err);
         if (st == FC_OK)
             st = fc_feed_empirical(n, ba, bp, bw, &opt->feed, &feed, err);
         if (st == FC_OK)

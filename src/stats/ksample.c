@@ -8,39 +8,9 @@
 #include <string.h>
 
 #include <gsl/gsl_randist.h>
-#include <gsl/gsl_rng.h>
 #include <gsl/gsl_sort.h>
 
-struct fc_stream {
-    gsl_rng rng;
-};
-
-fc_status fc_stream_new(unsigned long seed, fc_stream **out, fc_error *err)
-{
-    /* allocated here, not by gsl_rng_alloc, which reports a failed malloc through the
-     * GSL error handler */
-    *out = NULL;
-    fc_stream *s = malloc(sizeof *s);
-    if (!s)
-        return fc_error_set(err, FC_ENOMEM, "out of memory for a random stream");
-    s->rng.type = gsl_rng_mt19937;
-    s->rng.state = calloc(1, s->rng.type->size);
-    if (!s->rng.state) {
-        free(s);
-        return fc_error_set(err, FC_ENOMEM, "out of memory for a random stream");
-    }
-    gsl_rng_set(&s->rng, seed);
-    *out = s;
-    return FC_OK;
-}
-
-void fc_stream_free(fc_stream *s)
-{
-    if (!s)
-        return;
-    free(s->rng.state);
-    free(s);
-}
+#include "stats_impl.h"
 
 typedef struct pooled {
     size_t N;
