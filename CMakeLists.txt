@@ -47,7 +47,10 @@ if(FC_SANITIZE)
 endif()
 
 # ---- the numerical library (C11, no OpenCV, no I/O in the numerical core) ----
-add_library(feedcov
+# Compiled once into feedcov_objects; libfeedcov is made of those objects and exports the
+# API of include/feedcov/*.h only (src/core/feedcov.map). Tests of internal functions link
+# the objects, not the shared library.
+add_library(feedcov_objects OBJECT
   src/lib/status.c
   src/lib/alloc.c
   src/lib/feed.c
@@ -65,18 +68,31 @@ add_library(feedcov
   src/stats/ksample.c
   src/stats/resample.c
 )
+set_target_properties(feedcov_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(feedcov_objects PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>)
+target_include_directories(feedcov_objects PRIVATE src/lib src/stats)
+target_compile_options(feedcov_objects PRIVATE ${FC_C_WARNINGS})
+# The simulator's numbers must not depend on the compiler's choice to fuse a * b + c.
+set_source_files_properties(src/lib/geometry.c src/lib/simulate.c PROPERTIES
+  COMPILE_OPTIONS -ffp-contract=off)
+target_link_libraries(feedcov_objects PUBLIC PkgConfig::GSL PkgConfig::CJSON m Threads::Threads)
+
+add_library(feedcov $<TARGET_OBJECTS:feedcov_objects>)
 set_target_properties(feedcov PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
 target_include_directories(feedcov PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_include_directories(feedcov PRIVATE src/lib src/stats)
-target_compile_options(feedcov PRIVATE ${FC_C_WARNINGS})
-# The simulator's numbers must not depend on the compiler's choice to fuse a * b + c.
-set_source_files_properties(src/lib/geometry.c src/lib/simulate.c PROPERTIES
-  COMPILE_OPTIONS -ffp-contract=off)
 target_link_libraries(feedcov PRIVATE PkgConfig::GSL PkgConfig::CJSON m)
 target_link_libraries(feedcov PUBLIC Threads::Threads)
+if(BUILD_SHARED_LIBS AND CMAKE_SYSTEM_NAME STREQUAL "Linux")
+  target_link_options(feedcov PRIVATE
+    "LINKER:--version-script=${PROJECT_SOURCE_DIR}/src/core/feedcov.map")
+  set_property(TARGET feedcov APPEND PROPERTY LINK_DEPENDS
+    ${PROJECT_SOURCE_DIR}/src/core/feedcov.map)
+endif()
 configure_file(include/feedcov/version.h.in ${PROJECT_BINARY_DIR}/include/feedcov/version.h @ONLY)
 
 # ---- the command-line program, a thin layer over the library ----

@@ -6,6 +6,15 @@ function(fc_add_test name)
   target_link_libraries(${name} PRIVATE feedcov PkgConfig::GSL m)
   add_test(NAME ${name} COMMAND ${name})
 endfunction()
+# Tests of internal functions (declared in src/lib headers, not exported by libfeedcov):
+# linked with the library's objects.
+function(fc_add_internal_test name)
+  add_executable(${name} ${name}.c)
+  target_compile_options(${name} PRIVATE ${FC_C_WARNINGS})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src/lib)
+  target_link_libraries(${name} PRIVATE feedcov_objects)
+  add_test(NAME ${name} COMMAND ${name})
+endfunction()
 fc_add_test(test_predict)
 # The CLI's number formatting, against snprintf.
 add_executable(test_fmt test_fmt.c ${PROJECT_SOURCE_DIR}/src/cli/fmt.cpp)
@@ -14,7 +23,7 @@ target_compile_options(test_fmt PRIVATE $<$<COMPILE_LANGUAGE:C>:${FC_C_WARNINGS}
 target_include_directories(test_fmt PRIVATE ${PROJECT_SOURCE_DIR}/src/cli)
 target_link_libraries(test_fmt PRIVATE PkgConfig::GSL m)
 add_test(NAME test_fmt COMMAND test_fmt)
-fc_add_test(test_lognormal)
+fc_add_internal_test(test_lognormal)
 # The CSV reader (issue 7): NUL bytes, line ends, blocks, the line limit.
 fc_add_test(test_table)
 
@@ -93,6 +102,11 @@ add_test(NAME test_fit_bootstrap COMMAND test_fit --slow)
 set_tests_properties(test_fit_bootstrap PROPERTIES LABELS slow)
 # The library never lets GSL call the error handler: 50,001 particles, no handler set off.
 fc_add_test(test_gsl_handler)
+# libfeedcov.so exports the API of include/feedcov/*.h and nothing else.
+if(BUILD_SHARED_LIBS AND CMAKE_SYSTEM_NAME STREQUAL "Linux")
+  add_test(NAME lib_exports COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/exports.sh
+           $<TARGET_FILE:feedcov> ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/include)
+endif()
 add_test(NAME cli_fit COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/fit.sh $<TARGET_FILE:feedcov_cli>
          ${CMAKE_CURRENT_BINARY_DIR}/cli_fit)
 
