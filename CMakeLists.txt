@@ -51,31 +51,37 @@ endif()
 # API of include/feedcov/*.h only (src/core/feedcov.map). Tests of internal functions link
 # the objects, not the shared library.
 add_library(feedcov_objects OBJECT
-  src/lib/status.c
-  src/lib/alloc.c
-  src/lib/feed.c
-  src/lib/laplace.c
-  src/lib/predict.c
-  src/lib/tilted.c
-  src/lib/table.c
-  src/lib/feedfile.c
-  src/lib/version.c
-  src/lib/geometry.c
-  src/lib/simulate.c
-  src/lib/fit.c
-  src/capacity/capacity.c
-  src/io/outline.c
-  src/stats/ksample.c
+  # core: status and error messages, the one large-array allocator, the version
+  src/core/status.c
+  src/core/alloc.c
+  src/core/version.c
+  # predict: feeds and the coverage theory
+  src/predict/feed.c
+  src/predict/laplace.c
+  src/predict/tilted.c
+  src/predict/predict.c
+  # stats: distribution fits, the bootstrap's resampler, k-sample tests
+  src/stats/fit.c
   src/stats/resample.c
+  src/stats/ksample.c
+  # capacity: the feeder's rates
+  src/capacity/capacity.c
+  # simulate: exact overlaps and the drop simulator
+  src/simulate/geometry.c
+  src/simulate/simulate.c
+  # io: particle tables, feed files, the outline format
+  src/io/table.c
+  src/io/feedfile.c
+  src/io/outline.c
 )
 set_target_properties(feedcov_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(feedcov_objects PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>)
-target_include_directories(feedcov_objects PRIVATE src/lib src/stats)
+target_include_directories(feedcov_objects PRIVATE src/core src/predict src/stats src/simulate)
 target_compile_options(feedcov_objects PRIVATE ${FC_C_WARNINGS})
 # The simulator's numbers must not depend on the compiler's choice to fuse a * b + c.
-set_source_files_properties(src/lib/geometry.c src/lib/simulate.c PROPERTIES
+set_source_files_properties(src/simulate/geometry.c src/simulate/simulate.c PROPERTIES
   COMPILE_OPTIONS -ffp-contract=off)
 target_link_libraries(feedcov_objects PUBLIC PkgConfig::GSL PkgConfig::CJSON m Threads::Threads)
 

@@ -2,16 +2,17 @@
 function(fc_add_test name)
   add_executable(${name} ${name}.c)
   target_compile_options(${name} PRIVATE ${FC_C_WARNINGS})
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src/lib)
   target_link_libraries(${name} PRIVATE feedcov PkgConfig::GSL m)
   add_test(NAME ${name} COMMAND ${name})
 endfunction()
-# Tests of internal functions (declared in src/lib headers, not exported by libfeedcov):
-# linked with the library's objects.
+# Tests of internal functions (declared in the private headers of src/core, src/predict,
+# src/simulate, src/stats; not exported by libfeedcov): linked with the library's objects.
 function(fc_add_internal_test name)
   add_executable(${name} ${name}.c)
   target_compile_options(${name} PRIVATE ${FC_C_WARNINGS})
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src/lib)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src/core
+                             ${PROJECT_SOURCE_DIR}/src/predict ${PROJECT_SOURCE_DIR}/src/simulate
+                             ${PROJECT_SOURCE_DIR}/src/stats)
   target_link_libraries(${name} PRIVATE feedcov_objects)
   add_test(NAME ${name} COMMAND ${name})
 endfunction()

@@ -1,4 +1,4 @@
-/* feedcov: allocation of large node arrays. GPL-3.0-or-later. */
+/* feedcov: the library's one allocator of large arrays. GPL-3.0-or-later. */
 #define _DEFAULT_SOURCE /* posix_memalign, madvise */
 #include "alloc.h"
 
@@ -8,12 +8,12 @@
 #include <sys/mman.h>
 #endif
 
-/* Node arrays of millions of particles: on Linux, ask for transparent huge pages, which
- * cuts the page faults of first touch (the largest cost of building a 10^6-particle feed
- * on a virtual machine) by a factor of 512. Freed with free(). */
-double *fc_alloc_doubles(size_t n)
+/* Arrays of millions of particles or nodes: on Linux, ask for transparent huge pages,
+ * which cut the page faults of first touch (the largest cost of building a 10^6-particle
+ * feed on a virtual machine) and the TLB misses of the simulator's sort by a factor of
+ * 512. Freed with free(). */
+void *fc_alloc_big(size_t bytes)
 {
-    size_t bytes = n * sizeof(double);
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
     const size_t huge = (size_t)2 << 20;
     if (bytes >= 2 * huge) {
@@ -24,5 +24,5 @@ double *fc_alloc_doubles(size_t n)
         return p;
     }
 #endif
-    return malloc(bytes);
+    return malloc(bytes ? bytes : 1);
 }

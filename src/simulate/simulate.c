@@ -11,7 +11,6 @@
  * any result. Then particle i of type t sticks from count i+1 on (sect. 2.3), and is
  * free for counts i+1 .. first_later (sect. 2.2); these integer events are summed per
  * type on the omega grid. */
-#define _DEFAULT_SOURCE /* posix_memalign, madvise */
 #include "feedcov/simulate.h"
 
 #include <math.h>
@@ -20,10 +19,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#if defined(__linux__)
-#include <sys/mman.h>
-#endif
-
+#include "alloc.h"
 #include "shape_impl.h"
 #include "sum.h"
 
@@ -247,32 +243,15 @@ static void workspace_free(workspace *w)
     memset(w, 0, sizeof *w);
 }
 
-/* Arrays of millions of particles: on Linux, transparent huge pages cut the page faults of
- * first touch and the TLB misses of the sort by a factor of 512. Freed with free(). */
-static void *alloc_big(size_t bytes)
-{
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-    const size_t huge = (size_t)2 << 20;
-    if (bytes >= 2 * huge) {
-        void *p = NULL;
-        if (posix_memalign(&p, huge, bytes) != 0)
-            return NULL;
-        madvise(p, bytes, MADV_HUGEPAGE); /* advice only: failure is harmless */
-        return p;
-    }
-#endif
-    return malloc(bytes ? bytes : 1);
-}
-
 static int workspace_alloc(workspace *w, const engine *e, size_t count, int tally)
 {
     memset(w, 0, sizeof *w);
     size_t ncells = e->ncx * e->ncy;
-    w->sorted = alloc_big(count * sizeof *w->sorted);
-    w->start = alloc_big((ncells + 1) * sizeof *w->start);
+    w->sorted = fc_alloc_big(count * sizeof *w->sorted);
+    w->start = fc_alloc_big((ncells + 1) * sizeof *w->start);
     w->bstart = malloc((e->nbands + 1) * sizeof *w->bstart);
-    w->nonstick = alloc_big(count);
-    w->first_later = alloc_big(count * sizeof *w->first_later);
+    w->nonstick = fc_alloc_big(count);
+    w->first_later = fc_alloc_big(count * sizeof *w->first_later);
     w->scratch = malloc((4 * e->max_vertices + 8) * sizeof *w->scratch);
     if (tally) {
         w->dfree = malloc(e->ntypes * (e->npoints + 1) * sizeof *w->dfree);

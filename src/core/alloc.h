@@ -1,0 +1,17 @@
+/* feedcov: the library's one allocator of large arrays (private). GPL-3.0-or-later. */
+#ifndef FEEDCOV_ALLOC_H
+#define FEEDCOV_ALLOC_H
+
+#include <stddef.h>
+
+/* bytes uninitialised bytes (at least 1), on transparent huge pages when large; NULL when
+ * out of memory. Freed with free(). */
+void *fc_alloc_big(size_t bytes);
+
+/* n doubles, uninitialised (fc_alloc_big); NULL when out of memory. Freed with free(). */
+static inline double *fc_alloc_doubles(size_t n)
+{
+    return fc_alloc_big(n * sizeof(double));
+}
+
+#endif
