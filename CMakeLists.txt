@@ -109,6 +109,7 @@ add_executable(feedcov_cli
   src/cli/cmd_simulate.c
   src/cli/draw_png.c
   src/cli/cmd_fit.c
+  src/cli/json_out.c
   src/cli/plot.c
   src/cli/fmt.cpp
 )
@@ -137,7 +138,8 @@ endif()
 # feedcov analyze: measure + fit + predict into a report (needs the image front end).
 if(TARGET feedcov_image)
   target_sources(feedcov_cli PRIVATE src/cli/cmd_analyze.c src/cli/cmd_compare.c src/cli/measure_run.c src/cli/batch.c
-                                     src/cli/report_html.c)
+                                     src/report/report_html.c)
+  target_include_directories(feedcov_cli PRIVATE src/report)
 endif()
 
 # ---- install: program, library, headers, pkg-config file ----

@@ -18,6 +18,7 @@
 #include <gsl/gsl_statistics_double.h>
 
 #include "cli.h"
+#include "json_out.h"
 #include "feedcov/capacity.h"
 #include "feedcov/feed.h"
 #include "feedcov/fit.h"
@@ -360,35 +361,6 @@ static double cap_value(const double *q, const void *vctx)
 
 /* ---- JSON helpers ---- */
 
-static cJSON *pair(const double v[2])
-{
-    double w[2] = {v[0], v[1]};
-    return cJSON_CreateDoubleArray(w, 2);
-}
-
-static cJSON *fit_json(const fc_lognormal_fit *f)
-{
-    cJSON *o = cJSON_CreateObject();
-    cJSON_AddNumberToObject(o, "mu", f->mu);
-    cJSON_AddNumberToObject(o, "sigma", f->sigma);
-    cJSON_AddItemToObject(o, "mu_ci", pair(f->mu_ci));
-    cJSON_AddItemToObject(o, "sigma_ci", pair(f->sigma_ci));
-    cJSON_AddNumberToObject(o, "ks", f->ks);
-    cJSON_AddNumberToObject(o, "ks_p", f->ks_p);
-    cJSON_AddNumberToObject(o, "ad", f->ad);
-    cJSON_AddNumberToObject(o, "ad_p", f->ad_p);
-    return o;
-}
-
-static cJSON *pred_json(const fc_fit_prediction *p)
-{
-    cJSON *o = cJSON_CreateObject();
-    cJSON_AddNumberToObject(o, "omega_opt", p->omega_opt);
-    cJSON_AddNumberToObject(o, "rho_free_max", p->rho_free_max);
-    cJSON_AddNumberToObject(o, "rho_stick_max", p->rho_stick_max);
-    return o;
-}
-
 /* The first number in o (recursively) that is not finite, as "key.key[i]" in path; 0 if
  * none. cJSON would print it as null. */
 static int first_nonfinite(const cJSON *o, const char *at, char *path, size_t len)
@@ -660,8 +632,8 @@ int fc_cmd_analyze(int argc, char **argv)
     cJSON *preds = cJSON_CreateObject();
     if (have_fit) {
         cJSON *fit = cJSON_AddObjectToObject(root, "fit");
-        cJSON_AddItemToObject(fit, "area", fit_json(&fr.area));
-        cJSON_AddItemToObject(fit, "shape", fit_json(&fr.shape));
+        cJSON_AddItemToObject(fit, "area", fc_json_lognormal_fit(&fr.area, NULL));
+        cJSON_AddItemToObject(fit, "shape", fc_json_lognormal_fit(&fr.shape, NULL));
         cJSON_AddNumberToObject(fit, "pearson", fr.pearson);
         cJSON_AddNumberToObject(fit, "pearson_p", fr.pearson_p);
         cJSON_AddNumberToObject(fit, "spearman", fr.spearman);
@@ -669,12 +641,13 @@ int fc_cmd_analyze(int argc, char **argv)
         cJSON_AddBoolToObject(fit, "correlated", fr.correlated);
         cJSON_AddNumberToObject(fit, "n_needed", (double)fr.n_needed);
         cJSON_AddBoolToObject(fit, "too_small", fr.too_small);
-        cJSON_AddItemToObject(preds, "empirical", pred_json(&fr.empirical));
-        cJSON_AddItemToObject(preds, "lognormal", pred_json(&fr.lognormal));
-        cJSON_AddItemToObject(preds, "correlated_lognormal", pred_json(&fr.correlated_lognormal));
+        cJSON_AddItemToObject(preds, "empirical", fc_json_prediction(&fr.empirical));
+        cJSON_AddItemToObject(preds, "lognormal", fc_json_prediction(&fr.lognormal));
+        cJSON_AddItemToObject(preds, "correlated_lognormal",
+                              fc_json_prediction(&fr.correlated_lognormal));
     } else {
         fc_fit_prediction e = {val[Q_OMEGA_OPT], val[Q_FREE_MAX], val[Q_STICK_MAX]};
-        cJSON_AddItemToObject(preds, "empirical", pred_json(&e));
+        cJSON_AddItemToObject(preds, "empirical", fc_json_prediction(&e));
     }
     cJSON_AddItemToObject(root, "predictions", preds);
     cJSON *cap = cJSON_AddObjectToObject(root, "capacity");

@@ -179,19 +179,6 @@ static void diff_ci(const double *qi, const double *q0, size_t B, int k, double 
     ci[1] = gsl_stats_quantile_from_sorted_data(work, 1, B, 0.5 * (1 + level));
 }
 
-static void put_esc(FILE *fp, const char *s)
-{
-    for (; s && *s; s++)
-        if (*s == '<')
-            fputs("&lt;", fp);
-        else if (*s == '>')
-            fputs("&gt;", fp);
-        else if (*s == '&')
-            fputs("&amp;", fp);
-        else
-            fputc(*s, fp);
-}
-
 int fc_cmd_compare(int argc, char **argv)
 {
     static const struct option longopts[] = {{"bootstrap", required_argument, NULL, OPT_BOOT},
@@ -489,7 +476,7 @@ int fc_cmd_compare(int argc, char **argv)
               hf);
         for (int i = 0; i < nb; i++) {
             fputs("<li>", hf);
-            put_esc(hf, verdict[i]);
+            fc_report_put_escaped(hf, verdict[i]);
             fputs("</li>\n", hf);
         }
         fputs("</ul>\n<table><tr><th>batch</th><th>particles</th><th>&omega;<sub>opt</sub> "
@@ -500,7 +487,8 @@ int fc_cmd_compare(int argc, char **argv)
         cJSON_ArrayForEach(o, arr)
         {
             fputs("<tr><td>", hf);
-            put_esc(hf, cJSON_GetStringValue(cJSON_GetObjectItemCaseSensitive(o, "dir")));
+            fc_report_put_escaped(hf,
+                                  cJSON_GetStringValue(cJSON_GetObjectItemCaseSensitive(o, "dir")));
             fprintf(hf, "</td><td class=n>%g</td>", jnum(o, "n_particles"));
             for (int k = 0; k < 3; k++) {
                 char ck[64];

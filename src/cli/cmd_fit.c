@@ -12,6 +12,7 @@
 #include <cjson/cJSON.h>
 
 #include "cli.h"
+#include "json_out.h"
 #include "feedcov/feed.h"
 #include "feedcov/fit.h"
 #include "feedcov/io.h"
@@ -171,40 +172,11 @@ static int parse_args(int argc, char **argv, fit_args *a)
     return -1;
 }
 
-static cJSON *pair(const double v[2])
-{
-    return cJSON_CreateDoubleArray(v, 2);
-}
-
-static cJSON *fit_json(const fc_lognormal_fit *f, const char *of)
-{
-    cJSON *o = cJSON_CreateObject();
-    cJSON_AddStringToObject(o, "of", of);
-    cJSON_AddNumberToObject(o, "mu", f->mu);
-    cJSON_AddNumberToObject(o, "sigma", f->sigma);
-    cJSON_AddItemToObject(o, "mu_ci", pair(f->mu_ci));
-    cJSON_AddItemToObject(o, "sigma_ci", pair(f->sigma_ci));
-    cJSON_AddNumberToObject(o, "ks", f->ks);
-    cJSON_AddNumberToObject(o, "ks_p", f->ks_p);
-    cJSON_AddNumberToObject(o, "ad", f->ad);
-    cJSON_AddNumberToObject(o, "ad_p", f->ad_p);
-    return o;
-}
-
-static cJSON *pred_json(const fc_fit_prediction *p)
-{
-    cJSON *o = cJSON_CreateObject();
-    cJSON_AddNumberToObject(o, "omega_opt", p->omega_opt);
-    cJSON_AddNumberToObject(o, "rho_free_max", p->rho_free_max);
-    cJSON_AddNumberToObject(o, "rho_stick_max", p->rho_stick_max);
-    return o;
-}
-
 static cJSON *diff_json(const fc_fit_prediction *p, const fc_fit_prediction *e)
 {
     fc_fit_prediction d = {p->omega_opt - e->omega_opt, p->rho_free_max - e->rho_free_max,
                            p->rho_stick_max - e->rho_stick_max};
-    return pred_json(&d);
+    return fc_json_prediction(&d);
 }
 
 /* Every number in the tree is finite (a NaN would not be valid JSON). */
@@ -258,8 +230,8 @@ static cJSON *result_json(const char *input, const fc_fit_result *r, const fc_fi
     cJSON_AddNumberToObject(root, "n_eff", r->n_eff);
     cJSON_AddBoolToObject(root, "weighted", r->weighted);
     cJSON_AddNumberToObject(root, "level", r->level);
-    cJSON_AddItemToObject(root, "area", fit_json(&r->area, "A"));
-    cJSON_AddItemToObject(root, "shape", fit_json(&r->shape, "s - 1"));
+    cJSON_AddItemToObject(root, "area", fc_json_lognormal_fit(&r->area, "A"));
+    cJSON_AddItemToObject(root, "shape", fc_json_lognormal_fit(&r->shape, "s - 1"));
     cJSON *c = cJSON_AddObjectToObject(root, "correlation");
     cJSON_AddStringToObject(c, "of", "ln A, ln(s - 1)");
     cJSON_AddNumberToObject(c, "pearson", r->pearson);
@@ -268,15 +240,15 @@ static cJSON *result_json(const char *input, const fc_fit_result *r, const fc_fi
     cJSON_AddNumberToObject(c, "spearman_p", r->spearman_p);
     cJSON_AddBoolToObject(c, "correlated", r->correlated);
     cJSON *p = cJSON_AddObjectToObject(root, "predictions");
-    cJSON_AddItemToObject(p, "empirical", pred_json(&r->empirical));
-    cJSON_AddItemToObject(p, "lognormal", pred_json(&r->lognormal));
-    cJSON_AddItemToObject(p, "correlated_lognormal", pred_json(&r->correlated_lognormal));
+    cJSON_AddItemToObject(p, "empirical", fc_json_prediction(&r->empirical));
+    cJSON_AddItemToObject(p, "lognormal", fc_json_prediction(&r->lognormal));
+    cJSON_AddItemToObject(p, "correlated_lognormal", fc_json_prediction(&r->correlated_lognormal));
     cJSON_AddItemToObject(p, "lognormal_minus_empirical", diff_json(&r->lognormal, &r->empirical));
     cJSON_AddItemToObject(p, "correlated_lognormal_minus_empirical",
                           diff_json(&r->correlated_lognormal, &r->empirical));
-    cJSON_AddItemToObject(root, "omega_opt_ci", pair(r->omega_opt_ci));
-    cJSON_AddItemToObject(root, "rho_free_max_ci", pair(r->rho_free_max_ci));
-    cJSON_AddItemToObject(root, "rho_stick_max_ci", pair(r->rho_stick_max_ci));
+    cJSON_AddItemToObject(root, "omega_opt_ci", fc_json_pair(r->omega_opt_ci));
+    cJSON_AddItemToObject(root, "rho_free_max_ci", fc_json_pair(r->rho_free_max_ci));
+    cJSON_AddItemToObject(root, "rho_stick_max_ci", fc_json_pair(r->rho_stick_max_ci));
     cJSON *b = cJSON_AddObjectToObject(root, "bootstrap");
     cJSON_AddNumberToObject(b, "resamples", (double)r->resamples);
     cJSON_AddNumberToObject(b, "gof_resamples", (double)fo->gof_resamples);
@@ -287,9 +259,9 @@ static cJSON *result_json(const char *input, const fc_fit_result *r, const fc_fi
         cJSON *o = cJSON_CreateObject();
         cJSON_AddNumberToObject(o, "resamples", (double)s->resamples);
         cJSON_AddNumberToObject(o, "seconds", s->seconds);
-        cJSON_AddItemToObject(o, "omega_opt_ci", pair(s->omega_opt_ci));
-        cJSON_AddItemToObject(o, "rho_free_max_ci", pair(s->rho_free_max_ci));
-        cJSON_AddItemToObject(o, "rho_stick_max_ci", pair(s->rho_stick_max_ci));
+        cJSON_AddItemToObject(o, "omega_opt_ci", fc_json_pair(s->omega_opt_ci));
+        cJSON_AddItemToObject(o, "rho_free_max_ci", fc_json_pair(s->rho_free_max_ci));
+        cJSON_AddItemToObject(o, "rho_stick_max_ci", fc_json_pair(s->rho_stick_max_ci));
         cJSON_AddItemToArray(steps, o);
     }
     cJSON *ss = cJSON_AddObjectToObject(root, "sample_size");

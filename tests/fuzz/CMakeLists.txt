@@ -14,6 +14,7 @@ add_executable(fuzz_cli fuzz_cli.c
   ${PROJECT_SOURCE_DIR}/src/cli/cmd_predict.c
   ${PROJECT_SOURCE_DIR}/src/cli/cmd_simulate.c
   ${PROJECT_SOURCE_DIR}/src/cli/cmd_fit.c
+  ${PROJECT_SOURCE_DIR}/src/cli/json_out.c
   ${PROJECT_SOURCE_DIR}/src/cli/draw_png.c
   ${PROJECT_SOURCE_DIR}/src/cli/plot.c)
 target_include_directories(fuzz_cli PRIVATE ${PROJECT_SOURCE_DIR}/src/cli)

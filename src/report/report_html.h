@@ -1,4 +1,5 @@
-/* feedcov command line: the HTML report of feedcov analyze. GPL-3.0-or-later. */
+/* feedcov report: the HTML pages of feedcov analyze and compare (used by the command-line
+ * program; no numerics, no process state). GPL-3.0-or-later. */
 #ifndef FEEDCOV_REPORT_HTML_H
 #define FEEDCOV_REPORT_HTML_H
 
@@ -16,5 +17,9 @@ int fc_report_html(const char *dir, const cJSON *summary, int have_plots, char *
 /* Writes "data:image/png;base64,..." of the PNG file at path to fp. Returns 1, or 0 if the
  * file cannot be read (nothing written then). */
 int fc_report_put_png(FILE *fp, const char *path);
+
+/* Writes s (NULL: nothing) to fp with <, >, & and " escaped as HTML entities, for text and
+ * attribute values alike. The one HTML escaper of the program. */
+void fc_report_put_escaped(FILE *fp, const char *s);
 
 #endif

@@ -1,4 +1,4 @@
-/* feedcov command line: the self-contained HTML report of feedcov analyze.
+/* feedcov report: the self-contained HTML report of feedcov analyze.
  * Everything comes from summary.json (passed as the cJSON tree) and the PNG files in
  * the report folder, embedded as data: URIs, so that the page can be mailed alone.
  * GPL-3.0-or-later. */
@@ -10,7 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-static void put_escaped(FILE *fp, const char *s)
+void fc_report_put_escaped(FILE *fp, const char *s)
 {
     for (; s && *s; s++) {
         switch (*s) {
@@ -278,7 +278,7 @@ int fc_report_html(const char *dir, const cJSON *s, int have_plots, char *msg, s
              "its interval (cf. Figs 7-10)"}};
         for (int i = 0; i < 3; i++) {
             fputs("<figure><img alt=\"", fp);
-            put_escaped(fp, pl[i][1]);
+            fc_report_put_escaped(fp, pl[i][1]);
             fputs("\" src=\"", fp);
             if (!put_png(fp, dir, pl[i][0])) {
                 fclose(fp);
@@ -287,7 +287,7 @@ int fc_report_html(const char *dir, const cJSON *s, int have_plots, char *msg, s
                 return 0;
             }
             fputs("\"><figcaption>", fp);
-            put_escaped(fp, pl[i][1]);
+            fc_report_put_escaped(fp, pl[i][1]);
             fputs("</figcaption></figure>\n", fp);
         }
     }
@@ -300,19 +300,19 @@ int fc_report_html(const char *dir, const cJSON *s, int have_plots, char *msg, s
         const char *p = cJSON_GetStringValue(obj(im, "path"));
         if (!p) {
             fputs("<tr><td>", fp);
-            put_escaped(fp, cJSON_GetStringValue(obj(im, "table")));
+            fc_report_put_escaped(fp, cJSON_GetStringValue(obj(im, "table")));
             fputs("</td><td></td><td>measured elsewhere (table)</td></tr>\n", fp);
             continue;
         }
         fputs("<tr><td>", fp);
-        put_escaped(fp, p);
+        fc_report_put_escaped(fp, p);
         fprintf(fp, "</td><td>%g</td><td>", num(im, "particles"));
         if (obj(im, "message")) {
             fputs("<b>failed:</b> ", fp);
-            put_escaped(fp, cJSON_GetStringValue(obj(im, "message")));
+            fc_report_put_escaped(fp, cJSON_GetStringValue(obj(im, "message")));
         } else {
             fprintf(fp, "%s background, lighting ", cJSON_GetStringValue(obj(im, "background")));
-            put_escaped(fp, cJSON_GetStringValue(obj(im, "lighting")));
+            fc_report_put_escaped(fp, cJSON_GetStringValue(obj(im, "lighting")));
             fprintf(fp, "; threshold %.3f; %g blobs, %g split, %g too small, %g at the border",
                     num(im, "threshold"), num(im, "blobs"), num(im, "split_blobs"),
                     num(im, "rejected_small"), num(im, "rejected_border"));
@@ -345,7 +345,7 @@ int fc_report_html(const char *dir, const cJSON *s, int have_plots, char *msg, s
             return 0;
         }
         fputs("\"><figcaption>", fp);
-        put_escaped(fp, cJSON_GetStringValue(obj(im, "path")));
+        fc_report_put_escaped(fp, cJSON_GetStringValue(obj(im, "path")));
         fputs(": kept particles outlined in green with their number; red too small, orange cut "
               "by the border, magenta the cuts between touching particles.</figcaption></figure>\n",
               fp);
@@ -356,7 +356,7 @@ int fc_report_html(const char *dir, const cJSON *s, int have_plots, char *msg, s
         cJSON_ArrayForEach(im, lo)
         {
             fputs("<li>", fp);
-            put_escaped(fp, cJSON_GetStringValue(im));
+            fc_report_put_escaped(fp, cJSON_GetStringValue(im));
             fputs("</li>\n", fp);
         }
         fputs("</ul>\n", fp);
