@@ -312,6 +312,8 @@ fc_status fc_fit_lognormal(size_t n, const double *x, const double *w, const fc_
     if (n < 3)
         return fc_error_set(err, FC_EINVAL, "%zu value%s: a lognormal fit needs at least 3", n,
                             n == 1 ? "" : "s");
+    if ((double)n > FC_STREAM_MAX_N) /* the parametric bootstrap's shuffles */
+        return fc_error_set(err, FC_ELIMIT, "%zu values: a lognormal fit takes at most 2^32", n);
     for (size_t i = 0; i < n; i++) {
         if (!(x[i] > 0.0) || !isfinite(x[i]))
             return fc_error_set(err, FC_EINVAL, "value %zu is %g: it must be finite and > 0", i + 1,

@@ -68,6 +68,8 @@ fc_status fc_ksample_tests(size_t k, const size_t *n, const double *const *x, si
             return fc_error_set(err, FC_EINVAL, "sample %zu is empty", i + 1);
         P.N += n[i];
     }
+    if ((double)P.N > FC_STREAM_MAX_N)
+        return fc_error_set(err, FC_ELIMIT, "%zu values: the permutations take at most 2^32", P.N);
     double *v = malloc(P.N * sizeof *v);
     size_t *idx = malloc(P.N * sizeof *idx);
     int *lab0 = malloc(P.N * sizeof *lab0);

@@ -36,6 +36,8 @@ void fc_stream_free(fc_stream *s)
 fc_status fc_resample_rng(gsl_rng *rng, size_t n, const double *area, const double *perim,
                           const double *weight, double *ra, double *rp, double *rw, fc_error *err)
 {
+    if ((double)n > FC_STREAM_MAX_N)
+        return fc_error_set(err, FC_ELIMIT, "bootstrap: %zu particles: at most 2^32", n);
     for (int tries = 0; tries <= 1000; tries++) {
         double sw = 0;
         for (size_t i = 0; i < n; i++) {
