@@ -6,6 +6,11 @@
  * passes a non-NULL fc_error, writes one human-readable line into it naming
  * what was wrong and where. The caller owns the fc_error (usually on the
  * stack); the library never allocates it, never prints and never exits.
+ *
+ * Whatever GSL error handler the caller has set (GSL's default aborts), no library call
+ * makes GSL invoke it: the library avoids or guards every GSL function that would, and
+ * reports those failures as an fc_status instead (tests/test_gsl_handler.c). The caller
+ * need not call gsl_set_error_handler_off.
  */
 #ifndef FEEDCOV_STATUS_H
 #define FEEDCOV_STATUS_H
