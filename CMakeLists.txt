@@ -47,32 +47,58 @@ if(FC_SANITIZE)
 endif()
 
 # ---- the numerical library (C11, no OpenCV, no I/O in the numerical core) ----
-add_library(feedcov
-  src/lib/status.c
-  src/lib/alloc.c
-  src/lib/feed.c
-  src/lib/laplace.c
-  src/lib/predict.c
-  src/lib/tilted.c
-  src/lib/table.c
-  src/lib/feedfile.c
-  src/lib/version.c
-  src/lib/geometry.c
-  src/lib/simulate.c
-  src/lib/fit.c
+# Compiled once into feedcov_objects; libfeedcov is made of those objects and exports the
+# API of include/feedcov/*.h only (src/core/feedcov.map). Tests of internal functions link
+# the objects, not the shared library.
+add_library(feedcov_objects OBJECT
+  # core: status and error messages, the one large-array allocator, the version
+  src/core/status.c
+  src/core/alloc.c
+  src/core/version.c
+  # predict: feeds and the coverage theory
+  src/predict/feed.c
+  src/predict/laplace.c
+  src/predict/tilted.c
+  src/predict/predict.c
+  # stats: distribution fits, the bootstrap's resampler, k-sample tests
+  src/stats/fit.c
+  src/stats/resample.c
+  src/stats/ksample.c
+  # capacity: the feeder's rates
+  src/capacity/capacity.c
+  # simulate: exact overlaps and the drop simulator
+  src/simulate/geometry.c
+  src/simulate/simulate.c
+  # io: particle tables, feed files, the outline format
+  src/io/table.c
+  src/io/feedfile.c
+  src/io/outline.c
 )
+set_target_properties(feedcov_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(feedcov_objects PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>)
+target_include_directories(feedcov_objects PRIVATE src/core src/predict src/stats src/simulate)
+target_compile_options(feedcov_objects PRIVATE ${FC_C_WARNINGS})
+# The simulator's numbers must not depend on the compiler's choice to fuse a * b + c.
+set_source_files_properties(src/simulate/geometry.c src/simulate/simulate.c PROPERTIES
+  COMPILE_OPTIONS -ffp-contract=off)
+target_link_libraries(feedcov_objects PUBLIC PkgConfig::GSL PkgConfig::CJSON m Threads::Threads)
+
+add_library(feedcov $<TARGET_OBJECTS:feedcov_objects>)
 set_target_properties(feedcov PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
 target_include_directories(feedcov PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_include_directories(feedcov PRIVATE src/lib)
-target_compile_options(feedcov PRIVATE ${FC_C_WARNINGS})
-# The simulator's numbers must not depend on the compiler's choice to fuse a * b + c.
-set_source_files_properties(src/lib/geometry.c src/lib/simulate.c PROPERTIES
-  COMPILE_OPTIONS -ffp-contract=off)
 target_link_libraries(feedcov PRIVATE PkgConfig::GSL PkgConfig::CJSON m)
 target_link_libraries(feedcov PUBLIC Threads::Threads)
+if(BUILD_SHARED_LIBS AND CMAKE_SYSTEM_NAME STREQUAL "Linux")
+  target_link_options(feedcov PRIVATE
+    "LINKER:--version-script=${PROJECT_SOURCE_DIR}/src/core/feedcov.map")
+  set_property(TARGET feedcov APPEND PROPERTY LINK_DEPENDS
+    ${PROJECT_SOURCE_DIR}/src/core/feedcov.map)
+endif()
 configure_file(include/feedcov/version.h.in ${PROJECT_BINARY_DIR}/include/feedcov/version.h @ONLY)
 
 # ---- the command-line program, a thin layer over the library ----
@@ -83,6 +109,7 @@ add_executable(feedcov_cli
   src/cli/cmd_simulate.c
   src/cli/draw_png.c
   src/cli/cmd_fit.c
+  src/cli/json_out.c
   src/cli/plot.c
   src/cli/fmt.cpp
 )
@@ -111,7 +138,8 @@ endif()
 # feedcov analyze: measure + fit + predict into a report (needs the image front end).
 if(TARGET feedcov_image)
   target_sources(feedcov_cli PRIVATE src/cli/cmd_analyze.c src/cli/cmd_compare.c src/cli/measure_run.c src/cli/batch.c
-                                     src/cli/report_html.c)
+                                     src/report/report_html.c)
+  target_include_directories(feedcov_cli PRIVATE src/report)
 endif()
 
 # ---- install: program, library, headers, pkg-config file ----
