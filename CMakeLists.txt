@@ -79,6 +79,7 @@ configure_file(include/feedcov/version.h.in ${PROJECT_BINARY_DIR}/include/feedco
 add_executable(feedcov_cli
   src/cli/main.c
   src/cli/cli.c
+  src/cli/outputs.c
   src/cli/cmd_predict.c
   src/cli/cmd_simulate.c
   src/cli/draw_png.c

@@ -125,4 +125,8 @@ if(TARGET feedcov_image)
   add_test(NAME cli_badinput COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/badinput.sh
            $<TARGET_FILE:feedcov_cli> ${PROJECT_SOURCE_DIR}/data
            ${CMAKE_CURRENT_BINARY_DIR}/cli_badinput ${FC_BADINPUT_SANITIZED})
+  # outputs onto each other or onto an input: refused before any work, nothing touched
+  add_test(NAME cli_outputs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/outputs.sh
+           $<TARGET_FILE:feedcov_cli> ${PROJECT_SOURCE_DIR}/data/images
+           ${CMAKE_CURRENT_BINARY_DIR}/cli_outputs)
 endif()

@@ -237,7 +237,8 @@ int fc_cli_tmp_register(const char *path, int is_dir)
 {
     size_t n = strlen(path);
     if (n >= TMP_PATH - 16) {
-        fc_cli_errorf(sig_cmd, "%.200s...: path too long (%zu bytes)", path, n);
+        fc_cli_errorf(sig_cmd, "%.200s...: path too long (%zu bytes, at most %d)", path, n,
+                      TMP_PATH - 17);
         return -1;
     }
     fc_cli_critical_enter();

@@ -18,6 +18,7 @@
 #include <gsl/gsl_statistics_double.h>
 
 #include "cli.h"
+#include "outputs.h"
 #include "feedcov/feed.h"
 #include "feedcov/fit.h"
 #include "feedcov/image.h"
@@ -509,6 +510,12 @@ int fc_cmd_analyze(int argc, char **argv)
     analyze_args a;
     int rc = parse_args(argc, argv, &a);
     if (rc >= 0)
+        return rc;
+    fc_cli_paths ps = {0}; /* the report folder must not replace an input */
+    fc_cli_paths_add(&ps, "-o", a.outdir, 1, 0);
+    for (int i = 0; i < a.ninputs; i++)
+        fc_cli_paths_add(&ps, NULL, a.inputs[i], 0, 1);
+    if ((rc = fc_cli_paths_check(CMD, &ps)) != 0)
         return rc;
     struct stat st_out;
     if (stat(a.outdir, &st_out) == 0 && !a.force) {

@@ -19,6 +19,7 @@
 
 #include "batch.h"
 #include "cli.h"
+#include "outputs.h"
 #include "feedcov/feed.h"
 #include "feedcov/io.h"
 #include "feedcov/predict.h"
@@ -369,6 +370,13 @@ int fc_cmd_compare(int argc, char **argv)
         fc_cli_errorf(CMD, "no output folder: give -o OUTDIR");
         return FC_EXIT_USAGE;
     }
+    fc_cli_paths ps = {0}; /* the folder must not replace an input report */
+    fc_cli_paths_add(&ps, "-o", outdir, 1, 0);
+    for (int i = optind; i < argc; i++)
+        fc_cli_paths_add(&ps, NULL, argv[i], 1, 1);
+    int prc = fc_cli_paths_check(CMD, &ps);
+    if (prc != 0)
+        return prc;
     struct stat sb;
     if (stat(outdir, &sb) == 0 && !force) {
         fc_cli_errorf(CMD, "%s already exists: give another -o or --force to replace it", outdir);

@@ -12,6 +12,7 @@
 #include <cjson/cJSON.h>
 
 #include "cli.h"
+#include "outputs.h"
 #include "feedcov/feed.h"
 #include "feedcov/fit.h"
 #include "feedcov/io.h"
@@ -499,6 +500,15 @@ int fc_cmd_fit(int argc, char **argv)
     fit_args a;
     int rc = parse_args(argc, argv, &a);
     if (rc >= 0)
+        return rc;
+    fc_cli_paths ps = {0}; /* no output over another or over the table */
+    fc_cli_paths_add(&ps, a.output ? "-o" : "the results", a.output ? a.output : "-", 0, 0);
+    static const char *const plots[] = {"area.png",  "area.svg",     "shape.png",
+                                        "shape.svg", "coverage.png", "coverage.svg"};
+    for (size_t i = 0; a.plots && i < sizeof plots / sizeof plots[0]; i++)
+        fc_cli_paths_add_in(&ps, "--plots", a.plots, plots[i], NULL);
+    fc_cli_paths_add(&ps, NULL, a.input, 0, 1);
+    if ((rc = fc_cli_paths_check(CMD, &ps)) != 0)
         return rc;
     fc_error err = {{0}};
     fc_csv_column spec[3] = {

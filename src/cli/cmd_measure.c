@@ -8,6 +8,7 @@
 #include <sys/stat.h>
 
 #include "cli.h"
+#include "outputs.h"
 #include "measure_run.h"
 #include "feedcov/image.h"
 #include "feedcov/version.h"
@@ -399,6 +400,18 @@ int fc_cmd_measure(int argc, char **argv)
         fc_cli_errorf(CMD, "--overlay -: standard output already carries the CSV");
         return FC_EXIT_USAGE;
     }
+    fc_cli_paths ps = {0}; /* no output over another or over an image */
+    fc_cli_paths_add(&ps, a.output ? "-o" : "the CSV", a.output ? a.output : "-", 0, 0);
+    fc_cli_paths_add(&ps, "--outlines", a.outlines, 0, 0);
+    if (nimg == 1)
+        fc_cli_paths_add(&ps, "--overlay", a.overlay, 0, 0);
+    for (int i = 0; i < nimg; i++) {
+        if (nimg > 1)
+            fc_cli_paths_add_in(&ps, "--overlay", a.overlay, images[i], ".overlay.png");
+        fc_cli_paths_add(&ps, NULL, images[i], 0, 1);
+    }
+    if ((rc = fc_cli_paths_check(CMD, &ps)) != 0)
+        return rc;
     fc_cli_out out;
     if (!fc_cli_out_open(&out, CMD, a.output))
         return FC_EXIT_WRITE;

@@ -9,6 +9,7 @@
 #include <cjson/cJSON.h>
 
 #include "cli.h"
+#include "outputs.h"
 #include "feedcov/feed.h"
 #include "feedcov/io.h"
 #include "feedcov/predict.h"
@@ -354,6 +355,12 @@ int fc_cmd_predict(int argc, char **argv)
     predict_args a;
     int rc = parse_args(argc, argv, &a);
     if (rc >= 0)
+        return rc;
+    fc_cli_paths ps = {0}; /* the output must not replace the feed's file */
+    fc_cli_paths_add(&ps, "-o", a.output, 0, 0);
+    if (a.feed_opt == OPT_MIXTURE || a.feed_opt == OPT_PARTICLES || a.feed_opt == OPT_FEED)
+        fc_cli_paths_add(&ps, feed_opt_name(a.feed_opt), a.feed_arg, 0, 1);
+    if ((rc = fc_cli_paths_check(CMD, &ps)) != 0)
         return rc;
     fc_error err = {{0}};
     fc_feed *feed = NULL;

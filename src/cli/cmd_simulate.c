@@ -13,6 +13,7 @@
 #include <cjson/cJSON.h>
 
 #include "cli.h"
+#include "outputs.h"
 #include "draw_png.h"
 #include "feedcov/feed.h"
 #include "feedcov/io.h"
@@ -827,6 +828,16 @@ int fc_cmd_simulate(int argc, char **argv)
         return FC_EXIT_INTERNAL;
     }
     int rc = parse_args(argc, argv, &a);
+    if (rc < 0) {
+        fc_cli_paths ps = {0}; /* no output over another or over an input */
+        fc_cli_paths_add(&ps, a.output ? "-o" : "the results", a.output ? a.output : "-", 0, 0);
+        fc_cli_paths_add(&ps, "--png", a.png, 0, 0);
+        fc_cli_paths_add(&ps, "--particles", a.particles, 0, 1);
+        fc_cli_paths_add(&ps, "--mixture", a.mixture, 0, 1);
+        fc_cli_paths_add(&ps, "--sample", a.sample, 0, 1);
+        if ((rc = fc_cli_paths_check(CMD, &ps)) == 0)
+            rc = -1;
+    }
     if (rc >= 0) {
         free(a.specs);
         return rc;

@@ -165,8 +165,9 @@ static double checked_perimeter(const char *what, size_t i, double area, double 
         return NAN;
     }
     if (perim > circ * 1e150) {
-        fc_error_set(err, FC_EINVAL, "%s %zu: perimeter %g is absurd for area %g", what, i, perim,
-                     area);
+        fc_error_set(err, FC_EINVAL,
+                     "%s %zu: perimeter %g exceeds 1e150 times that of a circle of area %g", what,
+                     i, perim, area);
         return NAN;
     }
     return perim < circ ? circ : perim;
@@ -275,8 +276,8 @@ fc_status fc_feed_empirical(size_t n, const double *area, const double *hull_per
         for (size_t i = 0; i < n; i++) {
             if (!isfinite(weight[i]) || weight[i] < 0.0 || weight[i] > 1e300)
                 return fc_error_set(err, FC_EINVAL,
-                                    "particle %zu: weight %g is invalid: it must be finite and "
-                                    ">= 0",
+                                    "particle %zu: weight %g is invalid: it must be in [0, "
+                                    "1e300]",
                                     i + 1, weight[i]);
             fc_ksum_add(&ws, weight[i]);
         }

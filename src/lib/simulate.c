@@ -537,7 +537,8 @@ static fc_status engine_init(engine *e, size_t ntypes, const fc_shape *const *sh
     if (ntypes == 0 || !shapes)
         return fc_error_set(err, FC_EINVAL, "simulate: no particle shapes given");
     if (ntypes > UINT32_MAX)
-        return fc_error_set(err, FC_ELIMIT, "simulate: %zu types are too many", ntypes);
+        return fc_error_set(err, FC_ELIMIT, "simulate: %zu types: at most %lu", ntypes,
+                            (unsigned long)UINT32_MAX);
     for (size_t t = 0; t < ntypes; t++)
         if (!shapes[t])
             return fc_error_set(err, FC_EINVAL, "simulate: shape %zu is NULL", t);

@@ -141,7 +141,7 @@ sys.exit(not (len(rows) == len(ols) > 20 and all(abs(area(o) / float(r['area']) 
 PY"
 fi
 expect 0 "" -- "$FC" simulate --particles "$W/ol.txt" --drops 2000 --replicas 2 --points 2
-expect 2 "--outlines $W/ol.csv: the same file as the CSV" -- "$FC" measure "$BEANS" -o "$W/ol.csv" --outlines "$W/ol.csv"
+expect 2 "--outlines $W/ol.csv: the same file as the output -o $W/ol.csv" -- "$FC" measure "$BEANS" -o "$W/ol.csv" --outlines "$W/ol.csv"
 expect 2 "--outlines -: standard output already carries the CSV" -- "$FC" measure "$BEANS" --outlines -
 rm -f "$W/ol2.txt"
 expect 10 "no particles found" -- "$FC" measure "$W/blank.png" -o "$W/ol2.csv" --outlines "$W/ol2.txt"

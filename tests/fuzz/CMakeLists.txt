@@ -11,6 +11,7 @@ endforeach()
 # (without main.c; without PLplot, so fit --plots is "not in this build").
 add_executable(fuzz_cli fuzz_cli.c
   ${PROJECT_SOURCE_DIR}/src/cli/cli.c
+  ${PROJECT_SOURCE_DIR}/src/cli/outputs.c
   ${PROJECT_SOURCE_DIR}/src/cli/cmd_predict.c
   ${PROJECT_SOURCE_DIR}/src/cli/cmd_simulate.c
   ${PROJECT_SOURCE_DIR}/src/cli/cmd_fit.c
