@@ -80,6 +80,7 @@ add_executable(feedcov_cli
   src/cli/main.c
   src/cli/cli.c
   src/cli/outputs.c
+  src/cli/smallsample.c
   src/cli/cmd_predict.c
   src/cli/cmd_simulate.c
   src/cli/draw_png.c

@@ -19,6 +19,7 @@
 
 #include "cli.h"
 #include "outputs.h"
+#include "smallsample.h"
 #include "feedcov/feed.h"
 #include "feedcov/fit.h"
 #include "feedcov/image.h"
@@ -674,6 +675,10 @@ int fc_cmd_analyze(int argc, char **argv)
     boot bt = {qs, B, fo.level, work};
     for (int k = 0; k < Q_COUNT; k++)
         fc_boot_ci(&bt, fc_boot_q_index, &k, ci[k]);
+    char boot_note[300] = ""; /* too few particles for the intervals: said, in the report too */
+    if (fc_boot_too_small(n, col[0], col[1], col[2], fo.level, boot_note, sizeof boot_note) &&
+        !a.quiet)
+        fc_cli_errorf(CMD, "warning: %s", boot_note);
 
     /* The sample's total measured area and the areal density. */
     double total_area_mm2 = 0;
@@ -711,6 +716,8 @@ int fc_cmd_analyze(int argc, char **argv)
     cJSON_AddNumberToObject(root, "level", fo.level);
     cJSON_AddNumberToObject(root, "bootstrap", (double)B);
     cJSON_AddNumberToObject(root, "seed", (double)fo.seed);
+    if (boot_note[0])
+        cJSON_AddStringToObject(root, "interval_warning", boot_note);
     fc_batch_add_ci(root, "omega_opt", val[Q_OMEGA_OPT], ci[Q_OMEGA_OPT]);
     fc_batch_add_ci(root, "rho_free_max", val[Q_FREE_MAX], ci[Q_FREE_MAX]);
     fc_batch_add_ci(root, "rho_stick_max", val[Q_STICK_MAX], ci[Q_STICK_MAX]);

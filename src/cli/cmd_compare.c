@@ -20,6 +20,7 @@
 #include "batch.h"
 #include "cli.h"
 #include "outputs.h"
+#include "smallsample.h"
 #include "feedcov/feed.h"
 #include "feedcov/io.h"
 #include "feedcov/predict.h"
@@ -442,6 +443,13 @@ int fc_cmd_compare(int argc, char **argv)
         cJSON *o = cJSON_CreateObject();
         cJSON_AddStringToObject(o, "dir", B[i].dir);
         cJSON_AddNumberToObject(o, "n_particles", (double)B[i].n);
+        char bnote[300]; /* too few particles for this batch's intervals */
+        if (fc_boot_too_small(B[i].n, B[i].area, B[i].perim, B[i].weight, level, bnote,
+                              sizeof bnote)) {
+            cJSON_AddStringToObject(o, "interval_warning", bnote);
+            if (!quiet)
+                fc_cli_errorf(CMD, "warning: %s: %s", B[i].dir, bnote);
+        }
         const cJSON *fit = cJSON_GetObjectItemCaseSensitive(B[i].summary, "fit");
         if (fit) {
             cJSON *f = cJSON_AddObjectToObject(o, "fit");

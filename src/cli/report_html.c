@@ -196,6 +196,11 @@ int fc_report_html(const char *dir, const cJSON *s, int have_plots, char *msg, s
                 "<p class=warn>The sample is too small for 1 %% precision: about %g "
                 "particles would be needed.</p>\n",
                 num(fit, "n_needed"));
+    if (cJSON_IsString(obj(s, "interval_warning"))) { /* too few particles for the intervals */
+        fputs("<p class=warn>Bootstrap intervals: ", fp);
+        put_escaped(fp, cJSON_GetStringValue(obj(s, "interval_warning")));
+        fputs(".</p>\n", fp);
+    }
 
     fputs("<h2>Feeder capacity</h2>\n", fp);
     if (cap && obj(cap, "plane_rate_m2_per_s")) {

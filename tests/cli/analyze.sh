@@ -91,6 +91,23 @@ expect 2 "give at least two report folders" -- "$FC" compare "$W/r2" -o "$W/y"
 expect 4 "cannot read summary.json" -- "$FC" compare "$W/r2" "$W/nothing" -o "$W/y"
 [[ ! -e "$W/y" ]] && ok || bad "a failed compare left $W/y"
 
+# A sample too small for its bootstrap intervals (fewer than 10 distinct particles): a
+# warning on stderr, in summary.json and on the page; 10 distinct particles: none.
+printf 'area,hull_perimeter\n100,40\n120,45\n' >"$W/two.csv"
+"$FC" analyze --particles "$W/two.csv" -o "$W/small" --no-plots --bootstrap 20 2>"$W/err"
+rc=$?
+warn="2 distinct particles: at most 3 distinct resamples; the 95 % intervals are not meaningful below 10 distinct particles"
+[[ $rc -eq 0 ]] && grep -qxF "feedcov analyze: warning: $warn" "$W/err" && ok || { bad "2 particles: no warning on stderr (exit $rc)"; cat "$W/err"; }
+grep -qF "$warn" "$W/small/summary.json" && ok || bad "2 particles: no interval_warning in summary.json"
+grep -qF "Bootstrap intervals: $warn." "$W/small/report.html" && ok || bad "2 particles: no warning on the page"
+{ echo area,hull_perimeter; for i in $(seq 9); do echo "$((100 + 10 * i)),$((40 + i))"; echo "$((100 + 10 * i)),$((40 + i))"; done; } >"$W/nine.csv"
+"$FC" analyze --particles "$W/nine.csv" -o "$W/nine" --no-plots --bootstrap 20 --gof-resamples 19 2>"$W/err"
+grep -qF "warning: 9 distinct particles: at most 1562275 distinct resamples;" "$W/err" && ok || { bad "9 distinct of 18 rows: no warning"; cat "$W/err"; }
+{ echo area,hull_perimeter; for i in $(seq 10); do echo "$((100 + 10 * i)),$((50 + i))"; done; } >"$W/ten.csv"
+"$FC" analyze --particles "$W/ten.csv" -o "$W/ten" --no-plots --bootstrap 20 --gof-resamples 19 2>"$W/err"
+rc=$?
+[[ $rc -eq 0 ]] && ! grep -q "warning" "$W/err" && ! grep -q interval_warning "$W/ten/summary.json" && ok || { bad "10 distinct particles: exit $rc or a warning"; cat "$W/err"; }
+
 # End to end on every real image in ../shared/data (when it is there, as in CI): one report,
 # the images the front end cannot take (GIF) listed as failed, the others analysed.
 if [[ -n "$SHARED" && -d "$SHARED" ]]; then

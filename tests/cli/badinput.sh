@@ -150,6 +150,7 @@ printf 'area,hull_perimeter\n100,40\n200,60\n' >csv/plain.csv
 printf '\xef\xbb\xbfarea,hull_perimeter\n100,40\n200,60\n' >csv/bom.csv
 printf 'area,hull_perimeter\r\n100,40\r\n200,60\r\n' >csv/crlf.csv
 printf 'area,hull_perimeter\n100,40\nnan,40\n' >csv/nan.csv
+printf 'area,hull_perimeter,weight\n100,40,1e308\n200,60,1\n' >csv/hugeweight.csv
 printf 'area,hull_perimeter\n100,40\ninf,40\n' >csv/inf.csv
 printf 'area,hull_perimeter\n100,-inf\n' >csv/minf.csv
 printf 'area,hull_perimeter\n100,40\n-100,40\n' >csv/neg.csv
@@ -211,6 +212,7 @@ check 2 "feedcov compare: give at least two report folders of feedcov analyze" -
 
 # ---- predict: particle tables ----
 check 5 "feedcov predict: csv/nan.csv:3: column 'area': 'nan' is not a finite number" -- "$FC" predict --particles csv/nan.csv
+check 3 "feedcov predict: csv/hugeweight.csv: particle 1: weight 1e+308 is invalid: it must be in [0, 1e300]" -- "$FC" predict --particles csv/hugeweight.csv
 check 5 "feedcov predict: csv/inf.csv:3: column 'area': 'inf' is not a finite number" -- "$FC" predict --particles csv/inf.csv
 check 5 "feedcov predict: csv/minf.csv:2: column 'hull_perimeter': '-inf' is not a finite number" -- "$FC" predict --particles csv/minf.csv
 check 3 "feedcov predict: csv/neg.csv:3: column 'area': -100 must be > 0" -- "$FC" predict --particles csv/neg.csv
