@@ -93,12 +93,12 @@ static void check_sample(const char *name, size_t n, const double *A, const doub
     fc_feed_options_default(&o);
     CHECK(fc_feed_empirical(n, A, P, wt, &o, &f, &err) == FC_OK, "%s accepted", name);
     o.compress_min = 0;
-    fc_feed_empirical(n, A, P, wt, &o, &g, &err);
+    CHECK_OK(fc_feed_empirical(n, A, P, wt, &o, &g, &err));
     ref_emp r;
     ref_build(&r, n, A, P, wt);
     fc_prediction pc, px;
-    fc_predict(f, NULL, &pc, &err);
-    fc_predict(g, NULL, &px, &err);
+    CHECK_OK(fc_predict(f, NULL, &pc, &err));
+    CHECK_OK(fc_predict(g, NULL, &px, &err));
     /* Reference omega_opt: long-double bisection on the slope near the library's value. */
     long double lo = pc.omega_opt * 0.95L, hi = pc.omega_opt * 1.05L;
     CHECK(ref_sum(&r, lo, 3) > 0 && ref_sum(&r, hi, 3) < 0, "%s: slope brackets omega_opt", name);
@@ -126,7 +126,7 @@ static void check_sample(const char *name, size_t n, const double *A, const doub
     const double oms[] = {1e-12, 0.01, 0.5, 4.0, 100.0};
     for (int i = 0; i < 5; i++) {
         fc_point p;
-        fc_predict_at(f, oms[i], &p, &err);
+        CHECK_OK(fc_predict_at(f, oms[i], &p, &err));
         snprintf(what, sizeof what, "%s rho_free(%g)", name, oms[i]);
         CHECK_REL(p.rho_free, (double)ref_sum(&r, oms[i], 0), tol, what);
         snprintf(what, sizeof what, "%s rho_stick(%g)", name, oms[i]);
@@ -156,11 +156,11 @@ static void test_weights_equal_duplicates(void)
     }
     fc_feed *f, *g;
     fc_error err;
-    fc_feed_empirical(N, A, P, wt, NULL, &f, &err);
-    fc_feed_empirical(m, A2, P2, NULL, NULL, &g, &err);
+    CHECK_OK(fc_feed_empirical(N, A, P, wt, NULL, &f, &err));
+    CHECK_OK(fc_feed_empirical(m, A2, P2, NULL, NULL, &g, &err));
     fc_prediction a, b;
-    fc_predict(f, NULL, &a, &err);
-    fc_predict(g, NULL, &b, &err);
+    CHECK_OK(fc_predict(f, NULL, &a, &err));
+    CHECK_OK(fc_predict(g, NULL, &b, &err));
     CHECK_REL(a.omega_opt, b.omega_opt, 1e-12, "weights = duplicates: omega_opt");
     CHECK_REL(a.rho_free_max, b.rho_free_max, 1e-13, "weights = duplicates: rho_free_max");
     CHECK_REL(a.rho_stick_max, b.rho_stick_max, 1e-13, "weights = duplicates: rho_stick_max");
@@ -174,10 +174,10 @@ static void test_one_particle(void)
     fc_feed *f, *g;
     fc_error err;
     CHECK(fc_feed_empirical(1, &A, &P, NULL, NULL, &f, &err) == FC_OK, "one particle accepted");
-    fc_feed_identical(1.3, &g, &err);
+    CHECK_OK(fc_feed_identical(1.3, &g, &err));
     fc_prediction a, b;
-    fc_predict(f, NULL, &a, &err);
-    fc_predict(g, NULL, &b, &err);
+    CHECK_OK(fc_predict(f, NULL, &a, &err));
+    CHECK_OK(fc_predict(g, NULL, &b, &err));
     CHECK_REL(a.omega_opt, b.omega_opt, 1e-15, "one particle = identical: omega_opt");
     CHECK_REL(a.rho_free_max, b.rho_free_max, 1e-15, "one particle = identical: rho_free_max");
     CHECK_REL(a.rho_stick_max, b.rho_stick_max, 1e-15, "one particle = identical: rho_stick_max");
@@ -205,9 +205,9 @@ static void test_ten_million(void)
     CHECK(isfinite(pr.omega_opt) && pr.rho_free_max > 0 && pr.rho_free_max < pr.rho_stick_max,
           "10^7 particles: finite, ordered outputs");
     /* The first 10^5 particles, a subsample, must land within a few percent. */
-    fc_feed_empirical(100000, A, P, NULL, NULL, &g, &err);
+    CHECK_OK(fc_feed_empirical(100000, A, P, NULL, NULL, &g, &err));
     fc_prediction ps;
-    fc_predict(g, NULL, &ps, &err);
+    CHECK_OK(fc_predict(g, NULL, &ps, &err));
     CHECK(fabs(ps.rho_free_max / pr.rho_free_max - 1) < 0.02,
           "10^5 subsample close to 10^7: %.6f vs %.6f", ps.rho_free_max, pr.rho_free_max);
     /* Exact sums agree with the compressed search. */
@@ -215,7 +215,7 @@ static void test_ten_million(void)
     fc_predict_options_default(&po);
     po.exact = 1;
     fc_prediction pe;
-    fc_predict(f, &po, &pe, &err);
+    CHECK_OK(fc_predict(f, &po, &pe, &err));
     CHECK_REL(pe.omega_opt, pr.omega_opt, 1e-12, "10^7 particles: exact = compressed omega_opt");
     CHECK_REL(pe.rho_free_max, pr.rho_free_max, 1e-14, "10^7 particles: rho_free_max");
     fc_feed_free(f);

@@ -93,8 +93,8 @@ static void fit_statistics_match_textbook_formulas(void)
     for (int i = 0; i < N; i++)
         w2[i] = i == 0 ? 2.0 : 1.0;
     fc_lognormal_fit fa, fb;
-    fc_fit_lognormal(N, x, w2, &o, 1, &fa, &err);
-    fc_fit_lognormal(N + 1, x2, NULL, &o, 1, &fb, &err);
+    CHECK_OK(fc_fit_lognormal(N, x, w2, &o, 1, &fa, &err));
+    CHECK_OK(fc_fit_lognormal(N + 1, x2, NULL, &o, 1, &fb, &err));
     CHECK(fc_close(fa.mu, fb.mu, 1e-13) && fc_close(fa.sigma, fb.sigma, 1e-13) &&
               fc_close(fa.ks, fb.ks, 1e-12),
           "weight 2 = particle twice: mu %.15g vs %.15g, ks %.15g vs %.15g", fa.mu, fb.mu, fa.ks,
@@ -252,8 +252,8 @@ static void correlated_feed_with_r0_is_the_lognormal_feed(void)
     fc_status s2 = fc_fit_feed_correlated(3.9, 0.6, -2.1, 0.62, 0.0, 48, NULL, &b, &err);
     CHECK(s1 == FC_OK && s2 == FC_OK, "feeds built (%s)", err.msg);
     fc_prediction pa, pb;
-    fc_predict(a, NULL, &pa, &err);
-    fc_predict(b, NULL, &pb, &err);
+    CHECK_OK(fc_predict(a, NULL, &pa, &err));
+    CHECK_OK(fc_predict(b, NULL, &pb, &err));
     CHECK_REL(pb.omega_opt, pa.omega_opt, 1e-9, "copula r = 0: omega_opt");
     CHECK_REL(pb.rho_free_max, pa.rho_free_max, 1e-9, "copula r = 0: rho_free_max");
     CHECK_REL(pb.rho_stick_max, pa.rho_stick_max, 1e-9, "copula r = 0: rho_stick_max");
@@ -265,10 +265,10 @@ static void correlated_feed_with_r0_is_the_lognormal_feed(void)
     gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
     gsl_rng_set(g, 5);
     draw_sample(g, M, 0.0, 0.6, -2.1, 0.62, 0.7, A, P);
-    fc_feed_empirical(M, A, P, NULL, NULL, &a, &err);
-    fc_fit_feed_correlated(0.0, 0.6, -2.1, 0.62, 0.7, 48, NULL, &b, &err);
-    fc_predict(a, NULL, &pa, &err);
-    fc_predict(b, NULL, &pb, &err);
+    CHECK_OK(fc_feed_empirical(M, A, P, NULL, NULL, &a, &err));
+    CHECK_OK(fc_fit_feed_correlated(0.0, 0.6, -2.1, 0.62, 0.7, 48, NULL, &b, &err));
+    CHECK_OK(fc_predict(a, NULL, &pa, &err));
+    CHECK_OK(fc_predict(b, NULL, &pb, &err));
     CHECK_REL(pb.rho_free_max, pa.rho_free_max, 2e-3, "copula r = 0.7 vs 4e5 draws: rho_free_max");
     CHECK_REL(pb.rho_stick_max, pa.rho_stick_max, 2e-3,
               "copula r = 0.7 vs 4e5 draws: rho_stick_max");
@@ -301,9 +301,14 @@ static void sample_fit_recovers_parameters_and_flags_correlation(void)
               "parameters recovered: %g %g %g %g", r.area.mu, r.area.sigma, r.shape.mu,
               r.shape.sigma);
         CHECK(fabs(r.pearson - rr) < 0.06, "pearson %g (true %g)", r.pearson, rr);
-        CHECK(corr ? r.correlated == 1 && r.pearson_p < 1e-6 : 1,
-              "correlation 0.6 flagged (p %g, spearman %g p %g)", r.pearson_p, r.spearman,
-              r.spearman_p);
+        if (corr)
+            CHECK(r.correlated == 1 && r.pearson_p < 1e-6,
+                  "correlation 0.6 flagged (p %g, spearman %g p %g)", r.pearson_p, r.spearman,
+                  r.spearman_p);
+        else
+            CHECK(r.correlated == 0 && r.pearson_p > 1.0 - o.level && r.spearman_p > 1.0 - o.level,
+                  "no correlation flagged for independent A and s (p %g, spearman %g p %g)",
+                  r.pearson_p, r.spearman, r.spearman_p);
         /* the prediction of the model that generated the data lies near the empirical one */
         const fc_fit_prediction *model = corr ? &r.correlated_lognormal : &r.lognormal;
         CHECK(fabs(model->rho_free_max - r.empirical.rho_free_max) <
@@ -327,13 +332,13 @@ static void sample_fit_recovers_parameters_and_flags_correlation(void)
         CHECK(r.n_needed > 0 && (r.too_small == (r.n_needed > N)), "n_needed %zu", r.n_needed);
     }
     /* determinism */
-    fc_fit_sample(N, A, P, NULL, &o, &r, &err);
-    fc_fit_sample(N, A, P, NULL, &o, &r2, &err);
+    CHECK_OK(fc_fit_sample(N, A, P, NULL, &o, &r, &err));
+    CHECK_OK(fc_fit_sample(N, A, P, NULL, &o, &r2, &err));
     for (size_t i = 0; i < r.nsteps; i++)
         r.steps[i].seconds = r2.steps[i].seconds = 0;
     CHECK(memcmp(&r, &r2, sizeof r) == 0, "same seed, same result");
     o.seed = 2;
-    fc_fit_sample(N, A, P, NULL, &o, &r2, &err);
+    CHECK_OK(fc_fit_sample(N, A, P, NULL, &o, &r2, &err));
     CHECK(r.omega_opt_ci[0] != r2.omega_opt_ci[0], "another seed, another bootstrap");
     gsl_rng_free(g);
     free(A);
@@ -375,8 +380,8 @@ static void bootstrap_curve_band_matches_the_sample_bootstrap(void)
               r.rho_stick_max_ci[0], r.rho_stick_max_ci[1]);
         fc_feed *f = NULL;
         fc_point pt[M];
-        fc_feed_empirical(N, A, P, wp, NULL, &f, &err);
-        fc_predict_curve(f, M, om, pt, &err);
+        CHECK_OK(fc_feed_empirical(N, A, P, wp, NULL, &f, &err));
+        CHECK_OK(fc_predict_curve(f, M, om, pt, &err));
         fc_feed_free(f);
         int inside = 1;
         for (int j = 0; j < M; j++)
@@ -512,8 +517,8 @@ static void bootstrap_intervals_cover(void)
     fc_feed *truth = NULL;
     fc_error err;
     fc_prediction pt;
-    fc_feed_lognormal(3.9, 0.6, -2.1, 0.62, NULL, &truth, &err);
-    fc_predict(truth, NULL, &pt, &err);
+    CHECK_OK(fc_feed_lognormal(3.9, 0.6, -2.1, 0.62, NULL, &truth, &err));
+    CHECK_OK(fc_predict(truth, NULL, &pt, &err));
     fc_feed_free(truth);
     fc_fit_options o;
     fc_fit_options_default(&o);

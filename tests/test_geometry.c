@@ -31,6 +31,13 @@ static void check(int ok, const char *name, const char *fmt, ...)
         failures++;
 }
 
+/* A library call the test relies on: its status must be FC_OK (never ignored). */
+#define CHECK_OK(call)                                                                             \
+    do {                                                                                           \
+        fc_status st_ok_ = (call);                                                                 \
+        check(st_ok_ == FC_OK, #call, "%s", fc_strerror(st_ok_));                                  \
+    } while (0)
+
 static void check_close(const char *name, double observed, double expected, double rtol)
 {
     check(fabs(observed - expected) <= rtol * fabs(expected), name,
@@ -261,25 +268,25 @@ int main(void)
 {
     fc_error err;
     fc_shape *rect, *rect2, *tri, *pent, *ell, *ell_big, *disc, *disc2, *lshape, *star, *lhull;
-    fc_shape_rect(1.0, 2.0, &rect, &err);
-    fc_shape_rect(3.0, 0.5, &rect2, &err);
-    fc_shape_regular(3, 1.0, &tri, &err);
-    fc_shape_regular(5, 0.8, &pent, &err);
-    fc_shape_ellipse(2.0, 1.0, 16, &ell, &err);
-    fc_shape_ellipse(2.5, 1.0, 200, &ell_big, &err);
-    fc_shape_disc(1.0, &disc, &err);
-    fc_shape_ellipse(0.6, 0.6, 64, &disc2, &err); /* a == b: the exact disc */
+    CHECK_OK(fc_shape_rect(1.0, 2.0, &rect, &err));
+    CHECK_OK(fc_shape_rect(3.0, 0.5, &rect2, &err));
+    CHECK_OK(fc_shape_regular(3, 1.0, &tri, &err));
+    CHECK_OK(fc_shape_regular(5, 0.8, &pent, &err));
+    CHECK_OK(fc_shape_ellipse(2.0, 1.0, 16, &ell, &err));
+    CHECK_OK(fc_shape_ellipse(2.5, 1.0, 200, &ell_big, &err));
+    CHECK_OK(fc_shape_disc(1.0, &disc, &err));
+    CHECK_OK(fc_shape_ellipse(0.6, 0.6, 64, &disc2, &err)); /* a == b: the exact disc */
     /* An L (clockwise, to check reorientation) and a 5-pointed star. */
     double L[] = {0, 0, 0, 2, 1, 2, 1, 1, 2, 1, 2, 0};
-    fc_shape_outline(6, L, 0, &lshape, &err);
-    fc_shape_outline(6, L, 1, &lhull, &err);
+    CHECK_OK(fc_shape_outline(6, L, 0, &lshape, &err));
+    CHECK_OK(fc_shape_outline(6, L, 1, &lhull, &err));
     double S[20];
     for (int i = 0; i < 10; i++) {
         double r = i % 2 ? 0.4 : 1.0, t = 2.0 * M_PI * i / 10.0;
         S[2 * i] = r * cos(t);
         S[2 * i + 1] = r * sin(t);
     }
-    fc_shape_outline(10, S, 0, &star, &err);
+    CHECK_OK(fc_shape_outline(10, S, 0, &star, &err));
 
     /* ---- exact sizes ---- */
     check_close("rect_area_is_w_h", fc_shape_area(rect), 2.0, 1e-15);

@@ -153,7 +153,7 @@ static void check_lognormal(double mu_a, double sig_a, double mu_s, double sig_s
         return;
     char what[160];
     fc_prediction pr;
-    fc_predict(f, NULL, &pr, &err);
+    CHECK_OK(fc_predict(f, NULL, &pr, &err));
     /* omega_opt: the reference slope must change sign across omega_opt (1 -+ 1e-11). */
     double wref = pr.omega_opt;
     double slo = ref_integral(&r, 3, wref * (1 - 1e-11)),
@@ -169,7 +169,7 @@ static void check_lognormal(double mu_a, double sig_a, double mu_s, double sig_s
     for (size_t i = 0; i < sizeof oms / sizeof oms[0]; i++) {
         double om = oms[i];
         fc_point p;
-        fc_predict_at(f, om, &p, &err);
+        CHECK_OK(fc_predict_at(f, om, &p, &err));
         /* rho_free and n_free: relative accuracy however small they are (the reference
          * follows the peak of the integrand). */
         double rf = exp(log(om) + ref_log_tail(&r, 0, om)), nf = exp(ref_log_tail(&r, 2, om));
@@ -195,7 +195,7 @@ static void check_degenerate(double sig, double mu_s)
     CHECK(st == FC_OK, "LN sigma=%g mu_s=%g ok", sig, mu_s);
     if (st != FC_OK)
         return;
-    fc_feed_identical(s, &g, &err);
+    CHECK_OK(fc_feed_identical(s, &g, &err));
     fc_prediction a, b;
     CHECK(fc_predict(f, NULL, &a, &err) == FC_OK, "LN sigma=%g mu_s=%g predicted", sig, mu_s);
     CHECK(fc_predict(g, NULL, &b, &err) == FC_OK, "identical s=%g predicted", s);
@@ -210,8 +210,8 @@ static void check_degenerate(double sig, double mu_s)
     CHECK_REL(a.at_opt.rho_stick, b.at_opt.rho_stick, 1e-9, what);
     for (double om = 1e-12; om <= 1e8; om *= 100) {
         fc_point x, y;
-        fc_predict_at(f, om, &x, &err);
-        fc_predict_at(g, om, &y, &err);
+        CHECK_OK(fc_predict_at(f, om, &x, &err));
+        CHECK_OK(fc_predict_at(g, om, &y, &err));
         snprintf(what, sizeof what, "sigma=%g rho_stick(%g) = identical", sig, om);
         CHECK_REL(x.rho_stick, y.rho_stick, 1e-9, what);
         snprintf(what, sizeof what, "sigma=%g n_stick(%g) = identical", sig, om);
@@ -246,7 +246,7 @@ static void test_extremes(void)
             for (double lw = -12; lw <= 8.0001; lw += 0.25) {
                 double om = pow(10, lw);
                 fc_point p;
-                fc_predict_at(f, om, &p, &err);
+                CHECK_OK(fc_predict_at(f, om, &p, &err));
                 total++;
                 if (!isfinite(p.rho_free) || !isfinite(p.rho_stick) || !isfinite(p.n_free) ||
                     !isfinite(p.n_stick))

@@ -151,7 +151,7 @@ static void check_mixture(const char *name, int n, const double *k, const double
     const double oms[] = {1e-12, 1e-6, 0.01, 0.3, 1.0, 7.0};
     for (size_t i = 0; i < sizeof oms / sizeof oms[0]; i++) {
         fc_point p;
-        fc_predict_at(f, oms[i], &p, &err);
+        CHECK_OK(fc_predict_at(f, oms[i], &p, &err));
         snprintf(what, sizeof what, "%s rho_free(%g)", name, oms[i]);
         CHECK_REL(p.rho_free, (double)ref_free(&r, oms[i]), tol, what);
         snprintf(what, sizeof what, "%s rho_stick(%g)", name, oms[i]);
@@ -175,8 +175,8 @@ static void test_identical_closed_forms(void)
         CHECK(fc_feed_identical(s, &f, &err) == FC_OK, "identical s=%g accepted", s);
         CHECK(fc_feed_mixture(2, k, a, p, NULL, &g, &err) == FC_OK, "mixture s=%g accepted", s);
         fc_prediction pf, pg;
-        fc_predict(f, NULL, &pf, &err);
-        fc_predict(g, NULL, &pg, &err);
+        CHECK_OK(fc_predict(f, NULL, &pf, &err));
+        CHECK_OK(fc_predict(g, NULL, &pg, &err));
         double c = 2 * (1 + s * s);
         char what[96];
         snprintf(what, sizeof what, "identical s=%g omega_opt = 1/(2(1+s^2)) (eq. 23)", s);
@@ -191,8 +191,8 @@ static void test_identical_closed_forms(void)
         CHECK_REL(pf.rho_stick_max / pf.rho_free_max, exp(1.0), 1e-15, what);
         for (double om = 1e-12; om <= 1e8; om *= 10) {
             fc_point x, y;
-            fc_predict_at(f, om, &x, &err);
-            fc_predict_at(g, om, &y, &err);
+            CHECK_OK(fc_predict_at(f, om, &x, &err));
+            CHECK_OK(fc_predict_at(g, om, &y, &err));
             long double ref_free = om * expl(-(long double)om * c);
             long double ref_stick = -expm1l(-(long double)om * c) / c;
             snprintf(what, sizeof what, "identical s=%g rho_free(%g) eq. 22", s, om);
@@ -220,9 +220,9 @@ static void test_paper_numbers(void)
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         fc_feed *f;
         fc_error err;
-        fc_feed_identical(cases[i].s, &f, &err);
+        CHECK_OK(fc_feed_identical(cases[i].s, &f, &err));
         fc_prediction p;
-        fc_predict(f, NULL, &p, &err);
+        CHECK_OK(fc_predict(f, NULL, &p, &err));
         CHECK(fabs(p.rho_free_max - cases[i].free_max) <= cases[i].tol,
               "%s: rho_free_max %.5f vs paper %.3f", cases[i].name, p.rho_free_max,
               cases[i].free_max);
@@ -239,14 +239,14 @@ static void test_paper_numbers(void)
     CHECK_REL(s_tri * s_tri, 3 * sqrt(3.0) / M_PI, 1e-15, "triangle s^2 = 3 sqrt 3 / pi");
     fc_feed *f;
     fc_error err;
-    fc_feed_identical(s_tri, &f, &err);
+    CHECK_OK(fc_feed_identical(s_tri, &f, &err));
     fc_prediction p;
-    fc_predict(f, NULL, &p, &err);
+    CHECK_OK(fc_predict(f, NULL, &p, &err));
     CHECK(fabs(p.rho_free_max - 0.0693) < 5e-5, "triangle rho_free_max %.5f (6.93 %%)",
           p.rho_free_max);
     fc_feed_free(f);
-    fc_feed_identical(1.65, &f, &err);
-    fc_predict(f, NULL, &p, &err);
+    CHECK_OK(fc_feed_identical(1.65, &f, &err));
+    CHECK_OK(fc_predict(f, NULL, &p, &err));
     CHECK(fabs(p.rho_free_max - 0.05) < 0.001, "s = 1.65 gives the paper's 5 %%: %.5f",
           p.rho_free_max);
     fc_feed_free(f);
@@ -259,10 +259,10 @@ static void test_paper_mixture(void)
     check_mixture("paper S1/S2 mixture", 2, k, A, P, 1e-13);
     fc_feed *f;
     fc_error err;
-    fc_feed_mixture(2, k, A, P, NULL, &f, &err);
+    CHECK_OK(fc_feed_mixture(2, k, A, P, NULL, &f, &err));
     double rf[2], rs[2], nf[2];
     fc_prediction pr;
-    fc_predict(f, NULL, &pr, &err);
+    CHECK_OK(fc_predict(f, NULL, &pr, &err));
     CHECK(fc_predict_types_at(f, pr.omega_opt, rf, rs, nf, &err) == FC_OK, "per-type ok");
     CHECK_REL(rf[0] + rf[1], pr.rho_free_max, 1e-15, "per-type rho_free sums to the total");
     CHECK_REL(rs[0] + rs[1], pr.at_opt.rho_stick, 1e-15, "per-type rho_stick sums to the total");
@@ -315,9 +315,9 @@ static void test_bimodal(void)
     check_mixture("bimodal mixture", 2, k, A, P, 1e-12);
     fc_feed *f;
     fc_error err;
-    fc_feed_mixture(2, k, A, P, NULL, &f, &err);
+    CHECK_OK(fc_feed_mixture(2, k, A, P, NULL, &f, &err));
     fc_prediction p;
-    fc_predict(f, NULL, &p, &err);
+    CHECK_OK(fc_predict(f, NULL, &p, &err));
     CHECK(p.n_local_maxima == 2, "bimodal: two local maxima found (%d)", p.n_local_maxima);
     fc_feed_free(f);
 }
@@ -332,15 +332,15 @@ static void test_invariants(void)
         P[i] = s[i] * sqrt(4 * M_PI * A[i]);
     fc_feed *f;
     fc_error err;
-    fc_feed_mixture(3, k, A, P, NULL, &f, &err);
+    CHECK_OK(fc_feed_mixture(3, k, A, P, NULL, &f, &err));
     fc_prediction pr;
-    fc_predict(f, NULL, &pr, &err);
+    CHECK_OK(fc_predict(f, NULL, &pr, &err));
     int bad = 0, nonmono = 0, nonfinite = 0;
     double prev = 0;
     for (double lw = -12; lw <= 8.0001; lw += 0.05) {
         double om = pow(10.0, lw);
         fc_point p;
-        fc_predict_at(f, om, &p, &err);
+        CHECK_OK(fc_predict_at(f, om, &p, &err));
         if (!isfinite(p.rho_free) || !isfinite(p.rho_stick) || !isfinite(p.n_free) ||
             !isfinite(p.n_stick))
             nonfinite++;
@@ -355,7 +355,7 @@ static void test_invariants(void)
     CHECK(bad == 0, "omega grid: %d points break rho_free <= omega, <= rho_stick <= max", bad);
     CHECK(nonmono == 0, "omega grid: rho_stick monotone (%d decreases)", nonmono);
     fc_point p;
-    fc_predict_at(f, 1e-12, &p, &err);
+    CHECK_OK(fc_predict_at(f, 1e-12, &p, &err));
     /* To first order in omega: rho_stick = omega (1 - omega mean_W(c) / 2), rho_free =
      * omega (1 - omega mean_W(c)); a cancelling 1 - exp(-omega c) would lose ~4 digits here. */
     ref_mix r;
@@ -369,16 +369,16 @@ static void test_invariants(void)
               "rho_free(1e-12) / 1e-12 = 1 - omega mean_W(c)");
     CHECK(fabs(p.n_stick - 1.0) < 1e-8 && p.n_stick < 1.0, "n_stick(1e-12) just below 1: %.17g",
           p.n_stick);
-    fc_predict_at(f, 0.0, &p, &err);
+    CHECK_OK(fc_predict_at(f, 0.0, &p, &err));
     CHECK(p.rho_free == 0 && p.rho_stick == 0 && p.n_free == 1 && p.n_stick == 1,
           "omega = 0: nothing covered, every particle free");
-    fc_predict_at(f, 1e8, &p, &err);
+    CHECK_OK(fc_predict_at(f, 1e8, &p, &err));
     CHECK(p.rho_free == 0 && fc_close(p.rho_stick, pr.rho_stick_max, 1e-14),
           "omega = 1e8: rho_free underflows to exactly 0, rho_stick at its limit");
     /* A rho_free far below 1 but above DBL_MIN stays accurate (no subnormal scaled up). */
     fc_feed *g;
-    fc_feed_identical(1.0, &g, &err);
-    fc_predict_at(g, 176.0, &p, &err); /* 176 exp(-704) ~ 1e-304 */
+    CHECK_OK(fc_feed_identical(1.0, &g, &err));
+    CHECK_OK(fc_predict_at(g, 176.0, &p, &err)); /* 176 exp(-704) ~ 1e-304 */
     CHECK_REL(p.rho_free, (double)(176.0L * expl(-704.0L)), 1e-13, "rho_free(176), ~1e-304");
     fc_feed_free(g);
     fc_feed_free(f);
@@ -390,7 +390,7 @@ static void test_finite_plane(void)
     double k[2] = {0.8, 0.2}, A[2] = {3200, 7200}, P[2] = {240, 360};
     fc_feed *f;
     fc_error err;
-    fc_feed_mixture(2, k, A, P, NULL, &f, &err);
+    CHECK_OK(fc_feed_mixture(2, k, A, P, NULL, &f, &err));
     ref_mix r;
     ref_init(&r, 2, k, A, P);
     const double counts[] = {1, 2, 10, 100, 1000};
@@ -427,8 +427,8 @@ static void test_finite_plane(void)
         }
     /* A large plane tends to the exponential form. */
     fc_point big, inf;
-    fc_predict_finite(f, 4000.0 * 1e9 / 0.2, 1e9, &big, &err);
-    fc_predict_at(f, big.omega, &inf, &err);
+    CHECK_OK(fc_predict_finite(f, 4000.0 * 1e9 / 0.2, 1e9, &big, &err));
+    CHECK_OK(fc_predict_at(f, big.omega, &inf, &err));
     CHECK_REL(big.rho_free, inf.rho_free, 1e-6, "finite plane M=1e9 -> infinite-plane rho_free");
     CHECK(fc_predict_finite(f, 0.0, 10, &big, &err) == FC_EINVAL, "plane area 0 refused");
     CHECK(fc_predict_finite(f, 1e6, 0.5, &big, &err) == FC_EINVAL, "count 0.5 refused");
@@ -462,7 +462,7 @@ static void test_bad_input(void)
           "s < 1 refused: %s", err.msg);
     CHECK(fc_feed_identical(NAN, &f, &err) == FC_EINVAL, "s NaN refused");
     CHECK(fc_feed_identical(INFINITY, &f, &err) == FC_EINVAL, "s Inf refused");
-    fc_feed_identical(1.0, &f, &err);
+    CHECK_OK(fc_feed_identical(1.0, &f, &err));
     fc_point p;
     CHECK(fc_predict_at(f, -0.1, &p, &err) == FC_EINVAL && strstr(err.msg, "-0.1"),
           "omega < 0 refused: %s", err.msg);

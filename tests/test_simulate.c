@@ -34,6 +34,13 @@ static void check(int ok, const char *name, const char *fmt, ...)
         failures++;
 }
 
+/* A library call the test relies on: its status must be FC_OK (never ignored). */
+#define CHECK_OK(call)                                                                             \
+    do {                                                                                           \
+        fc_status st_ok_ = (call);                                                                 \
+        check(st_ok_ == FC_OK, #call, "%s", fc_strerror(st_ok_));                                  \
+    } while (0)
+
 /* The predictor's feed for the simulated shapes: their own areas and (hull) perimeters. */
 static fc_feed *feed_for(size_t n, const fc_shape *const *s, const double *k)
 {
@@ -76,8 +83,8 @@ static void agree_with_predictor(const char *name, size_t n, const fc_shape *con
     double worst_inf = 0.0, worst_fin = 0.0, worst_type = 0.0;
     for (size_t g = 0; g < r->npoints; g++) {
         fc_point pi, pf;
-        fc_predict_at(f, r->omega[g], &pi, &err);
-        fc_predict_finite(f, aplane, (double)r->count[g], &pf, &err);
+        CHECK_OK(fc_predict_at(f, r->omega[g], &pi, &err));
+        CHECK_OK(fc_predict_finite(f, aplane, (double)r->count[g], &pf, &err));
         double zf = (r->rho_free[g] - pi.rho_free) / r->rho_free_se[g];
         double zs = (r->rho_stick[g] - pi.rho_stick) / r->rho_stick_se[g];
         double zff = (r->rho_free[g] - pf.rho_free) / r->rho_free_se[g];
@@ -90,7 +97,7 @@ static void agree_with_predictor(const char *name, size_t n, const fc_shape *con
         worst_fin = fmax(worst_fin, fmax(fabs(zff), fabs(zfs)));
         if (n > 1) {
             double tf[8], ts[8];
-            fc_predict_types_at(f, r->omega[g], tf, ts, NULL, &err);
+            CHECK_OK(fc_predict_types_at(f, r->omega[g], tf, ts, NULL, &err));
             for (size_t t = 0; t < n; t++) {
                 size_t i = t * r->npoints + g;
                 double z1 = (r->type_rho_free[i] - tf[t]) / r->type_rho_free_se[i];
@@ -237,7 +244,7 @@ static void same_results_for_any_thread_count(const fc_shape *const *s, const do
     unsigned th[3] = {1, 2, 3};
     for (int i = 0; i < 3; i++) {
         o.threads = th[i];
-        fc_simulate(2, s, k, &o, &r[i], &err);
+        CHECK_OK(fc_simulate(2, s, k, &o, &r[i], &err));
     }
     int same = r[0] && r[1] && r[2];
     for (int i = 1; i < 3 && same; i++)
@@ -248,9 +255,9 @@ static void same_results_for_any_thread_count(const fc_shape *const *s, const do
     check(same, "results_bit_identical_for_1_2_3_threads", "identical %d", same);
     o.threads = 1;
     fc_sim_result *again = NULL, *other = NULL;
-    fc_simulate(2, s, k, &o, &again, &err);
+    CHECK_OK(fc_simulate(2, s, k, &o, &again, &err));
     o.seed = 78;
-    fc_simulate(2, s, k, &o, &other, &err);
+    CHECK_OK(fc_simulate(2, s, k, &o, &other, &err));
     check(again && !memcmp(again->rep_rho_free, r[0]->rep_rho_free, 35 * sizeof(double)),
           "same_seed_gives_same_numbers", "rho_free[0] %.17g vs %.17g",
           again ? again->rep_rho_free[0] : -1.0, r[0] ? r[0]->rep_rho_free[0] : -1.0);
@@ -467,7 +474,8 @@ static void thin_dilute_plane_agrees(const fc_shape *const *s)
     }
     fc_feed *f = feed_for(1, s, NULL);
     fc_point pf;
-    fc_predict_finite(f, r->plane_width * r->plane_height, (double)r->count[1], &pf, &err);
+    CHECK_OK(
+        fc_predict_finite(f, r->plane_width * r->plane_height, (double)r->count[1], &pf, &err));
     double z1 = (r->rho_free[1] - pf.rho_free) / r->rho_free_se[1];
     double z2 = (r->rho_stick[1] - pf.rho_stick) / r->rho_stick_se[1];
     check(fabs(z1) < 3.0 && fabs(z2) < 3.0 && r->plane_width > 30.0 * r->plane_height,
@@ -481,14 +489,14 @@ int main(void)
 {
     fc_error err;
     fc_shape *rect, *disc, *s1, *s2, *lshape, *ell, *tri;
-    fc_shape_rect(1.0, 2.0, &rect, &err); /* the paper's 1:2 rectangles, s = 1.197 */
-    fc_shape_disc(1.0, &disc, &err);
-    fc_shape_rect(40.0, 80.0, &s1, &err); /* the paper's S1 and S2 (sect. 2.5) */
-    fc_shape_rect(60.0, 120.0, &s2, &err);
+    CHECK_OK(fc_shape_rect(1.0, 2.0, &rect, &err)); /* the paper's 1:2 rectangles, s = 1.197 */
+    CHECK_OK(fc_shape_disc(1.0, &disc, &err));
+    CHECK_OK(fc_shape_rect(40.0, 80.0, &s1, &err)); /* the paper's S1 and S2 (sect. 2.5) */
+    CHECK_OK(fc_shape_rect(60.0, 120.0, &s2, &err));
     double L[] = {0, 0, 2, 0, 2, 1, 1, 1, 1, 2, 0, 2};
-    fc_shape_outline(6, L, 0, &lshape, &err);
-    fc_shape_ellipse(1.6, 0.8, 24, &ell, &err);
-    fc_shape_regular(3, 0.7, &tri, &err);
+    CHECK_OK(fc_shape_outline(6, L, 0, &lshape, &err));
+    CHECK_OK(fc_shape_ellipse(1.6, 0.8, 24, &ell, &err));
+    CHECK_OK(fc_shape_regular(3, 0.7, &tri, &err));
 
     const fc_shape *one_rect[1] = {rect}, *one_disc[1] = {disc}, *paper[2] = {s1, s2};
     const double kpaper[2] = {0.8, 0.2};

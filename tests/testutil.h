@@ -9,6 +9,13 @@
 #include <stdio.h>
 #include <string.h>
 
+#if defined(__has_include)
+#if __has_include("feedcov/status.h") /* not for test_fmt, which is built without the library */
+#include "feedcov/status.h"
+#define FC_TEST_HAVE_STATUS 1
+#endif
+#endif
+
 #if defined(__GNUC__)
 #define FC_TEST_UNUSED __attribute__((unused))
 #else
@@ -44,6 +51,15 @@ FC_TEST_UNUSED static int fc_close(double obs, double expv, double rtol)
         return 0;
     return fabs(obs - expv) <= rtol * fabs(expv);
 }
+
+#ifdef FC_TEST_HAVE_STATUS
+/* A library call the test relies on: its status must be FC_OK (never ignored). */
+#define CHECK_OK(call)                                                                             \
+    do {                                                                                           \
+        fc_status st_ok_ = (call);                                                                 \
+        CHECK(st_ok_ == FC_OK, "%s: %s", #call, fc_strerror(st_ok_));                              \
+    } while (0)
+#endif
 
 #define CHECK_REL(obs, expv, rtol, what)                                                           \
     do {                                                                                           \

@@ -59,17 +59,19 @@ expect 0 "" -- "$FC" measure --ring 5 "$RICE" -o "$W/ring5.csv" -q
 check "--ring 5: given, in the report" "grep -q '; ring 5 px (given; blur sigma' $W/ring5.csv"
 expect 2 "--overlay .*directory" -- "$FC" measure "$RICE" "$BEANS" --overlay "$W/nodir.png"
 # bad files, each with its own code and one line naming the file
-expect 4 "no-such.png: cannot open" -- "$FC" measure "$W/no-such.png" -o "$W/x.csv"
-expect 5 "empty.jpg: empty file" -- "$FC" measure "$W/empty.jpg" -o "$W/x.csv"
-expect 5 "cut.jpg: truncated JPEG" -- "$FC" measure "$W/cut.jpg" -o "$W/x.csv"
-expect 9 "text.png: unsupported image format" -- "$FC" measure "$W/text.png" -o "$W/x.csv"
-expect 9 "blobs.gif: unsupported image format \(GIF\)" -- "$FC" measure "$DATA/blobs.gif" -o "$W/x.csv"
-expect 8 "exceeds the limit of 100000 pixels" -- "$FC" measure "$RICE" --max-pixels 100000 -o "$W/x.csv"
-expect 10 "blank.png: no particles found" -- "$FC" measure "$W/blank.png" -o "$W/x.csv"
+# (expect1: expect, then exactly one line on stderr)
+expect1() {
+  expect "$@"
+  check "one line on stderr: ${*:4}" "[[ \$(wc -l <$W/err) -eq 1 ]]"
+}
+expect1 4 "no-such.png: cannot open" -- "$FC" measure "$W/no-such.png" -o "$W/x.csv"
+expect1 5 "empty.jpg: empty file" -- "$FC" measure "$W/empty.jpg" -o "$W/x.csv"
+expect1 5 "cut.jpg: truncated JPEG" -- "$FC" measure "$W/cut.jpg" -o "$W/x.csv"
+expect1 9 "text.png: unsupported image format" -- "$FC" measure "$W/text.png" -o "$W/x.csv"
+expect1 9 "blobs.gif: unsupported image format \(GIF\)" -- "$FC" measure "$DATA/blobs.gif" -o "$W/x.csv"
+expect1 8 "exceeds the limit of 100000 pixels" -- "$FC" measure "$RICE" --max-pixels 100000 -o "$W/x.csv"
+expect1 10 "blank.png: no particles found" -- "$FC" measure "$W/blank.png" -o "$W/x.csv"
 check "no output file after failures" "[[ ! -e $W/x.csv ]]"
-for e in "$W/err"; do
-  check "one line per message" "[[ \$(wc -l <$e) -eq 1 ]]"
-done
 
 # an existing output is left alone when the run fails
 echo "old content" >"$W/keep.csv"

@@ -88,9 +88,16 @@ else
 fi
 
 # Same seed, same output, whatever the thread count.
+# (both runs must succeed and write a JSON object: two empty files would compare equal)
 "$F" simulate --rect 1x2 --drops 5000 --replicas 4 --points 4 --seed 9 --threads 1 --json >"$W/t1.json"
+rc1=$?
 "$F" simulate --rect 1x2 --drops 5000 --replicas 4 --points 4 --seed 9 --threads 2 --json >"$W/t2.json"
-if cmp -s "$W/t1.json" "$W/t2.json"; then pass json_identical_for_1_and_2_threads; else fail json_identical_for_1_and_2_threads; fi
+rc2=$?
+if [[ $rc1 -eq 0 && $rc2 -eq 0 ]] && grep -q '"omega"' "$W/t1.json" && cmp -s "$W/t1.json" "$W/t2.json"; then
+  pass json_identical_for_1_and_2_threads
+else
+  fail "json_identical_for_1_and_2_threads (exit $rc1 and $rc2)"
+fi
 
 # Weighted outlines (:W, as feedcov measure --outlines writes edge-correction weights):
 # number fractions W / sum W, a comment after the weight allowed.
