@@ -8,6 +8,7 @@
  * decoder (jpeg_decode.cpp) is checked on every file the same way, and on damaged data.
  * Usage: test_jpeg SHARED_DATA_DIR DATA_IMAGES_DIR. */
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iterator>
 #include <string>
@@ -156,7 +157,15 @@ int main(int argc, char **argv)
     for (const char *f : {"grains/barton_creek_image.jpg", "grains/torrey_pines.jpg"}) {
         std::ifstream in(shared + "/" + f, std::ios::binary);
         if (!in) {
-            std::printf("skip %s (not found under %s)\n", f, shared.c_str());
+            /* under CI (CI set, as tests/cli/ci.sh reads it) ../shared/data must be there */
+            const char *ci = std::getenv("CI");
+            const std::string c = ci ? ci : "";
+            if (!c.empty() && c != "0" && c != "false" && c != "False" && c != "FALSE" && c != "no")
+                check(false,
+                      std::string(f) + ": not found under " + shared + " (required under CI)");
+            else
+                std::printf("skip %s (not found under %s; under CI this fails)\n", f,
+                            shared.c_str());
             continue;
         }
         std::vector<unsigned char> buf((std::istreambuf_iterator<char>(in)),

@@ -4,6 +4,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/deps.sh --test
+# under CI (CI set; .ci/run sets it) a missing tool fails the check instead of being skipped
+source tests/cli/ci.sh
 jobs=$(nproc)
 if command -v clang-format >/dev/null; then
   files=$(git ls-files '*.c' '*.h' '*.cpp' '*.hpp' 2>/dev/null || true)
@@ -12,6 +14,8 @@ if command -v clang-format >/dev/null; then
     echo "feedcov: clang-format check failed (run: clang-format -i \$(git ls-files '*.c' '*.h' '*.cpp'))" >&2
     exit 1
   fi
+else
+  fc_missing "clang-format (the format check)" || exit 1
 fi
 cmake -S . -B build-check -DCMAKE_BUILD_TYPE=Release -DFC_WERROR=ON >/dev/null
 cmake --build build-check -j"$jobs"
@@ -59,4 +63,6 @@ if command -v clang >/dev/null; then
   fuzz build-fuzz-image fuzz_image image -close_fd_mask=2
   fuzz build-fuzz-image fuzz_image_file image_file -close_fd_mask=2
   fuzz build-fuzz-image fuzz_kernels kernels
+else
+  fc_missing "clang (the fuzzers)" || exit 1
 fi

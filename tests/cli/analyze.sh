@@ -7,6 +7,7 @@ IMG=$2
 W=$3
 SHARED=${4:-}
 rm -rf "$W" && mkdir -p "$W"
+source "$(dirname "$0")/ci.sh"
 pass=0
 fail=0
 ok() { pass=$((pass + 1)); }
@@ -121,6 +122,8 @@ if [[ -n "$SHARED" && -d "$SHARED" ]]; then
     bad "shared data: exit $rc, $nimg of ${#imgs[@]} images in the summary"
     head -5 "$W/err"
   fi
+else
+  fc_missing "../shared/data (${SHARED:-not given})" || fail=$((fail + 1))
 fi
 
 echo "cli_analyze: $pass passed, $fail failed"

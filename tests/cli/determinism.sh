@@ -23,6 +23,7 @@ D=$2
 W=$3
 SYNTH=${4:-}
 rm -rf "$W" && mkdir -p "$W"
+source "$(dirname "$0")/ci.sh"
 pass=0
 fail=0
 ok() { pass=$((pass + 1)); }
@@ -170,7 +171,7 @@ if "$FC" measure --help >/dev/null 2>&1; then
   done
   differ "analyze: the two reports of a run differ" "$W/r1/a/summary.json" "$W/r1/b/summary.json"
 else
-  echo "determinism: no feedcov measure in this build; measure, analyze, compare skipped"
+  fc_missing "feedcov measure (OpenCV: not in this build); measure, analyze, compare" || fail=$((fail + 1))
 fi
 
 echo "determinism: $pass passed, $fail failed"

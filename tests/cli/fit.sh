@@ -6,6 +6,7 @@ set -u
 FC=$1
 W=$2
 rm -rf "$W" && mkdir -p "$W"
+source "$(dirname "$0")/ci.sh"
 pass=0
 fail=0
 
@@ -133,7 +134,11 @@ if "$FC" fit "$W/p.csv" "${opts[@]}" --plots "$W/plots" >/dev/null 2>"$W/err"; t
   ls "$W/plots" | grep -q tmp && bad "temporary plot files left" || ok
 else
   rc=$?
-  if [[ $rc -eq 9 ]]; then echo "plots not in this build: skipped"; else bad "--plots failed ($rc): $(cat "$W/err")"; fi
+  if [[ $rc -ne 9 ]]; then
+    bad "--plots failed ($rc): $(cat "$W/err")"
+  else
+    fc_missing "PLplot (fit --plots: not in this build)" || fail=$((fail + 1))
+  fi
 fi
 expect 6 "cannot create directory" -- "$FC" fit "$W/p.csv" "${opts[@]}" --plots "$W/p.csv/sub"
 

@@ -3,6 +3,7 @@
 # a program using only pkg-config builds and runs against it.
 # Usage: install.sh BUILD_DIR WORK_DIR CC
 set -eu
+source "$(dirname "$0")/ci.sh"
 B=$1
 W=$2
 CC=${3:-cc}
@@ -41,6 +42,8 @@ for so in "$W"/inst/lib*/libfeedcov_image.so.*.*; do
     [[ -z $others ]] || { echo "FAIL: $so exports $(echo "$others" | head -3 | tr '\n' ' ')"; exit 1; }
     [[ $(nm -D --defined-only "$so" | grep -c ' fc_image_') -ge 9 ]] || { echo "FAIL: $so lacks the C API"; exit 1; }
     n=$((n + 1))
+  else
+    fc_missing "nm (the exported symbols check)" || exit 1
   fi
 done
 echo "cli_install: $n passed, 0 failed"

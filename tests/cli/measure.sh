@@ -8,6 +8,7 @@ DATA=$3
 W=$4
 rm -rf "$W"
 mkdir -p "$W"
+source "$(dirname "$0")/ci.sh"
 fails=0
 pass=0
 
@@ -123,6 +124,8 @@ if command -v python3 >/dev/null; then
   python3 "$(dirname "$0")/../../tools/score.py" "$W/truth.csv" "$W/scene.csv" --json >"$W/score.json"
   check "scorer: recall and precision 100%, median area error < 0.2%" \
     "python3 -c \"import json,sys; r=json.load(open('$W/score.json')); sys.exit(not (r['recall_pct']==100 and r['precision_pct']==100 and r['all']['area']['median_abs_pct']<0.2 and r['all']['hull_perimeter']['median_abs_pct']<0.4))\""
+else
+  fc_missing "python3 (the scorer)" || fails=$((fails + 1))
 fi
 
 # outlines: one line per kept particle, in the CSV's order and unit, that the simulator reads
@@ -141,6 +144,8 @@ def area(v):
 sys.exit(not (len(rows) == len(ols) > 20 and all(abs(area(o) / float(r['area']) - 1) < 0.05 for r, o in zip(rows, ols))
               and all(abs(w / float(r['weight']) - 1) < 1e-6 and w > 1 for r, w in zip(rows, wts))))
 PY"
+else
+  fc_missing "python3 (the outline check)" || fails=$((fails + 1))
 fi
 expect 0 "" -- "$FC" simulate --particles "$W/ol.txt" --drops 2000 --replicas 2 --points 2
 expect 2 "--outlines $W/ol.csv: the same file as the output -o $W/ol.csv" -- "$FC" measure "$BEANS" -o "$W/ol.csv" --outlines "$W/ol.csv"

@@ -6,7 +6,8 @@ set -u
 FC=$1
 IMG=$2
 W=$3
-command -v chromium >/dev/null || { echo "chromium not installed: skipped"; exit 77; }
+source "$(dirname "$0")/ci.sh"
+command -v chromium >/dev/null || { fc_missing chromium && exit 77 || exit 1; }
 rm -rf "$W" && mkdir -p "$W"
 pass=0
 fail=0
