@@ -99,6 +99,19 @@ static void fit_statistics_match_textbook_formulas(void)
               fc_close(fa.ks, fb.ks, 1e-12),
           "weight 2 = particle twice: mu %.15g vs %.15g, ks %.15g vs %.15g", fa.mu, fb.mu, fa.ks,
           fb.ks);
+    /* weights near the documented bound (1e300): sum w^2 would overflow, n_eff must not */
+    double wbig[N];
+    for (int i = 0; i < N; i++)
+        wbig[i] = 1e300 * w2[i] / 2.0;
+    fc_lognormal_fit fbig;
+    CHECK_OK(fc_fit_lognormal(N, x, wbig, &o, 1, &fbig, &err));
+    CHECK(fc_close(fbig.mu, fa.mu, 1e-13) && fc_close(fbig.sigma, fa.sigma, 1e-13) &&
+              fc_close(fbig.sigma_ci[1], fa.sigma_ci[1], 1e-12),
+          "weights x 5e299 change nothing (n_eff): sigma_ci %.15g vs %.15g", fbig.sigma_ci[1],
+          fa.sigma_ci[1]);
+    wbig[0] = 1e308; /* beyond the bound: refused, and the message says which bound */
+    st = fc_fit_lognormal(N, x, wbig, &o, 1, &fbig, &err);
+    CHECK(st == FC_EINVAL && strstr(err.msg, "[0, 1e300]"), "weight 1e308 refused: %s", err.msg);
     gsl_rng_free(g);
 }
 

@@ -10,7 +10,7 @@
  * independent lognormals, and lognormals joined by the measured correlation of ln A and
  * ln(s - 1) (a bivariate normal in the logarithms, i.e. a Gaussian copula).
  *
- * Weights. Each particle may carry a weight w_i >= 0 (e.g. a Miles-Lantuejoul edge
+ * Weights. Each particle may carry a weight 0 <= w_i <= 1e300 (e.g. a Miles-Lantuejoul edge
  * correction); every estimate is then the weighted one, and every interval that a
  * formula gives (t, chi-square, the correlation's t test) uses the effective sample
  * size n_eff = (sum w)^2 / sum w^2 (Kish) in place of n. With equal weights n_eff = n
@@ -72,7 +72,7 @@ typedef struct fc_lognormal_fit {
     double ks_p, ad_p;  /* p-values for parameters estimated from the same data */
 } fc_lognormal_fit;
 
-/* Fits a lognormal to n >= 3 values x[i] > 0 with optional weights w[i] >= 0 (NULL for
+/* Fits a lognormal to n >= 3 values x[i] > 0 with optional weights w[i] in [0, 1e300] (NULL for
  * equal weights; n_eff must be >= 3). The p-values come from opt->gof_resamples
  * parametric-bootstrap samples of n values drawn from the fitted lognormal, with the same
  * weights, each refitted: p = (1 + #{T_b >= T}) / (1 + B). (The weighted mean and

@@ -79,22 +79,30 @@ typedef struct wmoments {
 static wmoments moments(size_t n, const double *y, const double *w)
 {
     wmoments m = {0, 0, 0, 0};
-    double sw2 = 0, s = 0;
+    /* in units of the largest weight: sum w^2 overflows from w ~ 1e154 (weights go to
+     * 1e300), and n_eff, the mean and the variance do not depend on the unit */
+    double wmax = 0;
+    for (size_t i = 0; w && i < n; i++)
+        if (w[i] > wmax)
+            wmax = w[i];
+    const double unit = w && wmax > 0 ? 1.0 / wmax : 1.0;
+    double su = 0, su2 = 0, s = 0;
     for (size_t i = 0; i < n; i++) {
-        double wi = w ? w[i] : 1.0;
-        m.sw += wi;
-        sw2 += wi * wi;
-        s += wi * y[i];
+        double ui = w ? w[i] * unit : 1.0;
+        su += ui;
+        su2 += ui * ui;
+        s += ui * y[i];
     }
-    m.mean = s / m.sw;
-    m.neff = m.sw * m.sw / sw2;
+    m.sw = w && wmax > 0 ? su * wmax : su;
+    m.mean = s / su;
+    m.neff = su * su / su2;
     /* two-pass variance, sum w (y - mean)^2 / sum w */
     double v = 0;
     for (size_t i = 0; i < n; i++) {
         double d = y[i] - m.mean;
-        v += (w ? w[i] : 1.0) * d * d;
+        v += (w ? w[i] * unit : 1.0) * d * d;
     }
-    m.var = v / m.sw;
+    m.var = v / su;
     return m;
 }
 
@@ -199,9 +207,9 @@ fc_status fc_fit_lognormal(size_t n, const double *x, const double *w, const fc_
         if (!(x[i] > 0.0) || !isfinite(x[i]))
             return fc_error_set(err, FC_EINVAL, "value %zu is %g: it must be finite and > 0", i + 1,
                                 x[i]);
-        if (w && (!(w[i] >= 0.0) || !isfinite(w[i])))
-            return fc_error_set(err, FC_EINVAL, "weight %zu is %g: it must be finite and >= 0",
-                                i + 1, w[i]);
+        if (w && !(w[i] >= 0.0 && w[i] <= 1e300)) /* as fc_feed_empirical's */
+            return fc_error_set(err, FC_EINVAL, "weight %zu is %g: it must be in [0, 1e300]", i + 1,
+                                w[i]);
     }
     double *y = malloc(n * sizeof *y);
     double *yb = malloc(n * sizeof *yb);
@@ -483,8 +491,8 @@ fc_status fc_fit_sample(size_t n, const double *area, const double *hull_perimet
                               "particle %zu: hull perimeter %g must be finite and > 0", i + 1, P);
             goto done;
         }
-        if (weight && (!(weight[i] >= 0.0) || !isfinite(weight[i]))) {
-            st = fc_error_set(err, FC_EINVAL, "particle %zu: weight %g must be finite and >= 0",
+        if (weight && !(weight[i] >= 0.0 && weight[i] <= 1e300)) { /* as fc_feed_empirical's */
+            st = fc_error_set(err, FC_EINVAL, "particle %zu: weight %g must be in [0, 1e300]",
                               i + 1, weight[i]);
             goto done;
         }
