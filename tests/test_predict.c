@@ -472,6 +472,27 @@ static void test_bad_input(void)
     fc_feed_free(NULL);
 }
 
+/* One particle carrying nearly all the weight (1e300 against 1): the weighted mean of c
+ * rounds to its c, and the optimum is that particle's own, 1 / c (was "no maximum found"). */
+static void test_dominant_weight(void)
+{
+    const double A[4] = {100, 120, 130, 140}, P[4] = {40, 45, 47, 49}, w[4] = {1e300, 1, 1, 1};
+    fc_feed *f = NULL, *g = NULL;
+    fc_error err;
+    CHECK_OK(fc_feed_empirical(4, A, P, w, NULL, &f, &err));
+    CHECK_OK(fc_feed_empirical(1, A, P, NULL, NULL, &g, &err));
+    fc_prediction pf, pg;
+    fc_status st = fc_predict(f, NULL, &pf, &err);
+    CHECK(st == FC_OK, "dominant weight: predicted (%s)", st == FC_OK ? "ok" : err.msg);
+    CHECK_OK(fc_predict(g, NULL, &pg, &err));
+    if (st == FC_OK)
+        CHECK(fc_close(pf.omega_opt, pg.omega_opt, 1e-9) &&
+                  fc_close(pf.rho_free_max, pg.rho_free_max, 1e-9),
+              "dominant weight: omega_opt %.15g vs %.15g alone", pf.omega_opt, pg.omega_opt);
+    fc_feed_free(f);
+    fc_feed_free(g);
+}
+
 int main(int argc, char **argv)
 {
     (void)argv;
@@ -485,5 +506,6 @@ int main(int argc, char **argv)
     test_invariants();
     test_finite_plane();
     test_bad_input();
+    test_dominant_weight();
     return fc_test_summary("test_predict");
 }

@@ -247,6 +247,12 @@ fc_status fc_predict(const fc_feed *f, const fc_predict_options *opt, fc_predict
         gsl_root_fsolver_free(solver);
         if (st != FC_OK)
             return st;
+        if (nmax == 0 && hi - lo <= opt->omega_rtol * hi) {
+            /* the bracket is within the tolerance (one type carries nearly all the weight:
+             * c_wmean rounds to c_min), so that the slope's sign is lost in rounding */
+            best_w = 0.5 * (lo + hi);
+            nmax = 1;
+        }
         if (nmax == 0)
             return fc_error_set(err, FC_ENUMERIC,
                                 "no maximum of rho_free found in [%g, %g]: the feed's overlap "
