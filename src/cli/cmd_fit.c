@@ -13,6 +13,7 @@
 
 #include "cli.h"
 #include "outputs.h"
+#include "smallsample.h"
 #include "feedcov/feed.h"
 #include "feedcov/fit.h"
 #include "feedcov/io.h"
@@ -536,7 +537,14 @@ int fc_cmd_fit(int argc, char **argv)
         free(r);
         return fc_cli_fail(CMD, st, &err);
     }
+    char bnote[300] = ""; /* too few particles for the bootstrap intervals: said, in the output */
+    if (a.fo.bootstrap &&
+        fc_boot_too_small(n, col[0], col[1], col[2], a.fo.level, bnote, sizeof bnote))
+        fc_cli_errorf(CMD, "warning: %s", bnote);
     cJSON *root = result_json(name, r, &a.fo);
+    if (root && bnote[0])
+        cJSON_AddItemToArray(cJSON_GetObjectItemCaseSensitive(root, "warnings"),
+                             cJSON_CreateString(bnote));
     if (!root || !all_finite(root)) {
         fc_cli_errorf(CMD, root ? "a result is not finite (please report this)"
                                 : "out of memory formatting the output");
@@ -566,6 +574,13 @@ int fc_cmd_fit(int argc, char **argv)
                 }
             } else {
                 print_table(out.fp, name, r, &a.fo);
+                if (bnote[0])
+                    fprintf(out.fp, "%swarning: %s\n",
+                            cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(root, "warnings")) >
+                                    1
+                                ? ""
+                                : "\n",
+                            bnote);
             }
             if (!ok) {
                 fc_cli_out_abort(&out);

@@ -142,5 +142,13 @@ else
 fi
 expect 6 "cannot create directory" -- "$FC" fit "$W/p.csv" "${opts[@]}" --plots "$W/p.csv/sub"
 
+# Too few distinct particles for the bootstrap intervals: one line on stderr, and the same
+# warning in the table and in the JSON's warnings.
+printf 'area,hull_perimeter\n100,40\n120,45\n130,47\n140,52\n' >"$W/four.csv"
+warn="4 distinct particles: at most 35 distinct resamples; the 95 % intervals are not meaningful below 10 distinct particles"
+expect 0 "warning: $warn" -- "$FC" fit "$W/four.csv" --gof-resamples 19
+[[ $(wc -l <"$W/err") -eq 1 ]] && grep -qxF "warning: $warn" "$W/out" && ok || bad "4 particles: warning not in the table"
+"$FC" fit "$W/four.csv" --gof-resamples 19 --json 2>/dev/null | grep -qF "\"$warn\"" && ok || bad "4 particles: warning not in the JSON"
+
 echo "cli fit: $pass passed, $fail failed"
 [[ $fail -eq 0 ]]
