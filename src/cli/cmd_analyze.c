@@ -614,7 +614,7 @@ int fc_cmd_analyze(int argc, char **argv)
                 col[0][n + i] = c[0][i];
                 col[1][n + i] = c[1][i];
                 col[2][n + i] = c[2] ? c[2][i] : 1.0;
-                fprintf(csv, "%d,%.9g,%.9g,%.6f\n", t + 1, c[0][i], c[1][i], col[2][n + i]);
+                fprintf(csv, "%d,%.17g,%.17g,%.17g\n", t + 1, c[0][i], c[1][i], col[2][n + i]);
             }
             n += m;
             free(c[0]);

@@ -109,6 +109,24 @@ grep -qF "warning: 9 distinct particles: at most 1562275 distinct resamples;" "$
 rc=$?
 [[ $rc -eq 0 ]] && ! grep -q "warning" "$W/err" && ! grep -q interval_warning "$W/ten/summary.json" && ok || { bad "10 distinct particles: exit $rc or a warning"; cat "$W/err"; }
 
+# compare: the same warning for a batch that small, on stderr and in compare.json
+"$FC" compare "$W/small" "$W/ten" -o "$W/cmp-small" --no-plots --bootstrap 20 --permutations 19 2>"$W/err"
+rc=$?
+[[ $rc -eq 0 ]] && grep -qxF "feedcov compare: warning: $W/small: $warn" "$W/err" && grep -qF "$warn" "$W/cmp-small/compare.json" && ok || { bad "compare of a small batch: exit $rc or no warning"; cat "$W/err"; }
+
+# analyze --particles writes its particles.csv exactly: the report's own table is read back
+# by compare and by analyze (it was rounded to 9 digits: a near-circle's shape factor fell
+# below 1 and compare refused the report)
+"$FC" measure "$IMG/Cell_Colony.jpg" --scale 0.1 -o "$W/cells.csv" -q 2>/dev/null
+"$FC" analyze --particles "$W/cells.csv" -o "$W/rc1" --no-plots --bootstrap 20 --gof-resamples 19 -q 2>"$W/err" &&
+  "$FC" analyze --particles "$W/rc1/particles.csv" -o "$W/rc2" --no-plots --bootstrap 20 --gof-resamples 19 -q 2>>"$W/err" &&
+  "$FC" compare "$W/rc1" "$W/rc2" -o "$W/cmp-rc" --no-plots --bootstrap 20 --permutations 19 -q 2>>"$W/err"
+rc=$?
+[[ $rc -eq 0 ]] && ok || { bad "analyze --particles table read back: exit $rc"; cat "$W/err"; }
+x=$(grep -A2 '"omega_opt":' "$W/rc1/summary.json" | tr -d ' \t\n')
+y=$(grep -A2 '"omega_opt":' "$W/rc2/summary.json" | tr -d ' \t\n')
+[[ -n "$x" && "$x" == "$y" ]] && ok || bad "the table read back gives another omega_opt: $x vs $y"
+
 # End to end on every real image in ../shared/data (when it is there, as in CI): one report,
 # the images the front end cannot take (GIF) listed as failed, the others analysed.
 if [[ -n "$SHARED" && -d "$SHARED" ]]; then
