@@ -12,6 +12,7 @@ endforeach()
 add_executable(fuzz_cli fuzz_cli.c
   ${PROJECT_SOURCE_DIR}/src/cli/cli.c
   ${PROJECT_SOURCE_DIR}/src/cli/outputs.c
+  ${PROJECT_SOURCE_DIR}/src/cli/smallsample.c
   ${PROJECT_SOURCE_DIR}/src/cli/cmd_predict.c
   ${PROJECT_SOURCE_DIR}/src/cli/cmd_simulate.c
   ${PROJECT_SOURCE_DIR}/src/cli/cmd_fit.c
