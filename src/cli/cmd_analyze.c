@@ -19,6 +19,8 @@
 
 #include "cli.h"
 #include "json_out.h"
+#include "outputs.h"
+#include "smallsample.h"
 #include "feedcov/capacity.h"
 #include "feedcov/feed.h"
 #include "feedcov/fit.h"
@@ -44,6 +46,9 @@ static void usage(FILE *fp)
           "(overlays/) and the plots (plots/). OUTDIR is written whole or not at all.\n"
           "With --particles the tables of feedcov measure (e.g. from shards run elsewhere)\n"
           "are pooled in the order given: the same rows give the same report.\n"
+          "Intervals from fewer than 10 distinct particles carry a warning (stderr, report):\n"
+          "they cover far less often than their level says. An OUTDIR that is, holds or\n"
+          "lies inside an input is refused (exit 2) before anything is read.\n"
           "\n"
           "Sample:\n"
           "  --scale MM_PER_PX         pixel size in mm (1e-100 to 1e100); or --dpi DPI\n"
@@ -419,6 +424,12 @@ int fc_cmd_analyze(int argc, char **argv)
     int rc = parse_args(argc, argv, &a);
     if (rc >= 0)
         return rc;
+    fc_cli_paths ps = {0}; /* the report folder must not replace an input */
+    fc_cli_paths_add(&ps, "-o", a.outdir, 1, 0);
+    for (int i = 0; i < a.ninputs; i++)
+        fc_cli_paths_add(&ps, NULL, a.inputs[i], 0, 1);
+    if ((rc = fc_cli_paths_check(CMD, &ps)) != 0)
+        return rc;
     struct stat st_out;
     if (stat(a.outdir, &st_out) == 0 && !a.force) {
         fc_cli_errorf(CMD, "%s already exists: give another -o or --force to replace it", a.outdir);
@@ -515,7 +526,7 @@ int fc_cmd_analyze(int argc, char **argv)
                 col[0][n + i] = c[0][i];
                 col[1][n + i] = c[1][i];
                 col[2][n + i] = c[2] ? c[2][i] : 1.0;
-                fprintf(csv, "%d,%.9g,%.9g,%.6f\n", t + 1, c[0][i], c[1][i], col[2][n + i]);
+                fprintf(csv, "%d,%.17g,%.17g,%.17g\n", t + 1, c[0][i], c[1][i], col[2][n + i]);
             }
             n += m;
             free(c[0]);
@@ -576,6 +587,10 @@ int fc_cmd_analyze(int argc, char **argv)
     boot bt = {qs, B, fo.level, work};
     for (int k = 0; k < Q_COUNT; k++)
         fc_boot_ci(&bt, fc_boot_q_index, &k, ci[k]);
+    char boot_note[300] = ""; /* too few particles for the intervals: said, in the report too */
+    if (fc_boot_too_small(n, col[0], col[1], col[2], fo.level, boot_note, sizeof boot_note) &&
+        !a.quiet)
+        fc_cli_errorf(CMD, "warning: %s", boot_note);
 
     /* The sample's total measured area and the areal density. */
     double total_area_mm2 = 0;
@@ -613,6 +628,8 @@ int fc_cmd_analyze(int argc, char **argv)
     cJSON_AddNumberToObject(root, "level", fo.level);
     cJSON_AddNumberToObject(root, "bootstrap", (double)B);
     cJSON_AddNumberToObject(root, "seed", (double)fo.seed);
+    if (boot_note[0])
+        cJSON_AddStringToObject(root, "interval_warning", boot_note);
     fc_batch_add_ci(root, "omega_opt", val[Q_OMEGA_OPT], ci[Q_OMEGA_OPT]);
     fc_batch_add_ci(root, "rho_free_max", val[Q_FREE_MAX], ci[Q_FREE_MAX]);
     fc_batch_add_ci(root, "rho_stick_max", val[Q_STICK_MAX], ci[Q_STICK_MAX]);

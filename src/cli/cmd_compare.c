@@ -16,6 +16,8 @@
 
 #include "batch.h"
 #include "cli.h"
+#include "outputs.h"
+#include "smallsample.h"
 #include "feedcov/feed.h"
 #include "feedcov/io.h"
 #include "feedcov/ksample.h"
@@ -264,6 +266,13 @@ int fc_cmd_compare(int argc, char **argv)
         fc_cli_errorf(CMD, "no output folder: give -o OUTDIR");
         return FC_EXIT_USAGE;
     }
+    fc_cli_paths ps = {0}; /* the folder must not replace an input report */
+    fc_cli_paths_add(&ps, "-o", outdir, 1, 0);
+    for (int i = optind; i < argc; i++)
+        fc_cli_paths_add(&ps, NULL, argv[i], 1, 1);
+    int prc = fc_cli_paths_check(CMD, &ps);
+    if (prc != 0)
+        return prc;
     struct stat sb;
     if (stat(outdir, &sb) == 0 && !force) {
         fc_cli_errorf(CMD, "%s already exists: give another -o or --force to replace it", outdir);
@@ -329,6 +338,13 @@ int fc_cmd_compare(int argc, char **argv)
         cJSON *o = cJSON_CreateObject();
         cJSON_AddStringToObject(o, "dir", B[i].dir);
         cJSON_AddNumberToObject(o, "n_particles", (double)B[i].n);
+        char bnote[300]; /* too few particles for this batch's intervals */
+        if (fc_boot_too_small(B[i].n, B[i].area, B[i].perim, B[i].weight, level, bnote,
+                              sizeof bnote)) {
+            cJSON_AddStringToObject(o, "interval_warning", bnote);
+            if (!quiet)
+                fc_cli_errorf(CMD, "warning: %s: %s", B[i].dir, bnote);
+        }
         const cJSON *fit = cJSON_GetObjectItemCaseSensitive(B[i].summary, "fit");
         if (fit) {
             cJSON *f = cJSON_AddObjectToObject(o, "fit");

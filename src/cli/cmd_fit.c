@@ -13,6 +13,8 @@
 
 #include "cli.h"
 #include "json_out.h"
+#include "outputs.h"
+#include "smallsample.h"
 #include "feedcov/feed.h"
 #include "feedcov/fit.h"
 #include "feedcov/io.h"
@@ -472,6 +474,15 @@ int fc_cmd_fit(int argc, char **argv)
     int rc = parse_args(argc, argv, &a);
     if (rc >= 0)
         return rc;
+    fc_cli_paths ps = {0}; /* no output over another or over the table */
+    fc_cli_paths_add(&ps, a.output ? "-o" : "the results", a.output ? a.output : "-", 0, 0);
+    static const char *const plots[] = {"area.png",  "area.svg",     "shape.png",
+                                        "shape.svg", "coverage.png", "coverage.svg"};
+    for (size_t i = 0; a.plots && i < sizeof plots / sizeof plots[0]; i++)
+        fc_cli_paths_add_in(&ps, "--plots", a.plots, plots[i], NULL);
+    fc_cli_paths_add(&ps, NULL, a.input, 0, 1);
+    if ((rc = fc_cli_paths_check(CMD, &ps)) != 0)
+        return rc;
     fc_error err = {{0}};
     fc_csv_column spec[3] = {
         {"area", 1, 0.0, 1}, {"hull_perimeter", 1, 0.0, 1}, {"weight", 0, 0.0, 0}};
@@ -498,7 +509,14 @@ int fc_cmd_fit(int argc, char **argv)
         free(r);
         return fc_cli_fail(CMD, st, &err);
     }
+    char bnote[300] = ""; /* too few particles for the bootstrap intervals: said, in the output */
+    if (a.fo.bootstrap &&
+        fc_boot_too_small(n, col[0], col[1], col[2], a.fo.level, bnote, sizeof bnote))
+        fc_cli_errorf(CMD, "warning: %s", bnote);
     cJSON *root = result_json(name, r, &a.fo);
+    if (root && bnote[0])
+        cJSON_AddItemToArray(cJSON_GetObjectItemCaseSensitive(root, "warnings"),
+                             cJSON_CreateString(bnote));
     if (!root || !all_finite(root)) {
         fc_cli_errorf(CMD, root ? "a result is not finite (please report this)"
                                 : "out of memory formatting the output");
@@ -528,6 +546,13 @@ int fc_cmd_fit(int argc, char **argv)
                 }
             } else {
                 print_table(out.fp, name, r, &a.fo);
+                if (bnote[0])
+                    fprintf(out.fp, "%swarning: %s\n",
+                            cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(root, "warnings")) >
+                                    1
+                                ? ""
+                                : "\n",
+                            bnote);
             }
             if (!ok) {
                 fc_cli_out_abort(&out);

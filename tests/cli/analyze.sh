@@ -7,6 +7,7 @@ IMG=$2
 W=$3
 SHARED=${4:-}
 rm -rf "$W" && mkdir -p "$W"
+source "$(dirname "$0")/ci.sh"
 pass=0
 fail=0
 ok() { pass=$((pass + 1)); }
@@ -91,6 +92,41 @@ expect 2 "give at least two report folders" -- "$FC" compare "$W/r2" -o "$W/y"
 expect 4 "cannot read summary.json" -- "$FC" compare "$W/r2" "$W/nothing" -o "$W/y"
 [[ ! -e "$W/y" ]] && ok || bad "a failed compare left $W/y"
 
+# A sample too small for its bootstrap intervals (fewer than 10 distinct particles): a
+# warning on stderr, in summary.json and on the page; 10 distinct particles: none.
+printf 'area,hull_perimeter\n100,40\n120,45\n' >"$W/two.csv"
+"$FC" analyze --particles "$W/two.csv" -o "$W/small" --no-plots --bootstrap 20 2>"$W/err"
+rc=$?
+warn="2 distinct particles: at most 3 distinct resamples; the 95 % intervals are not meaningful below 10 distinct particles"
+[[ $rc -eq 0 ]] && grep -qxF "feedcov analyze: warning: $warn" "$W/err" && ok || { bad "2 particles: no warning on stderr (exit $rc)"; cat "$W/err"; }
+grep -qF "$warn" "$W/small/summary.json" && ok || bad "2 particles: no interval_warning in summary.json"
+grep -qF "Bootstrap intervals: $warn." "$W/small/report.html" && ok || bad "2 particles: no warning on the page"
+{ echo area,hull_perimeter; for i in $(seq 9); do echo "$((100 + 10 * i)),$((40 + i))"; echo "$((100 + 10 * i)),$((40 + i))"; done; } >"$W/nine.csv"
+"$FC" analyze --particles "$W/nine.csv" -o "$W/nine" --no-plots --bootstrap 20 --gof-resamples 19 2>"$W/err"
+grep -qF "warning: 9 distinct particles: at most 1562275 distinct resamples;" "$W/err" && ok || { bad "9 distinct of 18 rows: no warning"; cat "$W/err"; }
+{ echo area,hull_perimeter; for i in $(seq 10); do echo "$((100 + 10 * i)),$((50 + i))"; done; } >"$W/ten.csv"
+"$FC" analyze --particles "$W/ten.csv" -o "$W/ten" --no-plots --bootstrap 20 --gof-resamples 19 2>"$W/err"
+rc=$?
+[[ $rc -eq 0 ]] && ! grep -q "warning" "$W/err" && ! grep -q interval_warning "$W/ten/summary.json" && ok || { bad "10 distinct particles: exit $rc or a warning"; cat "$W/err"; }
+
+# compare: the same warning for a batch that small, on stderr and in compare.json
+"$FC" compare "$W/small" "$W/ten" -o "$W/cmp-small" --no-plots --bootstrap 20 --permutations 19 2>"$W/err"
+rc=$?
+[[ $rc -eq 0 ]] && grep -qxF "feedcov compare: warning: $W/small: $warn" "$W/err" && grep -qF "$warn" "$W/cmp-small/compare.json" && ok || { bad "compare of a small batch: exit $rc or no warning"; cat "$W/err"; }
+
+# analyze --particles writes its particles.csv exactly: the report's own table is read back
+# by compare and by analyze (it was rounded to 9 digits: a near-circle's shape factor fell
+# below 1 and compare refused the report)
+"$FC" measure "$IMG/Cell_Colony.jpg" --scale 0.1 -o "$W/cells.csv" -q 2>/dev/null
+"$FC" analyze --particles "$W/cells.csv" -o "$W/rc1" --no-plots --bootstrap 20 --gof-resamples 19 -q 2>"$W/err" &&
+  "$FC" analyze --particles "$W/rc1/particles.csv" -o "$W/rc2" --no-plots --bootstrap 20 --gof-resamples 19 -q 2>>"$W/err" &&
+  "$FC" compare "$W/rc1" "$W/rc2" -o "$W/cmp-rc" --no-plots --bootstrap 20 --permutations 19 -q 2>>"$W/err"
+rc=$?
+[[ $rc -eq 0 ]] && ok || { bad "analyze --particles table read back: exit $rc"; cat "$W/err"; }
+x=$(grep -A2 '"omega_opt":' "$W/rc1/summary.json" | tr -d ' \t\n')
+y=$(grep -A2 '"omega_opt":' "$W/rc2/summary.json" | tr -d ' \t\n')
+[[ -n "$x" && "$x" == "$y" ]] && ok || bad "the table read back gives another omega_opt: $x vs $y"
+
 # End to end on every real image in ../shared/data (when it is there, as in CI): one report,
 # the images the front end cannot take (GIF) listed as failed, the others analysed.
 if [[ -n "$SHARED" && -d "$SHARED" ]]; then
@@ -104,6 +140,8 @@ if [[ -n "$SHARED" && -d "$SHARED" ]]; then
     bad "shared data: exit $rc, $nimg of ${#imgs[@]} images in the summary"
     head -5 "$W/err"
   fi
+else
+  fc_missing "../shared/data (${SHARED:-not given})" || fail=$((fail + 1))
 fi
 
 echo "cli_analyze: $pass passed, $fail failed"

@@ -6,6 +6,7 @@ set -u
 FC=$1
 W=$2
 rm -rf "$W" && mkdir -p "$W"
+source "$(dirname "$0")/ci.sh"
 pass=0
 fail=0
 
@@ -133,9 +134,21 @@ if "$FC" fit "$W/p.csv" "${opts[@]}" --plots "$W/plots" >/dev/null 2>"$W/err"; t
   ls "$W/plots" | grep -q tmp && bad "temporary plot files left" || ok
 else
   rc=$?
-  if [[ $rc -eq 9 ]]; then echo "plots not in this build: skipped"; else bad "--plots failed ($rc): $(cat "$W/err")"; fi
+  if [[ $rc -ne 9 ]]; then
+    bad "--plots failed ($rc): $(cat "$W/err")"
+  else
+    fc_missing "PLplot (fit --plots: not in this build)" || fail=$((fail + 1))
+  fi
 fi
 expect 6 "cannot create directory" -- "$FC" fit "$W/p.csv" "${opts[@]}" --plots "$W/p.csv/sub"
+
+# Too few distinct particles for the bootstrap intervals: one line on stderr, and the same
+# warning in the table and in the JSON's warnings.
+printf 'area,hull_perimeter\n100,40\n120,45\n130,47\n140,52\n' >"$W/four.csv"
+warn="4 distinct particles: at most 35 distinct resamples; the 95 % intervals are not meaningful below 10 distinct particles"
+expect 0 "warning: $warn" -- "$FC" fit "$W/four.csv" --gof-resamples 19
+[[ $(wc -l <"$W/err") -eq 1 ]] && grep -qxF "warning: $warn" "$W/out" && ok || bad "4 particles: warning not in the table"
+"$FC" fit "$W/four.csv" --gof-resamples 19 --json 2>/dev/null | grep -qF "\"$warn\"" && ok || bad "4 particles: warning not in the JSON"
 
 echo "cli fit: $pass passed, $fail failed"
 [[ $fail -eq 0 ]]

@@ -8,6 +8,7 @@ DATA=$3
 W=$4
 rm -rf "$W"
 mkdir -p "$W"
+source "$(dirname "$0")/ci.sh"
 fails=0
 pass=0
 
@@ -59,17 +60,19 @@ expect 0 "" -- "$FC" measure --ring 5 "$RICE" -o "$W/ring5.csv" -q
 check "--ring 5: given, in the report" "grep -q '; ring 5 px (given; blur sigma' $W/ring5.csv"
 expect 2 "--overlay .*directory" -- "$FC" measure "$RICE" "$BEANS" --overlay "$W/nodir.png"
 # bad files, each with its own code and one line naming the file
-expect 4 "no-such.png: cannot open" -- "$FC" measure "$W/no-such.png" -o "$W/x.csv"
-expect 5 "empty.jpg: empty file" -- "$FC" measure "$W/empty.jpg" -o "$W/x.csv"
-expect 5 "cut.jpg: truncated JPEG" -- "$FC" measure "$W/cut.jpg" -o "$W/x.csv"
-expect 9 "text.png: unsupported image format" -- "$FC" measure "$W/text.png" -o "$W/x.csv"
-expect 9 "blobs.gif: unsupported image format \(GIF\)" -- "$FC" measure "$DATA/blobs.gif" -o "$W/x.csv"
-expect 8 "exceeds the limit of 100000 pixels" -- "$FC" measure "$RICE" --max-pixels 100000 -o "$W/x.csv"
-expect 10 "blank.png: no particles found" -- "$FC" measure "$W/blank.png" -o "$W/x.csv"
+# (expect1: expect, then exactly one line on stderr)
+expect1() {
+  expect "$@"
+  check "one line on stderr: ${*:4}" "[[ \$(wc -l <$W/err) -eq 1 ]]"
+}
+expect1 4 "no-such.png: cannot open" -- "$FC" measure "$W/no-such.png" -o "$W/x.csv"
+expect1 5 "empty.jpg: empty file" -- "$FC" measure "$W/empty.jpg" -o "$W/x.csv"
+expect1 5 "cut.jpg: truncated JPEG" -- "$FC" measure "$W/cut.jpg" -o "$W/x.csv"
+expect1 9 "text.png: unsupported image format" -- "$FC" measure "$W/text.png" -o "$W/x.csv"
+expect1 9 "blobs.gif: unsupported image format \(GIF\)" -- "$FC" measure "$DATA/blobs.gif" -o "$W/x.csv"
+expect1 8 "exceeds the limit of 100000 pixels" -- "$FC" measure "$RICE" --max-pixels 100000 -o "$W/x.csv"
+expect1 10 "blank.png: no particles found" -- "$FC" measure "$W/blank.png" -o "$W/x.csv"
 check "no output file after failures" "[[ ! -e $W/x.csv ]]"
-for e in "$W/err"; do
-  check "one line per message" "[[ \$(wc -l <$e) -eq 1 ]]"
-done
 
 # an existing output is left alone when the run fails
 echo "old content" >"$W/keep.csv"
@@ -121,6 +124,8 @@ if command -v python3 >/dev/null; then
   python3 "$(dirname "$0")/../../tools/score.py" "$W/truth.csv" "$W/scene.csv" --json >"$W/score.json"
   check "scorer: recall and precision 100%, median area error < 0.2%" \
     "python3 -c \"import json,sys; r=json.load(open('$W/score.json')); sys.exit(not (r['recall_pct']==100 and r['precision_pct']==100 and r['all']['area']['median_abs_pct']<0.2 and r['all']['hull_perimeter']['median_abs_pct']<0.4))\""
+else
+  fc_missing "python3 (the scorer)" || fails=$((fails + 1))
 fi
 
 # outlines: one line per kept particle, in the CSV's order and unit, that the simulator reads
@@ -139,9 +144,11 @@ def area(v):
 sys.exit(not (len(rows) == len(ols) > 20 and all(abs(area(o) / float(r['area']) - 1) < 0.05 for r, o in zip(rows, ols))
               and all(abs(w / float(r['weight']) - 1) < 1e-6 and w > 1 for r, w in zip(rows, wts))))
 PY"
+else
+  fc_missing "python3 (the outline check)" || fails=$((fails + 1))
 fi
 expect 0 "" -- "$FC" simulate --particles "$W/ol.txt" --drops 2000 --replicas 2 --points 2
-expect 2 "--outlines $W/ol.csv: the same file as the CSV" -- "$FC" measure "$BEANS" -o "$W/ol.csv" --outlines "$W/ol.csv"
+expect 2 "--outlines $W/ol.csv: the same file as the output -o $W/ol.csv" -- "$FC" measure "$BEANS" -o "$W/ol.csv" --outlines "$W/ol.csv"
 expect 2 "--outlines -: standard output already carries the CSV" -- "$FC" measure "$BEANS" --outlines -
 rm -f "$W/ol2.txt"
 expect 10 "no particles found" -- "$FC" measure "$W/blank.png" -o "$W/ol2.csv" --outlines "$W/ol2.txt"
