@@ -66,8 +66,7 @@ if(TARGET feedcov_image)
   target_include_directories(test_jpeg PRIVATE ${PROJECT_SOURCE_DIR}/src/image)
   target_include_directories(test_jpeg SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   target_link_libraries(test_jpeg PRIVATE feedcov_image_objects ${OpenCV_LIBS})
-  add_test(NAME test_jpeg COMMAND test_jpeg ${PROJECT_SOURCE_DIR}/../shared/data
-           ${PROJECT_SOURCE_DIR}/data/images)
+  add_test(NAME test_jpeg COMMAND test_jpeg ${PROJECT_SOURCE_DIR}/data/images)
   # the module's own PNG reader and writer and CMYK JPEGs, against imdecode
   find_package(PNG REQUIRED)
   find_package(JPEG REQUIRED)
@@ -122,7 +121,7 @@ add_test(NAME cli_fit COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/fit.sh $<TARGET_FI
 if(TARGET feedcov_image)
   add_test(NAME cli_analyze COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/analyze.sh
            $<TARGET_FILE:feedcov_cli> ${PROJECT_SOURCE_DIR}/data/images
-           ${CMAKE_CURRENT_BINARY_DIR}/cli_analyze ${PROJECT_SOURCE_DIR}/../shared/data)
+           ${CMAKE_CURRENT_BINARY_DIR}/cli_analyze ${PROJECT_SOURCE_DIR}/data/images)
   add_test(NAME cli_report_browser COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/report_browser.sh
            $<TARGET_FILE:feedcov_cli> ${PROJECT_SOURCE_DIR}/data/images
            ${CMAKE_CURRENT_BINARY_DIR}/cli_report_browser)

@@ -3,10 +3,10 @@
  *
  * Files: JPEGs encoded here with restart intervals of whole MCU rows (decoded in bands),
  * of partial rows and without markers (refused: decoded serially by the caller), grey
- * and colour, odd sizes; the photos of data/images; and, when ../shared/data is present,
+ * and colour, odd sizes; the photos of data/images, among them
  * the two camera photos there, whose encoders wrote restart markers. The serial libjpeg
  * decoder (jpeg_decode.cpp) is checked on every file the same way, and on damaged data.
- * Usage: test_jpeg SHARED_DATA_DIR DATA_IMAGES_DIR. */
+ * Usage: test_jpeg DATA_IMAGES_DIR. */
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -153,27 +153,18 @@ int main(int argc, char **argv)
     check(code == FC_EFORMAT && msg.find("cut.jpg: corrupt JPEG: ") == 0,
           "truncated JPEG refused: '" + msg + "'");
 
-    const std::string shared = argc > 1 ? argv[1] : "";
-    for (const char *f : {"grains/barton_creek_image.jpg", "grains/torrey_pines.jpg"}) {
-        std::ifstream in(shared + "/" + f, std::ios::binary);
-        if (!in) {
-            /* under CI (CI set, as tests/cli/ci.sh reads it) ../shared/data must be there */
-            const char *ci = std::getenv("CI");
-            const std::string c = ci ? ci : "";
-            if (!c.empty() && c != "0" && c != "false" && c != "False" && c != "FALSE" && c != "no")
-                check(false,
-                      std::string(f) + ": not found under " + shared + " (required under CI)");
-            else
-                std::printf("skip %s (not found under %s; under CI this fails)\n", f,
-                            shared.c_str());
+    /* the camera photos in data/images, whose encoders wrote restart markers */
+    const std::string own = argc > 1 ? argv[1] : "";
+    for (const char *f : {"barton_creek_image.jpg", "torrey_pines.jpg"}) {
+        std::ifstream in(own + "/" + f, std::ios::binary);
+        check((bool)in, std::string(f) + " found under " + own);
+        if (!in)
             continue;
-        }
         std::vector<unsigned char> buf((std::istreambuf_iterator<char>(in)),
                                        std::istreambuf_iterator<char>());
         one(buf, f, true, true);
     }
-    /* the photos in data/images (no restart markers) */
-    const std::string own = argc > 2 ? argv[2] : "";
+    /* the other photos in data/images (no restart markers) */
     for (const char *f : {"rice-count-50-640x480-IMG_7802.jpg",
                           "red-beans-count-31_640x480-IMG_7804.jpg", "Cell_Colony.jpg"}) {
         std::ifstream in(own + "/" + f, std::ios::binary);

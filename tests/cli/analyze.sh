@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # feedcov analyze: the report folder, whole or not at all; shards give the same report;
-# bad input; the real images of ../shared/data. Usage: analyze.sh FEEDCOV IMAGES_DIR WORK_DIR [SHARED_DATA]
+# bad input; every real image of data/images. Usage: analyze.sh FEEDCOV IMAGES_DIR WORK_DIR [ALL_IMAGES_DIR]
 set -u
 FC=$1
 IMG=$2
@@ -127,7 +127,7 @@ x=$(grep -A2 '"omega_opt":' "$W/rc1/summary.json" | tr -d ' \t\n')
 y=$(grep -A2 '"omega_opt":' "$W/rc2/summary.json" | tr -d ' \t\n')
 [[ -n "$x" && "$x" == "$y" ]] && ok || bad "the table read back gives another omega_opt: $x vs $y"
 
-# End to end on every real image in ../shared/data (when it is there, as in CI): one report,
+# End to end on every real image in data/images: one report,
 # the images the front end cannot take (GIF) listed as failed, the others analysed.
 if [[ -n "$SHARED" && -d "$SHARED" ]]; then
   mapfile -t imgs < <(find "$SHARED" -type f \( -name '*.jpg' -o -name '*.png' -o -name '*.tif' -o -name '*.gif' \) ! -name '*mask*' ! -name '*labels*' | sort)
@@ -141,7 +141,7 @@ if [[ -n "$SHARED" && -d "$SHARED" ]]; then
     head -5 "$W/err"
   fi
 else
-  fc_missing "../shared/data (${SHARED:-not given})" || fail=$((fail + 1))
+  fc_missing "the images folder (${SHARED:-not given})" || fail=$((fail + 1))
 fi
 
 echo "cli_analyze: $pass passed, $fail failed"

@@ -1,7 +1,6 @@
 # Sourced by the test scripts: what a missing dependency does. Under CI (the environment
 # variable CI set to anything but "", "0", "false" or "no"; GitHub Actions and GitLab set
-# CI=true, and so does .ci/run) everything tools/deps.sh --test installs and ../shared/data
-# must be there: a missing one fails the test. Elsewhere the test says what is missing and
+# CI=true, and so does .ci/run) everything tools/deps.sh --test installs must be there: a missing one fails the test. Elsewhere the test says what is missing and
 # leaves out the part that needs it.
 fc_ci() {
   case "${CI:-}" in
