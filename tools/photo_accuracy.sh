@@ -45,3 +45,29 @@ print('%-16s %5d %5d %6.2f%% %6.2f%%  %6.2f%% %+6.2f%%  %6.2f%% %+6.2f%%  %+6.2f
 PY
   done
 done
+# the mean over the seeds of each kind
+$PY - "$S" "${seeds[@]}" <<'PY'
+import json, math, sys
+S, seeds = sys.argv[1], sys.argv[2:]
+print('mean over seeds %s' % ' '.join(seeds))
+for k in 'dense dense-grey flakes pale lowcontrast darkdark sparse'.split():
+    rs = []
+    for s in seeds:
+        try:
+            rs.append(json.load(open('%s/%s-%s.score.json' % (S, k, s))))
+        except (OSError, ValueError):
+            pass
+    if not rs:
+        continue
+    def m(f):
+        v = [f(r) for r in rs]
+        v = [x for x in v if x is not None and not math.isnan(x)]
+        return sum(v) / len(v) if v else float('nan')
+    print('%-16s %5.0f %5.0f %6.2f%% %6.2f%%  %6.2f%% %+6.2f%%  %6.2f%% %+6.2f%%  %+6.2f%%' % (
+        k, m(lambda r: r['truth']), m(lambda r: r['detections']), m(lambda r: r['recall_pct']),
+        m(lambda r: r['precision_pct']), m(lambda r: (r['area'] or {}).get('median_abs_pct')),
+        m(lambda r: (r['area'] or {}).get('bias_pct')),
+        m(lambda r: (r['hull_perimeter'] or {}).get('median_abs_pct')),
+        m(lambda r: (r['hull_perimeter'] or {}).get('bias_pct')),
+        m(lambda r: r.get('rho_free_max', {}).get('error_pct'))))
+PY
