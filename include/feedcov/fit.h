@@ -1,5 +1,5 @@
 /* feedcov: lognormal fits of a measured particle sample, their uncertainty and goodness
- * of fit, and the uncertainty of the coverage predicted from them (issue 4).
+ * of fit, and the uncertainty of the coverage predicted from them.
  *
  * Copyright (C) 2026 the feedcov authors. GPL-3.0-or-later.
  *
@@ -9,6 +9,11 @@
  * the prediction built on it, and compares three feeds: the empirical sample, the fitted
  * independent lognormals, and lognormals joined by the measured correlation of ln A and
  * ln(s - 1) (a bivariate normal in the logarithms, i.e. a Gaussian copula).
+ *
+ * Threads: the functions here keep no state between calls and change no global state
+ * (random numbers come from generators they create from the seed they are given); any
+ * number of threads may call them at once, on inputs shared read-only and outputs of
+ * their own.
  *
  * Weights. Each particle may carry a weight 0 <= w_i <= 1e300 (e.g. a Miles-Lantuejoul edge
  * correction); every estimate is then the weighted one, and every interval that a

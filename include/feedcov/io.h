@@ -5,6 +5,11 @@
  * This is the library's file-reading module; the numerical modules do no I/O.
  * Tables are streamed line by line: only the requested columns are kept, so memory
  * grows with rows x requested columns, not with the file's size.
+ *
+ * Threads: the functions here keep no state between calls and change no global state
+ * (random numbers come from generators they create from the seed they are given); any
+ * number of threads may call them at once, on inputs shared read-only and outputs of
+ * their own.
  */
 #ifndef FEEDCOV_IO_H
 #define FEEDCOV_IO_H

@@ -11,6 +11,10 @@
  * makes GSL invoke it: the library avoids or guards every GSL function that would, and
  * reports those failures as an fc_status instead (tests/test_gsl_handler.c). The caller
  * need not call gsl_set_error_handler_off.
+ *
+ * Threads: fc_error is written only by the call it is passed to; give each thread its own.
+ * The library's modules say in their headers what may run at once; none keeps global
+ * state that a call changes.
  */
 #ifndef FEEDCOV_STATUS_H
 #define FEEDCOV_STATUS_H

@@ -1,5 +1,5 @@
 /* feedcov fit: lognormal fits of a particle sample, their uncertainty, goodness of fit
- * and the prediction's bootstrap intervals (issue 4). GPL-3.0-or-later. */
+ * and the prediction's bootstrap intervals. GPL-3.0-or-later. */
 #define _GNU_SOURCE
 #include <errno.h>
 #include <getopt.h>

@@ -1,5 +1,5 @@
 /* feedcov: lognormal fits, goodness of fit, correlation and bootstrap intervals of the
- * prediction (issue 4). GPL-3.0-or-later. */
+ * prediction. GPL-3.0-or-later. */
 #include "feedcov/fit.h"
 
 #include <float.h>
