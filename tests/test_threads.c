@@ -2,6 +2,7 @@
  * thread or several per call, gives the same particles as alone (image.h: "any number of
  * threads may measure at once"). GPL-3.0-or-later. */
 #include <math.h>
+#include <stddef.h>
 #include <pthread.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -116,6 +117,27 @@ int main(void)
         CHECK(jobs[i]->failures == 0 && jobs[i]->mismatches == 0,
               "scene %d measured beside the other: %d failures, %d of %d results differ", i,
               jobs[i]->failures, jobs[i]->mismatches, jobs[i]->rounds);
+    /* options from a caller built against an earlier header: the size it knew, the rest
+     * the defaults; a size the library cannot know is refused */
+    {
+        fc_image_view v = {a.data, a.w, a.h, a.ch, 8, (size_t)a.w * a.ch};
+        fc_image_options o;
+        fc_image_options_default(&o);
+        CHECK(o.size == sizeof o, "fc_image_options_default sets size %zu", o.size);
+        o.size = offsetof(fc_image_options, want_outlines) + sizeof(int);
+        fc_image_result *r = NULL;
+        fc_error err = {0};
+        fc_status st = fc_image_measure_view(&v, &o, &r, &err);
+        CHECK(st == FC_OK && fc_image_result_count(r) == a.nref,
+              "options of the earliest size: status %d, %zu particles (%zu) %s", st,
+              st == FC_OK ? fc_image_result_count(r) : 0, a.nref, err.msg);
+        fc_image_result_free(r);
+        r = NULL;
+        o.size = 0;
+        st = fc_image_measure_view(&v, &o, &r, &err);
+        CHECK(st == FC_EINVAL && r == NULL && strstr(err.msg, "fc_image_options.size 0"),
+              "options of size 0 refused: status %d, '%s'", st, err.msg);
+    }
     for (int i = 0; i < 2; i++) {
         free((void *)jobs[i]->data);
         free(jobs[i]->ref);

@@ -65,6 +65,11 @@ typedef enum fc_image_switch {
 #define FC_IMAGE_BLUR_CURVATURE_C 0.812
 
 typedef struct fc_image_options {
+    /* sizeof(fc_image_options) as the caller was compiled with, set by
+     * fc_image_options_default: options added to later versions go at the end, and a
+     * caller built against an earlier header gets their defaults. Fill the struct with
+     * fc_image_options_default, then change what you need. */
+    size_t size;
     /* Largest accepted image, width x height, checked from the file header before any
      * pixel buffer is allocated. Default 250 million. */
     unsigned long long max_pixels;

@@ -1,11 +1,12 @@
 /* feedcov image front end: the C API (include/feedcov/image.h): options, measuring a
  * file or a view, the result's accessors. No exception leaves it. GPL-3.0-or-later. */
-#include <thread>
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstring>
-#include <mutex>
 #include <new>
 #include <string>
+#include <thread>
 
 #include <opencv2/core.hpp>
 #include <opencv2/core/utils/logger.hpp>
@@ -46,6 +47,23 @@ void check_options(const fc_image_options &o)
         throw failure{FC_EINVAL, "unknown stage switch value"};
 }
 
+/* o from the caller's opt (NULL: the defaults): the fields its size covers, the
+ * defaults for any added since; then checked. */
+void take_options(const fc_image_options *opt, fc_image_options &o)
+{
+    fc_image_options_default(&o);
+    if (!opt)
+        return;
+    const size_t least = offsetof(fc_image_options, want_outlines) + sizeof(int);
+    if (opt->size < least || opt->size > ((size_t)1 << 16))
+        throw failure{FC_EINVAL, "fc_image_options.size " + std::to_string(opt->size) +
+                                     " is not a size this library knows (fill the options "
+                                     "with fc_image_options_default)"};
+    std::memcpy(&o, opt, std::min(opt->size, sizeof o));
+    o.size = sizeof o;
+    check_options(o);
+}
+
 /* The threads a measurement with options o runs on: o.threads, or every core. */
 int threads_of(const fc_image_options &o)
 {
@@ -62,11 +80,7 @@ fc_status measure_mat(const cv::Mat &m, const fc_image_options *opt, fc_image_re
                       fc_img::chroma_sampling chroma = {})
 {
     fc_image_options o;
-    if (opt)
-        o = *opt;
-    else
-        fc_image_options_default(&o);
-    check_options(o);
+    take_options(opt, o);
     fc_img::thread_budget budget(threads_of(o));
     fc_image_result *res = new fc_image_result();
     std::memset(&res->rep, 0, sizeof res->rep);
@@ -113,6 +127,7 @@ void fc_image_options_default(fc_image_options *opt)
     if (!opt)
         return;
     std::memset(opt, 0, sizeof *opt);
+    opt->size = sizeof *opt;
     opt->max_pixels = 250000000ull;
     opt->threshold = -1;
     opt->min_area_px = 20;
@@ -141,11 +156,7 @@ fc_status fc_image_measure_file(const char *path, const fc_image_options *opt,
     *out = nullptr;
     try {
         fc_image_options o;
-        if (opt)
-            o = *opt;
-        else
-            fc_image_options_default(&o);
-        check_options(o);
+        take_options(opt, o);
         fc_img::thread_budget budget(threads_of(o));
         int64 t0 = cv::getTickCount();
         cv::Mat m;
@@ -191,14 +202,16 @@ fc_status fc_image_measure_view(const fc_image_view *v, const fc_image_options *
                             "image view: stride %zu is not a multiple of the %d-byte sample",
                             v->stride, v->depth_bits / 8);
     try {
-        unsigned long long maxpx = opt ? opt->max_pixels : 250000000ull;
+        fc_image_options o;
+        take_options(opt, o);
+        const unsigned long long maxpx = o.max_pixels;
         if ((unsigned long long)v->width * (unsigned long long)v->height > maxpx)
             return fc_error_set(err, FC_ELIMIT,
                                 "image view: %d x %d pixels exceeds the limit of %llu", v->width,
                                 v->height, maxpx);
         int type = CV_MAKETYPE(v->depth_bits == 16 ? CV_16U : CV_8U, v->channels);
         cv::Mat m(v->height, v->width, type, const_cast<void *>(v->data), v->stride);
-        return measure_mat(m, opt, out, err, 0.0, false);
+        return measure_mat(m, &o, out, err, 0.0, false);
     } catch (const failure &f) {
         return fail(err, f.status, f.msg);
     } catch (const std::bad_alloc &) {
