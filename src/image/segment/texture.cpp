@@ -4,7 +4,8 @@
  * A particle whose texture reaches down to the background's colour (dark grey stone on a
  * dark belt, speckled grains) passes the threshold only in pieces: ragged fragments with
  * gaps, which the blob stage would count as several small particles or reject. Averaged
- * over a few pixels (Gaussian, sigma 2 px) its texture cancels and, with the noise, the
+ * over a few pixels (2 x 2 means smoothed by 1 px, about a Gaussian of 2 px) its texture
+ * cancels and, with the noise, the
  * threshold can fall: there it is one region. A region of the smoothed image's mask that
  * holds three raw pieces or more and that the raw mask covers by less than 60 % is a
  * particle in pieces, and is filled whole; a clean particle, or two close ones, blurred
@@ -22,54 +23,65 @@ namespace fc_img
 size_t fill_textured(const cv::Mat &img, const background &bg, double scale, double t,
                      double min_area, cv::Mat &mask, double &t_s)
 {
-    const double SIGMA = 2.0, COVERED = 0.6;
-    cv::Mat sm, m2(img.size(), CV_8U), lab, stats, cent;
-    cv::GaussianBlur(img, sm, cv::Size(0, 0), SIGMA, SIGMA, cv::BORDER_REPLICATE);
+    const double COVERED = 0.6;
+    t_s = 0;
+    /* At half the resolution (2 x 2 means) smoothed by 1 px: about the image smoothed by
+     * 2 px, at a quarter of the cost; the background's surface at the same scale. */
+    if (img.cols < 32 || img.rows < 32 || (bg.surface && bg.tile % 2))
+        return 0;
+    background bh = bg;
+    if (bh.surface)
+        bh.tile /= 2;
+    cv::Mat half, sm, fr;
+    cv::resize(img, half, cv::Size(img.cols / 2, img.rows / 2), 0, 0, cv::INTER_AREA);
+    cv::GaussianBlur(half, sm, cv::Size(0, 0), 1.0, 1.0, cv::BORDER_REPLICATE);
+    half.release();
     /* as for faint particles (weak.cpp): beyond 4.5 sd of the smoothed background's
      * noise (4 in grey) for fewer than 1 in 1000 background pixels */
-    t_s = std::min(t, std::max((img.channels() == 1 ? 4.0 : 4.5) * smoothed_noise(sm, bg, scale),
+    t_s = std::min(t, std::max((img.channels() == 1 ? 4.0 : 4.5) * smoothed_noise(sm, bh, scale),
                                2.5 * scale));
-    make_mask(sm, bg, t_s, scale, m2);
+    cv::Mat m2(sm.size(), CV_8U), lab, stats, cent;
+    make_mask(sm, bh, t_s, scale, m2);
     sm.release();
     const int n = cv::connectedComponentsWithStats(m2, lab, stats, cent, 8, CV_32S);
-    /* per region: the raw mask's pixels in it, and the raw pieces (each counted in the
-     * region its first pixel lies in) */
-    cv::Mat rlab;
-    cv::Mat on = mask != 0;
-    const int nr = cv::connectedComponents(on, rlab, 8, CV_32S);
-    std::vector<int> raw((size_t)n, 0), pieces((size_t)n, 0);
-    std::vector<char> seen((size_t)nr, 0);
-    for (int y = 0; y < mask.rows; y++) {
-        const int *l = lab.ptr<int>(y), *q = rlab.ptr<int>(y);
-        for (int x = 0; x < mask.cols; x++) {
-            if (l[x] <= 0 || q[x] <= 0)
-                continue;
-            raw[(size_t)l[x]]++;
-            if (!seen[(size_t)q[x]]) {
-                seen[(size_t)q[x]] = 1;
-                pieces[(size_t)l[x]]++;
-            }
-        }
+    /* the raw mask's share of each region, from its 2 x 2 means */
+    cv::Mat on = mask(cv::Rect(0, 0, lab.cols * 2, lab.rows * 2)) != 0;
+    cv::resize(on, fr, lab.size(), 0, 0, cv::INTER_AREA);
+    std::vector<double> raw((size_t)n, 0.0);
+    for (int y = 0; y < lab.rows; y++) {
+        const int *l = lab.ptr<int>(y);
+        const unsigned char *f = fr.ptr<unsigned char>(y);
+        for (int x = 0; x < lab.cols; x++)
+            if (l[x] > 0)
+                raw[(size_t)l[x]] += f[x] / 255.0;
     }
-    /* in pieces: three or more, covering less than COVERED of the region (one particle,
-     * or two close ones, blurred into a wider region, are not) */
-    std::vector<char> fill((size_t)n, 0);
+    /* Each candidate (covered less than COVERED, at least min_area at full resolution)
+     * checked at full resolution: in pieces if the raw mask holds three or more there (a
+     * clean particle, or two close ones, blurred into a wider region, are one or two). */
     size_t filled = 0;
+    std::vector<int> seen;
     for (int i = 1; i < n; i++) {
         const int a = stats.at<int>(i, cv::CC_STAT_AREA);
-        if (a >= min_area && pieces[(size_t)i] >= 3 && raw[(size_t)i] < COVERED * a) {
-            fill[(size_t)i] = 1;
-            filled++;
-        }
-    }
-    if (filled == 0)
-        return 0;
-    for (int y = 0; y < mask.rows; y++) {
-        const int *l = lab.ptr<int>(y);
-        unsigned char *m = mask.ptr<unsigned char>(y);
-        for (int x = 0; x < mask.cols; x++)
-            if (l[x] > 0 && fill[(size_t)l[x]])
-                m[x] = MASK_ON;
+        if (!(4.0 * a >= min_area && raw[(size_t)i] < COVERED * a))
+            continue;
+        const cv::Rect bh2(stats.at<int>(i, cv::CC_STAT_LEFT), stats.at<int>(i, cv::CC_STAT_TOP),
+                           stats.at<int>(i, cv::CC_STAT_WIDTH),
+                           stats.at<int>(i, cv::CC_STAT_HEIGHT));
+        const cv::Rect box(bh2.x * 2, bh2.y * 2, bh2.width * 2, bh2.height * 2);
+        cv::Mat in = cv::Mat::zeros(box.size(), CV_8U), rl;
+        for (int y = 0; y < box.height; y++)
+            for (int x = 0; x < box.width; x++)
+                if (lab.at<int>(bh2.y + y / 2, bh2.x + x / 2) == i &&
+                    mask.at<unsigned char>(box.y + y, box.x + x))
+                    in.at<unsigned char>(y, x) = 255;
+        const int np = cv::connectedComponents(in, rl, 8, CV_32S) - 1;
+        if (np < 3)
+            continue;
+        for (int y = 0; y < box.height; y++)
+            for (int x = 0; x < box.width; x++)
+                if (lab.at<int>(bh2.y + y / 2, bh2.x + x / 2) == i)
+                    mask.at<unsigned char>(box.y + y, box.x + x) = MASK_ON;
+        filled++;
     }
     return filled;
 }
