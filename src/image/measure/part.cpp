@@ -346,22 +346,11 @@ bool shadow_coloured(const measure_ctx &c, const frame &F, const colours &K, int
 {
     double t[3];
     c.bg->at(F.roi.x + x + 0.5, F.roi.y + y + 0.5, t);
-    const float *v = F.f.ptr<float>(y) + (size_t)x * F.ch;
-    double tt = 0, vt = 0;
-    for (int k = 0; k < F.ch; k++) {
+    for (int k = 0; k < F.ch; k++)
         t[k] += K.off[k];
-        tt += t[k] * t[k];
-        vt += v[k] * t[k];
-    }
-    const double kk = tt > 0 ? vt / tt : 1.0;
-    if (!(kk >= 0.2 && kk <= 0.95))
-        return false;
-    if (F.ch != 3)
-        return true;
-    double q = 0;
-    for (int k = 0; k < 3; k++)
-        q += (v[k] - kk * t[k]) * (v[k] - kk * t[k]);
-    return std::sqrt(q) <= c.shadow_eps + 2 * std::sqrt(3.0) * c.noise;
+    double kk, r;
+    shadow_of(F.f.ptr<float>(y) + (size_t)x * F.ch, t, F.ch, kk, r);
+    return kk >= 0.2 && kk <= 0.95 && r <= c.shadow_eps + 2 * std::sqrt(3.0) * c.noise;
 }
 
 /* Whether a cast shadow lies beside the particle: at least 8 % of its pixels within 6 px

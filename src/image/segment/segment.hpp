@@ -15,6 +15,7 @@
 #define FEEDCOV_IMAGE_SEGMENT_HPP
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
 #include <mutex>
 #include <utility>
@@ -150,6 +151,24 @@ void split_blob(const cv::Mat &m, cv::Point off, double dmin_abs, double dmin_re
                 bool check_parts, int depth, std::vector<cv::Mat> &masks,
                 std::vector<cv::Point> &offs, std::vector<std::pair<cv::Point, cv::Point>> &cuts,
                 const std::vector<cv::Point> *outer = nullptr, double area = -1);
+
+/* The brightness ratio k = I . T / T . T of colour I (ch channels) to the tray's T, and
+ * the distance r of I from the line through T (0 in grey): a shadow is I = k T. */
+inline void shadow_of(const float *v, const double *t, int ch, double &k, double &r)
+{
+    double tt = 0, vt = 0;
+    for (int c = 0; c < ch; c++) {
+        tt += t[c] * t[c];
+        vt += v[c] * t[c];
+    }
+    k = tt > 0 ? vt / tt : 1.0;
+    double q = 0;
+    for (int c = 0; c < ch; c++) {
+        const double e = v[c] - k * t[c];
+        q += e * e;
+    }
+    r = std::sqrt(q);
+}
 
 /* What remove_shadow reads besides the blob (shadow.cpp). */
 struct shadow_ctx {

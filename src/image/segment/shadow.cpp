@@ -28,19 +28,6 @@ namespace fc_img
 namespace
 {
 
-/* The brightness ratio k = I . T / T . T and the distance of I from the line through T. */
-inline void shadow_of(const float *v, const double *t, double &k, double &r)
-{
-    const double tt = t[0] * t[0] + t[1] * t[1] + t[2] * t[2];
-    k = tt > 0 ? (v[0] * t[0] + v[1] * t[1] + v[2] * t[2]) / tt : 1.0;
-    double q = 0;
-    for (int c = 0; c < 3; c++) {
-        const double e = v[c] - k * t[c];
-        q += e * e;
-    }
-    r = std::sqrt(q);
-}
-
 } // namespace
 
 double shadow_tolerance(const cv::Mat &sm, const background &bg, double scale, double t)
@@ -69,7 +56,7 @@ double shadow_tolerance(const cv::Mat &sm, const background &bg, double scale, d
                 continue; /* the tray's own pixels only */
             const float fv[3] = {(float)v[0], (float)v[1], (float)v[2]};
             double k, r;
-            shadow_of(fv, b, k, r);
+            shadow_of(fv, b, 3, k, r);
             rs.push_back((float)r);
         }
     if (rs.size() < 100)
@@ -106,7 +93,7 @@ bool remove_shadow(const shadow_ctx &c, const cv::Mat &m, cv::Point off,
             npx++;
             double t[3], k, r;
             c.bg->at(box.x + x + 0.5, box.y + y + 0.5, t);
-            shadow_of(row + (size_t)(x + ox) * 3, t, k, r);
+            shadow_of(row + (size_t)(x + ox) * 3, t, 3, k, r);
             const bool shade = k >= c.kmin && k < c.kmax && r <= c.eps;
             if (!shade) {
                 cc[x] = 255;
