@@ -75,13 +75,11 @@ fc_status fail(fc_error *err, fc_status st, const std::string &msg)
     return fc_error_set(err, st, "%s", msg.c_str());
 }
 
-fc_status measure_mat(const cv::Mat &m, const fc_image_options *opt, fc_image_result **out,
+/* Measures m with options o (taken by take_options, on the caller's thread budget). */
+fc_status measure_mat(const cv::Mat &m, const fc_image_options &o, fc_image_result **out,
                       fc_error *err, double decode_s, bool owned,
                       fc_img::chroma_sampling chroma = {})
 {
-    fc_image_options o;
-    take_options(opt, o);
-    fc_img::thread_budget budget(threads_of(o));
     fc_image_result *res = new fc_image_result();
     std::memset(&res->rep, 0, sizeof res->rep);
     try {
@@ -166,7 +164,7 @@ fc_status fc_image_measure_file(const char *path, const fc_image_options *opt,
             m = fc_img::decode(f.view(), path, o.max_pixels, o.threads, &chroma);
         }
         double dec = seconds_since(t0);
-        return measure_mat(m, &o, out, err, dec, true, chroma);
+        return measure_mat(m, o, out, err, dec, true, chroma);
     } catch (const failure &f) {
         return fail(err, f.status, f.msg);
     } catch (const std::bad_alloc &) {
@@ -204,6 +202,7 @@ fc_status fc_image_measure_view(const fc_image_view *v, const fc_image_options *
     try {
         fc_image_options o;
         take_options(opt, o);
+        fc_img::thread_budget budget(threads_of(o));
         const unsigned long long maxpx = o.max_pixels;
         if ((unsigned long long)v->width * (unsigned long long)v->height > maxpx)
             return fc_error_set(err, FC_ELIMIT,
@@ -211,7 +210,7 @@ fc_status fc_image_measure_view(const fc_image_view *v, const fc_image_options *
                                 v->height, maxpx);
         int type = CV_MAKETYPE(v->depth_bits == 16 ? CV_16U : CV_8U, v->channels);
         cv::Mat m(v->height, v->width, type, const_cast<void *>(v->data), v->stride);
-        return measure_mat(m, &o, out, err, 0.0, false);
+        return measure_mat(m, o, out, err, 0.0, false);
     } catch (const failure &f) {
         return fail(err, f.status, f.msg);
     } catch (const std::bad_alloc &) {
