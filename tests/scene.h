@@ -77,7 +77,11 @@ FC_SCENE_UNUSED static scene scene_new(int w, int h, int ch, const double *bg)
     return s;
 }
 
-FC_SCENE_UNUSED static void draw(scene *s, const pt *p, int n, const double *col, const double *bg)
+/* Calls paint(v, ch, cov, col, bg) for every pixel v of the scene that the polygon covers,
+ * cov the exact area of the polygon in it (clipped to the pixel's square). */
+typedef void (*scene_paint)(double *v, int ch, double cov, const double *col, const double *bg);
+FC_SCENE_UNUSED static void cover(scene *s, const pt *p, int n, scene_paint paint,
+                                  const double *col, const double *bg)
 {
     double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
     for (int i = 0; i < n; i++) {
@@ -97,41 +101,38 @@ FC_SCENE_UNUSED static void draw(scene *s, const pt *p, int n, const double *col
             int nd = clip(c, nc, 0, x + 1, -1, d);
             if (nd < 3)
                 continue;
-            double cov = poly_area(d, nd);
-            for (int k = 0; k < s->ch; k++)
-                s->v[((size_t)y * s->w + x) * s->ch + k] += cov * (col[k] - bg[k]);
+            paint(&s->v[((size_t)y * s->w + x) * s->ch], s->ch, poly_area(d, nd), col, bg);
         }
     }
+}
+
+FC_SCENE_UNUSED static void paint_add(double *v, int ch, double cov, const double *col,
+                                      const double *bg)
+{
+    for (int k = 0; k < ch; k++)
+        v[k] += cov * (col[k] - bg[k]);
+}
+
+FC_SCENE_UNUSED static void paint_over(double *v, int ch, double cov, const double *col,
+                                       const double *bg)
+{
+    (void)bg;
+    for (int k = 0; k < ch; k++)
+        v[k] = (1 - cov) * v[k] + cov * col[k];
+}
+
+/* Draws the polygon in colour col on a scene of background bg: each pixel gains its
+ * covered area times (col - bg). */
+FC_SCENE_UNUSED static void draw(scene *s, const pt *p, int n, const double *col, const double *bg)
+{
+    cover(s, p, n, paint_add, col, bg);
 }
 
 /* Draws the polygon over whatever the scene holds: each pixel becomes (1 - a) v + a col, a
  * the exact area of the polygon in it (a particle over a shadowed tray). */
 FC_SCENE_UNUSED static void draw_over(scene *s, const pt *p, int n, const double *col)
 {
-    double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
-    for (int i = 0; i < n; i++) {
-        x0 = fmin(x0, p[i].x);
-        x1 = fmax(x1, p[i].x);
-        y0 = fmin(y0, p[i].y);
-        y1 = fmax(y1, p[i].y);
-    }
-    pt a[MAXV + 8], b[MAXV + 8], c[MAXV + 8], d[MAXV + 8];
-    for (int y = (int)fmax(0, floor(y0)); y <= (int)fmin(s->h - 1, floor(y1)); y++) {
-        int na = clip(p, n, 1, y, 1, a);
-        int nb = clip(a, na, 1, y + 1, -1, b);
-        if (nb < 3)
-            continue;
-        for (int x = (int)fmax(0, floor(x0)); x <= (int)fmin(s->w - 1, floor(x1)); x++) {
-            int nc = clip(b, nb, 0, x, 1, c);
-            int nd = clip(c, nc, 0, x + 1, -1, d);
-            if (nd < 3)
-                continue;
-            const double cov = poly_area(d, nd);
-            double *v = &s->v[((size_t)y * s->w + x) * s->ch];
-            for (int k = 0; k < s->ch; k++)
-                v[k] = (1 - cov) * v[k] + cov * col[k];
-        }
-    }
+    cover(s, p, n, paint_over, col, NULL);
 }
 
 static uint64_t lcg = 88172645463325252ull;
