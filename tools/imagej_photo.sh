@@ -26,7 +26,7 @@ done
 [ -r $IJ ] || { echo "imagej_photo.sh: $IJ missing (apt-get install imagej)" >&2; exit 1; }
 C=$(mktemp -d)
 trap 'rm -rf "$C"' EXIT
-javac -cp "$IJ" -d "$C" "$HERE/imagej/PhotoParticles.java"
+javac -cp "$IJ" -d "$C" "$HERE/imagej/MeasureHull.java" "$HERE/imagej/PhotoParticles.java"
 kinds="dense dense-grey flakes pale lowcontrast darkdark sparse"
 for s in "${seeds[@]}"; do
   [ -s "$S/dense-$s.jpg" ] || bash "$HERE/photo_scenes.sh" "$B" "$S" "$s" >/dev/null

@@ -18,6 +18,21 @@ import java.awt.Polygon;
 import java.io.*;
 
 public class MeasureHull {
+  /** The perimeter of each ROI's convex hull (ImageJ's, through the pixel corners). */
+  static double[] hullPerimeters(Roi[] rois) {
+    double[] hull = new double[rois.length];
+    for (int i = 0; i < rois.length; i++) {
+      Polygon p = rois[i].getConvexHull();
+      double s = 0;
+      for (int k = 0; k < p.npoints; k++) {
+        int j = (k + 1) % p.npoints;
+        s += Math.hypot(p.xpoints[j] - p.xpoints[k], p.ypoints[j] - p.ypoints[k]);
+      }
+      hull[i] = s;
+    }
+    return hull;
+  }
+
   public static void main(String[] a) throws Exception {
     long tOpen = System.nanoTime();
     ImagePlus imp = IJ.openImage(a[0]);
@@ -37,16 +52,7 @@ public class MeasureHull {
     pa.setHideOutputImage(true);
     pa.analyze(imp, ip);
     Roi[] rois = rm.getRoisAsArray();
-    double[] hull = new double[rois.length];
-    for (int i = 0; i < rois.length; i++) {
-      Polygon p = rois[i].getConvexHull();
-      double s = 0;
-      for (int k = 0; k < p.npoints; k++) {
-        int j = (k + 1) % p.npoints;
-        s += Math.hypot(p.xpoints[j] - p.xpoints[k], p.ypoints[j] - p.ypoints[k]);
-      }
-      hull[i] = s;
-    }
+    double[] hull = hullPerimeters(rois);
     long t1 = System.nanoTime();
     try (PrintWriter w = new PrintWriter(new FileWriter(a[2]))) {
       w.println("X,Y,Area,Perim.,HullPerim");

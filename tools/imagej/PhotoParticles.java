@@ -64,16 +64,7 @@ public class PhotoParticles {
       System.exit(1);
     }
     int W = imp.getWidth(), H = imp.getHeight();
-    double[] hull = new double[rois.length];
-    for (int i = 0; i < rois.length; i++) {
-      Polygon p = rois[i].getConvexHull();
-      double s = 0;
-      for (int k = 0; k < p.npoints; k++) {
-        int j = (k + 1) % p.npoints;
-        s += Math.hypot(p.xpoints[j] - p.xpoints[k], p.ypoints[j] - p.ypoints[k]);
-      }
-      hull[i] = s;
-    }
+    double[] hull = MeasureHull.hullPerimeters(rois);
     long t1 = System.nanoTime();
     try (PrintWriter w = new PrintWriter(new FileWriter(a[1]));
          PrintWriter o = new PrintWriter(new FileWriter(a[2]))) {
