@@ -414,6 +414,114 @@ static void test_touching_cluster_at_border_is_split(void)
     free(s.v);
 }
 
+/* The convexity check: 24 discs give no warning; 24 C-shaped particles (annular sectors of
+ * 270 degrees, solidity about 0.5), as a segmentation that finds pieces gives them, do. */
+static void test_convexity_check(void)
+{
+    const double bg[1] = {0.8}, fg[1] = {0.25};
+    for (int c = 0; c < 2; c++) {
+        scene s = scene_new(720, 480, 1, bg);
+        for (int i = 0; i < 24; i++) {
+            const double cx = 60 + 120 * (i % 6), cy = 60 + 120 * (i / 6);
+            pt p[200];
+            if (c == 0) {
+                regular(p, 200, cx, cy, 30, 0, 1);
+            } else { /* outer arc out, inner arc back */
+                for (int k = 0; k < 100; k++) {
+                    const double a = SCENE_PI / 4 + 1.5 * SCENE_PI * k / 99.0;
+                    p[k] = (pt){cx + 30 * cos(a), cy + 30 * sin(a)};
+                    p[199 - k] = (pt){cx + 18 * cos(a), cy + 18 * sin(a)};
+                }
+            }
+            draw(&s, p, 200, fg, bg);
+        }
+        fc_status st;
+        fc_error err = {0};
+        fc_image_result *r = measure_scene(&s, 8, 0.01, NULL, &st, &err);
+        CHECK(st == FC_OK, "convexity scene %d: status %d (%s)", c, st, err.msg);
+        if (st == FC_OK) {
+            const fc_image_report *rep = fc_image_result_report(r);
+            CHECK(rep->convexity_checked == 24 && rep->nonconvex == (c ? 24u : 0u) &&
+                      rep->segmentation_warning == c && (rep->segmentation_reason[0] != 0) == c,
+                  "%s: %zu checked, %zu not convex, warning %d (%s)", c ? "C shapes" : "discs",
+                  rep->convexity_checked, rep->nonconvex, rep->segmentation_warning,
+                  rep->segmentation_reason);
+        }
+        fc_image_result_free(r);
+        free(s.v);
+    }
+}
+
+/* Discs whose colour lies near the tray's (between half the threshold and the threshold),
+ * speckled with dark 3 x 3 px dots (14 % of each disc): the threshold finds the dots, each
+ * below the least area, the blobs grown below it (hysteresis) join them into the discs,
+ * whole; not grown, nothing. Full dark discs beside them set the threshold. (The areas
+ * come out about 9 % low: the coverage model takes a particle to be of one colour, and
+ * the dots are another.) */
+static void test_blobs_grow_below_the_threshold(void)
+{
+    const double bg[3] = {0.60, 0.70, 0.70}, body[3] = {0.70, 0.60, 0.70},
+                 dark[3] = {0.15, 0.15, 0.15};
+    const int W = 640, H = 400;
+    scene s = scene_new(W, H, 3, bg);
+    truth t[32];
+    int n = 0;
+    double rs[32];
+    for (int j = 0; j < 3; j++)
+        for (int i = 0; i < 5; i++) {
+            pt p[200];
+            const double cx = 65 + 125 * i, cy = 70 + 130 * j, r = 30 + 4 * urand();
+            regular(p, 200, cx, cy, r, 0, 1);
+            if (j == 1) { /* full dark discs */
+                draw(&s, p, 200, dark, bg);
+                continue;
+            }
+            rs[n] = r;
+            draw_truth(&s, p, 200, body, bg, cx, cy, t, &n);
+        }
+    for (int k = 0; k < n; k++)
+        for (int y = 0; y < H; y++)
+            for (int x = 0; x < W; x++)
+                if (x % 8 < 3 && y % 8 < 3 &&
+                    hypot(x + 0.5 - t[k].cx, y + 0.5 - t[k].cy) < rs[k] - 3)
+                    for (int c = 0; c < 3; c++)
+                        s.v[((size_t)y * W + x) * 3 + c] = dark[c];
+    size_t whole[2] = {0, 0};
+    for (int mode = 0; mode < 2; mode++) {
+        fc_image_options o;
+        fc_image_options_default(&o);
+        o.faint = FC_IMAGE_OFF; /* the faint stage would find the discs' rims too */
+        o.texture = FC_IMAGE_OFF;
+        o.grow = mode ? FC_IMAGE_OFF : FC_IMAGE_ON;
+        fc_status st;
+        fc_error err = {0};
+        fc_image_result *r = measure_scene(&s, 8, 0.01, &o, &st, &err);
+        CHECK(st == FC_OK, "cored discs, grow %s: status %d (%s)", mode ? "off" : "on", st,
+              err.msg);
+        if (st != FC_OK)
+            continue;
+        const fc_image_report *rep = fc_image_result_report(r);
+        if (mode == 0)
+            CHECK(rep->grown_px > 0 && fabs(rep->grow_threshold / rep->threshold - 0.5) < 1e-9,
+                  "grown by %zu px, low threshold %.4f of the threshold %.4f", rep->grown_px,
+                  rep->grow_threshold, rep->threshold);
+        else
+            CHECK(rep->grown_px == 0 && rep->grow_threshold == 0, "grow off: %zu px, %.4f",
+                  rep->grown_px, rep->grow_threshold);
+        const fc_particle *p = fc_image_result_particles(r);
+        for (int k = 0; k < n; k++)
+            for (size_t q = 0; q < fc_image_result_count(r); q++)
+                if (hypot(p[q].cx_px - t[k].cx, p[q].cy_px - t[k].cy) < 2 &&
+                    p[q].area_px > 0.85 * t[k].area && p[q].area_px < 1.1 * t[k].area)
+                    whole[mode]++;
+        fc_image_result_free(r);
+    }
+    CHECK(whole[0] == (size_t)n,
+          "grow on: %zu of %d discs whole (one particle each, 85-110 %% of its area)", whole[0], n);
+    CHECK(whole[1] == 0, "grow off: %zu of %d discs whole: dots only", whole[1], n);
+    free(s.v);
+}
+
 int main(int argc, char **argv)
 {
     (void)argc;
@@ -428,5 +536,7 @@ int main(int argc, char **argv)
     test_cast_shadow_is_not_counted(1);
     test_touching_cluster_at_border_is_split();
     test_textured_particles_are_whole();
+    test_convexity_check();
+    test_blobs_grow_below_the_threshold();
     return fc_test_summary("test_segment");
 }

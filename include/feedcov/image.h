@@ -148,6 +148,14 @@ typedef struct fc_image_options {
     int want_overlay;
     /* 1: keep every particle's outline for fc_image_result_outline. Default 0. */
     int want_outlines;
+    /* Growing the blobs below the threshold (hysteresis): AUTO and ON add to each blob the
+     * pixels connected to it whose colour distance from the background, in the image
+     * smoothed by 1 px, exceeds half the threshold (or 4.5 times the smoothed
+     * background's noise, where that is more), and that are not shadow-like, where the
+     * shadow test runs (colour images, shadows not OFF): the parts of a particle near
+     * the tray's colour that the threshold leaves out; OFF only the threshold. Default
+     * AUTO. */
+    fc_image_switch grow;
 } fc_image_options;
 
 /* Fills opt with the defaults above. */
@@ -268,7 +276,27 @@ typedef struct fc_image_report {
     /* seconds_measure by stage: background and threshold from a subsample, the mask,
      * the blobs (contours, fill, split), the particles' measurement */
     double seconds_background, seconds_mask, seconds_blobs, seconds_particles;
+    /* A check of the segmentation by the outlines' convexity. Particles that are convex
+     * or nearly so (the paper's stones, chips, flakes, grains) are found with outlines of
+     * solidity near 1; a segmentation that finds pieces of them, or joins several, gives
+     * outlines far from convex. Of the particles of at least FC_IMAGE_CONVEXITY_MIN_AREA
+     * px^2, convexity_checked were looked at and nonconvex have solidity below
+     * FC_IMAGE_CONVEXITY_SOLIDITY; segmentation_warning is 1 where those are more than
+     * FC_IMAGE_CONVEXITY_SHARE of at least FC_IMAGE_CONVEXITY_MIN_COUNT, with the reason
+     * in segmentation_reason (empty otherwise). Particles that are not convex by nature
+     * raise it too: the reason says so. */
+    size_t grown_px;       /* pixels the blobs grew by (fc_image_options.grow) */
+    double grow_threshold; /* its low threshold; 0: the blobs were not grown */
+    size_t convexity_checked, nonconvex;
+    int segmentation_warning;
+    char segmentation_reason[240];
 } fc_image_report;
+
+/* The convexity check's constants (fc_image_report.segmentation_warning). */
+#define FC_IMAGE_CONVEXITY_MIN_AREA 100.0
+#define FC_IMAGE_CONVEXITY_SOLIDITY 0.8
+#define FC_IMAGE_CONVEXITY_SHARE 0.2
+#define FC_IMAGE_CONVEXITY_MIN_COUNT 20
 
 typedef struct fc_image_result fc_image_result;
 

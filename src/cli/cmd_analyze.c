@@ -751,6 +751,10 @@ int fc_cmd_analyze(int argc, char **argv)
             cJSON_AddItemToArray(cs, cJSON_CreateNumber(r->chroma_sampling[0]));
             cJSON_AddItemToArray(cs, cJSON_CreateNumber(r->chroma_sampling[1]));
             cJSON_AddNumberToObject(im, "luma_edges", (double)r->luma_edges);
+            cJSON_AddNumberToObject(im, "convexity_checked", (double)r->convexity_checked);
+            cJSON_AddNumberToObject(im, "nonconvex", (double)r->nonconvex);
+            if (r->segmentation_warning)
+                cJSON_AddStringToObject(im, "segmentation_warning", r->segmentation_reason);
         }
         if (info[i].overlay) {
             const char *b = strrchr(info[i].overlay, '/');

@@ -61,6 +61,10 @@ static void usage(FILE *fp)
           "  --texture auto|on|off fill whole the textured particles the threshold finds in\n"
           "                        pieces, from the image smoothed by 2 px (default and\n"
           "                        on), or not\n"
+          "  --grow auto|on|off    grow the blobs into the pixels connected to them just\n"
+          "                        below the threshold (half of it, in the image smoothed\n"
+          "                        by 1 px), not shadow-like: colour images with the\n"
+          "                        shadow test (default and on), or not\n"
           "  --shadows auto|on|off measure particles that hold a cast shadow against the\n"
           "                        shadow and part particles that shadows join (default\n"
           "                        and on), or not\n"
@@ -108,6 +112,7 @@ enum {
     OPT_LIGHTING,
     OPT_FAINT,
     OPT_TEXTURE,
+    OPT_GROW,
     OPT_SHADOWS,
     OPT_EDGE_SELECT,
     OPT_LUMA_EDGES,
@@ -159,6 +164,7 @@ static int parse_args(int argc, char **argv, measure_args *a)
         {"lighting", required_argument, NULL, OPT_LIGHTING},
         {"faint", required_argument, NULL, OPT_FAINT},
         {"texture", required_argument, NULL, OPT_TEXTURE},
+        {"grow", required_argument, NULL, OPT_GROW},
         {"shadows", required_argument, NULL, OPT_SHADOWS},
         {"edge-select", required_argument, NULL, OPT_EDGE_SELECT},
         {"luma-edges", required_argument, NULL, OPT_LUMA_EDGES},
@@ -248,6 +254,10 @@ static int parse_args(int argc, char **argv, measure_args *a)
             break;
         case OPT_TEXTURE:
             if (!parse_switch("--texture", optarg, &a->opt.texture))
+                return FC_EXIT_USAGE;
+            break;
+        case OPT_GROW:
+            if (!parse_switch("--grow", optarg, &a->opt.grow))
                 return FC_EXIT_USAGE;
             break;
         case OPT_SHADOWS:
@@ -466,6 +476,8 @@ int fc_cmd_measure(int argc, char **argv)
                             r->rejected_small, r->threshold,
                             r->lighting_corrected ? "corrected" : "uniform",
                             r->seconds_decode + r->seconds_measure);
+                if (r->segmentation_warning)
+                    fc_cli_errorf(CMD, "warning: %s: %s", images[i], r->segmentation_reason);
             }
             if (a.overlay) {
                 char *op = nimg > 1 ? overlay_path(a.overlay, images[i]) : NULL;

@@ -67,6 +67,7 @@ void fc_run_csv_report(FILE *fp, const char *path, const fc_image_report *r)
         ": %dx%d, %d channel(s), %d bit; background %s (%.4f,%.4f,%.4f BGR; %s); lighting: %s; "
         "threshold %.4f (%s; Otsu %.4f, noise floor %.4f); noise %.4f; faint particles %.4f "
         "(smoothed; 0: none looked for); textured particles %zu filled (threshold %.4f); "
+        "blobs grown by %zu px (threshold %.4f; 0: not grown); "
         "blobs %zu: %zu too "
         "small, %zu "
         "cut by the border, %zu split into %zu parts, %zu degenerate; %zu perimeters raised to the "
@@ -74,7 +75,8 @@ void fc_run_csv_report(FILE *fp, const char *path, const fc_image_report *r)
         "noisy outlines (points chosen "
         "by their neighbours); %zu hulls corrected for curvature; %s; %zu edges located "
         "in the luma; cast shadows: %zu blobs parted, %zu particles measured by chroma, %zu "
-        "against the shadow (tolerance %.4f); particles %zu; "
+        "against the shadow (tolerance %.4f); convexity: %zu of %zu particles of %g px^2 or "
+        "more below solidity %g; particles %zu; "
         "foreground "
         "%.2f%%; "
         "decode %.3f s, measure %.3f s (background %.3f, mask %.3f, blobs %.3f, "
@@ -83,12 +85,20 @@ void fc_run_csv_report(FILE *fp, const char *path, const fc_image_report *r)
         r->background[0], r->background[1], r->background[2], r->background_reason,
         r->lighting_reason, r->threshold, r->threshold_manual ? "manual" : "automatic",
         r->threshold_otsu, r->noise_floor, r->noise, r->faint_threshold, r->textured_filled,
-        r->texture_threshold, r->blobs, r->rejected_small, r->rejected_border, r->split_blobs,
-        r->split_parts, r->rejected_degenerate, r->perimeter_raised, r->hull_area_raised,
-        r->blurred_edges, ring, r->noisy_edges, r->curved_outlines, chroma, r->luma_edges,
-        r->shadows_removed, r->chroma_coverage, r->field_coverage, r->shadow_tolerance,
-        r->particles, 100.0 * r->foreground_fraction, r->seconds_decode, r->seconds_measure,
+        r->texture_threshold, r->grown_px, r->grow_threshold, r->blobs, r->rejected_small,
+        r->rejected_border, r->split_blobs, r->split_parts, r->rejected_degenerate,
+        r->perimeter_raised, r->hull_area_raised, r->blurred_edges, ring, r->noisy_edges,
+        r->curved_outlines, chroma, r->luma_edges, r->shadows_removed, r->chroma_coverage,
+        r->field_coverage, r->shadow_tolerance, r->nonconvex, r->convexity_checked,
+        FC_IMAGE_CONVEXITY_MIN_AREA, FC_IMAGE_CONVEXITY_SOLIDITY, r->particles,
+        100.0 * r->foreground_fraction, r->seconds_decode, r->seconds_measure,
         r->seconds_background, r->seconds_mask, r->seconds_blobs, r->seconds_particles);
+    if (r->segmentation_warning) {
+        fputs("# ", fp);
+        for (const char *s = path; *s; s++)
+            fputc(*s == '\n' || *s == '\r' ? '?' : *s, fp);
+        fprintf(fp, ": warning: %s\n", r->segmentation_reason);
+    }
 }
 
 /* One number as the shortest text that reads back exactly, then a comma. */
@@ -219,6 +229,11 @@ static void measure_one(run_ctx *c, int i)
             inf->particles = fc_image_result_count(res);
             if (mem)
                 fc_run_csv_rows(mem, c->images[i], res, c->mm);
+            if (r->segmentation_warning && !c->quiet) {
+                pthread_mutex_lock(&c->lock);
+                fc_cli_errorf(c->cmd, "warning: %s: %s", c->images[i], r->segmentation_reason);
+                pthread_mutex_unlock(&c->lock);
+            }
         }
         if (c->overlay_dir) {
             inf->overlay = overlay_name(c->overlay_dir, i, c->images[i]);

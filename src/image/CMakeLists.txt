@@ -38,6 +38,7 @@ add_library(feedcov_image_objects OBJECT
   segment/lighting.cpp
   segment/mask.cpp
   segment/weak.cpp
+  segment/grow.cpp
   segment/texture.cpp
   segment/blobs.cpp
   segment/split.cpp
@@ -51,6 +52,7 @@ add_library(feedcov_image_objects OBJECT
   measure/blurred_interior.cpp
   measure/hull.cpp
   measure/outline.cpp
+  measure/convexity.cpp
 )
 set_target_properties(feedcov_image_objects PROPERTIES POSITION_INDEPENDENT_CODE ON
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)

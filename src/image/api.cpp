@@ -42,8 +42,8 @@ void check_options(const fc_image_options &o)
     if (o.threads < 0 || o.threads > 1024)
         throw failure{FC_EINVAL, "threads " + std::to_string(o.threads) + " is outside 0..1024"};
     if ((unsigned)o.background > 2u || (unsigned)o.lighting > 2u || (unsigned)o.faint > 2u ||
-        (unsigned)o.texture > 2u || (unsigned)o.shadows > 2u || (unsigned)o.split > 2u ||
-        (unsigned)o.edge_select > 2u || (unsigned)o.luma_edges > 2u)
+        (unsigned)o.texture > 2u || (unsigned)o.grow > 2u || (unsigned)o.shadows > 2u ||
+        (unsigned)o.split > 2u || (unsigned)o.edge_select > 2u || (unsigned)o.luma_edges > 2u)
         throw failure{FC_EINVAL, "unknown stage switch value"};
 }
 
@@ -133,6 +133,7 @@ void fc_image_options_default(fc_image_options *opt)
     opt->lighting = FC_IMAGE_AUTO;
     opt->faint = FC_IMAGE_AUTO;
     opt->texture = FC_IMAGE_AUTO;
+    opt->grow = FC_IMAGE_AUTO;
     opt->shadows = FC_IMAGE_AUTO;
     opt->split = FC_IMAGE_AUTO;
     opt->edge_select = FC_IMAGE_AUTO;

@@ -170,10 +170,17 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
     shadow_ctx sc{&img, scale, &bg, 0, 0.2, 1.0, std::max(o.min_area_px, 16.0)};
     if (o.shadows != FC_IMAGE_OFF && ch == 3) {
         sc.eps = shadow_tolerance(sm, bg, scale, std::min(t, 4 * std::sqrt(3.0) * rep.noise));
-        const double tb = std::sqrt(bg.c[0] * bg.c[0] + bg.c[1] * bg.c[1] + bg.c[2] * bg.c[2]);
-        sc.kmax = std::min(0.97, 1 - 4 * rep.noise / std::max(tb, 1e-6));
+        /* a blob's pixels are beyond the threshold already: one on the tray's line, as
+         * light as 0.97 of the tray, is a shadow's penumbra, not the tray */
+        sc.kmax = 0.97;
     }
     rep.shadow_tolerance = sc.eps;
+    /* the blobs grown below the threshold (hysteresis, low threshold half the high one,
+     * Canny's ratio), where shadows can be told from particles */
+    rep.grown_px = 0;
+    rep.grow_threshold = 0;
+    if (o.grow != FC_IMAGE_OFF && sc.eps > 0)
+        rep.grown_px = grow_blobs(sm, bg, t, 0.5 * t, scale, sc, mask, rep.grow_threshold);
     sm.release();
     double fgpx = (double)cv::countNonZero(mask);
     rep.foreground_fraction = fgpx / ((double)W * H);
@@ -284,6 +291,7 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
                           "all %zu blobs rejected: %zu smaller than %g px, %zu cut by the border",
                           rep.blobs, rep.rejected_small, o.min_area_px, rep.rejected_border);
     }
+    check_convexity(res.particles, rep);
     rep.seconds_measure = seconds_since(t0);
 }
 

@@ -207,6 +207,7 @@ check 2 "feedcov measure: no image given (see feedcov measure --help)" -- "$FC" 
 check 2 "feedcov measure: option '--no-curvature' takes no value, '--no-curvature=1' gives one (see feedcov measure --help)" m.csv -- "$FC" measure --no-curvature=1 img/disc.png -o m.csv
 check 2 "feedcov measure: ambiguous option '--s': it abbreviates --scale, --split, --shadows (see feedcov measure --help)" m.csv -- "$FC" measure --s 1 img/disc.png -o m.csv
 check 2 "feedcov measure: --texture: 'maybe' is not one of auto, on, off" m.csv -- "$FC" measure --texture maybe img/disc.png -o m.csv
+check 2 "feedcov measure: --grow: 'maybe' is not one of auto, on, off" m.csv -- "$FC" measure --grow maybe img/disc.png -o m.csv
 check 2 "feedcov measure: --faint: '1' is not one of auto, on, off" m.csv -- "$FC" measure --faint 1 img/disc.png -o m.csv
 check 2 "feedcov simulate: unknown option '--bogus=3' (see feedcov simulate --help)" -- "$FC" simulate --rect 1,1 --bogus=3
 check 2 "feedcov analyze: no report folder: give -o OUTDIR" -- "$FC" analyze img/disc.png --scale 0.1

@@ -189,6 +189,11 @@ void select_points(scratch &S, int w, int h, cv::Point origin, std::vector<cv::P
 void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
                   std::vector<cv::Point2f> &hull, part_flags &fl, std::vector<double> *outline);
 
+/* The convexity check of the segmentation: rep.convexity_checked, nonconvex,
+ * segmentation_warning and segmentation_reason from the kept particles
+ * (convexity.cpp; see fc_image_report). */
+void check_convexity(const std::vector<fc_particle> &particles, fc_image_report &rep);
+
 } // namespace fc_img
 
 #endif

@@ -197,6 +197,14 @@ double shadow_tolerance(const cv::Mat &sm, const background &bg, double scale, d
 bool remove_shadow(const shadow_ctx &c, const cv::Mat &m, cv::Point off,
                    std::vector<cv::Mat> &pieces, std::vector<cv::Point> &offs);
 
+/* Grows the mask's blobs (MASK_ON, from threshold t_high) into the pixels of the smoothed
+ * image sm (3 channels) whose colour distance from the background exceeds t_low, or 4.5
+ * times the smoothed image's noise where that is more, which are connected to them and
+ * not shadow-like (sc) (grow.cpp). Returns the number of pixels added; t_used, the low
+ * threshold (0, nothing added, where it is not below t_high). */
+size_t grow_blobs(const cv::Mat &sm, const background &bg, double t_high, double t_low,
+                  double scale, const shadow_ctx &sc, cv::Mat &mask, double &t_used);
+
 /* Stage 4 (blobs.cpp): the outer contours of the mask, each filled (holes closed),
  * tested against the border for a ring and split (split.cpp) into parts. */
 using cut_list = std::vector<std::pair<cv::Point, cv::Point>>;
