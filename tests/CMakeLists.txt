@@ -153,3 +153,16 @@ if(TARGET feedcov_image)
            $<TARGET_FILE:feedcov_cli> ${PROJECT_SOURCE_DIR}/data/images
            ${CMAKE_CURRENT_BINARY_DIR}/cli_outputs)
 endif()
+
+# Golden outputs of predict, fit, simulate, measure, analyze and compare (tests/cli/golden/;
+# how to regenerate them is in tests/cli/golden.sh).
+if(TARGET feedcov_image)
+  if(PLPLOT_FOUND AND PNG_FOUND)
+    set(FC_GOLDEN_PLOTS 1)
+  else()
+    set(FC_GOLDEN_PLOTS 0)
+  endif()
+  add_test(NAME cli_golden COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/golden.sh
+           $<TARGET_FILE:feedcov_cli> ${PROJECT_SOURCE_DIR}/data ${CMAKE_CURRENT_BINARY_DIR}/cli_golden
+           ${FC_GOLDEN_PLOTS})
+endif()
