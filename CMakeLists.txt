@@ -109,28 +109,39 @@ add_executable(feedcov_cli
   src/cli/smallsample.c
   src/cli/cmd_predict.c
   src/cli/cmd_simulate.c
-  src/cli/draw_png.c
   src/cli/cmd_fit.c
   src/cli/json_out.c
-  src/cli/plot.c
+  src/cli/plot_files.c
   src/cli/fmt.cpp
 )
 set_target_properties(feedcov_cli PROPERTIES OUTPUT_NAME feedcov)
 target_compile_options(feedcov_cli PRIVATE $<$<COMPILE_LANGUAGE:C>:${FC_C_WARNINGS}>
                                            $<$<COMPILE_LANGUAGE:CXX>:${FC_WARNINGS}>)
-target_link_libraries(feedcov_cli PRIVATE feedcov PkgConfig::GSL PkgConfig::CJSON m)
-# feedcov simulate --png: libpng, for the CLI's drawing only (not the numerical core).
+target_link_libraries(feedcov_cli PRIVATE feedcov_report feedcov PkgConfig::GSL PkgConfig::CJSON m)
+
+# ---- the report module: HTML pages and plots for the program (not part of libfeedcov) ----
+# A static library linked into the program only: it depends on PLplot, libpng and cJSON,
+# which libfeedcov's numerical API does not, and it exports nothing from libfeedcov.so.
+add_library(feedcov_report STATIC
+  src/report/report_html.c
+  src/report/plot.c
+  src/report/patch_png.c
+)
+target_include_directories(feedcov_report PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src/report>)
+target_compile_options(feedcov_report PRIVATE ${FC_C_WARNINGS})
+target_link_libraries(feedcov_report PUBLIC feedcov PRIVATE PkgConfig::CJSON m)
+# the patch picture of feedcov simulate --png: libpng
 pkg_check_modules(PNG IMPORTED_TARGET libpng)
 if(PNG_FOUND)
-  target_compile_definitions(feedcov_cli PRIVATE FC_HAVE_PNG=1)
-  target_link_libraries(feedcov_cli PRIVATE PkgConfig::PNG)
+  target_compile_definitions(feedcov_report PRIVATE FC_HAVE_PNG=1)
+  target_link_libraries(feedcov_report PRIVATE PkgConfig::PNG)
 endif()
-
-# feedcov fit --plots: PLplot (PNG through its cairo driver, SVG), for the CLI's plots only.
+# the plots of fit, analyze and compare: PLplot (PNG through its cairo driver, SVG)
 pkg_check_modules(PLPLOT IMPORTED_TARGET plplot)
 if(PLPLOT_FOUND)
-  target_compile_definitions(feedcov_cli PRIVATE FC_HAVE_PLPLOT=1)
-  target_link_libraries(feedcov_cli PRIVATE PkgConfig::PLPLOT)
+  target_compile_definitions(feedcov_report PRIVATE FC_HAVE_PLPLOT=1)
+  target_compile_definitions(feedcov_cli PRIVATE FC_HAVE_PLPLOT=1) # plot_files.c: LSan hook
+  target_link_libraries(feedcov_report PRIVATE PkgConfig::PLPLOT)
 endif()
 
 # The image front end, if present, is added by src/image/CMakeLists.txt.
@@ -139,9 +150,7 @@ if(FC_WITH_OPENCV AND EXISTS ${PROJECT_SOURCE_DIR}/src/image/CMakeLists.txt)
 endif()
 # feedcov analyze: measure + fit + predict into a report (needs the image front end).
 if(TARGET feedcov_image)
-  target_sources(feedcov_cli PRIVATE src/cli/cmd_analyze.c src/cli/cmd_compare.c src/cli/measure_run.c src/cli/batch.c
-                                     src/report/report_html.c)
-  target_include_directories(feedcov_cli PRIVATE src/report)
+  target_sources(feedcov_cli PRIVATE src/cli/cmd_analyze.c src/cli/cmd_compare.c src/cli/measure_run.c src/cli/batch.c)
 endif()
 
 # ---- install: program, library, headers, pkg-config file ----

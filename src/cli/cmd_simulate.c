@@ -14,7 +14,7 @@
 
 #include "cli.h"
 #include "outputs.h"
-#include "draw_png.h"
+#include "report_patch.h"
 #include "feedcov/feed.h"
 #include "feedcov/io.h"
 #include "feedcov/outline.h"
@@ -742,6 +742,42 @@ static int build_lognormal(const sim_args *a, typeset *ts)
     return rc;
 }
 
+/* The picture of a deposited patch (report module), written whole or not at all to path.
+ * Returns an exit code; prints its own message on failure. */
+static int write_patch_png(const char *path, size_t ntypes, const fc_shape *const *shapes,
+                           const fc_sim_particle *p, size_t n, double width, double height,
+                           int highlight_sticking, unsigned px)
+{
+    fc_error err = {{0}};
+    if (!fc_report_png_available()) {
+        fc_cli_errorf(CMD, "--png: this build has no PNG support (install libpng-dev and rebuild)");
+        return FC_EXIT_UNSUPPORTED;
+    }
+    fc_report_picture pic;
+    if (fc_report_patch_draw(ntypes, shapes, p, n, width, height, highlight_sticking, px, &pic,
+                             &err) != FC_OK) {
+        fc_cli_errorf(CMD, "--png: %s", err.msg);
+        return FC_EXIT_INTERNAL;
+    }
+    fc_cli_out out;
+    if (!fc_cli_out_open(&out, CMD, path)) {
+        fc_report_picture_free(&pic);
+        return FC_EXIT_WRITE;
+    }
+    fc_status st = fc_report_png_write(out.fp, &pic, &err);
+    fc_report_picture_free(&pic);
+    if (st != FC_OK) {
+        fc_cli_out_abort(&out);
+        if (st == FC_ENOMEM) {
+            fc_cli_errorf(CMD, "--png: %s", err.msg);
+            return FC_EXIT_INTERNAL;
+        }
+        fc_cli_errorf(CMD, "--png %s: %s", path, err.msg);
+        return FC_EXIT_WRITE;
+    }
+    return fc_cli_out_commit(&out, CMD) ? FC_EXIT_OK : FC_EXIT_WRITE;
+}
+
 static double now_seconds(void)
 {
     struct timespec t;
@@ -894,8 +930,8 @@ int fc_cmd_simulate(int argc, char **argv)
             rc = fc_cli_fail(CMD, st, &err);
             goto done;
         }
-        rc = fc_cli_write_patch_png(CMD, a.png, n, shapes, pp, po.drops, w, h, a.png_stick,
-                                    (unsigned)a.png_size);
+        rc = write_patch_png(a.png, n, shapes, pp, po.drops, w, h, a.png_stick,
+                             (unsigned)a.png_size);
         free(pp);
         if (rc != FC_EXIT_OK)
             goto done;

@@ -124,7 +124,7 @@ expect_table '^  s - 1 +-2\.[0-9]+ \['
 expect_table 'lognormal, correlated'
 expect_table 'warning: 300 particles give the prediction to .* needs about [0-9]+ particles'
 
-# plots (under LeakSanitizer, src/cli/plot.c suppresses PLplot's third-party leaks)
+# plots (under LeakSanitizer, src/cli/plot_files.c suppresses PLplot's third-party leaks)
 if "$FC" fit "$W/p.csv" "${opts[@]}" --plots "$W/plots" >/dev/null 2>"$W/err"; then
   [[ -s "$W/err" ]] && bad "plots wrote to stderr: $(head -3 "$W/err")" || ok
   for f in area shape coverage; do

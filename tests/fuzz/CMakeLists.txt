@@ -17,9 +17,10 @@ add_executable(fuzz_cli fuzz_cli.c
   ${PROJECT_SOURCE_DIR}/src/cli/cmd_simulate.c
   ${PROJECT_SOURCE_DIR}/src/cli/cmd_fit.c
   ${PROJECT_SOURCE_DIR}/src/cli/json_out.c
-  ${PROJECT_SOURCE_DIR}/src/cli/draw_png.c
-  ${PROJECT_SOURCE_DIR}/src/cli/plot.c)
-target_include_directories(fuzz_cli PRIVATE ${PROJECT_SOURCE_DIR}/src/cli)
+  ${PROJECT_SOURCE_DIR}/src/cli/plot_files.c
+  ${PROJECT_SOURCE_DIR}/src/report/patch_png.c
+  ${PROJECT_SOURCE_DIR}/src/report/plot.c)
+target_include_directories(fuzz_cli PRIVATE ${PROJECT_SOURCE_DIR}/src/cli ${PROJECT_SOURCE_DIR}/src/report)
 target_compile_options(fuzz_cli PRIVATE -fsanitize=fuzzer,address,undefined)
 target_link_options(fuzz_cli PRIVATE -fsanitize=fuzzer,address,undefined)
 target_link_libraries(fuzz_cli PRIVATE feedcov PkgConfig::GSL PkgConfig::CJSON m)

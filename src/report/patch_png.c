@@ -1,6 +1,6 @@
-/* feedcov simulate: a picture of a deposited patch (like Fig. 3 of the paper), as PNG
+/* feedcov report: a picture of a deposited patch (like Fig. 3 of the paper), and PNG
  * through libpng. Drawing only; no numerics. GPL-3.0-or-later. */
-#include "draw_png.h"
+#include "report_patch.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -10,11 +10,6 @@
 #include <png.h>
 #include <setjmp.h>
 #endif
-
-#include "cli.h"
-
-#ifdef FC_HAVE_PNG
-
 typedef struct canvas {
     unsigned w, h;
     unsigned char *px; /* RGB */
@@ -106,9 +101,10 @@ static void draw_particle(canvas *cv, const fc_shape *s, double x, double y, dou
     }
 }
 
-int fc_cli_write_patch_png(const char *cmd, const char *path, size_t ntypes,
-                           const fc_shape *const *shapes, const fc_sim_particle *p, size_t n,
-                           double width, double height, int highlight_sticking, unsigned px)
+fc_status fc_report_patch_draw(size_t ntypes, const fc_shape *const *shapes,
+                               const fc_sim_particle *p, size_t n, double width, double height,
+                               int highlight_sticking, unsigned px, fc_report_picture *pic,
+                               fc_error *err)
 {
     canvas cv;
     cv.w = px;
@@ -121,14 +117,15 @@ int fc_cli_write_patch_png(const char *cmd, const char *path, size_t ntypes,
         if (k > maxv)
             maxv = k;
     }
+    pic->width = pic->height = 0;
+    pic->rgb = NULL;
     cv.px = malloc((size_t)cv.w * cv.h * 3);
     double *buf = malloc(2 * maxv * sizeof *buf), *xs = malloc((maxv + 2) * sizeof *xs);
     if (!cv.px || !buf || !xs) {
         free(cv.px);
         free(buf);
         free(xs);
-        fc_cli_errorf(cmd, "--png: out of memory for a %ux%u picture", cv.w, cv.h);
-        return FC_EXIT_INTERNAL;
+        return fc_error_set(err, FC_ENOMEM, "out of memory for a %ux%u picture", cv.w, cv.h);
     }
     memset(cv.px, 255, (size_t)cv.w * cv.h * 3);
     static const unsigned char red[3] = {214, 39, 40}, red_edge[3] = {120, 10, 10};
@@ -148,62 +145,69 @@ int fc_cli_write_patch_png(const char *cmd, const char *path, size_t ntypes,
     }
     free(buf);
     free(xs);
+    pic->width = cv.w;
+    pic->height = cv.h;
+    pic->rgb = cv.px;
+    return FC_OK;
+}
 
-    fc_cli_out out;
-    if (!fc_cli_out_open(&out, cmd, path)) {
-        free(cv.px);
-        return FC_EXIT_WRITE;
-    }
+void fc_report_picture_free(fc_report_picture *pic)
+{
+    if (!pic)
+        return;
+    free(pic->rgb);
+    pic->rgb = NULL;
+    pic->width = pic->height = 0;
+}
+
+#ifdef FC_HAVE_PNG
+
+int fc_report_png_available(void)
+{
+    return 1;
+}
+
+fc_status fc_report_png_write(FILE *fp, const fc_report_picture *pic, fc_error *err)
+{
     png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, NULL, NULL, NULL);
     png_infop info = png ? png_create_info_struct(png) : NULL;
-    png_bytep *rows = malloc(cv.h * sizeof *rows);
+    png_bytep *rows = malloc(pic->height * sizeof *rows);
     if (!png || !info || !rows) {
         png_destroy_write_struct(&png, &info);
         free(rows);
-        free(cv.px);
-        fc_cli_out_abort(&out);
-        fc_cli_errorf(cmd, "--png: out of memory");
-        return FC_EXIT_INTERNAL;
+        return fc_error_set(err, FC_ENOMEM, "out of memory");
     }
     if (setjmp(png_jmpbuf(png))) {
         png_destroy_write_struct(&png, &info);
         free(rows);
-        free(cv.px);
-        fc_cli_out_abort(&out);
-        fc_cli_errorf(cmd, "--png %s: encoding failed", path);
-        return FC_EXIT_WRITE;
+        return fc_error_set(err, FC_EIO, "encoding failed");
     }
-    png_init_io(png, out.fp);
-    png_set_IHDR(png, info, cv.w, cv.h, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
+    png_init_io(png, fp);
+    png_set_IHDR(png, info, pic->width, pic->height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                  PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     png_write_info(png, info);
-    for (unsigned y = 0; y < cv.h; y++)
-        rows[y] = cv.px + (size_t)y * cv.w * 3;
+    for (unsigned y = 0; y < pic->height; y++)
+        rows[y] = pic->rgb + (size_t)y * pic->width * 3;
     png_write_image(png, rows);
     png_write_end(png, NULL);
     png_destroy_write_struct(&png, &info);
     free(rows);
-    free(cv.px);
-    return fc_cli_out_commit(&out, cmd) ? FC_EXIT_OK : FC_EXIT_WRITE;
+    return FC_OK;
 }
 
 #else
 
-int fc_cli_write_patch_png(const char *cmd, const char *path, size_t ntypes,
-                           const fc_shape *const *shapes, const fc_sim_particle *p, size_t n,
-                           double width, double height, int highlight_sticking, unsigned px)
+int fc_report_png_available(void)
 {
-    (void)path;
-    (void)ntypes;
-    (void)shapes;
-    (void)p;
-    (void)n;
-    (void)width;
-    (void)height;
-    (void)highlight_sticking;
-    (void)px;
-    fc_cli_errorf(cmd, "--png: this build has no PNG support (install libpng-dev and rebuild)");
-    return FC_EXIT_UNSUPPORTED;
+    return 0;
+}
+
+fc_status fc_report_png_write(FILE *fp, const fc_report_picture *pic, fc_error *err)
+{
+    (void)fp;
+    (void)pic;
+    return fc_error_set(err, FC_EUNSUPPORTED,
+                        "this build has no PNG support (install libpng-dev and rebuild)");
 }
 
 #endif

@@ -1,9 +1,7 @@
-/* feedcov command line: plots of a fit with PLplot (PNG through its cairo driver, SVG).
+/* feedcov report: plots of a fit with PLplot (PNG through its cairo driver, SVG).
  * GPL-3.0-or-later. */
 #define _POSIX_C_SOURCE 200809L
-#include "plot.h"
-
-#include "cli.h"
+#include "report_plot.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -12,23 +10,6 @@
 
 #ifdef FC_HAVE_PLPLOT
 #include <plplot.h>
-
-#if defined(__SANITIZE_ADDRESS__)
-/* LeakSanitizer builds: PLplot's cairo driver leaves fontconfig's caches and libltdl's
- * driver handles allocated to the end of the process (third-party, once per run). This
- * hook of the sanitizer runtime suppresses exactly those reports. */
-const char *__lsan_default_suppressions(void);
-const char *__lsan_default_suppressions(void)
-{
-    return "leak:libfontconfig.so\nleak:libltdl.so\n";
-}
-/* ... without the table of suppressions used at exit (LSAN_OPTIONS still overrides). */
-const char *__lsan_default_options(void);
-const char *__lsan_default_options(void)
-{
-    return "print_suppressions=0";
-}
-#endif
 
 /* colour map 0: background, axes, then the series */
 enum { C_BG, C_FG, C_BLUE, C_RED, C_GREEN, C_BAR, C_BAND_W, C_BAND_F, C_BAND_S, C_GREY, NCOL };
@@ -54,20 +35,18 @@ static int has_device(const char *name)
     return found;
 }
 
-int fc_plot_available(void)
+int fc_report_plot_available(void)
 {
     return has_device("pngcairo") && has_device("svgcairo");
 }
 
 /* A device is started only after its file is known to be writable: PLplot exits the
  * program when it cannot open its output. */
-static int begin(const char *dev, const char *path, char *msg, size_t len)
+static fc_status begin(const char *dev, const char *path, fc_error *err)
 {
     FILE *fp = fopen(path, "wb");
-    if (!fp) {
-        snprintf(msg, len, "cannot write %s", path);
-        return 0;
-    }
+    if (!fp)
+        return fc_error_set(err, FC_EIO, "cannot write %s", path);
     fclose(fp);
     plsdev(dev);
     plsfnam(path);
@@ -76,48 +55,24 @@ static int begin(const char *dev, const char *path, char *msg, size_t len)
     plinit();
     plfont(1);
     plschr(0.0, 1.0);
-    return 1;
+    return FC_OK;
 }
 
 typedef void (*draw_fn)(const void *data);
 
-/* Draws the same picture to base.png and base.svg through temporary files renamed into
- * place. */
-static int render(const char *base, draw_fn draw, const void *data, char *msg, size_t len)
+/* Draws one picture in one format into path. */
+static fc_status render(fc_plot_format fmt, const char *path, draw_fn draw, const void *data,
+                        fc_error *err)
 {
-    static const char *const devs[2] = {"pngcairo", "svgcairo"};
-    static const char *const exts[2] = {"png", "svg"};
-    char path[2][4096], tmp[2][4200];
-    int slot[2] = {-1, -1}, ok = 1;
-    for (int k = 0; k < 2 && ok; k++) {
-        snprintf(path[k], sizeof path[k], "%s.%s", base, exts[k]);
-        snprintf(tmp[k], sizeof tmp[k], "%s.tmp.%s", base, exts[k]);
-        /* registered for removal on a signal before PLplot creates it */
-        slot[k] = fc_cli_tmp_register(tmp[k], 0);
-        if (slot[k] < 0) {
-            snprintf(msg, len, "cannot write %s", path[k]);
-            ok = 0;
-        } else if (!begin(devs[k], tmp[k], msg, len)) {
-            ok = 0;
-        } else {
-            draw(data);
-            plend();
-        }
-    }
-    fc_cli_critical_enter(); /* both renamed into place, or both removed */
-    for (int k = 0; k < 2 && ok; k++) {
-        if (rename(tmp[k], path[k]) != 0) {
-            snprintf(msg, len, "cannot write %s", path[k]);
-            ok = 0;
-        }
-    }
-    for (int k = 0; k < 2; k++) {
-        if (!ok && slot[k] >= 0)
-            remove(tmp[k]);
-        fc_cli_tmp_forget(slot[k]);
-    }
-    fc_cli_critical_leave();
-    return ok;
+    static const char *const devs[FC_PLOT_NFORMATS] = {"pngcairo", "svgcairo"};
+    if ((unsigned)fmt >= FC_PLOT_NFORMATS)
+        return fc_error_set(err, FC_EINVAL, "unknown plot format %d", (int)fmt);
+    fc_status st = begin(devs[fmt], path, err);
+    if (st != FC_OK)
+        return st;
+    draw(data);
+    plend();
+    return FC_OK;
 }
 
 static double lognormal_pdf(double x, double mu, double sigma)
@@ -315,16 +270,18 @@ static void draw_cov(const void *data)
              lw, NULL, NULL, NULL, NULL);
 }
 
-int fc_plot_histogram(const char *base, const fc_plot_hist *h, char *msg, size_t msg_len)
+fc_status fc_report_plot_histogram(fc_plot_format fmt, const char *path, const fc_plot_hist *h,
+                                   fc_error *err)
 {
-    return render(base, draw_hist, h, msg, msg_len);
+    return render(fmt, path, draw_hist, h, err);
 }
 
-int fc_plot_coverage(const char *base, const fc_plot_curve *c, size_t nc,
-                     const fc_plot_optimum *opt, const char *title, char *msg, size_t msg_len)
+fc_status fc_report_plot_coverage(fc_plot_format fmt, const char *path, const fc_plot_curve *c,
+                                  size_t nc, const fc_plot_optimum *opt, const char *title,
+                                  fc_error *err)
 {
     cov_data d = {c, nc, opt, title};
-    return render(base, draw_cov, &d, msg, msg_len);
+    return render(fmt, path, draw_cov, &d, err);
 }
 
 /* Several samples' histograms overlaid as step outlines on common bins. */
@@ -426,54 +383,59 @@ static void draw_hists(const void *data)
     free(bins);
 }
 
-int fc_plot_histograms(const char *base, const fc_plot_hist *h, size_t nh, const char *xlabel,
-                       const char *title, char *msg, size_t msg_len)
+fc_status fc_report_plot_histograms(fc_plot_format fmt, const char *path, const fc_plot_hist *h,
+                                    size_t nh, const char *xlabel, const char *title, fc_error *err)
 {
-    if (nh == 0) {
-        snprintf(msg, msg_len, "no histogram to draw");
-        return 0;
-    }
+    if (nh == 0)
+        return fc_error_set(err, FC_EINVAL, "no histogram to draw");
     hists_data d = {h, nh, xlabel, title};
-    return render(base, draw_hists, &d, msg, msg_len);
+    return render(fmt, path, draw_hists, &d, err);
 }
 
 #else /* no PLplot */
 
-int fc_plot_available(void)
+int fc_report_plot_available(void)
 {
     return 0;
 }
 
-int fc_plot_histogram(const char *base, const fc_plot_hist *h, char *msg, size_t msg_len)
+static fc_status not_built(fc_error *err)
 {
-    (void)base;
+    return fc_error_set(err, FC_EUNSUPPORTED, "plots are not in this build (PLplot was not found)");
+}
+
+fc_status fc_report_plot_histogram(fc_plot_format fmt, const char *path, const fc_plot_hist *h,
+                                   fc_error *err)
+{
+    (void)fmt;
+    (void)path;
     (void)h;
-    snprintf(msg, msg_len, "plots are not in this build (PLplot was not found)");
-    return 0;
+    return not_built(err);
 }
 
-int fc_plot_coverage(const char *base, const fc_plot_curve *c, size_t nc,
-                     const fc_plot_optimum *opt, const char *title, char *msg, size_t msg_len)
+fc_status fc_report_plot_coverage(fc_plot_format fmt, const char *path, const fc_plot_curve *c,
+                                  size_t nc, const fc_plot_optimum *opt, const char *title,
+                                  fc_error *err)
 {
-    (void)base;
+    (void)fmt;
+    (void)path;
     (void)c;
     (void)nc;
     (void)opt;
     (void)title;
-    snprintf(msg, msg_len, "plots are not in this build (PLplot was not found)");
-    return 0;
+    return not_built(err);
 }
 
-int fc_plot_histograms(const char *base, const fc_plot_hist *h, size_t nh, const char *xlabel,
-                       const char *title, char *msg, size_t msg_len)
+fc_status fc_report_plot_histograms(fc_plot_format fmt, const char *path, const fc_plot_hist *h,
+                                    size_t nh, const char *xlabel, const char *title, fc_error *err)
 {
-    (void)base;
+    (void)fmt;
+    (void)path;
     (void)h;
     (void)nh;
     (void)xlabel;
     (void)title;
-    snprintf(msg, msg_len, "plots are not in this build (PLplot was not found)");
-    return 0;
+    return not_built(err);
 }
 
 #endif
