@@ -181,7 +181,16 @@ static void diff_ci(const double *qi, const double *q0, size_t B, int k, double 
     ci[1] = gsl_stats_quantile_from_sorted_data(work, 1, B, 0.5 * (1 + level));
 }
 
-int fc_cmd_compare(int argc, char **argv)
+typedef struct compare_args {
+    const char *outdir;
+    unsigned long long boots, perms, seed;
+    double level;
+    int force, no_plots, quiet;
+    int first, nb; /* the batch folders: argv[first .. first + nb) */
+} compare_args;
+
+/* Parses the options into a. Returns -1 to go on, or an exit code (0 after --help). */
+static int parse_args(int argc, char **argv, compare_args *a)
 {
     static const struct option longopts[] = {{"bootstrap", required_argument, NULL, OPT_BOOT},
                                              {"permutations", required_argument, NULL, OPT_PERM},
@@ -193,10 +202,8 @@ int fc_cmd_compare(int argc, char **argv)
                                              {"quiet", no_argument, NULL, 'q'},
                                              {"help", no_argument, NULL, 'h'},
                                              {NULL, 0, NULL, 0}};
-    const char *outdir = NULL;
-    unsigned long long boots = 200, perms = 999, seed = 1;
-    double level = 0.95;
-    int force = 0, no_plots = 0, quiet = 0, c;
+    *a = (compare_args){NULL, 200, 999, 1, 0.95, 0, 0, 0, 0, 0};
+    int c;
     opterr = 0;
     optind = 1;
     while ((c = getopt_long(argc, argv, ":ho:q", longopts, NULL)) != -1) {
@@ -205,44 +212,44 @@ int fc_cmd_compare(int argc, char **argv)
             usage(stdout);
             return FC_EXIT_OK;
         case 'o':
-            outdir = optarg;
+            a->outdir = optarg;
             break;
         case 'q':
-            quiet = 1;
+            a->quiet = 1;
             break;
         case OPT_BOOT:
-            if (!fc_cli_parse_size(CMD, "--bootstrap", optarg, 100000, &boots))
+            if (!fc_cli_parse_size(CMD, "--bootstrap", optarg, 100000, &a->boots))
                 return FC_EXIT_USAGE;
-            if (boots < 20) {
-                fc_cli_errorf(CMD, "--bootstrap: %llu resamples: give at least 20", boots);
+            if (a->boots < 20) {
+                fc_cli_errorf(CMD, "--bootstrap: %llu resamples: give at least 20", a->boots);
                 return FC_EXIT_INVALID;
             }
             break;
         case OPT_PERM:
-            if (!fc_cli_parse_size(CMD, "--permutations", optarg, 1000000, &perms))
+            if (!fc_cli_parse_size(CMD, "--permutations", optarg, 1000000, &a->perms))
                 return FC_EXIT_USAGE;
-            if (perms < 19) {
-                fc_cli_errorf(CMD, "--permutations: %llu: give at least 19", perms);
+            if (a->perms < 19) {
+                fc_cli_errorf(CMD, "--permutations: %llu: give at least 19", a->perms);
                 return FC_EXIT_INVALID;
             }
             break;
         case OPT_SEED:
-            if (!fc_cli_parse_size(CMD, "--seed", optarg, 4294967295ull, &seed))
+            if (!fc_cli_parse_size(CMD, "--seed", optarg, 4294967295ull, &a->seed))
                 return FC_EXIT_USAGE;
             break;
         case OPT_LEVEL:
-            if (!fc_cli_parse_double(CMD, "--level", optarg, &level))
+            if (!fc_cli_parse_double(CMD, "--level", optarg, &a->level))
                 return FC_EXIT_USAGE;
-            if (!(level > 0.5 && level < 1)) {
-                fc_cli_errorf(CMD, "--level: %g is outside (0.5, 1)", level);
+            if (!(a->level > 0.5 && a->level < 1)) {
+                fc_cli_errorf(CMD, "--level: %g is outside (0.5, 1)", a->level);
                 return FC_EXIT_INVALID;
             }
             break;
         case OPT_FORCE:
-            force = 1;
+            a->force = 1;
             break;
         case OPT_NO_PLOTS:
-            no_plots = 1;
+            a->no_plots = 1;
             break;
         case ':':
             fc_cli_errorf(CMD, "option %s needs a value (see feedcov compare --help)",
@@ -253,324 +260,341 @@ int fc_cmd_compare(int argc, char **argv)
             return FC_EXIT_USAGE;
         }
     }
-    int nb = argc - optind;
-    if (nb < 2) {
+    a->first = optind;
+    a->nb = argc - optind;
+    return -1;
+}
+
+/* The batch folders and the output folder: enough of them, and none over another. Returns
+ * 0, or an exit code after a message. */
+static int check_folders(char **argv, const compare_args *a)
+{
+    if (a->nb < 2) {
         fc_cli_errorf(CMD, "give at least two report folders of feedcov analyze");
         return FC_EXIT_USAGE;
     }
-    if (nb > 16) {
-        fc_cli_errorf(CMD, "%d batches: at most 16", nb);
+    if (a->nb > 16) {
+        fc_cli_errorf(CMD, "%d batches: at most 16", a->nb);
         return FC_EXIT_LIMIT;
     }
-    if (!outdir) {
+    if (!a->outdir) {
         fc_cli_errorf(CMD, "no output folder: give -o OUTDIR");
         return FC_EXIT_USAGE;
     }
     fc_cli_paths ps = {0}; /* the folder must not replace an input report */
-    fc_cli_paths_add(&ps, "-o", outdir, 1, 0);
-    for (int i = optind; i < argc; i++)
-        fc_cli_paths_add(&ps, NULL, argv[i], 1, 1);
+    fc_cli_paths_add(&ps, "-o", a->outdir, 1, 0);
+    for (int i = 0; i < a->nb; i++)
+        fc_cli_paths_add(&ps, NULL, argv[a->first + i], 1, 1);
     int prc = fc_cli_paths_check(CMD, &ps);
     if (prc != 0)
         return prc;
     struct stat sb;
-    if (stat(outdir, &sb) == 0 && !force) {
-        fc_cli_errorf(CMD, "%s already exists: give another -o or --force to replace it", outdir);
+    if (stat(a->outdir, &sb) == 0 && !a->force) {
+        fc_cli_errorf(CMD, "%s already exists: give another -o or --force to replace it",
+                      a->outdir);
         return FC_EXIT_WRITE;
     }
-    batch B[16];
-    int loaded = 0, rc = 0;
-    for (; loaded < nb && rc == 0; loaded++)
-        rc = load_batch(&B[loaded], argv[optind + loaded]);
-    char *tmp = NULL;
-    int tmp_slot = -1;
-    cJSON *root = NULL;
-    double *work = malloc((size_t)boots * sizeof *work);
-    fc_stream *rng = NULL;
-    if (rc != 0)
-        goto done;
-    if (!work || fc_stream_new((unsigned long)seed, &rng, NULL) != FC_OK ||
-        asprintf(&tmp, "%s.tmp.%ld", outdir, (long)getpid()) < 0) {
-        fc_cli_errorf(CMD, "out of memory");
-        rc = FC_EXIT_INTERNAL;
-        goto done;
-    }
-    if ((tmp_slot = fc_batch_tmpdir(CMD, tmp, outdir, "folder")) < 0) {
-        free(tmp);
-        tmp = NULL;
-        rc = FC_EXIT_WRITE;
-        goto done;
-    }
-    /* Figures and bootstrap of every batch (independent resamples, one seed each). */
+    return 0;
+}
+
+/* One comparison in the making. */
+typedef struct compare_run {
+    const compare_args *a;
+    batch *B;
+    int nb;
+    double *work;    /* boots doubles of scratch */
+    tests ta, ts;    /* area and shape factor */
+    const char *tmp; /* the temporary folder */
+} compare_run;
+
+static const int KEYS[3] = {Q_OMEGA_OPT, Q_FREE_MAX, Q_STICK_MAX};
+static const char *const NAMES[3] = {"omega_opt", "rho_free_max", "rho_stick_max"};
+
+/* Figures and bootstrap of every batch (independent resamples, one seed each). Returns 0,
+ * or an exit code after a message. */
+static int batch_figures(compare_run *r)
+{
     fc_error err = {{0}};
-    for (int i = 0; i < nb; i++) {
-        fc_status st = fc_batch_quantities(B[i].n, B[i].area, B[i].perim, B[i].weight, B[i].omega,
-                                           B[i].val, &err);
+    for (int i = 0; i < r->nb; i++) {
+        batch *b = &r->B[i];
+        fc_status st =
+            fc_batch_quantities(b->n, b->area, b->perim, b->weight, b->omega, b->val, &err);
         if (st == FC_OK)
-            st = fc_batch_bootstrap(B[i].n, B[i].area, B[i].perim, B[i].weight, B[i].omega,
-                                    (size_t)boots, (unsigned long)seed + 1000u * (unsigned)i,
-                                    &B[i].qs, &err);
+            st = fc_batch_bootstrap(b->n, b->area, b->perim, b->weight, b->omega,
+                                    (size_t)r->a->boots,
+                                    (unsigned long)r->a->seed + 1000u * (unsigned)i, &b->qs, &err);
         if (st != FC_OK) {
-            fc_cli_errorf(CMD, "%s: %s", B[i].dir, err.msg);
-            rc = fc_cli_exit_code(st);
-            goto done;
+            fc_cli_errorf(CMD, "%s: %s", b->dir, err.msg);
+            return fc_cli_exit_code(st);
         }
     }
-    tests ta, ts;
-    if (!run_tests(B, nb, 0, (size_t)perms, rng, &ta) ||
-        !run_tests(B, nb, 1, (size_t)perms, rng, &ts)) {
-        fc_cli_errorf(CMD, "out of memory for the tests");
-        rc = FC_EXIT_INTERNAL;
-        goto done;
+    return 0;
+}
+
+/* Batch i's difference from the first into d, and its plain-language verdict. */
+static void add_difference(const compare_run *r, int i, cJSON *d, char *verdict, size_t len)
+{
+    const batch *B = r->B;
+    double level = r->a->level;
+    int sig[3];
+    double dci[3][2];
+    for (int k = 0; k < 3; k++) {
+        diff_ci(B[i].qs, B[0].qs, (size_t)r->a->boots, KEYS[k], level, r->work, dci[k]);
+        fc_batch_add_ci(d, NAMES[k], B[i].val[KEYS[k]] - B[0].val[KEYS[k]], dci[k]);
+        sig[k] = dci[k][0] > 0 || dci[k][1] < 0;
+        char sk[64];
+        snprintf(sk, sizeof sk, "%s_significant", NAMES[k]);
+        cJSON_AddBoolToObject(d, sk, sig[k]);
     }
-    /* compare.json */
-    root = cJSON_CreateObject();
+    double dfree = B[i].val[Q_FREE_MAX] - B[0].val[Q_FREE_MAX];
+    const tests *ta = &r->ta, *ts = &r->ts;
+    snprintf(verdict, len,
+             "%s: %s for feeding than %s: at most %.2f %% of the belt free against "
+             "%.2f %% (%+.2f points, %g %% interval %+.2f to %+.2f), %s; area "
+             "distribution %s (KS p = %.3g), shape %s (KS p = %.3g)",
+             B[i].dir, dfree > 0 ? "better" : "worse", B[0].dir, 100 * B[i].val[Q_FREE_MAX],
+             100 * B[0].val[Q_FREE_MAX], 100 * dfree, 100 * level, 100 * dci[1][0], 100 * dci[1][1],
+             sig[1] ? "a significant difference" : "not a significant difference",
+             ta->ks_p[i] < 1 - level ? "differs" : "does not differ significantly", ta->ks_p[i],
+             ts->ks_p[i] < 1 - level ? "differs" : "does not differ", ts->ks_p[i]);
+}
+
+/* Batch i's object of compare.json, its verdict written into verdict. */
+static cJSON *batch_json(const compare_run *r, int i, char *verdict, size_t len)
+{
+    const batch *b = &r->B[i];
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddStringToObject(o, "dir", b->dir);
+    cJSON_AddNumberToObject(o, "n_particles", (double)b->n);
+    char bnote[300]; /* too few particles for this batch's intervals */
+    if (fc_boot_too_small(b->n, b->area, b->perim, b->weight, r->a->level, bnote, sizeof bnote)) {
+        cJSON_AddStringToObject(o, "interval_warning", bnote);
+        if (!r->a->quiet)
+            fc_cli_errorf(CMD, "warning: %s: %s", b->dir, bnote);
+    }
+    const cJSON *fit = cJSON_GetObjectItemCaseSensitive(b->summary, "fit");
+    if (fit) {
+        cJSON *f = cJSON_AddObjectToObject(o, "fit");
+        cJSON_AddItemToObject(f, "area",
+                              cJSON_Duplicate(cJSON_GetObjectItemCaseSensitive(fit, "area"), 1));
+        cJSON_AddItemToObject(f, "shape",
+                              cJSON_Duplicate(cJSON_GetObjectItemCaseSensitive(fit, "shape"), 1));
+    }
+    /* The batch's feeder capacity as analyze computed it (with its intervals). */
+    const cJSON *capj = cJSON_GetObjectItemCaseSensitive(b->summary, "capacity");
+    if (capj)
+        cJSON_AddItemToObject(o, "capacity", cJSON_Duplicate(capj, 1));
+    boot bt = {b->qs, (size_t)r->a->boots, r->a->level, r->work};
+    double ci[2];
+    for (int k = 0; k < 3; k++) {
+        fc_boot_ci(&bt, fc_boot_q_index, &KEYS[k], ci);
+        fc_batch_add_ci(o, NAMES[k], b->val[KEYS[k]], ci);
+    }
+    cJSON_AddNumberToObject(o, "area_ks_vs_first", r->ta.ks[i]);
+    cJSON_AddNumberToObject(o, "area_ks_p_vs_first", r->ta.ks_p[i]);
+    cJSON_AddNumberToObject(o, "shape_ks_vs_first", r->ts.ks[i]);
+    cJSON_AddNumberToObject(o, "shape_ks_p_vs_first", r->ts.ks_p[i]);
+    if (i > 0)
+        add_difference(r, i, cJSON_AddObjectToObject(o, "difference_from_first"), verdict, len);
+    else
+        snprintf(verdict, len, "%s: the reference batch", b->dir);
+    cJSON_AddStringToObject(o, "verdict", verdict);
+    return o;
+}
+
+/* The tree of compare.json, without left_out. */
+static cJSON *compare_json(const compare_run *r, char (*verdict)[400])
+{
+    cJSON *root = cJSON_CreateObject();
     cJSON_AddStringToObject(root, "feedcov_version", fc_version());
-    cJSON_AddNumberToObject(root, "level", level);
-    cJSON_AddNumberToObject(root, "bootstrap", (double)boots);
-    cJSON_AddNumberToObject(root, "permutations", (double)perms);
-    cJSON_AddNumberToObject(root, "seed", (double)seed);
+    cJSON_AddNumberToObject(root, "level", r->a->level);
+    cJSON_AddNumberToObject(root, "bootstrap", (double)r->a->boots);
+    cJSON_AddNumberToObject(root, "permutations", (double)r->a->perms);
+    cJSON_AddNumberToObject(root, "seed", (double)r->a->seed);
     cJSON *arr = cJSON_AddArrayToObject(root, "batches");
-    const int keys[3] = {Q_OMEGA_OPT, Q_FREE_MAX, Q_STICK_MAX};
-    const char *names[3] = {"omega_opt", "rho_free_max", "rho_stick_max"};
-    char verdict[16][400];
-    for (int i = 0; i < nb; i++) {
-        cJSON *o = cJSON_CreateObject();
-        cJSON_AddStringToObject(o, "dir", B[i].dir);
-        cJSON_AddNumberToObject(o, "n_particles", (double)B[i].n);
-        char bnote[300]; /* too few particles for this batch's intervals */
-        if (fc_boot_too_small(B[i].n, B[i].area, B[i].perim, B[i].weight, level, bnote,
-                              sizeof bnote)) {
-            cJSON_AddStringToObject(o, "interval_warning", bnote);
-            if (!quiet)
-                fc_cli_errorf(CMD, "warning: %s: %s", B[i].dir, bnote);
-        }
-        const cJSON *fit = cJSON_GetObjectItemCaseSensitive(B[i].summary, "fit");
-        if (fit) {
-            cJSON *f = cJSON_AddObjectToObject(o, "fit");
-            cJSON_AddItemToObject(
-                f, "area", cJSON_Duplicate(cJSON_GetObjectItemCaseSensitive(fit, "area"), 1));
-            cJSON_AddItemToObject(
-                f, "shape", cJSON_Duplicate(cJSON_GetObjectItemCaseSensitive(fit, "shape"), 1));
-        }
-        /* The batch's feeder capacity as analyze computed it (with its intervals). */
-        const cJSON *capj = cJSON_GetObjectItemCaseSensitive(B[i].summary, "capacity");
-        if (capj)
-            cJSON_AddItemToObject(o, "capacity", cJSON_Duplicate(capj, 1));
-        boot bt = {B[i].qs, (size_t)boots, level, work};
-        double ci[2];
-        for (int k = 0; k < 3; k++) {
-            fc_boot_ci(&bt, fc_boot_q_index, &keys[k], ci);
-            fc_batch_add_ci(o, names[k], B[i].val[keys[k]], ci);
-        }
-        cJSON_AddNumberToObject(o, "area_ks_vs_first", ta.ks[i]);
-        cJSON_AddNumberToObject(o, "area_ks_p_vs_first", ta.ks_p[i]);
-        cJSON_AddNumberToObject(o, "shape_ks_vs_first", ts.ks[i]);
-        cJSON_AddNumberToObject(o, "shape_ks_p_vs_first", ts.ks_p[i]);
-        if (i > 0) {
-            cJSON *d = cJSON_AddObjectToObject(o, "difference_from_first");
-            int sig[3];
-            double dci[3][2];
-            for (int k = 0; k < 3; k++) {
-                diff_ci(B[i].qs, B[0].qs, (size_t)boots, keys[k], level, work, dci[k]);
-                fc_batch_add_ci(d, names[k], B[i].val[keys[k]] - B[0].val[keys[k]], dci[k]);
-                sig[k] = dci[k][0] > 0 || dci[k][1] < 0;
-                char sk[64];
-                snprintf(sk, sizeof sk, "%s_significant", names[k]);
-                cJSON_AddBoolToObject(d, sk, sig[k]);
-            }
-            double dfree = B[i].val[Q_FREE_MAX] - B[0].val[Q_FREE_MAX];
-            snprintf(verdict[i], sizeof verdict[i],
-                     "%s: %s for feeding than %s: at most %.2f %% of the belt free against "
-                     "%.2f %% (%+.2f points, %g %% interval %+.2f to %+.2f), %s; area "
-                     "distribution %s (KS p = %.3g), shape %s (KS p = %.3g)",
-                     B[i].dir, dfree > 0 ? "better" : "worse", B[0].dir, 100 * B[i].val[Q_FREE_MAX],
-                     100 * B[0].val[Q_FREE_MAX], 100 * dfree, 100 * level, 100 * dci[1][0],
-                     100 * dci[1][1],
-                     sig[1] ? "a significant difference" : "not a significant difference",
-                     ta.ks_p[i] < 1 - level ? "differs" : "does not differ significantly",
-                     ta.ks_p[i], ts.ks_p[i] < 1 - level ? "differs" : "does not differ",
-                     ts.ks_p[i]);
-        } else {
-            snprintf(verdict[i], sizeof verdict[i], "%s: the reference batch", B[i].dir);
-        }
-        cJSON_AddStringToObject(o, "verdict", verdict[i]);
-        cJSON_AddItemToArray(arr, o);
-    }
+    for (int i = 0; i < r->nb; i++)
+        cJSON_AddItemToArray(arr, batch_json(r, i, verdict[i], sizeof verdict[i]));
     cJSON *tj = cJSON_AddObjectToObject(root, "k_sample_anderson_darling");
-    cJSON_AddNumberToObject(tj, "area", ta.ad);
-    cJSON_AddNumberToObject(tj, "area_p", ta.ad_p);
-    cJSON_AddNumberToObject(tj, "shape_factor", ts.ad);
-    cJSON_AddNumberToObject(tj, "shape_factor_p", ts.ad_p);
-    cJSON *lo = cJSON_AddArrayToObject(root, "left_out");
-    /* Plots: the curves of every batch overlaid. */
-    int have_plot = 0;
-    if (!no_plots && fc_plot_available()) {
-        enum { NP = 121 };
-        double om[NP], *cf = malloc((size_t)nb * NP * sizeof *cf),
-                       *cs = malloc((size_t)nb * NP * sizeof *cs);
-        fc_plot_curve curves[16];
-        fc_point pt[NP];
-        int okc = cf && cs;
-        double wmax = 4.0 * B[0].val[Q_OMEGA_OPT];
-        for (int j = 0; j < NP; j++)
-            om[j] = wmax * j / (NP - 1);
-        for (int i = 0; i < nb && okc; i++) {
-            fc_feed *f;
-            if (fc_feed_empirical(B[i].n, B[i].area, B[i].perim, B[i].weight, NULL, &f, &err) !=
-                    FC_OK ||
-                fc_predict_curve(f, NP, om, pt, &err) != FC_OK)
-                okc = 0;
-            fc_feed_free(f);
-            for (int j = 0; j < NP && okc; j++) {
-                cf[i * NP + j] = pt[j].rho_free;
-                cs[i * NP + j] = pt[j].rho_stick;
-            }
-            curves[i] =
-                (fc_plot_curve){om, cf + i * NP, cs + i * NP, NP, B[i].dir, NULL, NULL, NULL, NULL};
+    cJSON_AddNumberToObject(tj, "area", r->ta.ad);
+    cJSON_AddNumberToObject(tj, "area_p", r->ta.ad_p);
+    cJSON_AddNumberToObject(tj, "shape_factor", r->ts.ad);
+    cJSON_AddNumberToObject(tj, "shape_factor_p", r->ts.ad_p);
+    return root;
+}
+
+/* The curves of every batch overlaid, with the first batch's optimum and intervals, into
+ * base.png and base.svg. Returns 1 if drawn. */
+static int plot_coverage(const compare_run *r, const char *pdir)
+{
+    enum { NP = 121 };
+    const batch *B = r->B;
+    int nb = r->nb;
+    double om[NP], *cf = malloc((size_t)nb * NP * sizeof *cf),
+                   *cs = malloc((size_t)nb * NP * sizeof *cs);
+    fc_plot_curve curves[16];
+    fc_point pt[NP];
+    fc_error err = {{0}};
+    int okc = cf && cs;
+    double wmax = 4.0 * B[0].val[Q_OMEGA_OPT];
+    for (int j = 0; j < NP; j++)
+        om[j] = wmax * j / (NP - 1);
+    for (int i = 0; i < nb && okc; i++) {
+        fc_feed *f;
+        if (fc_feed_empirical(B[i].n, B[i].area, B[i].perim, B[i].weight, NULL, &f, &err) !=
+                FC_OK ||
+            fc_predict_curve(f, NP, om, pt, &err) != FC_OK)
+            okc = 0;
+        fc_feed_free(f);
+        for (int j = 0; j < NP && okc; j++) {
+            cf[i * NP + j] = pt[j].rho_free;
+            cs[i * NP + j] = pt[j].rho_stick;
         }
-        boot bt = {B[0].qs, (size_t)boots, level, work};
-        fc_plot_optimum o;
-        o.omega_opt = B[0].val[Q_OMEGA_OPT];
-        o.free_max = B[0].val[Q_FREE_MAX];
-        o.stick_max = B[0].val[Q_STICK_MAX];
-        fc_boot_ci(&bt, fc_boot_q_index, &keys[0], o.omega_ci);
-        fc_boot_ci(&bt, fc_boot_q_index, &keys[1], o.free_ci);
-        fc_boot_ci(&bt, fc_boot_q_index, &keys[2], o.stick_ci);
-        char msg[300], *pdir = fc_batch_join(tmp, "plots"), *base = NULL;
-        if (okc && pdir && mkdir(pdir, 0777) == 0 && asprintf(&base, "%s/coverage", pdir) >= 0 &&
-            fc_plot_coverage(base, curves, (size_t)nb, &o,
-                             "#gr#dfree#u and #gr#dstick#u of the batches (first: interval)", msg,
-                             sizeof msg))
-            have_plot = 1;
-        else
-            cJSON_AddItemToArray(lo, cJSON_CreateString("coverage plot: could not be drawn"));
-        free(base);
-        base = NULL;
-        /* The area and shape-factor histograms of the batches overlaid. */
-        fc_plot_hist hh[16];
-        for (int i = 0; i < nb; i++)
-            hh[i] = (fc_plot_hist){B[i].area, B[i].weight, B[i].n, 0, 0, 1, NULL, NULL, B[i].dir};
-        if (have_plot && asprintf(&base, "%s/area", pdir) >= 0 &&
-            fc_plot_histograms(base, hh, (size_t)nb, "particle area A (mm#u2#d)",
-                               "Particle area of the batches", msg, sizeof msg))
-            have_plot |= 2;
-        free(base);
-        base = NULL;
-        for (int i = 0; i < nb; i++)
-            hh[i] = (fc_plot_hist){B[i].s, B[i].weight, B[i].n, 1, 0, 1, NULL, NULL, B[i].dir};
-        if (have_plot && asprintf(&base, "%s/shape", pdir) >= 0 &&
-            fc_plot_histograms(base, hh, (size_t)nb, "shape factor s = P / sqrt(4#gpA)",
-                               "Shape factor of the batches", msg, sizeof msg))
-            have_plot |= 4;
-        if ((have_plot & 6) != 6)
-            cJSON_AddItemToArray(lo, cJSON_CreateString("overlaid histograms: could not be drawn"));
-        free(base);
-        free(pdir);
-        free(cf);
-        free(cs);
-    } else {
-        cJSON_AddItemToArray(lo, cJSON_CreateString(no_plots ? "plots (--no-plots)"
-                                                             : "plots: no PLplot in this build"));
+        curves[i] =
+            (fc_plot_curve){om, cf + i * NP, cs + i * NP, NP, B[i].dir, NULL, NULL, NULL, NULL};
     }
-    /* compare.json and compare.html, then into place. */
-    char *jp = fc_batch_join(tmp, "compare.json"), *hp = fc_batch_join(tmp, "compare.html");
+    boot bt = {B[0].qs, (size_t)r->a->boots, r->a->level, r->work};
+    fc_plot_optimum o;
+    o.omega_opt = B[0].val[Q_OMEGA_OPT];
+    o.free_max = B[0].val[Q_FREE_MAX];
+    o.stick_max = B[0].val[Q_STICK_MAX];
+    fc_boot_ci(&bt, fc_boot_q_index, &KEYS[0], o.omega_ci);
+    fc_boot_ci(&bt, fc_boot_q_index, &KEYS[1], o.free_ci);
+    fc_boot_ci(&bt, fc_boot_q_index, &KEYS[2], o.stick_ci);
+    char msg[300], *base = NULL;
+    int ok = okc && pdir && mkdir(pdir, 0777) == 0 && asprintf(&base, "%s/coverage", pdir) >= 0 &&
+             fc_plot_coverage(base, curves, (size_t)nb, &o,
+                              "#gr#dfree#u and #gr#dstick#u of the batches (first: interval)", msg,
+                              sizeof msg);
+    free(base);
+    free(cf);
+    free(cs);
+    return ok;
+}
+
+/* The area (shape 0) or shape-factor (1) histograms of the batches overlaid. Returns 1 if
+ * drawn. */
+static int plot_histograms(const compare_run *r, const char *pdir, int shape)
+{
+    fc_plot_hist hh[16];
+    for (int i = 0; i < r->nb; i++) {
+        const batch *b = &r->B[i];
+        hh[i] = (fc_plot_hist){
+            shape ? b->s : b->area, b->weight, b->n, shape, 0, 1, NULL, NULL, b->dir};
+    }
+    char msg[300], *base = NULL;
+    int ok =
+        asprintf(&base, "%s/%s", pdir, shape ? "shape" : "area") >= 0 &&
+        fc_plot_histograms(base, hh, (size_t)r->nb,
+                           shape ? "shape factor s = P / sqrt(4#gpA)" : "particle area A (mm#u2#d)",
+                           shape ? "Shape factor of the batches" : "Particle area of the batches",
+                           msg, sizeof msg);
+    free(base);
+    return ok;
+}
+
+/* The plots into tmp/plots, what could not be drawn added to lo. Returns the bits 1
+ * (coverage), 2 (area) and 4 (shape) of the plots drawn. */
+static int draw_plots(const compare_run *r, cJSON *lo)
+{
+    if (r->a->no_plots || !fc_plot_available()) {
+        cJSON_AddItemToArray(lo,
+                             cJSON_CreateString(r->a->no_plots ? "plots (--no-plots)"
+                                                               : "plots: no PLplot in this build"));
+        return 0;
+    }
+    char *pdir = fc_batch_join(r->tmp, "plots");
+    int have_plot = 0;
+    if (plot_coverage(r, pdir))
+        have_plot = 1;
+    else
+        cJSON_AddItemToArray(lo, cJSON_CreateString("coverage plot: could not be drawn"));
+    if (have_plot && plot_histograms(r, pdir, 0))
+        have_plot |= 2;
+    if (have_plot && plot_histograms(r, pdir, 1))
+        have_plot |= 4;
+    if ((have_plot & 6) != 6)
+        cJSON_AddItemToArray(lo, cJSON_CreateString("overlaid histograms: could not be drawn"));
+    free(pdir);
+    return have_plot;
+}
+
+/* compare.json and compare.html into the temporary folder. Returns 1, or 0. */
+static int write_pages(const compare_run *r, const cJSON *root, int have_plot)
+{
+    char *jp = fc_batch_join(r->tmp, "compare.json");
     char *text = cJSON_Print(root);
     FILE *jf = jp ? fopen(jp, "wb") : NULL;
     int ok = text && jf && fputs(text, jf) >= 0 && fputc('\n', jf) != EOF;
     if (jf && fclose(jf) != 0)
         ok = 0;
     free(text);
-    FILE *hf = ok && hp ? fopen(hp, "wb") : NULL;
-    if (hf) {
-        fputs("<!DOCTYPE html>\n<html lang=en>\n<head>\n<meta charset=utf-8>\n<title>feedcov batch "
-              "comparison</title>\n<style>body{font-family:sans-serif;max-width:64em;margin:2em "
-              "auto;padding:0 1em}th,td{padding:.25em .7em;border-bottom:1px solid "
-              "#eee;text-align:left}td.n{text-align:right}.ci{color:#666;font-size:.9em}"
-              "img{max-width:100%;border:1px solid #ddd}</style>\n</head>\n<body>\n<h1>Batch "
-              "comparison</h1>\n<ul>\n",
-              hf);
-        for (int i = 0; i < nb; i++) {
-            fputs("<li>", hf);
-            fc_report_put_escaped(hf, verdict[i]);
-            fputs("</li>\n", hf);
-        }
-        fputs("</ul>\n<table><tr><th>batch</th><th>particles</th><th>&omega;<sub>opt</sub> "
-              "%</th><th>&rho;<sub>free</sub> max %</th><th>&rho;<sub>stick</sub> max "
-              "%</th><th>free output at best</th><th>area KS p</th><th>shape KS p</th></tr>\n",
-              hf);
-        const cJSON *o;
-        cJSON_ArrayForEach(o, arr)
-        {
-            fputs("<tr><td>", hf);
-            fc_report_put_escaped(hf,
-                                  cJSON_GetStringValue(cJSON_GetObjectItemCaseSensitive(o, "dir")));
-            fprintf(hf, "</td><td class=n>%g</td>", jnum(o, "n_particles"));
-            for (int k = 0; k < 3; k++) {
-                char ck[64];
-                snprintf(ck, sizeof ck, "%s_ci", names[k]);
-                const cJSON *ci = cJSON_GetObjectItemCaseSensitive(o, ck);
-                fprintf(hf, "<td class=n>%.2f <span class=ci>(%.2f&ndash;%.2f)</span></td>",
-                        100 * jnum(o, names[k]), 100 * cJSON_GetArrayItem(ci, 0)->valuedouble,
-                        100 * cJSON_GetArrayItem(ci, 1)->valuedouble);
-            }
-            const cJSON *at = cJSON_GetObjectItemCaseSensitive(
-                cJSON_GetObjectItemCaseSensitive(o, "capacity"), "at_opt");
-            const char *fk = cJSON_GetObjectItemCaseSensitive(at, "free_kg_per_h")
-                                 ? "free_kg_per_h"
-                                 : "free_particles_per_s";
-            const cJSON *fci = cJSON_GetObjectItemCaseSensitive(
-                at,
-                strcmp(fk, "free_kg_per_h") == 0 ? "free_kg_per_h_ci" : "free_particles_per_s_ci");
-            if (at && cJSON_GetArraySize(fci) == 2)
-                fprintf(hf, "<td class=n>%.1f %s <span class=ci>(%.1f&ndash;%.1f)</span></td>",
-                        jnum(at, fk), strcmp(fk, "free_kg_per_h") == 0 ? "kg/h" : "particles/s",
-                        cJSON_GetArrayItem(fci, 0)->valuedouble,
-                        cJSON_GetArrayItem(fci, 1)->valuedouble);
-            else
-                fputs("<td>no feeder given</td>", hf);
-            if (o == cJSON_GetArrayItem(arr, 0))
-                fputs("<td class=n>reference</td><td class=n>reference</td></tr>\n", hf);
-            else
-                fprintf(hf, "<td class=n>%.3g</td><td class=n>%.3g</td></tr>\n",
-                        jnum(o, "area_ks_p_vs_first"), jnum(o, "shape_ks_p_vs_first"));
-        }
-        fprintf(hf,
-                "</table>\n<p>k-sample Anderson-Darling (Scholz &amp; Stephens): area A2 = "
-                "%.3f, p = %.3g; shape factor A2 = %.3f, p = %.3g (%llu permutations). "
-                "Intervals: %g %% bootstrap percentiles, %llu resamples per batch.</p>\n",
-                ta.ad, ta.ad_p, ts.ad, ts.ad_p, perms, 100 * level, boots);
-        const char *plots[3] = {"plots/coverage.png", "plots/area.png", "plots/shape.png"};
-        for (int q = 0; q < 3; q++) {
-            if (!(have_plot & (1 << q)))
-                continue;
-            char *pp = fc_batch_join(tmp, plots[q]);
-            fprintf(hf, "<figure><img alt=\"%s\" src=\"", plots[q]);
-            if (!pp || !fc_report_put_png(hf, pp))
-                ok = 0;
-            fputs("\"></figure>\n", hf);
-            free(pp);
-        }
-        fputs("</body>\n</html>\n", hf);
-        if (ferror(hf))
-            ok = 0;
-        if (fclose(hf) != 0)
-            ok = 0;
-    } else {
-        ok = 0;
-    }
     free(jp);
-    free(hp);
+    char msg[300];
+    return ok && fc_report_compare_html(r->tmp, root, have_plot, msg, sizeof msg);
+}
+
+/* Everything once the batches are loaded: figures, tests, compare.json, plots, the page,
+ * all into the temporary folder r->tmp. Returns 0, or an exit code after a message. */
+static int compare_batches(compare_run *r, fc_stream *rng, char (*verdict)[400])
+{
+    int rc = batch_figures(r);
+    if (rc != 0)
+        return rc;
+    if (!run_tests(r->B, r->nb, 0, (size_t)r->a->perms, rng, &r->ta) ||
+        !run_tests(r->B, r->nb, 1, (size_t)r->a->perms, rng, &r->ts)) {
+        fc_cli_errorf(CMD, "out of memory for the tests");
+        return FC_EXIT_INTERNAL;
+    }
+    cJSON *root = compare_json(r, verdict);
+    int have_plot = draw_plots(r, cJSON_AddArrayToObject(root, "left_out"));
+    int ok = write_pages(r, root, have_plot);
+    cJSON_Delete(root);
     if (!ok) {
-        fc_cli_errorf(CMD, "%s: cannot write compare.json or compare.html", outdir);
+        fc_cli_errorf(CMD, "%s: cannot write compare.json or compare.html", r->a->outdir);
+        return FC_EXIT_WRITE;
+    }
+    return 0;
+}
+
+int fc_cmd_compare(int argc, char **argv)
+{
+    compare_args a;
+    int rc = parse_args(argc, argv, &a);
+    if (rc >= 0)
+        return rc;
+    if ((rc = check_folders(argv, &a)) != 0)
+        return rc;
+    batch B[16];
+    int loaded = 0, nb = a.nb;
+    for (; loaded < nb && rc == 0; loaded++)
+        rc = load_batch(&B[loaded], argv[a.first + loaded]);
+    char *tmp = NULL;
+    int tmp_slot = -1;
+    double *work = malloc((size_t)a.boots * sizeof *work);
+    fc_stream *rng = NULL;
+    if (rc != 0)
+        goto done;
+    if (!work || fc_stream_new((unsigned long)a.seed, &rng, NULL) != FC_OK ||
+        asprintf(&tmp, "%s.tmp.%ld", a.outdir, (long)getpid()) < 0) {
+        fc_cli_errorf(CMD, "out of memory");
+        rc = FC_EXIT_INTERNAL;
+        goto done;
+    }
+    if ((tmp_slot = fc_batch_tmpdir(CMD, tmp, a.outdir, "folder")) < 0) {
+        free(tmp);
+        tmp = NULL;
         rc = FC_EXIT_WRITE;
         goto done;
     }
-    if ((rc = fc_batch_install(CMD, tmp, tmp_slot, outdir, force)) != 0)
+    compare_run r = {.a = &a, .B = B, .nb = nb, .work = work, .tmp = tmp};
+    char verdict[16][400];
+    if ((rc = compare_batches(&r, rng, verdict)) != 0)
+        goto done;
+    if ((rc = fc_batch_install(CMD, tmp, tmp_slot, a.outdir, a.force)) != 0)
         goto done;
     free(tmp);
     tmp = NULL;
-    if (!quiet && isatty(2)) /* quiet by default when not on a terminal */
+    if (!a.quiet && isatty(2)) /* quiet by default when not on a terminal */
         for (int i = 1; i < nb; i++)
             fprintf(stderr, "feedcov compare: %s\n", verdict[i]);
 done:
@@ -579,7 +603,6 @@ done:
     free(tmp);
     for (int i = 0; i < loaded; i++)
         batch_free(&B[i]);
-    cJSON_Delete(root);
     free(work);
     fc_stream_free(rng);
     return rc;

@@ -138,17 +138,9 @@ static void fit_row(FILE *fp, const char *name, const cJSON *f)
                                    : "consistent with a lognormal");
 }
 
-int fc_report_html(const char *dir, const cJSON *s, int have_plots, char *msg, size_t msg_len)
+/* The page's head and style sheet. */
+static void put_head(FILE *fp)
 {
-    char path[4096], tmp[4200];
-    snprintf(path, sizeof path, "%s/report.html", dir);
-    snprintf(tmp, sizeof tmp, "%s.tmp", path);
-    FILE *fp = fopen(tmp, "wb");
-    if (!fp) {
-        snprintf(msg, msg_len, "cannot write report.html");
-        return 0;
-    }
-    const cJSON *fit = obj(s, "fit"), *cap = obj(s, "capacity"), *preds = obj(s, "predictions");
     fputs("<!DOCTYPE html>\n<html lang=en>\n<head>\n<meta charset=utf-8>\n"
           "<title>feedcov feeder-capacity report</title>\n<style>\n"
           "body{font-family:sans-serif;max-width:60em;margin:2em auto;padding:0 1em;color:#222}\n"
@@ -165,8 +157,13 @@ int fc_report_html(const char *dir, const cJSON *s, int have_plots, char *msg, s
           "@media print{h2{page-break-after:avoid}figure{page-break-inside:avoid}}\n"
           "</style>\n</head>\n<body>\n",
           fp);
+}
+
+/* The title line and the three cards of the optimum, with the sample's warnings. */
+static void put_headline(FILE *fp, const cJSON *s)
+{
+    const cJSON *fit = obj(s, "fit"), *imgs = obj(s, "images");
     fprintf(fp, "<h1>Feeder-capacity report</h1>\n<p>%g particles measured", num(s, "n_particles"));
-    const cJSON *imgs = obj(s, "images");
     fprintf(fp,
             " from %d %s; confidence level %g %% from %g bootstrap resamples (seed %g); "
             "feedcov %s, after Wen, Lohlefink &amp; Rem, <i>Powder Technology</i> 385 (2021) "
@@ -201,7 +198,12 @@ int fc_report_html(const char *dir, const cJSON *s, int have_plots, char *msg, s
         fc_report_put_escaped(fp, cJSON_GetStringValue(obj(s, "interval_warning")));
         fputs(".</p>\n", fp);
     }
+}
 
+/* The feeder's capacity at the optimum and at the given omega, and the optimum's shares. */
+static void put_capacity(FILE *fp, const cJSON *s)
+{
+    const cJSON *cap = obj(s, "capacity");
     fputs("<h2>Feeder capacity</h2>\n", fp);
     if (cap && obj(cap, "plane_rate_m2_per_s")) {
         fprintf(fp, "<p>Belt area passing the sorter: %.4g m&sup2;/s",
@@ -237,7 +239,12 @@ int fc_report_html(const char *dir, const cJSON *s, int have_plots, char *msg, s
     row(fp, "fed particles in the bottom layer, at best", s, "n_stick_at_opt", 100, 1, "%");
     row(fp, "mean particle area", s, "mean_area_mm2", 1, 2, "mm&sup2;");
     fputs("</table>\n", fp);
+}
 
+/* The fits of area and shape, their correlation, and the three predictions. */
+static void put_size_and_shape(FILE *fp, const cJSON *s)
+{
+    const cJSON *fit = obj(s, "fit"), *preds = obj(s, "predictions");
     fputs("<h2>Particle size and shape</h2>\n", fp);
     if (fit) {
         fputs("<table><tr><th></th><th>&mu;</th><th>&sigma;</th><th>KS p</th><th>AD "
@@ -273,70 +280,87 @@ int fc_report_html(const char *dir, const cJSON *s, int have_plots, char *msg, s
         }
         fputs("</table>\n", fp);
     }
-    if (have_plots) {
-        const char *pl[3][2] = {
-            {"plots/area.png",
-             "Particle area: histogram and fitted lognormal density (cf. Fig. 5)"},
-            {"plots/shape.png", "Shape factor: histogram and fitted density (cf. Fig. 6)"},
-            {"plots/coverage.png",
-             "Free and bottom-layer coverage against the deposition ratio, with the optimum and "
-             "its interval (cf. Figs 7-10)"}};
-        for (int i = 0; i < 3; i++) {
-            fputs("<figure><img alt=\"", fp);
-            fc_report_put_escaped(fp, pl[i][1]);
-            fputs("\" src=\"", fp);
-            if (!put_png(fp, dir, pl[i][0])) {
-                fclose(fp);
-                remove(tmp);
-                snprintf(msg, msg_len, "cannot read %s for the report", pl[i][0]);
-                return 0;
-            }
-            fputs("\"><figcaption>", fp);
-            fc_report_put_escaped(fp, pl[i][1]);
-            fputs("</figcaption></figure>\n", fp);
+}
+
+/* The three plots, embedded; 0 with a message if one cannot be read. */
+static int put_plots(FILE *fp, const char *dir, char *msg, size_t msg_len)
+{
+    const char *pl[3][2] = {
+        {"plots/area.png", "Particle area: histogram and fitted lognormal density (cf. Fig. 5)"},
+        {"plots/shape.png", "Shape factor: histogram and fitted density (cf. Fig. 6)"},
+        {"plots/coverage.png",
+         "Free and bottom-layer coverage against the deposition ratio, with the optimum and "
+         "its interval (cf. Figs 7-10)"}};
+    for (int i = 0; i < 3; i++) {
+        fputs("<figure><img alt=\"", fp);
+        fc_report_put_escaped(fp, pl[i][1]);
+        fputs("\" src=\"", fp);
+        if (!put_png(fp, dir, pl[i][0])) {
+            snprintf(msg, msg_len, "cannot read %s for the report", pl[i][0]);
+            return 0;
+        }
+        fputs("\"><figcaption>", fp);
+        fc_report_put_escaped(fp, pl[i][1]);
+        fputs("</figcaption></figure>\n", fp);
+    }
+    return 1;
+}
+
+/* One image's line of the table: what the measurement found and did. */
+static void put_image_row(FILE *fp, const cJSON *im)
+{
+    const char *p = cJSON_GetStringValue(obj(im, "path"));
+    if (!p) {
+        fputs("<tr><td>", fp);
+        fc_report_put_escaped(fp, cJSON_GetStringValue(obj(im, "table")));
+        fputs("</td><td></td><td>measured elsewhere (table)</td></tr>\n", fp);
+        return;
+    }
+    fputs("<tr><td>", fp);
+    fc_report_put_escaped(fp, p);
+    fprintf(fp, "</td><td>%g</td><td>", num(im, "particles"));
+    if (obj(im, "message")) {
+        fputs("<b>failed:</b> ", fp);
+        fc_report_put_escaped(fp, cJSON_GetStringValue(obj(im, "message")));
+    } else {
+        fprintf(fp, "%s background, lighting ", cJSON_GetStringValue(obj(im, "background")));
+        fc_report_put_escaped(fp, cJSON_GetStringValue(obj(im, "lighting")));
+        fprintf(fp, "; threshold %.3f; %g blobs, %g split, %g too small, %g at the border",
+                num(im, "threshold"), num(im, "blobs"), num(im, "split_blobs"),
+                num(im, "rejected_small"), num(im, "rejected_border"));
+        fprintf(fp,
+                "; noise %.4f; outlines: %g blurred, %g noisy, %g corrected for curvature, "
+                "%g located in the luma",
+                num(im, "noise"), num(im, "blurred_edges"), num(im, "noisy_edges"),
+                num(im, "curved_outlines"), num(im, "luma_edges"));
+        if (obj(im, "ring_px")) {
+            fprintf(fp, "; ring %g px (%s", num(im, "ring_px"),
+                    cJSON_IsTrue(obj(im, "ring_automatic")) ? "automatic" : "given");
+            if (num(im, "blur_sigma_median") > 0)
+                fprintf(fp, "; blur sigma %.2f px median", num(im, "blur_sigma_median"));
+            fputs(")", fp);
         }
     }
+    fputs("</td></tr>\n", fp);
+}
 
+/* The table of images (or tables) and their measurement. */
+static void put_images(FILE *fp, const cJSON *imgs)
+{
     fputs("<h2>Images</h2>\n<table><tr><th>image</th><th>particles</th><th>what ran</th></tr>\n",
           fp);
     const cJSON *im;
     cJSON_ArrayForEach(im, imgs)
     {
-        const char *p = cJSON_GetStringValue(obj(im, "path"));
-        if (!p) {
-            fputs("<tr><td>", fp);
-            fc_report_put_escaped(fp, cJSON_GetStringValue(obj(im, "table")));
-            fputs("</td><td></td><td>measured elsewhere (table)</td></tr>\n", fp);
-            continue;
-        }
-        fputs("<tr><td>", fp);
-        fc_report_put_escaped(fp, p);
-        fprintf(fp, "</td><td>%g</td><td>", num(im, "particles"));
-        if (obj(im, "message")) {
-            fputs("<b>failed:</b> ", fp);
-            fc_report_put_escaped(fp, cJSON_GetStringValue(obj(im, "message")));
-        } else {
-            fprintf(fp, "%s background, lighting ", cJSON_GetStringValue(obj(im, "background")));
-            fc_report_put_escaped(fp, cJSON_GetStringValue(obj(im, "lighting")));
-            fprintf(fp, "; threshold %.3f; %g blobs, %g split, %g too small, %g at the border",
-                    num(im, "threshold"), num(im, "blobs"), num(im, "split_blobs"),
-                    num(im, "rejected_small"), num(im, "rejected_border"));
-            fprintf(fp,
-                    "; noise %.4f; outlines: %g blurred, %g noisy, %g corrected for curvature, "
-                    "%g located in the luma",
-                    num(im, "noise"), num(im, "blurred_edges"), num(im, "noisy_edges"),
-                    num(im, "curved_outlines"), num(im, "luma_edges"));
-            if (obj(im, "ring_px")) {
-                fprintf(fp, "; ring %g px (%s", num(im, "ring_px"),
-                        cJSON_IsTrue(obj(im, "ring_automatic")) ? "automatic" : "given");
-                if (num(im, "blur_sigma_median") > 0)
-                    fprintf(fp, "; blur sigma %.2f px median", num(im, "blur_sigma_median"));
-                fputs(")", fp);
-            }
-        }
-        fputs("</td></tr>\n", fp);
+        put_image_row(fp, im);
     }
     fputs("</table>\n", fp);
+}
+
+/* Each image's overlay, embedded; 0 with a message if one cannot be read. */
+static int put_overlays(FILE *fp, const char *dir, const cJSON *imgs, char *msg, size_t msg_len)
+{
+    const cJSON *im;
     cJSON_ArrayForEach(im, imgs)
     {
         const char *ov = cJSON_GetStringValue(obj(im, "overlay"));
@@ -344,8 +368,6 @@ int fc_report_html(const char *dir, const cJSON *s, int have_plots, char *msg, s
             continue;
         fputs("<figure><img alt=\"overlay\" src=\"", fp);
         if (!put_png(fp, dir, ov)) {
-            fclose(fp);
-            remove(tmp);
             snprintf(msg, msg_len, "cannot read %s for the report", ov);
             return 0;
         }
@@ -355,6 +377,13 @@ int fc_report_html(const char *dir, const cJSON *s, int have_plots, char *msg, s
               "by the border, magenta the cuts between touching particles.</figcaption></figure>\n",
               fp);
     }
+    return 1;
+}
+
+/* What was not asked for, listed. */
+static void put_left_out(FILE *fp, const cJSON *s)
+{
+    const cJSON *im;
     const cJSON *lo = obj(s, "left_out");
     if (cJSON_GetArraySize(lo) > 0) {
         fputs("<h2>Left out</h2>\n<ul>\n", fp);
@@ -366,6 +395,34 @@ int fc_report_html(const char *dir, const cJSON *s, int have_plots, char *msg, s
         }
         fputs("</ul>\n", fp);
     }
+}
+
+int fc_report_html(const char *dir, const cJSON *s, int have_plots, char *msg, size_t msg_len)
+{
+    char path[4096], tmp[4200];
+    snprintf(path, sizeof path, "%s/report.html", dir);
+    snprintf(tmp, sizeof tmp, "%s.tmp", path);
+    FILE *fp = fopen(tmp, "wb");
+    if (!fp) {
+        snprintf(msg, msg_len, "cannot write report.html");
+        return 0;
+    }
+    const cJSON *imgs = obj(s, "images");
+    put_head(fp);
+    put_headline(fp, s);
+    put_capacity(fp, s);
+    put_size_and_shape(fp, s);
+    int ok = !have_plots || put_plots(fp, dir, msg, msg_len);
+    if (ok) {
+        put_images(fp, imgs);
+        ok = put_overlays(fp, dir, imgs, msg, msg_len);
+    }
+    if (!ok) {
+        fclose(fp);
+        remove(tmp);
+        return 0;
+    }
+    put_left_out(fp, s);
     fputs("<h2>How these figures are made</h2>\n<p>Free particles touch no other; the bottom "
           "layer (sticking particles) is what remains when the particles lying on others are "
           "removed. Coverages are fractions of the belt area; &omega; is the particle area fed "
@@ -375,7 +432,7 @@ int fc_report_html(const char *dir, const cJSON *s, int have_plots, char *msg, s
           "model's. Mass rates assume a constant mass per particle area.</p>\n"
           "</body>\n</html>\n",
           fp);
-    int ok = !ferror(fp);
+    ok = !ferror(fp);
     if (fclose(fp) != 0)
         ok = 0;
     if (!ok || rename(tmp, path) != 0) {

@@ -1,5 +1,10 @@
 /* feedcov report: the HTML pages of feedcov analyze and compare (used by the command-line
- * program; no numerics, no process state). GPL-3.0-or-later. */
+ * program; no numerics, no process state). GPL-3.0-or-later.
+ *
+ * Part of the report module (src/report, the static library feedcov_report). The caller
+ * owns the cJSON trees and the message buffers; nothing is allocated that outlives a call.
+ * Any number of pages may be written at once from different threads (no shared state);
+ * nothing is printed and the process is never ended. */
 #ifndef FEEDCOV_REPORT_HTML_H
 #define FEEDCOV_REPORT_HTML_H
 
@@ -13,6 +18,13 @@
  * Returns 1, or 0 with a message. */
 int fc_report_html(const char *dir, const cJSON *summary, int have_plots, char *msg,
                    size_t msg_len);
+
+/* Writes dir/compare.html from the comparison (the tree written as compare.json), embedding
+ * dir/plots/coverage.png, area.png and shape.png for the bits 1, 2 and 4 of have_plots.
+ * Returns 1, or 0 with a message (a file that cannot be read leaves the page incomplete;
+ * the caller discards the folder). */
+int fc_report_compare_html(const char *dir, const cJSON *cmp, int have_plots, char *msg,
+                           size_t msg_len);
 
 /* Writes "data:image/png;base64,..." of the PNG file at path to fp. Returns 1, or 0 if the
  * file cannot be read (nothing written then). */
