@@ -111,6 +111,8 @@ static const char *feed_opt_name(int o)
     }
 }
 
+static int check_args(const predict_args *a);
+
 /* Returns -1 to go on, else an exit code. */
 static int parse_args(int argc, char **argv, predict_args *a)
 {
@@ -205,6 +207,13 @@ static int parse_args(int argc, char **argv, predict_args *a)
         fc_cli_errorf(CMD, "unexpected argument '%s' (see feedcov predict --help)", argv[optind]);
         return FC_EXIT_USAGE;
     }
+    return check_args(a);
+}
+
+/* One feed, the finite plane's two values together, omegas in their domain. Returns -1 to
+ * go on, else an exit code. */
+static int check_args(const predict_args *a)
+{
     if (!a->feed_opt) {
         fc_cli_errorf(CMD, "no feed given: use one of --shape-factor, --mixture, --lognormal, "
                            "--particles, --feed (see feedcov predict --help)");
@@ -350,6 +359,224 @@ static void print_point_rows(FILE *fp, const fc_point *p)
             100.0 * p->n_stick);
 }
 
+/* One prediction in the making: the feed and every figure asked for. */
+typedef struct predict_run {
+    const predict_args *a;
+    fc_feed *feed;
+    char desc[512];
+    size_t ntypes;
+    fc_prediction pr;
+    fc_point at, fin; /* at --omega, on the finite plane */
+    fc_point *curve;
+    double *per_free, *per_stick, *per_nfree; /* --per-type, at omega_opt */
+} predict_run;
+
+static void predict_run_free(predict_run *r)
+{
+    fc_feed_free(r->feed);
+    free(r->curve);
+    free(r->per_free);
+    free(r->per_stick);
+    free(r->per_nfree);
+}
+
+/* The curve of a.curve points from 0 to --omega-max (default 4 omega_opt). */
+static fc_status predict_curve(predict_run *r, fc_error *err)
+{
+    const predict_args *a = r->a;
+    double wmax = a->has_omega_max ? a->omega_max : 4.0 * r->pr.omega_opt;
+    double *om = malloc(a->curve * sizeof *om);
+    r->curve = malloc(a->curve * sizeof *r->curve);
+    fc_status st;
+    if (!om || !r->curve) {
+        st = fc_error_set(err, FC_ENOMEM, "out of memory for the curve");
+    } else {
+        for (size_t i = 0; i < a->curve; i++) {
+            /* wmax i / (N - 1), without overflow when wmax is near DBL_MAX */
+            double x = wmax * (double)i;
+            om[i] = isfinite(x) ? x / (double)(a->curve - 1)
+                                : wmax * ((double)i / (double)(a->curve - 1));
+        }
+        st = fc_predict_curve(r->feed, a->curve, om, r->curve, err);
+    }
+    free(om);
+    return st;
+}
+
+/* Every type's values at omega_opt (discrete feeds of at most 1000 types). */
+static fc_status predict_per_type(predict_run *r, fc_error *err)
+{
+    fc_feed_kind kind = fc_feed_get_kind(r->feed);
+    size_t n = r->ntypes;
+    if (kind == FC_FEED_LOGNORMAL || n > 1000)
+        return fc_error_set(err, FC_EINVAL,
+                            "--per-type needs a feed of at most 1000 discrete types (this one "
+                            "is %s with %zu)",
+                            fc_feed_kind_name(kind), n);
+    r->per_free = malloc(n * sizeof(double));
+    r->per_stick = malloc(n * sizeof(double));
+    r->per_nfree = malloc(n * sizeof(double));
+    if (!r->per_free || !r->per_stick || !r->per_nfree)
+        return fc_error_set(err, FC_ENOMEM, "out of memory");
+    return fc_predict_types_at(r->feed, r->pr.omega_opt, r->per_free, r->per_stick, r->per_nfree,
+                               err);
+}
+
+/* The feed and every figure asked for. */
+static fc_status predict_all(predict_run *r, fc_error *err)
+{
+    const predict_args *a = r->a;
+    fc_status st = load_feed(a, &r->feed, r->desc, sizeof r->desc, err);
+    if (st != FC_OK)
+        return st;
+    r->ntypes = fc_feed_ntypes(r->feed);
+    fc_predict_options popt;
+    fc_predict_options_default(&popt);
+    popt.exact = a->exact;
+    st = fc_predict(r->feed, &popt, &r->pr, err);
+    if (st == FC_OK && a->has_omega)
+        st = fc_predict_at(r->feed, a->omega, &r->at, err);
+    if (st == FC_OK && a->has_plane)
+        st = fc_predict_finite(r->feed, a->plane_area, a->count, &r->fin, err);
+    if (st == FC_OK && a->curve)
+        st = predict_curve(r, err);
+    if (st == FC_OK && a->per_type)
+        st = predict_per_type(r, err);
+    return st;
+}
+
+/* The JSON output to fp. Returns 1, or 0 when out of memory. */
+static int write_json(const predict_run *r, FILE *fp)
+{
+    const predict_args *a = r->a;
+    const fc_prediction *pr = &r->pr;
+    cJSON *root = cJSON_CreateObject();
+    cJSON *fj = cJSON_AddObjectToObject(root, "feed");
+    cJSON_AddStringToObject(fj, "kind", fc_feed_kind_name(fc_feed_get_kind(r->feed)));
+    cJSON_AddStringToObject(fj, "description", r->desc);
+    cJSON_AddNumberToObject(fj, "ntypes", (double)r->ntypes);
+    cJSON_AddNumberToObject(fj, "mean_area", fc_feed_mean_area(r->feed));
+    cJSON_AddNumberToObject(fj, "mean_perimeter", fc_feed_mean_perimeter(r->feed));
+    cJSON_AddNumberToObject(fj, "mean_shape_factor", fc_feed_mean_shape_factor(r->feed));
+    cJSON_AddNumberToObject(root, "omega_opt", pr->omega_opt);
+    cJSON_AddNumberToObject(root, "rho_free_max", pr->rho_free_max);
+    cJSON_AddNumberToObject(root, "rho_stick_max", pr->rho_stick_max);
+    cJSON_AddNumberToObject(root, "rho_stick_at_opt", pr->at_opt.rho_stick);
+    cJSON_AddNumberToObject(root, "n_free_at_opt", pr->at_opt.n_free);
+    cJSON_AddNumberToObject(root, "n_stick_at_opt", pr->at_opt.n_stick);
+    cJSON_AddNumberToObject(root, "n_local_maxima", pr->n_local_maxima);
+    if (a->has_omega) {
+        cJSON_AddNumberToObject(root, "omega", r->at.omega);
+        cJSON_AddNumberToObject(root, "rho_free", r->at.rho_free);
+        cJSON_AddNumberToObject(root, "rho_stick", r->at.rho_stick);
+        cJSON_AddNumberToObject(root, "n_free", r->at.n_free);
+        cJSON_AddNumberToObject(root, "n_stick", r->at.n_stick);
+    }
+    if (a->has_plane) {
+        cJSON *pj = point_json(&r->fin);
+        cJSON_AddNumberToObject(pj, "plane_area", a->plane_area);
+        cJSON_AddNumberToObject(pj, "count", a->count);
+        cJSON_AddItemToObject(root, "finite_plane", pj);
+    }
+    if (r->curve) {
+        cJSON *arr = cJSON_AddArrayToObject(root, "curve");
+        for (size_t i = 0; i < a->curve; i++)
+            cJSON_AddItemToArray(arr, point_json(&r->curve[i]));
+    }
+    if (r->per_free) {
+        cJSON *arr = cJSON_AddArrayToObject(root, "types");
+        for (size_t i = 0; i < r->ntypes; i++) {
+            cJSON *t = cJSON_CreateObject();
+            cJSON_AddNumberToObject(t, "rho_free_at_opt", r->per_free[i]);
+            cJSON_AddNumberToObject(t, "rho_stick_at_opt", r->per_stick[i]);
+            cJSON_AddNumberToObject(t, "n_free_at_opt", r->per_nfree[i]);
+            cJSON_AddItemToArray(arr, t);
+        }
+    }
+    char *text = cJSON_Print(root);
+    cJSON_Delete(root);
+    if (!text)
+        return 0;
+    fputs(text, fp);
+    fputc('\n', fp);
+    free(text);
+    return 1;
+}
+
+/* The feed and its optimum, as a plant engineer reads them. */
+static void write_table_optimum(const predict_run *r, FILE *fp)
+{
+    const fc_prediction *pr = &r->pr;
+    fprintf(fp, "feed: %s\n", r->desc);
+    fprintf(fp, "  mean area %.6g, mean perimeter %.6g, area-weighted mean shape factor %.6g\n\n",
+            fc_feed_mean_area(r->feed), fc_feed_mean_perimeter(r->feed),
+            fc_feed_mean_shape_factor(r->feed));
+    fprintf(fp, "  at the optimum feed rate (most free particles)\n");
+    fprintf(fp, "    omega_opt           %10.4f %%   particle area fed per plane area\n",
+            100.0 * pr->omega_opt);
+    fprintf(fp, "    rho_free_max        %10.4f %%   of the plane covered by free particles\n",
+            100.0 * pr->rho_free_max);
+    fprintf(fp, "    rho_stick_at_opt    %10.4f %%   covered by the bottom layer\n",
+            100.0 * pr->at_opt.rho_stick);
+    fprintf(fp, "    n_free_at_opt       %10.4f %%   of fed particles come out free\n",
+            100.0 * pr->at_opt.n_free);
+    fprintf(fp, "  bottom layer at any feed rate (top layers removed)\n");
+    fprintf(fp, "    rho_stick_max       %10.4f %%   limit for omega -> infinity\n",
+            100.0 * pr->rho_stick_max);
+    if (pr->n_local_maxima > 1)
+        fprintf(fp, "  note: rho_free has %d local maxima; the highest is shown\n",
+                pr->n_local_maxima);
+}
+
+/* The text output to fp. */
+static void write_table(const predict_run *r, FILE *fp)
+{
+    const predict_args *a = r->a;
+    write_table_optimum(r, fp);
+    if (a->has_omega) {
+        fprintf(fp, "  at omega = %.6g\n", r->at.omega);
+        print_point_rows(fp, &r->at);
+    }
+    if (a->has_plane) {
+        fprintf(fp, "  finite plane: %.17g particles on area %.6g (omega = %.6g)\n", a->count,
+                a->plane_area, r->fin.omega);
+        print_point_rows(fp, &r->fin);
+    }
+    if (r->per_free) {
+        fprintf(fp, "\n  per type at omega_opt\n    %-6s %12s %12s %12s\n", "type", "rho_free %",
+                "rho_stick %", "n_free %");
+        for (size_t i = 0; i < r->ntypes; i++)
+            fprintf(fp, "    %-6zu %12.4f %12.4f %12.4f\n", i + 1, 100.0 * r->per_free[i],
+                    100.0 * r->per_stick[i], 100.0 * r->per_nfree[i]);
+    }
+    if (r->curve) {
+        fprintf(fp, "\n  %12s %12s %12s\n", "omega", "rho_free", "rho_stick");
+        for (size_t i = 0; i < a->curve; i++)
+            fprintf(fp, "  %12.6g %12.6g %12.6g\n", r->curve[i].omega, r->curve[i].rho_free,
+                    r->curve[i].rho_stick);
+    }
+}
+
+/* The results (JSON or table) to -o or standard output, whole or not at all. Returns an
+ * exit code. */
+static int write_results(const predict_run *r)
+{
+    fc_cli_out out;
+    if (!fc_cli_out_open(&out, CMD, r->a->output))
+        return FC_EXIT_WRITE;
+    int ok = 1;
+    if (r->a->json)
+        ok = write_json(r, out.fp);
+    else
+        write_table(r, out.fp);
+    if (!ok) {
+        fc_cli_out_abort(&out);
+        fc_cli_errorf(CMD, "out of memory formatting the output");
+        return FC_EXIT_INTERNAL;
+    }
+    return fc_cli_out_commit(&out, CMD) ? FC_EXIT_OK : FC_EXIT_WRITE;
+}
+
 int fc_cmd_predict(int argc, char **argv)
 {
     predict_args a;
@@ -362,185 +589,12 @@ int fc_cmd_predict(int argc, char **argv)
         fc_cli_paths_add(&ps, feed_opt_name(a.feed_opt), a.feed_arg, 0, 1);
     if ((rc = fc_cli_paths_check(CMD, &ps)) != 0)
         return rc;
+    predict_run r;
+    memset(&r, 0, sizeof r);
+    r.a = &a;
     fc_error err = {{0}};
-    fc_feed *feed = NULL;
-    char desc[512];
-    fc_status st = load_feed(&a, &feed, desc, sizeof desc, &err);
-    if (st != FC_OK)
-        return fc_cli_fail(CMD, st, &err);
-
-    fc_predict_options popt;
-    fc_predict_options_default(&popt);
-    popt.exact = a.exact;
-    fc_prediction pr;
-    fc_point at = {0}, fin = {0};
-    fc_point *curve = NULL;
-    double *per_free = NULL, *per_stick = NULL, *per_nfree = NULL;
-    size_t ntypes = fc_feed_ntypes(feed);
-    st = fc_predict(feed, &popt, &pr, &err);
-    if (st == FC_OK && a.has_omega)
-        st = fc_predict_at(feed, a.omega, &at, &err);
-    if (st == FC_OK && a.has_plane)
-        st = fc_predict_finite(feed, a.plane_area, a.count, &fin, &err);
-    if (st == FC_OK && a.curve) {
-        double wmax = a.has_omega_max ? a.omega_max : 4.0 * pr.omega_opt;
-        double *om = malloc(a.curve * sizeof *om);
-        curve = malloc(a.curve * sizeof *curve);
-        if (!om || !curve) {
-            st = fc_error_set(&err, FC_ENOMEM, "out of memory for the curve");
-        } else {
-            for (size_t i = 0; i < a.curve; i++) {
-                /* wmax i / (N - 1), without overflow when wmax is near DBL_MAX */
-                double x = wmax * (double)i;
-                om[i] = isfinite(x) ? x / (double)(a.curve - 1)
-                                    : wmax * ((double)i / (double)(a.curve - 1));
-            }
-            st = fc_predict_curve(feed, a.curve, om, curve, &err);
-        }
-        free(om);
-    }
-    if (st == FC_OK && a.per_type) {
-        fc_feed_kind kind = fc_feed_get_kind(feed);
-        if (kind == FC_FEED_LOGNORMAL || ntypes > 1000) {
-            st = fc_error_set(&err, FC_EINVAL,
-                              "--per-type needs a feed of at most 1000 discrete types (this one "
-                              "is %s with %zu)",
-                              fc_feed_kind_name(kind), ntypes);
-        } else {
-            per_free = malloc(ntypes * sizeof(double));
-            per_stick = malloc(ntypes * sizeof(double));
-            per_nfree = malloc(ntypes * sizeof(double));
-            if (!per_free || !per_stick || !per_nfree)
-                st = fc_error_set(&err, FC_ENOMEM, "out of memory");
-            else
-                st = fc_predict_types_at(feed, pr.omega_opt, per_free, per_stick, per_nfree, &err);
-        }
-    }
-    if (st != FC_OK) {
-        fc_feed_free(feed);
-        free(curve);
-        free(per_free);
-        free(per_stick);
-        free(per_nfree);
-        return fc_cli_fail(CMD, st, &err);
-    }
-
-    fc_cli_out out;
-    if (!fc_cli_out_open(&out, CMD, a.output)) {
-        fc_feed_free(feed);
-        free(curve);
-        free(per_free);
-        free(per_stick);
-        free(per_nfree);
-        return FC_EXIT_WRITE;
-    }
-    FILE *fp = out.fp;
-    int ok = 1;
-    if (a.json) {
-        cJSON *root = cJSON_CreateObject();
-        cJSON *fj = cJSON_AddObjectToObject(root, "feed");
-        cJSON_AddStringToObject(fj, "kind", fc_feed_kind_name(fc_feed_get_kind(feed)));
-        cJSON_AddStringToObject(fj, "description", desc);
-        cJSON_AddNumberToObject(fj, "ntypes", (double)ntypes);
-        cJSON_AddNumberToObject(fj, "mean_area", fc_feed_mean_area(feed));
-        cJSON_AddNumberToObject(fj, "mean_perimeter", fc_feed_mean_perimeter(feed));
-        cJSON_AddNumberToObject(fj, "mean_shape_factor", fc_feed_mean_shape_factor(feed));
-        cJSON_AddNumberToObject(root, "omega_opt", pr.omega_opt);
-        cJSON_AddNumberToObject(root, "rho_free_max", pr.rho_free_max);
-        cJSON_AddNumberToObject(root, "rho_stick_max", pr.rho_stick_max);
-        cJSON_AddNumberToObject(root, "rho_stick_at_opt", pr.at_opt.rho_stick);
-        cJSON_AddNumberToObject(root, "n_free_at_opt", pr.at_opt.n_free);
-        cJSON_AddNumberToObject(root, "n_stick_at_opt", pr.at_opt.n_stick);
-        cJSON_AddNumberToObject(root, "n_local_maxima", pr.n_local_maxima);
-        if (a.has_omega) {
-            cJSON_AddNumberToObject(root, "omega", at.omega);
-            cJSON_AddNumberToObject(root, "rho_free", at.rho_free);
-            cJSON_AddNumberToObject(root, "rho_stick", at.rho_stick);
-            cJSON_AddNumberToObject(root, "n_free", at.n_free);
-            cJSON_AddNumberToObject(root, "n_stick", at.n_stick);
-        }
-        if (a.has_plane) {
-            cJSON *pj = point_json(&fin);
-            cJSON_AddNumberToObject(pj, "plane_area", a.plane_area);
-            cJSON_AddNumberToObject(pj, "count", a.count);
-            cJSON_AddItemToObject(root, "finite_plane", pj);
-        }
-        if (curve) {
-            cJSON *arr = cJSON_AddArrayToObject(root, "curve");
-            for (size_t i = 0; i < a.curve; i++)
-                cJSON_AddItemToArray(arr, point_json(&curve[i]));
-        }
-        if (per_free) {
-            cJSON *arr = cJSON_AddArrayToObject(root, "types");
-            for (size_t i = 0; i < ntypes; i++) {
-                cJSON *t = cJSON_CreateObject();
-                cJSON_AddNumberToObject(t, "rho_free_at_opt", per_free[i]);
-                cJSON_AddNumberToObject(t, "rho_stick_at_opt", per_stick[i]);
-                cJSON_AddNumberToObject(t, "n_free_at_opt", per_nfree[i]);
-                cJSON_AddItemToArray(arr, t);
-            }
-        }
-        char *text = cJSON_Print(root);
-        cJSON_Delete(root);
-        if (!text)
-            ok = 0;
-        else {
-            fputs(text, fp);
-            fputc('\n', fp);
-            free(text);
-        }
-    } else {
-        fprintf(fp, "feed: %s\n", desc);
-        fprintf(
-            fp, "  mean area %.6g, mean perimeter %.6g, area-weighted mean shape factor %.6g\n\n",
-            fc_feed_mean_area(feed), fc_feed_mean_perimeter(feed), fc_feed_mean_shape_factor(feed));
-        fprintf(fp, "  at the optimum feed rate (most free particles)\n");
-        fprintf(fp, "    omega_opt           %10.4f %%   particle area fed per plane area\n",
-                100.0 * pr.omega_opt);
-        fprintf(fp, "    rho_free_max        %10.4f %%   of the plane covered by free particles\n",
-                100.0 * pr.rho_free_max);
-        fprintf(fp, "    rho_stick_at_opt    %10.4f %%   covered by the bottom layer\n",
-                100.0 * pr.at_opt.rho_stick);
-        fprintf(fp, "    n_free_at_opt       %10.4f %%   of fed particles come out free\n",
-                100.0 * pr.at_opt.n_free);
-        fprintf(fp, "  bottom layer at any feed rate (top layers removed)\n");
-        fprintf(fp, "    rho_stick_max       %10.4f %%   limit for omega -> infinity\n",
-                100.0 * pr.rho_stick_max);
-        if (pr.n_local_maxima > 1)
-            fprintf(fp, "  note: rho_free has %d local maxima; the highest is shown\n",
-                    pr.n_local_maxima);
-        if (a.has_omega) {
-            fprintf(fp, "  at omega = %.6g\n", at.omega);
-            print_point_rows(fp, &at);
-        }
-        if (a.has_plane) {
-            fprintf(fp, "  finite plane: %.17g particles on area %.6g (omega = %.6g)\n", a.count,
-                    a.plane_area, fin.omega);
-            print_point_rows(fp, &fin);
-        }
-        if (per_free) {
-            fprintf(fp, "\n  per type at omega_opt\n    %-6s %12s %12s %12s\n", "type",
-                    "rho_free %", "rho_stick %", "n_free %");
-            for (size_t i = 0; i < ntypes; i++)
-                fprintf(fp, "    %-6zu %12.4f %12.4f %12.4f\n", i + 1, 100.0 * per_free[i],
-                        100.0 * per_stick[i], 100.0 * per_nfree[i]);
-        }
-        if (curve) {
-            fprintf(fp, "\n  %12s %12s %12s\n", "omega", "rho_free", "rho_stick");
-            for (size_t i = 0; i < a.curve; i++)
-                fprintf(fp, "  %12.6g %12.6g %12.6g\n", curve[i].omega, curve[i].rho_free,
-                        curve[i].rho_stick);
-        }
-    }
-    fc_feed_free(feed);
-    free(curve);
-    free(per_free);
-    free(per_stick);
-    free(per_nfree);
-    if (!ok) {
-        fc_cli_out_abort(&out);
-        fc_cli_errorf(CMD, "out of memory formatting the output");
-        return FC_EXIT_INTERNAL;
-    }
-    return fc_cli_out_commit(&out, CMD) ? FC_EXIT_OK : FC_EXIT_WRITE;
+    fc_status st = predict_all(&r, &err);
+    rc = st == FC_OK ? write_results(&r) : fc_cli_fail(CMD, st, &err);
+    predict_run_free(&r);
+    return rc;
 }

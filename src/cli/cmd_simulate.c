@@ -169,6 +169,209 @@ static const char *kind_name(int k)
     }
 }
 
+/* What an option handler returns when the option is not one of its own. */
+enum { NOT_MINE = -2 };
+
+/* The particle sources: shapes, outlines, --shape-factor, --mixture, --sample,
+ * --lognormal. Returns -1 when taken, NOT_MINE, or an exit code. */
+static int feed_option(int c, const char *arg, sim_args *a)
+{
+    switch (c) {
+    case OPT_RECT:
+    case OPT_ELLIPSE:
+    case OPT_DISC:
+    case OPT_POLYGON:
+        a->specs[a->nspecs].kind = c;
+        a->specs[a->nspecs].text = arg;
+        a->nspecs++;
+        return -1;
+    case OPT_PARTICLES:
+        if (a->particles) {
+            fc_cli_errorf(CMD, "--particles given twice");
+            return FC_EXIT_USAGE;
+        }
+        a->particles = arg;
+        return -1;
+    case OPT_HULL:
+        a->hull = 1;
+        return -1;
+    case OPT_LOGNORMAL:
+        if (!fc_cli_parse_doubles(CMD, "--lognormal", arg, 4, a->ln))
+            return FC_EXIT_USAGE;
+        a->lognormal = 1;
+        return -1;
+    case OPT_SHAPE_FACTOR:
+        if (!fc_cli_parse_double(CMD, "--shape-factor", arg, &a->shape_factor))
+            return FC_EXIT_USAGE;
+        a->has_sf = 1;
+        return -1;
+    case OPT_MIXTURE:
+        a->mixture = arg;
+        return -1;
+    case OPT_SAMPLE:
+        a->sample = arg;
+        return -1;
+    case OPT_LOGNORMAL_TYPES:
+        if (!fc_cli_parse_size(CMD, "--lognormal-types", arg, 1000000, &a->ln_types))
+            return FC_EXIT_USAGE;
+        if (a->ln_types < 1) {
+            fc_cli_errorf(CMD, "--lognormal-types: give at least 1 particle");
+            return FC_EXIT_INVALID;
+        }
+        return -1;
+    case OPT_ELLIPSE_VERTICES:
+        if (!fc_cli_parse_size(CMD, "--ellipse-vertices", arg, 100000, &a->ellipse_vertices))
+            return FC_EXIT_USAGE;
+        return -1;
+    default:
+        return NOT_MINE;
+    }
+}
+
+/* The simulation's grid and run: --omega-max, --points, --drops, --replicas, --seed,
+ * --threads. Returns -1 when taken, NOT_MINE, or an exit code. */
+static int run_option(int c, const char *arg, sim_args *a)
+{
+    unsigned long long u;
+    switch (c) {
+    case OPT_OMEGA_MAX:
+        if (!fc_cli_parse_double(CMD, "--omega-max", arg, &a->opt.omega_max))
+            return FC_EXIT_USAGE;
+        if (!(a->opt.omega_max > 0.0)) {
+            fc_cli_errorf(CMD, "--omega-max: %g must be > 0 (the omega grid would be empty)",
+                          a->opt.omega_max);
+            return FC_EXIT_INVALID;
+        }
+        return -1;
+    case OPT_POINTS:
+        if (!fc_cli_parse_size(CMD, "--points", arg, 1000000, &u))
+            return FC_EXIT_USAGE;
+        if (u < 1) {
+            fc_cli_errorf(CMD, "--points: 0 gives an empty omega grid; give at least 1");
+            return FC_EXIT_INVALID;
+        }
+        a->opt.npoints = (size_t)u;
+        return -1;
+    case OPT_DROPS:
+        if (!fc_cli_parse_size(CMD, "--drops", arg, 1000000000, &u))
+            return FC_EXIT_USAGE;
+        a->opt.drops = (size_t)u;
+        return -1;
+    case OPT_REPLICAS:
+        if (!fc_cli_parse_size(CMD, "--replicas", arg, 10000000, &u))
+            return FC_EXIT_USAGE;
+        a->opt.replicas = (size_t)u;
+        return -1;
+    case OPT_SEED:
+        if (!fc_cli_parse_size(CMD, "--seed", arg, UINT64_MAX, &u))
+            return FC_EXIT_USAGE;
+        a->opt.seed = u;
+        return -1;
+    case OPT_THREADS:
+        if (!fc_cli_parse_size(CMD, "--threads", arg, 1024, &u))
+            return FC_EXIT_USAGE;
+        a->opt.threads = (unsigned)u;
+        return -1;
+    default:
+        return NOT_MINE;
+    }
+}
+
+/* The outputs: -o, --json and the picture's --png*. Returns -1 when taken, NOT_MINE, or an
+ * exit code. */
+static int output_option(int c, const char *arg, sim_args *a)
+{
+    switch (c) {
+    case 'o':
+        a->output = arg;
+        return -1;
+    case OPT_JSON:
+        a->json = 1;
+        return -1;
+    case OPT_PNG:
+        a->png = arg;
+        return -1;
+    case OPT_PNG_MODE:
+        if (strcmp(arg, "free") == 0)
+            a->png_stick = 0;
+        else if (strcmp(arg, "stick") == 0)
+            a->png_stick = 1;
+        else {
+            fc_cli_errorf(CMD, "--png-mode: '%s' is not free or stick", arg);
+            return FC_EXIT_USAGE;
+        }
+        return -1;
+    case OPT_PNG_PARTICLES:
+        if (!fc_cli_parse_size(CMD, "--png-particles", arg, 10000000, &a->png_particles))
+            return FC_EXIT_USAGE;
+        if (a->png_particles == 0) {
+            fc_cli_errorf(CMD, "--png-particles: 0: give at least 1");
+            return FC_EXIT_INVALID;
+        }
+        return -1;
+    case OPT_PNG_OMEGA:
+        if (!fc_cli_parse_double(CMD, "--png-omega", arg, &a->png_omega))
+            return FC_EXIT_USAGE;
+        if (!(a->png_omega > 0.0)) {
+            fc_cli_errorf(CMD, "--png-omega: %g must be > 0", a->png_omega);
+            return FC_EXIT_INVALID;
+        }
+        return -1;
+    case OPT_PNG_SIZE:
+        if (!fc_cli_parse_size(CMD, "--png-size", arg, 20000, &a->png_size))
+            return FC_EXIT_USAGE;
+        if (a->png_size < 16) {
+            fc_cli_errorf(CMD, "--png-size: %llu pixels is too small; give 16 to 20000",
+                          a->png_size);
+            return FC_EXIT_INVALID;
+        }
+        return -1;
+    default:
+        return NOT_MINE;
+    }
+}
+
+/* Exactly one particle source, --hull only with outlines, and a run that fits in memory.
+ * Returns -1 to go on, else an exit code. */
+static int check_args(const sim_args *a)
+{
+    int sources = (a->nspecs > 0) + (a->particles != NULL) + a->lognormal + a->has_sf +
+                  (a->mixture != NULL) + (a->sample != NULL);
+    if (sources == 0) {
+        fc_cli_errorf(
+            CMD, "no particles given: use --rect, --ellipse, --disc, --polygon, "
+                 "--particles, --shape-factor, --mixture, --sample or --lognormal (see feedcov "
+                 "simulate --help)");
+        return FC_EXIT_USAGE;
+    }
+    if (sources > 1) {
+        fc_cli_errorf(CMD, "shape options, --particles, --shape-factor, --mixture, --sample "
+                           "and --lognormal cannot be mixed");
+        return FC_EXIT_USAGE;
+    }
+    if (a->hull && !a->particles) {
+        fc_cli_errorf(CMD, "--hull applies to --particles outlines only");
+        return FC_EXIT_USAGE;
+    }
+    /* Each worker holds one replica of drops particles, about 50 bytes each; refuse what
+     * cannot fit in this machine's memory before trying. */
+    long pages = sysconf(_SC_PHYS_PAGES), psize = sysconf(_SC_PAGESIZE);
+    if (pages > 0 && psize > 0) {
+        unsigned nt = a->opt.threads ? a->opt.threads : 1;
+        if (a->opt.replicas && nt > a->opt.replicas)
+            nt = (unsigned)a->opt.replicas;
+        double need = 50.0 * (double)a->opt.drops * nt, have = (double)pages * (double)psize;
+        if (need > have) {
+            fc_cli_errorf(CMD,
+                          "--drops %zu with %u thread(s) needs about %.1f GB, more than this "
+                          "machine's %.1f GB of memory",
+                          a->opt.drops, nt, need / 1e9, have / 1e9);
+            return FC_EXIT_LIMIT;
+        }
+    }
+    return -1;
+}
+
 /* Returns -1 to go on, else an exit code. */
 static int parse_args(int argc, char **argv, sim_args *a)
 {
@@ -209,189 +412,33 @@ static int parse_args(int argc, char **argv, sim_args *a)
     opterr = 0;
     optind = 1;
     int c;
-    unsigned long long u;
     while ((c = getopt_long(argc, argv, ":ho:", longopts, NULL)) != -1) {
-        switch (c) {
-        case 'h':
+        if (c == 'h') {
             usage(stdout);
             return FC_EXIT_OK;
-        case 'o':
-            a->output = optarg;
-            break;
-        case OPT_RECT:
-        case OPT_ELLIPSE:
-        case OPT_DISC:
-        case OPT_POLYGON:
-            a->specs[a->nspecs].kind = c;
-            a->specs[a->nspecs].text = optarg;
-            a->nspecs++;
-            break;
-        case OPT_PARTICLES:
-            if (a->particles) {
-                fc_cli_errorf(CMD, "--particles given twice");
-                return FC_EXIT_USAGE;
-            }
-            a->particles = optarg;
-            break;
-        case OPT_HULL:
-            a->hull = 1;
-            break;
-        case OPT_OMEGA_MAX:
-            if (!fc_cli_parse_double(CMD, "--omega-max", optarg, &a->opt.omega_max))
-                return FC_EXIT_USAGE;
-            if (!(a->opt.omega_max > 0.0)) {
-                fc_cli_errorf(CMD, "--omega-max: %g must be > 0 (the omega grid would be empty)",
-                              a->opt.omega_max);
-                return FC_EXIT_INVALID;
-            }
-            break;
-        case OPT_POINTS:
-            if (!fc_cli_parse_size(CMD, "--points", optarg, 1000000, &u))
-                return FC_EXIT_USAGE;
-            if (u < 1) {
-                fc_cli_errorf(CMD, "--points: 0 gives an empty omega grid; give at least 1");
-                return FC_EXIT_INVALID;
-            }
-            a->opt.npoints = (size_t)u;
-            break;
-        case OPT_DROPS:
-            if (!fc_cli_parse_size(CMD, "--drops", optarg, 1000000000, &u))
-                return FC_EXIT_USAGE;
-            a->opt.drops = (size_t)u;
-            break;
-        case OPT_REPLICAS:
-            if (!fc_cli_parse_size(CMD, "--replicas", optarg, 10000000, &u))
-                return FC_EXIT_USAGE;
-            a->opt.replicas = (size_t)u;
-            break;
-        case OPT_SEED:
-            if (!fc_cli_parse_size(CMD, "--seed", optarg, UINT64_MAX, &u))
-                return FC_EXIT_USAGE;
-            a->opt.seed = u;
-            break;
-        case OPT_THREADS:
-            if (!fc_cli_parse_size(CMD, "--threads", optarg, 1024, &u))
-                return FC_EXIT_USAGE;
-            a->opt.threads = (unsigned)u;
-            break;
-        case OPT_ELLIPSE_VERTICES:
-            if (!fc_cli_parse_size(CMD, "--ellipse-vertices", optarg, 100000, &u))
-                return FC_EXIT_USAGE;
-            a->ellipse_vertices = u;
-            break;
-        case OPT_JSON:
-            a->json = 1;
-            break;
-        case OPT_PNG:
-            a->png = optarg;
-            break;
-        case OPT_PNG_MODE:
-            if (strcmp(optarg, "free") == 0)
-                a->png_stick = 0;
-            else if (strcmp(optarg, "stick") == 0)
-                a->png_stick = 1;
-            else {
-                fc_cli_errorf(CMD, "--png-mode: '%s' is not free or stick", optarg);
-                return FC_EXIT_USAGE;
-            }
-            break;
-        case OPT_PNG_PARTICLES:
-            if (!fc_cli_parse_size(CMD, "--png-particles", optarg, 10000000, &a->png_particles))
-                return FC_EXIT_USAGE;
-            if (a->png_particles == 0) {
-                fc_cli_errorf(CMD, "--png-particles: 0: give at least 1");
-                return FC_EXIT_INVALID;
-            }
-            break;
-        case OPT_PNG_OMEGA:
-            if (!fc_cli_parse_double(CMD, "--png-omega", optarg, &a->png_omega))
-                return FC_EXIT_USAGE;
-            if (!(a->png_omega > 0.0)) {
-                fc_cli_errorf(CMD, "--png-omega: %g must be > 0", a->png_omega);
-                return FC_EXIT_INVALID;
-            }
-            break;
-        case OPT_PNG_SIZE:
-            if (!fc_cli_parse_size(CMD, "--png-size", optarg, 20000, &a->png_size))
-                return FC_EXIT_USAGE;
-            if (a->png_size < 16) {
-                fc_cli_errorf(CMD, "--png-size: %llu pixels is too small; give 16 to 20000",
-                              a->png_size);
-                return FC_EXIT_INVALID;
-            }
-            break;
-        case OPT_LOGNORMAL:
-            if (!fc_cli_parse_doubles(CMD, "--lognormal", optarg, 4, a->ln))
-                return FC_EXIT_USAGE;
-            a->lognormal = 1;
-            break;
-        case OPT_SHAPE_FACTOR:
-            if (!fc_cli_parse_double(CMD, "--shape-factor", optarg, &a->shape_factor))
-                return FC_EXIT_USAGE;
-            a->has_sf = 1;
-            break;
-        case OPT_MIXTURE:
-            a->mixture = optarg;
-            break;
-        case OPT_SAMPLE:
-            a->sample = optarg;
-            break;
-        case OPT_LOGNORMAL_TYPES:
-            if (!fc_cli_parse_size(CMD, "--lognormal-types", optarg, 1000000, &a->ln_types))
-                return FC_EXIT_USAGE;
-            if (a->ln_types < 1) {
-                fc_cli_errorf(CMD, "--lognormal-types: give at least 1 particle");
-                return FC_EXIT_INVALID;
-            }
-            break;
-        case ':':
+        }
+        if (c == ':') {
             fc_cli_errorf(CMD, "option %s needs a value (see feedcov simulate --help)",
                           argv[optind - 1]);
             return FC_EXIT_USAGE;
-        default:
+        }
+        int rc = feed_option(c, optarg, a);
+        if (rc == NOT_MINE)
+            rc = run_option(c, optarg, a);
+        if (rc == NOT_MINE)
+            rc = output_option(c, optarg, a);
+        if (rc == NOT_MINE) {
             fc_cli_bad_option(CMD, longopts, argv[optind - 1]);
             return FC_EXIT_USAGE;
         }
+        if (rc >= 0)
+            return rc;
     }
     if (optind < argc) {
         fc_cli_errorf(CMD, "unexpected argument '%s' (see feedcov simulate --help)", argv[optind]);
         return FC_EXIT_USAGE;
     }
-    int sources = (a->nspecs > 0) + (a->particles != NULL) + a->lognormal + a->has_sf +
-                  (a->mixture != NULL) + (a->sample != NULL);
-    if (sources == 0) {
-        fc_cli_errorf(
-            CMD, "no particles given: use --rect, --ellipse, --disc, --polygon, "
-                 "--particles, --shape-factor, --mixture, --sample or --lognormal (see feedcov "
-                 "simulate --help)");
-        return FC_EXIT_USAGE;
-    }
-    if (sources > 1) {
-        fc_cli_errorf(CMD, "shape options, --particles, --shape-factor, --mixture, --sample "
-                           "and --lognormal cannot be mixed");
-        return FC_EXIT_USAGE;
-    }
-    if (a->hull && !a->particles) {
-        fc_cli_errorf(CMD, "--hull applies to --particles outlines only");
-        return FC_EXIT_USAGE;
-    }
-    /* Each worker holds one replica of drops particles, about 50 bytes each (measured:
-     * 0.5 GB for 10^7); refuse what cannot fit in this machine's memory before trying. */
-    long pages = sysconf(_SC_PHYS_PAGES), psize = sysconf(_SC_PAGESIZE);
-    if (pages > 0 && psize > 0) {
-        unsigned nt = a->opt.threads ? a->opt.threads : 1;
-        if (a->opt.replicas && nt > a->opt.replicas)
-            nt = (unsigned)a->opt.replicas;
-        double need = 50.0 * (double)a->opt.drops * nt, have = (double)pages * (double)psize;
-        if (need > have) {
-            fc_cli_errorf(CMD,
-                          "--drops %zu with %u thread(s) needs about %.1f GB, more than this "
-                          "machine's %.1f GB of memory",
-                          a->opt.drops, nt, need / 1e9, have / 1e9);
-            return FC_EXIT_LIMIT;
-        }
-    }
-    return -1;
+    return check_args(a);
 }
 
 /* One finite decimal number filling text[0..len) (no hexadecimal: "0x2" is not 0 by 2). */
@@ -794,6 +841,399 @@ static void add_num(cJSON *o, const char *key, double v)
         cJSON_AddNullToObject(o, key);
 }
 
+/* One simulation in the making: the types, their feeds, the result and its predictions. */
+typedef struct sim_run {
+    const sim_args *a;
+    typeset ts;
+    size_t n; /* types */
+    const fc_shape *const *shapes;
+    double *area, *hullp;
+    int all_convex;
+    fc_feed *feed, *lnfeed; /* lnfeed: the lognormal model itself, for --lognormal */
+    fc_sim_result *res;
+    double elapsed; /* seconds of fc_simulate */
+    size_t G;       /* grid points */
+    int per_type;
+    fc_point *pi, *pf, *pl; /* predicted: infinite plane, finite plane, lognormal model */
+    double *tf, *tsk;       /* per type: [t * G + g] */
+    double zmax, sim_max, om_max;
+    fc_prediction pr;
+} sim_run;
+
+static void sim_run_free(sim_run *r)
+{
+    free(r->pi);
+    free(r->pf);
+    free(r->pl);
+    fc_feed_free(r->lnfeed);
+    free(r->tf);
+    free(r->tsk);
+    free(r->area);
+    free(r->hullp);
+    fc_sim_result_free(r->res);
+    fc_feed_free(r->feed);
+    typeset_free(&r->ts);
+}
+
+/* The options, then no output over another or over an input. Returns -1 to go on, else an
+ * exit code. */
+static int parse_and_check(int argc, char **argv, sim_args *a)
+{
+    int rc = parse_args(argc, argv, a);
+    if (rc >= 0)
+        return rc;
+    fc_cli_paths ps = {0};
+    fc_cli_paths_add(&ps, a->output ? "-o" : "the results", a->output ? a->output : "-", 0, 0);
+    fc_cli_paths_add(&ps, "--png", a->png, 0, 0);
+    fc_cli_paths_add(&ps, "--particles", a->particles, 0, 1);
+    fc_cli_paths_add(&ps, "--mixture", a->mixture, 0, 1);
+    fc_cli_paths_add(&ps, "--sample", a->sample, 0, 1);
+    rc = fc_cli_paths_check(CMD, &ps);
+    return rc == 0 ? -1 : rc;
+}
+
+/* The particle types from whichever source was given. Returns -1 to go on, else an exit
+ * code. */
+static int build_types(const sim_args *a, typeset *ts)
+{
+    if (a->particles)
+        return read_outlines(a, ts);
+    if (a->lognormal)
+        return build_lognormal(a, ts);
+    if (a->has_sf || a->mixture || a->sample)
+        return build_matched(a, ts);
+    return build_shapes(a, ts);
+}
+
+/* The types' areas and hull perimeters and the feeds the predictions are made for. */
+static fc_status build_feeds(sim_run *r, fc_error *err)
+{
+    size_t n = r->n;
+    r->area = malloc(n * sizeof *r->area);
+    r->hullp = malloc(n * sizeof *r->hullp);
+    if (!r->area || !r->hullp)
+        return fc_error_set(err, FC_ENOMEM, "out of memory");
+    r->all_convex = 1;
+    for (size_t i = 0; i < n; i++) {
+        r->area[i] = fc_shape_area(r->shapes[i]);
+        r->hullp[i] = fc_shape_hull_perimeter(r->shapes[i]);
+        r->all_convex &= fc_shape_is_convex(r->shapes[i]);
+    }
+    fc_status st = fc_feed_mixture(n, r->ts.k, r->area, r->hullp, NULL, &r->feed, err);
+    if (st == FC_OK && r->a->lognormal) {
+        const double *ln = r->a->ln;
+        st = fc_feed_lognormal(ln[0], ln[1], ln[2], ln[3], NULL, &r->lnfeed, err);
+    }
+    return st;
+}
+
+/* The simulation, timed. */
+static fc_status simulate(sim_run *r, fc_error *err)
+{
+    double t0 = now_seconds();
+    fc_status st = fc_simulate(r->n, r->shapes, r->ts.k, &r->a->opt, &r->res, err);
+    r->elapsed = now_seconds() - t0;
+    if (st == FC_OK) {
+        r->G = r->res->npoints;
+        r->per_type = r->res->type_rho_free != NULL;
+    }
+    return st;
+}
+
+/* The predictions at every grid point: infinite and finite plane, the lognormal model,
+ * and per type (eqs. 20 and 27). */
+static fc_status predict_grid(sim_run *r, fc_error *err)
+{
+    size_t n = r->n, G = r->G;
+    const fc_sim_result *res = r->res;
+    r->pi = malloc(G * sizeof *r->pi);
+    r->pf = malloc(G * sizeof *r->pf);
+    r->pl = malloc(G * sizeof *r->pl);
+    r->tf = r->per_type ? malloc(n * G * sizeof *r->tf) : NULL;
+    r->tsk = r->per_type ? malloc(n * G * sizeof *r->tsk) : NULL;
+    double *col = r->per_type ? malloc(2 * n * sizeof *col) : NULL;
+    fc_status st = FC_OK;
+    if (!r->pi || !r->pf || !r->pl || (r->per_type && (!r->tf || !r->tsk || !col)))
+        st = fc_error_set(err, FC_ENOMEM, "out of memory");
+    double aplane = res->plane_width * res->plane_height;
+    for (size_t g = 0; g < G && st == FC_OK; g++) {
+        st = fc_predict_at(r->feed, res->omega[g], &r->pi[g], err);
+        if (st == FC_OK)
+            st = fc_predict_finite(r->feed, aplane, (double)res->count[g], &r->pf[g], err);
+        if (st == FC_OK && r->lnfeed)
+            st = fc_predict_at(r->lnfeed, res->omega[g], &r->pl[g], err);
+        if (st == FC_OK && r->per_type) {
+            st = fc_predict_types_at(r->feed, res->omega[g], col, col + n, NULL, err);
+            for (size_t t = 0; t < n && st == FC_OK; t++) {
+                r->tf[t * G + g] = col[t];
+                r->tsk[t * G + g] = col[n + t];
+            }
+        }
+    }
+    free(col);
+    return st;
+}
+
+/* The largest |z| of simulation against the finite-plane prediction, the simulated
+ * maximum on the grid, and the predicted optimum. */
+static fc_status summarize(sim_run *r, fc_error *err)
+{
+    const fc_sim_result *res = r->res;
+    for (size_t g = 0; g < r->G; g++) {
+        double z1 = (res->rho_free[g] - r->pf[g].rho_free) / res->rho_free_se[g];
+        double z2 = (res->rho_stick[g] - r->pf[g].rho_stick) / res->rho_stick_se[g];
+        if (isfinite(z1))
+            r->zmax = fmax(r->zmax, fabs(z1));
+        if (isfinite(z2))
+            r->zmax = fmax(r->zmax, fabs(z2));
+        if (res->rho_free[g] > r->sim_max) {
+            r->sim_max = res->rho_free[g];
+            r->om_max = res->omega[g];
+        }
+    }
+    return fc_predict(r->feed, NULL, &r->pr, err);
+}
+
+/* A separate small deposition for --png: png_particles on a plane sized for png_omega.
+ * Returns an exit code. */
+static int write_png(const sim_run *r)
+{
+    const sim_args *a = r->a;
+    fc_simulate_options po = a->opt;
+    po.drops = (size_t)a->png_particles;
+    po.omega_max = a->png_omega;
+    fc_sim_particle *pp = NULL;
+    double w, h;
+    fc_error err = {{0}};
+    fc_status st = fc_simulate_patch(r->n, r->shapes, r->ts.k, &po, po.drops, &pp, &w, &h, &err);
+    if (st != FC_OK)
+        return fc_cli_fail(CMD, st, &err);
+    int rc = write_patch_png(a->png, r->n, r->shapes, pp, po.drops, w, h, a->png_stick,
+                             (unsigned)a->png_size);
+    free(pp);
+    return rc;
+}
+
+/* Type t's object of the JSON, with its own points when the result has them. */
+static cJSON *type_json(const sim_run *r, size_t t)
+{
+    const fc_sim_result *res = r->res;
+    cJSON *tj = cJSON_CreateObject();
+    cJSON_AddStringToObject(tj, "shape", r->ts.desc[t]);
+    cJSON_AddNumberToObject(tj, "k", r->ts.k[t]);
+    cJSON_AddNumberToObject(tj, "area", r->area[t]);
+    cJSON_AddNumberToObject(tj, "perimeter", fc_shape_perimeter(r->shapes[t]));
+    cJSON_AddNumberToObject(tj, "hull_perimeter", r->hullp[t]);
+    cJSON_AddNumberToObject(tj, "shape_factor", r->hullp[t] / sqrt(4.0 * M_PI * r->area[t]));
+    cJSON_AddBoolToObject(tj, "convex", fc_shape_is_convex(r->shapes[t]));
+    if (!r->per_type)
+        return tj;
+    cJSON *pts = cJSON_AddArrayToObject(tj, "points");
+    for (size_t g = 0; g < r->G; g++) {
+        size_t i = t * r->G + g;
+        cJSON *p = cJSON_CreateObject();
+        cJSON_AddNumberToObject(p, "omega", res->omega[g]);
+        cJSON_AddNumberToObject(p, "rho_free", res->type_rho_free[i]);
+        add_num(p, "rho_free_se", res->type_rho_free_se[i]);
+        cJSON_AddNumberToObject(p, "rho_stick", res->type_rho_stick[i]);
+        add_num(p, "rho_stick_se", res->type_rho_stick_se[i]);
+        cJSON_AddNumberToObject(p, "pred_rho_free", r->tf[i]);
+        cJSON_AddNumberToObject(p, "pred_rho_stick", r->tsk[i]);
+        cJSON_AddItemToArray(pts, p);
+    }
+    return tj;
+}
+
+/* Grid point g's object of the JSON. */
+static cJSON *point_json(const sim_run *r, size_t g)
+{
+    const fc_sim_result *res = r->res;
+    const fc_point *pi = r->pi, *pf = r->pf, *pl = r->pl;
+    cJSON *p = cJSON_CreateObject();
+    cJSON_AddNumberToObject(p, "omega", res->omega[g]);
+    cJSON_AddNumberToObject(p, "count", (double)res->count[g]);
+    cJSON_AddNumberToObject(p, "rho_free", res->rho_free[g]);
+    add_num(p, "rho_free_se", res->rho_free_se[g]);
+    cJSON_AddNumberToObject(p, "rho_stick", res->rho_stick[g]);
+    add_num(p, "rho_stick_se", res->rho_stick_se[g]);
+    cJSON_AddNumberToObject(p, "pred_rho_free", pi[g].rho_free);
+    cJSON_AddNumberToObject(p, "pred_rho_stick", pi[g].rho_stick);
+    cJSON_AddNumberToObject(p, "pred_finite_rho_free", pf[g].rho_free);
+    cJSON_AddNumberToObject(p, "pred_finite_rho_stick", pf[g].rho_stick);
+    if (r->lnfeed) {
+        cJSON_AddNumberToObject(p, "pred_lognormal_rho_free", pl[g].rho_free);
+        cJSON_AddNumberToObject(p, "pred_lognormal_rho_stick", pl[g].rho_stick);
+    }
+    add_num(p, "z_free", (res->rho_free[g] - pf[g].rho_free) / res->rho_free_se[g]);
+    add_num(p, "z_stick", (res->rho_stick[g] - pf[g].rho_stick) / res->rho_stick_se[g]);
+    return p;
+}
+
+/* The JSON output to fp. Returns 1, or 0 when out of memory. */
+static int write_json(const sim_run *r, FILE *fp)
+{
+    const fc_sim_result *res = r->res;
+    cJSON *root = cJSON_CreateObject();
+    cJSON *sj = cJSON_AddObjectToObject(root, "simulation");
+    cJSON_AddNumberToObject(sj, "plane_width", res->plane_width);
+    cJSON_AddNumberToObject(sj, "plane_height", res->plane_height);
+    cJSON_AddNumberToObject(sj, "drops_per_replica", (double)res->drops);
+    cJSON_AddNumberToObject(sj, "replicas", (double)res->replicas);
+    cJSON_AddNumberToObject(sj, "seed", (double)r->a->opt.seed);
+    cJSON_AddNumberToObject(sj, "pair_tests", (double)res->pair_tests);
+    cJSON_AddStringToObject(sj, "boundary", "periodic");
+    cJSON_AddBoolToObject(sj, "all_convex", r->all_convex);
+    cJSON_AddNumberToObject(sj, "mean_area", res->mean_area);
+    cJSON_AddNumberToObject(sj, "mean_perimeter", fc_feed_mean_perimeter(r->feed));
+    cJSON *types = cJSON_AddArrayToObject(root, "types");
+    for (size_t t = 0; t < r->n; t++)
+        cJSON_AddItemToArray(types, type_json(r, t));
+    cJSON *pts = cJSON_AddArrayToObject(root, "points");
+    for (size_t g = 0; g < r->G; g++)
+        cJSON_AddItemToArray(pts, point_json(r, g));
+    cJSON *pj = cJSON_AddObjectToObject(root, "prediction");
+    cJSON_AddNumberToObject(pj, "omega_opt", r->pr.omega_opt);
+    cJSON_AddNumberToObject(pj, "rho_free_max", r->pr.rho_free_max);
+    cJSON_AddNumberToObject(pj, "rho_stick_max", r->pr.rho_stick_max);
+    cJSON_AddNumberToObject(root, "sim_rho_free_max_on_grid", r->sim_max);
+    cJSON_AddNumberToObject(root, "sim_omega_of_max_on_grid", r->om_max);
+    add_num(root, "max_abs_z", res->replicas > 1 ? r->zmax : NAN);
+    char *text = cJSON_Print(root);
+    cJSON_Delete(root);
+    if (!text)
+        return 0;
+    fputs(text, fp);
+    fputc('\n', fp);
+    free(text);
+    return 1;
+}
+
+/* The table's head: the run and the types. */
+static void write_table_head(const sim_run *r, FILE *fp)
+{
+    const fc_sim_result *res = r->res;
+    size_t n = r->n;
+    fprintf(fp,
+            "feedcov simulate: %zu type%s, %zu replicas of %zu drops on a %.6g x %.6g "
+            "torus, seed %llu (%.2f s, %.3g drops/s)\n",
+            n, n == 1 ? "" : "s", res->replicas, res->drops, res->plane_width, res->plane_height,
+            (unsigned long long)r->a->opt.seed, r->elapsed,
+            (double)res->drops * (double)res->replicas / r->elapsed);
+    for (size_t t = 0; t < n && t < 20; t++)
+        fprintf(fp, "  type %zu: %s, k %.4g, area %.6g, hull perimeter %.6g, s %.4f%s\n", t + 1,
+                r->ts.desc[t], r->ts.k[t], r->area[t], r->hullp[t],
+                r->hullp[t] / sqrt(4.0 * M_PI * r->area[t]),
+                fc_shape_is_convex(r->shapes[t]) ? "" : ", non-convex");
+    if (n > 20)
+        fprintf(fp, "  ... %zu types in all\n", n);
+    if (!r->all_convex)
+        fprintf(fp, "  note: non-convex particles; the prediction is the convex theory with "
+                    "hull perimeters\n");
+}
+
+/* The table of the whole feed: simulated, predicted, and the largest |z| per point. */
+static void write_table_points(const sim_run *r, FILE *fp)
+{
+    const fc_sim_result *res = r->res;
+    const fc_point *pi = r->pi, *pf = r->pf;
+    fprintf(fp, "\n  %8s %10s %9s %10s %10s %10s %9s %10s %10s %7s\n", "omega", "rho_free", "se",
+            "pred", "pred_fin", "rho_stick", "se", "pred", "pred_fin", "max|z|");
+    for (size_t g = 0; g < r->G; g++) {
+        /* z only where there is a standard error (as z_free, z_stick in the JSON) */
+        double z1 = (res->rho_free[g] - pf[g].rho_free) / res->rho_free_se[g];
+        double z2 = (res->rho_stick[g] - pf[g].rho_stick) / res->rho_stick_se[g];
+        double zm = -1.0;
+        if (isfinite(z1))
+            zm = fabs(z1);
+        if (isfinite(z2))
+            zm = fmax(zm, fabs(z2));
+        char zs[16] = "-";
+        if (zm >= 0.0)
+            snprintf(zs, sizeof zs, "%.2f", zm);
+        fprintf(fp, "  %8.4f %10.6f %9.6f %10.6f %10.6f %10.6f %9.6f %10.6f %10.6f %7s\n",
+                res->omega[g], res->rho_free[g], res->rho_free_se[g], pi[g].rho_free,
+                pf[g].rho_free, res->rho_stick[g], res->rho_stick_se[g], pi[g].rho_stick,
+                pf[g].rho_stick, zs);
+    }
+}
+
+/* The text output to fp: head, the feed's table, per type (2 to 8 types), the lognormal
+ * model, the maxima. */
+static void write_table(const sim_run *r, FILE *fp)
+{
+    const fc_sim_result *res = r->res;
+    size_t n = r->n, G = r->G;
+    write_table_head(r, fp);
+    write_table_points(r, fp);
+    for (size_t t = 0; r->per_type && n > 1 && n <= 8 && t < n; t++) {
+        fprintf(fp, "\n  type %zu (%s): eqs. 20 and 27\n  %8s %10s %9s %10s %10s %9s %10s\n", t + 1,
+                r->ts.desc[t], "omega", "rho_free", "se", "pred", "rho_stick", "se", "pred");
+        for (size_t g = 0; g < G; g++) {
+            size_t i = t * G + g;
+            fprintf(fp, "  %8.4f %10.6f %9.6f %10.6f %10.6f %9.6f %10.6f\n", res->omega[g],
+                    res->type_rho_free[i], res->type_rho_free_se[i], r->tf[i],
+                    res->type_rho_stick[i], res->type_rho_stick_se[i], r->tsk[i]);
+        }
+    }
+    if (r->lnfeed) {
+        fprintf(fp,
+                "\n  lognormal model (the distribution the %zu particles were sampled "
+                "from):\n  %8s %10s %10s\n",
+                n, "omega", "rho_free", "rho_stick");
+        for (size_t g = 0; g < G; g++)
+            fprintf(fp, "  %8.4f %10.6f %10.6f\n", res->omega[g], r->pl[g].rho_free,
+                    r->pl[g].rho_stick);
+    }
+    fprintf(fp,
+            "\n  simulated rho_free max on the grid %.6f at omega %.4f; predicted %.6f at "
+            "omega_opt %.4f; rho_stick_max (omega -> inf) %.6f\n",
+            r->sim_max, r->om_max, r->pr.rho_free_max, r->pr.omega_opt, r->pr.rho_stick_max);
+}
+
+/* The results (JSON or table) to -o or standard output, whole or not at all. Returns an
+ * exit code. */
+static int write_results(const sim_run *r)
+{
+    fc_cli_out out;
+    if (!fc_cli_out_open(&out, CMD, r->a->output))
+        return FC_EXIT_WRITE;
+    int ok = 1;
+    if (r->a->json)
+        ok = write_json(r, out.fp);
+    else
+        write_table(r, out.fp);
+    if (!ok) {
+        fc_cli_out_abort(&out);
+        fc_cli_errorf(CMD, "out of memory formatting the output");
+        return FC_EXIT_INTERNAL;
+    }
+    return fc_cli_out_commit(&out, CMD) ? FC_EXIT_OK : FC_EXIT_WRITE;
+}
+
+/* Simulation, predictions, picture and results of the types in r->ts. Returns an exit
+ * code. */
+static int run(sim_run *r)
+{
+    fc_error err = {{0}};
+    r->n = r->ts.n;
+    r->shapes = (const fc_shape *const *)r->ts.shape;
+    fc_status st = build_feeds(r, &err);
+    if (st == FC_OK)
+        st = simulate(r, &err);
+    if (st == FC_OK)
+        st = predict_grid(r, &err);
+    if (st == FC_OK)
+        st = summarize(r, &err);
+    if (st != FC_OK)
+        return fc_cli_fail(CMD, st, &err);
+    if (r->a->png) { /* before the results, so a failure leaves neither half-done */
+        int rc = write_png(r);
+        if (rc != FC_EXIT_OK)
+            return rc;
+    }
+    return write_results(r);
+}
+
 int fc_cmd_simulate(int argc, char **argv)
 {
     sim_args a;
@@ -803,303 +1243,16 @@ int fc_cmd_simulate(int argc, char **argv)
         fc_cli_errorf(CMD, "out of memory");
         return FC_EXIT_INTERNAL;
     }
-    int rc = parse_args(argc, argv, &a);
-    if (rc < 0) {
-        fc_cli_paths ps = {0}; /* no output over another or over an input */
-        fc_cli_paths_add(&ps, a.output ? "-o" : "the results", a.output ? a.output : "-", 0, 0);
-        fc_cli_paths_add(&ps, "--png", a.png, 0, 0);
-        fc_cli_paths_add(&ps, "--particles", a.particles, 0, 1);
-        fc_cli_paths_add(&ps, "--mixture", a.mixture, 0, 1);
-        fc_cli_paths_add(&ps, "--sample", a.sample, 0, 1);
-        if ((rc = fc_cli_paths_check(CMD, &ps)) == 0)
-            rc = -1;
-    }
-    if (rc >= 0) {
-        free(a.specs);
-        return rc;
-    }
-    typeset ts = {0};
-    if (a.particles)
-        rc = read_outlines(&a, &ts);
-    else if (a.lognormal)
-        rc = build_lognormal(&a, &ts);
-    else if (a.has_sf || a.mixture || a.sample)
-        rc = build_matched(&a, &ts);
-    else
-        rc = build_shapes(&a, &ts);
+    sim_run r;
+    memset(&r, 0, sizeof r);
+    r.a = &a;
+    int rc = parse_and_check(argc, argv, &a);
+    if (rc < 0)
+        rc = build_types(&a, &r.ts);
     free(a.specs);
     a.specs = NULL;
-    if (rc >= 0) {
-        typeset_free(&ts);
-        return rc;
-    }
-    size_t n = ts.n;
-    const fc_shape *const *shapes = (const fc_shape *const *)ts.shape;
-    double *area = malloc(n * sizeof *area), *hullp = malloc(n * sizeof *hullp);
-    if (!area || !hullp) {
-        free(area);
-        free(hullp);
-        typeset_free(&ts);
-        fc_cli_errorf(CMD, "out of memory");
-        return FC_EXIT_INTERNAL;
-    }
-    int all_convex = 1;
-    for (size_t i = 0; i < n; i++) {
-        area[i] = fc_shape_area(shapes[i]);
-        hullp[i] = fc_shape_hull_perimeter(shapes[i]);
-        all_convex &= fc_shape_is_convex(shapes[i]);
-    }
-    fc_error err = {{0}};
-    fc_feed *feed = NULL;
-    fc_status st = fc_feed_mixture(n, ts.k, area, hullp, NULL, &feed, &err);
-    fc_feed *lnfeed = NULL; /* the lognormal model itself, for --lognormal */
-    if (st == FC_OK && a.lognormal)
-        st = fc_feed_lognormal(a.ln[0], a.ln[1], a.ln[2], a.ln[3], NULL, &lnfeed, &err);
-    fc_sim_result *res = NULL;
-    double t0 = now_seconds(), elapsed = 0.0;
-    if (st == FC_OK)
-        st = fc_simulate(n, shapes, ts.k, &a.opt, &res, &err);
-    elapsed = now_seconds() - t0;
-    fc_point *pi = NULL, *pf = NULL, *pl = NULL;
-    double *tf = NULL, *tsk = NULL;
-    size_t G = res ? res->npoints : 0;
-    int per_type = res && res->type_rho_free;
-    if (st == FC_OK) {
-        pi = malloc(G * sizeof *pi);
-        pf = malloc(G * sizeof *pf);
-        pl = malloc(G * sizeof *pl);
-        tf = per_type ? malloc(n * G * sizeof *tf) : NULL;
-        tsk = per_type ? malloc(n * G * sizeof *tsk) : NULL;
-        if (!pi || !pf || !pl || (per_type && (!tf || !tsk)))
-            st = fc_error_set(&err, FC_ENOMEM, "out of memory");
-    }
-    double aplane = res ? res->plane_width * res->plane_height : 0.0;
-    double *col = per_type ? malloc(2 * n * sizeof *col) : NULL;
-    if (per_type && !col && st == FC_OK)
-        st = fc_error_set(&err, FC_ENOMEM, "out of memory");
-    for (size_t g = 0; g < G && st == FC_OK; g++) {
-        st = fc_predict_at(feed, res->omega[g], &pi[g], &err);
-        if (st == FC_OK)
-            st = fc_predict_finite(feed, aplane, (double)res->count[g], &pf[g], &err);
-        if (st == FC_OK && lnfeed)
-            st = fc_predict_at(lnfeed, res->omega[g], &pl[g], &err);
-        if (st == FC_OK && per_type) {
-            st = fc_predict_types_at(feed, res->omega[g], col, col + n, NULL, &err);
-            for (size_t t = 0; t < n && st == FC_OK; t++) {
-                tf[t * G + g] = col[t];
-                tsk[t * G + g] = col[n + t];
-            }
-        }
-    }
-    free(col);
-    if (st != FC_OK) {
-        rc = fc_cli_fail(CMD, st, &err);
-        goto done;
-    }
-
-    double zmax = 0.0, sim_max = 0.0, om_max = 0.0;
-    for (size_t g = 0; g < G; g++) {
-        double z1 = (res->rho_free[g] - pf[g].rho_free) / res->rho_free_se[g];
-        double z2 = (res->rho_stick[g] - pf[g].rho_stick) / res->rho_stick_se[g];
-        if (isfinite(z1))
-            zmax = fmax(zmax, fabs(z1));
-        if (isfinite(z2))
-            zmax = fmax(zmax, fabs(z2));
-        if (res->rho_free[g] > sim_max) {
-            sim_max = res->rho_free[g];
-            om_max = res->omega[g];
-        }
-    }
-    fc_prediction pr;
-    st = fc_predict(feed, NULL, &pr, &err);
-    if (st != FC_OK) {
-        rc = fc_cli_fail(CMD, st, &err);
-        goto done;
-    }
-
-    if (a.png) {
-        /* A separate small deposition: png_particles on a plane sized for png_omega. The
-         * picture is written before the table, so a failure leaves neither half-done. */
-        fc_simulate_options po = a.opt;
-        po.drops = (size_t)a.png_particles;
-        po.omega_max = a.png_omega;
-        fc_sim_particle *pp = NULL;
-        double w, h;
-        st = fc_simulate_patch(n, shapes, ts.k, &po, po.drops, &pp, &w, &h, &err);
-        if (st != FC_OK) {
-            rc = fc_cli_fail(CMD, st, &err);
-            goto done;
-        }
-        rc = write_patch_png(a.png, n, shapes, pp, po.drops, w, h, a.png_stick,
-                             (unsigned)a.png_size);
-        free(pp);
-        if (rc != FC_EXIT_OK)
-            goto done;
-    }
-
-    fc_cli_out out;
-    if (!fc_cli_out_open(&out, CMD, a.output)) {
-        rc = FC_EXIT_WRITE;
-        goto done;
-    }
-    int ok = 1;
-    if (a.json) {
-        cJSON *root = cJSON_CreateObject();
-        cJSON *sj = cJSON_AddObjectToObject(root, "simulation");
-        cJSON_AddNumberToObject(sj, "plane_width", res->plane_width);
-        cJSON_AddNumberToObject(sj, "plane_height", res->plane_height);
-        cJSON_AddNumberToObject(sj, "drops_per_replica", (double)res->drops);
-        cJSON_AddNumberToObject(sj, "replicas", (double)res->replicas);
-        cJSON_AddNumberToObject(sj, "seed", (double)a.opt.seed);
-        cJSON_AddNumberToObject(sj, "pair_tests", (double)res->pair_tests);
-        cJSON_AddStringToObject(sj, "boundary", "periodic");
-        cJSON_AddBoolToObject(sj, "all_convex", all_convex);
-        cJSON_AddNumberToObject(sj, "mean_area", res->mean_area);
-        cJSON_AddNumberToObject(sj, "mean_perimeter", fc_feed_mean_perimeter(feed));
-        cJSON *types = cJSON_AddArrayToObject(root, "types");
-        for (size_t t = 0; t < n; t++) {
-            cJSON *tj = cJSON_CreateObject();
-            cJSON_AddStringToObject(tj, "shape", ts.desc[t]);
-            cJSON_AddNumberToObject(tj, "k", ts.k[t]);
-            cJSON_AddNumberToObject(tj, "area", area[t]);
-            cJSON_AddNumberToObject(tj, "perimeter", fc_shape_perimeter(shapes[t]));
-            cJSON_AddNumberToObject(tj, "hull_perimeter", hullp[t]);
-            cJSON_AddNumberToObject(tj, "shape_factor", hullp[t] / sqrt(4.0 * M_PI * area[t]));
-            cJSON_AddBoolToObject(tj, "convex", fc_shape_is_convex(shapes[t]));
-            if (per_type) {
-                cJSON *pts = cJSON_AddArrayToObject(tj, "points");
-                for (size_t g = 0; g < G; g++) {
-                    size_t i = t * G + g;
-                    cJSON *p = cJSON_CreateObject();
-                    cJSON_AddNumberToObject(p, "omega", res->omega[g]);
-                    cJSON_AddNumberToObject(p, "rho_free", res->type_rho_free[i]);
-                    add_num(p, "rho_free_se", res->type_rho_free_se[i]);
-                    cJSON_AddNumberToObject(p, "rho_stick", res->type_rho_stick[i]);
-                    add_num(p, "rho_stick_se", res->type_rho_stick_se[i]);
-                    cJSON_AddNumberToObject(p, "pred_rho_free", tf[i]);
-                    cJSON_AddNumberToObject(p, "pred_rho_stick", tsk[i]);
-                    cJSON_AddItemToArray(pts, p);
-                }
-            }
-            cJSON_AddItemToArray(types, tj);
-        }
-        cJSON *pts = cJSON_AddArrayToObject(root, "points");
-        for (size_t g = 0; g < G; g++) {
-            cJSON *p = cJSON_CreateObject();
-            cJSON_AddNumberToObject(p, "omega", res->omega[g]);
-            cJSON_AddNumberToObject(p, "count", (double)res->count[g]);
-            cJSON_AddNumberToObject(p, "rho_free", res->rho_free[g]);
-            add_num(p, "rho_free_se", res->rho_free_se[g]);
-            cJSON_AddNumberToObject(p, "rho_stick", res->rho_stick[g]);
-            add_num(p, "rho_stick_se", res->rho_stick_se[g]);
-            cJSON_AddNumberToObject(p, "pred_rho_free", pi[g].rho_free);
-            cJSON_AddNumberToObject(p, "pred_rho_stick", pi[g].rho_stick);
-            cJSON_AddNumberToObject(p, "pred_finite_rho_free", pf[g].rho_free);
-            cJSON_AddNumberToObject(p, "pred_finite_rho_stick", pf[g].rho_stick);
-            if (lnfeed) {
-                cJSON_AddNumberToObject(p, "pred_lognormal_rho_free", pl[g].rho_free);
-                cJSON_AddNumberToObject(p, "pred_lognormal_rho_stick", pl[g].rho_stick);
-            }
-            add_num(p, "z_free", (res->rho_free[g] - pf[g].rho_free) / res->rho_free_se[g]);
-            add_num(p, "z_stick", (res->rho_stick[g] - pf[g].rho_stick) / res->rho_stick_se[g]);
-            cJSON_AddItemToArray(pts, p);
-        }
-        cJSON *pj = cJSON_AddObjectToObject(root, "prediction");
-        cJSON_AddNumberToObject(pj, "omega_opt", pr.omega_opt);
-        cJSON_AddNumberToObject(pj, "rho_free_max", pr.rho_free_max);
-        cJSON_AddNumberToObject(pj, "rho_stick_max", pr.rho_stick_max);
-        cJSON_AddNumberToObject(root, "sim_rho_free_max_on_grid", sim_max);
-        cJSON_AddNumberToObject(root, "sim_omega_of_max_on_grid", om_max);
-        add_num(root, "max_abs_z", res->replicas > 1 ? zmax : NAN);
-        char *text = cJSON_Print(root);
-        cJSON_Delete(root);
-        if (!text)
-            ok = 0;
-        else {
-            fputs(text, out.fp);
-            fputc('\n', out.fp);
-            free(text);
-        }
-    } else {
-        FILE *fp = out.fp;
-        fprintf(fp,
-                "feedcov simulate: %zu type%s, %zu replicas of %zu drops on a %.6g x %.6g "
-                "torus, seed %llu (%.2f s, %.3g drops/s)\n",
-                n, n == 1 ? "" : "s", res->replicas, res->drops, res->plane_width,
-                res->plane_height, (unsigned long long)a.opt.seed, elapsed,
-                (double)res->drops * (double)res->replicas / elapsed);
-        for (size_t t = 0; t < n && t < 20; t++)
-            fprintf(fp, "  type %zu: %s, k %.4g, area %.6g, hull perimeter %.6g, s %.4f%s\n", t + 1,
-                    ts.desc[t], ts.k[t], area[t], hullp[t], hullp[t] / sqrt(4.0 * M_PI * area[t]),
-                    fc_shape_is_convex(shapes[t]) ? "" : ", non-convex");
-        if (n > 20)
-            fprintf(fp, "  ... %zu types in all\n", n);
-        if (!all_convex)
-            fprintf(fp, "  note: non-convex particles; the prediction is the convex theory with "
-                        "hull perimeters\n");
-        fprintf(fp, "\n  %8s %10s %9s %10s %10s %10s %9s %10s %10s %7s\n", "omega", "rho_free",
-                "se", "pred", "pred_fin", "rho_stick", "se", "pred", "pred_fin", "max|z|");
-        for (size_t g = 0; g < G; g++) {
-            /* z only where there is a standard error (as z_free, z_stick in the JSON) */
-            double z1 = (res->rho_free[g] - pf[g].rho_free) / res->rho_free_se[g];
-            double z2 = (res->rho_stick[g] - pf[g].rho_stick) / res->rho_stick_se[g];
-            double zm = -1.0;
-            if (isfinite(z1))
-                zm = fabs(z1);
-            if (isfinite(z2))
-                zm = fmax(zm, fabs(z2));
-            char zs[16] = "-";
-            if (zm >= 0.0)
-                snprintf(zs, sizeof zs, "%.2f", zm);
-            fprintf(fp, "  %8.4f %10.6f %9.6f %10.6f %10.6f %10.6f %9.6f %10.6f %10.6f %7s\n",
-                    res->omega[g], res->rho_free[g], res->rho_free_se[g], pi[g].rho_free,
-                    pf[g].rho_free, res->rho_stick[g], res->rho_stick_se[g], pi[g].rho_stick,
-                    pf[g].rho_stick, zs);
-        }
-        for (size_t t = 0; per_type && n > 1 && n <= 8 && t < n; t++) {
-            fprintf(fp, "\n  type %zu (%s): eqs. 20 and 27\n  %8s %10s %9s %10s %10s %9s %10s\n",
-                    t + 1, ts.desc[t], "omega", "rho_free", "se", "pred", "rho_stick", "se",
-                    "pred");
-            for (size_t g = 0; g < G; g++) {
-                size_t i = t * G + g;
-                fprintf(fp, "  %8.4f %10.6f %9.6f %10.6f %10.6f %9.6f %10.6f\n", res->omega[g],
-                        res->type_rho_free[i], res->type_rho_free_se[i], tf[i],
-                        res->type_rho_stick[i], res->type_rho_stick_se[i], tsk[i]);
-            }
-        }
-        if (lnfeed) {
-            fprintf(fp,
-                    "\n  lognormal model (the distribution the %zu particles were sampled "
-                    "from):\n  %8s %10s %10s\n",
-                    n, "omega", "rho_free", "rho_stick");
-            for (size_t g = 0; g < G; g++)
-                fprintf(fp, "  %8.4f %10.6f %10.6f\n", res->omega[g], pl[g].rho_free,
-                        pl[g].rho_stick);
-        }
-        fprintf(fp,
-                "\n  simulated rho_free max on the grid %.6f at omega %.4f; predicted %.6f at "
-                "omega_opt %.4f; rho_stick_max (omega -> inf) %.6f\n",
-                sim_max, om_max, pr.rho_free_max, pr.omega_opt, pr.rho_stick_max);
-    }
-    if (!ok) {
-        fc_cli_out_abort(&out);
-        fc_cli_errorf(CMD, "out of memory formatting the output");
-        rc = FC_EXIT_INTERNAL;
-        goto done;
-    }
-    rc = fc_cli_out_commit(&out, CMD) ? FC_EXIT_OK : FC_EXIT_WRITE;
-
-done:
-    free(pi);
-    free(pf);
-    free(pl);
-    fc_feed_free(lnfeed);
-    free(tf);
-    free(tsk);
-    free(area);
-    free(hullp);
-    fc_sim_result_free(res);
-    fc_feed_free(feed);
-    typeset_free(&ts);
+    if (rc < 0)
+        rc = run(&r);
+    sim_run_free(&r);
     return rc;
 }
