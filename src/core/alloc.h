@@ -1,4 +1,6 @@
-/* feedcov: the library's one allocator of large arrays (private). GPL-3.0-or-later. */
+/* feedcov: the numerical library's one allocator of large arrays (private). The image
+ * front end has its own (src/image/kernel/alloc.cpp), freed with the size; why there are
+ * two is in docs/architecture.md. GPL-3.0-or-later. */
 #ifndef FEEDCOV_ALLOC_H
 #define FEEDCOV_ALLOC_H
 
