@@ -5,8 +5,7 @@
  * writes (the C locale; nan, inf and -0 too), at p, without a terminating NUL, and returns
  * the end of what it wrote. They use C++17's std::to_chars (libstdc++: Ryu), which rounds
  * exactly as glibc's printf does, to the nearest and ties to even, at a small fraction of
- * its cost: writing the 5000 rows of the 24 Mpx bench's table took 13 ms of the run's
- * 0.4 s with fprintf. p must have room for FC_FMT_MAX bytes; prec must be 0 to 20
+ * its cost (docs/performance.md). p must have room for FC_FMT_MAX bytes; prec must be 0 to 20
  * (checked: anything else writes "?"). tests/test_fmt.c checks them against snprintf. */
 #ifndef FEEDCOV_CLI_FMT_H
 #define FEEDCOV_CLI_FMT_H

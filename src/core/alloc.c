@@ -9,9 +9,9 @@
 #endif
 
 /* Arrays of millions of particles or nodes: on Linux, ask for transparent huge pages,
- * which cut the page faults of first touch (the largest cost of building a 10^6-particle
- * feed on a virtual machine) and the TLB misses of the simulator's sort by a factor of
- * 512. Freed with free(). */
+ * which cut the page faults of first touch and the TLB misses of the simulator's sort by
+ * the ratio of the page sizes, 512 (docs/performance.md, Page faults). Freed with
+ * free(). */
 void *fc_alloc_big(size_t bytes)
 {
 #if defined(__linux__) && defined(MADV_HUGEPAGE)

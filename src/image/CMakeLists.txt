@@ -1,8 +1,8 @@
 # feedcov image front end: C++17 over OpenCV behind the C API of include/feedcov/image.h.
 # The library uses OpenCV's core and imgproc only. Files are read and written with libjpeg,
 # libpng and libtiff directly: their messages are kept instead of printed, and OpenCV's
-# imgcodecs, which loads about 120 more shared libraries at start-up (0.15 s), stays out
-# of the program. The tools and tests below use imgcodecs (imread, imwrite, imdecode as
+# imgcodecs, which loads about 120 more shared libraries at start-up, stays out of the
+# program. The tools and tests below use imgcodecs (imread, imwrite, imdecode as
 # the reference).
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 set(FC_OPENCV_LIB opencv_core opencv_imgproc)

@@ -51,9 +51,8 @@ struct bytes {
 };
 
 /* A whole file's contents, read into memory that large files get on transparent huge
- * pages (a 7 MB camera JPEG read into ordinary pages cost 1700 page faults, about 20 ms on
- * a virtual machine; mapping the file instead would crash on SIGBUS if it were cut short
- * while being read). Throws FC_EIO naming the file, FC_ENOMEM. Not copyable. */
+ * pages (fewer page faults; mapping the file instead would crash on SIGBUS if it were cut
+ * short while being read). Throws FC_EIO naming the file, FC_ENOMEM. Not copyable. */
 class file_bytes
 {
   public:
@@ -146,8 +145,8 @@ void *big_alloc(size_t bytes);
 void big_free(void *p, size_t bytes);
 
 /* A std allocator over big_alloc, for std::vector work arrays of the whole image
- * (samples of it, values per tile): 250 000 samples of 20 bytes on ordinary pages cost
- * 1200 page faults, 15 ms on a virtual machine. */
+ * (samples of it, values per tile), which on ordinary pages would fault in one 4 kB page
+ * at a time. */
 template <typename T> struct big_allocator {
     using value_type = T;
     big_allocator() = default;
@@ -177,9 +176,8 @@ template <typename T> using big_vector = std::vector<T, big_allocator<T>>;
 /* Memory for many small buffers that all live until the same moment (the parts' masks,
  * kept from the blobs stage until they are measured): carved one after another from 2 MB
  * blocks of big_alloc and given back all at once when the pool is destroyed. One by one
- * from malloc, they grew its heap a 4 kB page (and page fault) at a time: the 24 Mpx
- * bench's 5000 masks took 15 ms of the blobs stage so. Not thread-safe: one pool per
- * thread. take(n) returns 64-byte aligned memory for n bytes, uninitialised, or throws
+ * from malloc, they grew its heap a 4 kB page (and page fault) at a time. Not thread-safe: one pool
+ * per thread. take(n) returns 64-byte aligned memory for n bytes, uninitialised, or throws
  * std::bad_alloc; it is the pool's, not the caller's, to free. */
 class block_pool
 {

@@ -4,7 +4,7 @@
  * enforced before any pixel buffer is allocated and a truncated file is refused
  * instead of being decoded into a partly grey picture. Each format is then decoded by its
  * own library directly (libjpeg, libpng, libtiff), not through OpenCV's imgcodecs, whose
- * hundred-odd dependencies took 0.15 s to load at every start of the program. */
+ * hundred-odd dependencies would be loaded at every start of the program. */
 #include <cerrno>
 #include <cstdio>
 #include <cstring>

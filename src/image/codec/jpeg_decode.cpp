@@ -287,8 +287,7 @@ cv::Mat decode_jpeg_split(const unsigned char *data, size_t n, int threads)
         return cv::Mat();
     /* part k decodes rows [s_k, s_k+1) after skipping s_k rows, which costs about F of
      * decoding them (the entropy decoding without the inverse DCT, upsampling and colour
-     * conversion: 0.524-0.534 on the 24 Mpx bench's JPEG without markers, three runs of
-     * build/src/image/feedcov_bench_jpeg_skip /tmp/fb/big.jpg 5, 0.064 s against 0.12 s);
+     * conversion; F as measured by feedcov_bench_jpeg_skip, see docs/performance.md);
      * equal parts: s_k+1 = s_1 + (1 - F) s_k (on two cores the cut is at 1 / (2 - F)) */
     const double F = 0.53;
     /* each part decodes two MCU rows before its own for the upsampling's context (their

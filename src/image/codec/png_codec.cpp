@@ -2,11 +2,10 @@
  * printed. GPL-3.0-or-later.
  *
  * Why not OpenCV's imgcodecs: linking it loads about 120 more shared libraries (GDAL,
- * GDCM, OpenEXR, ...) at every start of the program, 0.15 s on this project's machines,
- * a quarter of measuring a 24-megapixel photo; and libpng prints its own lines on
- * standard error through it. The settings are OpenCV's for IMREAD_UNCHANGED, so the
- * pixels are the same as cv::imdecode's (tested in test_codecs): 8 or 16 bits (16-bit
- * samples in host order), BGR order; grey stays one channel and palette images become
+ * GDCM, OpenEXR, ...) at every start of the program (what that costs: docs/performance.md);
+ * and libpng prints its own lines on standard error through it. The settings are OpenCV's for
+ * IMREAD_UNCHANGED, so the pixels are the same as cv::imdecode's (tested in test_codecs): 8 or 16
+ * bits (16-bit samples in host order), BGR order; grey stays one channel and palette images become
  * BGR; an alpha channel (RGBA, grey+alpha, or a tRNS chunk on an RGB or palette image)
  * gives four channels, BGRA, grey+alpha expanded to BGRA; 1, 2 and 4-bit grey expanded to
  * 8 bits; interlaced images de-interlaced. No gamma or colour-profile conversion. */

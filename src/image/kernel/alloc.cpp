@@ -2,15 +2,14 @@
  * GPL-3.0-or-later.
  *
  * A 24-megapixel photo decodes into 72 MB, and its mask and work images add as much
- * again. Every 4 kB page of them is faulted in on first touch, and on a virtual machine
- * a 4 kB fault costs 10 to 11 us, a 2 MB one 3.2 to 3.7 ms the first time and 0.11 to
- * 0.15 ms when the kernel hands back a page the process has just freed (bench_faults). So
- * every buffer of 1 MB and more is mapped on its own, rounded up to whole 2 MB pages and
- * aligned to them, with madvise(MADV_HUGEPAGE) (advice only), and unmapped when freed.
- * Through malloc, as this file had them before, the pages were not always huge: glibc
- * raises its mmap threshold to the size of the last large block freed, and then serves
- * blocks from its heap on 4 kB pages. Buffers under 1 MB come from malloc
- * (posix_memalign, 64-byte alignment, as OpenCV's standard allocator). OpenCV allocates
+ * again. Every 4 kB page of them is faulted in on first touch, and one fault of a 2 MB
+ * page costs far less than the 512 faults of 4 kB pages it replaces (the figures, from
+ * bench_faults: docs/performance.md, Page faults). So every buffer of 1 MB and more is
+ * mapped on its own, rounded up to whole 2 MB pages and aligned to them, with
+ * madvise(MADV_HUGEPAGE) (advice only), and unmapped when freed. Through malloc the pages
+ * would not always be huge: glibc raises its mmap threshold to the size of the last large
+ * block freed, and then serves blocks from its heap on 4 kB pages. Buffers under 1 MB come from
+ * malloc (posix_memalign, 64-byte alignment, as OpenCV's standard allocator). OpenCV allocates
  * every cv::Mat through its default MatAllocator; the one here is installed once, and only
  * if the process still uses OpenCV's standard allocator, so a program that set its own
  * keeps it. */

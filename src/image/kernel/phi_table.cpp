@@ -10,10 +10,8 @@ namespace fc_img
 /* The standard normal distribution function Phi(t) for |t| < 5 from a table of Phi and
  * its derivative at steps of h = 1/64, by cubic Hermite interpolation, whose error is at
  * most h^4 / 384 times the largest fourth derivative of Phi (0.55, near t = 0.74): 8.6e-11
- * (test_kernels measures 8.5e-11 at t = 0.742 against 0.5 erfc(-t / sqrt 2) and checks
- * 2e-10). erfc and its exp took 6 % of the samples of `perf record build/feedcov measure
- * /tmp/fb/bigblur.jpg -o m.csv -q --threads 1` (tools/bench_measure.sh's blurred scene),
- * the table 0.9 %. */
+ * (test_kernels checks 2e-10 against 0.5 erfc(-t / sqrt 2)). A table because erfc and its
+ * exp are called for every pixel of a blurred outline (docs/performance.md). */
 double phi_table(double t)
 {
     const int N = 64 * 10;

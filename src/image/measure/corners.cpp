@@ -35,7 +35,7 @@ half_plane side_of(cv::Point2d p, cv::Point2d d, cv::Point2d g)
  * that cut the square clip it. fit_corner clips each pixel by the two edge lines once and
  * each model's further planes from there (clipping by ha, hb, then others is the same
  * arithmetic whether or not it stops in between). Plain doubles, not cv::Point2d, whose
- * constructor zeroed 512 bytes per call (2 % of the run time, perf by source line). */
+ * constructor would zero the whole array of points on every call. */
 struct clipped_square {
     struct xy {
         double x, y;
@@ -155,8 +155,7 @@ corner_fit fit_corner(const cov_view &v, cv::Point2d pa, cv::Point2d da, cv::Poi
                       cv::Point2d g, double noise, cv::Point2d &xa, cv::Point2d &xb)
 {
     /* a chain of one vertex has no sides: its rounding is the sharp model itself, which
-     * then does not fit better than it, and there is nothing to cut (two thirds of the
-     * candidates of the 24 Mpx bench) */
+     * then does not fit better than it, and there is nothing to cut (the common case) */
     if (chain.size() < 2)
         return ROUND;
     const half_plane ha = side_of(pa, da, g), hb = side_of(pb, db, g);
@@ -350,8 +349,7 @@ std::vector<cv::Point2f> sharpen_corners(const std::vector<cv::Point2f> &h,
     /* The points come in about raster order. The running maximum of their y from the
      * front and the running minimum from the back bound the stretch of them that can lie
      * in a run's rows: before it every y is below the rows, after it every y above. Only
-     * that stretch is scanned, in the same order as the whole (the 24 Mpx bench: the
-     * scans were a third of this function's time). */
+     * that stretch is scanned, in the same order as the whole. */
     thread_local std::vector<float> ymax_front, ymin_back;
     thread_local std::vector<cv::Point2d> sel;
     const size_t np = pts.size();

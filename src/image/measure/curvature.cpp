@@ -48,8 +48,7 @@ std::vector<cv::Point2f> curvature_correct(const std::vector<cv::Point2f> &h, do
         const double phi = std::fabs(std::atan2(uh.x * vh.y - uh.y * vh.x, uh.dot(vh)));
         /* a mean side below 0.5 px counts as 0.5 px: between near-coincident vertices the
          * turning angle is ill-defined, and two vertices 1e-6 px apart would move a vertex
-         * by 1e5 px (the 24 Mpx bench has one such vertex in its 5000 hulls, the scenes of
-         * tools/accuracy.sh none) */
+         * by 1e5 px (rare, but it occurs in photos) */
         const double k = phi / std::max(0.5 * (lu + lv), 0.5);
         const cv::Point2d q = b + o * (beta * k / lo);
         out[i] = cv::Point2f((float)q.x, (float)q.y);

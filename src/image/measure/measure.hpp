@@ -89,8 +89,8 @@ std::vector<cv::Point2f> iso_outline(const cv::Mat &g);
 std::vector<double> keep_outline(const std::vector<cv::Point2f> &loop, cv::Point2f origin);
 
 /* One thread's work buffers for measure_part, kept from particle to particle (a
- * particle's ROI is a few thousand pixels: allocating a dozen of them each time was a
- * tenth of the per-particle time); a buffer grown past 16 MB for one large particle is
+ * particle's ROI is a few thousand pixels, so a dozen allocations for each one would be
+ * a noticeable part of measuring it); a buffer grown past 16 MB for one large particle is
  * given back after it. */
 struct scratch {
     std::vector<unsigned char> own, others;
