@@ -17,6 +17,8 @@ function(fc_add_internal_test name)
   add_test(NAME ${name} COMMAND ${name})
 endfunction()
 fc_add_test(test_predict)
+# The size member of the public options structs (core: src/core/options.h).
+fc_add_test(test_options)
 # The CLI's number formatting, against snprintf.
 add_executable(test_fmt test_fmt.c ${PROJECT_SOURCE_DIR}/src/cli/fmt.cpp)
 target_compile_options(test_fmt PRIVATE $<$<COMPILE_LANGUAGE:C>:${FC_C_WARNINGS}>

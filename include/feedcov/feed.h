@@ -40,6 +40,13 @@ typedef enum fc_feed_kind {
 
 /* How a feed is turned into the numbers the predictor sums over. */
 typedef struct fc_feed_options {
+    /* sizeof(fc_feed_options) as the caller was compiled with, set by
+     * fc_feed_options_default: options added to later versions go at the end, and a
+     * caller built against an earlier header gets their defaults; a size this library
+     * does not know is refused (FC_EINVAL). Fill the struct with fc_feed_options_default,
+     * then change what you need. The caller owns the struct; the library reads it during
+     * the call only. */
+    size_t size;
     /* Mixtures: the number fractions must sum to 1 within this absolute tolerance;
      * they are then divided by their sum. Default 1e-6. */
     double k_sum_tol;

@@ -34,6 +34,13 @@ typedef struct fc_csv_column {
 
 /* Limits for reading tables. */
 typedef struct fc_csv_options {
+    /* sizeof(fc_csv_options) as the caller was compiled with, set by
+     * fc_csv_options_default: options added to later versions go at the end, and a
+     * caller built against an earlier header gets their defaults; a size this library
+     * does not know is refused (FC_EINVAL). Fill the struct with fc_csv_options_default,
+     * then change what you need. The caller owns the struct; the library reads it during
+     * the call only. */
+    size_t size;
     size_t max_rows; /* more data rows than this is FC_ELIMIT. Default 100 million. */
     size_t max_line; /* a longer line is FC_EFORMAT. Default 1 MiB. */
 } fc_csv_options;

@@ -22,6 +22,8 @@
  *
  * For a lognormal feed the sums are integrals over the distribution. None of these
  * functions allocate, print or keep state: they may run in parallel on one feed.
+ * Ownership: the feed stays the caller's (feed.h); every result is written into memory
+ * the caller provides (an fc_prediction, fc_point arrays of the length given).
  */
 #ifndef FEEDCOV_PREDICT_H
 #define FEEDCOV_PREDICT_H
@@ -54,6 +56,13 @@ typedef struct fc_prediction {
 } fc_prediction;
 
 typedef struct fc_predict_options {
+    /* sizeof(fc_predict_options) as the caller was compiled with, set by
+     * fc_predict_options_default: options added to later versions go at the end, and a
+     * caller built against an earlier header gets their defaults; a size this library
+     * does not know is refused (FC_EINVAL). Fill the struct with fc_predict_options_default,
+     * then change what you need. The caller owns the struct; the library reads it during
+     * the call only. */
+    size_t size;
     /* omega_opt is located to this relative tolerance. Default 1e-13. */
     double omega_rtol;
     /* Sum over every type exactly, ignoring the feed's compressed form. Default 0. */

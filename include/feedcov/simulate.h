@@ -129,6 +129,13 @@ int fc_shape_overlap(const fc_shape *a, double ax, double ay, double ca, double 
 #define FC_SIM_MAX_TYPE_STATS 64
 
 typedef struct fc_simulate_options {
+    /* sizeof(fc_simulate_options) as the caller was compiled with, set by
+     * fc_simulate_options_default: options added to later versions go at the end, and a
+     * caller built against an earlier header gets their defaults; a size this library
+     * does not know is refused (FC_EINVAL). Fill the struct with fc_simulate_options_default,
+     * then change what you need. The caller owns the struct; the library reads it during
+     * the call only. */
+    size_t size;
     double omega_max; /* last grid point (> 0). Default 1. */
     size_t npoints;   /* grid points G >= 1, omega_g = omega_max g / G. Default 20. */
     size_t drops;     /* particles dropped per replica, M >= 1; the plane area is

@@ -7,8 +7,11 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "options.h"
+
 void fc_csv_options_default(fc_csv_options *opt)
 {
+    opt->size = sizeof *opt;
     opt->max_rows = 100000000;
     opt->max_line = 1u << 20;
 }
@@ -190,10 +193,15 @@ fc_status fc_csv_read_stream(FILE *fp, const char *shown, size_t ncols, const fc
     if (!fp || !shown || !spec || !cols || !nrows || ncols == 0)
         return fc_error_set(err, FC_EINVAL, "fc_csv_read_stream: NULL argument");
     fc_csv_options dflt;
-    if (!opt) {
-        fc_csv_options_default(&dflt);
-        opt = &dflt;
+    fc_csv_options_default(&dflt);
+    if (opt) {
+        fc_status st =
+            fc_options_take(&dflt, sizeof dflt, opt, FC_OPTIONS_LEAST(fc_csv_options, max_line),
+                            "fc_csv_options", err);
+        if (st != FC_OK)
+            return st;
     }
+    opt = &dflt;
     for (size_t i = 0; i < ncols; i++)
         cols[i] = NULL;
     *nrows = 0;

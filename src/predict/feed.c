@@ -11,10 +11,12 @@
 
 #include "alloc.h"
 #include "feed_impl.h"
+#include "options.h"
 #include "sum.h"
 
 void fc_feed_options_default(fc_feed_options *opt)
 {
+    opt->size = sizeof *opt;
     opt->k_sum_tol = 1e-6;
     opt->circle_tol = 1e-9;
     opt->quad_eps = 1e-12;
@@ -82,14 +84,6 @@ static fc_status feed_finish(fc_feed *f, const fc_feed_options *opt, fc_error *e
     return FC_OK;
 }
 
-static const fc_feed_options *options_or_default(const fc_feed_options *opt, fc_feed_options *tmp)
-{
-    if (opt)
-        return opt;
-    fc_feed_options_default(tmp);
-    return tmp;
-}
-
 static fc_status check_options(const fc_feed_options *o, fc_error *err)
 {
     if (!(o->k_sum_tol >= 0.0 && o->k_sum_tol < 1.0))
@@ -108,6 +102,20 @@ static fc_status check_options(const fc_feed_options *o, fc_error *err)
                             "out of range",
                             o->compress_bits, o->compress_order);
     return FC_OK;
+}
+
+/* The caller's options (NULL: the defaults) into *o, checked. */
+static fc_status take_options(const fc_feed_options *opt, fc_feed_options *o, fc_error *err)
+{
+    fc_feed_options_default(o);
+    if (opt) {
+        fc_status st =
+            fc_options_take(o, sizeof *o, opt, FC_OPTIONS_LEAST(fc_feed_options, compress_order),
+                            "fc_feed_options", err);
+        if (st != FC_OK)
+            return st;
+    }
+    return check_options(o, err);
 }
 
 fc_status fc_feed_identical(double s, fc_feed **out, fc_error *err)
@@ -225,8 +233,8 @@ fc_status fc_feed_mixture(size_t n, const double *k, const double *area, const d
         return fc_error_set(err, FC_EINVAL, "fc_feed_mixture: out is NULL");
     *out = NULL;
     fc_feed_options tmp;
-    const fc_feed_options *o = options_or_default(opt, &tmp);
-    fc_status st = check_options(o, err);
+    const fc_feed_options *o = &tmp;
+    fc_status st = take_options(opt, &tmp, err);
     if (st != FC_OK)
         return st;
     if (n == 0 || !k || !area || !perimeter)
@@ -265,8 +273,8 @@ fc_status fc_feed_empirical(size_t n, const double *area, const double *hull_per
         return fc_error_set(err, FC_EINVAL, "fc_feed_empirical: out is NULL");
     *out = NULL;
     fc_feed_options tmp;
-    const fc_feed_options *o = options_or_default(opt, &tmp);
-    fc_status st = check_options(o, err);
+    const fc_feed_options *o = &tmp;
+    fc_status st = take_options(opt, &tmp, err);
     if (st != FC_OK)
         return st;
     if (n == 0 || !area || !hull_perimeter)
@@ -370,8 +378,8 @@ fc_status fc_feed_lognormal(double mu_a, double sigma_a, double mu_s, double sig
         return fc_error_set(err, FC_EINVAL, "fc_feed_lognormal: out is NULL");
     *out = NULL;
     fc_feed_options tmp;
-    const fc_feed_options *o = options_or_default(opt, &tmp);
-    fc_status st = check_options(o, err);
+    const fc_feed_options *o = &tmp;
+    fc_status st = take_options(opt, &tmp, err);
     if (st != FC_OK)
         return st;
     if (!isfinite(mu_a) || fabs(mu_a) > 690.0)

@@ -10,11 +10,13 @@
 #include <gsl/gsl_roots.h>
 
 #include "feed_impl.h"
+#include "options.h"
 #include "sum.h"
 #include "tilted.h"
 
 void fc_predict_options_default(fc_predict_options *opt)
 {
+    opt->size = sizeof *opt;
     opt->omega_rtol = 1e-13;
     opt->exact = 0;
 }
@@ -200,10 +202,15 @@ fc_status fc_predict(const fc_feed *f, const fc_predict_options *opt, fc_predict
     if (!f || !out)
         return fc_error_set(err, FC_EINVAL, "fc_predict: NULL argument");
     fc_predict_options dflt;
-    if (!opt) {
-        fc_predict_options_default(&dflt);
-        opt = &dflt;
+    fc_predict_options_default(&dflt);
+    if (opt) {
+        fc_status st =
+            fc_options_take(&dflt, sizeof dflt, opt, FC_OPTIONS_LEAST(fc_predict_options, exact),
+                            "fc_predict_options", err);
+        if (st != FC_OK)
+            return st;
     }
+    opt = &dflt;
     if (!(opt->omega_rtol >= 1e-16 && opt->omega_rtol <= 1e-2))
         return fc_error_set(err, FC_EINVAL, "omega_rtol %g outside [1e-16, 1e-2]", opt->omega_rtol);
     out->rho_stick_max = f->rho_stick_max;

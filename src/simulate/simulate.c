@@ -20,6 +20,7 @@
 #include <string.h>
 
 #include "alloc.h"
+#include "options.h"
 #include "shape_impl.h"
 #include "sum.h"
 
@@ -29,6 +30,7 @@
 
 void fc_simulate_options_default(fc_simulate_options *opt)
 {
+    opt->size = sizeof *opt;
     opt->omega_max = 1.0;
     opt->npoints = 20;
     opt->drops = 100000;
@@ -734,6 +736,16 @@ void fc_sim_result_free(fc_sim_result *res)
     free(res);
 }
 
+/* The caller's options (NULL: the defaults) into *o. */
+static fc_status take_options(const fc_simulate_options *opt, fc_simulate_options *o, fc_error *err)
+{
+    fc_simulate_options_default(o);
+    if (!opt)
+        return FC_OK;
+    return fc_options_take(o, sizeof *o, opt, FC_OPTIONS_LEAST(fc_simulate_options, seed),
+                           "fc_simulate_options", err);
+}
+
 fc_status fc_simulate(size_t ntypes, const fc_shape *const *shapes, const double *k,
                       const fc_simulate_options *opt, fc_sim_result **out, fc_error *err)
 {
@@ -741,13 +753,13 @@ fc_status fc_simulate(size_t ntypes, const fc_shape *const *shapes, const double
         return fc_error_set(err, FC_EINVAL, "fc_simulate: out is NULL");
     *out = NULL;
     fc_simulate_options def;
-    if (!opt) {
-        fc_simulate_options_default(&def);
-        opt = &def;
-    }
+    fc_status st = take_options(opt, &def, err);
+    if (st != FC_OK)
+        return st;
+    opt = &def;
     engine e;
     double abar;
-    fc_status st = engine_init(&e, ntypes, shapes, k, opt, &abar, err);
+    st = engine_init(&e, ntypes, shapes, k, opt, &abar, err);
     if (st != FC_OK)
         return st;
     size_t G = opt->npoints, R = opt->replicas;
@@ -869,13 +881,16 @@ fc_status fc_simulate_patch(size_t ntypes, const fc_shape *const *shapes, const 
     if (!out)
         return fc_error_set(err, FC_EINVAL, "fc_simulate_patch: out is NULL");
     *out = NULL;
-    fc_simulate_options o;
+    fc_simulate_options o, given;
     fc_simulate_options_default(&o);
     if (opt) {
-        o.omega_max = opt->omega_max;
-        o.drops = opt->drops;
-        o.aspect = opt->aspect;
-        o.seed = opt->seed;
+        fc_status st = take_options(opt, &given, err);
+        if (st != FC_OK)
+            return st;
+        o.omega_max = given.omega_max;
+        o.drops = given.drops;
+        o.aspect = given.aspect;
+        o.seed = given.seed;
     }
     o.npoints = 1;
     engine e;
