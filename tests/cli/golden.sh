@@ -146,9 +146,19 @@ else
 fi
 
 # ---- compare with the golden files, or regenerate them ----
-mapfile -t all < <(cd "$G" && ls -p | grep -v /)
+# names NAMES_VAR DIR: the plain files of DIR (the commands' .err files left out)
+names_in() {
+  local -n into=$1
+  local f
+  into=()
+  for f in "$2"/*; do
+    [[ -f $f && $f != *.err ]] && into+=("${f##*/}")
+  done
+}
+names_in all "$G"
+names_in made out
 if [[ $update -eq 1 ]]; then
-  [[ ${#names[@]} -gt 0 ]] || names=($(cd out && ls | grep -v '\.err$'))
+  [[ ${#names[@]} -gt 0 ]] || names=("${made[@]}")
   for n in "${names[@]}"; do
     if [[ -f "out/$n" ]]; then cp "out/$n" "$G/$n" && echo "updated $G/$n"; else bad "no case $n"; fi
   done
@@ -168,7 +178,8 @@ for n in "${all[@]}"; do
     diff "$G/$n" "out/$n" | head -8
   fi
 done
-for n in $(cd out && ls | grep -v '\.err$'); do
+names_in made out
+for n in "${made[@]}"; do
   [[ -f "$G/$n" ]] || bad "$n: no golden file (run with --update $n)"
 done
 echo "$([[ $fail -eq 0 ]] && echo PASS || echo FAIL): ${#all[@]} golden files, $fail failure(s)"
