@@ -17,6 +17,8 @@ function(fc_add_internal_test name)
   add_test(NAME ${name} COMMAND ${name})
 endfunction()
 fc_add_test(test_predict)
+# The size member of the public options structs (core: src/core/options.h).
+fc_add_test(test_options)
 # The CLI's number formatting, against snprintf.
 add_executable(test_fmt test_fmt.c ${PROJECT_SOURCE_DIR}/src/cli/fmt.cpp)
 target_compile_options(test_fmt PRIVATE $<$<COMPILE_LANGUAGE:C>:${FC_C_WARNINGS}>
@@ -152,4 +154,17 @@ if(TARGET feedcov_image)
   add_test(NAME cli_outputs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/outputs.sh
            $<TARGET_FILE:feedcov_cli> ${PROJECT_SOURCE_DIR}/data/images
            ${CMAKE_CURRENT_BINARY_DIR}/cli_outputs)
+endif()
+
+# Golden outputs of predict, fit, simulate, measure, analyze and compare (tests/cli/golden/;
+# how to regenerate them is in tests/cli/golden.sh).
+if(TARGET feedcov_image)
+  if(PLPLOT_FOUND AND PNG_FOUND)
+    set(FC_GOLDEN_PLOTS 1)
+  else()
+    set(FC_GOLDEN_PLOTS 0)
+  endif()
+  add_test(NAME cli_golden COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/golden.sh
+           $<TARGET_FILE:feedcov_cli> ${PROJECT_SOURCE_DIR}/data ${CMAKE_CURRENT_BINARY_DIR}/cli_golden
+           ${FC_GOLDEN_PLOTS})
 endif()
