@@ -62,6 +62,9 @@ add_library(feedcov_objects OBJECT
   src/predict/predict.c
   # stats: distribution fits, the bootstrap's resampler, k-sample tests
   src/stats/fit.c
+  src/stats/gof.c
+  src/stats/bootstrap.c
+  src/stats/parallel.c
   src/stats/resample.c
   src/stats/ksample.c
   # capacity: the feeder's rates

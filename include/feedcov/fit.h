@@ -21,9 +21,14 @@
  * size n_eff = (sum w)^2 / sum w^2 (Kish) in place of n. With equal weights n_eff = n
  * and the intervals are exact for lognormal data.
  *
- * Randomness. The goodness-of-fit p-values and the bootstrap draw from GSL's MT19937
- * generator seeded from fc_fit_options.seed (one independent stream per task); the same
- * seed and options give the same results, except the run times in fc_fit_step.seconds.
+ * Randomness. The goodness-of-fit p-values and the bootstrap draw each resample from a
+ * random stream of its own (xoshiro256**, seeded from fc_fit_options.seed, the task and
+ * the resample's index), so the same seed and options give the same results on any number
+ * of threads, except the run times in fc_fit_step.seconds.
+ *
+ * Threads. fc_fit_lognormal, fc_fit_sample and fc_fit_bootstrap_curves run their
+ * resamples on fc_fit_options.threads threads of the call's own, started and joined
+ * within the call; the thread count changes no result.
  *
  * None of these functions print, read files or keep state; results go to caller-owned
  * structs. Errors: FC_EINVAL with a message naming the first bad value (particles counted
@@ -43,10 +48,16 @@ extern "C" {
 #endif
 
 typedef struct fc_fit_options {
+    /* sizeof(fc_fit_options) as the caller was compiled with, set by
+     * fc_fit_options_default: options added to later versions go at the end, and a caller
+     * built against an earlier header gets their defaults. Fill the struct with
+     * fc_fit_options_default, then change what you need; a size this library does not
+     * know is refused (FC_EINVAL). */
+    size_t size;
     /* Confidence level of every interval, in (0, 1). Default 0.95. */
     double level;
-    /* Parametric-bootstrap resamples for the KS and AD p-values (0: no p-values, reported
-     * as 1). Default 999. */
+    /* Most parametric-bootstrap resamples for the KS and AD p-values (0: no p-values,
+     * reported as 1). Default 999. */
     size_t gof_resamples;
     /* Particle resamples for the prediction intervals (0: no bootstrap; the intervals are
      * then the point estimate). Default 200. */
@@ -61,6 +72,14 @@ typedef struct fc_fit_options {
     size_t copula_nodes;
     fc_feed_options feed;
     fc_predict_options predict;
+    /* Sequential p-values (Besag & Clifford 1991): a statistic's resampling stops at the
+     * gof_stop-th resampled value >= the observed one (at resample l: p = gof_stop / l);
+     * a statistic that never gets there takes all gof_resamples resamples, p = (1 + g) /
+     * (1 + gof_resamples) with g exceedances, the p-value without stopping. 0: never stop.
+     * Default 20. */
+    size_t gof_stop;
+    /* Threads for the resamples, 1 to 1024; no result depends on it. Default 1. */
+    unsigned threads;
 } fc_fit_options;
 
 /* Fills *opt with the defaults above. */
@@ -75,17 +94,20 @@ typedef struct fc_lognormal_fit {
     double ks;          /* Kolmogorov-Smirnov distance sup |F_n - Phi((ln x - mu)/sigma)| */
     double ad;          /* Anderson-Darling A^2 = n_eff int (F_n - F)^2 / (F (1 - F)) dF */
     double ks_p, ad_p;  /* p-values for parameters estimated from the same data */
+    size_t ks_resamples, ad_resamples; /* resamples each p-value took (sequential stopping) */
 } fc_lognormal_fit;
 
 /* Fits a lognormal to n >= 3 values x[i] > 0 with optional weights w[i] in [0, 1e300] (NULL for
- * equal weights; n_eff must be >= 3). The p-values come from opt->gof_resamples
+ * equal weights; n_eff must be >= 3). The p-values come from at most opt->gof_resamples
  * parametric-bootstrap samples of n values drawn from the fitted lognormal, with the same
- * weights, each refitted: p = (1 + #{T_b >= T}) / (1 + B). (The weighted mean and
- * deviation are location-scale equivariant, so for given weights the statistics with
- * estimated parameters do not depend on the true mu and sigma: these p-values are exact
- * up to the Monte Carlo error, the weights taken as fixed.) stream selects
- * the random stream (any integer; the same stream and seed give the same p-values).
- * opt may be NULL. Errors: FC_EINVAL (bad value, too few values, no spread), FC_ENOMEM. */
+ * weights, each refitted: p = (1 + #{T_b >= T}) / (1 + B), or h / l when the resampling of
+ * a statistic stopped at its h = opt->gof_stop-th exceedance, at resample l (Besag &
+ * Clifford 1991; both are valid p-values). (The weighted mean and deviation are
+ * location-scale equivariant, so for given weights the statistics with estimated
+ * parameters do not depend on the true mu and sigma: these p-values are exact up to the
+ * Monte Carlo error, the weights taken as fixed.) stream selects the random streams (any
+ * integer; the same stream and seed give the same p-values). opt may be NULL. Errors:
+ * FC_EINVAL (bad value or option, too few values, no spread), FC_ENOMEM. */
 fc_status fc_fit_lognormal(size_t n, const double *x, const double *w, const fc_fit_options *opt,
                            unsigned long stream, fc_lognormal_fit *out, fc_error *err);
 
@@ -95,7 +117,8 @@ typedef struct fc_fit_prediction {
 } fc_fit_prediction;
 
 /* One row of the bootstrap's convergence record: the intervals from the first resamples
- * resamples, and the run time spent on them (CPU seconds, clock()). */
+ * resamples, and the run time spent on them (CPU seconds of the threads that drew them,
+ * summed). */
 typedef struct fc_fit_step {
     size_t resamples;
     double seconds;
@@ -121,7 +144,8 @@ typedef struct fc_fit_result {
     fc_fit_prediction lognormal;            /* fc_feed_lognormal of the two fits (independent) */
     fc_fit_prediction correlated_lognormal; /* fc_fit_feed_correlated with r = pearson */
     /* Bootstrap percentile intervals of the empirical prediction (particles resampled
-     * with replacement, weights carried along, fc_feed_empirical + fc_predict). */
+     * with replacement, weights carried along, fc_feed_empirical + fc_predict; a resample
+     * is the feed of the particles drawn, each weighted by the times it was drawn). */
     size_t resamples;
     double omega_opt_ci[2], rho_free_max_ci[2], rho_stick_max_ci[2];
     size_t nsteps; /* rows of steps: resamples 25, 50, 100, ... and the last */

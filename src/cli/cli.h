@@ -124,6 +124,9 @@ struct fc_fit_options;
 int fc_cli_fit_plots(const char *dir, size_t n, const double *area, const double *perim,
                      const double *weight, const struct fc_fit_result *r,
                      const struct fc_fit_options *fo);
+/* The threads of a fit's resamples: requested, or every online core when it is 0 (at most
+ * 1024). Defined in cmd_fit.c. */
+unsigned fc_cli_fit_threads(unsigned long long requested);
 #ifdef FC_HAVE_IMAGE
 int fc_cmd_measure(int argc, char **argv);
 #endif

@@ -75,7 +75,8 @@ static void usage(FILE *fp)
           "  -o, --output OUTDIR       the report folder (must not exist, unless --force)\n"
           "  --force                   replace an existing OUTDIR\n"
           "  --no-plots                leave out the plots\n"
-          "  --threads N               cores per image (default: all)\n"
+          "  --threads N               cores per image and for the fit's resamples (default:\n"
+          "                            all)\n"
           "  -q, --quiet               no messages about failed images either (progress and\n"
           "                            the closing line appear only on a terminal)\n"
           "  -h, --help                this help\n"
@@ -554,6 +555,7 @@ int fc_cmd_analyze(int argc, char **argv)
     /* 2. Fit and predict; 3. intervals of every figure. */
     fc_fit_result fr;
     fc_fit_options fo = a.fo;
+    fo.threads = fc_cli_fit_threads(a.threads); /* the fit's resamples: as many cores */
     char fit_note[FC_ERROR_MAX + 64] = "";
     st = fc_fit_sample(n, col[0], col[1], col[2], &fo, &fr, &err);
     int have_fit = st == FC_OK;

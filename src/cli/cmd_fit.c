@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <cjson/cJSON.h>
 
@@ -46,14 +47,19 @@ static void usage(FILE *fp)
           "Options:\n"
           "  --bootstrap N       particle resamples for the prediction intervals (default 200,\n"
           "                      at least 20)\n"
-          "  --gof-resamples N   parametric resamples for the KS and AD p-values (default 999,\n"
-          "                      at least 19)\n"
+          "  --gof-resamples N   most parametric resamples for the KS and AD p-values\n"
+          "                      (default 999, at least 19)\n"
+          "  --gof-stop H        stop a p-value's resampling at the H-th resampled statistic\n"
+          "                      above the observed one, p = H / resamples (Besag & Clifford;\n"
+          "                      default 20); 0: always all --gof-resamples\n"
           "  --seed S            seed of the random streams (default 1); same seed, same output\n"
           "                      (but for the run times)\n"
           "  --level L           confidence level of every interval (default 0.95)\n"
           "  --precision P       wanted relative half-width of the prediction intervals\n"
           "                      (default 0.01); a wider one prints a warning with the\n"
           "                      particle count needed\n"
+          "  --threads N         threads for the resamples (default: all cores); the output\n"
+          "                      does not depend on it\n"
           "  --plots DIR         write area, shape and coverage plots (PNG and SVG) into DIR\n"
           "  --json              one JSON object on standard output instead of a table; it is\n"
           "                      also a feed for feedcov predict --feed\n"
@@ -66,7 +72,26 @@ static void usage(FILE *fp)
           fp);
 }
 
-enum { OPT_BOOT = 1000, OPT_GOF, OPT_SEED, OPT_LEVEL, OPT_PRECISION, OPT_PLOTS, OPT_JSON };
+enum {
+    OPT_BOOT = 1000,
+    OPT_GOF,
+    OPT_GOF_STOP,
+    OPT_THREADS,
+    OPT_SEED,
+    OPT_LEVEL,
+    OPT_PRECISION,
+    OPT_PLOTS,
+    OPT_JSON
+};
+
+unsigned fc_cli_fit_threads(unsigned long long requested)
+{
+    if (requested == 0) {
+        long c = sysconf(_SC_NPROCESSORS_ONLN);
+        requested = c > 0 ? (unsigned long long)c : 1;
+    }
+    return requested > 1024 ? 1024u : (unsigned)requested;
+}
 
 typedef struct fit_args {
     const char *input, *output, *plots;
@@ -78,6 +103,8 @@ static int parse_args(int argc, char **argv, fit_args *a)
 {
     static const struct option longopts[] = {{"bootstrap", required_argument, NULL, OPT_BOOT},
                                              {"gof-resamples", required_argument, NULL, OPT_GOF},
+                                             {"gof-stop", required_argument, NULL, OPT_GOF_STOP},
+                                             {"threads", required_argument, NULL, OPT_THREADS},
                                              {"seed", required_argument, NULL, OPT_SEED},
                                              {"level", required_argument, NULL, OPT_LEVEL},
                                              {"precision", required_argument, NULL, OPT_PRECISION},
@@ -88,6 +115,7 @@ static int parse_args(int argc, char **argv, fit_args *a)
                                              {NULL, 0, NULL, 0}};
     memset(a, 0, sizeof *a);
     fc_fit_options_default(&a->fo);
+    a->fo.threads = fc_cli_fit_threads(0);
     opterr = 0;
     optind = 1;
     int c;
@@ -117,6 +145,20 @@ static int parse_args(int argc, char **argv, fit_args *a)
                 return FC_EXIT_INVALID;
             }
             a->fo.gof_resamples = (size_t)v;
+            break;
+        case OPT_GOF_STOP:
+            if (!fc_cli_parse_size(CMD, "--gof-stop", optarg, 1000000, &v))
+                return FC_EXIT_USAGE;
+            a->fo.gof_stop = (size_t)v;
+            break;
+        case OPT_THREADS:
+            if (!fc_cli_parse_size(CMD, "--threads", optarg, 1024, &v))
+                return FC_EXIT_USAGE;
+            if (v < 1) {
+                fc_cli_errorf(CMD, "--threads: 0 threads: give 1 to 1024");
+                return FC_EXIT_INVALID;
+            }
+            a->fo.threads = (unsigned)v;
             break;
         case OPT_SEED:
             if (!fc_cli_parse_size(CMD, "--seed", optarg, 0xFFFFFFFFull, &v))
@@ -254,6 +296,7 @@ static cJSON *result_json(const char *input, const fc_fit_result *r, const fc_fi
     cJSON *b = cJSON_AddObjectToObject(root, "bootstrap");
     cJSON_AddNumberToObject(b, "resamples", (double)r->resamples);
     cJSON_AddNumberToObject(b, "gof_resamples", (double)fo->gof_resamples);
+    cJSON_AddNumberToObject(b, "gof_stop", (double)fo->gof_stop);
     cJSON_AddNumberToObject(b, "seed", (double)fo->seed);
     cJSON *steps = cJSON_AddArrayToObject(b, "steps");
     for (size_t i = 0; i < r->nsteps; i++) {
@@ -305,10 +348,15 @@ static void print_table(FILE *fp, const char *input, const fc_fit_result *r,
     fprintf(fp, "particles: %zu from %s%s", r->n, input, r->weighted ? ", weighted" : "");
     if (r->weighted)
         fprintf(fp, " (effective sample size %.1f)", r->n_eff);
-    fprintf(fp,
-            "\n\nlognormal fits, ln x ~ N(mu, sigma^2); %g %% intervals; p-values from %zu "
-            "parametric resamples\n",
-            L, fo->gof_resamples);
+    fprintf(fp, "\n\nlognormal fits, ln x ~ N(mu, sigma^2); %g %% intervals; p-values from ", L);
+    if (fo->gof_stop)
+        fprintf(fp,
+                "up to %zu parametric resamples, each stopped at its %zu-th exceedance\n  "
+                "(resamples taken: A KS %zu, AD %zu; s - 1 KS %zu, AD %zu)\n",
+                fo->gof_resamples, fo->gof_stop, r->area.ks_resamples, r->area.ad_resamples,
+                r->shape.ks_resamples, r->shape.ad_resamples);
+    else
+        fprintf(fp, "%zu parametric resamples\n", fo->gof_resamples);
     fprintf(fp, "  %-8s %9s %23s %8s %17s %7s %6s %7s %6s\n", "x", "mu", "interval", "sigma",
             "interval", "KS", "p", "AD", "p");
     print_fit(fp, "A", &r->area);

@@ -19,6 +19,8 @@ cJSON *fc_json_lognormal_fit(const fc_lognormal_fit *f, const char *of)
     cJSON_AddNumberToObject(o, "ks_p", f->ks_p);
     cJSON_AddNumberToObject(o, "ad", f->ad);
     cJSON_AddNumberToObject(o, "ad_p", f->ad_p);
+    cJSON_AddNumberToObject(o, "ks_resamples", (double)f->ks_resamples);
+    cJSON_AddNumberToObject(o, "ad_resamples", (double)f->ad_resamples);
     return o;
 }
 

@@ -22,6 +22,8 @@
 
 void fc_fit_options_default(fc_fit_options *opt)
 {
+    memset(opt, 0, sizeof *opt);
+    opt->size = sizeof *opt;
     opt->level = 0.95;
     opt->gof_resamples = 999;
     opt->bootstrap = 200;
@@ -30,28 +32,8 @@ void fc_fit_options_default(fc_fit_options *opt)
     opt->copula_nodes = 48;
     fc_feed_options_default(&opt->feed);
     fc_predict_options_default(&opt->predict);
-}
-
-/* One random stream per (seed, stream): MT19937 seeded by a splitmix64 hash of both.
- * The generator is allocated here, not by gsl_rng_alloc, which reports a failed malloc
- * through the caller's GSL error handler (abort by default); gsl_rng_free frees it. */
-static gsl_rng *stream_alloc(unsigned long seed, unsigned long stream)
-{
-    gsl_rng *r = malloc(sizeof *r);
-    if (!r)
-        return NULL;
-    r->type = gsl_rng_mt19937;
-    r->state = calloc(1, r->type->size);
-    if (!r->state) {
-        free(r);
-        return NULL;
-    }
-    uint64_t z = (uint64_t)seed * 0x9E3779B97F4A7C15ull + (uint64_t)stream + 1;
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    z ^= z >> 31;
-    gsl_rng_set(r, (unsigned long)(z & 0xFFFFFFFFul) | 1ul);
-    return r;
+    opt->gof_stop = 20;
+    opt->threads = 1;
 }
 
 static fc_status check_options(const fc_fit_options *o, fc_error *err)
@@ -64,7 +46,26 @@ static fc_status check_options(const fc_fit_options *o, fc_error *err)
                             o->precision);
     if (o->copula_nodes < 2 || o->copula_nodes > 200)
         return fc_error_set(err, FC_EINVAL, "%zu copula nodes: give 2 to 200", o->copula_nodes);
+    if (o->threads < 1 || o->threads > 1024)
+        return fc_error_set(err, FC_EINVAL, "threads = %u is invalid: give 1 to 1024", o->threads);
     return FC_OK;
+}
+
+fc_status fc_fit_options_take(const fc_fit_options *opt, fc_fit_options *o, fc_error *err)
+{
+    fc_fit_options_default(o);
+    if (opt) {
+        /* the first layout with a size ends with threads; later ones may add fields */
+        const size_t least = offsetof(fc_fit_options, threads) + sizeof(unsigned);
+        if (opt->size < least || opt->size > ((size_t)1 << 16))
+            return fc_error_set(err, FC_EINVAL,
+                                "fc_fit_options.size %zu is not a size this library knows (fill "
+                                "the options with fc_fit_options_default)",
+                                opt->size);
+        memcpy(o, opt, opt->size < sizeof *o ? opt->size : sizeof *o);
+        o->size = sizeof *o;
+    }
+    return check_options(o, err);
 }
 
 /* The library never lets GSL call the caller's error handler (abort by default).
@@ -186,136 +187,16 @@ static double t_quantile(double p, double df)
     return z + r * (g1 + r * (g2 + r * (g3 + r * g4)));
 }
 
-/* Weighted moments of y: sum w, n_eff, mean and the MLE variance. w NULL: equal. */
-typedef struct wmoments {
-    double sw, neff, mean, var;
-} wmoments;
-
-static wmoments moments(size_t n, const double *y, const double *w)
-{
-    wmoments m = {0, 0, 0, 0};
-    /* in units of the largest weight: sum w^2 overflows from w ~ 1e154 (weights go to
-     * 1e300), and n_eff, the mean and the variance do not depend on the unit */
-    double wmax = 0;
-    for (size_t i = 0; w && i < n; i++)
-        if (w[i] > wmax)
-            wmax = w[i];
-    const double unit = w && wmax > 0 ? 1.0 / wmax : 1.0;
-    double su = 0, su2 = 0, s = 0;
-    for (size_t i = 0; i < n; i++) {
-        double ui = w ? w[i] * unit : 1.0;
-        su += ui;
-        su2 += ui * ui;
-        s += ui * y[i];
-    }
-    m.sw = w && wmax > 0 ? su * wmax : su;
-    m.mean = s / su;
-    m.neff = su * su / su2;
-    /* two-pass variance, sum w (y - mean)^2 / sum w */
-    double v = 0;
-    for (size_t i = 0; i < n; i++) {
-        double d = y[i] - m.mean;
-        v += (w ? w[i] * unit : 1.0) * d * d;
-    }
-    m.var = v / su;
-    return m;
-}
-
-typedef struct zw {
-    double z, w;
-} zw;
-
-static int cmp_zw(const void *a, const void *b)
-{
-    double x = ((const zw *)a)->z, y = ((const zw *)b)->z;
-    return (x > y) - (x < y);
-}
-
-/* ln Phi(z), accurate in both tails. */
-static double log_phi(double z)
-{
-    gsl_sf_result r; /* the _e form: no error-handler call (none arises for finite z) */
-    gsl_sf_log_erfc_e(-z / M_SQRT2, &r);
-    return r.val - M_LN2;
-}
-
-/* KS distance and AD A^2 of the standardised values z[i] (weights w[i], summing to 1,
- * sorted by z) against the standard normal. Between consecutive values the weighted
- * empirical distribution F_n is a constant c, and
- *   int (c - u)^2 / (u (1 - u)) du = [c^2 ln u - (1 - c)^2 ln(1 - u) - u],
- * summed exactly over the intervals [0, u_1], ..., [u_n, 1] (u_i = Phi(z_i)); with equal
- * weights this is the usual -n - sum (2i-1)/n [ln u_i + ln(1 - u_{n+1-i})]. */
-static void gof_stats(size_t n, const zw *p, double neff, double *ks, double *ad)
-{
-    double a = 0.0, d = 0.0, c = 0.0;
-    double u_prev = 0.0, lu_prev = 0.0, l1u_prev = 0.0;
-    for (size_t i = 0; i <= n; i++) {
-        int last = i == n;
-        double u = 1.0, lu = 0.0, l1u = 0.0;
-        if (!last) {
-            /* ln u and ln(1 - u) from one tail evaluation: the smaller tail directly, the
-             * other through log1p, which is accurate there */
-            if (p[i].z < 0.0) {
-                lu = log_phi(p[i].z);
-                u = exp(lu);
-                l1u = log1p(-u);
-            } else {
-                l1u = log_phi(-p[i].z);
-                u = -expm1(l1u);
-                lu = log1p(-exp(l1u));
-            }
-        }
-        /* interval [u_prev, u] on which F_n = cc; at u = 0 (c = 0) and u = 1 (c = 1) the
-         * antiderivative's limits are 0 and -1 */
-        double cc = last ? 1.0 : c;
-        double g_right = last ? -1.0 : cc * cc * lu - (1 - cc) * (1 - cc) * l1u - u;
-        double g_left = i == 0 ? 0.0 : cc * cc * lu_prev - (1 - cc) * (1 - cc) * l1u_prev - u_prev;
-        a += g_right - g_left;
-        if (last)
-            break;
-        /* KS: F_n jumps at z_i (once for a run of ties) */
-        if (i == 0 || p[i].z != p[i - 1].z)
-            d = fmax(d, fabs(u - c));
-        c = fmin(1.0, c + p[i].w);
-        if (i + 1 == n || p[i + 1].z != p[i].z)
-            d = fmax(d, fabs(c - u));
-        u_prev = u;
-        lu_prev = lu;
-        l1u_prev = l1u;
-    }
-    *ks = d;
-    *ad = neff * fmax(a, 0.0);
-}
-
-/* Fits y (already logarithms) and computes the standardised statistics. work holds n
- * entries. */
-static void fit_logs(size_t n, const double *y, const double *w, double sw, zw *work, wmoments *m,
-                     double *ks, double *ad, int sorted)
-{
-    *m = moments(n, y, w);
-    double sd = sqrt(m->var);
-    for (size_t i = 0; i < n; i++) {
-        work[i].z = (y[i] - m->mean) / sd;
-        work[i].w = (w ? w[i] : 1.0) / sw;
-    }
-    if (!sorted)
-        qsort(work, n, sizeof *work, cmp_zw);
-    gof_stats(n, work, m->neff, ks, ad);
-}
-
-fc_status fc_fit_lognormal(size_t n, const double *x, const double *w, const fc_fit_options *opt,
+fc_status fc_fit_lognormal(size_t n, const double *x, const double *w, const fc_fit_options *opt_in,
                            unsigned long stream, fc_lognormal_fit *out, fc_error *err)
 {
-    fc_fit_options def;
-    if (!opt) {
-        fc_fit_options_default(&def);
-        opt = &def;
-    }
     if (!x || !out)
         return fc_error_set(err, FC_EINVAL, "fc_fit_lognormal: NULL argument");
-    fc_status st = check_options(opt, err);
+    fc_fit_options optv;
+    fc_status st = fc_fit_options_take(opt_in, &optv, err);
     if (st != FC_OK)
         return st;
+    const fc_fit_options *opt = &optv;
     memset(out, 0, sizeof *out);
     if (n < 3)
         return fc_error_set(err, FC_EINVAL, "%zu value%s: a lognormal fit needs at least 3", n,
@@ -331,17 +212,14 @@ fc_status fc_fit_lognormal(size_t n, const double *x, const double *w, const fc_
                                 w[i]);
     }
     double *y = malloc(n * sizeof *y);
-    double *yb = malloc(n * sizeof *yb);
-    double *wb = w ? malloc(n * sizeof *wb) : NULL;
-    zw *work = malloc(n * sizeof *work);
-    gsl_rng *rng = opt->gof_resamples ? stream_alloc(opt->seed, stream) : NULL;
-    if (!y || !yb || (w && !wb) || !work || (opt->gof_resamples && !rng)) {
+    fc_zw *work = malloc(n * sizeof *work);
+    if (!y || !work) {
         st = fc_error_set(err, FC_ENOMEM, "out of memory fitting %zu values", n);
         goto done;
     }
     for (size_t i = 0; i < n; i++)
         y[i] = log(x[i]);
-    wmoments m = moments(n, y, w);
+    fc_wmoments m = fc_moments(n, y, w);
     if (!(m.sw > 0.0)) {
         st = fc_error_set(err, FC_EINVAL, "every weight is 0");
         goto done;
@@ -360,8 +238,8 @@ fc_status fc_fit_lognormal(size_t n, const double *x, const double *w, const fc_
                           exp(m.mean));
         goto done;
     }
-    wmoments mm;
-    fit_logs(n, y, w, m.sw, work, &mm, &out->ks, &out->ad, 0);
+    fc_wmoments mm;
+    fc_gof_fit_logs(n, y, w, m.sw, work, &mm, &out->ks, &out->ad, 0);
     out->mu = m.mean;
     out->sigma = sqrt(m.var);
 
@@ -384,45 +262,11 @@ fc_status fc_fit_lognormal(size_t n, const double *x, const double *w, const fc_
         goto done;
     }
 
-    /* Parametric bootstrap of the statistics with estimated parameters. The statistics
-     * are invariant under y -> a + b y, so standard normal draws suffice, and they are
-     * drawn already sorted: with S_i the partial sums of n + 1 standard exponentials,
-     * S_i / S_{n+1} (i = 1..n) are the order statistics of n uniforms, and
-     * y_(i) = Phi^-1(S_i / S_{n+1}) (the upper half from the upper tail, 1 - U =
-     * (S_{n+1} - S_i) / S_{n+1}, without cancellation). Under the null the values do not
-     * depend on the weights, so the weights go with the order statistics in a random
-     * permutation. */
-    size_t ge_ks = 0, ge_ad = 0;
-    for (size_t b = 0; b < opt->gof_resamples; b++) {
-        double S = 0.0;
-        for (size_t i = 0; i < n; i++) {
-            S += gsl_ran_exponential(rng, 1.0);
-            yb[i] = S;
-        }
-        double total = S + gsl_ran_exponential(rng, 1.0);
-        for (size_t i = 0; i < n; i++) {
-            double u = yb[i] / total;
-            yb[i] = u <= 0.5 ? gsl_cdf_ugaussian_Pinv(u)
-                             : -gsl_cdf_ugaussian_Pinv((total - yb[i]) / total);
-        }
-        if (wb) {
-            memcpy(wb, w, n * sizeof *wb);
-            gsl_ran_shuffle(rng, wb, n, sizeof *wb);
-        }
-        double ks, ad;
-        fit_logs(n, yb, wb, m.sw, work, &mm, &ks, &ad, 1);
-        ge_ks += ks >= out->ks;
-        ge_ad += ad >= out->ad;
-    }
-    out->ks_p = (1.0 + (double)ge_ks) / (1.0 + (double)opt->gof_resamples);
-    out->ad_p = (1.0 + (double)ge_ad) / (1.0 + (double)opt->gof_resamples);
-    st = FC_OK;
+    /* the parametric bootstrap of the statistics with estimated parameters */
+    st = fc_gof_pvalues(n, w, m.sw, opt, stream, out, err);
 done:
     free(y);
-    free(yb);
-    free(wb);
     free(work);
-    gsl_rng_free(rng);
     if (st != FC_OK)
         memset(out, 0, sizeof *out);
     return st;
@@ -510,7 +354,7 @@ static void mid_ranks(size_t n, const double *v, size_t *idx, double *rank)
 /* Weighted Pearson correlation. */
 static double wpearson(size_t n, const double *x, const double *y, const double *w)
 {
-    wmoments mx = moments(n, x, w), my = moments(n, y, w);
+    fc_wmoments mx = fc_moments(n, x, w), my = fc_moments(n, y, w);
     double c = 0;
     for (size_t i = 0; i < n; i++)
         c += (w ? w[i] : 1.0) * (x[i] - mx.mean) * (y[i] - my.mean);
@@ -530,33 +374,17 @@ static double corr_p(double r, double df)
     return 2.0 * gsl_cdf_tdist_Q(t, df);
 }
 
-static void percentile_ci(double *v, size_t b, double level, double ci[2])
-{
-    gsl_sort(v, 1, b);
-    double a = 1.0 - level;
-    ci[0] = gsl_stats_quantile_from_sorted_data(v, 1, b, a / 2.0);
-    ci[1] = gsl_stats_quantile_from_sorted_data(v, 1, b, 1.0 - a / 2.0);
-}
-
-static double rel_half(const double ci[2], double est)
-{
-    return est != 0.0 ? 0.5 * (ci[1] - ci[0]) / fabs(est) : 0.0;
-}
-
 fc_status fc_fit_sample(size_t n, const double *area, const double *hull_perimeter,
-                        const double *weight, const fc_fit_options *opt, fc_fit_result *out,
+                        const double *weight, const fc_fit_options *opt_in, fc_fit_result *out,
                         fc_error *err)
 {
-    fc_fit_options def;
-    if (!opt) {
-        fc_fit_options_default(&def);
-        opt = &def;
-    }
     if (!area || !hull_perimeter || !out)
         return fc_error_set(err, FC_EINVAL, "fc_fit_sample: NULL argument");
-    fc_status st = check_options(opt, err);
+    fc_fit_options optv;
+    fc_status st = fc_fit_options_take(opt_in, &optv, err);
     if (st != FC_OK)
         return st;
+    const fc_fit_options *opt = &optv;
     memset(out, 0, sizeof *out);
     if (n < 3)
         return fc_error_set(err, FC_EINVAL,
@@ -567,8 +395,6 @@ fc_status fc_fit_sample(size_t n, const double *area, const double *hull_perimet
     double *la = malloc(n * sizeof *la), *ls = malloc(n * sizeof *ls);
     double *ra = malloc(n * sizeof *ra), *rs = malloc(n * sizeof *rs);
     size_t *idx = malloc(n * sizeof *idx);
-    double *ba = NULL, *bp = NULL, *bw = NULL, *bo = NULL, *bf = NULL, *bs = NULL, *tmp = NULL;
-    gsl_rng *rng = NULL;
     fc_feed *feed = NULL;
     if (!sm1 || !la || !ls || !ra || !rs || !idx) {
         st = fc_error_set(err, FC_ENOMEM, "out of memory for %zu particles", n);
@@ -637,7 +463,7 @@ fc_status fc_fit_sample(size_t n, const double *area, const double *hull_perimet
     }
 
     /* the weights are valid now (the fits checked them) */
-    wmoments m = moments(n, la, weight);
+    fc_wmoments m = fc_moments(n, la, weight);
     out->n_eff = m.neff;
 
     /* correlation of ln A and ln(s - 1) */
@@ -675,71 +501,7 @@ fc_status fc_fit_sample(size_t n, const double *area, const double *hull_perimet
         goto done;
 
     /* bootstrap of the empirical prediction */
-    size_t B = opt->bootstrap;
-    out->resamples = B;
-    out->omega_opt_ci[0] = out->omega_opt_ci[1] = out->empirical.omega_opt;
-    out->rho_free_max_ci[0] = out->rho_free_max_ci[1] = out->empirical.rho_free_max;
-    out->rho_stick_max_ci[0] = out->rho_stick_max_ci[1] = out->empirical.rho_stick_max;
-    if (B == 0) {
-        st = FC_OK;
-        goto done;
-    }
-    ba = malloc(n * sizeof *ba);
-    bp = malloc(n * sizeof *bp);
-    bw = weight ? malloc(n * sizeof *bw) : NULL;
-    bo = malloc(B * sizeof *bo);
-    bf = malloc(B * sizeof *bf);
-    bs = malloc(B * sizeof *bs);
-    tmp = malloc(B * sizeof *tmp);
-    rng = stream_alloc(opt->seed, 3);
-    if (!ba || !bp || (weight && !bw) || !bo || !bf || !bs || !tmp || !rng) {
-        st = fc_error_set(err, FC_ENOMEM, "out of memory for the bootstrap");
-        goto done;
-    }
-    clock_t t0 = clock();
-    size_t next = 25;
-    for (size_t b = 0; b < B; b++) {
-        st = fc_resample_rng(rng, n, area, hull_perimeter, weight, ba, bp, bw, err);
-        if (st != FC_OK)
-            goto done;
-        fc_fit_prediction pb;
-        st = fc_feed_empirical(n, ba, bp, bw, &opt->feed, &feed, err);
-        if (st == FC_OK)
-            st = predict3(feed, &opt->predict, &pb, err);
-        fc_feed_free(feed);
-        feed = NULL;
-        if (st != FC_OK)
-            goto done;
-        bo[b] = pb.omega_opt;
-        bf[b] = pb.rho_free_max;
-        bs[b] = pb.rho_stick_max;
-        size_t done_b = b + 1;
-        if ((done_b == next || done_b == B) && out->nsteps < FC_FIT_MAX_STEPS) {
-            fc_fit_step *sp = &out->steps[out->nsteps++];
-            sp->resamples = done_b;
-            sp->seconds = (double)(clock() - t0) / CLOCKS_PER_SEC;
-            memcpy(tmp, bo, done_b * sizeof *tmp);
-            percentile_ci(tmp, done_b, opt->level, sp->omega_opt_ci);
-            memcpy(tmp, bf, done_b * sizeof *tmp);
-            percentile_ci(tmp, done_b, opt->level, sp->rho_free_max_ci);
-            memcpy(tmp, bs, done_b * sizeof *tmp);
-            percentile_ci(tmp, done_b, opt->level, sp->rho_stick_max_ci);
-        }
-        if (done_b == next)
-            next *= 2;
-    }
-    const fc_fit_step *last = &out->steps[out->nsteps - 1];
-    memcpy(out->omega_opt_ci, last->omega_opt_ci, sizeof out->omega_opt_ci);
-    memcpy(out->rho_free_max_ci, last->rho_free_max_ci, sizeof out->rho_free_max_ci);
-    memcpy(out->rho_stick_max_ci, last->rho_stick_max_ci, sizeof out->rho_stick_max_ci);
-    double h = fmax(rel_half(out->omega_opt_ci, out->empirical.omega_opt),
-                    fmax(rel_half(out->rho_free_max_ci, out->empirical.rho_free_max),
-                         rel_half(out->rho_stick_max_ci, out->empirical.rho_stick_max)));
-    out->rel_half_width = h;
-    double need = ceil((double)n * (h / opt->precision) * (h / opt->precision));
-    out->n_needed = need >= 1e18 ? (size_t)1e18 : (size_t)need;
-    out->too_small = out->n_needed > n;
-    st = FC_OK;
+    st = fc_fit_bootstrap_prediction(n, area, hull_perimeter, weight, opt, out, err);
 done:
     free(sm1);
     free(la);
@@ -747,90 +509,8 @@ done:
     free(ra);
     free(rs);
     free(idx);
-    free(ba);
-    free(bp);
-    free(bw);
-    free(bo);
-    free(bf);
-    free(bs);
-    free(tmp);
-    gsl_rng_free(rng);
     fc_feed_free(feed);
     if (st != FC_OK)
         memset(out, 0, sizeof *out);
-    return st;
-}
-
-fc_status fc_fit_bootstrap_curves(size_t n, const double *area, const double *hull_perimeter,
-                                  const double *weight, const fc_fit_options *opt, size_t resamples,
-                                  size_t m, const double *omega, double *free_lo, double *free_hi,
-                                  double *stick_lo, double *stick_hi, fc_error *err)
-{
-    fc_fit_options def;
-    if (!opt) {
-        fc_fit_options_default(&def);
-        opt = &def;
-    }
-    if (!area || !hull_perimeter || !omega || !free_lo || !free_hi || !stick_lo || !stick_hi)
-        return fc_error_set(err, FC_EINVAL, "fc_fit_bootstrap_curves: NULL argument");
-    fc_status st = check_options(opt, err);
-    if (st != FC_OK)
-        return st;
-    if (n < 1 || resamples < 2 || m < 1)
-        return fc_error_set(err, FC_EINVAL,
-                            "bootstrap curves: %zu particles, %zu resamples, %zu points: give at "
-                            "least 1, 2, 1",
-                            n, resamples, m);
-    if ((double)resamples * (double)m > 5e7)
-        return fc_error_set(err, FC_ELIMIT,
-                            "bootstrap curves: %zu resamples x %zu points exceed 5e7 values",
-                            resamples, m);
-    double *ba = malloc(n * sizeof *ba), *bp = malloc(n * sizeof *bp);
-    double *bw = weight ? malloc(n * sizeof *bw) : NULL;
-    double *vf = malloc(resamples * m * sizeof *vf), *vs = malloc(resamples * m * sizeof *vs);
-    double *tmp = malloc(resamples * sizeof *tmp);
-    fc_point *pt = malloc(m * sizeof *pt);
-    gsl_rng *rng = stream_alloc(opt->seed, 3);
-    fc_feed *feed = NULL;
-    if (!ba || !bp || (weight && !bw) || !vf || !vs || !tmp || !pt || !rng) {
-        st = fc_error_set(err, FC_ENOMEM, "out of memory for the bootstrap curves");
-        goto done;
-    }
-    for (size_t b = 0; b < resamples; b++) {
-        st = fc_resample_rng(rng, n, area, hull_perimeter, weight, ba, bp, bw, err);
-        if (st == FC_OK)
-            st = fc_feed_empirical(n, ba, bp, bw, &opt->feed, &feed, err);
-        if (st == FC_OK)
-            st = fc_predict_curve(feed, m, omega, pt, err);
-        fc_feed_free(feed);
-        feed = NULL;
-        if (st != FC_OK)
-            goto done;
-        for (size_t j = 0; j < m; j++) {
-            vf[j * resamples + b] = pt[j].rho_free;
-            vs[j * resamples + b] = pt[j].rho_stick;
-        }
-    }
-    for (size_t j = 0; j < m; j++) {
-        double ci[2];
-        memcpy(tmp, vf + j * resamples, resamples * sizeof *tmp);
-        percentile_ci(tmp, resamples, opt->level, ci);
-        free_lo[j] = ci[0];
-        free_hi[j] = ci[1];
-        memcpy(tmp, vs + j * resamples, resamples * sizeof *tmp);
-        percentile_ci(tmp, resamples, opt->level, ci);
-        stick_lo[j] = ci[0];
-        stick_hi[j] = ci[1];
-    }
-    st = FC_OK;
-done:
-    free(ba);
-    free(bp);
-    free(bw);
-    free(vf);
-    free(vs);
-    free(tmp);
-    free(pt);
-    gsl_rng_free(rng);
     return st;
 }
