@@ -257,6 +257,181 @@ static void gof_false_alarm_rate_is_nominal(void)
     gsl_rng_free(g);
 }
 
+/* Sequential p-values (Besag & Clifford 1991). A sample the lognormal does not fit never
+ * reaches gof_stop exceedances: its p-values and resample counts are those of the full
+ * run, bit for bit. A lognormal sample stops at its gof_stop-th exceedance: p = h / l,
+ * and the full run over the first l resamples has exactly h exceedances there (the
+ * l-th one among them), h - 1 in the first l - 1. */
+static void sequential_p_values_match_the_full_count(void)
+{
+    gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(g, 23);
+    enum { N = 300 };
+    double y[N], x[N];
+    for (int i = 0; i < N; i++) {
+        y[i] = 1.0 + 2.0 * gsl_rng_uniform(g);
+        x[i] = exp(0.3 + 0.8 * gsl_ran_gaussian(g, 1.0));
+    }
+    fc_fit_options o;
+    fc_fit_options_default(&o);
+    o.gof_resamples = 199;
+    fc_error err = {{0}};
+    fc_lognormal_fit seq, full;
+    o.gof_stop = 20;
+    CHECK_OK(fc_fit_lognormal(N, y, NULL, &o, 1, &seq, &err));
+    o.gof_stop = 0;
+    CHECK_OK(fc_fit_lognormal(N, y, NULL, &o, 1, &full, &err));
+    CHECK(seq.ad_resamples == 199 && full.ad_resamples == 199 && seq.ad_p == full.ad_p &&
+              seq.ad_p < 0.05,
+          "uniform sample: AD p %.17g (%zu resamples) = full %.17g (%zu)", seq.ad_p,
+          seq.ad_resamples, full.ad_p, full.ad_resamples);
+    CHECK(seq.ks_resamples < 199 || (seq.ks_p == full.ks_p && seq.ks_resamples == 199),
+          "uniform sample: KS p %.17g (%zu resamples), full %.17g", seq.ks_p, seq.ks_resamples,
+          full.ks_p);
+    /* the lognormal sample, with a small h so that both statistics stop */
+    const size_t h = 5;
+    o.gof_stop = h;
+    CHECK_OK(fc_fit_lognormal(N, x, NULL, &o, 1, &seq, &err));
+    size_t l[2] = {seq.ks_resamples, seq.ad_resamples};
+    double p[2] = {seq.ks_p, seq.ad_p};
+    for (int k = 0; k < 2; k++) {
+        const char *what = k ? "AD" : "KS";
+        if (l[k] >= 199) {
+            CHECK(p[k] < (double)h / 199.0 + 1e-12, "%s did not stop: p %.4f is small", what, p[k]);
+            continue;
+        }
+        CHECK(p[k] == (double)h / (double)l[k], "%s stopped at %zu: p %.17g = h / l", what, l[k],
+              p[k]);
+        o.gof_stop = 0;
+        o.gof_resamples = l[k];
+        CHECK_OK(fc_fit_lognormal(N, x, NULL, &o, 1, &full, &err));
+        double pf = k ? full.ad_p : full.ks_p;
+        CHECK(fabs(pf * (double)(l[k] + 1) - (double)(h + 1)) < 1e-9,
+              "%s: the full run of %zu resamples has %zu exceedances (p %.6f)", what, l[k], h, pf);
+        o.gof_resamples = l[k] - 1;
+        CHECK_OK(fc_fit_lognormal(N, x, NULL, &o, 1, &full, &err));
+        pf = k ? full.ad_p : full.ks_p;
+        CHECK(fabs(pf * (double)l[k] - (double)h) < 1e-9,
+              "%s: the full run of %zu resamples has %zu exceedances (p %.6f)", what, l[k] - 1,
+              h - 1, pf);
+        o.gof_resamples = 199;
+        o.gof_stop = h;
+    }
+    /* under the null, with h = 5 and 199 resamples: P(p <= 5/101) = 5/101 (Besag &
+     * Clifford), the rate of p < 0.05 */
+    const int R = 600;
+    enum { M = 60 };
+    int ks = 0, ad = 0;
+    double used = 0;
+    for (int r = 0; r < R; r++) {
+        for (int i = 0; i < M; i++)
+            x[i] = exp(-2.1 + 0.62 * gsl_ran_gaussian(g, 1.0));
+        fc_lognormal_fit f;
+        o.seed = (unsigned long)r + 1;
+        if (fc_fit_lognormal(M, x, NULL, &o, 1, &f, &err) != FC_OK)
+            continue;
+        ks += f.ks_p < 0.05;
+        ad += f.ad_p < 0.05;
+        used += (double)(f.ks_resamples + f.ad_resamples) / (2.0 * R);
+    }
+    double pk = (double)ks / R, pa = (double)ad / R;
+    printf("sequential p (h = 5, at most 199): false alarms at 0.05 KS %.4f AD %.4f (exact "
+           "%.4f), mean resamples %.1f\n",
+           pk, pa, 5.0 / 101.0, used);
+    /* sd sqrt(0.05 0.95 / 600) = 0.0089 */
+    CHECK(pk > 0.02 && pk < 0.08, "sequential KS false-alarm rate %.4f (0.0495)", pk);
+    CHECK(pa > 0.02 && pa < 0.08, "sequential AD false-alarm rate %.4f (0.0495)", pa);
+    /* E[min(l, 199)] under the null is about h (1 + ln(199 / h)) = 23 */
+    CHECK(used > 10 && used < 40, "sequential: %.1f resamples on average", used);
+    gsl_rng_free(g);
+}
+
+/* The same seed gives the same result, bit for bit, on 1, 2 and 3 threads (the bootstrap's
+ * run times aside), with and without weights, and the same bootstrap band. */
+static void results_do_not_depend_on_the_thread_count(void)
+{
+    gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(g, 41);
+    enum { N = 500, M = 7 };
+    double A[N], P[N], W[N];
+    draw_sample(g, N, 3.9, 0.6, -2.1, 0.62, 0.2, A, P);
+    for (int i = 0; i < N; i++)
+        W[i] = 0.5 + gsl_rng_uniform(g);
+    fc_fit_options o;
+    fc_fit_options_default(&o);
+    o.gof_resamples = 99;
+    o.gof_stop = 5;
+    o.bootstrap = 60;
+    o.seed = 3;
+    fc_error err = {{0}};
+    static fc_fit_result r[3];
+    const double om[M] = {0.0, 0.05, 0.1, 0.2, 0.4, 0.8, 2.0};
+    double band[3][4 * M];
+    for (int weighted = 0; weighted < 2; weighted++) {
+        for (unsigned t = 1; t <= 3; t++) {
+            o.threads = t;
+            const double *w = weighted ? W : NULL;
+            CHECK_OK(fc_fit_sample(N, A, P, w, &o, &r[t - 1], &err));
+            for (size_t k = 0; k < r[t - 1].nsteps; k++)
+                r[t - 1].steps[k].seconds = 0.0;
+            CHECK_OK(fc_fit_bootstrap_curves(N, A, P, w, &o, 40, M, om, band[t - 1],
+                                             band[t - 1] + M, band[t - 1] + 2 * M,
+                                             band[t - 1] + 3 * M, &err));
+        }
+        for (int t = 1; t < 3; t++) {
+            CHECK(memcmp(&r[0], &r[t], sizeof r[0]) == 0,
+                  "%s fit on %d threads: the same bytes as on 1 (omega_opt_ci %.17g, %.17g; KS p "
+                  "%.17g, %.17g)",
+                  weighted ? "weighted" : "unweighted", t + 1, r[0].omega_opt_ci[0],
+                  r[t].omega_opt_ci[0], r[0].area.ks_p, r[t].area.ks_p);
+            CHECK(memcmp(band[0], band[t], sizeof band[0]) == 0,
+                  "%s bootstrap band on %d threads: the same as on 1",
+                  weighted ? "weighted" : "unweighted", t + 1);
+        }
+        CHECK(r[0].area.ks_resamples < 99 || r[0].shape.ks_resamples < 99 ||
+                  r[0].area.ad_resamples < 99 || r[0].shape.ad_resamples < 99,
+              "some p-value stopped early (%zu %zu %zu %zu)", r[0].area.ks_resamples,
+              r[0].area.ad_resamples, r[0].shape.ks_resamples, r[0].shape.ad_resamples);
+    }
+    gsl_rng_free(g);
+}
+
+/* fc_fit_options.size: a size the library does not know is refused; a caller built with a
+ * later header (a larger size) is served; the thread count is checked. */
+static void options_of_unknown_size_are_refused(void)
+{
+    double x[5] = {1, 2, 3, 4, 6};
+    fc_fit_options o;
+    fc_fit_options_default(&o);
+    CHECK(o.size == sizeof o && o.gof_stop == 20 && o.threads == 1, "defaults: size %zu", o.size);
+    o.gof_resamples = 19;
+    fc_lognormal_fit f;
+    fc_error err = {{0}};
+    o.size = 8;
+    fc_status st = fc_fit_lognormal(5, x, NULL, &o, 1, &f, &err);
+    CHECK(st == FC_EINVAL && strstr(err.msg, "fc_fit_options.size 8"), "size 8: %s", err.msg);
+    double A[5] = {1, 2, 3, 4, 6}, P[5] = {4, 6, 7, 8, 10};
+    fc_fit_result *r = malloc(sizeof *r);
+    CHECK(r != NULL, "memory");
+    st = fc_fit_sample(5, A, P, NULL, &o, r, &err);
+    CHECK(st == FC_EINVAL && strstr(err.msg, "fc_fit_options.size"), "fit_sample, size 8: %s",
+          err.msg);
+    free(r);
+    struct {
+        fc_fit_options o;
+        double later_field;
+    } later;
+    memset(&later, 0, sizeof later);
+    fc_fit_options_default(&later.o);
+    later.o.size = sizeof later;
+    later.o.gof_resamples = 19;
+    CHECK_OK(fc_fit_lognormal(5, x, NULL, &later.o, 1, &f, &err));
+    fc_fit_options_default(&o);
+    o.threads = 0;
+    st = fc_fit_lognormal(5, x, NULL, &o, 1, &f, &err);
+    CHECK(st == FC_EINVAL && strstr(err.msg, "threads = 0"), "threads 0: %s", err.msg);
+}
+
 static void correlated_feed_with_r0_is_the_lognormal_feed(void)
 {
     fc_feed *a = NULL, *b = NULL;
@@ -573,6 +748,9 @@ int main(int argc, char **argv)
     intervals_cover_at_the_stated_rate();
     large_sample_has_finite_intervals();
     gof_false_alarm_rate_is_nominal();
+    sequential_p_values_match_the_full_count();
+    results_do_not_depend_on_the_thread_count();
+    options_of_unknown_size_are_refused();
     correlated_feed_with_r0_is_the_lognormal_feed();
     sample_fit_recovers_parameters_and_flags_correlation();
     bootstrap_curve_band_matches_the_sample_bootstrap();

@@ -85,6 +85,14 @@ done
 run "$W/f3.json" "$FC" fit "$W/p.csv" --json --seed 6 --bootstrap 60 --gof-resamples 49
 norm_fit "$W/f3.json"
 same "fit --json --seed 5 (timings normalised)" "$W/f1.json.norm" "$W/f2.json.norm"
+# the same on 1, 2 and 3 threads (a weighted table; --gof-stop 5 stops some p-values early)
+for t in 1 2 3; do
+  run "$W/ft$t.json" "$FC" fit "$W/p.csv" --json --seed 5 --bootstrap 60 --gof-resamples 199 \
+    --gof-stop 5 --threads $t
+  norm_fit "$W/ft$t.json"
+done
+same "fit --threads 1 vs 2 (timings normalised)" "$W/ft1.json.norm" "$W/ft2.json.norm"
+same "fit --threads 1 vs 3 (timings normalised)" "$W/ft1.json.norm" "$W/ft3.json.norm"
 differ "fit --json --seed 5 vs --seed 6" "$W/f1.json.norm" "$W/f3.json.norm"
 # the normalisation touched only the timing lines
 if [[ $(diff "$W/f1.json" "$W/f1.json.norm" | grep -c '^[<>]' || true) -eq \

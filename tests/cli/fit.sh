@@ -63,6 +63,9 @@ expect 2 "--level: 'x' is not a finite number" -- "$FC" fit "$W/p.csv" --level x
 # invalid values: 3
 expect 3 "--bootstrap: 5 resamples: give at least 20" -- "$FC" fit "$W/p.csv" --bootstrap 5
 expect 3 "--level: 1.5 is invalid" -- "$FC" fit "$W/p.csv" --level 1.5
+expect 3 "--threads: 0 threads: give 1 to 1024" -- "$FC" fit "$W/p.csv" --threads 0
+expect 2 "--threads" -- "$FC" fit "$W/p.csv" --threads two
+expect 2 "--gof-stop" -- "$FC" fit "$W/p.csv" --gof-stop -1
 expect 3 "--precision: 0 is invalid" -- "$FC" fit "$W/p.csv" --precision 0
 expect 3 "column 'area': 0 must be > 0" -- "$FC" fit "$W/zero.csv"
 expect 3 "column 'area': -2 must be > 0" -- "$FC" fit "$W/neg.csv"
@@ -85,7 +88,8 @@ if "$FC" fit "$W/p.csv" --json "${opts[@]}" -o "$W/fit.json" 2>"$W/err"; then ok
 for key in '"n":' '"area":' '"shape":' '"mu":' '"sigma":' '"mu_ci":' '"sigma_ci":' '"ks_p":' \
   '"ad_p":' '"predictions":' '"empirical":' '"lognormal":' '"correlated_lognormal":' \
   '"omega_opt":' '"rho_free_max":' '"rho_stick_max":' '"omega_opt_ci":' '"rho_free_max_ci":' \
-  '"rho_stick_max_ci":' '"pearson":' '"spearman":' '"steps":' '"n_needed":'; do
+  '"rho_stick_max_ci":' '"pearson":' '"spearman":' '"steps":' '"n_needed":' \
+  '"ks_resamples":' '"ad_resamples":' '"gof_stop":'; do
   grep -qF -- "$key" "$W/fit.json" && ok || bad "fit.json lacks $key"
 done
 grep -qiE 'nan|inf' "$W/fit.json" && bad "fit.json has a NaN or Inf" || ok
