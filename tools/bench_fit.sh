@@ -9,7 +9,8 @@
 # Then (unless --quick) the Monte Carlo error of the p-values against run time: the spread
 # of KS and AD p-values over SEEDS seeds of the 3,000-particle sample for several
 # --gof-stop and --gof-resamples settings, with the resamples taken and the CPU time.
-# Usage: tools/bench_fit.sh [--quick] [RUNS (default 3)] [SEEDS (default 20)]
+# With BEFORE=DIR (a build folder of an earlier feedcov), that feedcov's fit runs too.
+# Usage: [BEFORE=DIR] tools/bench_fit.sh [--quick] [RUNS (default 3)] [SEEDS (default 20)]
 # Needs /usr/bin/python3 with numpy and scipy (tools/deps.sh --tools). Not a test.
 # GPL-3.0-or-later.
 set -euo pipefail
@@ -43,12 +44,17 @@ cpu() { sort -n -k1,1 "$1" | awk '{ v[NR] = $2 + $3 } END { print v[int((NR + 1)
 
 echo "feedcov fit against numpy/scipy ($(nproc) cores, median of $RUNS alternating runs; wall s, CPU s)"
 echo
-echo "| case | feedcov | feedcov 1 thread | feedcov --gof-stop 0 | numpy/scipy | numpy / feedcov | numpy / (--gof-stop 0) |"
-echo "|---|---|---|---|---|---|---|"
+BEFORE=${BEFORE:-}
+if [[ -n $BEFORE && ! -x $BEFORE/feedcov ]]; then
+  echo "bench_fit: BEFORE=$BEFORE has no feedcov" >&2
+  exit 2
+fi
+echo "| case | feedcov | feedcov 1 thread | feedcov --gof-stop 0 | numpy/scipy | numpy / feedcov | numpy / (--gof-stop 0) |${BEFORE:+ before | numpy / before |}"
+echo "|---|---|---|---|---|---|---|${BEFORE:+---|---|}"
 for c in "50001:" "3000:--bootstrap 1000"; do
   n=${c%%:*} extra=${c#*:}
   in="$W/p$n.csv"
-  rm -f "$W"/fc.* "$W"/np.* "$W"/fc1.* "$W"/fc0.*
+  rm -f "$W"/fc.* "$W"/np.* "$W"/fc1.* "$W"/fc0.* "$W"/old.*
   for ((i = 0; i < RUNS; i++)); do
     # shellcheck disable=SC2086
     wall fc.$n $FC fit "$in" --json $extra
@@ -58,12 +64,19 @@ for c in "50001:" "3000:--bootstrap 1000"; do
     wall fc0.$n $FC fit "$in" --json --gof-stop 0 $extra
     # shellcheck disable=SC2086
     wall np.$n $PY $NP fit "$in" $extra
+    # shellcheck disable=SC2086
+    [[ -z $BEFORE ]] || wall old.$n "$BEFORE/feedcov" fit "$in" --json $extra
   done
   f=$(median "$W/fc.$n") f1=$(median "$W/fc1.$n") f0=$(median "$W/fc0.$n") p=$(median "$W/np.$n")
-  printf '| %s particles%s | %s (%s) | %s (%s) | %s (%s) | %s (%s) | %.1f | %.1f |\n' "$n" \
+  printf '| %s particles%s | %s (%s) | %s (%s) | %s (%s) | %s (%s) | %.1f | %.1f |' "$n" \
     "${extra:+, $extra}" "$f" "$(cpu "$W/fc.$n")" "$f1" "$(cpu "$W/fc1.$n")" "$f0" \
     "$(cpu "$W/fc0.$n")" "$p" "$(cpu "$W/np.$n")" "$(echo "$p / $f" | bc -l)" \
     "$(echo "$p / $f0" | bc -l)"
+  if [[ -n $BEFORE ]]; then
+    o=$(median "$W/old.$n")
+    printf ' %s (%s) | %.1f |' "$o" "$(cpu "$W/old.$n")" "$(echo "$p / $o" | bc -l)"
+  fi
+  echo
 done
 ((QUICK)) && exit 0
 

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian packages feedcov needs, only those that are missing.
 # Usage: tools/deps.sh [--test|--tools]   (--test adds what the test suite and CI use;
-# --tools what the image front end's comparison and benchmark scripts use)
+# --tools what the comparison and benchmark scripts use: the image front end's, and
+# tools/bench_fit.sh's numpy/scipy reference)
 set -euo pipefail
 pkgs=(build-essential cmake pkg-config libgsl-dev libcjson-dev libopencv-dev libjpeg-dev libpng-dev libtiff-dev
       zlib1g-dev libplplot-dev
@@ -10,7 +11,7 @@ if [[ "${1:-}" == "--test" ]]; then
   pkgs+=(clang-format clang libclang-rt-14-dev chromium python3 valgrind time)
 fi
 if [[ "${1:-}" == "--tools" ]]; then
-  pkgs+=(python3 bc time imagej xvfb xauth openjdk-17-jdk-headless)
+  pkgs+=(python3 python3-numpy python3-scipy bc time imagej xvfb xauth openjdk-17-jdk-headless)
 fi
 missing=()
 for p in "${pkgs[@]}"; do

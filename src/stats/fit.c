@@ -374,6 +374,106 @@ static double corr_p(double r, double df)
     return 2.0 * gsl_cdf_tdist_Q(t, df);
 }
 
+/* Validates the particles and takes the logarithms: la = ln A, sm1 = s - 1, ls = ln(s - 1). */
+static fc_status sample_logs(size_t n, const double *area, const double *hull_perimeter,
+                             const double *weight, double circle_tol, double *sm1, double *la,
+                             double *ls, fc_error *err)
+{
+    size_t circles = 0, first_circle = 0;
+    for (size_t i = 0; i < n; i++) {
+        double A = area[i], P = hull_perimeter[i];
+        if (!(A > 0.0) || !isfinite(A))
+            return fc_error_set(err, FC_EINVAL, "particle %zu: area %g must be finite and > 0",
+                                i + 1, A);
+        if (!isfinite(P) || !(P > 0.0))
+            return fc_error_set(err, FC_EINVAL,
+                                "particle %zu: hull perimeter %g must be finite and > 0", i + 1, P);
+        if (weight && !(weight[i] >= 0.0 && weight[i] <= 1e300)) /* as fc_feed_empirical's */
+            return fc_error_set(err, FC_EINVAL, "particle %zu: weight %g must be in [0, 1e300]",
+                                i + 1, weight[i]);
+        double circ = sqrt(4.0 * M_PI * A);
+        double s = P / circ;
+        if (s < 1.0 - circle_tol)
+            return fc_error_set(err, FC_EINVAL,
+                                "particle %zu: hull perimeter %.17g is below that of a circle of "
+                                "area %.17g (%.17g)",
+                                i + 1, P, A, circ);
+        sm1[i] = s - 1.0;
+        if (!(sm1[i] > circle_tol)) {
+            if (!circles++)
+                first_circle = i;
+        }
+        la[i] = log(A);
+    }
+    if (circles)
+        return fc_error_set(err, FC_EINVAL,
+                            "%zu of %zu particles (the first is particle %zu) have shape factor "
+                            "s = 1 (a circle): ln(s - 1) is undefined, so s - 1 cannot be "
+                            "lognormal",
+                            circles, n, first_circle + 1);
+    for (size_t i = 0; i < n; i++)
+        ls[i] = log(sm1[i]);
+    return FC_OK;
+}
+
+/* fc_fit_lognormal of x on stream, its message prefixed with what was fitted. */
+static fc_status fit_one(size_t n, const double *x, const double *weight, const fc_fit_options *opt,
+                         unsigned long stream, const char *what, fc_lognormal_fit *out,
+                         fc_error *err)
+{
+    fc_status st = fc_fit_lognormal(n, x, weight, opt, stream, out, err);
+    if (st != FC_OK) {
+        char msg[FC_ERROR_MAX];
+        snprintf(msg, sizeof msg, "%s", err ? err->msg : "");
+        st = fc_error_set(err, st, "%s: %s", what, msg);
+    }
+    return st;
+}
+
+/* Pearson and Spearman correlation of la and ls and their p-values; idx, ra, rs are
+ * workspaces of n. */
+static void correlation(size_t n, const double *la, const double *ls, const double *weight,
+                        double neff, double level, size_t *idx, double *ra, double *rs,
+                        fc_fit_result *out)
+{
+    out->pearson = wpearson(n, la, ls, weight);
+    out->pearson_p = corr_p(out->pearson, neff - 2.0);
+    mid_ranks(n, la, idx, ra);
+    mid_ranks(n, ls, idx, rs);
+    out->spearman = wpearson(n, ra, rs, NULL);
+    out->spearman_p = corr_p(out->spearman, (double)n - 2.0);
+    out->correlated = out->pearson_p < 1.0 - level || out->spearman_p < 1.0 - level;
+}
+
+/* The empirical, independent lognormal and correlated lognormal predictions. */
+static fc_status three_predictions(size_t n, const double *area, const double *hull_perimeter,
+                                   const double *weight, const fc_fit_options *opt,
+                                   fc_fit_result *out, fc_error *err)
+{
+    fc_feed *feed = NULL;
+    fc_status st = fc_feed_empirical(n, area, hull_perimeter, weight, &opt->feed, &feed, err);
+    if (st == FC_OK)
+        st = predict3(feed, &opt->predict, &out->empirical, err);
+    fc_feed_free(feed);
+    feed = NULL;
+    if (st != FC_OK)
+        return st;
+    st = fc_feed_lognormal(out->area.mu, out->area.sigma, out->shape.mu, out->shape.sigma,
+                           &opt->feed, &feed, err);
+    if (st == FC_OK)
+        st = predict3(feed, &opt->predict, &out->lognormal, err);
+    fc_feed_free(feed);
+    feed = NULL;
+    if (st != FC_OK)
+        return st;
+    st = fc_fit_feed_correlated(out->area.mu, out->area.sigma, out->shape.mu, out->shape.sigma,
+                                out->pearson, opt->copula_nodes, &opt->feed, &feed, err);
+    if (st == FC_OK)
+        st = predict3(feed, &opt->predict, &out->correlated_lognormal, err);
+    fc_feed_free(feed);
+    return st;
+}
+
 fc_status fc_fit_sample(size_t n, const double *area, const double *hull_perimeter,
                         const double *weight, const fc_fit_options *opt_in, fc_fit_result *out,
                         fc_error *err)
@@ -390,126 +490,35 @@ fc_status fc_fit_sample(size_t n, const double *area, const double *hull_perimet
         return fc_error_set(err, FC_EINVAL,
                             "%zu particle%s: fitting a distribution needs at least 3", n,
                             n == 1 ? "" : "s");
-
     double *sm1 = malloc(n * sizeof *sm1);
     double *la = malloc(n * sizeof *la), *ls = malloc(n * sizeof *ls);
     double *ra = malloc(n * sizeof *ra), *rs = malloc(n * sizeof *rs);
     size_t *idx = malloc(n * sizeof *idx);
-    fc_feed *feed = NULL;
-    if (!sm1 || !la || !ls || !ra || !rs || !idx) {
+    if (!sm1 || !la || !ls || !ra || !rs || !idx)
         st = fc_error_set(err, FC_ENOMEM, "out of memory for %zu particles", n);
-        goto done;
-    }
-    size_t circles = 0, first_circle = 0;
-    for (size_t i = 0; i < n; i++) {
-        double A = area[i], P = hull_perimeter[i];
-        if (!(A > 0.0) || !isfinite(A)) {
-            st = fc_error_set(err, FC_EINVAL, "particle %zu: area %g must be finite and > 0", i + 1,
-                              A);
-            goto done;
-        }
-        if (!isfinite(P) || !(P > 0.0)) {
-            st = fc_error_set(err, FC_EINVAL,
-                              "particle %zu: hull perimeter %g must be finite and > 0", i + 1, P);
-            goto done;
-        }
-        if (weight && !(weight[i] >= 0.0 && weight[i] <= 1e300)) { /* as fc_feed_empirical's */
-            st = fc_error_set(err, FC_EINVAL, "particle %zu: weight %g must be in [0, 1e300]",
-                              i + 1, weight[i]);
-            goto done;
-        }
-        double circ = sqrt(4.0 * M_PI * A);
-        double s = P / circ;
-        if (s < 1.0 - opt->feed.circle_tol) {
-            st = fc_error_set(err, FC_EINVAL,
-                              "particle %zu: hull perimeter %.17g is below that of a circle of "
-                              "area %.17g (%.17g)",
-                              i + 1, P, A, circ);
-            goto done;
-        }
-        sm1[i] = s - 1.0;
-        if (!(sm1[i] > opt->feed.circle_tol)) {
-            if (!circles++)
-                first_circle = i;
-        }
-        la[i] = log(A);
-    }
-    if (circles) {
-        st = fc_error_set(err, FC_EINVAL,
-                          "%zu of %zu particles (the first is particle %zu) have shape factor "
-                          "s = 1 (a circle): ln(s - 1) is undefined, so s - 1 cannot be lognormal",
-                          circles, n, first_circle + 1);
-        goto done;
-    }
-    for (size_t i = 0; i < n; i++)
-        ls[i] = log(sm1[i]);
-
+    if (st == FC_OK)
+        st = sample_logs(n, area, hull_perimeter, weight, opt->feed.circle_tol, sm1, la, ls, err);
     out->n = n;
     out->weighted = weight != NULL;
     out->level = opt->level;
-    st = fc_fit_lognormal(n, area, weight, opt, 1, &out->area, err);
-    if (st != FC_OK) {
-        char msg[FC_ERROR_MAX];
-        snprintf(msg, sizeof msg, "%s", err ? err->msg : "");
-        st = fc_error_set(err, st, "area: %s", msg);
-        goto done;
+    if (st == FC_OK)
+        st = fit_one(n, area, weight, opt, 1, "area", &out->area, err);
+    if (st == FC_OK)
+        st = fit_one(n, sm1, weight, opt, 2, "shape factor s - 1", &out->shape, err);
+    if (st == FC_OK) {
+        /* the weights are valid now (the fits checked them) */
+        out->n_eff = fc_moments(n, la, weight).neff;
+        correlation(n, la, ls, weight, out->n_eff, opt->level, idx, ra, rs, out);
+        st = three_predictions(n, area, hull_perimeter, weight, opt, out, err);
     }
-    st = fc_fit_lognormal(n, sm1, weight, opt, 2, &out->shape, err);
-    if (st != FC_OK) {
-        char msg[FC_ERROR_MAX];
-        snprintf(msg, sizeof msg, "%s", err ? err->msg : "");
-        st = fc_error_set(err, st, "shape factor s - 1: %s", msg);
-        goto done;
-    }
-
-    /* the weights are valid now (the fits checked them) */
-    fc_wmoments m = fc_moments(n, la, weight);
-    out->n_eff = m.neff;
-
-    /* correlation of ln A and ln(s - 1) */
-    out->pearson = wpearson(n, la, ls, weight);
-    out->pearson_p = corr_p(out->pearson, m.neff - 2.0);
-    mid_ranks(n, la, idx, ra);
-    mid_ranks(n, ls, idx, rs);
-    out->spearman = wpearson(n, ra, rs, NULL);
-    out->spearman_p = corr_p(out->spearman, (double)n - 2.0);
-    out->correlated = out->pearson_p < 1.0 - opt->level || out->spearman_p < 1.0 - opt->level;
-
-    /* three predictions */
-    st = fc_feed_empirical(n, area, hull_perimeter, weight, &opt->feed, &feed, err);
-    if (st == FC_OK)
-        st = predict3(feed, &opt->predict, &out->empirical, err);
-    fc_feed_free(feed);
-    feed = NULL;
-    if (st != FC_OK)
-        goto done;
-    st = fc_feed_lognormal(out->area.mu, out->area.sigma, out->shape.mu, out->shape.sigma,
-                           &opt->feed, &feed, err);
-    if (st == FC_OK)
-        st = predict3(feed, &opt->predict, &out->lognormal, err);
-    fc_feed_free(feed);
-    feed = NULL;
-    if (st != FC_OK)
-        goto done;
-    st = fc_fit_feed_correlated(out->area.mu, out->area.sigma, out->shape.mu, out->shape.sigma,
-                                out->pearson, opt->copula_nodes, &opt->feed, &feed, err);
-    if (st == FC_OK)
-        st = predict3(feed, &opt->predict, &out->correlated_lognormal, err);
-    fc_feed_free(feed);
-    feed = NULL;
-    if (st != FC_OK)
-        goto done;
-
-    /* bootstrap of the empirical prediction */
-    st = fc_fit_bootstrap_prediction(n, area, hull_perimeter, weight, opt, out, err);
-done:
+    if (st == FC_OK) /* bootstrap of the empirical prediction */
+        st = fc_fit_bootstrap_prediction(n, area, hull_perimeter, weight, opt, out, err);
     free(sm1);
     free(la);
     free(ls);
     free(ra);
     free(rs);
     free(idx);
-    fc_feed_free(feed);
     if (st != FC_OK)
         memset(out, 0, sizeof *out);
     return st;
