@@ -351,7 +351,7 @@ static void print_table(FILE *fp, const char *input, const fc_fit_result *r,
     fprintf(fp, "\n\nlognormal fits, ln x ~ N(mu, sigma^2); %g %% intervals; p-values from ", L);
     if (fo->gof_stop)
         fprintf(fp,
-                "up to %zu parametric resamples, each stopped at its %zu-th exceedance\n  "
+                "up to %zu parametric resamples, each stopped at %zu exceedances\n  "
                 "(resamples taken: A KS %zu, AD %zu; s - 1 KS %zu, AD %zu)\n",
                 fo->gof_resamples, fo->gof_stop, r->area.ks_resamples, r->area.ad_resamples,
                 r->shape.ks_resamples, r->shape.ad_resamples);
