@@ -72,8 +72,8 @@ fc_status fc_batch_quantities(size_t n, const double *area, const double *perim,
     return st;
 }
 
-/* The quantities of B particle resamples (fc_resample, the resampler of fc_fit_sample's
- * bootstrap, on a stream of its own): qs[b * Q_COUNT + k], malloc'd into *out. */
+/* The quantities of B particle resamples (fc_resample, the library's particle resampler,
+ * on a stream of its own): qs[b * Q_COUNT + k], malloc'd into *out. */
 fc_status fc_batch_bootstrap(size_t n, const double *area, const double *perim,
                              const double *weight, double omega, size_t B, unsigned long seed,
                              double **out, fc_error *err)
@@ -89,7 +89,7 @@ fc_status fc_batch_bootstrap(size_t n, const double *area, const double *perim,
         st = fc_error_set(err, FC_ENOMEM, "out of memory for the bootstrap");
         goto done;
     }
-    /* the library's resampler, the one fc_fit_sample's bootstrap uses */
+    /* the library's resampler */
     for (size_t b = 0; b < B && st == FC_OK; b++) {
         st = fc_resample(rng, n, area, perim, weight, ra, rp, rw, err);
         if (st == FC_OK)
