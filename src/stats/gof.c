@@ -174,10 +174,10 @@ static fc_status gof_task(void *vctx, unsigned worker, size_t b, fc_error *err)
     fc_task_rng_seed(r, c->seed, c->stream, b);
     double S = 0.0;
     for (size_t i = 0; i < n; i++) {
-        S -= log(fc_task_u01_open0(r));
+        S -= log(fc_task_u01_open(r));
         yb[i] = S;
     }
-    const double total = S - log(fc_task_u01_open0(r));
+    const double total = S - log(fc_task_u01_open(r));
     for (size_t i = 0; i < n; i++) {
         double u = yb[i] / total;
         yb[i] =

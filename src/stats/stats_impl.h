@@ -49,10 +49,11 @@ static inline uint64_t fc_xoshiro_next(fc_xoshiro *x)
     return r;
 }
 
-/* Uniform on (0, 1], 53 random bits: -log of it is a standard exponential. */
-static inline double fc_task_u01_open0(gsl_rng *r)
+/* Uniform on (0, 1): (k + 1/2) / 2^52 for 52 random bits k, exact, never 0 or 1, so that
+ * -log of it is a standard exponential > 0 (the sorted normals' partial sums increase). */
+static inline double fc_task_u01_open(gsl_rng *r)
 {
-    return (double)((fc_xoshiro_next((fc_xoshiro *)r->state) >> 11) + 1) * 0x1.0p-53;
+    return ((double)(fc_xoshiro_next((fc_xoshiro *)r->state) >> 12) + 0.5) * 0x1.0p-52;
 }
 
 /* Uniform integer in [0, n), n <= 2^32, without bias (Lemire's multiply-and-reject). */
