@@ -8,6 +8,7 @@
  * above by M_{b,0} exp(-y (1 - delta_b)) and, if that bound is not negligible against
  * the expanded part, the caller sums exactly. Bins are found from the top bits of the
  * IEEE-754 representation of c (exponent and `bits` mantissa bits), no logarithm. */
+#define _DEFAULT_SOURCE /* lgamma_r */
 #include "laplace.h"
 
 #include "alloc.h"
@@ -49,7 +50,9 @@ static double double_of(uint64_t u)
 static double expansion_limit(int K, double tol)
 {
     double lo = 0.0, hi = 4.0;
-    double lgk = lgamma((double)K + 2.0);
+    int sign; /* lgamma_r, not lgamma, which writes the global signgam (feeds are built on
+               * several threads at once, e.g. by fc_fit_sample's bootstrap) */
+    double lgk = lgamma_r((double)K + 2.0, &sign);
     for (int it = 0; it < 200; it++) {
         double mid = 0.5 * (lo + hi);
         double lr = (K + 1) * log(mid) - lgk + 2.0 * mid;

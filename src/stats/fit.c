@@ -1,22 +1,18 @@
-/* feedcov: lognormal fits, goodness of fit, correlation and bootstrap intervals of the
- * prediction. GPL-3.0-or-later. */
+/* feedcov: lognormal fits and their intervals, the correlation, the three predictions and
+ * the correlated lognormal feed; fc_fit_sample's steps in order (the goodness of fit is in
+ * gof.c, the bootstrap in bootstrap.c). GPL-3.0-or-later. */
 #include "feedcov/fit.h"
 
-#include <float.h>
 #include <math.h>
-#include <stdint.h>
+#include <stddef.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include <gsl/gsl_cdf.h>
 #include <gsl/gsl_integration.h>
 #include <gsl/gsl_math.h>
-#include <gsl/gsl_randist.h>
-#include <gsl/gsl_rng.h>
-#include <gsl/gsl_sf_erf.h>
 #include <gsl/gsl_sort.h>
-#include <gsl/gsl_statistics_double.h>
 
 #include "stats_impl.h"
 

@@ -140,7 +140,7 @@ void fc_gof_fit_logs(size_t n, const double *y, const double *w, double sw, fc_z
 
 /* ---- the parametric bootstrap, one task per resample ---------------------------------- */
 
-enum { GE_KS = 1, GE_AD = 2, GE_DONE = 4 };
+enum { GE_KS = 1, GE_AD = 2 };
 
 typedef struct gof_ctx {
     size_t n;
@@ -151,7 +151,8 @@ typedef struct gof_ctx {
     gsl_rng **rng;        /* per worker */
     double **yb, **wb;    /* per worker */
     fc_zw **work;         /* per worker */
-    unsigned char *flags; /* per resample: GE_* */
+    unsigned char *flags; /* per resample: GE_*, written by its task */
+    unsigned char *done;  /* per resample: finished (read and written under the lock) */
     size_t prefix;        /* resamples 0..prefix-1 are done and counted */
     size_t g_ks, g_ad;    /* exceedances among them */
     size_t l_ks, l_ad;    /* resamples at the h-th exceedance (0: not reached) */
@@ -201,8 +202,8 @@ static fc_status gof_task(void *vctx, unsigned worker, size_t b, fc_error *err)
 static size_t gof_done(void *vctx, size_t b)
 {
     gof_ctx *c = vctx;
-    c->flags[b] |= GE_DONE;
-    while (c->prefix < c->m && (c->flags[c->prefix] & GE_DONE)) {
+    c->done[b] = 1;
+    while (c->prefix < c->m && c->done[c->prefix]) {
         unsigned char f = c->flags[c->prefix++];
         c->g_ks += (f & GE_KS) != 0;
         c->g_ad += (f & GE_AD) != 0;
@@ -244,7 +245,8 @@ fc_status fc_gof_pvalues(size_t n, const double *w, double sw, const fc_fit_opti
     c.wb = w ? calloc(nt, sizeof *c.wb) : NULL;
     c.work = calloc(nt, sizeof *c.work);
     c.flags = calloc(c.m, 1);
-    int ok = c.rng && c.yb && (!w || c.wb) && c.work && c.flags;
+    c.done = calloc(c.m, 1);
+    int ok = c.rng && c.yb && (!w || c.wb) && c.work && c.flags && c.done;
     for (unsigned t = 0; ok && t < nt; t++) {
         c.rng[t] = fc_task_rng_alloc();
         c.yb[t] = malloc(n * sizeof **c.yb);
@@ -277,5 +279,6 @@ fc_status fc_gof_pvalues(size_t n, const double *w, double sw, const fc_fit_opti
     free(c.wb);
     free(c.work);
     free(c.flags);
+    free(c.done);
     return st;
 }
