@@ -1,27 +1,25 @@
-/* feedcov: lognormal fits, goodness of fit, correlation and bootstrap intervals of the
- * prediction. GPL-3.0-or-later. */
+/* feedcov: lognormal fits and their intervals, the correlation, the three predictions and
+ * the correlated lognormal feed; fc_fit_sample's steps in order (the goodness of fit is in
+ * gof.c, the bootstrap in bootstrap.c). GPL-3.0-or-later. */
 #include "feedcov/fit.h"
 
-#include <float.h>
 #include <math.h>
-#include <stdint.h>
+#include <stddef.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include <gsl/gsl_cdf.h>
 #include <gsl/gsl_integration.h>
 #include <gsl/gsl_math.h>
-#include <gsl/gsl_randist.h>
-#include <gsl/gsl_rng.h>
-#include <gsl/gsl_sf_erf.h>
 #include <gsl/gsl_sort.h>
-#include <gsl/gsl_statistics_double.h>
 
 #include "stats_impl.h"
 
 void fc_fit_options_default(fc_fit_options *opt)
 {
+    memset(opt, 0, sizeof *opt);
+    opt->size = sizeof *opt;
     opt->level = 0.95;
     opt->gof_resamples = 999;
     opt->bootstrap = 200;
@@ -30,28 +28,8 @@ void fc_fit_options_default(fc_fit_options *opt)
     opt->copula_nodes = 48;
     fc_feed_options_default(&opt->feed);
     fc_predict_options_default(&opt->predict);
-}
-
-/* One random stream per (seed, stream): MT19937 seeded by a splitmix64 hash of both.
- * The generator is allocated here, not by gsl_rng_alloc, which reports a failed malloc
- * through the caller's GSL error handler (abort by default); gsl_rng_free frees it. */
-static gsl_rng *stream_alloc(unsigned long seed, unsigned long stream)
-{
-    gsl_rng *r = malloc(sizeof *r);
-    if (!r)
-        return NULL;
-    r->type = gsl_rng_mt19937;
-    r->state = calloc(1, r->type->size);
-    if (!r->state) {
-        free(r);
-        return NULL;
-    }
-    uint64_t z = (uint64_t)seed * 0x9E3779B97F4A7C15ull + (uint64_t)stream + 1;
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    z ^= z >> 31;
-    gsl_rng_set(r, (unsigned long)(z & 0xFFFFFFFFul) | 1ul);
-    return r;
+    opt->gof_stop = 20;
+    opt->threads = 1;
 }
 
 static fc_status check_options(const fc_fit_options *o, fc_error *err)
@@ -64,7 +42,26 @@ static fc_status check_options(const fc_fit_options *o, fc_error *err)
                             o->precision);
     if (o->copula_nodes < 2 || o->copula_nodes > 200)
         return fc_error_set(err, FC_EINVAL, "%zu copula nodes: give 2 to 200", o->copula_nodes);
+    if (o->threads < 1 || o->threads > 1024)
+        return fc_error_set(err, FC_EINVAL, "threads = %u is invalid: give 1 to 1024", o->threads);
     return FC_OK;
+}
+
+fc_status fc_fit_options_take(const fc_fit_options *opt, fc_fit_options *o, fc_error *err)
+{
+    fc_fit_options_default(o);
+    if (opt) {
+        /* the first layout with a size ends with threads; later ones may add fields */
+        const size_t least = offsetof(fc_fit_options, threads) + sizeof(unsigned);
+        if (opt->size < least || opt->size > ((size_t)1 << 16))
+            return fc_error_set(err, FC_EINVAL,
+                                "fc_fit_options.size %zu is not a size this library knows (fill "
+                                "the options with fc_fit_options_default)",
+                                opt->size);
+        memcpy(o, opt, opt->size < sizeof *o ? opt->size : sizeof *o);
+        o->size = sizeof *o;
+    }
+    return check_options(o, err);
 }
 
 /* The library never lets GSL call the caller's error handler (abort by default).
@@ -186,136 +183,16 @@ static double t_quantile(double p, double df)
     return z + r * (g1 + r * (g2 + r * (g3 + r * g4)));
 }
 
-/* Weighted moments of y: sum w, n_eff, mean and the MLE variance. w NULL: equal. */
-typedef struct wmoments {
-    double sw, neff, mean, var;
-} wmoments;
-
-static wmoments moments(size_t n, const double *y, const double *w)
-{
-    wmoments m = {0, 0, 0, 0};
-    /* in units of the largest weight: sum w^2 overflows from w ~ 1e154 (weights go to
-     * 1e300), and n_eff, the mean and the variance do not depend on the unit */
-    double wmax = 0;
-    for (size_t i = 0; w && i < n; i++)
-        if (w[i] > wmax)
-            wmax = w[i];
-    const double unit = w && wmax > 0 ? 1.0 / wmax : 1.0;
-    double su = 0, su2 = 0, s = 0;
-    for (size_t i = 0; i < n; i++) {
-        double ui = w ? w[i] * unit : 1.0;
-        su += ui;
-        su2 += ui * ui;
-        s += ui * y[i];
-    }
-    m.sw = w && wmax > 0 ? su * wmax : su;
-    m.mean = s / su;
-    m.neff = su * su / su2;
-    /* two-pass variance, sum w (y - mean)^2 / sum w */
-    double v = 0;
-    for (size_t i = 0; i < n; i++) {
-        double d = y[i] - m.mean;
-        v += (w ? w[i] * unit : 1.0) * d * d;
-    }
-    m.var = v / su;
-    return m;
-}
-
-typedef struct zw {
-    double z, w;
-} zw;
-
-static int cmp_zw(const void *a, const void *b)
-{
-    double x = ((const zw *)a)->z, y = ((const zw *)b)->z;
-    return (x > y) - (x < y);
-}
-
-/* ln Phi(z), accurate in both tails. */
-static double log_phi(double z)
-{
-    gsl_sf_result r; /* the _e form: no error-handler call (none arises for finite z) */
-    gsl_sf_log_erfc_e(-z / M_SQRT2, &r);
-    return r.val - M_LN2;
-}
-
-/* KS distance and AD A^2 of the standardised values z[i] (weights w[i], summing to 1,
- * sorted by z) against the standard normal. Between consecutive values the weighted
- * empirical distribution F_n is a constant c, and
- *   int (c - u)^2 / (u (1 - u)) du = [c^2 ln u - (1 - c)^2 ln(1 - u) - u],
- * summed exactly over the intervals [0, u_1], ..., [u_n, 1] (u_i = Phi(z_i)); with equal
- * weights this is the usual -n - sum (2i-1)/n [ln u_i + ln(1 - u_{n+1-i})]. */
-static void gof_stats(size_t n, const zw *p, double neff, double *ks, double *ad)
-{
-    double a = 0.0, d = 0.0, c = 0.0;
-    double u_prev = 0.0, lu_prev = 0.0, l1u_prev = 0.0;
-    for (size_t i = 0; i <= n; i++) {
-        int last = i == n;
-        double u = 1.0, lu = 0.0, l1u = 0.0;
-        if (!last) {
-            /* ln u and ln(1 - u) from one tail evaluation: the smaller tail directly, the
-             * other through log1p, which is accurate there */
-            if (p[i].z < 0.0) {
-                lu = log_phi(p[i].z);
-                u = exp(lu);
-                l1u = log1p(-u);
-            } else {
-                l1u = log_phi(-p[i].z);
-                u = -expm1(l1u);
-                lu = log1p(-exp(l1u));
-            }
-        }
-        /* interval [u_prev, u] on which F_n = cc; at u = 0 (c = 0) and u = 1 (c = 1) the
-         * antiderivative's limits are 0 and -1 */
-        double cc = last ? 1.0 : c;
-        double g_right = last ? -1.0 : cc * cc * lu - (1 - cc) * (1 - cc) * l1u - u;
-        double g_left = i == 0 ? 0.0 : cc * cc * lu_prev - (1 - cc) * (1 - cc) * l1u_prev - u_prev;
-        a += g_right - g_left;
-        if (last)
-            break;
-        /* KS: F_n jumps at z_i (once for a run of ties) */
-        if (i == 0 || p[i].z != p[i - 1].z)
-            d = fmax(d, fabs(u - c));
-        c = fmin(1.0, c + p[i].w);
-        if (i + 1 == n || p[i + 1].z != p[i].z)
-            d = fmax(d, fabs(c - u));
-        u_prev = u;
-        lu_prev = lu;
-        l1u_prev = l1u;
-    }
-    *ks = d;
-    *ad = neff * fmax(a, 0.0);
-}
-
-/* Fits y (already logarithms) and computes the standardised statistics. work holds n
- * entries. */
-static void fit_logs(size_t n, const double *y, const double *w, double sw, zw *work, wmoments *m,
-                     double *ks, double *ad, int sorted)
-{
-    *m = moments(n, y, w);
-    double sd = sqrt(m->var);
-    for (size_t i = 0; i < n; i++) {
-        work[i].z = (y[i] - m->mean) / sd;
-        work[i].w = (w ? w[i] : 1.0) / sw;
-    }
-    if (!sorted)
-        qsort(work, n, sizeof *work, cmp_zw);
-    gof_stats(n, work, m->neff, ks, ad);
-}
-
-fc_status fc_fit_lognormal(size_t n, const double *x, const double *w, const fc_fit_options *opt,
+fc_status fc_fit_lognormal(size_t n, const double *x, const double *w, const fc_fit_options *opt_in,
                            unsigned long stream, fc_lognormal_fit *out, fc_error *err)
 {
-    fc_fit_options def;
-    if (!opt) {
-        fc_fit_options_default(&def);
-        opt = &def;
-    }
     if (!x || !out)
         return fc_error_set(err, FC_EINVAL, "fc_fit_lognormal: NULL argument");
-    fc_status st = check_options(opt, err);
+    fc_fit_options optv;
+    fc_status st = fc_fit_options_take(opt_in, &optv, err);
     if (st != FC_OK)
         return st;
+    const fc_fit_options *opt = &optv;
     memset(out, 0, sizeof *out);
     if (n < 3)
         return fc_error_set(err, FC_EINVAL, "%zu value%s: a lognormal fit needs at least 3", n,
@@ -331,17 +208,14 @@ fc_status fc_fit_lognormal(size_t n, const double *x, const double *w, const fc_
                                 w[i]);
     }
     double *y = malloc(n * sizeof *y);
-    double *yb = malloc(n * sizeof *yb);
-    double *wb = w ? malloc(n * sizeof *wb) : NULL;
-    zw *work = malloc(n * sizeof *work);
-    gsl_rng *rng = opt->gof_resamples ? stream_alloc(opt->seed, stream) : NULL;
-    if (!y || !yb || (w && !wb) || !work || (opt->gof_resamples && !rng)) {
+    fc_zw *work = malloc(n * sizeof *work);
+    if (!y || !work) {
         st = fc_error_set(err, FC_ENOMEM, "out of memory fitting %zu values", n);
         goto done;
     }
     for (size_t i = 0; i < n; i++)
         y[i] = log(x[i]);
-    wmoments m = moments(n, y, w);
+    fc_wmoments m = fc_moments(n, y, w);
     if (!(m.sw > 0.0)) {
         st = fc_error_set(err, FC_EINVAL, "every weight is 0");
         goto done;
@@ -360,8 +234,8 @@ fc_status fc_fit_lognormal(size_t n, const double *x, const double *w, const fc_
                           exp(m.mean));
         goto done;
     }
-    wmoments mm;
-    fit_logs(n, y, w, m.sw, work, &mm, &out->ks, &out->ad, 0);
+    fc_wmoments mm;
+    fc_gof_fit_logs(n, y, w, m.sw, work, &mm, &out->ks, &out->ad, 0);
     out->mu = m.mean;
     out->sigma = sqrt(m.var);
 
@@ -384,45 +258,11 @@ fc_status fc_fit_lognormal(size_t n, const double *x, const double *w, const fc_
         goto done;
     }
 
-    /* Parametric bootstrap of the statistics with estimated parameters. The statistics
-     * are invariant under y -> a + b y, so standard normal draws suffice, and they are
-     * drawn already sorted: with S_i the partial sums of n + 1 standard exponentials,
-     * S_i / S_{n+1} (i = 1..n) are the order statistics of n uniforms, and
-     * y_(i) = Phi^-1(S_i / S_{n+1}) (the upper half from the upper tail, 1 - U =
-     * (S_{n+1} - S_i) / S_{n+1}, without cancellation). Under the null the values do not
-     * depend on the weights, so the weights go with the order statistics in a random
-     * permutation. */
-    size_t ge_ks = 0, ge_ad = 0;
-    for (size_t b = 0; b < opt->gof_resamples; b++) {
-        double S = 0.0;
-        for (size_t i = 0; i < n; i++) {
-            S += gsl_ran_exponential(rng, 1.0);
-            yb[i] = S;
-        }
-        double total = S + gsl_ran_exponential(rng, 1.0);
-        for (size_t i = 0; i < n; i++) {
-            double u = yb[i] / total;
-            yb[i] = u <= 0.5 ? gsl_cdf_ugaussian_Pinv(u)
-                             : -gsl_cdf_ugaussian_Pinv((total - yb[i]) / total);
-        }
-        if (wb) {
-            memcpy(wb, w, n * sizeof *wb);
-            gsl_ran_shuffle(rng, wb, n, sizeof *wb);
-        }
-        double ks, ad;
-        fit_logs(n, yb, wb, m.sw, work, &mm, &ks, &ad, 1);
-        ge_ks += ks >= out->ks;
-        ge_ad += ad >= out->ad;
-    }
-    out->ks_p = (1.0 + (double)ge_ks) / (1.0 + (double)opt->gof_resamples);
-    out->ad_p = (1.0 + (double)ge_ad) / (1.0 + (double)opt->gof_resamples);
-    st = FC_OK;
+    /* the parametric bootstrap of the statistics with estimated parameters */
+    st = fc_gof_pvalues(n, w, m.sw, opt, stream, out, err);
 done:
     free(y);
-    free(yb);
-    free(wb);
     free(work);
-    gsl_rng_free(rng);
     if (st != FC_OK)
         memset(out, 0, sizeof *out);
     return st;
@@ -510,7 +350,7 @@ static void mid_ranks(size_t n, const double *v, size_t *idx, double *rank)
 /* Weighted Pearson correlation. */
 static double wpearson(size_t n, const double *x, const double *y, const double *w)
 {
-    wmoments mx = moments(n, x, w), my = moments(n, y, w);
+    fc_wmoments mx = fc_moments(n, x, w), my = fc_moments(n, y, w);
     double c = 0;
     for (size_t i = 0; i < n; i++)
         c += (w ? w[i] : 1.0) * (x[i] - mx.mean) * (y[i] - my.mean);
@@ -530,133 +370,90 @@ static double corr_p(double r, double df)
     return 2.0 * gsl_cdf_tdist_Q(t, df);
 }
 
-static void percentile_ci(double *v, size_t b, double level, double ci[2])
+/* Validates the particles and takes the logarithms: la = ln A, sm1 = s - 1, ls = ln(s - 1). */
+static fc_status sample_logs(size_t n, const double *area, const double *hull_perimeter,
+                             const double *weight, double circle_tol, double *sm1, double *la,
+                             double *ls, fc_error *err)
 {
-    gsl_sort(v, 1, b);
-    double a = 1.0 - level;
-    ci[0] = gsl_stats_quantile_from_sorted_data(v, 1, b, a / 2.0);
-    ci[1] = gsl_stats_quantile_from_sorted_data(v, 1, b, 1.0 - a / 2.0);
-}
-
-static double rel_half(const double ci[2], double est)
-{
-    return est != 0.0 ? 0.5 * (ci[1] - ci[0]) / fabs(est) : 0.0;
-}
-
-fc_status fc_fit_sample(size_t n, const double *area, const double *hull_perimeter,
-                        const double *weight, const fc_fit_options *opt, fc_fit_result *out,
-                        fc_error *err)
-{
-    fc_fit_options def;
-    if (!opt) {
-        fc_fit_options_default(&def);
-        opt = &def;
-    }
-    if (!area || !hull_perimeter || !out)
-        return fc_error_set(err, FC_EINVAL, "fc_fit_sample: NULL argument");
-    fc_status st = check_options(opt, err);
-    if (st != FC_OK)
-        return st;
-    memset(out, 0, sizeof *out);
-    if (n < 3)
-        return fc_error_set(err, FC_EINVAL,
-                            "%zu particle%s: fitting a distribution needs at least 3", n,
-                            n == 1 ? "" : "s");
-
-    double *sm1 = malloc(n * sizeof *sm1);
-    double *la = malloc(n * sizeof *la), *ls = malloc(n * sizeof *ls);
-    double *ra = malloc(n * sizeof *ra), *rs = malloc(n * sizeof *rs);
-    size_t *idx = malloc(n * sizeof *idx);
-    double *ba = NULL, *bp = NULL, *bw = NULL, *bo = NULL, *bf = NULL, *bs = NULL, *tmp = NULL;
-    gsl_rng *rng = NULL;
-    fc_feed *feed = NULL;
-    if (!sm1 || !la || !ls || !ra || !rs || !idx) {
-        st = fc_error_set(err, FC_ENOMEM, "out of memory for %zu particles", n);
-        goto done;
-    }
     size_t circles = 0, first_circle = 0;
     for (size_t i = 0; i < n; i++) {
         double A = area[i], P = hull_perimeter[i];
-        if (!(A > 0.0) || !isfinite(A)) {
-            st = fc_error_set(err, FC_EINVAL, "particle %zu: area %g must be finite and > 0", i + 1,
-                              A);
-            goto done;
-        }
-        if (!isfinite(P) || !(P > 0.0)) {
-            st = fc_error_set(err, FC_EINVAL,
-                              "particle %zu: hull perimeter %g must be finite and > 0", i + 1, P);
-            goto done;
-        }
-        if (weight && !(weight[i] >= 0.0 && weight[i] <= 1e300)) { /* as fc_feed_empirical's */
-            st = fc_error_set(err, FC_EINVAL, "particle %zu: weight %g must be in [0, 1e300]",
-                              i + 1, weight[i]);
-            goto done;
-        }
+        if (!(A > 0.0) || !isfinite(A))
+            return fc_error_set(err, FC_EINVAL, "particle %zu: area %g must be finite and > 0",
+                                i + 1, A);
+        if (!isfinite(P) || !(P > 0.0))
+            return fc_error_set(err, FC_EINVAL,
+                                "particle %zu: hull perimeter %g must be finite and > 0", i + 1, P);
+        if (weight && !(weight[i] >= 0.0 && weight[i] <= 1e300)) /* as fc_feed_empirical's */
+            return fc_error_set(err, FC_EINVAL, "particle %zu: weight %g must be in [0, 1e300]",
+                                i + 1, weight[i]);
         double circ = sqrt(4.0 * M_PI * A);
         double s = P / circ;
-        if (s < 1.0 - opt->feed.circle_tol) {
-            st = fc_error_set(err, FC_EINVAL,
-                              "particle %zu: hull perimeter %.17g is below that of a circle of "
-                              "area %.17g (%.17g)",
-                              i + 1, P, A, circ);
-            goto done;
-        }
+        if (s < 1.0 - circle_tol)
+            return fc_error_set(err, FC_EINVAL,
+                                "particle %zu: hull perimeter %.17g is below that of a circle of "
+                                "area %.17g (%.17g)",
+                                i + 1, P, A, circ);
         sm1[i] = s - 1.0;
-        if (!(sm1[i] > opt->feed.circle_tol)) {
+        if (!(sm1[i] > circle_tol)) {
             if (!circles++)
                 first_circle = i;
         }
         la[i] = log(A);
     }
-    if (circles) {
-        st = fc_error_set(err, FC_EINVAL,
-                          "%zu of %zu particles (the first is particle %zu) have shape factor "
-                          "s = 1 (a circle): ln(s - 1) is undefined, so s - 1 cannot be lognormal",
-                          circles, n, first_circle + 1);
-        goto done;
-    }
+    if (circles)
+        return fc_error_set(err, FC_EINVAL,
+                            "%zu of %zu particles (the first is particle %zu) have shape factor "
+                            "s = 1 (a circle): ln(s - 1) is undefined, so s - 1 cannot be "
+                            "lognormal",
+                            circles, n, first_circle + 1);
     for (size_t i = 0; i < n; i++)
         ls[i] = log(sm1[i]);
+    return FC_OK;
+}
 
-    out->n = n;
-    out->weighted = weight != NULL;
-    out->level = opt->level;
-    st = fc_fit_lognormal(n, area, weight, opt, 1, &out->area, err);
+/* fc_fit_lognormal of x on stream, its message prefixed with what was fitted. */
+static fc_status fit_one(size_t n, const double *x, const double *weight, const fc_fit_options *opt,
+                         unsigned long stream, const char *what, fc_lognormal_fit *out,
+                         fc_error *err)
+{
+    fc_status st = fc_fit_lognormal(n, x, weight, opt, stream, out, err);
     if (st != FC_OK) {
         char msg[FC_ERROR_MAX];
         snprintf(msg, sizeof msg, "%s", err ? err->msg : "");
-        st = fc_error_set(err, st, "area: %s", msg);
-        goto done;
+        st = fc_error_set(err, st, "%s: %s", what, msg);
     }
-    st = fc_fit_lognormal(n, sm1, weight, opt, 2, &out->shape, err);
-    if (st != FC_OK) {
-        char msg[FC_ERROR_MAX];
-        snprintf(msg, sizeof msg, "%s", err ? err->msg : "");
-        st = fc_error_set(err, st, "shape factor s - 1: %s", msg);
-        goto done;
-    }
+    return st;
+}
 
-    /* the weights are valid now (the fits checked them) */
-    wmoments m = moments(n, la, weight);
-    out->n_eff = m.neff;
-
-    /* correlation of ln A and ln(s - 1) */
+/* Pearson and Spearman correlation of la and ls and their p-values; idx, ra, rs are
+ * workspaces of n. */
+static void correlation(size_t n, const double *la, const double *ls, const double *weight,
+                        double neff, double level, size_t *idx, double *ra, double *rs,
+                        fc_fit_result *out)
+{
     out->pearson = wpearson(n, la, ls, weight);
-    out->pearson_p = corr_p(out->pearson, m.neff - 2.0);
+    out->pearson_p = corr_p(out->pearson, neff - 2.0);
     mid_ranks(n, la, idx, ra);
     mid_ranks(n, ls, idx, rs);
     out->spearman = wpearson(n, ra, rs, NULL);
     out->spearman_p = corr_p(out->spearman, (double)n - 2.0);
-    out->correlated = out->pearson_p < 1.0 - opt->level || out->spearman_p < 1.0 - opt->level;
+    out->correlated = out->pearson_p < 1.0 - level || out->spearman_p < 1.0 - level;
+}
 
-    /* three predictions */
-    st = fc_feed_empirical(n, area, hull_perimeter, weight, &opt->feed, &feed, err);
+/* The empirical, independent lognormal and correlated lognormal predictions. */
+static fc_status three_predictions(size_t n, const double *area, const double *hull_perimeter,
+                                   const double *weight, const fc_fit_options *opt,
+                                   fc_fit_result *out, fc_error *err)
+{
+    fc_feed *feed = NULL;
+    fc_status st = fc_feed_empirical(n, area, hull_perimeter, weight, &opt->feed, &feed, err);
     if (st == FC_OK)
         st = predict3(feed, &opt->predict, &out->empirical, err);
     fc_feed_free(feed);
     feed = NULL;
     if (st != FC_OK)
-        goto done;
+        return st;
     st = fc_feed_lognormal(out->area.mu, out->area.sigma, out->shape.mu, out->shape.sigma,
                            &opt->feed, &feed, err);
     if (st == FC_OK)
@@ -664,173 +461,61 @@ fc_status fc_fit_sample(size_t n, const double *area, const double *hull_perimet
     fc_feed_free(feed);
     feed = NULL;
     if (st != FC_OK)
-        goto done;
+        return st;
     st = fc_fit_feed_correlated(out->area.mu, out->area.sigma, out->shape.mu, out->shape.sigma,
                                 out->pearson, opt->copula_nodes, &opt->feed, &feed, err);
     if (st == FC_OK)
         st = predict3(feed, &opt->predict, &out->correlated_lognormal, err);
     fc_feed_free(feed);
-    feed = NULL;
-    if (st != FC_OK)
-        goto done;
+    return st;
+}
 
-    /* bootstrap of the empirical prediction */
-    size_t B = opt->bootstrap;
-    out->resamples = B;
-    out->omega_opt_ci[0] = out->omega_opt_ci[1] = out->empirical.omega_opt;
-    out->rho_free_max_ci[0] = out->rho_free_max_ci[1] = out->empirical.rho_free_max;
-    out->rho_stick_max_ci[0] = out->rho_stick_max_ci[1] = out->empirical.rho_stick_max;
-    if (B == 0) {
-        st = FC_OK;
-        goto done;
+fc_status fc_fit_sample(size_t n, const double *area, const double *hull_perimeter,
+                        const double *weight, const fc_fit_options *opt_in, fc_fit_result *out,
+                        fc_error *err)
+{
+    if (!area || !hull_perimeter || !out)
+        return fc_error_set(err, FC_EINVAL, "fc_fit_sample: NULL argument");
+    fc_fit_options optv;
+    fc_status st = fc_fit_options_take(opt_in, &optv, err);
+    if (st != FC_OK)
+        return st;
+    const fc_fit_options *opt = &optv;
+    memset(out, 0, sizeof *out);
+    if (n < 3)
+        return fc_error_set(err, FC_EINVAL,
+                            "%zu particle%s: fitting a distribution needs at least 3", n,
+                            n == 1 ? "" : "s");
+    double *sm1 = malloc(n * sizeof *sm1);
+    double *la = malloc(n * sizeof *la), *ls = malloc(n * sizeof *ls);
+    double *ra = malloc(n * sizeof *ra), *rs = malloc(n * sizeof *rs);
+    size_t *idx = malloc(n * sizeof *idx);
+    if (!sm1 || !la || !ls || !ra || !rs || !idx)
+        st = fc_error_set(err, FC_ENOMEM, "out of memory for %zu particles", n);
+    if (st == FC_OK)
+        st = sample_logs(n, area, hull_perimeter, weight, opt->feed.circle_tol, sm1, la, ls, err);
+    out->n = n;
+    out->weighted = weight != NULL;
+    out->level = opt->level;
+    if (st == FC_OK)
+        st = fit_one(n, area, weight, opt, 1, "area", &out->area, err);
+    if (st == FC_OK)
+        st = fit_one(n, sm1, weight, opt, 2, "shape factor s - 1", &out->shape, err);
+    if (st == FC_OK) {
+        /* the weights are valid now (the fits checked them) */
+        out->n_eff = fc_moments(n, la, weight).neff;
+        correlation(n, la, ls, weight, out->n_eff, opt->level, idx, ra, rs, out);
+        st = three_predictions(n, area, hull_perimeter, weight, opt, out, err);
     }
-    ba = malloc(n * sizeof *ba);
-    bp = malloc(n * sizeof *bp);
-    bw = weight ? malloc(n * sizeof *bw) : NULL;
-    bo = malloc(B * sizeof *bo);
-    bf = malloc(B * sizeof *bf);
-    bs = malloc(B * sizeof *bs);
-    tmp = malloc(B * sizeof *tmp);
-    rng = stream_alloc(opt->seed, 3);
-    if (!ba || !bp || (weight && !bw) || !bo || !bf || !bs || !tmp || !rng) {
-        st = fc_error_set(err, FC_ENOMEM, "out of memory for the bootstrap");
-        goto done;
-    }
-    clock_t t0 = clock();
-    size_t next = 25;
-    for (size_t b = 0; b < B; b++) {
-        st = fc_resample_rng(rng, n, area, hull_perimeter, weight, ba, bp, bw, err);
-        if (st != FC_OK)
-            goto done;
-        fc_fit_prediction pb;
-        st = fc_feed_empirical(n, ba, bp, bw, &opt->feed, &feed, err);
-        if (st == FC_OK)
-            st = predict3(feed, &opt->predict, &pb, err);
-        fc_feed_free(feed);
-        feed = NULL;
-        if (st != FC_OK)
-            goto done;
-        bo[b] = pb.omega_opt;
-        bf[b] = pb.rho_free_max;
-        bs[b] = pb.rho_stick_max;
-        size_t done_b = b + 1;
-        if ((done_b == next || done_b == B) && out->nsteps < FC_FIT_MAX_STEPS) {
-            fc_fit_step *sp = &out->steps[out->nsteps++];
-            sp->resamples = done_b;
-            sp->seconds = (double)(clock() - t0) / CLOCKS_PER_SEC;
-            memcpy(tmp, bo, done_b * sizeof *tmp);
-            percentile_ci(tmp, done_b, opt->level, sp->omega_opt_ci);
-            memcpy(tmp, bf, done_b * sizeof *tmp);
-            percentile_ci(tmp, done_b, opt->level, sp->rho_free_max_ci);
-            memcpy(tmp, bs, done_b * sizeof *tmp);
-            percentile_ci(tmp, done_b, opt->level, sp->rho_stick_max_ci);
-        }
-        if (done_b == next)
-            next *= 2;
-    }
-    const fc_fit_step *last = &out->steps[out->nsteps - 1];
-    memcpy(out->omega_opt_ci, last->omega_opt_ci, sizeof out->omega_opt_ci);
-    memcpy(out->rho_free_max_ci, last->rho_free_max_ci, sizeof out->rho_free_max_ci);
-    memcpy(out->rho_stick_max_ci, last->rho_stick_max_ci, sizeof out->rho_stick_max_ci);
-    double h = fmax(rel_half(out->omega_opt_ci, out->empirical.omega_opt),
-                    fmax(rel_half(out->rho_free_max_ci, out->empirical.rho_free_max),
-                         rel_half(out->rho_stick_max_ci, out->empirical.rho_stick_max)));
-    out->rel_half_width = h;
-    double need = ceil((double)n * (h / opt->precision) * (h / opt->precision));
-    out->n_needed = need >= 1e18 ? (size_t)1e18 : (size_t)need;
-    out->too_small = out->n_needed > n;
-    st = FC_OK;
-done:
+    if (st == FC_OK) /* bootstrap of the empirical prediction */
+        st = fc_fit_bootstrap_prediction(n, area, hull_perimeter, weight, opt, out, err);
     free(sm1);
     free(la);
     free(ls);
     free(ra);
     free(rs);
     free(idx);
-    free(ba);
-    free(bp);
-    free(bw);
-    free(bo);
-    free(bf);
-    free(bs);
-    free(tmp);
-    gsl_rng_free(rng);
-    fc_feed_free(feed);
     if (st != FC_OK)
         memset(out, 0, sizeof *out);
-    return st;
-}
-
-fc_status fc_fit_bootstrap_curves(size_t n, const double *area, const double *hull_perimeter,
-                                  const double *weight, const fc_fit_options *opt, size_t resamples,
-                                  size_t m, const double *omega, double *free_lo, double *free_hi,
-                                  double *stick_lo, double *stick_hi, fc_error *err)
-{
-    fc_fit_options def;
-    if (!opt) {
-        fc_fit_options_default(&def);
-        opt = &def;
-    }
-    if (!area || !hull_perimeter || !omega || !free_lo || !free_hi || !stick_lo || !stick_hi)
-        return fc_error_set(err, FC_EINVAL, "fc_fit_bootstrap_curves: NULL argument");
-    fc_status st = check_options(opt, err);
-    if (st != FC_OK)
-        return st;
-    if (n < 1 || resamples < 2 || m < 1)
-        return fc_error_set(err, FC_EINVAL,
-                            "bootstrap curves: %zu particles, %zu resamples, %zu points: give at "
-                            "least 1, 2, 1",
-                            n, resamples, m);
-    if ((double)resamples * (double)m > 5e7)
-        return fc_error_set(err, FC_ELIMIT,
-                            "bootstrap curves: %zu resamples x %zu points exceed 5e7 values",
-                            resamples, m);
-    double *ba = malloc(n * sizeof *ba), *bp = malloc(n * sizeof *bp);
-    double *bw = weight ? malloc(n * sizeof *bw) : NULL;
-    double *vf = malloc(resamples * m * sizeof *vf), *vs = malloc(resamples * m * sizeof *vs);
-    double *tmp = malloc(resamples * sizeof *tmp);
-    fc_point *pt = malloc(m * sizeof *pt);
-    gsl_rng *rng = stream_alloc(opt->seed, 3);
-    fc_feed *feed = NULL;
-    if (!ba || !bp || (weight && !bw) || !vf || !vs || !tmp || !pt || !rng) {
-        st = fc_error_set(err, FC_ENOMEM, "out of memory for the bootstrap curves");
-        goto done;
-    }
-    for (size_t b = 0; b < resamples; b++) {
-        st = fc_resample_rng(rng, n, area, hull_perimeter, weight, ba, bp, bw, err);
-        if (st == FC_OK)
-            st = fc_feed_empirical(n, ba, bp, bw, &opt->feed, &feed, err);
-        if (st == FC_OK)
-            st = fc_predict_curve(feed, m, omega, pt, err);
-        fc_feed_free(feed);
-        feed = NULL;
-        if (st != FC_OK)
-            goto done;
-        for (size_t j = 0; j < m; j++) {
-            vf[j * resamples + b] = pt[j].rho_free;
-            vs[j * resamples + b] = pt[j].rho_stick;
-        }
-    }
-    for (size_t j = 0; j < m; j++) {
-        double ci[2];
-        memcpy(tmp, vf + j * resamples, resamples * sizeof *tmp);
-        percentile_ci(tmp, resamples, opt->level, ci);
-        free_lo[j] = ci[0];
-        free_hi[j] = ci[1];
-        memcpy(tmp, vs + j * resamples, resamples * sizeof *tmp);
-        percentile_ci(tmp, resamples, opt->level, ci);
-        stick_lo[j] = ci[0];
-        stick_hi[j] = ci[1];
-    }
-    st = FC_OK;
-done:
-    free(ba);
-    free(bp);
-    free(bw);
-    free(vf);
-    free(vs);
-    free(tmp);
-    free(pt);
-    gsl_rng_free(rng);
     return st;
 }
