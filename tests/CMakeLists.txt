@@ -92,6 +92,13 @@ if(TARGET feedcov_image)
   target_include_directories(test_kernels SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   target_link_libraries(test_kernels PRIVATE feedcov_image_objects ${OpenCV_LIBS})
   add_test(NAME test_kernels COMMAND test_kernels)
+  # physical units from the photo (issue 19): tilted photos with chessboards, exact truth
+  add_executable(test_calib test_calib.cpp)
+  target_compile_options(test_calib PRIVATE ${FC_WARNINGS})
+  target_include_directories(test_calib PRIVATE ${PROJECT_SOURCE_DIR}/tools/synth)
+  target_include_directories(test_calib SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_link_libraries(test_calib PRIVATE feedcov_image ${OpenCV_LIBS})
+  add_test(NAME test_calib COMMAND test_calib)
   add_test(NAME cli_measure COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/measure.sh
            $<TARGET_FILE:feedcov_cli> $<TARGET_FILE:feedcov_synth>
            ${PROJECT_SOURCE_DIR}/data/images ${CMAKE_CURRENT_BINARY_DIR}/cli_measure)

@@ -8,6 +8,8 @@
  * exception crosses it: every function catches everything and returns a status.
  *
  * Pipeline (each stage reported in fc_image_report, each can be switched):
+ *   0. calibration target (only if asked for): the boards found, the homography to the
+ *      tray fitted, the boards painted over (see fc_image_target);
  *   1. background: the median colour of the image (light or dark), and, only where
  *      the background measurably varies, a smooth background surface from tiles;
  *   2. distance from the background: Euclidean colour distance, so that particles of
@@ -18,7 +20,8 @@
  *      (touching convex particles), only where a blob is evidently several;
  *   6. border: particles whose measuring zone reaches the image edge are left out and
  *      the others carry Miles-Lantuejoul edge-correction weights;
- *   7. sub-pixel measurement from the grey levels (see fc_particle).
+ *   7. sub-pixel measurement from the grey levels (see fc_particle), and with a target
+ *      on the tray plane (fc_plane_particle).
  *
  * Coordinates: pixel (i, j) covers [i, i+1] x [j, j+1]; its centre is (i+0.5, j+0.5).
  */
@@ -63,6 +66,34 @@ typedef enum fc_image_switch {
  * Fitted by tools/curvature_fit.sh on blurred synthetic ellipses (see the README). */
 #define FC_IMAGE_BLUR_CURVATURE_K 1.848
 #define FC_IMAGE_BLUR_CURVATURE_C 0.812
+
+/* Calibration targets: a photo's own scale and perspective (fc_image_options.target).
+ * With a chessboard, every board of its pattern lying on the tray is found (OpenCV
+ * calib3d, findChessboardCornersSB, sub-pixel corners), one homography from the image to
+ * the tray plane is fitted over all their corners (least squares in the image, Hartley and
+ * Zisserman, Multiple View Geometry, 2nd ed., sections 4.1-4.2), and each particle's
+ * physical quantities are computed on the tray plane from its outline and hull mapped
+ * through it (fc_plane_particle). The boards and their white border are painted over with
+ * the colour around them before segmentation and never counted as particles; a particle
+ * reaching a board's region is left out (fc_image_report.rejected_target). */
+typedef enum fc_image_target_kind {
+    FC_IMAGE_TARGET_NONE = 0,      /* no target: pixel units only */
+    FC_IMAGE_TARGET_CHESSBOARD = 1 /* printed chessboards of one pattern */
+} fc_image_target_kind;
+
+typedef struct fc_image_target {
+    fc_image_target_kind kind;
+    /* inner corners per row and per column, as OpenCV's patternSize (a board of 7 x 5
+     * squares has 6 x 4); each 2..64 */
+    int cols, rows;
+    double square_mm; /* side of a square on the tray, mm (> 0) */
+    /* the board's margin beyond its outer squares (its white border) that is painted over
+     * and kept free of particles, mm; negative: one square. Default -1. */
+    double border_mm;
+    /* boards expected: 0 any number from 1 to 8, else exactly this many (1..8); a photo
+     * with another number is refused (FC_IMAGE_NO_TARGET). Default 0. */
+    int boards;
+} fc_image_target;
 
 typedef struct fc_image_options {
     /* sizeof(fc_image_options) as the caller was compiled with, set by
@@ -148,6 +179,8 @@ typedef struct fc_image_options {
     int want_overlay;
     /* 1: keep every particle's outline for fc_image_result_outline. Default 0. */
     int want_outlines;
+    /* The calibration target, if any (see fc_image_target). Default none. */
+    fc_image_target target;
 } fc_image_options;
 
 /* Fills opt with the defaults above. */
@@ -203,12 +236,67 @@ typedef struct fc_particle {
     int bbox_x, bbox_y, bbox_w, bbox_h; /* of the thresholded pixels */
 } fc_particle;
 
+/* One particle on the tray plane (a calibration target was given): every quantity of
+ * fc_particle that has a unit, in mm, from the particle's outline and hull mapped through
+ * the image-to-tray homography (fc_image_calibration.homography):
+ *   area_mm2 = area_px * A(H(outline)) / A(outline): the coverage area times the mean of
+ *     the map's area scale over the particle (A the shoelace area; exact for the polygon,
+ *     so perspective across the particle is accounted for, not only at its centre);
+ *     without an outline, the hull's ratio instead;
+ *   hull_perimeter_mm, hull_area_mm2, feret_*_mm: of the mapped hull (a homography keeps
+ *     a convex polygon on one side of the vanishing line convex), times the px value over
+ *     the unmapped hull's (the px value's corrections carried over);
+ *   eq_diameter_mm = sqrt(4 area_mm2 / pi);
+ *   cx_mm, cy_mm: the centroid on the tray, in the frame of the first board found
+ *     (origin at its first inner corner, axes along its rows and columns);
+ *   mm_per_px: sqrt of the map's area scale at the centroid (the local pixel size). */
+typedef struct fc_plane_particle {
+    double cx_mm, cy_mm;
+    double area_mm2;
+    double hull_perimeter_mm;
+    double hull_area_mm2;
+    double feret_max_mm, feret_min_mm;
+    double eq_diameter_mm;
+    double mm_per_px;
+} fc_plane_particle;
+
 /* Why an image gave no particles (the call still returns FC_OK). */
 typedef enum fc_image_verdict {
-    FC_IMAGE_MEASURED = 0,     /* at least one particle */
-    FC_IMAGE_NO_PARTICLES = 1, /* nothing stands out from the background, or all rejected */
-    FC_IMAGE_NO_BACKGROUND = 2 /* the foreground covers (almost) the whole image */
+    FC_IMAGE_MEASURED = 0,      /* at least one particle */
+    FC_IMAGE_NO_PARTICLES = 1,  /* nothing stands out from the background, or all rejected */
+    FC_IMAGE_NO_BACKGROUND = 2, /* the foreground covers (almost) the whole image */
+    FC_IMAGE_NO_TARGET = 3      /* a calibration target was asked for and is missing, cut
+                                 * by the frame, not the number expected, or its boards
+                                 * disagree: nothing measured (verdict_reason says which) */
 } fc_image_verdict;
+
+/* What the calibration target gave (fc_image_report.calib; all 0 without a target).
+ * Reprojection residuals: the detected corners against the fitted homography's images
+ * of their board positions. tilt_deg: the angle between the tray and the image plane,
+ * acos(s2 / s1) of the singular values of the tray-to-image map's Jacobian at the image
+ * centre (exact for a pinhole camera whose principal point is the image centre, square
+ * pixels; docs/methods.md). mm_per_px: sqrt of the image-to-tray map's area scale
+ * |det J|, at the image centre and its least and largest over the image (a homography's
+ * |det J| is extreme at the image's corners). area_uncertainty: the relative standard
+ * uncertainty of an area from the homography's fit (corner noise estimated from the
+ * residuals, propagated through the least-squares covariance), at the image centre and
+ * its largest over the image. board_disagreement: the largest relative difference of a
+ * board's own pixel size (its homography alone, at its centre) from the joint fit's
+ * there; boards that differ by more than 2 % are refused. */
+typedef struct fc_image_calibration {
+    fc_image_target_kind kind;
+    int boards;     /* boards found */
+    size_t corners; /* inner corners used in the fit */
+    double residual_rms_px, residual_max_px;
+    double residual_rms_mm; /* the same on the tray: detected corners mapped there */
+    double tilt_deg;
+    double anisotropy; /* s1 / s2 at the image centre (1: square to the camera) */
+    double mm_per_px_centre, mm_per_px_min, mm_per_px_max;
+    double area_uncertainty_centre, area_uncertainty_max;
+    double board_disagreement;
+    double homography[9]; /* image px -> tray mm, row-major, h[8] = 1 */
+    double seconds;       /* finding the boards and fitting */
+} fc_image_calibration;
 
 /* What the pipeline found and did. Colours are fractions of full scale, B, G, R order. */
 typedef struct fc_image_report {
@@ -268,6 +356,9 @@ typedef struct fc_image_report {
     /* seconds_measure by stage: background and threshold from a subsample, the mask,
      * the blobs (contours, fill, split), the particles' measurement */
     double seconds_background, seconds_mask, seconds_blobs, seconds_particles;
+    /* the calibration target (fc_image_options.target) */
+    fc_image_calibration calib;
+    size_t rejected_target; /* particles left out because they reach a board's region */
 } fc_image_report;
 
 typedef struct fc_image_result fc_image_result;
@@ -325,6 +416,16 @@ FC_IMAGE_API const fc_image_report *fc_image_result_report(const fc_image_result
  * or no valid outline was found. The array belongs to the result. */
 FC_IMAGE_API size_t fc_image_result_outline(const fc_image_result *res, size_t i,
                                             const double **xy);
+
+/* The particles on the tray plane, in the order of fc_image_result_particles, or NULL if
+ * the image was measured without a calibration target (or gave no particles). The array
+ * belongs to the result. */
+FC_IMAGE_API const fc_plane_particle *fc_image_result_plane(const fc_image_result *res);
+
+/* The outline of particle i mapped onto the tray plane, in mm (as fc_image_result_outline
+ * in px); 0 and *xy = NULL without a target or without opt->want_outlines. */
+FC_IMAGE_API size_t fc_image_result_outline_mm(const fc_image_result *res, size_t i,
+                                               const double **xy);
 
 /* Encodes the overlay as PNG: the photo with every kept particle's hull outline in
  * green and its id, blobs rejected as too small in red, those cut by the border in

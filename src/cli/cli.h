@@ -20,6 +20,8 @@ enum {
     FC_EXIT_UNSUPPORTED = 9,    /* not available in this build, or an unsupported image format */
     FC_EXIT_NO_PARTICLES = 10,  /* measure: no particle found in an image */
     FC_EXIT_NO_BACKGROUND = 11, /* measure: the foreground covers the whole image */
+    FC_EXIT_NO_TARGET = 12,     /* measure: the calibration target is missing, cut by the
+                                 * frame, not the number expected, or inconsistent */
     FC_EXIT_INTERRUPTED = 130
 };
 

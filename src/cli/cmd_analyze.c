@@ -52,6 +52,9 @@ static void usage(FILE *fp)
           "\n"
           "Sample:\n"
           "  --scale MM_PER_PX         pixel size in mm (1e-100 to 1e100); or --dpi DPI\n"
+          "  --chessboard COLSxROWS:SQUARE_MM[:BORDER_MM]  or units from printed chessboards\n"
+          "                            on the tray, each particle on the tray plane (see\n"
+          "                            feedcov measure --help); --boards N: exactly N\n"
           "  --particles FILE.csv...   measured tables (area in mm^2, hull_perimeter in mm,\n"
           "                            optional weight) instead of images\n"
           "  --threshold T, --min-area PX   passed to the measurement (see feedcov measure)\n"
@@ -81,7 +84,8 @@ static void usage(FILE *fp)
           "  -h, --help                this help\n"
           "\n"
           "Exit codes: 0 success, 2 usage, 3 invalid value, 4 unreadable input, 5 malformed\n"
-          "input, 6 output not written, 7 numerical failure, 10 no particles in any image;\n"
+          "input, 6 output not written, 7 numerical failure, 10 no particles in any image,\n"
+          "12 calibration target refused (--chessboard);\n"
           "when some images fail and others do not, the report is written, the failures are\n"
           "listed in it and on standard error, and the exit code is that of the first failure.\n",
           fp);
@@ -90,6 +94,8 @@ static void usage(FILE *fp)
 enum {
     OPT_SCALE = 1000,
     OPT_DPI,
+    OPT_CHESSBOARD,
+    OPT_BOARDS,
     OPT_PARTICLES,
     OPT_THRESHOLD,
     OPT_MIN_AREA,
@@ -137,6 +143,8 @@ static int parse_args(int argc, char **argv, analyze_args *a)
     static const struct option longopts[] = {
         {"scale", required_argument, NULL, OPT_SCALE},
         {"dpi", required_argument, NULL, OPT_DPI},
+        {"chessboard", required_argument, NULL, OPT_CHESSBOARD},
+        {"boards", required_argument, NULL, OPT_BOARDS},
         {"particles", no_argument, NULL, OPT_PARTICLES},
         {"threshold", required_argument, NULL, OPT_THRESHOLD},
         {"min-area", required_argument, NULL, OPT_MIN_AREA},
@@ -164,7 +172,7 @@ static int parse_args(int argc, char **argv, analyze_args *a)
     fc_fit_options_default(&a->fo);
     opterr = 0;
     optind = 1;
-    int c, has_scale = 0, has_dpi = 0;
+    int c, has_scale = 0, has_dpi = 0, has_boards = 0;
     unsigned long long u;
     double v;
     while ((c = getopt_long(argc, argv, ":ho:q", longopts, NULL)) != -1) {
@@ -188,6 +196,22 @@ static int parse_args(int argc, char **argv, analyze_args *a)
             if (!fc_cli_check_pixel_size(CMD, c == OPT_DPI, v, a->mm_per_px))
                 return FC_EXIT_INVALID;
             *(c == OPT_SCALE ? &has_scale : &has_dpi) = 1;
+            break;
+        case OPT_CHESSBOARD: {
+            int r = fc_run_parse_chessboard(CMD, optarg, &a->io.target);
+            if (r >= 0)
+                return r;
+            break;
+        }
+        case OPT_BOARDS:
+            if (!fc_cli_parse_size(CMD, "--boards", optarg, 1000, &u))
+                return FC_EXIT_USAGE;
+            if (u < 1 || u > 8) {
+                fc_cli_errorf(CMD, "--boards: %llu is outside 1..8", u);
+                return FC_EXIT_INVALID;
+            }
+            a->io.target.boards = (int)u;
+            has_boards = 1;
             break;
         case OPT_PARTICLES:
             a->from_tables = 1;
@@ -317,8 +341,22 @@ static int parse_args(int argc, char **argv, analyze_args *a)
         fc_cli_errorf(CMD, "--scale and --dpi: give at most one");
         return FC_EXIT_USAGE;
     }
-    if (!a->from_tables && !(has_scale || has_dpi)) {
-        fc_cli_errorf(CMD, "images need a scale: give --scale MM_PER_PX or --dpi DPI");
+    const int has_target = a->io.target.kind != FC_IMAGE_TARGET_NONE;
+    if ((has_scale || has_dpi) && has_target) {
+        fc_cli_errorf(CMD, "--chessboard gives the scale: no --scale or --dpi with it");
+        return FC_EXIT_USAGE;
+    }
+    if (has_boards && !has_target) {
+        fc_cli_errorf(CMD, "--boards: give --chessboard too");
+        return FC_EXIT_USAGE;
+    }
+    if (a->from_tables && has_target) {
+        fc_cli_errorf(CMD, "--particles tables are already calibrated: no --chessboard");
+        return FC_EXIT_USAGE;
+    }
+    if (!a->from_tables && !(has_scale || has_dpi || has_target)) {
+        fc_cli_errorf(CMD, "images need a scale: give --scale MM_PER_PX, --dpi DPI or "
+                           "--chessboard COLSxROWS:SQUARE_MM");
         return FC_EXIT_USAGE;
     }
     if (a->from_tables && (has_scale || has_dpi)) {
@@ -468,7 +506,7 @@ int fc_cmd_analyze(int argc, char **argv)
             free(ovdir);
             goto fail;
         }
-        fc_run_csv_header(csv, a.mm_per_px, a.io.subpixel);
+        fc_run_csv_header(csv, a.mm_per_px, &a.io.target, a.io.subpixel);
         int measured = fc_run_measure(CMD, a.inputs, a.ninputs, &a.io, a.mm_per_px, csv, ovdir,
                                       (int)a.threads, progress, a.quiet, info);
         free(ovdir);
@@ -751,6 +789,8 @@ int fc_cmd_analyze(int argc, char **argv)
             cJSON_AddItemToArray(cs, cJSON_CreateNumber(r->chroma_sampling[0]));
             cJSON_AddItemToArray(cs, cJSON_CreateNumber(r->chroma_sampling[1]));
             cJSON_AddNumberToObject(im, "luma_edges", (double)r->luma_edges);
+            if (r->calib.kind != FC_IMAGE_TARGET_NONE)
+                cJSON_AddItemToObject(im, "calibration", fc_run_json_calibration(r));
         }
         if (info[i].overlay) {
             const char *b = strrchr(info[i].overlay, '/');

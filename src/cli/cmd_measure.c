@@ -36,7 +36,15 @@ static void usage(FILE *fp)
           "Options:\n"
           "  --scale MM_PER_PX     pixel size in mm (1e-100 to 1e100)\n"
           "  --dpi DPI             scan resolution (> 0): pixel size 25.4 / DPI mm\n"
-          "  -o, --output FILE     the CSV (whole or not at all; default standard output)\n"
+          "  --chessboard COLSxROWS:SQUARE_MM[:BORDER_MM]  units from printed chessboards\n"
+          "                        on the tray (inner corners, e.g. 6x4:4 for 7 x 5 squares\n"
+          "                        of 4 mm; border: its white margin, default one square):\n"
+          "                        every board found, one homography to the tray fitted,\n"
+          "                        each particle measured on the tray plane in mm; the\n"
+          "                        boards are never particles; instead of --scale, --dpi\n"
+          "  --boards N            with --chessboard: exactly N boards (1-8; default any)\n",
+          fp);
+    fputs("  -o, --output FILE     the CSV (whole or not at all; default standard output)\n"
           "  --overlay FILE        PNG of the photo with kept outlines and ids (green),\n"
           "                        blobs too small (red), cut by the border (orange),\n"
           "                        split cuts (magenta); with several images, a directory\n"
@@ -92,13 +100,16 @@ static void usage(FILE *fp)
           "Exit codes: 0 success, 2 usage, 3 invalid value, 4 unreadable file,\n"
           "5 malformed or truncated image, 6 output not written, 8 image over the pixel\n"
           "limit, 9 unsupported image format, 10 no particles found, 11 no background\n"
-          "(the foreground covers the image).\n",
+          "(the foreground covers the image), 12 calibration target refused (no board,\n"
+          "a board cut by the frame, not --boards N of them, boards that disagree).\n",
           fp);
 }
 
 enum {
     OPT_SCALE = 1000,
     OPT_DPI,
+    OPT_CHESSBOARD,
+    OPT_BOARDS,
     OPT_OVERLAY,
     OPT_OUTLINES,
     OPT_THRESHOLD,
@@ -149,6 +160,8 @@ static int parse_args(int argc, char **argv, measure_args *a)
     static const struct option longopts[] = {
         {"scale", required_argument, NULL, OPT_SCALE},
         {"dpi", required_argument, NULL, OPT_DPI},
+        {"chessboard", required_argument, NULL, OPT_CHESSBOARD},
+        {"boards", required_argument, NULL, OPT_BOARDS},
         {"output", required_argument, NULL, 'o'},
         {"overlay", required_argument, NULL, OPT_OVERLAY},
         {"outlines", required_argument, NULL, OPT_OUTLINES},
@@ -173,7 +186,7 @@ static int parse_args(int argc, char **argv, measure_args *a)
         {NULL, 0, NULL, 0}};
     memset(a, 0, sizeof *a);
     fc_image_options_default(&a->opt);
-    int have_scale = 0, have_dpi = 0;
+    int have_scale = 0, have_dpi = 0, have_boards = 0;
     double v;
     unsigned long long u;
     opterr = 0;
@@ -208,6 +221,22 @@ static int parse_args(int argc, char **argv, measure_args *a)
             }
             if (!fc_cli_check_pixel_size(CMD, c == OPT_DPI, v, a->mm_per_px))
                 return FC_EXIT_INVALID;
+            break;
+        case OPT_CHESSBOARD: {
+            int r = fc_run_parse_chessboard(CMD, optarg, &a->opt.target);
+            if (r >= 0)
+                return r;
+            break;
+        }
+        case OPT_BOARDS:
+            if (!fc_cli_parse_size(CMD, "--boards", optarg, 1000, &u))
+                return FC_EXIT_USAGE;
+            if (u < 1 || u > 8) {
+                fc_cli_errorf(CMD, "--boards: %llu is outside 1..8", u);
+                return FC_EXIT_INVALID;
+            }
+            a->opt.target.boards = (int)u;
+            have_boards = 1;
             break;
         case OPT_OVERLAY:
             a->overlay = optarg;
@@ -320,6 +349,14 @@ static int parse_args(int argc, char **argv, measure_args *a)
         fc_cli_errorf(CMD, "--scale and --dpi: give at most one");
         return FC_EXIT_USAGE;
     }
+    if ((have_scale || have_dpi) && a->opt.target.kind != FC_IMAGE_TARGET_NONE) {
+        fc_cli_errorf(CMD, "--chessboard gives the scale: no --scale or --dpi with it");
+        return FC_EXIT_USAGE;
+    }
+    if (have_boards && a->opt.target.kind == FC_IMAGE_TARGET_NONE) {
+        fc_cli_errorf(CMD, "--boards: give --chessboard too");
+        return FC_EXIT_USAGE;
+    }
     if (optind >= argc) {
         fc_cli_errorf(CMD, "no image given (see feedcov measure --help)");
         return FC_EXIT_USAGE;
@@ -333,12 +370,14 @@ static int parse_args(int argc, char **argv, measure_args *a)
  * outline format (include/feedcov/outline.h); write errors are seen at the commit. */
 static void write_outlines(FILE *fp, const char *image, const fc_image_result *res, double mm)
 {
-    double f = mm > 0 ? mm : 1.0;
+    const int plane = fc_image_result_plane(res) != NULL; /* mm on the tray already */
+    double f = mm > 0 && !plane ? mm : 1.0;
     size_t n = fc_image_result_count(res);
     const fc_particle *pt = fc_image_result_particles(res);
     for (size_t i = 0; i < n; i++) {
         const double *xy;
-        size_t m = fc_image_result_outline(res, i, &xy);
+        size_t m =
+            plane ? fc_image_result_outline_mm(res, i, &xy) : fc_image_result_outline(res, i, &xy);
         /* the Miles-Lantuejoul weight, the CSV's: simulate's number fractions */
         fc_outline_write(fp, m, xy, f, pt[i].weight, image, i + 1, NULL);
     }
@@ -433,9 +472,10 @@ int fc_cmd_measure(int argc, char **argv)
             fc_cli_out_abort(&out);
             return FC_EXIT_WRITE;
         }
-        fc_outline_write_header(olines.fp, fc_version(), a.mm_per_px > 0 ? "mm" : "px", NULL);
+        const int mm = a.mm_per_px > 0 || a.opt.target.kind != FC_IMAGE_TARGET_NONE;
+        fc_outline_write_header(olines.fp, fc_version(), mm ? "mm" : "px", NULL);
     }
-    fc_run_csv_header(out.fp, a.mm_per_px, a.opt.subpixel);
+    fc_run_csv_header(out.fp, a.mm_per_px, &a.opt.target, a.opt.subpixel);
     int first_fail = 0, measured = 0;
     for (int i = 0; i < nimg; i++) {
         fc_error err = {{0}};
@@ -447,7 +487,12 @@ int fc_cmd_measure(int argc, char **argv)
         } else {
             const fc_image_report *r = fc_image_result_report(res);
             fc_run_csv_report(out.fp, images[i], r);
-            if (r->verdict == FC_IMAGE_NO_PARTICLES) {
+            fc_run_csv_calibration(out.fp, images[i], r);
+            if (r->verdict == FC_IMAGE_NO_TARGET) {
+                fc_cli_errorf(CMD, "%s: calibration target refused: %s", images[i],
+                              r->verdict_reason);
+                code = FC_EXIT_NO_TARGET;
+            } else if (r->verdict == FC_IMAGE_NO_PARTICLES) {
                 fc_cli_errorf(CMD, "%s: no particles found: %s", images[i], r->verdict_reason);
                 code = FC_EXIT_NO_PARTICLES;
             } else if (r->verdict == FC_IMAGE_NO_BACKGROUND) {
@@ -466,6 +511,14 @@ int fc_cmd_measure(int argc, char **argv)
                             r->rejected_small, r->threshold,
                             r->lighting_corrected ? "corrected" : "uniform",
                             r->seconds_decode + r->seconds_measure);
+                if (!a.quiet && r->calib.kind != FC_IMAGE_TARGET_NONE)
+                    fprintf(stderr,
+                            "feedcov measure: %s: %d chessboard(s), residual %.3f px rms, tilt "
+                            "%.1f deg, pixel %.4g mm at the centre (%.4g to %.4g), area "
+                            "uncertainty %.2f%% at most\n",
+                            images[i], r->calib.boards, r->calib.residual_rms_px, r->calib.tilt_deg,
+                            r->calib.mm_per_px_centre, r->calib.mm_per_px_min,
+                            r->calib.mm_per_px_max, 100 * r->calib.area_uncertainty_max);
             }
             if (a.overlay) {
                 char *op = nimg > 1 ? overlay_path(a.overlay, images[i]) : NULL;

@@ -3,26 +3,135 @@
 #define _GNU_SOURCE /* open_memstream */
 #include "measure_run.h"
 
+#include <math.h>
 #include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
 
+#include <cjson/cJSON.h>
+
 #include "cli.h"
 #include "fmt.h"
 #include "feedcov/version.h"
 
-void fc_run_csv_header(FILE *csv, double mm_per_px, int subpixel)
+int fc_run_parse_chessboard(const char *cmd, const char *text, fc_image_target *t)
 {
-    fprintf(csv, "# feedcov measure %s; scale %s", fc_version(),
-            mm_per_px > 0 ? "" : "none (area and hull_perimeter in px^2 and px)");
+    unsigned cols = 0, rows = 0;
+    int used = 0;
+    if (sscanf(text, "%3u%*[xX]%3u:%n", &cols, &rows, &used) != 2 || used == 0 ||
+        !(text[0] >= '0' && text[0] <= '9')) {
+        fc_cli_errorf(cmd,
+                      "--chessboard: '%s' is not COLSxROWS:SQUARE_MM[:BORDER_MM] (inner corners, "
+                      "e.g. 6x4:4)",
+                      text);
+        return FC_EXIT_USAGE;
+    }
+    char buf[128];
+    snprintf(buf, sizeof buf, "%s", text + used);
+    char *colon = strchr(buf, ':');
+    if (colon)
+        *colon = '\0';
+    double sq, border = -1;
+    if (!fc_cli_parse_double(cmd, "--chessboard (square size)", buf, &sq))
+        return FC_EXIT_USAGE;
+    if (colon && !fc_cli_parse_double(cmd, "--chessboard (border)", colon + 1, &border))
+        return FC_EXIT_USAGE;
+    if (cols < 2 || cols > 64 || rows < 2 || rows > 64) {
+        fc_cli_errorf(cmd, "--chessboard: %ux%u inner corners: each must be 2..64", cols, rows);
+        return FC_EXIT_INVALID;
+    }
+    if (!(sq > 0 && sq <= 1e6)) {
+        fc_cli_errorf(cmd, "--chessboard: square size %g mm must be > 0 (at most 1e6)", sq);
+        return FC_EXIT_INVALID;
+    }
+    if (colon && !(border >= 0 && border <= 1e6)) {
+        fc_cli_errorf(cmd, "--chessboard: border %g mm must be >= 0 (at most 1e6)", border);
+        return FC_EXIT_INVALID;
+    }
+    t->kind = FC_IMAGE_TARGET_CHESSBOARD;
+    t->cols = (int)cols;
+    t->rows = (int)rows;
+    t->square_mm = sq;
+    t->border_mm = border;
+    return -1;
+}
+
+void fc_run_csv_calibration(FILE *fp, const char *path, const fc_image_report *r)
+{
+    const fc_image_calibration *c = &r->calib;
+    if (c->kind == FC_IMAGE_TARGET_NONE)
+        return;
+    fputs("# ", fp);
+    for (const char *s = path; *s; s++)
+        fputc(*s == '\n' || *s == '\r' ? '?' : *s, fp);
+    if (r->verdict == FC_IMAGE_NO_TARGET) {
+        fprintf(fp, ": calibration: chessboard refused (%d found): %s\n", c->boards,
+                r->verdict_reason);
+        return;
+    }
+    fprintf(fp,
+            ": calibration: %d chessboard(s), %zu corners; reprojection residual %.3f px rms "
+            "(max %.3f), %.4f mm rms; tilt %.2f deg (anisotropy %.4f); pixel %.6g mm at the "
+            "centre, %.6g to %.6g over the photo; area uncertainty %.3f%% at the centre, "
+            "%.3f%% at most; boards disagree by %.2f%%; %zu particles left out at the boards; "
+            "%.3f s\n",
+            c->boards, c->corners, c->residual_rms_px, c->residual_max_px, c->residual_rms_mm,
+            c->tilt_deg, c->anisotropy, c->mm_per_px_centre, c->mm_per_px_min, c->mm_per_px_max,
+            100 * c->area_uncertainty_centre, 100 * c->area_uncertainty_max,
+            100 * c->board_disagreement, r->rejected_target, c->seconds);
+}
+
+cJSON *fc_run_json_calibration(const fc_image_report *r)
+{
+    const fc_image_calibration *c = &r->calib;
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddStringToObject(o, "target", "chessboard");
+    cJSON_AddBoolToObject(o, "refused", r->verdict == FC_IMAGE_NO_TARGET);
+    cJSON_AddNumberToObject(o, "boards", c->boards);
+    cJSON_AddNumberToObject(o, "corners", (double)c->corners);
+    if (r->verdict == FC_IMAGE_NO_TARGET) {
+        cJSON_AddStringToObject(o, "reason", r->verdict_reason);
+        return o;
+    }
+    cJSON_AddNumberToObject(o, "residual_rms_px", c->residual_rms_px);
+    cJSON_AddNumberToObject(o, "residual_max_px", c->residual_max_px);
+    cJSON_AddNumberToObject(o, "residual_rms_mm", c->residual_rms_mm);
+    cJSON_AddNumberToObject(o, "tilt_deg", c->tilt_deg);
+    cJSON_AddNumberToObject(o, "anisotropy", c->anisotropy);
+    cJSON_AddNumberToObject(o, "mm_per_px_centre", c->mm_per_px_centre);
+    cJSON_AddNumberToObject(o, "mm_per_px_min", c->mm_per_px_min);
+    cJSON_AddNumberToObject(o, "mm_per_px_max", c->mm_per_px_max);
+    cJSON_AddNumberToObject(o, "area_uncertainty_centre", c->area_uncertainty_centre);
+    cJSON_AddNumberToObject(o, "area_uncertainty_max", c->area_uncertainty_max);
+    cJSON_AddNumberToObject(o, "board_disagreement", c->board_disagreement);
+    cJSON_AddNumberToObject(o, "rejected_at_boards", (double)r->rejected_target);
+    cJSON *h = cJSON_AddArrayToObject(o, "homography_px_to_mm");
+    for (int k = 0; k < 9; k++)
+        cJSON_AddItemToArray(h, cJSON_CreateNumber(c->homography[k]));
+    return o;
+}
+
+void fc_run_csv_header(FILE *csv, double mm_per_px, const fc_image_target *target, int subpixel)
+{
+    if (target && target->kind == FC_IMAGE_TARGET_CHESSBOARD) {
+        fprintf(csv,
+                "# feedcov measure %s; scale from %dx%d chessboards of %.17g mm squares (on "
+                "the tray plane, per particle: area in mm^2, lengths in mm, centroid cx_mm, "
+                "cy_mm in the first board's frame)",
+                fc_version(), target->cols, target->rows, target->square_mm);
+        mm_per_px = 0;
+    } else {
+        fprintf(csv, "# feedcov measure %s; scale %s", fc_version(),
+                mm_per_px > 0 ? "" : "none (area and hull_perimeter in px^2 and px)");
+    }
     if (mm_per_px > 0)
         fprintf(csv, "%.17g mm/px (area in mm^2, lengths in mm)", mm_per_px);
     fprintf(csv, "; %s measurement\n", subpixel ? "sub-pixel" : "pixel-count (--pixel)");
     fputs("image,id,cx_px,cy_px,area_px,hull_perimeter_px,area_mm2,hull_perimeter_mm,area,hull_"
           "perimeter,shape_factor,hull_area,solidity,feret_max,feret_min,eq_diameter,aspect_"
-          "ratio,border,weight\n",
+          "ratio,border,weight,cx_mm,cy_mm\n",
           csv);
 }
 
@@ -99,16 +208,53 @@ static char *csv_number(char *e, double v)
     return e;
 }
 
+/* One row of a particle on the tray plane (a calibration target): the px columns as
+ * measured, the others in mm from the plane. */
+static char *plane_row(char *e, size_t i, const fc_particle *q, const fc_plane_particle *m)
+{
+    e += snprintf(e, 24, ",%zu,", i + 1);
+    e = csv_number(e, q->cx_px);
+    e = csv_number(e, q->cy_px);
+    e = csv_number(e, q->area_px);
+    e = csv_number(e, q->hull_perimeter_px);
+    e = csv_number(e, m->area_mm2);
+    e = csv_number(e, m->hull_perimeter_mm);
+    e = csv_number(e, m->area_mm2);
+    e = csv_number(e, m->hull_perimeter_mm);
+    /* hull_perimeter / sqrt(4 pi area) on the plane, >= 1 as the px value */
+    double sf = m->hull_perimeter_mm / sqrt(4 * 3.14159265358979323846 * m->area_mm2);
+    e = csv_number(e, sf > 1 ? sf : 1.0);
+    e = csv_number(e, m->hull_area_mm2);
+    e = csv_number(e, m->hull_area_mm2 > 0 ? fmin(1.0, m->area_mm2 / m->hull_area_mm2) : 1.0);
+    e = csv_number(e, m->feret_max_mm);
+    e = csv_number(e, m->feret_min_mm);
+    e = csv_number(e, m->eq_diameter_mm);
+    e = csv_number(e, q->aspect_ratio);
+    e += snprintf(e, 16, "%d,", q->border);
+    e = csv_number(e, q->weight);
+    e = csv_number(e, m->cx_mm);
+    e = fc_fmt_r(e, m->cy_mm);
+    *e++ = '\n';
+    return e;
+}
+
 void fc_run_csv_rows(FILE *fp, const char *path, const fc_image_result *res, double mm)
 {
     size_t n = fc_image_result_count(res);
     const fc_particle *p = fc_image_result_particles(res);
+    const fc_plane_particle *pl = fc_image_result_plane(res);
     double s = mm > 0 ? mm : 1.0;
     /* a row's numbers (fmt.h: a third of the time with fprintf) */
-    char row[20 * (FC_FMT_MAX + 1)];
+    char row[22 * (FC_FMT_MAX + 1)];
     for (size_t i = 0; i < n; i++) {
         const fc_particle *q = &p[i];
         char *e = row;
+        if (pl) {
+            e = plane_row(e, i, q, &pl[i]);
+            put_field(fp, path);
+            fwrite(row, 1, (size_t)(e - row), fp);
+            continue;
+        }
         e += snprintf(e, 24, ",%zu,", i + 1);
         e = csv_number(e, q->cx_px);
         e = csv_number(e, q->cy_px);
@@ -132,6 +278,8 @@ void fc_run_csv_rows(FILE *fp, const char *path, const fc_image_result *res, dou
         e = csv_number(e, q->aspect_ratio);
         e += snprintf(e, 16, "%d,", q->border);
         e = fc_fmt_r(e, q->weight);
+        *e++ = ',';
+        *e++ = ',';
         *e++ = '\n';
         put_field(fp, path);
         fwrite(row, 1, (size_t)(e - row), fp);
@@ -206,9 +354,15 @@ static void measure_one(run_ctx *c, int i)
         const fc_image_report *r = fc_image_result_report(res);
         inf->report = *r;
         inf->decoded = 1;
-        if (mem)
+        if (mem) {
             fc_run_csv_report(mem, c->images[i], r);
-        if (r->verdict == FC_IMAGE_NO_PARTICLES) {
+            fc_run_csv_calibration(mem, c->images[i], r);
+        }
+        if (r->verdict == FC_IMAGE_NO_TARGET) {
+            inf->code = FC_EXIT_NO_TARGET;
+            snprintf(inf->message, sizeof inf->message, "%s: calibration target refused: %s",
+                     c->images[i], r->verdict_reason);
+        } else if (r->verdict == FC_IMAGE_NO_PARTICLES) {
             inf->code = FC_EXIT_NO_PARTICLES;
             snprintf(inf->message, sizeof inf->message, "%s: no particles found: %s", c->images[i],
                      r->verdict_reason);

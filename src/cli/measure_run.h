@@ -32,13 +32,28 @@ int fc_run_measure(const char *cmd, char *const *images, int n, const fc_image_o
 /* Frees what fc_run_measure allocated in info. */
 void fc_run_images_free(fc_run_image *info, int n);
 
-/* Writes the CSV header of the particle table (scale in the comment line). */
-void fc_run_csv_header(FILE *csv, double mm_per_px, int subpixel);
+/* Writes the CSV header of the particle table (scale, or the calibration target if
+ * target is not NULL and not FC_IMAGE_TARGET_NONE, in the comment line). */
+void fc_run_csv_header(FILE *csv, double mm_per_px, const fc_image_target *target, int subpixel);
+
+/* Parses --chessboard COLSxROWS:SQUARE_MM[:BORDER_MM] into t (boards left as they are).
+ * Returns -1, or after a message the exit code (usage: malformed; invalid: out of range). */
+int fc_run_parse_chessboard(const char *cmd, const char *text, fc_image_target *t);
+
+/* The comment line that says what the calibration target gave in one image (nothing
+ * without a target). */
+void fc_run_csv_calibration(FILE *csv, const char *path, const fc_image_report *r);
 
 /* The comment line that says what the pipeline found and did in one image. */
 void fc_run_csv_report(FILE *csv, const char *path, const fc_image_report *r);
 
-/* One row per particle of one image (mm_per_px <= 0: no scale). */
+/* The calibration target's figures of one image as a JSON object (summary.json; keys in
+ * docs/cli.md); the caller owns it. */
+struct cJSON;
+struct cJSON *fc_run_json_calibration(const fc_image_report *r);
+
+/* One row per particle of one image (mm_per_px <= 0: no scale; with a calibration
+ * target, the tray plane's values in mm). */
 void fc_run_csv_rows(FILE *csv, const char *path, const fc_image_result *res, double mm_per_px);
 
 #endif

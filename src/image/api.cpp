@@ -25,6 +25,27 @@ double seconds_since(int64 t0)
     return (double)(cv::getTickCount() - t0) / cv::getTickFrequency();
 }
 
+void check_target(const fc_image_target &t)
+{
+    if (t.kind == FC_IMAGE_TARGET_NONE)
+        return;
+    if (t.kind != FC_IMAGE_TARGET_CHESSBOARD)
+        throw failure{FC_EINVAL, "unknown calibration target kind " + std::to_string((int)t.kind)};
+    if (t.cols < 2 || t.cols > 64 || t.rows < 2 || t.rows > 64)
+        throw failure{FC_EINVAL, "chessboard " + std::to_string(t.cols) + "x" +
+                                     std::to_string(t.rows) +
+                                     ": inner corners per row and column must be 2..64"};
+    if (!(t.square_mm > 0) || !std::isfinite(t.square_mm) || t.square_mm > 1e6)
+        throw failure{FC_EINVAL, "chessboard square " + std::to_string(t.square_mm) +
+                                     " mm must be > 0 (and at most 1e6)"};
+    if (std::isnan(t.border_mm) || t.border_mm > 1e6)
+        throw failure{FC_EINVAL, "chessboard border " + std::to_string(t.border_mm) +
+                                     " mm must be at most 1e6 (negative: one square)"};
+    if (t.boards < 0 || t.boards > 8)
+        throw failure{FC_EINVAL,
+                      "chessboards expected " + std::to_string(t.boards) + " is outside 0..8"};
+}
+
 void check_options(const fc_image_options &o)
 {
     if (o.max_pixels == 0)
@@ -45,6 +66,7 @@ void check_options(const fc_image_options &o)
         (unsigned)o.texture > 2u || (unsigned)o.shadows > 2u || (unsigned)o.split > 2u ||
         (unsigned)o.edge_select > 2u || (unsigned)o.luma_edges > 2u)
         throw failure{FC_EINVAL, "unknown stage switch value"};
+    check_target(o.target);
 }
 
 /* o from the caller's opt (NULL: the defaults): the fields its size covers, the
@@ -144,6 +166,9 @@ void fc_image_options_default(fc_image_options *opt)
     opt->threads = 0;
     opt->want_overlay = 0;
     opt->want_outlines = 0;
+    opt->target.kind = FC_IMAGE_TARGET_NONE;
+    opt->target.border_mm = -1;
+    opt->target.boards = 0;
 }
 
 fc_status fc_image_measure_file(const char *path, const fc_image_options *opt,
@@ -241,6 +266,22 @@ size_t fc_image_result_outline(const fc_image_result *res, size_t i, const doubl
     if (xy)
         *xy = res->outlines[i].data();
     return res->outlines[i].size() / 2;
+}
+
+const fc_plane_particle *fc_image_result_plane(const fc_image_result *res)
+{
+    return res && !res->plane.empty() ? res->plane.data() : nullptr;
+}
+
+size_t fc_image_result_outline_mm(const fc_image_result *res, size_t i, const double **xy)
+{
+    if (xy)
+        *xy = nullptr;
+    if (!res || i >= res->outlines_mm.size() || res->outlines_mm[i].empty())
+        return 0;
+    if (xy)
+        *xy = res->outlines_mm[i].data();
+    return res->outlines_mm[i].size() / 2;
 }
 
 const fc_image_report *fc_image_result_report(const fc_image_result *res)

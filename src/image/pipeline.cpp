@@ -12,6 +12,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "calib/calib.hpp"
 #include "kernel/parallel.hpp"
 #include "kernel/stats.hpp"
 #include "measure/measure.hpp"
@@ -121,6 +122,70 @@ int ring_for(const std::vector<part_flags> &flags, size_t stride, fc_image_repor
     return rep.ring_px;
 }
 
+/* Stage 0, the calibration target: the boards found, the map to the tray fitted and what
+ * it is worth (rep.calib), then the boards painted over in img (a copy of img_in) and
+ * their region kept. False, with the verdict set, if the target cannot be used. */
+bool calibrate(cv::Mat &img, const cv::Mat &img_in, const fc_image_target &t, fc_image_report &rep,
+               plane_map &pm, cv::Mat &region)
+{
+    const int64 t0 = cv::getTickCount();
+    std::vector<board> boards;
+    std::string why = find_boards(img, t, boards);
+    if (why.empty())
+        why = fit_plane(boards, t, img.cols, img.rows, pm, rep.calib);
+    rep.calib.kind = t.kind;
+    rep.calib.boards = (int)boards.size();
+    rep.calib.corners = boards.size() * (size_t)t.cols * (size_t)t.rows;
+    if (!why.empty()) {
+        rep.verdict = FC_IMAGE_NO_TARGET;
+        std::snprintf(rep.verdict_reason, sizeof rep.verdict_reason, "%s", why.c_str());
+        rep.calib.seconds = seconds_since(t0);
+        return false;
+    }
+    if (img.data == img_in.data)
+        img = img_in.clone();
+    paint_boards(img, boards, t, region);
+    rep.calib.seconds = seconds_since(t0);
+    return true;
+}
+
+/* The particles on the tray plane: those that reach a board's region left out (counted in
+ * rep.rejected_target), the others measured on the plane (res.plane, and with
+ * keep_outlines their outlines in mm). */
+void to_plane(const plane_map &pm, const cv::Mat &region, std::vector<part_flags> &flags,
+              std::vector<std::vector<cv::Point2f>> &hulls,
+              std::vector<std::vector<double>> &outlines, bool keep_outlines, fc_image_result &res)
+{
+    std::vector<fc_particle> &particles = res.particles;
+    size_t k = 0;
+    res.rep.rejected_target = 0;
+    for (size_t i = 0; i < particles.size(); i++) {
+        const fc_particle &q = particles[i];
+        if (reaches_region(region, hulls[i], cv::Rect(q.bbox_x, q.bbox_y, q.bbox_w, q.bbox_h),
+                           res.rep.ring_px)) {
+            res.rep.rejected_target++;
+            continue;
+        }
+        particles[k] = particles[i];
+        flags[k] = flags[i];
+        hulls[k].swap(hulls[i]);
+        if (!outlines.empty())
+            outlines[k].swap(outlines[i]);
+        k++;
+    }
+    particles.resize(k);
+    flags.resize(k);
+    hulls.resize(k);
+    if (!outlines.empty())
+        outlines.resize(k);
+    res.plane.assign(k, fc_plane_particle{});
+    res.outlines_mm.assign(keep_outlines ? k : 0, {});
+    const std::vector<double> none;
+    for (size_t i = 0; i < k; i++)
+        plane_measure(pm, particles[i], hulls[i], outlines.empty() ? none : outlines[i],
+                      res.plane[i], keep_outlines ? &res.outlines_mm[i] : nullptr);
+}
+
 } // namespace
 
 void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res, bool keep_image,
@@ -144,6 +209,15 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
     const bool luma = ch == 3 && (o.luma_edges == FC_IMAGE_ON || (o.luma_edges == FC_IMAGE_AUTO &&
                                                                   (chroma.h > 1 || chroma.v > 1)));
     int64 t0 = cv::getTickCount();
+    /* 0. the calibration target, if any: the map to the tray, the boards painted over */
+    const bool target = o.target.kind != FC_IMAGE_TARGET_NONE;
+    const bool want_outlines = o.want_outlines || target; /* the plane's areas need them */
+    plane_map pmap;
+    cv::Mat board_region;
+    if (target && !calibrate(img, img_in, o.target, rep, pmap, board_region)) {
+        rep.seconds_measure = seconds_since(t0);
+        return;
+    }
     /* 1. background colour, lighting, noise and threshold from a subsample */
     background bg;
     double dmax = 0;
@@ -207,7 +281,7 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
         res.particles.assign(bp.parts.size(), fc_particle{});
         hulls.assign(bp.parts.size(), {});
         flags.assign(bp.parts.size(), part_flags{});
-        outlines.assign(o.want_outlines ? bp.parts.size() : 0, {});
+        outlines.assign(want_outlines ? bp.parts.size() : 0, {});
     };
     measure_ctx ctx{};
     ctx.img = &img;
@@ -230,7 +304,7 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
         measure_ctx c = ctx;
         c.ring = rep.ring_px;
         measure_parts(c, bp.parts, stride, sample, res.particles, hulls, flags,
-                      o.want_outlines ? &outlines : nullptr);
+                      want_outlines ? &outlines : nullptr);
         rep.seconds_particles += seconds_since(t1);
         count_flags(flags, rep);
     };
@@ -257,6 +331,11 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
         measure(stride, false);
     }
     drop_degenerate(flags, res.particles, hulls, outlines, rep);
+    if (target) {
+        to_plane(pmap, board_region, flags, hulls, outlines, o.want_outlines != 0, res);
+        if (!o.want_outlines)
+            outlines.clear();
+    }
     count_flags(flags, rep);
     rep.particles = res.particles.size();
     if (keep_image)
@@ -272,6 +351,8 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
         res.particles.clear();
         res.hulls.clear();
         res.outlines.clear();
+        res.plane.clear();
+        res.outlines_mm.clear();
         rep.particles = 0;
     } else if (res.particles.empty()) {
         rep.verdict = FC_IMAGE_NO_PARTICLES;

@@ -22,6 +22,10 @@ struct fc_image_result {
     std::vector<std::pair<cv::Point, cv::Point>> cuts;
     /* want_outlines: per particle, x0 y0 x1 y1 ... in image pixel coordinates */
     std::vector<std::vector<double>> outlines;
+    /* with a calibration target: per particle on the tray plane, and (want_outlines) its
+     * outline in mm */
+    std::vector<fc_plane_particle> plane;
+    std::vector<std::vector<double>> outlines_mm;
 };
 
 namespace fc_img

@@ -1,0 +1,286 @@
+/* feedcov image front end: one homography from the image to the tray over every corner
+ * of every board, and what it is worth. GPL-3.0-or-later.
+ *
+ * Hartley and Zisserman, Multiple View Geometry in Computer Vision, 2nd ed. (2003):
+ * the homography by the normalised DLT refined by minimising the corners' reprojection
+ * error in the image (sections 4.1-4.2, 4.4; cv::findHomography, method 0); its
+ * covariance from the Jacobian of that error (section 5.2.3), propagated to the area
+ * scale of the map (section 5.2.6). */
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core.hpp>
+
+#include "calib/calib.hpp"
+
+namespace fc_img
+{
+
+namespace
+{
+
+const double PI_ = 3.14159265358979323846;
+/* boards whose own pixel sizes differ from the joint fit's by more than this are refused */
+const double MAX_DISAGREEMENT = 0.02;
+
+cv::Point2d apply(const cv::Matx33d &M, const cv::Point2d &p)
+{
+    const cv::Vec3d v = M * cv::Vec3d(p.x, p.y, 1.0);
+    return cv::Point2d(v[0] / v[2], v[1] / v[2]);
+}
+
+/* The Jacobian of the map M at p: d(M p) / dp. */
+cv::Matx22d jacobian(const cv::Matx33d &M, const cv::Point2d &p)
+{
+    const cv::Vec3d v = M * cv::Vec3d(p.x, p.y, 1.0);
+    const double w = v[2], u = v[0] / w, t = v[1] / w;
+    return cv::Matx22d((M(0, 0) - u * M(2, 0)) / w, (M(0, 1) - u * M(2, 1)) / w,
+                       (M(1, 0) - t * M(2, 0)) / w, (M(1, 1) - t * M(2, 1)) / w);
+}
+
+/* |det J| of M at p: det M / w^3 (w the third coordinate of M p). */
+double det_scale(const cv::Matx33d &M, const cv::Point2d &p)
+{
+    const double w = M(2, 0) * p.x + M(2, 1) * p.y + M(2, 2);
+    return std::fabs(cv::determinant(M) / (w * w * w));
+}
+
+cv::Matx33d normalised(const cv::Matx33d &M)
+{
+    return M * (1.0 / M(2, 2));
+}
+
+/* The rigid motion (rotation, or reflection, and translation) that takes the points a
+ * onto b best in least squares (orthogonal Procrustes: R = U V^T from the SVD of the
+ * cross-covariance), as a 3 x 3 matrix. */
+cv::Matx33d procrustes(const std::vector<cv::Point2d> &a, const std::vector<cv::Point2d> &b)
+{
+    cv::Point2d ma(0, 0), mb(0, 0);
+    for (size_t i = 0; i < a.size(); i++) {
+        ma += a[i];
+        mb += b[i];
+    }
+    ma *= 1.0 / (double)a.size();
+    mb *= 1.0 / (double)b.size();
+    cv::Matx22d C = cv::Matx22d::zeros();
+    for (size_t i = 0; i < a.size(); i++) {
+        const cv::Point2d p = b[i] - mb, q = a[i] - ma;
+        C += cv::Matx22d(p.x * q.x, p.x * q.y, p.y * q.x, p.y * q.y);
+    }
+    cv::Mat w, u, vt;
+    cv::SVD::compute(cv::Mat(C), w, u, vt);
+    const cv::Matx22d R = cv::Matx22d(cv::Mat(u * vt));
+    const cv::Point2d t =
+        mb - cv::Point2d(R(0, 0) * ma.x + R(0, 1) * ma.y, R(1, 0) * ma.x + R(1, 1) * ma.y);
+    return cv::Matx33d(R(0, 0), R(0, 1), t.x, R(1, 0), R(1, 1), t.y, 0, 0, 1);
+}
+
+/* Hartley's normalisation of points: centroid to the origin, mean distance sqrt 2. */
+cv::Matx33d normaliser(const std::vector<cv::Point2d> &p)
+{
+    cv::Point2d m(0, 0);
+    for (const cv::Point2d &q : p)
+        m += q;
+    m *= 1.0 / (double)p.size();
+    double d = 0;
+    for (const cv::Point2d &q : p)
+        d += std::hypot(q.x - m.x, q.y - m.y);
+    const double s = std::sqrt(2.0) * (double)p.size() / std::max(d, 1e-300);
+    return cv::Matx33d(s, 0, -s * m.x, 0, s, -s * m.y, 0, 0, 1);
+}
+
+/* log |det J| of the inverse of the normalised tray-to-image map Gn (parameters g, g8 = 1)
+ * at the normalised image point x. */
+double log_area_scale(const double g[8], const cv::Point2d &x)
+{
+    const cv::Matx33d Gn(g[0], g[1], g[2], g[3], g[4], g[5], g[6], g[7], 1.0);
+    return std::log(det_scale(Gn.inv(), x));
+}
+
+/* The relative standard uncertainty of the area scale at the image points xs from the
+ * fit of G (tray -> image) to the corners W -> I with `placed` extra parameters (the
+ * boards' placements): Cov(h) = s^2 (A^T A)^-1, A the Jacobian of the reprojection in
+ * normalised coordinates, s^2 the residuals' variance; var = g^T Cov g, g the gradient
+ * of log |det J| at each point (central differences). */
+std::vector<double> area_uncertainty(const cv::Matx33d &G, const std::vector<cv::Point2d> &W,
+                                     const std::vector<cv::Point2d> &I, int placed,
+                                     const std::vector<cv::Point2d> &xs)
+{
+    const cv::Matx33d Tw = normaliser(W), Ti = normaliser(I);
+    const cv::Matx33d Gn = normalised(Ti * G * Tw.inv());
+    double g[8];
+    for (int k = 0; k < 8; k++)
+        g[k] = Gn(k / 3, k % 3);
+    cv::Mat A((int)(2 * W.size()), 8, CV_64F, cv::Scalar(0));
+    double ss = 0;
+    for (size_t i = 0; i < W.size(); i++) {
+        const cv::Point2d X = apply(Tw, W[i]), y = apply(Ti, I[i]);
+        const double w = g[6] * X.x + g[7] * X.y + 1.0;
+        const double u = (g[0] * X.x + g[1] * X.y + g[2]) / w,
+                     v = (g[3] * X.x + g[4] * X.y + g[5]) / w;
+        ss += (y.x - u) * (y.x - u) + (y.y - v) * (y.y - v);
+        double *ru = A.ptr<double>((int)(2 * i)), *rv = A.ptr<double>((int)(2 * i + 1));
+        ru[0] = X.x / w, ru[1] = X.y / w, ru[2] = 1 / w;
+        rv[3] = X.x / w, rv[4] = X.y / w, rv[5] = 1 / w;
+        ru[6] = -u * X.x / w, ru[7] = -u * X.y / w;
+        rv[6] = -v * X.x / w, rv[7] = -v * X.y / w;
+    }
+    const int dof = std::max(1, (int)(2 * W.size()) - 8 - 3 * placed);
+    cv::Mat cov;
+    cv::invert(A.t() * A, cov, cv::DECOMP_SVD);
+    cov *= ss / dof;
+    std::vector<double> out;
+    for (const cv::Point2d &x : xs) {
+        const cv::Point2d xn = apply(Ti, x);
+        cv::Mat gr(8, 1, CV_64F);
+        for (int k = 0; k < 8; k++) {
+            double gp[8], gm[8];
+            std::copy(g, g + 8, gp);
+            std::copy(g, g + 8, gm);
+            const double e = 1e-6 * std::max(1.0, std::fabs(g[k]));
+            gp[k] += e;
+            gm[k] -= e;
+            gr.at<double>(k) = (log_area_scale(gp, xn) - log_area_scale(gm, xn)) / (2 * e);
+        }
+        const cv::Mat var = gr.t() * cov * gr;
+        out.push_back(std::sqrt(std::max(0.0, var.at<double>(0))));
+    }
+    return out;
+}
+
+/* The corners of every board in the tray frame (placements applied) and in the image. */
+void gather(const std::vector<board> &boards, const std::vector<cv::Matx33d> &place,
+            std::vector<cv::Point2d> &W, std::vector<cv::Point2d> &I)
+{
+    W.clear();
+    I.clear();
+    for (size_t k = 0; k < boards.size(); k++)
+        for (size_t i = 0; i < boards[k].local.size(); i++) {
+            W.push_back(apply(place[k], boards[k].local[i]));
+            I.push_back(boards[k].img[i]);
+        }
+}
+
+/* The largest relative difference of a board's own pixel size (its homography alone,
+ * at its centre) from the joint map's there, and which board. */
+double disagreement(const std::vector<board> &boards, const std::vector<cv::Matx33d> &place,
+                    const cv::Matx33d &G, size_t &worst)
+{
+    double dmax = 0;
+    worst = 0;
+    for (size_t k = 0; k < boards.size(); k++) {
+        cv::Point2d c(0, 0);
+        for (const cv::Point2d &p : boards[k].local)
+            c += p;
+        c *= 1.0 / (double)boards[k].local.size();
+        const double own = std::sqrt(det_scale(boards[k].own, c)),
+                     joint = std::sqrt(det_scale(G * place[k], c));
+        const double d = std::fabs(own / joint - 1);
+        if (d > dmax) {
+            dmax = d;
+            worst = k;
+        }
+    }
+    return dmax;
+}
+
+} // namespace
+
+cv::Point2d plane_map::to_tray(double x, double y) const
+{
+    return apply(H, cv::Point2d(x, y));
+}
+
+double plane_map::area_scale(double x, double y) const
+{
+    return det_scale(H, cv::Point2d(x, y));
+}
+
+std::string fit_plane(const std::vector<board> &boards, const fc_image_target &t, int Wd, int Hd,
+                      plane_map &map, fc_image_calibration &cal)
+{
+    (void)t;
+    char msg[240];
+    const size_t K = boards.size();
+    std::vector<cv::Matx33d> place(K, cv::Matx33d::eye());
+    cv::Matx33d G = boards[0].own;
+    std::vector<cv::Point2d> W, I;
+    /* the placements and the homography refined in turn (one pass for one board) */
+    for (int it = 0; it < (K > 1 ? 6 : 1); it++) {
+        const cv::Matx33d Gi = G.inv();
+        for (size_t k = 1; k < K; k++) {
+            std::vector<cv::Point2d> onto;
+            for (const cv::Point2d &p : boards[k].img)
+                onto.push_back(apply(Gi, p));
+            place[k] = procrustes(boards[k].local, onto);
+        }
+        gather(boards, place, W, I);
+        cv::Mat h = cv::findHomography(W, I, 0);
+        if (h.empty())
+            return "the homography to the tray could not be fitted to the chessboards' corners";
+        G = normalised(cv::Matx33d(h));
+    }
+    map.Hinv = G;
+    map.H = normalised(G.inv());
+    /* the tray's horizon (w = 0) must not cross the photo */
+    const cv::Point2d corner[4] = {
+        {0, 0}, {(double)Wd, 0}, {0, (double)Hd}, {(double)Wd, (double)Hd}};
+    for (const cv::Point2d &c : corner) {
+        const double w = map.H(2, 0) * c.x + map.H(2, 1) * c.y + map.H(2, 2);
+        if (!(w > 0)) {
+            std::snprintf(msg, sizeof msg,
+                          "the plane fitted to the chessboards has its horizon inside the photo "
+                          "(corner %.0f,%.0f): the boards are inconsistent",
+                          c.x, c.y);
+            return msg;
+        }
+    }
+    cal.kind = FC_IMAGE_TARGET_CHESSBOARD;
+    cal.boards = (int)K;
+    cal.corners = W.size();
+    double s2 = 0, s2mm = 0, emax = 0;
+    for (size_t i = 0; i < W.size(); i++) {
+        const cv::Point2d e = I[i] - apply(G, W[i]), f = apply(map.H, I[i]) - W[i];
+        s2 += e.dot(e);
+        s2mm += f.dot(f);
+        emax = std::max(emax, std::sqrt(e.dot(e)));
+    }
+    cal.residual_rms_px = std::sqrt(s2 / (double)W.size());
+    cal.residual_max_px = emax;
+    cal.residual_rms_mm = std::sqrt(s2mm / (double)W.size());
+    size_t worst = 0;
+    cal.board_disagreement = disagreement(boards, place, G, worst);
+    for (int k = 0; k < 9; k++)
+        cal.homography[k] = map.H(k / 3, k % 3);
+    const cv::Point2d centre(0.5 * Wd, 0.5 * Hd);
+    /* tilt from the anisotropy of the tray-to-image map at the image centre */
+    cv::Mat sv;
+    cv::SVD::compute(cv::Mat(jacobian(G, map.to_tray(centre.x, centre.y))), sv);
+    const double s1 = sv.at<double>(0), s2v = sv.at<double>(1);
+    cal.anisotropy = s1 / s2v;
+    cal.tilt_deg = std::acos(std::min(1.0, s2v / s1)) * 180.0 / PI_;
+    cal.mm_per_px_centre = std::sqrt(map.area_scale(centre.x, centre.y));
+    cal.mm_per_px_min = cal.mm_per_px_max = cal.mm_per_px_centre;
+    for (const cv::Point2d &c : corner) {
+        const double s = std::sqrt(map.area_scale(c.x, c.y));
+        cal.mm_per_px_min = std::min(cal.mm_per_px_min, s);
+        cal.mm_per_px_max = std::max(cal.mm_per_px_max, s);
+    }
+    const std::vector<cv::Point2d> at = {centre, corner[0], corner[1], corner[2], corner[3]};
+    const std::vector<double> u = area_uncertainty(G, W, I, (int)K - 1, at);
+    cal.area_uncertainty_centre = u[0];
+    cal.area_uncertainty_max = *std::max_element(u.begin(), u.end());
+    if (cal.board_disagreement > MAX_DISAGREEMENT) {
+        std::snprintf(msg, sizeof msg,
+                      "the chessboards disagree: board %zu's own pixel size differs from the "
+                      "fit over all boards by %.1f%% (over %.0f%%: another square size, or not "
+                      "on one plane)",
+                      worst + 1, 100 * cal.board_disagreement, 100 * MAX_DISAGREEMENT);
+        return msg;
+    }
+    return "";
+}
+
+} // namespace fc_img
