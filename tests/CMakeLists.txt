@@ -99,6 +99,8 @@ if(TARGET feedcov_image)
   target_include_directories(test_calib SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   target_link_libraries(test_calib PRIVATE feedcov_image ${OpenCV_LIBS})
   add_test(NAME test_calib COMMAND test_calib)
+  add_test(NAME cli_calib COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/calib.sh
+           $<TARGET_FILE:feedcov_cli> $<TARGET_FILE:feedcov_tilt> ${CMAKE_CURRENT_BINARY_DIR}/cli_calib)
   add_test(NAME cli_measure COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/measure.sh
            $<TARGET_FILE:feedcov_cli> $<TARGET_FILE:feedcov_synth>
            ${PROJECT_SOURCE_DIR}/data/images ${CMAKE_CURRENT_BINARY_DIR}/cli_measure)

@@ -106,6 +106,12 @@ target_include_directories(feedcov_photo SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_options(feedcov_photo PRIVATE ${FC_WARNINGS})
 target_link_libraries(feedcov_photo PRIVATE ${OpenCV_LIBS})
 
+# tools (not installed): photos of a tray at a tilt with chessboards, exact truth in mm
+add_executable(feedcov_tilt ${PROJECT_SOURCE_DIR}/tools/synth/tilt.cpp)
+target_include_directories(feedcov_tilt SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_compile_options(feedcov_tilt PRIVATE ${FC_WARNINGS})
+target_link_libraries(feedcov_tilt PRIVATE ${OpenCV_LIBS})
+
 # tools (not installed): OpenCV's own decoding time, the speed reference
 add_executable(feedcov_bench_imread ${PROJECT_SOURCE_DIR}/tools/bench/bench_imread.cpp)
 target_include_directories(feedcov_bench_imread SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

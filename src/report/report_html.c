@@ -138,6 +138,22 @@ static void fit_row(FILE *fp, const char *name, const cJSON *f)
                                    : "consistent with a lognormal");
 }
 
+/* An image's calibration target (summary.json images[].calibration), in the images table. */
+static void put_calibration(FILE *fp, const cJSON *c)
+{
+    if (!c || cJSON_IsTrue(obj(c, "refused")))
+        return;
+    fprintf(fp,
+            "; <b>units from %g chessboard(s)</b>, %g corners: residual %.3f px rms (%.4f mm), "
+            "tilt %.1f&deg;, pixel %.4g mm at the centre (%.4g to %.4g over the photo), area "
+            "uncertainty %.2f%% at most, boards disagree by %.2f%%, %g particles left out at the "
+            "boards",
+            num(c, "boards"), num(c, "corners"), num(c, "residual_rms_px"),
+            num(c, "residual_rms_mm"), num(c, "tilt_deg"), num(c, "mm_per_px_centre"),
+            num(c, "mm_per_px_min"), num(c, "mm_per_px_max"), 100 * num(c, "area_uncertainty_max"),
+            100 * num(c, "board_disagreement"), num(c, "rejected_at_boards"));
+}
+
 int fc_report_html(const char *dir, const cJSON *s, int have_plots, char *msg, size_t msg_len)
 {
     char path[4096], tmp[4200];
@@ -333,6 +349,7 @@ int fc_report_html(const char *dir, const cJSON *s, int have_plots, char *msg, s
                     fprintf(fp, "; blur sigma %.2f px median", num(im, "blur_sigma_median"));
                 fputs(")", fp);
             }
+            put_calibration(fp, obj(im, "calibration"));
         }
         fputs("</td></tr>\n", fp);
     }

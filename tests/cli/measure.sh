@@ -83,7 +83,7 @@ check "no temporary files left" "[[ \$(ls $W | grep -c '^keep.csv.') -eq 0 ]]"
 # a good run: rows, columns, calibrated units, predict reads it
 expect 0 "rice.*50 particles" -- "$FC" measure "$RICE" --scale 0.1 -o "$W/rice.csv" --overlay "$W/rice.png"
 check "header has the required columns" \
-  "grep -q '^image,id,cx_px,cy_px,area_px,hull_perimeter_px,area_mm2,hull_perimeter_mm,area,hull_perimeter,shape_factor,hull_area,solidity,feret_max,feret_min,eq_diameter,aspect_ratio,border,weight$' $W/rice.csv"
+  "grep -q '^image,id,cx_px,cy_px,area_px,hull_perimeter_px,area_mm2,hull_perimeter_mm,area,hull_perimeter,shape_factor,hull_area,solidity,feret_max,feret_min,eq_diameter,aspect_ratio,border,weight,cx_mm,cy_mm$' $W/rice.csv"
 check "50 rows" "[[ \$(grep -c '^$RICE,' $W/rice.csv) -eq 50 ]]"
 check "area = area_px * 0.01 (mm^2)" \
   "awk -F, '/^[^#i]/ { if (\$9 < 0.0099*\$5 || \$9 > 0.0101*\$5 || \$7 != \$9) bad=1 } END { exit bad }' $W/rice.csv"
@@ -119,7 +119,7 @@ expect 0 "scene.png: [0-9]+ particles" -- "$FC" measure "$W/scene.png" -o "$W/sc
 check "report comment counts the hulls corrected for curvature" "grep -Eq '^# .*; [1-9][0-9]* hulls corrected for curvature;' $W/scene.csv"
 expect 0 "" -- "$FC" measure "$W/scene.png" -o "$W/scene-nc.csv" -q --no-curvature
 check "--no-curvature: no hull corrected, perimeters not longer" \
-  "grep -Eq '^# .*; 0 hulls corrected for curvature;' $W/scene-nc.csv && paste -d, <(grep -v '^#' $W/scene.csv) <(grep -v '^#' $W/scene-nc.csv) | awk -F, 'NR > 1 { if (\$25 > \$6 + 1e-9) bad = 1; if (\$25 < \$6 - 1e-9) shorter++ } END { exit bad || shorter < 10 }'"
+  "grep -Eq '^# .*; 0 hulls corrected for curvature;' $W/scene-nc.csv && paste -d, <(grep -v '^#' $W/scene.csv) <(grep -v '^#' $W/scene-nc.csv) | awk -F, 'NR > 1 { if (\$27 > \$6 + 1e-9) bad = 1; if (\$27 < \$6 - 1e-9) shorter++ } END { exit bad || shorter < 10 }'"
 if command -v python3 >/dev/null; then
   python3 "$(dirname "$0")/../../tools/score.py" "$W/truth.csv" "$W/scene.csv" --json >"$W/score.json"
   check "scorer: recall and precision 100%, median area error < 0.2%" \
