@@ -218,6 +218,37 @@ void test_unusable_targets_are_refused()
     refused(two, 0, "boards that disagree", "the chessboards disagree");
 }
 
+/* A particle lying on a board's white border: left out (it is cut by the painted region),
+ * counted, and the others measured. */
+void test_particle_on_a_board_is_left_out()
+{
+    ts::scene s = two_boards(12);
+    const ts::chessboard &b = s.boards[0];
+    const cv::Point2d at = b.at(-b.square - b.border, 0.5 * (b.rows - 1) * b.square);
+    s.particles.push_back(ts::ellipse{at.x, at.y, 3.0, 2.0, 0.3});
+    ts::add_particles(s, 20, 8u);
+    const cv::Mat img = ts::render(s, 0.8, 0.01, 92, 9u);
+    fc_status st;
+    fc_error err = {{0}};
+    fc_image_result *r = measure(img, 2, st, err);
+    check(st == FC_OK, std::string("particle on a board: status OK ") + err.msg);
+    if (st != FC_OK)
+        return;
+    const fc_image_report *rep = fc_image_result_report(r);
+    const cv::Point2d px = ts::map(ts::tray_to_image(s.cam), at);
+    const size_t n = fc_image_result_count(r);
+    const fc_particle *p = fc_image_result_particles(r);
+    size_t near = 0;
+    for (size_t i = 0; i < n; i++)
+        near += std::hypot(p[i].cx_px - px.x, p[i].cy_px - px.y) < 40;
+    check(rep->rejected_target == 1 && near == 0,
+          fmt("particle on a board: %.0f left out at the boards (1), %.0f measured there (0)",
+              (double)rep->rejected_target, (double)near));
+    check(n == s.particles.size() - 1, fmt("particle on a board: %.0f others measured, %.0f placed",
+                                           (double)n, (double)s.particles.size() - 1));
+    fc_image_result_free(r);
+}
+
 void test_bad_target_options_are_refused()
 {
     const cv::Mat img(64, 64, CV_8UC3, cv::Scalar(128, 128, 128));
@@ -255,6 +286,7 @@ int main()
 {
     test_bad_target_options_are_refused();
     test_unusable_targets_are_refused();
+    test_particle_on_a_board_is_left_out();
     test_tilted_photo_measured_on_the_tray_plane();
     return fc_test::finish("test_calib");
 }

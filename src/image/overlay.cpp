@@ -40,6 +40,20 @@ fc_status fc_image_overlay_png(const fc_image_result *res, unsigned char **png, 
         cv::drawContours(o, res->border, -1, cv::Scalar(0, 165, 255), th);
         for (const auto &c : res->cuts)
             cv::line(o, c.first, c.second, cv::Scalar(255, 0, 255), th);
+        /* the calibration boards: the region painted over (blue) and their corners */
+        for (size_t k = 0; k < res->board_regions.size(); k++) {
+            std::vector<cv::Point> q;
+            for (const cv::Point2f &p : res->board_regions[k])
+                q.push_back(cv::Point((int)std::lround((p.x - 0.5) * 16),
+                                      (int)std::lround((p.y - 0.5) * 16)));
+            cv::polylines(o, std::vector<std::vector<cv::Point>>(1, q), true,
+                          cv::Scalar(255, 80, 0), th, cv::LINE_AA, 4);
+            for (const cv::Point2f &p : res->board_corners[k])
+                cv::circle(o,
+                           cv::Point((int)std::lround((p.x - 0.5) * 16),
+                                     (int)std::lround((p.y - 0.5) * 16)),
+                           3 * 16, cv::Scalar(255, 80, 0), th, cv::LINE_AA, 4);
+        }
         double fs = std::max(0.3, o.cols / 3000.0);
         for (size_t i = 0; i < res->hulls.size(); i++) {
             std::vector<cv::Point> h;

@@ -125,12 +125,17 @@ int ring_for(const std::vector<part_flags> &flags, size_t stride, fc_image_repor
 /* Stage 0, the calibration target: the boards found, the map to the tray fitted and what
  * it is worth (rep.calib), then the boards painted over in img (a copy of img_in) and
  * their region kept. False, with the verdict set, if the target cannot be used. */
-bool calibrate(cv::Mat &img, const cv::Mat &img_in, const fc_image_target &t, fc_image_report &rep,
-               plane_map &pm, cv::Mat &region)
+bool calibrate(cv::Mat &img, const cv::Mat &img_in, const fc_image_target &t,
+               fc_image_result &res, plane_map &pm, cv::Mat &region)
 {
+    fc_image_report &rep = res.rep;
     const int64 t0 = cv::getTickCount();
     std::vector<board> boards;
     std::string why = find_boards(img, t, boards);
+    for (const board &b : boards) { /* for the overlay */
+        res.board_regions.push_back(board_quad(b, t, t.border_mm < 0 ? t.square_mm : t.border_mm));
+        res.board_corners.emplace_back(b.img.begin(), b.img.end());
+    }
     if (why.empty())
         why = fit_plane(boards, t, img.cols, img.rows, pm, rep.calib);
     rep.calib.kind = t.kind;
@@ -214,7 +219,7 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
     const bool want_outlines = o.want_outlines || target; /* the plane's areas need them */
     plane_map pmap;
     cv::Mat board_region;
-    if (target && !calibrate(img, img_in, o.target, rep, pmap, board_region)) {
+    if (target && !calibrate(img, img_in, o.target, res, pmap, board_region)) {
         rep.seconds_measure = seconds_since(t0);
         return;
     }

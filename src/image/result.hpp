@@ -25,6 +25,8 @@ struct fc_image_result {
     /* with a calibration target: per particle on the tray plane, and (want_outlines) its
      * outline in mm */
     std::vector<fc_plane_particle> plane;
+    /* the boards found: the regions painted over and their inner corners (px, overlay) */
+    std::vector<std::vector<cv::Point2f>> board_regions, board_corners;
     std::vector<std::vector<double>> outlines_mm;
 };
 

@@ -163,26 +163,157 @@ void gather(const std::vector<board> &boards, const std::vector<cv::Matx33d> &pl
         }
 }
 
-/* The largest relative difference of a board's own pixel size (its homography alone,
- * at its centre) from the joint map's there, and which board. */
-double disagreement(const std::vector<board> &boards, const std::vector<cv::Matx33d> &place,
-                    const cv::Matx33d &G, size_t &worst)
+/* The joint fit refined by Levenberg-Marquardt (cv::LMSolver) over the homography and
+ * the placements of the boards after the first together, minimising the corners'
+ * reprojection error in the image (the maximum-likelihood estimate for corner noise of
+ * one variance: Hartley and Zisserman, section 4.2.2); the refinement in turn converges
+ * slowly, since a board's placement and the perspective trade off. In normalised
+ * coordinates (Tw for the tray, Ti for the image, fixed from the start), so that every
+ * parameter is of order 1; the Jacobian by central differences. Parameters: the 8 of the
+ * normalised homography (its last entry 1), then per further board its turn and its
+ * shift (normalised tray units); refl: each board's reflection (+1 or -1) kept. */
+class joint_fit : public cv::LMSolver::Callback
+{
+  public:
+    joint_fit(const std::vector<board> &b, const cv::Matx33d &tw, const cv::Matx33d &ti,
+              const std::vector<double> &refl)
+        : boards_(b), Tw_(tw), Ti_(ti), refl_(refl)
+    {
+    }
+    static const int NH = 8;
+    /* the normalised homography and the boards' placements (mm) from p */
+    void unpack(const double *p, cv::Matx33d &Gn, std::vector<cv::Matx33d> &place) const
+    {
+        Gn = cv::Matx33d(p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], 1.0);
+        place.assign(boards_.size(), cv::Matx33d::eye());
+        const double s = Tw_(0, 0);
+        for (size_t k = 1; k < boards_.size(); k++) {
+            const double *q = p + NH + 3 * (k - 1), c = std::cos(q[0]), sn = std::sin(q[0]);
+            place[k] =
+                cv::Matx33d(c, -sn * refl_[k], q[1] / s, sn, c * refl_[k], q[2] / s, 0, 0, 1);
+        }
+    }
+    bool compute(cv::InputArray param, cv::OutputArray err, cv::OutputArray J) const override
+    {
+        const cv::Mat p = param.getMat();
+        const int n = (int)p.total();
+        int m = 0;
+        for (const board &b : boards_)
+            m += 2 * (int)b.img.size();
+        std::vector<double> x(p.ptr<double>(), p.ptr<double>() + n);
+        err.create(m, 1, CV_64F);
+        cv::Mat e = err.getMat();
+        residuals(x.data(), e.ptr<double>());
+        if (J.needed()) {
+            J.create(m, n, CV_64F);
+            cv::Mat jm = J.getMat();
+            std::vector<double> rp((size_t)m), rm((size_t)m);
+            for (int j = 0; j < n; j++) {
+                const double h = 1e-6, x0 = x[(size_t)j];
+                x[(size_t)j] = x0 + h;
+                residuals(x.data(), rp.data());
+                x[(size_t)j] = x0 - h;
+                residuals(x.data(), rm.data());
+                x[(size_t)j] = x0;
+                for (int i = 0; i < m; i++)
+                    jm.at<double>(i, j) = (rp[(size_t)i] - rm[(size_t)i]) / (2 * h);
+            }
+        }
+        return true;
+    }
+
+  private:
+    const std::vector<board> &boards_;
+    cv::Matx33d Tw_, Ti_;
+    std::vector<double> refl_;
+    void residuals(const double *p, double *r) const
+    {
+        cv::Matx33d Gn;
+        std::vector<cv::Matx33d> place;
+        unpack(p, Gn, place);
+        size_t i = 0;
+        for (size_t k = 0; k < boards_.size(); k++) {
+            const cv::Matx33d M = Gn * Tw_ * place[k];
+            for (size_t c = 0; c < boards_[k].img.size(); c++) {
+                const cv::Point2d u = apply(M, boards_[k].local[c]),
+                                  y = apply(Ti_, boards_[k].img[c]);
+                r[i++] = u.x - y.x;
+                r[i++] = u.y - y.y;
+            }
+        }
+    }
+};
+
+/* Refines G (tray -> image) and the placements jointly (joint_fit). */
+void refine_jointly(const std::vector<board> &boards, cv::Matx33d &G,
+                    std::vector<cv::Matx33d> &place)
+{
+    std::vector<cv::Point2d> W, I;
+    gather(boards, place, W, I);
+    const cv::Matx33d Tw = normaliser(W), Ti = normaliser(I);
+    const cv::Matx33d Gn = normalised(Ti * G * Tw.inv());
+    std::vector<double> refl(boards.size(), 1.0);
+    cv::Mat p(joint_fit::NH + 3 * (int)(boards.size() - 1), 1, CV_64F);
+    for (int k = 0; k < joint_fit::NH; k++)
+        p.at<double>(k) = Gn(k / 3, k % 3);
+    for (size_t k = 1; k < boards.size(); k++) {
+        const cv::Matx33d &P = place[k];
+        refl[k] = P(0, 0) * P(1, 1) - P(0, 1) * P(1, 0) < 0 ? -1.0 : 1.0;
+        double *q = p.ptr<double>() + joint_fit::NH + 3 * (k - 1);
+        q[0] = std::atan2(P(1, 0), P(0, 0));
+        q[1] = P(0, 2) * Tw(0, 0);
+        q[2] = P(1, 2) * Tw(0, 0);
+    }
+    cv::Ptr<joint_fit> cb = cv::makePtr<joint_fit>(boards, Tw, Ti, refl);
+    cv::LMSolver::create(cb, 100)->run(p);
+    cv::Matx33d Gr;
+    cb->unpack(p.ptr<double>(), Gr, place);
+    G = normalised(Ti.inv() * Gr * Tw);
+}
+
+/* The scale of the similarity (Procrustes with scale) that takes the points a onto b:
+ * sqrt of the ratio of their spreads about their centroids. */
+double spread_ratio(const std::vector<cv::Point2d> &a, const std::vector<cv::Point2d> &b)
+{
+    cv::Point2d ma(0, 0), mb(0, 0);
+    for (size_t i = 0; i < a.size(); i++) {
+        ma += a[i];
+        mb += b[i];
+    }
+    ma *= 1.0 / (double)a.size();
+    mb *= 1.0 / (double)b.size();
+    double sa = 0, sb = 0;
+    for (size_t i = 0; i < a.size(); i++) {
+        sa += (a[i] - ma).dot(a[i] - ma);
+        sb += (b[i] - mb).dot(b[i] - mb);
+    }
+    return std::sqrt(sb / sa);
+}
+
+/* How much two boards disagree in size: board j seen through board k's own homography
+ * (its corners mapped into k's frame) has squares s_kj times the size given, board k
+ * through j's s_jk; with both right, s_kj = s_jk = 1, with j printed larger by a factor
+ * m, s_kj = m and s_jk = 1 / m. The largest |sqrt(s_kj / s_jk) - 1| over the pairs, and
+ * which board of the worst pair (the later one). */
+double disagreement(const std::vector<board> &boards, size_t &worst)
 {
     double dmax = 0;
     worst = 0;
-    for (size_t k = 0; k < boards.size(); k++) {
-        cv::Point2d c(0, 0);
-        for (const cv::Point2d &p : boards[k].local)
-            c += p;
-        c *= 1.0 / (double)boards[k].local.size();
-        const double own = std::sqrt(det_scale(boards[k].own, c)),
-                     joint = std::sqrt(det_scale(G * place[k], c));
-        const double d = std::fabs(own / joint - 1);
-        if (d > dmax) {
-            dmax = d;
-            worst = k;
+    auto seen = [&](size_t k, size_t j) {
+        const cv::Matx33d inv = boards[k].own.inv();
+        std::vector<cv::Point2d> q;
+        for (const cv::Point2d &p : boards[j].img)
+            q.push_back(apply(inv, p));
+        return spread_ratio(boards[j].local, q);
+    };
+    for (size_t k = 0; k < boards.size(); k++)
+        for (size_t j = k + 1; j < boards.size(); j++) {
+            const double d = std::fabs(std::sqrt(seen(k, j) / seen(j, k)) - 1);
+            if (d > dmax) {
+                dmax = d;
+                worst = j;
+            }
         }
-    }
     return dmax;
 }
 
@@ -207,8 +338,8 @@ std::string fit_plane(const std::vector<board> &boards, const fc_image_target &t
     std::vector<cv::Matx33d> place(K, cv::Matx33d::eye());
     cv::Matx33d G = boards[0].own;
     std::vector<cv::Point2d> W, I;
-    /* the placements and the homography refined in turn (one pass for one board) */
-    for (int it = 0; it < (K > 1 ? 6 : 1); it++) {
+    /* the placements and the homography refined in turn, a start for the joint fit */
+    for (int it = 0; it < (K > 1 ? 3 : 1); it++) {
         const cv::Matx33d Gi = G.inv();
         for (size_t k = 1; k < K; k++) {
             std::vector<cv::Point2d> onto;
@@ -221,6 +352,10 @@ std::string fit_plane(const std::vector<board> &boards, const fc_image_target &t
         if (h.empty())
             return "the homography to the tray could not be fitted to the chessboards' corners";
         G = normalised(cv::Matx33d(h));
+    }
+    if (K > 1) {
+        refine_jointly(boards, G, place);
+        gather(boards, place, W, I);
     }
     map.Hinv = G;
     map.H = normalised(G.inv());
@@ -251,7 +386,7 @@ std::string fit_plane(const std::vector<board> &boards, const fc_image_target &t
     cal.residual_max_px = emax;
     cal.residual_rms_mm = std::sqrt(s2mm / (double)W.size());
     size_t worst = 0;
-    cal.board_disagreement = disagreement(boards, place, G, worst);
+    cal.board_disagreement = disagreement(boards, worst);
     for (int k = 0; k < 9; k++)
         cal.homography[k] = map.H(k / 3, k % 3);
     const cv::Point2d centre(0.5 * Wd, 0.5 * Hd);
@@ -274,9 +409,8 @@ std::string fit_plane(const std::vector<board> &boards, const fc_image_target &t
     cal.area_uncertainty_max = *std::max_element(u.begin(), u.end());
     if (cal.board_disagreement > MAX_DISAGREEMENT) {
         std::snprintf(msg, sizeof msg,
-                      "the chessboards disagree: board %zu's own pixel size differs from the "
-                      "fit over all boards by %.1f%% (over %.0f%%: another square size, or not "
-                      "on one plane)",
+                      "the chessboards disagree: board %zu's squares, seen through another "
+                      "board, differ by %.1f%% (over %.0f%%: another size, or not on one plane)",
                       worst + 1, 100 * cal.board_disagreement, 100 * MAX_DISAGREEMENT);
         return msg;
     }
