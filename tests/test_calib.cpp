@@ -122,7 +122,7 @@ void test_tilted_photo_measured_on_the_tray_plane()
         const fc_particle *p = fc_image_result_particles(r);
         const fc_plane_particle *q = fc_image_result_plane(r);
         check(q != nullptr, fmt("tilt %.0f: plane values", tilt));
-        std::vector<double> ea, ep, e1, ratio;
+        std::vector<double> ea, ep, e1, ratio, ear, ear_px;
         std::vector<int> used(n, 0);
         size_t matched = 0;
         for (const ts::ellipse &t : s.particles) {
@@ -145,6 +145,8 @@ void test_tilted_photo_measured_on_the_tray_plane()
             ea.push_back(std::fabs(q[best].area_mm2 / t.area() - 1));
             ep.push_back(std::fabs(q[best].hull_perimeter_mm / t.perimeter() - 1));
             ratio.push_back(t.area() / p[best].area_px);
+            ear.push_back(std::fabs(q[best].aspect_ratio / (t.a / t.b) - 1));
+            ear_px.push_back(std::fabs(p[best].aspect_ratio / (t.a / t.b) - 1));
         }
         size_t extra = 0;
         for (size_t i = 0; i < n; i++)
@@ -167,6 +169,12 @@ void test_tilted_photo_measured_on_the_tray_plane()
                     100 * c.area_uncertainty_max, rep->rejected_target, c.seconds);
         check(ma < 0.005, fmt("tilt %.0f: median |area error| %.4f (< 0.5 %%)", tilt, ma));
         check(mp < 0.005, fmt("tilt %.0f: median |perimeter error| %.4f (< 0.5 %%)", tilt, mp));
+        std::printf("tilt %4.1f deg: aspect ratio median |error| %.3f %% on the tray, %.3f %% in "
+                    "the image\n",
+                    tilt, 100 * median(ear), 100 * median(ear_px));
+        check(median(ear) < 0.01,
+              fmt("tilt %.0f: median |aspect ratio error| %.4f on the tray (< 1 %%)", tilt,
+                  median(ear)));
         if (tilt >= 12)
             check(m1 > 0.03 && m1 > 5 * ma,
                   fmt("tilt %.0f: the single scale's error %.4f is large against %.4f", tilt, m1,

@@ -249,6 +249,8 @@ typedef struct fc_particle {
  *   eq_diameter_mm = sqrt(4 area_mm2 / pi);
  *   cx_mm, cy_mm: the centroid on the tray, in the frame of the first board found
  *     (origin at its first inner corner, axes along its rows and columns);
+ *   aspect_ratio: the image's (fc_particle.aspect_ratio) times the ratio of the mapped
+ *     outline's inertia-ellipse aspect ratio to the unmapped one's (at least 1);
  *   mm_per_px: sqrt of the map's area scale at the centroid (the local pixel size). */
 typedef struct fc_plane_particle {
     double cx_mm, cy_mm;
@@ -257,6 +259,7 @@ typedef struct fc_plane_particle {
     double hull_area_mm2;
     double feret_max_mm, feret_min_mm;
     double eq_diameter_mm;
+    double aspect_ratio;
     double mm_per_px;
 } fc_plane_particle;
 

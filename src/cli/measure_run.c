@@ -229,7 +229,7 @@ static char *plane_row(char *e, size_t i, const fc_particle *q, const fc_plane_p
     e = csv_number(e, m->feret_max_mm);
     e = csv_number(e, m->feret_min_mm);
     e = csv_number(e, m->eq_diameter_mm);
-    e = csv_number(e, q->aspect_ratio);
+    e = csv_number(e, m->aspect_ratio);
     e += snprintf(e, 16, "%d,", q->border);
     e = csv_number(e, q->weight);
     e = csv_number(e, m->cx_mm);

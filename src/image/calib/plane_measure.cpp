@@ -1,5 +1,6 @@
 /* feedcov image front end: a particle's quantities on the tray plane, from its outline and
  * hull mapped through the image-to-tray homography (fc_plane_particle). GPL-3.0-or-later. */
+#include <algorithm>
 #include <cmath>
 
 #include "calib/calib.hpp"
@@ -26,6 +27,32 @@ double polygon_moments(const std::vector<cv::Point2d> &p, cv::Point2d &c)
     a *= 0.5;
     c = a != 0 ? cv::Point2d(cx / (6 * a), cy / (6 * a)) : cv::Point2d(0, 0);
     return a;
+}
+
+/* The aspect ratio of a closed polygon's inertia ellipse, sqrt(l1 / l2) of the eigenvalues
+ * of its central second moments (Green's theorem over its edges); 0 if degenerate. */
+double polygon_aspect(const std::vector<cv::Point2d> &p)
+{
+    if (p.size() < 3)
+        return 0;
+    const cv::Point2d o = p[0]; /* moments about a vertex: no cancellation far from 0 */
+    double a = 0, sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
+    for (size_t i = 0, n = p.size(); i < n; i++) {
+        const cv::Point2d u = p[i] - o, v = p[(i + 1) % n] - o;
+        const double cr = u.x * v.y - v.x * u.y;
+        a += cr / 2;
+        sx += (u.x + v.x) * cr / 6;
+        sy += (u.y + v.y) * cr / 6;
+        sxx += (u.x * u.x + u.x * v.x + v.x * v.x) * cr / 12;
+        syy += (u.y * u.y + u.y * v.y + v.y * v.y) * cr / 12;
+        sxy += (u.x * v.y + 2 * u.x * u.y + 2 * v.x * v.y + v.x * u.y) * cr / 24;
+    }
+    if (a == 0)
+        return 0;
+    const double cx = sx / a, cy = sy / a;
+    const double ixx = sxx / a - cx * cx, iyy = syy / a - cy * cy, ixy = sxy / a - cx * cy;
+    const double m = 0.5 * (ixx + iyy), d = std::sqrt(0.25 * (ixx - iyy) * (ixx - iyy) + ixy * ixy);
+    return m - d > 0 ? std::sqrt((m + d) / (m - d)) : 0;
 }
 
 /* Ratio of a mapped quantity to the unmapped one, where both are positive; else 0. */
@@ -93,6 +120,9 @@ void plane_measure(const plane_map &m, const fc_particle &p, const std::vector<c
     out.feret_max_mm = p.feret_max_px * (rmax > 0 ? rmax : l);
     out.feret_min_mm = p.feret_min_px * (rmin > 0 ? rmin : l);
     out.hull_area_mm2 = p.hull_area_px * (hull.size() >= 3 && ra > 0 ? ra : a_scale);
+    /* the moments' aspect ratio, as the outline's changes from the image to the tray */
+    const double rar = ratio(polygon_aspect(om), polygon_aspect(ol));
+    out.aspect_ratio = rar > 0 ? std::max(1.0, p.aspect_ratio * rar) : p.aspect_ratio;
 }
 
 } // namespace fc_img
