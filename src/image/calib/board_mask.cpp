@@ -66,22 +66,31 @@ void paint_boards(cv::Mat &img, const std::vector<board> &boards, const fc_image
 {
     const double border = t.border_mm < 0 ? t.square_mm : t.border_mm;
     region = cv::Mat::zeros(img.rows, img.cols, CV_8U);
-    const cv::Mat k5 = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5));
+    const cv::Rect all(0, 0, img.cols, img.rows);
     for (const board &b : boards) {
-        cv::Mat one = cv::Mat::zeros(img.rows, img.cols, CV_8U);
-        /* feedcov's frame to OpenCV's pixel centres: 0.5 px; 2 px more (dilation) */
+        /* feedcov's frame to OpenCV's pixel centres: 0.5 px; 2 px more (dilation); the work
+         * within the quad's box and the band's 8 px around it */
         std::vector<cv::Point2f> q = board_quad(b, t, border);
         for (cv::Point2f &p : q)
             p -= cv::Point2f(0.5f, 0.5f);
-        cv::fillConvexPoly(one, rounded(q), cv::Scalar(255));
-        cv::dilate(one, one, k5);
+        const cv::Rect box = cv::boundingRect(q);
+        const cv::Rect r = cv::Rect(box.x - 10, box.y - 10, box.width + 20, box.height + 20) & all;
+        if (r.area() == 0)
+            continue;
+        std::vector<cv::Point> qr = rounded(q);
+        for (cv::Point &p : qr)
+            p -= r.tl();
+        cv::Mat one = cv::Mat::zeros(r.height, r.width, CV_8U);
+        cv::fillConvexPoly(one, qr, cv::Scalar(255));
+        cv::dilate(one, one, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5)));
         /* the colour around it: a band 6 px wide */
         cv::Mat band;
         cv::dilate(one, band, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(13, 13)));
         band &= ~one;
-        band &= ~region;
-        img.setTo(median_colour(img, band), one);
-        region |= one;
+        band &= ~region(r);
+        cv::Mat roi = img(r);
+        roi.setTo(median_colour(roi, band), one);
+        region(r) |= one;
     }
 }
 
