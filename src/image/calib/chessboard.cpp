@@ -17,7 +17,7 @@ namespace
 
 /* Images larger than this are searched at a reduced size, the corners then refined in
  * the full image (findChessboardCornersSB's time grows with the pixels). */
-const double SEARCH_PIXELS = 4e6;
+const double SEARCH_PIXELS = 2e6;
 const int MAX_BOARDS = 8;
 
 cv::Mat grey8(const cv::Mat &img)
