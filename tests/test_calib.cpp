@@ -194,6 +194,7 @@ void refused(const ts::scene &s, int boards, const char *what, const char *reaso
     if (st != FC_OK)
         return;
     const fc_image_report *rep = fc_image_result_report(r);
+    std::printf("%s: %d boards found; refused: %s\n", what, rep->calib.boards, rep->verdict_reason);
     check(rep->verdict == FC_IMAGE_NO_TARGET && fc_image_result_count(r) == 0 &&
               fc_image_result_plane(r) == nullptr,
           std::string(what) + ": refused, no particles (" + rep->verdict_reason + ")");
@@ -215,6 +216,21 @@ void test_unusable_targets_are_refused()
     cut.boards.push_back(ts::board_at(cut.cam, 95, 0.5 * cut.cam.H, 0.0));
     ts::add_particles(cut, 20, 4u);
     refused(cut, 0, "board cut by the frame", "cut by the image frame");
+
+    ts::scene hidden = two_boards(12); /* a particle lying across board 2's middle */
+    const ts::chessboard &h = hidden.boards[1];
+    const cv::Point2d mid = h.at(2.5 * h.square, 1.5 * h.square);
+    hidden.particles.push_back(ts::ellipse{mid.x, mid.y, 4.5, 3.5, 0.4});
+    ts::add_particles(hidden, 20, 7u);
+    /* not found: refused only because two were asked for (docs/cli.md: give --boards) */
+    refused(hidden, 2, "board partly hidden", "1 6x4 chessboard found, 2 expected");
+
+    ts::scene deep;
+    deep.cam.tilt_deg = 12;
+    /* half the board beyond the left edge */
+    deep.boards.push_back(ts::board_at(deep.cam, 10, 0.5 * deep.cam.H, 0.0));
+    ts::add_particles(deep, 20, 8u);
+    refused(deep, 0, "board cut in half by the frame", "no 6x4 chessboard found");
 
     ts::scene one = two_boards(12);
     one.boards.pop_back();
