@@ -432,7 +432,8 @@ FC_IMAGE_API size_t fc_image_result_outline_mm(const fc_image_result *res, size_
 
 /* Encodes the overlay as PNG: the photo with every kept particle's hull outline in
  * green and its id, blobs rejected as too small in red, those cut by the border in
- * orange, and split cuts in magenta. Needs opt->want_overlay. On success *png is a
+ * orange, split cuts in magenta, and with a calibration target each board found (its
+ * painted region and inner corners) in blue. Needs opt->want_overlay. On success *png is a
  * malloc'd buffer of *len bytes that the caller frees with free(). */
 FC_IMAGE_API fc_status fc_image_overlay_png(const fc_image_result *res, unsigned char **png,
                                             size_t *len, fc_error *err);

@@ -125,8 +125,8 @@ int ring_for(const std::vector<part_flags> &flags, size_t stride, fc_image_repor
 /* Stage 0, the calibration target: the boards found, the map to the tray fitted and what
  * it is worth (rep.calib), then the boards painted over in img (a copy of img_in) and
  * their region kept. False, with the verdict set, if the target cannot be used. */
-bool calibrate(cv::Mat &img, const cv::Mat &img_in, const fc_image_target &t,
-               fc_image_result &res, plane_map &pm, cv::Mat &region)
+bool calibrate(cv::Mat &img, const cv::Mat &img_in, const fc_image_target &t, fc_image_result &res,
+               plane_map &pm, cv::Mat &region)
 {
     fc_image_report &rep = res.rep;
     const int64 t0 = cv::getTickCount();
