@@ -66,6 +66,10 @@ add_library(feedcov_objects OBJECT
   src/stats/ksample.c
   # capacity: the feeder's rates
   src/capacity/capacity.c
+  # belt: the belt monitor (Boolean-model omega, free particles, advice)
+  src/belt/frame.c
+  src/belt/pool.c
+  src/belt/advice.c
   # simulate: exact overlaps and the drop simulator
   src/simulate/geometry.c
   src/simulate/simulate.c

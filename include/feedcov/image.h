@@ -336,6 +336,68 @@ FC_IMAGE_API fc_status fc_image_overlay_png(const fc_image_result *res, unsigned
 /* Frees a result; NULL is harmless. */
 FC_IMAGE_API void fc_image_result_free(fc_image_result *res);
 
+/* ---- belt frames (feedcov belt) ----------------------------------------------------
+ * A frame of a belt (or any plane) where particles lie at random, overlapping: how much of
+ * it is covered, and its connected components (never split: a component is one particle
+ * or several overlapping), for the Boolean-model estimates of include/feedcov/belt.h. The
+ * background, threshold and mask are the measurement's stages 1-3 (with the options'
+ * background, lighting, threshold, faint and texture settings); each component is then
+ * measured as a particle is (area_px, hull_area_px, solidity, hull_perimeter_px, weight),
+ * whatever opt says of split (never), shadows (off) and keep_border (on: a component cut
+ * by the image border has border = 1 and weight 0, the others Miles-Lantuejoul weights).
+ * The memory and thread rules are those of fc_image_result. */
+typedef struct fc_image_frame_report {
+    int width, height;
+    /* The covered fraction of the frame: every pixel's coverage summed over the frame
+     * area. A pixel of the mask more than 3 px inside it counts 1, one outside the mask
+     * farther than 4 px from the nearest such interior pixel 0, and the pixels between
+     * (the edges) (I - B) . (P - B) / |P - B|^2 clipped to [0, 1], I its colour, B the
+     * background's there and P the colour of the nearest interior pixel (its 3 x 3 mean):
+     * the covered share of a pixel for an edge between a particle of colour P and the
+     * background, so that particles of any colour and contrast are measured at their own
+     * edges rather than where the threshold cuts them. Mask pixels with no interior pixel
+     * within 4 px (slivers) count 1. */
+    double covered;
+    double foreground_fraction; /* the mask's share of the frame (for comparison) */
+    double threshold;           /* on the colour distance, as fc_image_report's */
+    size_t components;          /* rows in fc_image_frame_components */
+    fc_image_verdict verdict;   /* NO_BACKGROUND above 90 % foreground, NO_PARTICLES */
+    char verdict_reason[160];
+    double seconds_decode, seconds_measure;
+} fc_image_frame_report;
+
+typedef struct fc_image_frame fc_image_frame;
+
+/* Reads the image at path (as fc_image_measure_file, with its errors) and measures it as
+ * a belt frame. opt may be NULL. On success the caller frees *out with
+ * fc_image_frame_free(). */
+FC_IMAGE_API fc_status fc_image_frame_measure_file(const char *path, const fc_image_options *opt,
+                                                   fc_image_frame **out, fc_error *err);
+/* The same for an image in memory (not copied, not kept; errors as fc_image_measure_view). */
+FC_IMAGE_API fc_status fc_image_frame_measure_view(const fc_image_view *view,
+                                                   const fc_image_options *opt,
+                                                   fc_image_frame **out, fc_error *err);
+FC_IMAGE_API const fc_image_frame_report *fc_image_frame_get_report(const fc_image_frame *f);
+/* The components (fc_image_frame_get_report(f)->components of them); the array belongs to
+ * the frame. */
+FC_IMAGE_API const fc_particle *fc_image_frame_components(const fc_image_frame *f);
+/* Frees a frame; NULL is harmless. */
+FC_IMAGE_API void fc_image_frame_free(fc_image_frame *f);
+
+/* Frames of a video file (OpenCV videoio), read in order. FC_EUNSUPPORTED if this build
+ * has no videoio; FC_EIO if the file cannot be opened as a video. The caller frees *out
+ * with fc_image_video_close(). One thread at a time may use a video. */
+typedef struct fc_image_video fc_image_video;
+FC_IMAGE_API fc_status fc_image_video_open(const char *path, fc_image_video **out, fc_error *err);
+/* Skips skip frames, then measures the next one as a belt frame into *out (freed by the
+ * caller with fc_image_frame_free) and its 0-based index in the file into *index. At the
+ * end of the file *out is NULL and FC_OK is returned. */
+FC_IMAGE_API fc_status fc_image_video_next(fc_image_video *v, unsigned long skip,
+                                           const fc_image_options *opt, fc_image_frame **out,
+                                           unsigned long *index, fc_error *err);
+/* Closes a video; NULL is harmless. */
+FC_IMAGE_API void fc_image_video_close(fc_image_video *v);
+
 #ifdef __cplusplus
 }
 #endif

@@ -126,6 +126,7 @@ int fc_cli_fit_plots(const char *dir, size_t n, const double *area, const double
                      const struct fc_fit_options *fo);
 #ifdef FC_HAVE_IMAGE
 int fc_cmd_measure(int argc, char **argv);
+int fc_cmd_belt(int argc, char **argv);
 #endif
 
 #endif

@@ -24,6 +24,7 @@ static const command COMMANDS[] = {
     {"measure", fc_cmd_measure, "particles' area and hull perimeter from photos (CSV)"},
     {"analyze", fc_cmd_analyze, "from sample photos to a feeder-capacity report (HTML, JSON)"},
     {"compare", fc_cmd_compare, "batches analysed by feedcov analyze, side by side, with tests"},
+    {"belt", fc_cmd_belt, "what a running belt carries, from camera frames, against its feed"},
 #endif
 };
 
@@ -45,8 +46,8 @@ static void usage(FILE *fp)
           "Data go to standard output, messages to standard error.\n"
           "Exit codes: 0 success, 1 internal error, 2 usage, 3 invalid value,\n"
           "4 unreadable input, 5 malformed input, 6 output not written, 7 numerical\n"
-          "failure, 8 limit exceeded, 9 not in this build, 10 no particles found (measure),\n"
-          "11 no background (measure), 130 interrupted.\n",
+          "failure, 8 limit exceeded, 9 not in this build, 10 no particles found (measure,\n"
+          "belt), 11 no background (measure, belt), 130 interrupted.\n",
           fp);
 }
 

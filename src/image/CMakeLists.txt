@@ -51,6 +51,8 @@ add_library(feedcov_image_objects OBJECT
   measure/blurred_interior.cpp
   measure/hull.cpp
   measure/outline.cpp
+  belt_frame.cpp
+  video.cpp
 )
 set_target_properties(feedcov_image_objects PROPERTIES POSITION_INDEPENDENT_CODE ON
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
@@ -64,6 +66,14 @@ target_compile_options(feedcov_image_objects PRIVATE ${FC_WARNINGS})
 # fc_error_set and fc_strerror come from the core library
 target_link_libraries(feedcov_image_objects PUBLIC feedcov ${FC_OPENCV_LIB} JPEG::JPEG PNG::PNG
   TIFF::TIFF ZLIB::ZLIB Threads::Threads)
+# feedcov belt --video: frames from video files with OpenCV's videoio, where installed
+# (libopencv-videoio-dev); without it fc_image_video_open says FC_EUNSUPPORTED.
+find_package(OpenCV QUIET COMPONENTS videoio)
+if(OpenCV_videoio_FOUND OR TARGET opencv_videoio)
+  set(FC_HAVE_VIDEOIO 1)
+  set_source_files_properties(video.cpp PROPERTIES COMPILE_DEFINITIONS FC_HAVE_VIDEOIO=1)
+  target_link_libraries(feedcov_image_objects PUBLIC opencv_videoio)
+endif()
 
 add_library(feedcov_image $<TARGET_OBJECTS:feedcov_image_objects>)
 set_target_properties(feedcov_image PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
@@ -73,6 +83,9 @@ target_include_directories(feedcov_image PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(feedcov_image PUBLIC feedcov PRIVATE ${FC_OPENCV_LIB} JPEG::JPEG PNG::PNG
   TIFF::TIFF ZLIB::ZLIB Threads::Threads)
+if(FC_HAVE_VIDEOIO)
+  target_link_libraries(feedcov_image PRIVATE opencv_videoio)
+endif()
 if(BUILD_SHARED_LIBS AND CMAKE_SYSTEM_NAME STREQUAL "Linux")
   target_link_options(feedcov_image PRIVATE
     "LINKER:--version-script=${CMAKE_CURRENT_SOURCE_DIR}/feedcov_image.map")
@@ -80,8 +93,11 @@ if(BUILD_SHARED_LIBS AND CMAKE_SYSTEM_NAME STREQUAL "Linux")
     ${CMAKE_CURRENT_SOURCE_DIR}/feedcov_image.map)
 endif()
 
-# feedcov measure, added to the program defined at the top level
-target_sources(feedcov_cli PRIVATE ${PROJECT_SOURCE_DIR}/src/cli/cmd_measure.c)
+# feedcov measure and belt, added to the program defined at the top level
+target_sources(feedcov_cli PRIVATE ${PROJECT_SOURCE_DIR}/src/cli/cmd_measure.c
+                                   ${PROJECT_SOURCE_DIR}/src/cli/cmd_belt.c
+                                   ${PROJECT_SOURCE_DIR}/src/report/belt_html.c)
+target_include_directories(feedcov_cli PRIVATE ${PROJECT_SOURCE_DIR}/src/report)
 target_compile_definitions(feedcov_cli PRIVATE FC_HAVE_IMAGE=1)
 target_link_libraries(feedcov_cli PRIVATE feedcov_image)
 set_target_properties(feedcov_cli PROPERTIES LINKER_LANGUAGE CXX)
@@ -101,6 +117,12 @@ add_executable(feedcov_photo ${PROJECT_SOURCE_DIR}/tools/synth/photo.cpp)
 target_include_directories(feedcov_photo SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_options(feedcov_photo PRIVATE ${FC_WARNINGS})
 target_link_libraries(feedcov_photo PRIVATE ${OpenCV_LIBS})
+
+# tools (not installed): belt frames deposited by the simulator, with exact truth (feedcov belt)
+add_executable(feedcov_belt_synth ${PROJECT_SOURCE_DIR}/tools/synth/belt.cpp)
+target_include_directories(feedcov_belt_synth SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_compile_options(feedcov_belt_synth PRIVATE ${FC_WARNINGS})
+target_link_libraries(feedcov_belt_synth PRIVATE feedcov ${OpenCV_LIBS})
 
 # tools (not installed): OpenCV's own decoding time, the speed reference
 add_executable(feedcov_bench_imread ${PROJECT_SOURCE_DIR}/tools/bench/bench_imread.cpp)

@@ -98,6 +98,18 @@ fc_status measure_mat(const cv::Mat &m, const fc_image_options &o, fc_image_resu
 
 } // namespace
 
+namespace fc_img
+{
+void take_image_options(const fc_image_options *opt, fc_image_options &o)
+{
+    take_options(opt, o);
+}
+int threads_for(const fc_image_options &o)
+{
+    return threads_of(o);
+}
+} // namespace fc_img
+
 extern "C" {
 
 fc_status fc_image_setup(unsigned flags, int opencv_threads, fc_error *err)

@@ -72,6 +72,12 @@ class file_bytes
     void reserve(size_t n, const std::string &path);
 };
 
+/* The caller's options (NULL: the defaults) taken as fc_image_measure_* take them: the
+ * fields its size covers, the defaults for the others, checked (throws failure FC_EINVAL);
+ * and the threads a measurement with them runs on (api.cpp). */
+void take_image_options(const fc_image_options *opt, fc_image_options &o);
+int threads_for(const fc_image_options &o);
+
 /* Thrown inside the module, caught at the C boundary. */
 struct failure {
     fc_status status;

@@ -1,0 +1,477 @@
+/* feedcov image front end: a belt frame, its covered fraction and its connected components
+ * (include/feedcov/image.h, fc_image_frame_*). GPL-3.0-or-later.
+ *
+ * The background, threshold and mask come from the measurement's own stages (segment/);
+ * the components are measured by the pipeline with split off and border components kept;
+ * then one pass over the frame gives every pixel's coverage in linear light, summed over the
+ * frame (the covered fraction) and over each component (its area). */
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <new>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "belt_frame.hpp"
+#include "image_impl.hpp"
+#include "kernel/parallel.hpp"
+#include "segment/segment.hpp"
+
+struct fc_image_frame {
+    fc_image_frame_report rep;
+    std::vector<fc_particle> comps;
+};
+
+namespace fc_img
+{
+
+namespace
+{
+
+double seconds_since(int64 t0)
+{
+    return (double)(cv::getTickCount() - t0) / cv::getTickFrequency();
+}
+
+/* The interior: mask pixels at least INTERIOR px (chessboard distance) inside the mask.
+ * The edge band: pixels within BAND px (Euclidean) of the nearest interior pixel. A camera's
+ * blur of sigma <= 1.5 px spreads an edge over +-3 sigma, and the threshold's cut lies
+ * within about 1 sigma of the edge: BAND = INTERIOR + 3 sigma + 1 px reaches the blur's tail
+ * outside the mask. */
+const int INTERIOR = 3;
+const double BAND = 8.0;
+
+/* sRGB-encoded value (0..1) to linear light (IEC 61966-2-1). Light mixes linearly: an edge
+ * pixel a fraction c covered has the radiance c P + (1 - c) B, not its encoded value. */
+double srgb_linear(double v)
+{
+    v = std::min(1.0, std::max(0.0, v));
+    return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4);
+}
+
+/* img (8 or 16 bit, 1 or 3 channels) as float linear light, full scale 1. */
+cv::Mat linear_image(const cv::Mat &img)
+{
+    const int ch = img.channels();
+    cv::Mat out(img.rows, img.cols, CV_MAKETYPE(CV_32F, ch));
+    if (img.depth() == CV_8U) {
+        float lut[256];
+        for (int v = 0; v < 256; v++)
+            lut[v] = (float)srgb_linear(v / 255.0);
+        parallel_ranges(cv::Range(0, img.rows), [&](const cv::Range &r) {
+            for (int y = r.start; y < r.end; y++) {
+                const unsigned char *s = img.ptr<unsigned char>(y);
+                float *d = out.ptr<float>(y);
+                for (int i = 0; i < img.cols * ch; i++)
+                    d[i] = lut[s[i]];
+            }
+        });
+    } else {
+        std::vector<float> lut(65536);
+        for (int v = 0; v < 65536; v++)
+            lut[(size_t)v] = (float)srgb_linear(v / 65535.0);
+        parallel_ranges(cv::Range(0, img.rows), [&](const cv::Range &r) {
+            for (int y = r.start; y < r.end; y++) {
+                const unsigned short *s = img.ptr<unsigned short>(y);
+                float *d = out.ptr<float>(y);
+                for (int i = 0; i < img.cols * ch; i++)
+                    d[i] = lut[s[i]];
+            }
+        });
+    }
+    return out;
+}
+
+/* The mask as the pipeline makes it (pipeline.cpp, stage 3): the threshold's, the faint
+ * particles added; not the textured particles' filling, which on a belt fills the clusters
+ * of separate particles whole, the belt between them too. */
+cv::Mat frame_mask(const cv::Mat &img, const fc_image_options &o, double scale, background &bg,
+                   double &t)
+{
+    fc_image_report tmp;
+    std::memset(&tmp, 0, sizeof tmp);
+    double dmax = 0;
+    t = estimate_background(img, scale, o, tmp, bg, dmax);
+    cv::Mat mask(img.rows, img.cols, CV_8U);
+    make_mask(img, bg, t, scale, mask);
+    if (o.faint != FC_IMAGE_OFF) {
+        cv::Mat sm;
+        cv::GaussianBlur(img, sm, cv::Size(0, 0), 1.0, 1.0, cv::BORDER_REPLICATE);
+        double tw = 0;
+        add_weak_particles(sm, bg, scale, t, mask, tw);
+    }
+    return mask;
+}
+
+/* The coverage of pixel (x, y) and the component it belongs to (0: none). */
+struct pixel_cover {
+    const cv::Mat &lin, &sm, &dist, &lab, &cc, &interior;
+    const std::vector<int> &where;
+    const background &bg;
+    int W, ch;
+
+    double at(int x, int y, int &owner) const
+    {
+        const int l = cc.ptr<int>(y)[x];
+        owner = l;
+        if (interior.ptr<unsigned char>(y)[x])
+            return 1;
+        if (dist.ptr<float>(y)[x] > BAND)
+            return l ? 1 : 0; /* a sliver's pixel, or the background far from any particle */
+        const int p = where[(size_t)lab.ptr<int>(y)[x]];
+        owner = cc.ptr<int>(p / W)[p % W];
+        const float *P = sm.ptr<float>(p / W) + (size_t)(p % W) * ch;
+        const float *I = lin.ptr<float>(y) + (size_t)x * ch;
+        double B[3];
+        bg.at(x + 0.5, y + 0.5, B);
+        double num = 0, den = 0;
+        for (int k = 0; k < ch; k++) {
+            const double b = srgb_linear(B[k]);
+            num += (I[k] - b) * (P[k] - b);
+            den += (P[k] - b) * (P[k] - b);
+        }
+        if (!(den > 1e-8))
+            return l ? 1 : 0;
+        const double c = num / den;
+        /* in the mask clipped to [0, 1] (where another particle's colour meets this one's,
+         * the projection reads outside it); outside the mask, where only the background's
+         * noise and this particle's edge are, noise about 0 is kept (clipping it at 0 would
+         * add its positive half) */
+        return l ? std::min(1.0, std::max(0.0, c)) : std::min(1.0, std::max(-1.0, c));
+    }
+};
+
+/* Keeps the components of mask > 0 that hold a pixel the pipeline keeps (MASK_WEAK_SURE
+ * or over): their labels in cc (others 0), their union in bin; returns the label count. */
+int kept_components(const cv::Mat &mask, cv::Mat &cc, cv::Mat &bin)
+{
+    const int W = mask.cols, H = mask.rows;
+    bin = mask > 0;
+    const int n = cv::connectedComponents(bin, cc, 8, CV_32S);
+    std::vector<unsigned char> keep((size_t)n, 0);
+    for (int y = 0; y < H; y++) {
+        const int *l = cc.ptr<int>(y);
+        const unsigned char *m = mask.ptr<unsigned char>(y);
+        for (int x = 0; x < W; x++)
+            if (m[x] >= MASK_WEAK_SURE)
+                keep[(size_t)l[x]] = 1;
+    }
+    keep[0] = 0;
+    for (int y = 0; y < H; y++) {
+        int *l = cc.ptr<int>(y);
+        unsigned char *b = bin.ptr<unsigned char>(y);
+        for (int x = 0; x < W; x++)
+            if (!keep[(size_t)l[x]])
+                l[x] = b[x] = 0;
+    }
+    return n;
+}
+
+/* Every pixel's coverage (pixel_cover) into cov (CV_32F, the image's size). */
+void coverage_map(const cv::Mat &img, const background &bg, const cv::Mat &mask, cv::Mat &cov)
+{
+    const int W = img.cols, H = img.rows, ch = img.channels();
+    cv::Mat bin, cc;
+    kept_components(mask, cc, bin);
+    cv::Mat interior;
+    cv::erode(
+        bin, interior,
+        cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * INTERIOR + 1, 2 * INTERIOR + 1)),
+        cv::Point(-1, -1), 1, cv::BORDER_REPLICATE);
+    cov.create(H, W, CV_32F);
+    if (cv::countNonZero(interior) == 0) {
+        /* no interior anywhere: every mask pixel counts 1 */
+        bin.convertTo(cov, CV_32F, 1.0 / 255);
+        return;
+    }
+    cv::Mat dist, lab;
+    cv::distanceTransform(interior == 0, dist, lab, cv::DIST_L2, cv::DIST_MASK_5,
+                          cv::DIST_LABEL_PIXEL);
+    double lmax = 0;
+    cv::minMaxLoc(lab, nullptr, &lmax);
+    std::vector<int> where((size_t)lmax + 1, 0); /* interior pixel label -> y W + x */
+    for (int y = 0; y < H; y++) {
+        const unsigned char *in = interior.ptr<unsigned char>(y);
+        const int *lb = lab.ptr<int>(y);
+        for (int x = 0; x < W; x++)
+            if (in[x])
+                where[(size_t)lb[x]] = y * W + x;
+    }
+    cv::Mat lin = linear_image(img), sm;
+    cv::blur(lin, sm, cv::Size(3, 3), cv::Point(-1, -1), cv::BORDER_REPLICATE);
+    const pixel_cover pc{lin, sm, dist, lab, cc, interior, where, bg, W, ch};
+    parallel_ranges(cv::Range(0, H), [&](const cv::Range &r) {
+        int owner = 0;
+        for (int y = r.start; y < r.end; y++) {
+            float *cr = cov.ptr<float>(y);
+            for (int x = 0; x < W; x++)
+                cr[x] = (float)pc.at(x, y, owner);
+        }
+    });
+}
+
+/* The frame's components: the connected sets (8-neighbours) of the pixels at least half
+ * covered, the 0.5 level of the coverage where the edges are (the threshold's mask, lower
+ * on a blurred edge, would join particles a few pixels apart); each pixel less covered goes
+ * to the nearest component within BAND px. Per component: area (its pixels' coverage
+ * summed), coverage centroid, bounding box of its half-covered pixels, their convex hull's
+ * lattice-point count and the digital solidity N / (A + B / 2 + 1) (Pick's theorem: A the
+ * area of the hull of the N pixel centres, B the lattice points on its boundary, the sum of
+ * gcd(|dx|, |dy|) over its edges), 1 exactly for a digitally convex component of any size
+ * (area over the hull of the pixel centres exceeds 1 by about half the perimeter over the
+ * area, the pixel squares' hull falls short of it by as much). Components with fewer than
+ * min_px half-covered pixels are left out (their coverage stays in the frame's). A
+ * component whose pixels, widened by 1 px, leave the frame is cut by it (border 1, weight 0);
+ * the others carry the Miles-Lantuejoul weight W H / ((W - w) (H - h)), w and h the widened
+ * box's size. Returns the sum of every pixel's coverage. */
+double frame_components(const cv::Mat &cov, double min_px, std::vector<fc_particle> &out)
+{
+    const int W = cov.cols, H = cov.rows;
+    cv::Mat half = cov >= 0.5f, cc;
+    const int n = cv::connectedComponents(half, cc, 8, CV_32S);
+    cv::Mat dist, lab;
+    cv::distanceTransform(half == 0, dist, lab, cv::DIST_L2, cv::DIST_MASK_5, cv::DIST_LABEL_PIXEL);
+    double lmax = 0;
+    cv::minMaxLoc(lab, nullptr, &lmax);
+    std::vector<int> owner((size_t)lmax + 1, 0); /* nearest half-covered pixel -> component */
+    for (int y = 0; y < H; y++) {
+        const unsigned char *h = half.ptr<unsigned char>(y);
+        const int *lb = lab.ptr<int>(y), *l = cc.ptr<int>(y);
+        for (int x = 0; x < W; x++)
+            if (h[x])
+                owner[(size_t)lb[x]] = l[x];
+    }
+    std::vector<double> area((size_t)n, 0.0), sx((size_t)n, 0.0), sy((size_t)n, 0.0),
+        npx((size_t)n, 0.0);
+    double total = 0;
+    for (int y = 0; y < H; y++) {
+        const float *c = cov.ptr<float>(y), *d = dist.ptr<float>(y);
+        const int *lb = lab.ptr<int>(y), *l = cc.ptr<int>(y);
+        for (int x = 0; x < W; x++) {
+            total += c[x];
+            const size_t k =
+                l[x] ? (size_t)l[x] : (d[x] <= BAND ? (size_t)owner[(size_t)lb[x]] : 0);
+            area[k] += c[x];
+            sx[k] += c[x] * (x + 0.5);
+            sy[k] += c[x] * (y + 0.5);
+            npx[k] += l[x] != 0;
+        }
+    }
+    std::vector<std::vector<cv::Point>> cs;
+    cv::findContours(half, cs, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+    std::vector<cv::Point> h;
+    out.clear();
+    for (const std::vector<cv::Point> &c : cs) {
+        const size_t k = (size_t)cc.at<int>(c[0]);
+        if (k == 0 || npx[k] < min_px || !(area[k] > 0))
+            continue;
+        fc_particle p;
+        std::memset(&p, 0, sizeof p);
+        const cv::Rect b = cv::boundingRect(c);
+        cv::convexHull(c, h);
+        double B = 0;
+        for (size_t i = 0; i < h.size(); i++) {
+            const cv::Point e = h[(i + 1) % h.size()] - h[i];
+            B += std::gcd(std::abs(e.x), std::abs(e.y));
+        }
+        const double A = h.size() >= 3 ? cv::contourArea(h) : 0.0;
+        p.area_px = area[k];
+        p.cx_px = sx[k] / area[k];
+        p.cy_px = sy[k] / area[k];
+        p.hull_area_px = A + B / 2 + 1;
+        p.solidity = std::min(1.0, npx[k] / p.hull_area_px);
+        p.eq_diameter_px = std::sqrt(4 * area[k] / PI);
+        p.bbox_x = b.x;
+        p.bbox_y = b.y;
+        p.bbox_w = b.width;
+        p.bbox_h = b.height;
+        const int w = b.width + 2, hh = b.height + 2;
+        p.border = b.x < 1 || b.y < 1 || b.x + b.width > W - 1 || b.y + b.height > H - 1 ||
+                   w >= W || hh >= H;
+        p.weight = p.border ? 0.0 : (double)W * H / ((double)(W - w) * (H - hh));
+        out.push_back(p);
+    }
+    /* in raster order of their first pixel, as findContours lists them reversed */
+    std::sort(out.begin(), out.end(), [](const fc_particle &a, const fc_particle &b) {
+        return a.bbox_y != b.bbox_y ? a.bbox_y < b.bbox_y : a.bbox_x < b.bbox_x;
+    });
+    return total;
+}
+
+} // namespace
+
+fc_image_frame *new_frame()
+{
+    fc_image_frame *f = new fc_image_frame();
+    std::memset(&f->rep, 0, sizeof f->rep);
+    return f;
+}
+
+/* The frame: background, threshold and mask by the measurement's stages, every pixel's
+ * coverage, the covered fraction and the components. */
+void measure_frame(const cv::Mat &img_in, const fc_image_options &o, chroma_sampling chroma,
+                   fc_image_frame &f)
+{
+    (void)chroma;
+    int64 t0 = cv::getTickCount();
+    cv::Mat img = img_in;
+    if (img.channels() == 4)
+        cv::cvtColor(img_in, img, cv::COLOR_BGRA2BGR);
+    const double scale = img.depth() == CV_16U ? 1.0 / 65535.0 : 1.0 / 255.0;
+    fc_image_frame_report &r = f.rep;
+    r.width = img.cols;
+    r.height = img.rows;
+    background bg;
+    cv::Mat mask = frame_mask(img, o, scale, bg, r.threshold);
+    r.foreground_fraction = (double)cv::countNonZero(mask) / ((double)img.cols * img.rows);
+    r.covered = r.foreground_fraction;
+    r.verdict = FC_IMAGE_MEASURED;
+    if (r.foreground_fraction > 0.9) {
+        r.verdict = FC_IMAGE_NO_BACKGROUND;
+        std::snprintf(r.verdict_reason, sizeof r.verdict_reason,
+                      "the foreground covers %.1f%% of the image: no background to measure against",
+                      100 * r.foreground_fraction);
+    } else {
+        cv::Mat cov;
+        coverage_map(img, bg, mask, cov);
+        if (std::getenv("FC_BELT_COV")) {
+            FILE *fp = std::fopen(std::getenv("FC_BELT_COV"), "wb");
+            for (int y = 0; y < cov.rows; y++)
+                std::fwrite(cov.ptr<float>(y), 4, (size_t)cov.cols, fp);
+            std::fclose(fp);
+        }
+        r.covered = frame_components(cov, o.min_area_px, f.comps) / ((double)img.cols * img.rows);
+        if (f.comps.empty()) {
+            r.verdict = FC_IMAGE_NO_PARTICLES;
+            std::snprintf(r.verdict_reason, sizeof r.verdict_reason,
+                          "no particle of %g px or more stands out from the background",
+                          o.min_area_px);
+        }
+    }
+    r.components = f.comps.size();
+    r.seconds_measure = seconds_since(t0);
+}
+
+} // namespace fc_img
+
+namespace
+{
+
+using fc_img::failure;
+
+fc_status frame_fail(fc_error *err, const char *name, fc_status st, const char *msg)
+{
+    return fc_error_set(err, st, "%s%s%s", name, *name ? ": " : "", msg);
+}
+
+/* Runs body, turning every exception into a status and one message naming name. */
+template <class F> fc_status guarded(const char *name, fc_error *err, F &&body)
+{
+    try {
+        body();
+        return FC_OK;
+    } catch (const failure &f) {
+        return fc_error_set(err, f.status, "%s", f.msg.c_str());
+    } catch (const std::bad_alloc &) {
+        return frame_fail(err, name, FC_ENOMEM, "out of memory");
+    } catch (const cv::Exception &e) {
+        return fc_error_set(err, FC_EINTERNAL, "%s: OpenCV error: %s", name, e.what());
+    } catch (...) {
+        return frame_fail(err, name, FC_EINTERNAL, "unexpected error");
+    }
+}
+
+} // namespace
+
+extern "C" {
+
+fc_status fc_image_frame_measure_file(const char *path, const fc_image_options *opt,
+                                      fc_image_frame **out, fc_error *err)
+{
+    if (!path || !out)
+        return fc_error_set(err, FC_EINVAL, "fc_image_frame_measure_file: NULL argument");
+    *out = nullptr;
+    fc_image_frame *f = nullptr;
+    fc_status st = guarded(path, err, [&]() {
+        fc_image_options o;
+        fc_img::take_image_options(opt, o);
+        fc_img::thread_budget budget(fc_img::threads_for(o));
+        int64 t0 = cv::getTickCount();
+        cv::Mat m;
+        fc_img::chroma_sampling chroma;
+        {
+            fc_img::file_bytes fb(path);
+            m = fc_img::decode(fb.view(), path, o.max_pixels, o.threads, &chroma);
+        }
+        const double dec = fc_img::seconds_since(t0);
+        f = fc_img::new_frame();
+        fc_img::measure_frame(m, o, chroma, *f);
+        f->rep.seconds_decode = dec;
+    });
+    if (st != FC_OK) {
+        delete f;
+        return st;
+    }
+    *out = f;
+    return FC_OK;
+}
+
+fc_status fc_image_frame_measure_view(const fc_image_view *v, const fc_image_options *opt,
+                                      fc_image_frame **out, fc_error *err)
+{
+    if (!v || !out || !v->data)
+        return fc_error_set(err, FC_EINVAL, "fc_image_frame_measure_view: NULL argument");
+    *out = nullptr;
+    if (v->width <= 0 || v->height <= 0 ||
+        (v->channels != 1 && v->channels != 3 && v->channels != 4) ||
+        (v->depth_bits != 8 && v->depth_bits != 16) ||
+        v->stride < (size_t)v->width * v->channels * (v->depth_bits / 8) ||
+        v->stride % (size_t)(v->depth_bits / 8))
+        return fc_error_set(err, FC_EINVAL,
+                            "image view: %d x %d, %d channels, %d bits, stride %zu is not an "
+                            "image (1, 3 or 4 channels of 8 or 16 bits, stride >= row size)",
+                            v->width, v->height, v->channels, v->depth_bits, v->stride);
+    fc_image_frame *f = nullptr;
+    fc_status st = guarded("image view", err, [&]() {
+        fc_image_options o;
+        fc_img::take_image_options(opt, o);
+        fc_img::thread_budget budget(fc_img::threads_for(o));
+        if ((unsigned long long)v->width * (unsigned long long)v->height > o.max_pixels)
+            throw failure{FC_ELIMIT, "image view: " + std::to_string(v->width) + " x " +
+                                         std::to_string(v->height) +
+                                         " pixels exceeds the limit of " +
+                                         std::to_string(o.max_pixels)};
+        const int type = CV_MAKETYPE(v->depth_bits == 16 ? CV_16U : CV_8U, v->channels);
+        cv::Mat m(v->height, v->width, type, const_cast<void *>(v->data), v->stride);
+        f = fc_img::new_frame();
+        fc_img::measure_frame(m, o, fc_img::chroma_sampling{}, *f);
+    });
+    if (st != FC_OK) {
+        delete f;
+        return st;
+    }
+    *out = f;
+    return FC_OK;
+}
+
+const fc_image_frame_report *fc_image_frame_get_report(const fc_image_frame *f)
+{
+    return f ? &f->rep : nullptr;
+}
+
+const fc_particle *fc_image_frame_components(const fc_image_frame *f)
+{
+    return f && !f->comps.empty() ? f->comps.data() : nullptr;
+}
+
+void fc_image_frame_free(fc_image_frame *f)
+{
+    delete f;
+}
+
+} /* extern "C" */
