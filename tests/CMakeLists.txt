@@ -34,6 +34,8 @@ fc_add_test(test_simulate)
 add_test(NAME cli_simulate COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/simulate.sh
          $<TARGET_FILE:feedcov_cli> ${CMAKE_CURRENT_BINARY_DIR}/cli_simulate)
 fc_add_test(test_empirical)
+# The belt monitor (issue 21): omega, its sampling error against a Monte Carlo, the advice.
+fc_add_test(test_belt)
 add_test(NAME test_empirical_10M COMMAND test_empirical --big)
 set_tests_properties(test_empirical_10M PROPERTIES LABELS slow)
 
@@ -145,6 +147,9 @@ if(TARGET feedcov_image)
   else()
     set(FC_BADINPUT_SANITIZED 0)
   endif()
+  # feedcov belt on rendered belt frames against their exact truth (issue 21)
+  add_test(NAME cli_belt COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/belt.sh $<TARGET_FILE:feedcov_cli>
+           $<TARGET_FILE:feedcov_belt_synth> ${CMAKE_CURRENT_BINARY_DIR}/cli_belt)
   add_test(NAME cli_badinput COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/badinput.sh
            $<TARGET_FILE:feedcov_cli> ${PROJECT_SOURCE_DIR}/data
            ${CMAKE_CURRENT_BINARY_DIR}/cli_badinput ${FC_BADINPUT_SANITIZED})

@@ -3,7 +3,7 @@
 # Usage: tools/deps.sh [--test|--tools]   (--test adds what the test suite and CI use;
 # --tools what the image front end's comparison and benchmark scripts use)
 set -euo pipefail
-pkgs=(build-essential cmake pkg-config libgsl-dev libcjson-dev libopencv-dev libjpeg-dev libpng-dev libtiff-dev
+pkgs=(build-essential cmake pkg-config libgsl-dev libcjson-dev libopencv-dev libopencv-videoio-dev libjpeg-dev libpng-dev libtiff-dev
       zlib1g-dev libplplot-dev
       plplot-driver-cairo)
 if [[ "${1:-}" == "--test" ]]; then

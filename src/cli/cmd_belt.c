@@ -38,7 +38,8 @@ static void usage(FILE *fp)
           "Options:\n"
           "  --video FILE          frames from a video file (OpenCV videoio), besides or\n"
           "                        instead of images\n"
-          "  --every N             measure every N-th frame of the video (default 1)\n"
+          "  --every N             measure every N-th frame of the video, from the first\n"
+          "                        (default 1)\n"
           "  --feed FEED.json      the feed: feedcov fit --json output or a feed file\n"
           "                        (feedcov predict --feed); areas in mm^2\n"
           "  --report DIR          the feed from a feedcov analyze report (its fit)\n"
@@ -53,8 +54,12 @@ static void usage(FILE *fp)
           "                        standard output)\n"
           "  --html FILE           one self-contained HTML page: the time series, the\n"
           "                        frames' table and the advice\n"
-          "  --threshold T, --min-area PX, --background auto|on|off, --lighting auto|on|off,\n"
-          "  --faint auto|on|off, --max-pixels N, --threads N   as for feedcov measure\n"
+          "  --lighting auto|on|off  correct uneven lighting (default off: on a belt more\n"
+          "                        than half covered the background's tiles are particles)\n"
+          "  --threshold T         colour distance from the belt (default: the belt's noise\n"
+          "                        floor, so that dark particles are found)\n"
+          "  --min-area PX, --background auto|on|off, --faint auto|on|off, --max-pixels N,\n"
+          "  --threads N           as for feedcov measure\n"
           "  -q, --quiet           no per-frame line on standard error\n"
           "  -h, --help            this help\n"
           "\n"
@@ -244,6 +249,9 @@ static int parse_args(int argc, char **argv, belt_args *a)
         {NULL, 0, NULL, 0}};
     memset(a, 0, sizeof *a);
     fc_image_options_default(&a->opt);
+    /* a belt's lighting is taken as even: on a belt more than half covered the tile medians
+     * the correction is estimated from are the particles' colours */
+    a->opt.lighting = FC_IMAGE_OFF;
     fc_belt_options_default(&a->bo);
     a->every = 1;
     int have_every = 0;
@@ -665,7 +673,11 @@ int fc_cmd_belt(int argc, char **argv)
     if (rc >= 0)
         return rc;
     fc_cli_paths ps = {0};
-    fc_cli_paths_add(&ps, a.json ? "the JSON" : "the report", a.output ? a.output : "-", 0, 0);
+    fc_cli_paths_add(&ps,
+                     a.output ? "-o"
+                     : a.json ? "the JSON"
+                              : "the report",
+                     a.output ? a.output : "-", 0, 0);
     fc_cli_paths_add(&ps, "--html", a.html, 0, 0);
     fc_cli_paths_add(&ps, "--video", a.video, 0, 1);
     fc_cli_paths_add(&ps, "--feed", a.feed, 0, 1);

@@ -97,6 +97,12 @@ cv::Mat frame_mask(const cv::Mat &img, const fc_image_options &o, double scale, 
     std::memset(&tmp, 0, sizeof tmp);
     double dmax = 0;
     t = estimate_background(img, scale, o, tmp, bg, dmax);
+    /* The automatic threshold: the background's noise floor, not half Otsu's threshold as
+     * for a tray: a belt carries particles of every colour, dark ones among them, which
+     * Otsu's split between the belt and the bright majority would lose; the mask need only
+     * keep the belt's noise out, since the edges are measured by their coverage. */
+    if (o.threshold < 0)
+        t = tmp.noise_floor;
     cv::Mat mask(img.rows, img.cols, CV_8U);
     make_mask(img, bg, t, scale, mask);
     if (o.faint != FC_IMAGE_OFF) {
@@ -123,26 +129,55 @@ struct pixel_cover {
             return 1;
         if (dist.ptr<float>(y)[x] > BAND)
             return l ? 1 : 0; /* a sliver's pixel, or the background far from any particle */
-        const int p = where[(size_t)lab.ptr<int>(y)[x]];
-        owner = cc.ptr<int>(p / W)[p % W];
-        const float *P = sm.ptr<float>(p / W) + (size_t)(p % W) * ch;
         const float *I = lin.ptr<float>(y) + (size_t)x * ch;
         double B[3];
         bg.at(x + 0.5, y + 0.5, B);
-        double num = 0, den = 0;
-        for (int k = 0; k < ch; k++) {
-            const double b = srgb_linear(B[k]);
-            num += (I[k] - b) * (P[k] - b);
-            den += (P[k] - b) * (P[k] - b);
+        for (int k = 0; k < ch; k++)
+            B[k] = srgb_linear(B[k]);
+        /* The particle colour that explains the pixel best, among the nearest interior
+         * pixels of the pixel and of the pixels 2 px around it (where particles of two
+         * colours overlap, the nearest interior pixel may be the other particle's): the one
+         * whose mixture with the background, c P + (1 - c) B for c in [0, 1], lies nearest
+         * to the pixel's colour. */
+        static const int OFF[9][2] = {{0, 0},   {-2, 0}, {2, 0},  {0, -2}, {0, 2},
+                                      {-2, -2}, {2, -2}, {-2, 2}, {2, 2}};
+        double best = INFINITY, c = 0;
+        int last = -1;
+        for (const auto &d : OFF) {
+            const int xx = std::min(W - 1, std::max(0, x + d[0]));
+            const int yy = std::min(lab.rows - 1, std::max(0, y + d[1]));
+            const int p = where[(size_t)lab.ptr<int>(yy)[xx]];
+            if (p == last)
+                continue;
+            last = p;
+            const float *P = sm.ptr<float>(p / W) + (size_t)(p % W) * ch;
+            double num = 0, den = 0;
+            for (int k = 0; k < ch; k++) {
+                num += (I[k] - B[k]) * (P[k] - B[k]);
+                den += (P[k] - B[k]) * (P[k] - B[k]);
+            }
+            if (!(den > 1e-8))
+                continue;
+            const double ck = num / den, cc01 = std::min(1.0, std::max(0.0, ck));
+            double r = 0;
+            for (int k = 0; k < ch; k++) {
+                const double e = I[k] - B[k] - cc01 * (P[k] - B[k]);
+                r += e * e;
+            }
+            if (r < best) {
+                best = r;
+                c = ck;
+                owner = cc.ptr<int>(p / W)[p % W];
+            }
         }
-        if (!(den > 1e-8))
+        if (!std::isfinite(best))
             return l ? 1 : 0;
-        const double c = num / den;
-        /* in the mask clipped to [0, 1] (where another particle's colour meets this one's,
-         * the projection reads outside it); outside the mask, where only the background's
-         * noise and this particle's edge are, noise about 0 is kept (clipping it at 0 would
-         * add its positive half) */
-        return l ? std::min(1.0, std::max(0.0, c)) : std::min(1.0, std::max(-1.0, c));
+        /* In the mask, a pixel whose projection exceeds 1.5 shows another particle's colour
+         * and is covered (1); below that the projection is kept whole, so that the noise and
+         * texture of a covered pixel about 1 average out (clipping at 1 would drop their upper
+         * half); outside the mask, where only the background's noise and this particle's
+         * edge are, noise about 0 is kept likewise. */
+        return l ? (c > 1.5 ? 1.0 : std::max(0.0, c)) : std::min(1.0, std::max(-1.0, c));
     }
 };
 
@@ -173,16 +208,11 @@ int kept_components(const cv::Mat &mask, cv::Mat &cc, cv::Mat &bin)
 }
 
 /* Every pixel's coverage (pixel_cover) into cov (CV_32F, the image's size). */
-void coverage_map(const cv::Mat &img, const background &bg, const cv::Mat &mask, cv::Mat &cov)
+/* One pass of coverage_map: every pixel's coverage against the interior given. */
+void coverage_pass(const cv::Mat &lin, const cv::Mat &sm, const background &bg, const cv::Mat &cc,
+                   const cv::Mat &bin, const cv::Mat &interior, cv::Mat &cov)
 {
-    const int W = img.cols, H = img.rows, ch = img.channels();
-    cv::Mat bin, cc;
-    kept_components(mask, cc, bin);
-    cv::Mat interior;
-    cv::erode(
-        bin, interior,
-        cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * INTERIOR + 1, 2 * INTERIOR + 1)),
-        cv::Point(-1, -1), 1, cv::BORDER_REPLICATE);
+    const int W = lin.cols, H = lin.rows, ch = lin.channels();
     cov.create(H, W, CV_32F);
     if (cv::countNonZero(interior) == 0) {
         /* no interior anywhere: every mask pixel counts 1 */
@@ -202,8 +232,6 @@ void coverage_map(const cv::Mat &img, const background &bg, const cv::Mat &mask,
             if (in[x])
                 where[(size_t)lb[x]] = y * W + x;
     }
-    cv::Mat lin = linear_image(img), sm;
-    cv::blur(lin, sm, cv::Size(3, 3), cv::Point(-1, -1), cv::BORDER_REPLICATE);
     const pixel_cover pc{lin, sm, dist, lab, cc, interior, where, bg, W, ch};
     parallel_ranges(cv::Range(0, H), [&](const cv::Range &r) {
         int owner = 0;
@@ -213,6 +241,28 @@ void coverage_map(const cv::Mat &img, const background &bg, const cv::Mat &mask,
                 cr[x] = (float)pc.at(x, y, owner);
         }
     });
+}
+
+/* Every pixel's coverage (pixel_cover) into cov (CV_32F, the image's size), in two passes:
+ * the interior first the mask eroded by INTERIOR px, then the pixels at least half covered
+ * (in the mask) eroded by INTERIOR px: the 0.5 level lies at the edge whatever the threshold
+ * and the particle's contrast, where the mask's boundary lies farther out the lower the
+ * threshold is against the contrast (a low-contrast particle's mask, a high-contrast one's
+ * blurred tail), so that the second interior lies INTERIOR px inside the edges. */
+void coverage_map(const cv::Mat &img, const background &bg, const cv::Mat &mask, cv::Mat &cov)
+{
+    cv::Mat bin, cc;
+    kept_components(mask, cc, bin);
+    const cv::Mat se =
+        cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * INTERIOR + 1, 2 * INTERIOR + 1));
+    cv::Mat interior;
+    cv::erode(bin, interior, se, cv::Point(-1, -1), 1, cv::BORDER_REPLICATE);
+    cv::Mat lin = linear_image(img), sm;
+    cv::blur(lin, sm, cv::Size(3, 3), cv::Point(-1, -1), cv::BORDER_REPLICATE);
+    coverage_pass(lin, sm, bg, cc, bin, interior, cov);
+    cv::Mat half = (cov >= 0.5f) & bin;
+    cv::erode(half, interior, se, cv::Point(-1, -1), 1, cv::BORDER_REPLICATE);
+    coverage_pass(lin, sm, bg, cc, bin, interior, cov);
 }
 
 /* The frame's components: the connected sets (8-neighbours) of the pixels at least half
@@ -339,12 +389,6 @@ void measure_frame(const cv::Mat &img_in, const fc_image_options &o, chroma_samp
     } else {
         cv::Mat cov;
         coverage_map(img, bg, mask, cov);
-        if (std::getenv("FC_BELT_COV")) {
-            FILE *fp = std::fopen(std::getenv("FC_BELT_COV"), "wb");
-            for (int y = 0; y < cov.rows; y++)
-                std::fwrite(cov.ptr<float>(y), 4, (size_t)cov.cols, fp);
-            std::fclose(fp);
-        }
         r.covered = frame_components(cov, o.min_area_px, f.comps) / ((double)img.cols * img.rows);
         if (f.comps.empty()) {
             r.verdict = FC_IMAGE_NO_PARTICLES;

@@ -180,7 +180,7 @@ void belt_html_write(FILE *fp, const belt_html_input *in)
           "<title>feedcov belt</title>\n<style>\n"
           "body{font-family:sans-serif;max-width:800px;margin:1.5em auto;color:#222}\n"
           "table{border-collapse:collapse;font-size:13px}td,th{border:1px solid #ccc;"
-          "padding:2px 6px;text-align:right}td:nth-child(2){text-align:left}\n"
+          "padding:2px 6px;text-align:right;white-space:nowrap}td:nth-child(2){text-align:left}\n"
           "tr.pool td{font-weight:bold}.advice{font-size:1.15em;background:#fff5eb;"
           "border-left:4px solid #d94801;padding:.5em 1em}\n</style></head><body>\n"
           "<h1>Belt monitor</h1>\n",

@@ -354,6 +354,35 @@ m 10 "feedcov measure: img/black.png: no particles found: nothing stands out fro
 m 10 "feedcov measure: img/pixel.png: no particles found: nothing stands out from the background (largest colour distance 0.0001)" img/pixel.png
 m 10 "feedcov measure: img/row.png: no particles found: all 1 blobs rejected: 1 smaller than 20 px, 0 cut by the border" img/row.png
 m 10 "feedcov measure: img/column.png: no particles found: all 1 blobs rejected: 1 smaller than 20 px, 0 cut by the border" img/column.png
+# ---- belt (issue 21): options, inputs, nothing written on failure ----
+bl() { check "$1" "$2" out.json -- "$FC" belt "${@:3}" --json -o out.json -q; }
+bl 2 "feedcov belt: no image or --video given (see feedcov belt --help)"
+bl 2 "feedcov belt: --every applies to --video only" img/disc.png --every 2
+bl 3 "feedcov belt: --every: 0: give 1 or more" --video v.avi --every 0
+bl 2 "feedcov belt: --feed and --report: give at most one" img/disc.png --feed a.json --report d
+bl 2 "feedcov belt: --belt-width and --belt-speed: give both or neither" img/disc.png --belt-width 1
+bl 2 "feedcov belt: --belt-width and --belt-speed need the feed (--feed or --report)" img/disc.png --belt-width 1 --belt-speed 2
+bl 3 "feedcov belt: --belt-speed: -2 is not positive" img/disc.png --belt-width 1 --belt-speed -2
+bl 3 "feedcov belt: --solidity: 1.5 is outside (0, 1]" img/disc.png --solidity 1.5
+bl 3 "feedcov belt: --level: 1 is outside (0, 1)" img/disc.png --level 1
+bl 2 "feedcov belt: --lighting: 'x' is not one of auto, on, off" img/disc.png --lighting x
+# an empty belt, and frames that cannot be read
+bl 10 "feedcov belt: no particle in any of the 1 frames: the belt is empty, or the particles do not stand out from it (try --threshold)" img/white.png
+bl 4 "feedcov belt: img/none.png: cannot open: No such file or directory" img/none.png
+bl 5 "feedcov belt: img/trunc.png: truncated PNG (no IEND chunk at the end)" img/trunc.png
+bl 4 "feedcov belt: img/none.avi: cannot be opened as a video" --video img/none.avi
+bl 4 "feedcov belt: --report img: cannot read summary.json (not a feedcov analyze report?)" img/disc.png --report img
+bl 4 "feedcov belt: json/none.json: cannot open: No such file or directory" img/disc.png --feed json/none.json
+# outputs that would overwrite an input or each other
+check 2 "feedcov belt: -o img/disc.png: the same file as the input img/disc.png" -- "$FC" belt img/disc.png -o img/disc.png -q
+check 2 "feedcov belt: --html out.json: the same file as the output -o out.json" out.json -- "$FC" belt img/disc.png -o out.json --html out.json -q
+# a good frame and a bad one: the good one written, the exit code the bad one's
+check 4 "feedcov belt: img/none.png: cannot open: No such file or directory" -- "$FC" belt img/disc.png img/none.png --json -o belt.json --html belt.html -q
+if [[ ! -s belt.json || ! -s belt.html ]] || ! grep -q '"frames":[[:space:]]*1' belt.json; then
+  bad "belt: the good frame's JSON and page were not written"
+fi
+rm -f belt.json belt.html
+
 # One particle: one row, its area that of the disc's dark pixels (a hard-edged image).
 check 0 "" -- "$FC" measure img/disc.png -o - -q
 rows=$(grep -vc '^#\|^image,' stdout.txt)

@@ -16,7 +16,8 @@
  *        [--height PX] [--blur SIGMA] [--noise F] [--quality Q] [--dark F] [--truth FILE.csv]
  * (--truth: one row per particle, in drop order: state (0 free, 1 sticking, 2 covered),
  * area, centroid and bounding box in px, unwrapped: the frame holds it modulo W, H)
- * Prints one JSON line of truth: omega (total particle area / frame area), rho_free (free
+ * Prints one JSON line of truth: omega (total particle area / frame area), covered (the
+ * rendered union's share of the frame, before the camera), rho_free (free
  * particles' area / frame area), n_free, and rho_free_inner / n_free_inner (the free
  * particles not cut by the frame edges with Miles-Lantuejoul weights of their bounding
  * boxes: what a frame can see of them, measured perfectly). */
@@ -283,11 +284,6 @@ int main(int argc, char **argv)
         die("cannot write " + a.out);
     const double F = (double)W * H;
     const double covered = cv::sum(uni)[0] / ((double)W * H);
-    if (std::getenv("FC_BELT_UNION")) {
-        cv::Mat u16;
-        uni.convertTo(u16, CV_16U, 65535);
-        cv::imwrite(std::getenv("FC_BELT_UNION"), u16);
-    }
     std::printf("{\"omega\": %.9g, \"covered\": %.9g, \"rho_free\": %.9g, \"n_free\": %zu, "
                 "\"rho_free_inner\": %.9g, "
                 "\"n_free_inner\": %.9g, \"particles\": %zu, \"mean_area_px\": %.6g}\n",
