@@ -384,9 +384,12 @@ FC_IMAGE_API const fc_particle *fc_image_frame_components(const fc_image_frame *
 /* Frees a frame; NULL is harmless. */
 FC_IMAGE_API void fc_image_frame_free(fc_image_frame *f);
 
-/* Frames of a video file (OpenCV videoio), read in order. FC_EUNSUPPORTED if this build
- * has no videoio; FC_EIO if the file cannot be opened as a video. The caller frees *out
- * with fc_image_video_close(). One thread at a time may use a video. */
+/* Frames of a video file (or an image sequence such as "frame%03d.png"), read in order by
+ * OpenCV's videoio in the module libfeedcov_video, which is loaded from beside this library
+ * when a video is first opened (so that programs reading no video load none of videoio's
+ * libraries). FC_EUNSUPPORTED if the module cannot be loaded (a build without videoio);
+ * FC_EIO if the file cannot be opened as a video. The caller frees *out with
+ * fc_image_video_close(). One thread at a time may use a video. */
 typedef struct fc_image_video fc_image_video;
 FC_IMAGE_API fc_status fc_image_video_open(const char *path, fc_image_video **out, fc_error *err);
 /* Skips skip frames, then measures the next one as a belt frame into *out (freed by the

@@ -67,12 +67,20 @@ target_compile_options(feedcov_image_objects PRIVATE ${FC_WARNINGS})
 target_link_libraries(feedcov_image_objects PUBLIC feedcov ${FC_OPENCV_LIB} JPEG::JPEG PNG::PNG
   TIFF::TIFF ZLIB::ZLIB Threads::Threads)
 # feedcov belt --video: frames from video files with OpenCV's videoio, where installed
-# (libopencv-videoio-dev); without it fc_image_video_open says FC_EUNSUPPORTED.
+# (libopencv-videoio-dev), in the module libfeedcov_video that video.cpp loads with dlopen
+# when a video is opened (videoio links about 200 libraries, whose loading would slow every
+# start of the program); without it fc_image_video_open says FC_EUNSUPPORTED.
+target_link_libraries(feedcov_image_objects PUBLIC ${CMAKE_DL_LIBS})
 find_package(OpenCV QUIET COMPONENTS videoio)
 if(OpenCV_videoio_FOUND OR TARGET opencv_videoio)
-  set(FC_HAVE_VIDEOIO 1)
-  set_source_files_properties(video.cpp PROPERTIES COMPILE_DEFINITIONS FC_HAVE_VIDEOIO=1)
-  target_link_libraries(feedcov_image_objects PUBLIC opencv_videoio)
+  add_library(feedcov_video MODULE video_module.cpp)
+  set_target_properties(feedcov_video PROPERTIES PREFIX "lib" CXX_VISIBILITY_PRESET hidden
+    VISIBILITY_INLINES_HIDDEN ON)
+  target_include_directories(feedcov_video SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_include_directories(feedcov_video PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_options(feedcov_video PRIVATE ${FC_WARNINGS})
+  target_link_libraries(feedcov_video PRIVATE opencv_videoio opencv_core)
+  install(TARGETS feedcov_video LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 endif()
 
 add_library(feedcov_image $<TARGET_OBJECTS:feedcov_image_objects>)
@@ -83,9 +91,7 @@ target_include_directories(feedcov_image PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(feedcov_image PUBLIC feedcov PRIVATE ${FC_OPENCV_LIB} JPEG::JPEG PNG::PNG
   TIFF::TIFF ZLIB::ZLIB Threads::Threads)
-if(FC_HAVE_VIDEOIO)
-  target_link_libraries(feedcov_image PRIVATE opencv_videoio)
-endif()
+target_link_libraries(feedcov_image PRIVATE ${CMAKE_DL_LIBS})
 if(BUILD_SHARED_LIBS AND CMAKE_SYSTEM_NAME STREQUAL "Linux")
   target_link_options(feedcov_image PRIVATE
     "LINKER:--version-script=${CMAKE_CURRENT_SOURCE_DIR}/feedcov_image.map")

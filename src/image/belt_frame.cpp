@@ -1,10 +1,10 @@
 /* feedcov image front end: a belt frame, its covered fraction and its connected components
  * (include/feedcov/image.h, fc_image_frame_*). GPL-3.0-or-later.
  *
- * The background, threshold and mask come from the measurement's own stages (segment/);
- * the components are measured by the pipeline with split off and border components kept;
- * then one pass over the frame gives every pixel's coverage in linear light, summed over the
- * frame (the covered fraction) and over each component (its area). */
+ * The background, noise and mask come from the measurement's own stages (segment/); then
+ * every pixel's coverage in linear light (two passes), summed over the frame (the covered
+ * fraction), and the components at its 0.5 level with their areas, digital solidity and
+ * edge weights. */
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -38,11 +38,11 @@ double seconds_since(int64 t0)
     return (double)(cv::getTickCount() - t0) / cv::getTickFrequency();
 }
 
-/* The interior: mask pixels at least INTERIOR px (chessboard distance) inside the mask.
- * The edge band: pixels within BAND px (Euclidean) of the nearest interior pixel. A camera's
- * blur of sigma <= 1.5 px spreads an edge over +-3 sigma, and the threshold's cut lies
- * within about 1 sigma of the edge: BAND = INTERIOR + 3 sigma + 1 px reaches the blur's tail
- * outside the mask. */
+/* The interior: pixels at least INTERIOR px (chessboard distance) inside the mask (first
+ * pass) or inside the half-covered pixels (second pass): 2 sigma or more inside the edge for
+ * a camera's blur of sigma <= 1.5 px, where a pixel is covered to 0.98 and more. The edge
+ * band: pixels within BAND px (Euclidean) of the nearest interior pixel, INTERIOR + 3 sigma
+ * + 0.5 px: the blur's tail outside the edge. */
 const int INTERIOR = 3;
 const double BAND = 8.0;
 
@@ -114,17 +114,16 @@ cv::Mat frame_mask(const cv::Mat &img, const fc_image_options &o, double scale, 
     return mask;
 }
 
-/* The coverage of pixel (x, y) and the component it belongs to (0: none). */
+/* The coverage of pixel (x, y). */
 struct pixel_cover {
     const cv::Mat &lin, &sm, &dist, &lab, &cc, &interior;
     const std::vector<int> &where;
     const background &bg;
     int W, ch;
 
-    double at(int x, int y, int &owner) const
+    double at(int x, int y) const
     {
         const int l = cc.ptr<int>(y)[x];
-        owner = l;
         if (interior.ptr<unsigned char>(y)[x])
             return 1;
         if (dist.ptr<float>(y)[x] > BAND)
@@ -167,7 +166,6 @@ struct pixel_cover {
             if (r < best) {
                 best = r;
                 c = ck;
-                owner = cc.ptr<int>(p / W)[p % W];
             }
         }
         if (!std::isfinite(best))
@@ -234,11 +232,10 @@ void coverage_pass(const cv::Mat &lin, const cv::Mat &sm, const background &bg, 
     }
     const pixel_cover pc{lin, sm, dist, lab, cc, interior, where, bg, W, ch};
     parallel_ranges(cv::Range(0, H), [&](const cv::Range &r) {
-        int owner = 0;
         for (int y = r.start; y < r.end; y++) {
             float *cr = cov.ptr<float>(y);
             for (int x = 0; x < W; x++)
-                cr[x] = (float)pc.at(x, y, owner);
+                cr[x] = (float)pc.at(x, y);
         }
     });
 }

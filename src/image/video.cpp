@@ -1,25 +1,47 @@
-/* feedcov image front end: belt frames from a video file, with OpenCV's videoio
- * (include/feedcov/image.h, fc_image_video_*). GPL-3.0-or-later. */
+/* feedcov image front end: belt frames from a video file (include/feedcov/image.h,
+ * fc_image_video_*). The frames are decoded by the module libfeedcov_video (OpenCV
+ * videoio, video_module.cpp), loaded from beside this library when a video is first opened,
+ * so that programs that read no video do not load videoio's libraries; then measured as
+ * belt frames. GPL-3.0-or-later. */
+#include <dlfcn.h>
+
 #include <cstring>
 #include <new>
 #include <string>
 
-#include <opencv2/core.hpp>
-#ifdef FC_HAVE_VIDEOIO
-#include <opencv2/videoio.hpp>
-#endif
-
-#include "belt_frame.hpp"
-#include "image_impl.hpp"
-#include "kernel/parallel.hpp"
+#include "feedcov/image.h"
+#include "video_module.h"
 
 struct fc_image_video {
-#ifdef FC_HAVE_VIDEOIO
-    cv::VideoCapture cap;
-#endif
+    void *lib = nullptr, *reader = nullptr;
+    fc_video_next_fn next = nullptr;
+    fc_video_close_fn close = nullptr;
     std::string path;
-    unsigned long next = 0; /* index of the next frame in the file */
 };
+
+namespace
+{
+
+/* The module, beside this library (dladdr), else on the loader's path. */
+void *load_module(std::string &why)
+{
+    Dl_info info;
+    if (dladdr(reinterpret_cast<void *>(&fc_image_video_open), &info) && info.dli_fname) {
+        std::string dir = info.dli_fname;
+        const size_t slash = dir.rfind('/');
+        dir = slash == std::string::npos ? std::string(".") : dir.substr(0, slash);
+        if (void *h = dlopen((dir + "/" FC_VIDEO_MODULE_NAME).c_str(), RTLD_NOW | RTLD_LOCAL))
+            return h;
+    }
+    void *h = dlopen(FC_VIDEO_MODULE_NAME, RTLD_NOW | RTLD_LOCAL);
+    if (!h) {
+        const char *e = dlerror();
+        why = e ? e : FC_VIDEO_MODULE_NAME " not found";
+    }
+    return h;
+}
+
+} // namespace
 
 extern "C" {
 
@@ -28,27 +50,35 @@ fc_status fc_image_video_open(const char *path, fc_image_video **out, fc_error *
     if (!path || !out)
         return fc_error_set(err, FC_EINVAL, "fc_image_video_open: NULL argument");
     *out = nullptr;
-#ifdef FC_HAVE_VIDEOIO
-    try {
-        fc_image_video *v = new fc_image_video();
-        v->path = path;
-        if (!v->cap.open(path, cv::CAP_ANY) || !v->cap.isOpened()) {
-            delete v;
-            return fc_error_set(err, FC_EIO, "%s: cannot be opened as a video", path);
-        }
-        *out = v;
-        return FC_OK;
-    } catch (const std::bad_alloc &) {
+    fc_image_video *v = new (std::nothrow) fc_image_video();
+    if (!v)
         return fc_error_set(err, FC_ENOMEM, "%s: out of memory", path);
-    } catch (const cv::Exception &e) {
-        return fc_error_set(err, FC_EIO, "%s: cannot be opened as a video (%s)", path, e.what());
-    } catch (...) {
-        return fc_error_set(err, FC_EINTERNAL, "%s: unexpected error", path);
+    std::string why;
+    v->lib = load_module(why);
+    if (!v->lib) {
+        delete v;
+        return fc_error_set(err, FC_EUNSUPPORTED, "%s: this build reads no video (%s)", path,
+                            why.c_str());
     }
-#else
-    return fc_error_set(err, FC_EUNSUPPORTED, "%s: this build reads no video (no OpenCV videoio)",
-                        path);
-#endif
+    auto open = reinterpret_cast<fc_video_open_fn>(dlsym(v->lib, "fc_video_module_open"));
+    v->next = reinterpret_cast<fc_video_next_fn>(dlsym(v->lib, "fc_video_module_next"));
+    v->close = reinterpret_cast<fc_video_close_fn>(dlsym(v->lib, "fc_video_module_close"));
+    char msg[FC_ERROR_MAX] = "";
+    if (!open || !v->next || !v->close) {
+        dlclose(v->lib);
+        delete v;
+        return fc_error_set(err, FC_EUNSUPPORTED, "%s: the video module is not this version's",
+                            path);
+    }
+    v->reader = open(path, msg, sizeof msg);
+    if (!v->reader) {
+        dlclose(v->lib);
+        delete v;
+        return fc_error_set(err, FC_EIO, "%s", msg);
+    }
+    v->path = path;
+    *out = v;
+    return FC_OK;
 }
 
 fc_status fc_image_video_next(fc_image_video *v, unsigned long skip, const fc_image_options *opt,
@@ -57,53 +87,31 @@ fc_status fc_image_video_next(fc_image_video *v, unsigned long skip, const fc_im
     if (!v || !out)
         return fc_error_set(err, FC_EINVAL, "fc_image_video_next: NULL argument");
     *out = nullptr;
-#ifdef FC_HAVE_VIDEOIO
-    fc_image_frame *f = nullptr;
-    try {
-        fc_image_options o;
-        fc_img::take_image_options(opt, o);
-        fc_img::thread_budget budget(fc_img::threads_for(o));
-        for (unsigned long i = 0; i < skip; i++, v->next++)
-            if (!v->cap.grab())
-                return FC_OK;
-        cv::Mat m;
-        if (!v->cap.read(m) || m.empty())
-            return FC_OK;
-        const unsigned long at = v->next++;
-        if ((unsigned long long)m.cols * (unsigned long long)m.rows > o.max_pixels)
-            return fc_error_set(err, FC_ELIMIT, "%s frame %lu: %d x %d pixels exceeds the limit",
-                                v->path.c_str(), at, m.cols, m.rows);
-        f = fc_img::new_frame();
-        fc_img::measure_frame(m, o, fc_img::chroma_sampling{}, *f);
-        if (index)
-            *index = at;
-        *out = f;
+    fc_video_frame f;
+    char msg[FC_ERROR_MAX] = "";
+    const int got = v->next(v->reader, skip, &f, msg, sizeof msg);
+    if (got < 0)
+        return fc_error_set(err, FC_EFORMAT, "%s: %s", v->path.c_str(), msg);
+    if (got == 0)
         return FC_OK;
-    } catch (const fc_img::failure &e) {
-        fc_image_frame_free(f);
-        return fc_error_set(err, e.status, "%s: %s", v->path.c_str(), e.msg.c_str());
-    } catch (const std::bad_alloc &) {
-        fc_image_frame_free(f);
-        return fc_error_set(err, FC_ENOMEM, "%s: out of memory", v->path.c_str());
-    } catch (const cv::Exception &e) {
-        fc_image_frame_free(f);
-        return fc_error_set(err, FC_EFORMAT, "%s: a frame cannot be decoded (%s)", v->path.c_str(),
-                            e.what());
-    } catch (...) {
-        fc_image_frame_free(f);
-        return fc_error_set(err, FC_EINTERNAL, "%s: unexpected error", v->path.c_str());
-    }
-#else
-    (void)skip;
-    (void)opt;
-    (void)index;
-    return fc_error_set(err, FC_EUNSUPPORTED, "%s: this build reads no video (no OpenCV videoio)",
-                        v->path.c_str());
-#endif
+    const fc_image_view view = {f.data, f.width, f.height, f.channels, f.depth_bits, f.stride};
+    fc_error e2;
+    const fc_status st = fc_image_frame_measure_view(&view, opt, out, &e2);
+    if (st != FC_OK)
+        return fc_error_set(err, st, "%s frame %lu: %s", v->path.c_str(), f.index, e2.msg);
+    if (index)
+        *index = f.index;
+    return FC_OK;
 }
 
 void fc_image_video_close(fc_image_video *v)
 {
+    if (!v)
+        return;
+    if (v->reader)
+        v->close(v->reader);
+    if (v->lib)
+        dlclose(v->lib);
     delete v;
 }
 
