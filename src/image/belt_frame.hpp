@@ -1,4 +1,4 @@
-/* feedcov image front end: belt frames (belt_frame.cpp), shared with video.cpp. Internal
+/* feedcov image front end: belt frames, the declarations of belt_frame.cpp. Internal
  * (C++ only). GPL-3.0-or-later. */
 #ifndef FEEDCOV_IMAGE_BELT_FRAME_HPP
 #define FEEDCOV_IMAGE_BELT_FRAME_HPP
