@@ -57,6 +57,8 @@ add_library(feedcov_image_objects OBJECT
   calib/homography.cpp
   calib/board_mask.cpp
   calib/plane_measure.cpp
+  belt_frame.cpp
+  video.cpp
 )
 set_target_properties(feedcov_image_objects PROPERTIES POSITION_INDEPENDENT_CODE ON
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
@@ -70,6 +72,22 @@ target_compile_options(feedcov_image_objects PRIVATE ${FC_WARNINGS})
 # fc_error_set and fc_strerror come from the core library
 target_link_libraries(feedcov_image_objects PUBLIC feedcov ${FC_OPENCV_LIB} JPEG::JPEG PNG::PNG
   TIFF::TIFF ZLIB::ZLIB Threads::Threads)
+# feedcov belt --video: frames from video files with OpenCV's videoio, where installed
+# (libopencv-videoio-dev), in the module libfeedcov_video that video.cpp loads with dlopen
+# when a video is opened (videoio links about 200 libraries, whose loading would slow every
+# start of the program); without it fc_image_video_open says FC_EUNSUPPORTED.
+target_link_libraries(feedcov_image_objects PUBLIC ${CMAKE_DL_LIBS})
+find_package(OpenCV QUIET COMPONENTS videoio)
+if(OpenCV_videoio_FOUND OR TARGET opencv_videoio)
+  add_library(feedcov_video MODULE video_module.cpp)
+  set_target_properties(feedcov_video PROPERTIES PREFIX "lib" CXX_VISIBILITY_PRESET hidden
+    VISIBILITY_INLINES_HIDDEN ON)
+  target_include_directories(feedcov_video SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_include_directories(feedcov_video PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_options(feedcov_video PRIVATE ${FC_WARNINGS})
+  target_link_libraries(feedcov_video PRIVATE opencv_videoio opencv_core)
+  install(TARGETS feedcov_video LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+endif()
 
 add_library(feedcov_image $<TARGET_OBJECTS:feedcov_image_objects>)
 set_target_properties(feedcov_image PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
@@ -79,6 +97,7 @@ target_include_directories(feedcov_image PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(feedcov_image PUBLIC feedcov PRIVATE ${FC_OPENCV_LIB} JPEG::JPEG PNG::PNG
   TIFF::TIFF ZLIB::ZLIB Threads::Threads)
+target_link_libraries(feedcov_image PRIVATE ${CMAKE_DL_LIBS})
 if(BUILD_SHARED_LIBS AND CMAKE_SYSTEM_NAME STREQUAL "Linux")
   target_link_options(feedcov_image PRIVATE
     "LINKER:--version-script=${CMAKE_CURRENT_SOURCE_DIR}/feedcov_image.map")
@@ -86,8 +105,11 @@ if(BUILD_SHARED_LIBS AND CMAKE_SYSTEM_NAME STREQUAL "Linux")
     ${CMAKE_CURRENT_SOURCE_DIR}/feedcov_image.map)
 endif()
 
-# feedcov measure, added to the program defined at the top level
-target_sources(feedcov_cli PRIVATE ${PROJECT_SOURCE_DIR}/src/cli/cmd_measure.c)
+# feedcov measure and belt, added to the program defined at the top level
+target_sources(feedcov_cli PRIVATE ${PROJECT_SOURCE_DIR}/src/cli/cmd_measure.c
+                                   ${PROJECT_SOURCE_DIR}/src/cli/cmd_belt.c
+                                   ${PROJECT_SOURCE_DIR}/src/report/belt_html.c)
+target_include_directories(feedcov_cli PRIVATE ${PROJECT_SOURCE_DIR}/src/report)
 target_compile_definitions(feedcov_cli PRIVATE FC_HAVE_IMAGE=1)
 target_link_libraries(feedcov_cli PRIVATE feedcov_image)
 set_target_properties(feedcov_cli PROPERTIES LINKER_LANGUAGE CXX)
@@ -113,6 +135,12 @@ add_executable(feedcov_tilt ${PROJECT_SOURCE_DIR}/tools/synth/tilt.cpp)
 target_include_directories(feedcov_tilt SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_options(feedcov_tilt PRIVATE ${FC_WARNINGS})
 target_link_libraries(feedcov_tilt PRIVATE ${OpenCV_LIBS})
+
+# tools (not installed): belt frames deposited by the simulator, with exact truth (feedcov belt)
+add_executable(feedcov_belt_synth ${PROJECT_SOURCE_DIR}/tools/synth/belt.cpp)
+target_include_directories(feedcov_belt_synth SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_compile_options(feedcov_belt_synth PRIVATE ${FC_WARNINGS})
+target_link_libraries(feedcov_belt_synth PRIVATE feedcov ${OpenCV_LIBS})
 
 # tools (not installed): OpenCV's own decoding time, the speed reference
 add_executable(feedcov_bench_imread ${PROJECT_SOURCE_DIR}/tools/bench/bench_imread.cpp)
