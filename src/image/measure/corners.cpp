@@ -293,22 +293,25 @@ corner_fit fit_corner(const cov_view &v, cv::Point2d pa, cv::Point2d da, cv::Poi
  * curved one for a corner.
  * noise: the coverage noise, for fit_corner's cost of a fitted line. restored: whether a
  * corner or cut was put in (else the hull is returned as it was). */
-std::vector<cv::Point2f> sharpen_corners(const std::vector<cv::Point2f> &h,
-                                         const std::vector<cv::Point2f> &pts, double blur,
-                                         const cov_view *view, double noise, bool &restored)
+namespace
 {
-    restored = false;
-    /* with the pixels to check each corner against, shorter runs and longer chains are
-     * tried: what is not a corner is told apart by fit_corner */
-    const bool verify = view != nullptr;
-    const double LMIN = verify ? RUN_MIN : 5.0, TOL = 0.1, RMS = 0.1;
-    const size_t NMIN = verify ? 3 : 4; /* boundary points to fit a run's line to */
-    const double CMAX = (verify ? 8.0 : 6.0) + 4.0 * blur, DMAX = 2.0 + 1.5 * blur;
+
+/* A run of hull vertices on one line (within TOL), and, once fitted to the boundary points
+ * near it, its line (p, d). */
+struct run {
+    size_t s, e; /* vertex indices (e may exceed n: take mod n) */
+    double len;
+    bool straight;
+    bool bent; /* straight but the end of a long side bent by the rounding (mark_bent) */
+    cv::Point2d p, d;
+};
+
+/* The hull h cut into runs of vertices on one line (within tol px), from the vertex with
+ * the largest turn. */
+std::vector<run> hull_runs(const std::vector<cv::Point2f> &h, double tol)
+{
     const size_t n = h.size();
-    if (n < 4)
-        return h;
     auto P = [&](size_t i) { return cv::Point2d(h[i % n]); };
-    /* start at the vertex with the largest turn */
     size_t start = 0;
     double best = -1;
     for (size_t i = 0; i < n; i++) {
@@ -319,13 +322,6 @@ std::vector<cv::Point2f> sharpen_corners(const std::vector<cv::Point2f> &h,
             start = i;
         }
     }
-    struct run {
-        size_t s, e; /* vertex indices (e may exceed n: take mod n) */
-        double len;
-        bool straight;
-        bool bent; /* straight but the end of a long side bent by the rounding (below) */
-        cv::Point2d p, d;
-    };
     std::vector<run> runs;
     size_t s0 = start;
     while (s0 < start + n) {
@@ -336,7 +332,7 @@ std::vector<cv::Point2f> sharpen_corners(const std::vector<cv::Point2f> &h,
             bool ok = L > 0;
             for (size_t k = s0 + 1; ok && k <= e; k++) {
                 cv::Point2d v = P(k) - A;
-                ok = std::fabs(v.x * ab.y - v.y * ab.x) / L <= TOL;
+                ok = std::fabs(v.x * ab.y - v.y * ab.x) / L <= tol;
             }
             if (!ok)
                 break;
@@ -346,6 +342,17 @@ std::vector<cv::Point2f> sharpen_corners(const std::vector<cv::Point2f> &h,
         runs.push_back(r);
         s0 = e;
     }
+    return runs;
+}
+
+/* Fits each run of at least lmin px to the boundary points pts within 0.3 px of it (at
+ * least nmin of them): a run whose points lie on a line (rms at most rms px, within 6
+ * degrees of the run) is straight, with that line. Returns the number of straight runs. */
+size_t fit_runs(const std::vector<cv::Point2f> &h, const std::vector<cv::Point2f> &pts, double lmin,
+                size_t nmin, double rms, std::vector<run> &runs)
+{
+    const size_t n = h.size();
+    auto P = [&](size_t i) { return cv::Point2d(h[i % n]); };
     /* The points come in about raster order. The running maximum of their y from the
      * front and the running minimum from the back bound the stretch of them that can lie
      * in a run's rows: before it every y is below the rows, after it every y above. Only
@@ -365,7 +372,7 @@ std::vector<cv::Point2f> sharpen_corners(const std::vector<cv::Point2f> &h,
     }
     size_t nstraight = 0;
     for (run &r : runs) {
-        if (r.len < LMIN)
+        if (r.len < lmin)
             continue;
         cv::Point2d a = P(r.s), d = (P(r.e) - a) * (1.0 / r.len), nrm(-d.y, d.x);
         sel.clear();
@@ -392,7 +399,7 @@ std::vector<cv::Point2f> sharpen_corners(const std::vector<cv::Point2f> &h,
                 m += cv::Point2d(q);
             }
         }
-        if (sel.size() < NMIN)
+        if (sel.size() < nmin)
             continue;
         m *= 1.0 / (double)sel.size();
         double cxx = 0, cyy = 0, cxy = 0;
@@ -411,55 +418,79 @@ std::vector<cv::Point2f> sharpen_corners(const std::vector<cv::Point2f> &h,
             double e = v.x * fd.y - v.y * fd.x;
             ss += e * e;
         }
-        if (std::sqrt(ss / (double)sel.size()) > RMS || fd.dot(d) < 0.995)
+        if (std::sqrt(ss / (double)sel.size()) > rms || fd.dot(d) < 0.995)
             continue;
         r.straight = true;
         r.p = m;
         r.d = fd;
         nstraight++;
     }
-    /* A short straight run next to a long one (3 times as long) and within 10 degrees of
-     * it may be the long side's end bent by the corner's rounding rather than a side of
-     * its own: a run of a few px that takes in the rounding, about 0.5 px deep, turns by
-     * 6-10 degrees. As a side it put the corner on its tilted line, or left no chain to
-     * check (test_image's square 4 on 5 of 12 draws of its noise: a side split into runs
-     * of 5.2 and 29.0 px, 5 degrees apart, the corner lost). Such a run is marked bent:
-     * the corner beyond it is tried across it first, then, if the pixels keep the
-     * rounding there, with it as a side (below). */
-    if (verify && runs.size() >= 3) {
-        const double COS_BENT = std::cos(10.0 * PI / 180);
-        const size_t nr0 = runs.size();
-        std::vector<char> bent(nr0, 0);
-        for (size_t i = 0; i < nr0; i++) {
-            const run &r = runs[i];
-            if (!r.straight || r.len > CMAX)
-                continue;
-            for (size_t nb : {(i + nr0 - 1) % nr0, (i + 1) % nr0}) {
-                const run &q = runs[nb];
-                if (q.straight && q.len >= 3 * r.len && r.d.dot(q.d) > COS_BENT)
-                    bent[i] = 1;
-            }
+    return nstraight;
+}
+
+/* A short straight run next to a long one (3 times as long) and within 10 degrees of
+ * it may be the long side's end bent by the corner's rounding rather than a side of
+ * its own: a run of a few px that takes in the rounding, about 0.5 px deep, turns by
+ * 6-10 degrees. As a side it put the corner on its tilted line, or left no chain to
+ * check (test_image's square 4 on 5 of 12 draws of its noise: a side split into runs
+ * of 5.2 and 29.0 px, 5 degrees apart, the corner lost). Such a run (at most cmax px) is
+ * marked bent: the corner beyond it is tried across it first, then, if the pixels keep
+ * the rounding there, with it as a side (restore_corners). Returns the straight runs
+ * left. */
+size_t mark_bent(std::vector<run> &runs, double cmax, size_t nstraight)
+{
+    const double COS_BENT = std::cos(10.0 * PI / 180);
+    const size_t nr0 = runs.size();
+    std::vector<char> bent(nr0, 0);
+    for (size_t i = 0; i < nr0; i++) {
+        const run &r = runs[i];
+        if (!r.straight || r.len > cmax)
+            continue;
+        for (size_t nb : {(i + nr0 - 1) % nr0, (i + 1) % nr0}) {
+            const run &q = runs[nb];
+            if (q.straight && q.len >= 3 * r.len && r.d.dot(q.d) > COS_BENT)
+                bent[i] = 1;
         }
-        for (size_t i = 0; i < nr0; i++)
-            if (bent[i]) {
-                runs[i].straight = false;
-                runs[i].bent = true;
-                nstraight--;
-            }
     }
-    if (nstraight < 2)
-        return h;
-    std::vector<char> drop(n, 0);
-    std::vector<std::pair<size_t, cv::Point2f>> insert; /* (before vertex index, point) */
-    std::vector<cv::Point2d> verts;                     /* a candidate's chain */
-    cv::Point2d g(0, 0);                                /* a point inside: the centroid */
-    for (size_t v = 0; v < n; v++)
-        g += P(v);
-    g *= 1.0 / (double)n;
-    const size_t nr = runs.size();
-    /* The candidate corner between straight runs ra and rb, the hull vertices from the end
-     * of ra to the start of rb its chain: returns whether it changed the outline. */
-    auto try_corner = [&](const run &ra, const run &rb, double dmax) {
+    for (size_t i = 0; i < nr0; i++)
+        if (bent[i]) {
+            runs[i].straight = false;
+            runs[i].bent = true;
+            nstraight--;
+        }
+    return nstraight;
+}
+
+/* The corners to restore between the straight runs of hull h: the vertices to drop and
+ * the points to insert (before vertex index), each corner checked against the pixels
+ * (view, fit_corner) where view is not null. */
+struct corner_edit {
+    const std::vector<cv::Point2f> &h;
+    const cov_view *view;
+    double noise;
+    cv::Point2d g; /* a point inside: the centroid */
+    std::vector<char> drop;
+    std::vector<std::pair<size_t, cv::Point2f>> insert;
+    std::vector<cv::Point2d> verts; /* a candidate's chain */
+
+    corner_edit(const std::vector<cv::Point2f> &hull, const cov_view *v, double nz)
+        : h(hull), view(v), noise(nz), g(0, 0), drop(hull.size(), 0)
+    {
+        for (size_t i = 0; i < h.size(); i++)
+            g += cv::Point2d(h[i]);
+        g *= 1.0 / (double)h.size();
+    }
+
+    cv::Point2d P(size_t i) const
+    {
+        return cv::Point2d(h[i % h.size()]);
+    }
+
+    /* The candidate corner between straight runs ra and rb, the hull vertices from the
+     * end of ra to the start of rb its chain: returns whether it changed the outline. */
+    bool try_corner(const run &ra, const run &rb, double dmax)
+    {
+        const size_t n = h.size();
         double den = ra.d.x * rb.d.y - ra.d.y * rb.d.x;
         if (std::fabs(den) < 1e-6)
             return false;
@@ -473,7 +504,7 @@ std::vector<cv::Point2f> sharpen_corners(const std::vector<cv::Point2f> &h,
             return false;
         corner_fit fit = SHARP;
         cv::Point2d xa, xb;
-        if (verify) {
+        if (view) {
             verts.clear();
             for (size_t v = ra.e; v <= rb.s + (rb.s < ra.e ? n : 0); v++)
                 verts.push_back(P(v));
@@ -490,54 +521,87 @@ std::vector<cv::Point2f> sharpen_corners(const std::vector<cv::Point2f> &h,
             insert.push_back({ra.e % n, cv::Point2f((float)xb.x, (float)xb.y)});
         }
         return true;
-    };
-    std::vector<size_t> seq; /* a straight run, the bent ends after it, the next straight */
-    std::vector<double> gap; /* the chain between seq[q] and seq[q + 1] */
-    for (size_t k = 0; k < nr; k++) {
-        if (!runs[k].straight)
-            continue;
-        seq.assign(1, k);
-        gap.assign(1, 0.0);
-        size_t j = (k + 1) % nr;
-        double chain = 0;
-        while (!runs[j].straight && j != k) {
-            chain += runs[j].len;
-            if (runs[j].bent) {
-                seq.push_back(j);
-                gap.push_back(0.0);
-            } else {
-                gap.back() += runs[j].len;
-            }
-            j = (j + 1) % nr;
-        }
-        if (j == k)
-            continue;
-        if (seq.size() == 1) {
-            if (chain <= CMAX)
-                try_corner(runs[k], runs[j], DMAX);
-            continue;
-        }
-        /* across the bent ends first: the chain's chord is longer then, and a sharp
-         * corner's tip lies farther from it (0.8 times the chord at 63 degrees), so up to
-         * the chord's length, the pixels to judge */
-        if (chain <= CMAX &&
-            try_corner(runs[k], runs[j], std::max(DMAX, cv::norm(P(runs[j].s) - P(runs[k].e)))))
-            continue;
-        /* where the pixels keep the rounding, the bent ends may be short sides after all:
-         * the corners with them as sides, as without this rule */
-        seq.push_back(j);
-        for (size_t q = 0; q + 1 < seq.size(); q++)
-            if (gap[q] <= CMAX)
-                try_corner(runs[seq[q]], runs[seq[q + 1]], DMAX);
     }
-    if (insert.empty())
+
+    /* Every straight run and the next: the corner between them, where the chain between
+     * is at most cmax px, its tip at most dmax from the chain's chord. */
+    void restore_corners(const std::vector<run> &runs, double cmax, double dmax)
+    {
+        const size_t nr = runs.size();
+        std::vector<size_t> seq; /* a straight run, the bent ends after it, the next straight */
+        std::vector<double> gap; /* the chain between seq[q] and seq[q + 1] */
+        for (size_t k = 0; k < nr; k++) {
+            if (!runs[k].straight)
+                continue;
+            seq.assign(1, k);
+            gap.assign(1, 0.0);
+            size_t j = (k + 1) % nr;
+            double chain = 0;
+            while (!runs[j].straight && j != k) {
+                chain += runs[j].len;
+                if (runs[j].bent) {
+                    seq.push_back(j);
+                    gap.push_back(0.0);
+                } else {
+                    gap.back() += runs[j].len;
+                }
+                j = (j + 1) % nr;
+            }
+            if (j == k)
+                continue;
+            if (seq.size() == 1) {
+                if (chain <= cmax)
+                    try_corner(runs[k], runs[j], dmax);
+                continue;
+            }
+            /* across the bent ends first: the chain's chord is longer then, and a sharp
+             * corner's tip lies farther from it (0.8 times the chord at 63 degrees), so up
+             * to the chord's length, the pixels to judge */
+            if (chain <= cmax &&
+                try_corner(runs[k], runs[j], std::max(dmax, cv::norm(P(runs[j].s) - P(runs[k].e)))))
+                continue;
+            /* where the pixels keep the rounding, the bent ends may be short sides after
+             * all: the corners with them as sides, as without this rule */
+            seq.push_back(j);
+            for (size_t q = 0; q + 1 < seq.size(); q++)
+                if (gap[q] <= cmax)
+                    try_corner(runs[seq[q]], runs[seq[q + 1]], dmax);
+        }
+    }
+};
+
+} // namespace
+
+std::vector<cv::Point2f> sharpen_corners(const std::vector<cv::Point2f> &h,
+                                         const std::vector<cv::Point2f> &pts, double blur,
+                                         const cov_view *view, double noise, bool &restored)
+{
+    restored = false;
+    /* with the pixels to check each corner against, shorter runs and longer chains are
+     * tried: what is not a corner is told apart by fit_corner */
+    const bool verify = view != nullptr;
+    const double LMIN = verify ? RUN_MIN : 5.0, TOL = 0.1, RMS = 0.1;
+    const size_t NMIN = verify ? 3 : 4; /* boundary points to fit a run's line to */
+    const double CMAX = (verify ? 8.0 : 6.0) + 4.0 * blur, DMAX = 2.0 + 1.5 * blur;
+    const size_t n = h.size();
+    if (n < 4)
+        return h;
+    std::vector<run> runs = hull_runs(h, TOL);
+    size_t nstraight = fit_runs(h, pts, LMIN, NMIN, RMS, runs);
+    if (verify && runs.size() >= 3)
+        nstraight = mark_bent(runs, CMAX, nstraight);
+    if (nstraight < 2)
+        return h;
+    corner_edit ed(h, view, noise);
+    ed.restore_corners(runs, CMAX, DMAX);
+    if (ed.insert.empty())
         return h;
     std::vector<cv::Point2f> out;
     for (size_t v = 0; v < n; v++) {
-        for (const auto &q : insert)
+        for (const auto &q : ed.insert)
             if (q.first == v)
                 out.push_back(q.second);
-        if (!drop[v])
+        if (!ed.drop[v])
             out.push_back(h[v]);
     }
     std::vector<cv::Point2f> hh;
