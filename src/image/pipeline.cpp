@@ -191,6 +191,72 @@ void to_plane(const plane_map &pm, const cv::Mat &region, std::vector<part_flags
                       res.plane[i], keep_outlines ? &res.outlines_mm[i] : nullptr);
 }
 
+/* Stage 3, the mask (make_mask) with the stages that add to it: textured particles filled
+ * whole, faint particles, the blobs grown below the threshold; and the shadow test's
+ * tolerance in sc. Sets rep's fields of those stages and the foreground fraction. */
+void build_mask(const cv::Mat &img, const fc_image_options &o, const background &bg, double t,
+                double scale, fc_image_report &rep, shadow_ctx &sc, cv::Mat &mask)
+{
+    const int ch = img.channels();
+    make_mask(img, bg, t, scale, mask);
+    rep.textured_filled = 0;
+    rep.texture_threshold = 0;
+    if (o.texture != FC_IMAGE_OFF)
+        rep.textured_filled = fill_textured(img, bg, scale, t, std::max(o.min_area_px, 16.0), mask,
+                                            rep.texture_threshold);
+    /* the image smoothed against noise, for faint particles and shadows */
+    cv::Mat sm;
+    if (o.faint != FC_IMAGE_OFF || (o.shadows != FC_IMAGE_OFF && ch == 3))
+        cv::GaussianBlur(img, sm, cv::Size(0, 0), 1.0, 1.0, cv::BORDER_REPLICATE);
+    rep.faint_threshold = 0;
+    if (o.faint != FC_IMAGE_OFF)
+        add_weak_particles(sm, bg, scale, t, mask, rep.faint_threshold);
+    if (o.shadows != FC_IMAGE_OFF && ch == 3) {
+        sc.eps = shadow_tolerance(sm, bg, scale, std::min(t, 4 * std::sqrt(3.0) * rep.noise));
+        /* a blob's pixels are beyond the threshold already: one on the tray's line, as
+         * light as 0.97 of the tray, is a shadow's penumbra, not the tray */
+        sc.kmax = 0.97;
+    }
+    rep.shadow_tolerance = sc.eps;
+    /* the blobs grown below the threshold (hysteresis, low threshold half the high one,
+     * Canny's ratio), where shadows can be told from particles */
+    rep.grown_px = 0;
+    rep.grow_threshold = 0;
+    if (o.grow != FC_IMAGE_OFF && sc.eps > 0)
+        rep.grown_px = grow_blobs(sm, bg, t, 0.5 * t, scale, sc, mask, rep.grow_threshold);
+    rep.foreground_fraction = (double)cv::countNonZero(mask) / ((double)mask.cols * mask.rows);
+}
+
+/* The verdict on the image: no background (the particles are cleared), no particles (and
+ * why), or measured. */
+void set_verdict(const fc_image_options &o, double dmax, double scale, fc_image_result &res)
+{
+    fc_image_report &rep = res.rep;
+    rep.verdict = FC_IMAGE_MEASURED;
+    if (rep.foreground_fraction > 0.9) {
+        rep.verdict = FC_IMAGE_NO_BACKGROUND;
+        std::snprintf(rep.verdict_reason, sizeof rep.verdict_reason,
+                      "the foreground covers %.1f%% of the image: no background to measure against",
+                      100 * rep.foreground_fraction);
+        res.particles.clear();
+        res.hulls.clear();
+        res.outlines.clear();
+        res.plane.clear();
+        res.outlines_mm.clear();
+        rep.particles = 0;
+    } else if (res.particles.empty()) {
+        rep.verdict = FC_IMAGE_NO_PARTICLES;
+        if (dmax < 4 * scale + 1e-12 || rep.blobs == 0)
+            std::snprintf(rep.verdict_reason, sizeof rep.verdict_reason,
+                          "nothing stands out from the background (largest colour distance %.4f)",
+                          dmax);
+        else
+            std::snprintf(rep.verdict_reason, sizeof rep.verdict_reason,
+                          "all %zu blobs rejected: %zu smaller than %g px, %zu cut by the border",
+                          rep.blobs, rep.rejected_small, o.min_area_px, rep.rejected_border);
+    }
+}
+
 } // namespace
 
 void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res, bool keep_image,
@@ -233,37 +299,8 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
     /* 3. mask */
     int64 t1 = cv::getTickCount();
     cv::Mat mask(H, W, CV_8U);
-    make_mask(img, bg, t, scale, mask);
-    rep.textured_filled = 0;
-    rep.texture_threshold = 0;
-    if (o.texture != FC_IMAGE_OFF)
-        rep.textured_filled = fill_textured(img, bg, scale, t, std::max(o.min_area_px, 16.0), mask,
-                                            rep.texture_threshold);
-    /* the image smoothed against noise, for faint particles and shadows */
-    cv::Mat sm;
-    if (o.faint != FC_IMAGE_OFF || (o.shadows != FC_IMAGE_OFF && ch == 3))
-        cv::GaussianBlur(img, sm, cv::Size(0, 0), 1.0, 1.0, cv::BORDER_REPLICATE);
-    rep.faint_threshold = 0;
-    if (o.faint != FC_IMAGE_OFF)
-        add_weak_particles(sm, bg, scale, t, mask, rep.faint_threshold);
     shadow_ctx sc{&img, scale, &bg, 0, 0.2, 1.0, std::max(o.min_area_px, 16.0)};
-    if (o.shadows != FC_IMAGE_OFF && ch == 3) {
-        sc.eps = shadow_tolerance(sm, bg, scale, std::min(t, 4 * std::sqrt(3.0) * rep.noise));
-        /* a blob's pixels are beyond the threshold already: one on the tray's line, as
-         * light as 0.97 of the tray, is a shadow's penumbra, not the tray */
-        sc.kmax = 0.97;
-    }
-    rep.shadow_tolerance = sc.eps;
-    /* the blobs grown below the threshold (hysteresis, low threshold half the high one,
-     * Canny's ratio), where shadows can be told from particles */
-    rep.grown_px = 0;
-    rep.grow_threshold = 0;
-    if (o.grow != FC_IMAGE_OFF && sc.eps > 0)
-        rep.grown_px = grow_blobs(sm, bg, t, 0.5 * t, scale, sc, mask, rep.grow_threshold);
-    sm.release();
-    double fgpx = (double)cv::countNonZero(mask);
-    rep.foreground_fraction = fgpx / ((double)W * H);
-
+    build_mask(img, o, bg, t, scale, rep, sc, mask);
     rep.seconds_mask = seconds_since(t1);
 
     /* 4. blobs */
@@ -354,29 +391,7 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
         res.hulls.swap(hulls);
     res.outlines.swap(outlines);
 
-    rep.verdict = FC_IMAGE_MEASURED;
-    if (rep.foreground_fraction > 0.9) {
-        rep.verdict = FC_IMAGE_NO_BACKGROUND;
-        std::snprintf(rep.verdict_reason, sizeof rep.verdict_reason,
-                      "the foreground covers %.1f%% of the image: no background to measure against",
-                      100 * rep.foreground_fraction);
-        res.particles.clear();
-        res.hulls.clear();
-        res.outlines.clear();
-        res.plane.clear();
-        res.outlines_mm.clear();
-        rep.particles = 0;
-    } else if (res.particles.empty()) {
-        rep.verdict = FC_IMAGE_NO_PARTICLES;
-        if (dmax < 4 * scale + 1e-12 || rep.blobs == 0)
-            std::snprintf(rep.verdict_reason, sizeof rep.verdict_reason,
-                          "nothing stands out from the background (largest colour distance %.4f)",
-                          dmax);
-        else
-            std::snprintf(rep.verdict_reason, sizeof rep.verdict_reason,
-                          "all %zu blobs rejected: %zu smaller than %g px, %zu cut by the border",
-                          rep.blobs, rep.rejected_small, o.min_area_px, rep.rejected_border);
-    }
+    set_verdict(o, dmax, scale, res);
     check_convexity(res.particles, rep);
     rep.seconds_measure = seconds_since(t0);
 }
