@@ -13,6 +13,7 @@
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
 #include <gsl/gsl_sort.h>
+#include <gsl/gsl_statistics_double.h>
 
 #include "feedcov/fit.h"
 #include "feedcov/predict.h"
@@ -584,6 +585,109 @@ static void bootstrap_curve_band_matches_the_sample_bootstrap(void)
     gsl_rng_free(g);
 }
 
+/* fc_fit_figures is the sample's feed predicted through the public calls; the figures'
+ * bootstrap draws the resamples of fc_fit_sample (the same percentile intervals of the
+ * three outputs, bit for bit), does not depend on the thread count, and its mean-area
+ * column spreads as the standard error of the mean area. */
+static void bootstrap_figures_match_the_sample_bootstrap(void)
+{
+    enum { N = 400, B = 120 };
+    double A[N], P[N], w[N];
+    gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(g, 23);
+    draw_sample(g, N, 3.9, 0.6, -2.1, 0.62, 0.0, A, P);
+    for (int i = 0; i < N; i++)
+        w[i] = 0.5 + gsl_rng_uniform(g);
+    fc_fit_options o;
+    fc_fit_options_default(&o);
+    o.gof_resamples = 0;
+    o.bootstrap = B;
+    o.seed = 9;
+    static double figs[3][B * FC_FIG_COUNT];
+    double col[B];
+    for (int weighted = 0; weighted < 2; weighted++) {
+        const double *wp = weighted ? w : NULL;
+        const char *what = weighted ? "weighted" : "equal weights";
+        fc_error err = {{0}};
+        fc_fit_result r;
+        CHECK_OK(fc_fit_sample(N, A, P, wp, &o, &r, &err));
+        double q[FC_FIG_COUNT];
+        double omega = r.empirical.omega_opt;
+        CHECK_OK(fc_fit_figures(N, A, P, wp, &o, omega, q, &err));
+        fc_feed *f = NULL;
+        fc_prediction pr;
+        fc_point at;
+        CHECK_OK(fc_feed_empirical(N, A, P, wp, NULL, &f, &err));
+        CHECK_OK(fc_predict(f, NULL, &pr, &err));
+        CHECK_OK(fc_predict_at(f, omega, &at, &err));
+        double sw = 0, swa = 0;
+        for (int i = 0; i < N; i++) {
+            sw += wp ? wp[i] : 1.0;
+            swa += (wp ? wp[i] : 1.0) * A[i];
+        }
+        CHECK(q[FC_FIG_OMEGA_OPT] == pr.omega_opt && q[FC_FIG_FREE_MAX] == pr.rho_free_max &&
+                  q[FC_FIG_STICK_MAX] == pr.rho_stick_max &&
+                  q[FC_FIG_NFREE_OPT] == pr.at_opt.n_free && q[FC_FIG_FREE_W] == at.rho_free &&
+                  q[FC_FIG_NSTICK_W] == at.n_stick,
+              "figures (%s) are the sample's prediction", what);
+        CHECK(fabs(q[FC_FIG_MEAN_AREA] - swa / sw) <= 1e-12 * swa / sw,
+              "mean area (%s) %.15g, the weighted mean %.15g", what, q[FC_FIG_MEAN_AREA], swa / sw);
+        fc_feed_free(f);
+        for (unsigned t = 1; t <= 3; t++) {
+            o.threads = t;
+            CHECK_OK(fc_fit_bootstrap_figures(N, A, P, wp, &o, B, omega, figs[t - 1], &err));
+        }
+        o.threads = 1;
+        for (int t = 1; t < 3; t++)
+            CHECK(memcmp(figs[0], figs[t], sizeof figs[0]) == 0,
+                  "figures' bootstrap (%s) on %d threads: the same bytes as on 1", what, t + 1);
+        const int key[3] = {FC_FIG_OMEGA_OPT, FC_FIG_FREE_MAX, FC_FIG_STICK_MAX};
+        const double *ci[3] = {r.omega_opt_ci, r.rho_free_max_ci, r.rho_stick_max_ci};
+        for (int k = 0; k < 3; k++) {
+            for (int b = 0; b < B; b++)
+                col[b] = figs[0][b * FC_FIG_COUNT + key[k]];
+            gsl_sort(col, 1, B);
+            double a = 1.0 - o.level; /* the quantiles as fit.h's percentile intervals */
+            double lo = gsl_stats_quantile_from_sorted_data(col, 1, B, a / 2.0);
+            double hi = gsl_stats_quantile_from_sorted_data(col, 1, B, 1.0 - a / 2.0);
+            CHECK(lo == ci[k][0] && hi == ci[k][1],
+                  "figure %d (%s): interval [%.17g, %.17g], fc_fit_sample's [%.17g, %.17g]", key[k],
+                  what, lo, hi, ci[k][0], ci[k][1]);
+        }
+        /* every resample's rho_free at the sample's omega_opt is at most its own maximum */
+        int below = 1;
+        for (int b = 0; b < B; b++)
+            below &= figs[0][b * FC_FIG_COUNT + FC_FIG_FREE_W] <=
+                     figs[0][b * FC_FIG_COUNT + FC_FIG_FREE_MAX] * (1 + 1e-12);
+        CHECK(below, "rho_free(omega) <= rho_free_max in every resample (%s)", what);
+        if (!weighted) {
+            /* sd of the resampled mean areas against s / sqrt(N): relative error of an sd
+             * from 120 values about 1 / sqrt(240) = 6.5 %, so 25 % is four of them */
+            double m = 0, v = 0, ma = swa / sw, va = 0;
+            for (int b = 0; b < B; b++)
+                m += figs[0][b * FC_FIG_COUNT + FC_FIG_MEAN_AREA] / B;
+            for (int b = 0; b < B; b++) {
+                double d = figs[0][b * FC_FIG_COUNT + FC_FIG_MEAN_AREA] - m;
+                v += d * d / (B - 1);
+            }
+            for (int i = 0; i < N; i++)
+                va += (A[i] - ma) * (A[i] - ma) / (N - 1);
+            double se = sqrt(va / N);
+            CHECK(fabs(sqrt(v) / se - 1) < 0.25 && fabs(m - ma) < 4 * se / sqrt(B) + 1e-9 * ma,
+                  "resampled mean areas: mean %.4f sd %.4f against %.4f, se %.4f", m, sqrt(v), ma,
+                  se);
+        }
+    }
+    fc_error err = {{0}};
+    double x[FC_FIG_COUNT];
+    fc_status st = fc_fit_bootstrap_figures(N, A, P, NULL, &o, 0, 0.2, x, &err);
+    CHECK(st == FC_EINVAL && strstr(err.msg, "0 resamples"), "no resamples refused: %s", err.msg);
+    double Abad[3] = {1, -2, 3};
+    st = fc_fit_bootstrap_figures(3, Abad, P, NULL, &o, 5, 0.2, figs[0], &err);
+    CHECK(st == FC_EINVAL, "a negative area refused: %s", err.msg);
+    gsl_rng_free(g);
+}
+
 static void degenerate_samples_are_refused(void)
 {
     fc_fit_result r;
@@ -754,6 +858,7 @@ int main(int argc, char **argv)
     correlated_feed_with_r0_is_the_lognormal_feed();
     sample_fit_recovers_parameters_and_flags_correlation();
     bootstrap_curve_band_matches_the_sample_bootstrap();
+    bootstrap_figures_match_the_sample_bootstrap();
     degenerate_samples_are_refused();
     if (slow) {
         gof_false_alarm_study();

@@ -181,6 +181,42 @@ fc_status fc_fit_bootstrap_curves(size_t n, const double *area, const double *hu
                                   size_t m, const double *omega, double *free_lo, double *free_hi,
                                   double *stick_lo, double *stick_hi, fc_error *err);
 
+/* The figures of a sample's empirical feed (fc_feed_empirical with opt->feed, fc_predict
+ * with opt->predict) that get bootstrap intervals: the optimum (eqs. 21-30 at omega_opt),
+ * the point at a given omega, and the mean particle area (for rates per particle). */
+enum {
+    FC_FIG_OMEGA_OPT,  /* omega_opt */
+    FC_FIG_FREE_MAX,   /* rho_free_max = rho_free(omega_opt) */
+    FC_FIG_STICK_MAX,  /* rho_stick_max */
+    FC_FIG_STICK_OPT,  /* rho_stick(omega_opt) */
+    FC_FIG_NFREE_OPT,  /* n_free(omega_opt) */
+    FC_FIG_NSTICK_OPT, /* n_stick(omega_opt) */
+    FC_FIG_FREE_W,     /* rho_free(omega) */
+    FC_FIG_STICK_W,    /* rho_stick(omega) */
+    FC_FIG_NFREE_W,    /* n_free(omega) */
+    FC_FIG_NSTICK_W,   /* n_stick(omega) */
+    FC_FIG_MEAN_AREA,  /* weighted mean area */
+    FC_FIG_COUNT
+};
+
+/* fig[0..FC_FIG_COUNT) of the empirical feed of the n >= 1 particles (weight may be NULL),
+ * the point ones at omega >= 0. opt may be NULL. Errors: as fc_feed_empirical and
+ * fc_predict_at. */
+fc_status fc_fit_figures(size_t n, const double *area, const double *hull_perimeter,
+                         const double *weight, const fc_fit_options *opt, double omega,
+                         double fig[FC_FIG_COUNT], fc_error *err);
+
+/* The figures of fc_fit_figures for each of `resamples` >= 1 particle resamples:
+ * figs[b * FC_FIG_COUNT + k] (caller-owned, resamples x FC_FIG_COUNT doubles). The
+ * resamples are those of fc_fit_sample's bootstrap with the same seed (stream 3; a
+ * resample is the feed of the particles drawn, each weighted by the times it was drawn,
+ * times its weight), run on opt->threads threads; the thread count changes no result.
+ * Errors: as fc_fit_figures, FC_EINVAL (NULL argument, resamples < 1), FC_ELIMIT (n >=
+ * 2^32), FC_ENOMEM, FC_ENUMERIC (resamples of weight 0 only). */
+fc_status fc_fit_bootstrap_figures(size_t n, const double *area, const double *hull_perimeter,
+                                   const double *weight, const fc_fit_options *opt,
+                                   size_t resamples, double omega, double *figs, fc_error *err);
+
 /* A lognormal feed with correlated logarithms: (ln A, ln(s - 1)) bivariate normal with
  * means mu_a, mu_s, deviations sigma_a, sigma_s >= 0 and correlation r in [-1, 1], as an
  * fc_feed_empirical over the nodes x nodes tensor Gauss-Hermite rule in the two standard

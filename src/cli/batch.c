@@ -15,9 +15,6 @@
 #include <gsl/gsl_statistics_double.h>
 
 #include "cli.h"
-#include "feedcov/feed.h"
-#include "feedcov/predict.h"
-#include "feedcov/resample.h"
 
 /* ---- the report folder, written whole or not at all ---- */
 
@@ -43,68 +40,19 @@ char *fc_batch_join(const char *a, const char *b)
 
 /* ---- capacity bootstrap ---- */
 
-fc_status fc_batch_quantities(size_t n, const double *area, const double *perim,
-                              const double *weight, double omega, double *q, fc_error *err)
-{
-    fc_feed *f;
-    fc_status st = fc_feed_empirical(n, area, perim, weight, NULL, &f, err);
-    if (st != FC_OK)
-        return st;
-    fc_prediction p;
-    fc_point at = {0};
-    st = fc_predict(f, NULL, &p, err);
-    if (st == FC_OK)
-        st = fc_predict_at(f, omega, &at, err);
-    if (st == FC_OK) {
-        q[Q_OMEGA_OPT] = p.omega_opt;
-        q[Q_FREE_MAX] = p.rho_free_max;
-        q[Q_STICK_MAX] = p.rho_stick_max;
-        q[Q_STICK_OPT] = p.at_opt.rho_stick;
-        q[Q_NFREE_OPT] = p.at_opt.n_free;
-        q[Q_NSTICK_OPT] = p.at_opt.n_stick;
-        q[Q_FREE_W] = at.rho_free;
-        q[Q_STICK_W] = at.rho_stick;
-        q[Q_NFREE_W] = at.n_free;
-        q[Q_NSTICK_W] = at.n_stick;
-        q[Q_MEAN_AREA] = fc_feed_mean_area(f);
-    }
-    fc_feed_free(f);
-    return st;
-}
-
-/* The quantities of B particle resamples (fc_resample, the library's particle resampler,
- * on a stream of its own): qs[b * Q_COUNT + k], malloc'd into *out. */
 fc_status fc_batch_bootstrap(size_t n, const double *area, const double *perim,
-                             const double *weight, double omega, size_t B, unsigned long seed,
+                             const double *weight, double omega, size_t B, const fc_fit_options *fo,
                              double **out, fc_error *err)
 {
-    double *ra = malloc(n * sizeof *ra), *rp = malloc(n * sizeof *rp);
-    double *rw = weight ? malloc(n * sizeof *rw) : NULL;
-    double *qs = malloc(B * Q_COUNT * sizeof *qs);
-    fc_stream *rng = NULL;
-    fc_status st = FC_OK;
     *out = NULL;
-    if (!ra || !rp || (weight && !rw) || !qs ||
-        fc_stream_new(seed * 7919ul + 17ul, &rng, NULL) != FC_OK) {
-        st = fc_error_set(err, FC_ENOMEM, "out of memory for the bootstrap");
-        goto done;
-    }
-    /* the library's resampler */
-    for (size_t b = 0; b < B && st == FC_OK; b++) {
-        st = fc_resample(rng, n, area, perim, weight, ra, rp, rw, err);
-        if (st == FC_OK)
-            st = fc_batch_quantities(n, ra, rp, rw, omega, qs + b * Q_COUNT, err);
-    }
-    if (st == FC_OK) {
+    double *qs = malloc(B * Q_COUNT * sizeof *qs);
+    if (!qs)
+        return fc_error_set(err, FC_ENOMEM, "out of memory for the bootstrap");
+    fc_status st = fc_fit_bootstrap_figures(n, area, perim, weight, fo, B, omega, qs, err);
+    if (st == FC_OK)
         *out = qs;
-        qs = NULL;
-    }
-done:
-    free(ra);
-    free(rp);
-    free(rw);
-    free(qs);
-    fc_stream_free(rng);
+    else
+        free(qs);
     return st;
 }
 

@@ -6,6 +6,7 @@
 
 #include <cjson/cJSON.h>
 
+#include "feedcov/fit.h"
 #include "feedcov/status.h"
 
 /* "a/b", malloc'd. */
@@ -30,32 +31,27 @@ void fc_batch_add_ci(cJSON *o, const char *key, double value, const double ci[2]
 /* Removes a folder this program made (a temporary or replaced report folder). */
 int fc_batch_remove_tree(const char *path);
 
-/* The figures of a sample that get an interval: the optimum, the point at a given omega
- * and the mean particle area (for particle rates). */
+/* The figures of a sample that get an interval (fit.h): the optimum, the point at a given
+ * omega and the mean particle area (for particle rates). */
 enum {
-    Q_OMEGA_OPT,
-    Q_FREE_MAX,
-    Q_STICK_MAX,
-    Q_STICK_OPT,
-    Q_NFREE_OPT,
-    Q_NSTICK_OPT,
-    Q_FREE_W,
-    Q_STICK_W,
-    Q_NFREE_W,
-    Q_NSTICK_W,
-    Q_MEAN_AREA,
-    Q_COUNT
+    Q_OMEGA_OPT = FC_FIG_OMEGA_OPT,
+    Q_FREE_MAX = FC_FIG_FREE_MAX,
+    Q_STICK_MAX = FC_FIG_STICK_MAX,
+    Q_STICK_OPT = FC_FIG_STICK_OPT,
+    Q_NFREE_OPT = FC_FIG_NFREE_OPT,
+    Q_NSTICK_OPT = FC_FIG_NSTICK_OPT,
+    Q_FREE_W = FC_FIG_FREE_W,
+    Q_STICK_W = FC_FIG_STICK_W,
+    Q_NFREE_W = FC_FIG_NFREE_W,
+    Q_NSTICK_W = FC_FIG_NSTICK_W,
+    Q_MEAN_AREA = FC_FIG_MEAN_AREA,
+    Q_COUNT = FC_FIG_COUNT
 };
 
-/* q[0..Q_COUNT) of the empirical feed of n particles (weight may be NULL), the point ones
- * at omega. */
-fc_status fc_batch_quantities(size_t n, const double *area, const double *perim,
-                              const double *weight, double omega, double *q, fc_error *err);
-
-/* The quantities of B particle resamples (with replacement, weights carried along):
- * (*out)[b * Q_COUNT + k], malloc'd. The seed fixes the resamples. */
+/* The figures of B particle resamples (fc_fit_bootstrap_figures with fo: its seed, threads,
+ * feed and predict options): (*out)[b * Q_COUNT + k], malloc'd. */
 fc_status fc_batch_bootstrap(size_t n, const double *area, const double *perim,
-                             const double *weight, double omega, size_t B, unsigned long seed,
+                             const double *weight, double omega, size_t B, const fc_fit_options *fo,
                              double **out, fc_error *err);
 
 /* A figure computed from the quantities q of one sample (or resample). */

@@ -10,6 +10,7 @@
 #include <string.h>
 #include <ftw.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <cjson/cJSON.h>
@@ -427,6 +428,14 @@ static int first_nonfinite(const cJSON *o, const char *at, char *path, size_t le
 }
 
 /* Capacity at the optimum (omega < 0) or at omega: every figure with its interval. */
+/* Wall-clock seconds (the stages' times in summary.json). */
+static double wall_seconds(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
 static cJSON *capacity_at(const analyze_args *a, double omega, const int idx[4], double density,
                           const double *val, const boot *bt)
 {
@@ -492,6 +501,9 @@ int fc_cmd_analyze(int argc, char **argv)
     cJSON *root = NULL;
     char *csv_path = fc_batch_join(tmp, "particles.csv");
     int progress = !a.quiet && isatty(2);
+
+    /* Wall-clock seconds of the stages: the table, the fit, the figures' bootstrap, plots. */
+    double t_start = wall_seconds(), t_table = 0, t_fit = 0, t_boot = 0, t_plots = 0;
 
     /* 1. The particle table: measured here, or pooled from the given tables. */
     if (!a.from_tables) {
@@ -591,6 +603,7 @@ int fc_cmd_analyze(int argc, char **argv)
     }
 
     /* 2. Fit and predict; 3. intervals of every figure. */
+    t_table = wall_seconds();
     fc_fit_result fr;
     fc_fit_options fo = a.fo;
     fo.threads = fc_cli_fit_threads(a.threads); /* the fit's resamples: as many cores */
@@ -608,12 +621,13 @@ int fc_cmd_analyze(int argc, char **argv)
         exit_code = fc_cli_fail(CMD, st, &err);
         goto fail;
     }
+    t_fit = wall_seconds();
     double omega_user = a.has_omega ? a.omega : 0.5;
     double val[Q_COUNT], ci[Q_COUNT][2];
     size_t B = fo.bootstrap ? fo.bootstrap : 200;
-    st = fc_batch_quantities(n, col[0], col[1], col[2], omega_user, val, &err);
+    st = fc_fit_figures(n, col[0], col[1], col[2], &fo, omega_user, val, &err);
     if (st == FC_OK)
-        st = fc_batch_bootstrap(n, col[0], col[1], col[2], omega_user, B, fo.seed, &qs, &err);
+        st = fc_batch_bootstrap(n, col[0], col[1], col[2], omega_user, B, &fo, &qs, &err);
     if (st != FC_OK) {
         exit_code = fc_cli_fail(CMD, st, &err);
         goto fail;
@@ -627,6 +641,7 @@ int fc_cmd_analyze(int argc, char **argv)
     boot bt = {qs, B, fo.level, work};
     for (int k = 0; k < Q_COUNT; k++)
         fc_boot_ci(&bt, fc_boot_q_index, &k, ci[k]);
+    t_boot = wall_seconds();
     char boot_note[300] = ""; /* too few particles for the intervals: said, in the report too */
     if (fc_boot_too_small(n, col[0], col[1], col[2], fo.level, boot_note, sizeof boot_note) &&
         !a.quiet)
@@ -658,6 +673,8 @@ int fc_cmd_analyze(int argc, char **argv)
     } else {
         snprintf(plot_note, sizeof plot_note, "plots left out (--no-plots)");
     }
+
+    t_plots = wall_seconds();
 
     /* 5. summary.json */
     root = cJSON_CreateObject();
@@ -811,6 +828,11 @@ int fc_cmd_analyze(int argc, char **argv)
         cJSON_AddStringToObject(im, "table", a.inputs[t]);
         cJSON_AddItemToArray(imgs, im);
     }
+    cJSON *secs = cJSON_AddObjectToObject(root, "seconds");
+    cJSON_AddNumberToObject(secs, a.from_tables ? "tables" : "measure", t_table - t_start);
+    cJSON_AddNumberToObject(secs, "fit", t_fit - t_table);
+    cJSON_AddNumberToObject(secs, "bootstrap", t_boot - t_fit);
+    cJSON_AddNumberToObject(secs, "plots", t_plots - t_boot);
     {
         char *text = cJSON_Print(root);
         char *p = fc_batch_join(tmp, "summary.json");

@@ -315,14 +315,17 @@ static const char *const NAMES[3] = {"omega_opt", "rho_free_max", "rho_stick_max
 static int batch_figures(compare_run *r)
 {
     fc_error err = {{0}};
+    fc_fit_options fo;
+    fc_fit_options_default(&fo);
+    fo.threads = fc_cli_fit_threads(0);
     for (int i = 0; i < r->nb; i++) {
         batch *b = &r->B[i];
+        fo.seed = (unsigned long)r->a->seed + 1000u * (unsigned)i;
         fc_status st =
-            fc_batch_quantities(b->n, b->area, b->perim, b->weight, b->omega, b->val, &err);
+            fc_fit_figures(b->n, b->area, b->perim, b->weight, &fo, b->omega, b->val, &err);
         if (st == FC_OK)
             st = fc_batch_bootstrap(b->n, b->area, b->perim, b->weight, b->omega,
-                                    (size_t)r->a->boots,
-                                    (unsigned long)r->a->seed + 1000u * (unsigned)i, &b->qs, &err);
+                                    (size_t)r->a->boots, &fo, &b->qs, &err);
         if (st != FC_OK) {
             fc_cli_errorf(CMD, "%s: %s", b->dir, err.msg);
             return fc_cli_exit_code(st);

@@ -1,7 +1,9 @@
 /* feedcov: the bootstrap of the empirical prediction: its intervals, their record as the
  * resamples grow, and the pointwise band of the curves (fit.h). Resample b is drawn from
  * its own stream (stats_impl.h) as multiplicities of the original particles, so the
- * resamples run on any number of threads with the same results. GPL-3.0-or-later. */
+ * resamples run on any number of threads with the same results. Also the bootstrap of every
+ * figure of a sample (fc_fit_bootstrap_figures, for analyze and compare) from the same
+ * resamples. GPL-3.0-or-later. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -40,6 +42,9 @@ typedef struct boot_ctx {
     const double *omega;
     fc_point *pt; /* m per worker */
     double *vf, *vs;
+    /* fc_fit_bootstrap_figures: the figures at omega_w, [b * FC_FIG_COUNT + k] */
+    double omega_w;
+    double *figs;
 } boot_ctx;
 
 static void scratch_free(boot_ctx *c)
@@ -275,5 +280,95 @@ fc_status fc_fit_bootstrap_curves(size_t n, const double *area, const double *hu
     scratch_free(&c);
     free(c.vf);
     free(c.vs);
+    return st;
+}
+
+/* The figures of a feed (fc_fit_figures). */
+static fc_status feed_figures(const fc_feed *f, const fc_fit_options *opt, double omega, double *q,
+                              fc_error *err)
+{
+    fc_prediction p;
+    fc_point at = {0};
+    fc_status st = fc_predict(f, &opt->predict, &p, err);
+    if (st == FC_OK)
+        st = fc_predict_at(f, omega, &at, err);
+    if (st != FC_OK)
+        return st;
+    q[FC_FIG_OMEGA_OPT] = p.omega_opt;
+    q[FC_FIG_FREE_MAX] = p.rho_free_max;
+    q[FC_FIG_STICK_MAX] = p.rho_stick_max;
+    q[FC_FIG_STICK_OPT] = p.at_opt.rho_stick;
+    q[FC_FIG_NFREE_OPT] = p.at_opt.n_free;
+    q[FC_FIG_NSTICK_OPT] = p.at_opt.n_stick;
+    q[FC_FIG_FREE_W] = at.rho_free;
+    q[FC_FIG_STICK_W] = at.rho_stick;
+    q[FC_FIG_NFREE_W] = at.n_free;
+    q[FC_FIG_NSTICK_W] = at.n_stick;
+    q[FC_FIG_MEAN_AREA] = fc_feed_mean_area(f);
+    return FC_OK;
+}
+
+fc_status fc_fit_figures(size_t n, const double *area, const double *hull_perimeter,
+                         const double *weight, const fc_fit_options *opt_in, double omega,
+                         double fig[FC_FIG_COUNT], fc_error *err)
+{
+    fc_fit_options opt;
+    fc_status st = fc_fit_options_take(opt_in, &opt, err);
+    if (st != FC_OK)
+        return st;
+    if (!fig)
+        return fc_error_set(err, FC_EINVAL, "fc_fit_figures: NULL argument");
+    fc_feed *f = NULL;
+    st = fc_feed_empirical(n, area, hull_perimeter, weight, &opt.feed, &f, err);
+    if (st == FC_OK)
+        st = feed_figures(f, &opt, omega, fig, err);
+    fc_feed_free(f);
+    return st;
+}
+
+static fc_status figures_task(void *vctx, unsigned worker, size_t b, fc_error *err)
+{
+    boot_ctx *c = vctx;
+    fc_feed *feed = NULL;
+    fc_status st = resample_feed(c, worker, b, &feed, err);
+    if (st == FC_OK)
+        st = feed_figures(feed, c->opt, c->omega_w, c->figs + b * FC_FIG_COUNT, err);
+    fc_feed_free(feed);
+    return st;
+}
+
+fc_status fc_fit_bootstrap_figures(size_t n, const double *area, const double *hull_perimeter,
+                                   const double *weight, const fc_fit_options *opt_in,
+                                   size_t resamples, double omega, double *figs, fc_error *err)
+{
+    fc_fit_options opt;
+    fc_status st = fc_fit_options_take(opt_in, &opt, err);
+    if (st != FC_OK)
+        return st;
+    if (!area || !hull_perimeter || !figs)
+        return fc_error_set(err, FC_EINVAL, "fc_fit_bootstrap_figures: NULL argument");
+    if (n < 1 || resamples < 1)
+        return fc_error_set(err, FC_EINVAL,
+                            "bootstrap figures: %zu particles, %zu resamples: give at least 1, 1",
+                            n, resamples);
+    /* the point estimate first: a bad particle is named once, not by every resample */
+    double q[FC_FIG_COUNT];
+    st = fc_fit_figures(n, area, hull_perimeter, weight, &opt, omega, q, err);
+    if (st != FC_OK)
+        return st;
+    boot_ctx c;
+    memset(&c, 0, sizeof c);
+    c.n = n;
+    c.area = area;
+    c.perim = hull_perimeter;
+    c.weight = weight;
+    c.opt = &opt;
+    c.omega_w = omega;
+    c.figs = figs;
+    if (!scratch_alloc(&c, opt.threads, resamples))
+        st = fc_error_set(err, FC_ENOMEM, "out of memory for the bootstrap");
+    if (st == FC_OK)
+        st = fc_tasks_run(resamples, c.nt, figures_task, NULL, &c, err);
+    scratch_free(&c);
     return st;
 }

@@ -11,11 +11,12 @@
 #     CPU time) -> 0;
 #   - feedcov measure CSV and analyze particles.csv: the per-image comment line's
 #     "decode X s, measure Y s (background A, mask B, blobs C, particles D)" ->
-#     "decode - s, measure - s (-)".
+#     "decode - s, measure - s (-)";
+#   - analyze summary.json: the stages' wall-clock times (its "seconds" object) -> 0.
 # Nothing else is normalised. (Not compared at all: the text tables of fit, whose "cpu s"
 # column is the same timing, and of simulate, whose first line gives the run time and
-# drops per second; analyze's summary.json, report.html, plots and overlays carry no
-# timings and are compared as they are.)
+# drops per second; analyze's report.html, plots and overlays carry no timings and are
+# compared as they are.)
 # Usage: determinism.sh FEEDCOV DATA_DIR WORK_DIR [FEEDCOV_SYNTH]
 set -u
 FC=$1
@@ -52,6 +53,9 @@ run() {
   fi
 }
 norm_fit() { sed -E 's/("seconds":[[:space:]]*)[-+0-9.eE]+/\10/' "$1" >"$1.norm"; }
+norm_summary() {
+  sed -E '/"seconds":[[:space:]]*\{/,/\}/ s/(":[[:space:]]*)[-+0-9.eE]+/\10/' "$1" >"$1.norm"
+}
 norm_csv() {
   sed -E -e 's/decode [0-9.]+ s, measure [0-9.]+ s/decode - s, measure - s/' \
     -e 's/\(background [0-9.]+, mask [0-9.]+, blobs [0-9.]+, particles [0-9.]+\)/(-)/' "$1" >"$1.norm"
@@ -154,7 +158,7 @@ if "$FC" measure --help >/dev/null 2>&1; then
   fi
 
   # the report folders: run k in $W/rk/ (relative paths, so that names agree)
-  for t in 1 2 0; do
+  for t in 1 2 3 0; do
     mkdir -p "$W/r$t"
     (cd "$W/r$t" && "$FC" analyze "$rice" "$beans" --scale 0.17 --bootstrap 40 --seed 4 \
       --threads "$t" -o a >/dev/null 2>&1 &&
@@ -163,9 +167,11 @@ if "$FC" measure --help >/dev/null 2>&1; then
       "$FC" compare a b --bootstrap 40 --permutations 99 --seed 4 -o c >/dev/null 2>&1) ||
       bad "analyze/compare --threads $t failed"
     norm_csv "$W/r$t/a/particles.csv"
+    norm_summary "$W/r$t/a/summary.json"
   done
-  for t in 2 0; do
-    same "analyze summary.json, --threads 1 vs $t" "$W/r1/a/summary.json" "$W/r$t/a/summary.json"
+  for t in 2 3 0; do
+    same "analyze summary.json, --threads 1 vs $t (timings normalised)" \
+      "$W/r1/a/summary.json.norm" "$W/r$t/a/summary.json.norm"
     same "analyze particles.csv, --threads 1 vs $t (timings normalised)" \
       "$W/r1/a/particles.csv.norm" "$W/r$t/a/particles.csv.norm"
     same "analyze report.html, --threads 1 vs $t" "$W/r1/a/report.html" "$W/r$t/a/report.html"
@@ -174,7 +180,7 @@ if "$FC" measure --help >/dev/null 2>&1; then
     # every other file of the report folders (plots, overlays) as it is
     while IFS= read -r f; do
       same "analyze $f, --threads 1 vs $t" "$W/r1/a/$f" "$W/r$t/a/$f"
-    done < <(cd "$W/r1/a" && find . -type f ! -name 'particles.csv*' ! -name summary.json \
+    done < <(cd "$W/r1/a" && find . -type f ! -name 'particles.csv*' ! -name 'summary.json*' \
       ! -name report.html | sort)
   done
   differ "analyze: the two reports of a run differ" "$W/r1/a/summary.json" "$W/r1/b/summary.json"

@@ -20,8 +20,9 @@
 #   compare.json, compare.html   compare of that report and one of gravel.png
 #
 # What is masked, and nothing else: timings (fit's "seconds" -> 0 and its "cpu s" column
-# -> "-"; simulate's run time and rate on its first line -> "-"; measure's "decode X s,
-# measure Y s (background ..)" -> "decode - s, measure - s (-)"), and the embedded PNG and
+# -> "-"; analyze summary.json's "seconds" object, its stages' times, -> 0; simulate's run
+# time and rate on its first line -> "-"; measure's "decode X s, measure Y s (background
+# ..)" -> "decode - s, measure - s (-)"), and the embedded PNG and
 # SVG pictures of the HTML pages (data: URIs -> "data:-"), which depend on the versions of
 # PLplot, cairo and libpng rather than on feedcov. Paths need no masking: the inputs are
 # linked into the work folder and named relative to it.
@@ -83,6 +84,7 @@ keep() {
   if [[ -s "$2" ]]; then cp "$2" "out/$1"; else bad "$1: $2 missing or empty"; fi
 }
 mask_fit_json() { sed -E 's/("seconds":[[:space:]]*)[-+0-9.eE]+/\10/'; }
+mask_summary() { sed -E '/"seconds":[[:space:]]*\{/,/\}/ s/(":[[:space:]]*)[-+0-9.eE]+/\10/'; }
 mask_fit_txt() { sed -E 's/^( +[0-9]+ +)[0-9.]+( +\[)/\1-\2/'; }
 mask_sim_txt() { sed -E '1s/\([0-9.]+ s, [-+0-9.e]+ drops\/s\)/(- s, - drops\/s)/'; }
 mask_csv() {
@@ -129,6 +131,7 @@ run simulate_outlines.json "$FC" simulate --particles rice.outlines --drops 2000
 if "$FC" analyze rice.jpg --scale 0.1 -o ra --bootstrap 40 --gof-resamples 99 --belt-width 1.2 \
   --belt-speed 2.5 --sample-mass 0.35 --omega 0.4 --sorter-capacity 0.45 -q 2>out/ra.err; then
   keep analyze_summary.json ra/summary.json
+  masked analyze_summary.json mask_summary
   keep analyze_particles.csv ra/particles.csv
   masked analyze_particles.csv mask_csv
   keep analyze_report.html ra/report.html
