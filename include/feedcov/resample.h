@@ -4,9 +4,10 @@
  * Copyright (C) 2026 the feedcov authors. GPL-3.0-or-later.
  *
  * A caller's own bootstrap draws its resamples with the resampler below, so that a
- * resample depends only on the stream it is drawn from. (fc_fit_sample's bootstrap draws
- * each resample from a stream of its own, as multiplicities of the particles, so that it
- * can run on threads; see fit.h.)
+ * resample depends only on the stream it is drawn from. (The library's own bootstraps,
+ * fc_fit_sample, fc_fit_bootstrap_curves and fc_fit_bootstrap_figures, draw each resample
+ * from a stream of its own, as multiplicities of the particles, so that they run on
+ * threads; see fit.h. feedcov's commands use those.)
  *
  * Memory: fc_stream_new allocates a stream, fc_stream_free frees it; the arrays are the
  * caller's. Threads: no global state; a stream is used by one thread at a time, and

@@ -502,7 +502,8 @@ int fc_cmd_analyze(int argc, char **argv)
     char *csv_path = fc_batch_join(tmp, "particles.csv");
     int progress = !a.quiet && isatty(2);
 
-    /* Wall-clock seconds of the stages: the table, the fit, the figures' bootstrap, plots. */
+    /* Wall-clock seconds of the stages: the table, the fit, the figures' bootstrap, the
+     * plots, the page. */
     double t_start = wall_seconds(), t_table = 0, t_fit = 0, t_boot = 0, t_plots = 0;
 
     /* 1. The particle table: measured here, or pooled from the given tables. */
@@ -828,11 +829,22 @@ int fc_cmd_analyze(int argc, char **argv)
         cJSON_AddStringToObject(im, "table", a.inputs[t]);
         cJSON_AddItemToArray(imgs, im);
     }
+    /* 5b. report.html (from the tree; the stages' times are added after it) */
+    {
+        char msg[300];
+        if (!fc_report_html(tmp, root, have_plots, msg, sizeof msg)) {
+            fc_cli_errorf(CMD, "%s: %s", a.outdir, msg);
+            exit_code = FC_EXIT_WRITE;
+            goto fail;
+        }
+    }
+    /* 6. summary.json, with the stages' wall-clock times */
     cJSON *secs = cJSON_AddObjectToObject(root, "seconds");
     cJSON_AddNumberToObject(secs, a.from_tables ? "tables" : "measure", t_table - t_start);
     cJSON_AddNumberToObject(secs, "fit", t_fit - t_table);
     cJSON_AddNumberToObject(secs, "bootstrap", t_boot - t_fit);
     cJSON_AddNumberToObject(secs, "plots", t_plots - t_boot);
+    cJSON_AddNumberToObject(secs, "report", wall_seconds() - t_plots);
     {
         char *text = cJSON_Print(root);
         char *p = fc_batch_join(tmp, "summary.json");
@@ -844,15 +856,6 @@ int fc_cmd_analyze(int argc, char **argv)
         free(p);
         if (!ok) {
             fc_cli_errorf(CMD, "%s: cannot write summary.json", a.outdir);
-            exit_code = FC_EXIT_WRITE;
-            goto fail;
-        }
-    }
-    /* 6. report.html */
-    {
-        char msg[300];
-        if (!fc_report_html(tmp, root, have_plots, msg, sizeof msg)) {
-            fc_cli_errorf(CMD, "%s: %s", a.outdir, msg);
             exit_code = FC_EXIT_WRITE;
             goto fail;
         }
