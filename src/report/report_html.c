@@ -216,6 +216,36 @@ static void put_headline(FILE *fp, const cJSON *s)
     }
 }
 
+/* The images whose segmentation the convexity check doubts, named at the top of the page:
+ * the figures below stand on their tables. */
+static void put_segmentation_warnings(FILE *fp, const cJSON *imgs)
+{
+    const cJSON *im;
+    int n = 0, k = 0;
+    cJSON_ArrayForEach(im, imgs)
+    {
+        n++;
+        k += cJSON_IsString(obj(im, "segmentation_warning"));
+    }
+    if (k == 0)
+        return;
+    fprintf(fp,
+            "<p class=warn>The segmentation of %d of the %d images is doubtful, and the figures "
+            "below stand on it (see their overlays):</p>\n<ul class=warn>\n",
+            k, n);
+    cJSON_ArrayForEach(im, imgs)
+    {
+        if (!cJSON_IsString(obj(im, "segmentation_warning")))
+            continue;
+        fputs("<li>", fp);
+        fc_report_put_escaped(fp, cJSON_GetStringValue(obj(im, "path")));
+        fputs(": ", fp);
+        fc_report_put_escaped(fp, cJSON_GetStringValue(obj(im, "segmentation_warning")));
+        fputs("</li>\n", fp);
+    }
+    fputs("</ul></div>\n", fp);
+}
+
 /* The feeder's capacity at the optimum and at the given omega, and the optimum's shares. */
 static void put_capacity(FILE *fp, const cJSON *s)
 {
@@ -431,6 +461,7 @@ int fc_report_html(const char *dir, const cJSON *s, int have_plots, char *msg, s
     const cJSON *imgs = obj(s, "images");
     put_head(fp);
     put_headline(fp, s);
+    put_segmentation_warnings(fp, imgs);
     put_capacity(fp, s);
     put_size_and_shape(fp, s);
     int ok = !have_plots || put_plots(fp, dir, msg, msg_len);
