@@ -27,15 +27,6 @@ namespace fc_img
 namespace
 {
 
-/* A connected region of the low threshold's mask: its pixels, the blob pixels in it and
- * their edge pixels, whether it holds several blobs (first: one of them). */
-struct comp {
-    size_t n = 0, n0 = 0, edge = 0;
-    int first = 0;
-    bool several = false;
-    int whole = 0; /* blobs in it that look like particles found whole */
-};
-
 /* Pieces of one particle that the low threshold joins are joined (whether they are one
  * particle or several touching ones is the split stage's to decide, as for any blob). A
  * blob alone that grows by less than GROW_MIN px on average round its edge is a particle
@@ -58,6 +49,65 @@ bool nearly_convex(const cv::Mat &m)
     cv::convexHull(cs[0], h);
     const double npx = cv::countNonZero(m);
     return npx / (cv::contourArea(h) + cv::arcLength(h, true) / 2 + 1) >= 0.9;
+}
+
+/* Whether a region of the low threshold's mask (reg, 255, in a window of the image with a
+ * margin of one pixel round it; on: the blobs' pixels there) grows: it holds blobs, and
+ * not two that look like particles found whole; where it holds one blob, that blob grows
+ * by GROW_MIN px or more on average round its edge. */
+bool keep_region(const cv::Mat &reg, const cv::Mat &on)
+{
+    const cv::Mat blobs = on & reg;
+    cv::Mat lab, st, ct;
+    const int nb = cv::connectedComponentsWithStats(blobs, lab, st, ct, 8, CV_32S) - 1;
+    if (nb < 1)
+        return false;
+    if (nb >= 2) {
+        int whole = 0;
+        for (int b = 1; b <= nb && whole < 2; b++) {
+            if (st.at<int>(b, cv::CC_STAT_AREA) < WHOLE_MIN_AREA)
+                continue;
+            const cv::Rect r(st.at<int>(b, cv::CC_STAT_LEFT), st.at<int>(b, cv::CC_STAT_TOP),
+                             st.at<int>(b, cv::CC_STAT_WIDTH), st.at<int>(b, cv::CC_STAT_HEIGHT));
+            whole += nearly_convex(lab(r) == b);
+        }
+        return whole < 2;
+    }
+    /* one blob: its edge pixels (a 4-neighbour outside it, or the image's edge) */
+    const cv::Mat cross = cv::getStructuringElement(cv::MORPH_CROSS, cv::Size(3, 3));
+    cv::Mat core;
+    cv::erode(blobs, core, cross, cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+    const double n0 = cv::countNonZero(blobs), edge = n0 - cv::countNonZero(core);
+    return (double)cv::countNonZero(reg) - n0 > GROW_MIN * edge;
+}
+
+/* Sets the 8-connected region of 255 pixels of m that holds p to v (a flood fill whose
+ * cost is the region's, not the image's, as cv::floodFill's is); returns its box. */
+cv::Rect fill_region(cv::Mat &m, cv::Point p, unsigned char v, std::vector<cv::Point> &stack)
+{
+    int x0 = p.x, x1 = p.x, y0 = p.y, y1 = p.y;
+    stack.assign(1, p);
+    m.at<unsigned char>(p) = v;
+    while (!stack.empty()) {
+        const cv::Point q = stack.back();
+        stack.pop_back();
+        x0 = std::min(x0, q.x);
+        x1 = std::max(x1, q.x);
+        y0 = std::min(y0, q.y);
+        y1 = std::max(y1, q.y);
+        for (int dy = -1; dy <= 1; dy++)
+            for (int dx = -1; dx <= 1; dx++) {
+                const int x = q.x + dx, y = q.y + dy;
+                if (x < 0 || y < 0 || x >= m.cols || y >= m.rows)
+                    continue;
+                unsigned char &c = m.at<unsigned char>(y, x);
+                if (c == 255) {
+                    c = v;
+                    stack.push_back(cv::Point(x, y));
+                }
+            }
+    }
+    return cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1);
 }
 
 /* Clears the shadow-like pixels of low (colour k T of the tray's T, shadow_of). */
@@ -98,73 +148,42 @@ size_t grow_blobs(const cv::Mat &sm, const background &bg, double t_high, double
     t_used = t_low;
     cv::Mat low(H, W, CV_8U);
     make_mask(sm, bg, t_low, scale, low);
+    const cv::Mat on = mask == MASK_ON;
+    low.setTo(cv::Scalar(0), on); /* the candidates: over the low threshold only */
     if (sm.depth() == CV_16U)
         drop_shadow_like<uint16_t>(sm, sc, low);
     else
         drop_shadow_like<uint8_t>(sm, sc, low);
-    const cv::Mat on = mask == MASK_ON;
     low.setTo(cv::Scalar(255), on);
-    cv::Mat lab0, lab, st0, ct0;
-    const int n0 = cv::connectedComponentsWithStats(on, lab0, st0, ct0, 8, CV_32S);
-    const int n = cv::connectedComponents(low, lab, 8, CV_32S);
-    std::vector<comp> cs((size_t)n);
-    std::vector<int> comp_of((size_t)n0, 0); /* each blob's region */
-    for (int y = 0; y < H; y++) {
-        const int *l = lab.ptr<int>(y), *l0 = lab0.ptr<int>(y);
-        for (int x = 0; x < W; x++) {
-            comp &c = cs[(size_t)l[x]];
-            c.n++;
-            if (l0[x] <= 0)
-                continue;
-            c.n0++;
-            comp_of[(size_t)l0[x]] = l[x];
-            if (c.first == 0)
-                c.first = l0[x];
-            else if (c.first != l0[x])
-                c.several = true;
-            /* an edge pixel of the blob: a 4-neighbour outside it */
-            if (x == 0 || y == 0 || x == W - 1 || y == H - 1 || l0[x - 1] <= 0 || l0[x + 1] <= 0 ||
-                lab0.at<int>(y - 1, x) <= 0 || lab0.at<int>(y + 1, x) <= 0)
-                c.edge++;
-        }
-    }
-    cs[0].n0 = 0;
-    /* the blobs that look like particles found whole, in regions of several */
-    for (int b = 1; b < n0; b++) {
-        comp &c = cs[(size_t)comp_of[(size_t)b]];
-        if (c.several && st0.at<int>(b, cv::CC_STAT_AREA) >= WHOLE_MIN_AREA) {
-            const cv::Rect r(st0.at<int>(b, cv::CC_STAT_LEFT), st0.at<int>(b, cv::CC_STAT_TOP),
-                             st0.at<int>(b, cv::CC_STAT_WIDTH), st0.at<int>(b, cv::CC_STAT_HEIGHT));
-            c.whole += nearly_convex(lab0(r) == b);
-        }
-    }
-    std::vector<unsigned char> keep((size_t)n, 0);
-    for (int k = 1; k < n; k++) {
-        const comp &c = cs[(size_t)k];
-        if (c.n0 == 0 || c.n == c.n0 || c.whole >= 2)
-            continue;
-        keep[(size_t)k] = c.several || (double)(c.n - c.n0) > GROW_MIN * (double)c.edge;
-    }
-    /* the kept regions without their outer rim (one pixel): the blurred rim of the blobs
-     * and of the particle they make is not added, where they are measured from */
-    cv::Mat grown = cv::Mat::zeros(H, W, CV_8U);
-    for (int y = 0; y < H; y++) {
-        const int *l = lab.ptr<int>(y);
-        unsigned char *g = grown.ptr<unsigned char>(y);
-        for (int x = 0; x < W; x++)
-            g[x] = keep[(size_t)l[x]] ? 255 : 0;
-    }
+    /* Only what lies inside a grown region's outer rim can be added: the pixels of low
+     * whose 3 x 3 neighbourhood is all low, not in a blob already. Where there are none
+     * (the candidates are rims of one pixel round blobs, as round particles found whole),
+     * nothing is done; else each region that holds one is looked at on its own. */
+    const cv::Mat k3 = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3));
     cv::Mat inner;
-    cv::erode(grown, inner, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
+    cv::erode(low, inner, k3);
+    inner.setTo(cv::Scalar(0), on);
+    std::vector<cv::Point> seeds;
+    cv::findNonZero(inner, seeds);
     size_t added = 0;
-    for (int y = 0; y < H; y++) {
-        const unsigned char *in = inner.ptr<unsigned char>(y);
-        unsigned char *m = mask.ptr<unsigned char>(y);
-        for (int x = 0; x < W; x++)
-            if (in[x] && m[x] != MASK_ON) {
-                m[x] = MASK_ON;
-                added++;
-            }
+    const unsigned char CUR = 128, DONE = 64;
+    std::vector<cv::Point> stack;
+    for (const cv::Point &q : seeds) {
+        if (low.at<unsigned char>(q) != 255)
+            continue; /* its region was looked at */
+        const cv::Rect r = fill_region(low, q, CUR, stack);
+        const cv::Rect rp =
+            cv::Rect(r.x - 1, r.y - 1, r.width + 2, r.height + 2) & cv::Rect(0, 0, W, H);
+        const cv::Mat reg = low(rp) == CUR;
+        if (keep_region(reg, on(rp))) {
+            cv::Mat in;
+            cv::erode(reg, in, k3, cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, cv::Scalar(255));
+            in.setTo(cv::Scalar(0), on(rp));
+            cv::Mat mr = mask(rp);
+            added += (size_t)cv::countNonZero(in);
+            mr.setTo(cv::Scalar(MASK_ON), in);
+        }
+        low(rp).setTo(cv::Scalar(DONE), reg);
     }
     return added;
 }
