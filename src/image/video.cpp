@@ -5,6 +5,8 @@
  * belt frames. GPL-3.0-or-later. */
 #include <dlfcn.h>
 
+#include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <new>
 #include <string>
@@ -30,10 +32,11 @@ void *load_module(std::string &why)
         std::string dir = info.dli_fname;
         const size_t slash = dir.rfind('/');
         dir = slash == std::string::npos ? std::string(".") : dir.substr(0, slash);
-        if (void *h = dlopen((dir + "/" FC_VIDEO_MODULE_NAME).c_str(), RTLD_NOW | RTLD_LOCAL))
+        if (void *h = dlopen((dir + "/" FC_VIDEO_MODULE_NAME).c_str(),
+                             RTLD_NOW | RTLD_LOCAL | RTLD_NODELETE))
             return h;
     }
-    void *h = dlopen(FC_VIDEO_MODULE_NAME, RTLD_NOW | RTLD_LOCAL);
+    void *h = dlopen(FC_VIDEO_MODULE_NAME, RTLD_NOW | RTLD_LOCAL | RTLD_NODELETE);
     if (!h) {
         const char *e = dlerror();
         why = e ? e : FC_VIDEO_MODULE_NAME " not found";
@@ -50,6 +53,14 @@ fc_status fc_image_video_open(const char *path, fc_image_video **out, fc_error *
     if (!path || !out)
         return fc_error_set(err, FC_EINVAL, "fc_image_video_open: NULL argument");
     *out = nullptr;
+    /* a file that is not there is told before videoio is asked (which would try its
+     * camera backends too); a name with % is an image sequence (img/%03d.png) */
+    if (!std::strchr(path, '%')) {
+        std::FILE *fp = std::fopen(path, "rb");
+        if (!fp)
+            return fc_error_set(err, FC_EIO, "%s: cannot open: %s", path, std::strerror(errno));
+        std::fclose(fp);
+    }
     fc_image_video *v = new (std::nothrow) fc_image_video();
     if (!v)
         return fc_error_set(err, FC_ENOMEM, "%s: out of memory", path);

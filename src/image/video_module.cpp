@@ -26,7 +26,10 @@ __attribute__((visibility("default"))) void *fc_video_module_open(const char *pa
 {
     try {
         reader *r = new reader();
-        if (!r->cap.open(path, cv::CAP_ANY) || !r->cap.isOpened()) {
+        /* files through FFmpeg, image sequences (img/%03d.png) through videoio's image
+         * reader: no camera backend is tried (they probe USB devices, and leak doing so) */
+        if ((!r->cap.open(path, cv::CAP_FFMPEG) || !r->cap.isOpened()) &&
+            (!r->cap.open(path, cv::CAP_IMAGES) || !r->cap.isOpened())) {
             delete r;
             std::snprintf(msg, len, "%s: cannot be opened as a video", path);
             return nullptr;

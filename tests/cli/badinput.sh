@@ -371,7 +371,9 @@ bl 2 "feedcov belt: --lighting: 'x' is not one of auto, on, off" img/disc.png --
 bl 10 "feedcov belt: no particle in any of the 1 frames: the belt is empty, or the particles do not stand out from it (try --threshold)" img/white.png
 bl 4 "feedcov belt: img/none.png: cannot open: No such file or directory" img/none.png
 bl 5 "feedcov belt: img/trunc.png: truncated PNG (no IEND chunk at the end)" img/trunc.png
-bl 4 "feedcov belt: img/none.avi: cannot be opened as a video" --video img/none.avi
+bl 4 "feedcov belt: img/none.avi: cannot open: No such file or directory" --video img/none.avi
+printf 'not a video\n' >img/text.avi
+bl 4 "feedcov belt: img/text.avi: cannot be opened as a video" --video img/text.avi
 bl 4 "feedcov belt: --report img: cannot read summary.json (not a feedcov analyze report?)" img/disc.png --report img
 bl 4 "feedcov belt: json/none.json: cannot open: No such file or directory" img/disc.png --feed json/none.json
 # outputs that would overwrite an input or each other
