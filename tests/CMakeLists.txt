@@ -64,7 +64,7 @@ if(TARGET feedcov_image)
   set_target_properties(test_threads PROPERTIES LINKER_LANGUAGE CXX)
   add_test(NAME test_threads COMMAND test_threads)
   # the banded decoding of JPEGs with restart markers, pixel for pixel against imdecode
-  find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+  find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d imgcodecs)
   add_executable(test_jpeg test_jpeg.cpp)
   target_compile_options(test_jpeg PRIVATE ${FC_WARNINGS})
   target_include_directories(test_jpeg PRIVATE ${PROJECT_SOURCE_DIR}/src/image)

@@ -189,6 +189,13 @@ typedef struct fc_image_options {
     fc_image_switch grow;
     /* The calibration target, if any (see fc_image_target). Default none. */
     fc_image_target target;
+    /* The camera's lens (fc_image_camera, from fc_image_calibrate_camera or
+     * fc_image_camera_read), used with a target: the boards' corners and the particles'
+     * outlines and hulls are undistorted (cv::undistortPoints) before they are mapped to
+     * the tray; the image itself is not resampled. It must have been calibrated at the
+     * image's size (else FC_EINVAL). Read during the call only, owned by the caller.
+     * Default NULL (no lens correction). */
+    const struct fc_image_camera *camera;
 } fc_image_options;
 
 /* Fills opt with the defaults above. */
@@ -307,7 +314,57 @@ typedef struct fc_image_calibration {
     double board_disagreement;
     double homography[9]; /* image px -> tray mm, row-major, h[8] = 1 */
     double seconds;       /* finding the boards and fitting */
+    /* 1: the corners and outlines were undistorted with fc_image_options.camera, whose
+     * calibration's rms error is camera_rms_px */
+    int lens_corrected;
+    double camera_rms_px;
 } fc_image_calibration;
+
+/* A camera's lens: the pinhole camera matrix and the Brown-Conrady distortion as OpenCV
+ * models it (calib3d; docs/methods.md): a point at normalised coordinates (x, y) =
+ * ((u - cx) / fx, (v - cy) / fy) of an ideal pinhole image is seen at
+ * x (1 + k1 r^2 + k2 r^4 + k3 r^6) + 2 p1 x y + p2 (r^2 + 2 x^2), and likewise for y, with
+ * r^2 = x^2 + y^2. Pixel coordinates here are OpenCV's (pixel centres at integers), not
+ * feedcov's. */
+typedef struct fc_image_camera {
+    int width, height;         /* the image size it was calibrated at, px */
+    double fx, fy, cx, cy;     /* focal lengths and principal point, px */
+    double k1, k2, p1, p2, k3; /* distortion coefficients (OpenCV's order) */
+    double rms_px;             /* rms reprojection error of the calibration over every corner, px */
+    int views;                 /* boards (views) the calibration used */
+} fc_image_camera;
+
+/* One photo of a camera calibration (fc_image_calibrate_camera). */
+typedef struct fc_image_camera_view {
+    int boards;       /* boards found and used */
+    double rms_px;    /* rms reprojection error of this photo's corners, px (0: none used) */
+    char reason[200]; /* why no board of it was used ("" if boards > 0) */
+} fc_image_camera_view;
+
+/* The camera matrix and distortion from n photos of the chessboards of target t
+ * (cv::calibrateCamera, Zhang, IEEE PAMI 22 (2000) 1330-1334, over every board found in
+ * every photo, each board a view; k3 fixed at 0, as advised for lenses that are not
+ * fisheye or wide-angle). All photos must have one size. opt gives max_pixels and
+ * threads (NULL: defaults). views (n entries, caller-owned, may be NULL) gets each
+ * photo's boards and residual. Refused with FC_EINVAL and a message: photos of different
+ * sizes, fewer than 3 boards in all, or a fit whose rms error exceeds 1 px (boards bent
+ * or corners wrong); FC_EIO etc. for a photo that cannot be read. Reentrant. */
+FC_IMAGE_API fc_status fc_image_calibrate_camera(const char *const *paths, size_t n,
+                                                 const fc_image_target *t,
+                                                 const fc_image_options *opt, fc_image_camera *cam,
+                                                 fc_image_camera_view *views, fc_error *err);
+
+/* The camera file (JSON, docs/cli.md): *json a NUL-terminated text, malloc'ed, freed by
+ * the caller with free(). Reentrant. */
+FC_IMAGE_API fc_status fc_image_camera_to_json(const fc_image_camera *cam, char **json,
+                                               fc_error *err);
+/* A camera file's text (len bytes, need not be NUL-terminated) into cam; FC_EFORMAT with
+ * the reason for text that is not a camera file, or whose values are out of range.
+ * name is used in messages. Reentrant. */
+FC_IMAGE_API fc_status fc_image_camera_parse(const char *text, size_t len, const char *name,
+                                             fc_image_camera *cam, fc_error *err);
+/* fc_image_camera_parse on the file at path (FC_EIO if it cannot be read). */
+FC_IMAGE_API fc_status fc_image_camera_read(const char *path, fc_image_camera *cam, fc_error *err);
 
 /* What the pipeline found and did. Colours are fractions of full scale, B, G, R order. */
 typedef struct fc_image_report {

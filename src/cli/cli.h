@@ -132,6 +132,7 @@ unsigned fc_cli_fit_threads(unsigned long long requested);
 #ifdef FC_HAVE_IMAGE
 int fc_cmd_measure(int argc, char **argv);
 int fc_cmd_belt(int argc, char **argv);
+int fc_cmd_calibrate(int argc, char **argv);
 #endif
 
 #endif

@@ -54,7 +54,8 @@ static void usage(FILE *fp)
           "  --scale MM_PER_PX         pixel size in mm (1e-100 to 1e100); or --dpi DPI\n"
           "  --chessboard COLSxROWS:SQUARE_MM[:BORDER_MM]  or units from printed chessboards\n"
           "                            on the tray, each particle on the tray plane (see\n"
-          "                            feedcov measure --help); --boards N: exactly N\n"
+          "                            feedcov measure --help); --boards N: exactly N;\n"
+          "                            --camera FILE: the lens undone (feedcov calibrate)\n"
           "  --particles FILE.csv...   measured tables (area in mm^2, hull_perimeter in mm,\n"
           "                            optional weight) instead of images\n"
           "  --threshold T, --min-area PX   passed to the measurement (see feedcov measure)\n"
@@ -113,7 +114,8 @@ enum {
     OPT_LEVEL,
     OPT_FORCE,
     OPT_NO_PLOTS,
-    OPT_THREADS
+    OPT_THREADS,
+    OPT_CAMERA
 };
 
 typedef struct analyze_args {
@@ -128,6 +130,8 @@ typedef struct analyze_args {
     unsigned long long threads;
     fc_image_options io;
     fc_fit_options fo;
+    const char *camera_path; /* --camera, or NULL */
+    fc_image_camera camera;
 } analyze_args;
 
 static int positive(const char *opt, double v)
@@ -146,6 +150,7 @@ static int parse_args(int argc, char **argv, analyze_args *a)
         {"dpi", required_argument, NULL, OPT_DPI},
         {"chessboard", required_argument, NULL, OPT_CHESSBOARD},
         {"boards", required_argument, NULL, OPT_BOARDS},
+        {"camera", required_argument, NULL, OPT_CAMERA},
         {"particles", no_argument, NULL, OPT_PARTICLES},
         {"threshold", required_argument, NULL, OPT_THRESHOLD},
         {"min-area", required_argument, NULL, OPT_MIN_AREA},
@@ -213,6 +218,9 @@ static int parse_args(int argc, char **argv, analyze_args *a)
             }
             a->io.target.boards = (int)u;
             has_boards = 1;
+            break;
+        case OPT_CAMERA:
+            a->camera_path = optarg;
             break;
         case OPT_PARTICLES:
             a->from_tables = 1;
@@ -351,6 +359,16 @@ static int parse_args(int argc, char **argv, analyze_args *a)
         fc_cli_errorf(CMD, "--boards: give --chessboard too");
         return FC_EXIT_USAGE;
     }
+    if (a->camera_path && !has_target) {
+        fc_cli_errorf(CMD, "--camera: give --chessboard too");
+        return FC_EXIT_USAGE;
+    }
+    if (a->camera_path) {
+        int r = fc_run_read_camera(CMD, a->camera_path, &a->camera);
+        if (r >= 0)
+            return r;
+        a->io.camera = &a->camera;
+    }
     if (a->from_tables && has_target) {
         fc_cli_errorf(CMD, "--particles tables are already calibrated: no --chessboard");
         return FC_EXIT_USAGE;
@@ -467,6 +485,7 @@ int fc_cmd_analyze(int argc, char **argv)
     fc_cli_paths_add(&ps, "-o", a.outdir, 1, 0);
     for (int i = 0; i < a.ninputs; i++)
         fc_cli_paths_add(&ps, NULL, a.inputs[i], 0, 1);
+    fc_cli_paths_add(&ps, "--camera", a.camera_path, 0, 1);
     if ((rc = fc_cli_paths_check(CMD, &ps)) != 0)
         return rc;
     struct stat st_out;
@@ -508,6 +527,8 @@ int fc_cmd_analyze(int argc, char **argv)
             goto fail;
         }
         fc_run_csv_header(csv, a.mm_per_px, &a.io.target, a.io.subpixel);
+        if (a.camera_path)
+            fc_run_csv_camera(csv, a.camera_path, &a.camera);
         int measured = fc_run_measure(CMD, a.inputs, a.ninputs, &a.io, a.mm_per_px, csv, ovdir,
                                       (int)a.threads, progress, a.quiet, info);
         free(ovdir);
@@ -795,8 +816,12 @@ int fc_cmd_analyze(int argc, char **argv)
             cJSON_AddNumberToObject(im, "nonconvex", (double)r->nonconvex);
             if (r->segmentation_warning)
                 cJSON_AddStringToObject(im, "segmentation_warning", r->segmentation_reason);
-            if (r->calib.kind != FC_IMAGE_TARGET_NONE)
-                cJSON_AddItemToObject(im, "calibration", fc_run_json_calibration(r));
+            if (r->calib.kind != FC_IMAGE_TARGET_NONE) {
+                cJSON *cal = fc_run_json_calibration(r);
+                if (a.camera_path)
+                    cJSON_AddStringToObject(cal, "camera_file", a.camera_path);
+                cJSON_AddItemToObject(im, "calibration", cal);
+            }
         }
         if (info[i].overlay) {
             const char *b = strrchr(info[i].overlay, '/');

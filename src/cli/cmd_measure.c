@@ -42,7 +42,9 @@ static void usage(FILE *fp)
           "                        every board found, one homography to the tray fitted,\n"
           "                        each particle measured on the tray plane in mm; the\n"
           "                        boards are never particles; instead of --scale, --dpi\n"
-          "  --boards N            with --chessboard: exactly N boards (1-8; default any)\n",
+          "  --boards N            with --chessboard: exactly N boards (1-8; default any)\n"
+          "  --camera FILE         with --chessboard: undo the lens distortion calibrated by\n"
+          "                        feedcov calibrate (outlines and corners, not the image)\n",
           fp);
     fputs("  -o, --output FILE     the CSV (whole or not at all; default standard output)\n"
           "  --overlay FILE        PNG of the photo with kept outlines and ids (green),\n"
@@ -132,7 +134,8 @@ enum {
     OPT_PIXEL,
     OPT_RING,
     OPT_MAX_PIXELS,
-    OPT_THREADS
+    OPT_THREADS,
+    OPT_CAMERA
 };
 
 typedef struct measure_args {
@@ -141,6 +144,8 @@ typedef struct measure_args {
     const char *overlay;
     const char *outlines;
     int quiet;
+    const char *camera_path; /* --camera, or NULL */
+    fc_image_camera camera;
     fc_image_options opt;
 } measure_args;
 
@@ -167,6 +172,7 @@ static int parse_args(int argc, char **argv, measure_args *a)
         {"dpi", required_argument, NULL, OPT_DPI},
         {"chessboard", required_argument, NULL, OPT_CHESSBOARD},
         {"boards", required_argument, NULL, OPT_BOARDS},
+        {"camera", required_argument, NULL, OPT_CAMERA},
         {"output", required_argument, NULL, 'o'},
         {"overlay", required_argument, NULL, OPT_OVERLAY},
         {"outlines", required_argument, NULL, OPT_OUTLINES},
@@ -243,6 +249,9 @@ static int parse_args(int argc, char **argv, measure_args *a)
             }
             a->opt.target.boards = (int)u;
             have_boards = 1;
+            break;
+        case OPT_CAMERA:
+            a->camera_path = optarg;
             break;
         case OPT_OVERLAY:
             a->overlay = optarg;
@@ -367,9 +376,20 @@ static int parse_args(int argc, char **argv, measure_args *a)
         fc_cli_errorf(CMD, "--boards: give --chessboard too");
         return FC_EXIT_USAGE;
     }
+    if (a->camera_path && a->opt.target.kind == FC_IMAGE_TARGET_NONE) {
+        fc_cli_errorf(CMD, "--camera: give --chessboard too (the lens is undone on the way to "
+                           "the tray plane)");
+        return FC_EXIT_USAGE;
+    }
     if (optind >= argc) {
         fc_cli_errorf(CMD, "no image given (see feedcov measure --help)");
         return FC_EXIT_USAGE;
+    }
+    if (a->camera_path) {
+        int r = fc_run_read_camera(CMD, a->camera_path, &a->camera);
+        if (r >= 0)
+            return r;
+        a->opt.camera = &a->camera;
     }
     a->opt.want_overlay = a->overlay != NULL;
     a->opt.want_outlines = a->outlines != NULL;
@@ -461,6 +481,7 @@ int fc_cmd_measure(int argc, char **argv)
             fc_cli_paths_add_in(&ps, "--overlay", a.overlay, images[i], ".overlay.png");
         fc_cli_paths_add(&ps, NULL, images[i], 0, 1);
     }
+    fc_cli_paths_add(&ps, "--camera", a.camera_path, 0, 1);
     if ((rc = fc_cli_paths_check(CMD, &ps)) != 0)
         return rc;
     fc_cli_out out;
@@ -486,6 +507,8 @@ int fc_cmd_measure(int argc, char **argv)
         fc_outline_write_header(olines.fp, fc_version(), mm ? "mm" : "px", NULL);
     }
     fc_run_csv_header(out.fp, a.mm_per_px, &a.opt.target, a.opt.subpixel);
+    if (a.camera_path)
+        fc_run_csv_camera(out.fp, a.camera_path, &a.camera);
     int first_fail = 0, measured = 0;
     for (int i = 0; i < nimg; i++) {
         fc_error err = {{0}};

@@ -25,6 +25,7 @@ static const command COMMANDS[] = {
     {"analyze", fc_cmd_analyze, "from sample photos to a feeder-capacity report (HTML, JSON)"},
     {"compare", fc_cmd_compare, "batches analysed by feedcov analyze, side by side, with tests"},
     {"belt", fc_cmd_belt, "what a running belt carries, from camera frames, against its feed"},
+    {"calibrate", fc_cmd_calibrate, "a camera's lens distortion from chessboard photos (JSON)"},
 #endif
 };
 

@@ -81,6 +81,30 @@ void fc_run_csv_calibration(FILE *fp, const char *path, const fc_image_report *r
             c->tilt_deg, c->anisotropy, c->mm_per_px_centre, c->mm_per_px_min, c->mm_per_px_max,
             100 * c->area_uncertainty_centre, 100 * c->area_uncertainty_max,
             100 * c->board_disagreement, r->rejected_target, c->seconds);
+    if (c->lens_corrected) /* the line above ends in "\n": the lens on a line of its own */
+        fprintf(fp, "# lens: corners and outlines undistorted (camera rms %.3f px)\n",
+                c->camera_rms_px);
+}
+
+int fc_run_read_camera(const char *cmd, const char *path, fc_image_camera *cam)
+{
+    fc_error err = {0};
+    fc_status st = fc_image_camera_read(path, cam, &err);
+    if (st != FC_OK)
+        return fc_cli_fail(cmd, st, &err);
+    return -1;
+}
+
+void fc_run_csv_camera(FILE *csv, const char *path, const fc_image_camera *cam)
+{
+    fputs("# camera: ", csv);
+    for (const char *s = path; *s; s++)
+        fputc(*s == '\n' || *s == '\r' ? '?' : *s, csv);
+    fprintf(csv,
+            ": calibrated on %d x %d photos from %d views, rms %.4f px; fx %.6g fy %.6g cx %.6g "
+            "cy %.6g px; k1 %.6g k2 %.6g p1 %.6g p2 %.6g k3 %.6g\n",
+            cam->width, cam->height, cam->views, cam->rms_px, cam->fx, cam->fy, cam->cx, cam->cy,
+            cam->k1, cam->k2, cam->p1, cam->p2, cam->k3);
 }
 
 cJSON *fc_run_json_calibration(const fc_image_report *r)
@@ -107,6 +131,9 @@ cJSON *fc_run_json_calibration(const fc_image_report *r)
     cJSON_AddNumberToObject(o, "area_uncertainty_max", c->area_uncertainty_max);
     cJSON_AddNumberToObject(o, "board_disagreement", c->board_disagreement);
     cJSON_AddNumberToObject(o, "rejected_at_boards", (double)r->rejected_target);
+    cJSON_AddBoolToObject(o, "lens_corrected", c->lens_corrected != 0);
+    if (c->lens_corrected)
+        cJSON_AddNumberToObject(o, "camera_rms_px", c->camera_rms_px);
     cJSON *h = cJSON_AddArrayToObject(o, "homography_px_to_mm");
     for (int k = 0; k < 9; k++)
         cJSON_AddItemToArray(h, cJSON_CreateNumber(c->homography[k]));

@@ -56,4 +56,11 @@ struct cJSON *fc_run_json_calibration(const fc_image_report *r);
  * target, the tray plane's values in mm). */
 void fc_run_csv_rows(FILE *csv, const char *path, const fc_image_result *res, double mm_per_px);
 
+/* Reads the camera file at path into cam (--camera): -1, or the exit code after its
+ * message on stderr. */
+int fc_run_read_camera(const char *cmd, const char *path, fc_image_camera *cam);
+
+/* The CSV comment line of the camera file used (--camera): its path and values. */
+void fc_run_csv_camera(FILE *csv, const char *path, const fc_image_camera *cam);
+
 #endif

@@ -57,6 +57,9 @@ add_library(feedcov_image_objects OBJECT
   calib/homography.cpp
   calib/board_mask.cpp
   calib/plane_measure.cpp
+  calib/lens.cpp
+  calib/camera_calibrate.cpp
+  calib/camera_file.cpp
   belt_frame.cpp
   video.cpp
 )
@@ -71,7 +74,7 @@ target_include_directories(feedcov_image_objects SYSTEM PRIVATE ${OpenCV_INCLUDE
 target_compile_options(feedcov_image_objects PRIVATE ${FC_WARNINGS})
 # fc_error_set and fc_strerror come from the core library
 target_link_libraries(feedcov_image_objects PUBLIC feedcov ${FC_OPENCV_LIB} JPEG::JPEG PNG::PNG
-  TIFF::TIFF ZLIB::ZLIB Threads::Threads)
+  TIFF::TIFF ZLIB::ZLIB Threads::Threads PkgConfig::CJSON)
 # feedcov belt --video: frames from video files with OpenCV's videoio, where installed
 # (libopencv-videoio-dev), in the module libfeedcov_video that video.cpp loads with dlopen
 # when a video is opened (videoio links about 200 libraries, whose loading would slow every
@@ -96,7 +99,7 @@ target_include_directories(feedcov_image PUBLIC
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(feedcov_image PUBLIC feedcov PRIVATE ${FC_OPENCV_LIB} JPEG::JPEG PNG::PNG
-  TIFF::TIFF ZLIB::ZLIB Threads::Threads)
+  TIFF::TIFF ZLIB::ZLIB Threads::Threads PkgConfig::CJSON)
 target_link_libraries(feedcov_image PRIVATE ${CMAKE_DL_LIBS})
 if(BUILD_SHARED_LIBS AND CMAKE_SYSTEM_NAME STREQUAL "Linux")
   target_link_options(feedcov_image PRIVATE
@@ -108,6 +111,7 @@ endif()
 # feedcov measure and belt, added to the program defined at the top level
 target_sources(feedcov_cli PRIVATE ${PROJECT_SOURCE_DIR}/src/cli/cmd_measure.c
                                    ${PROJECT_SOURCE_DIR}/src/cli/cmd_belt.c
+                                   ${PROJECT_SOURCE_DIR}/src/cli/cmd_calibrate.c
                                    ${PROJECT_SOURCE_DIR}/src/report/belt_html.c)
 target_include_directories(feedcov_cli PRIVATE ${PROJECT_SOURCE_DIR}/src/report)
 target_compile_definitions(feedcov_cli PRIVATE FC_HAVE_IMAGE=1)

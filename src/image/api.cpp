@@ -67,6 +67,13 @@ void check_options(const fc_image_options &o)
         (unsigned)o.split > 2u || (unsigned)o.edge_select > 2u || (unsigned)o.luma_edges > 2u)
         throw failure{FC_EINVAL, "unknown stage switch value"};
     check_target(o.target);
+    if (const fc_image_camera *c = o.camera)
+        if (c->width <= 0 || c->height <= 0 || !(c->fx > 0) || !(c->fy > 0) ||
+            !std::isfinite(c->fx) || !std::isfinite(c->fy) || !std::isfinite(c->cx) ||
+            !std::isfinite(c->cy) || !std::isfinite(c->k1) || !std::isfinite(c->k2) ||
+            !std::isfinite(c->p1) || !std::isfinite(c->p2) || !std::isfinite(c->k3))
+            throw failure{FC_EINVAL, "camera: a size, focal length or distortion coefficient "
+                                     "is not a positive or finite number"};
 }
 
 /* o from the caller's opt (NULL: the defaults): the fields its size covers, the
@@ -182,6 +189,7 @@ void fc_image_options_default(fc_image_options *opt)
     opt->target.kind = FC_IMAGE_TARGET_NONE;
     opt->target.border_mm = -1;
     opt->target.boards = 0;
+    opt->camera = nullptr;
 }
 
 fc_status fc_image_measure_file(const char *path, const fc_image_options *opt,

@@ -12,6 +12,8 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <opencv2/calib3d.hpp>
+
 #include "calib/calib.hpp"
 #include "kernel/parallel.hpp"
 #include "kernel/stats.hpp"
@@ -122,11 +124,25 @@ int ring_for(const std::vector<part_flags> &flags, size_t stride, fc_image_repor
     return rep.ring_px;
 }
 
+/* The boards with their corners undistorted by the lens, their own homographies refitted
+ * (the painted regions stay those of the photo's boards). */
+std::vector<board> undistorted(const std::vector<board> &boards, const lens &ln)
+{
+    std::vector<board> out = boards;
+    for (board &b : out) {
+        ln.undistort(b.img);
+        cv::Mat h = cv::findHomography(b.local, b.img, 0);
+        if (!h.empty())
+            b.own = cv::Matx33d(h);
+    }
+    return out;
+}
+
 /* Stage 0, the calibration target: the boards found, the map to the tray fitted and what
  * it is worth (rep.calib), then the boards painted over in img (a copy of img_in) and
  * their region kept. False, with the verdict set, if the target cannot be used. */
-bool calibrate(cv::Mat &img, const cv::Mat &img_in, const fc_image_target &t, fc_image_result &res,
-               plane_map &pm, cv::Mat &region)
+bool calibrate(cv::Mat &img, const cv::Mat &img_in, const fc_image_target &t, const lens &ln,
+               fc_image_result &res, plane_map &pm, cv::Mat &region)
 {
     fc_image_report &rep = res.rep;
     const int64 t0 = cv::getTickCount();
@@ -137,7 +153,11 @@ bool calibrate(cv::Mat &img, const cv::Mat &img_in, const fc_image_target &t, fc
         res.board_corners.emplace_back(b.img.begin(), b.img.end());
     }
     if (why.empty())
-        why = fit_plane(boards, t, img.cols, img.rows, pm, rep.calib);
+        why = fit_plane(ln.on ? undistorted(boards, ln) : boards, t, img.cols, img.rows, pm,
+                        rep.calib);
+    pm.ln = ln.on ? &ln : nullptr;
+    rep.calib.lens_corrected = ln.on;
+    rep.calib.camera_rms_px = ln.rms_px;
     rep.calib.kind = t.kind;
     rep.calib.boards = (int)boards.size();
     rep.calib.corners = boards.size() * (size_t)t.cols * (size_t)t.rows;
@@ -216,10 +236,13 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
     int64 t0 = cv::getTickCount();
     /* 0. the calibration target, if any: the map to the tray, the boards painted over */
     const bool target = o.target.kind != FC_IMAGE_TARGET_NONE;
+    if (target)
+        lens::check_size(o.camera, W, H);
+    const lens ln(target ? o.camera : nullptr);
     const bool want_outlines = o.want_outlines || target; /* the plane's areas need them */
     plane_map pmap;
     cv::Mat board_region;
-    if (target && !calibrate(img, img_in, o.target, res, pmap, board_region)) {
+    if (target && !calibrate(img, img_in, o.target, ln, res, pmap, board_region)) {
         rep.seconds_measure = seconds_since(t0);
         return;
     }

@@ -152,6 +152,12 @@ static void put_calibration(FILE *fp, const cJSON *c)
             num(c, "residual_rms_mm"), num(c, "tilt_deg"), num(c, "mm_per_px_centre"),
             num(c, "mm_per_px_min"), num(c, "mm_per_px_max"), 100 * num(c, "area_uncertainty_max"),
             100 * num(c, "board_disagreement"), num(c, "rejected_at_boards"));
+    if (cJSON_IsTrue(obj(c, "lens_corrected"))) {
+        const cJSON *f = obj(c, "camera_file");
+        fputs(", lens undone with the camera file ", fp);
+        fc_report_put_escaped(fp, cJSON_IsString(f) ? f->valuestring : "?");
+        fprintf(fp, " (rms %.3f px)", num(c, "camera_rms_px"));
+    }
 }
 
 /* The page's head and style sheet. */

@@ -1,7 +1,11 @@
 /* feedcov tools: a photo of a tray at a tilt with printed chessboards and elliptic
  * particles, and its truth in tray mm (tilt_scene.hpp). GPL-3.0-or-later.
- * Usage: feedcov_tilt OUT.jpg|OUT.png [--tilt DEG] [--boards 0|1|2] [--square2 MM]
- *        [--particles N] [--seed S] [--truth TRUTH.csv] */
+ * Usage: feedcov_tilt OUT.jpg|OUT.png [--tilt DEG] [--roll DEG] [--yaw DEG]
+ *        [--boards 0|1|2] [--board1 U,V] [--square2 MM] [--k1 K] [--k2 K]
+ *        [--particles N] [--seed S] [--truth TRUTH.csv]
+ * --roll turns the camera about the image's y axis too; --board1 places the first board's
+ * centre at image fractions U, V; --k1, --k2 put the photo through a radial lens
+ * distortion (tilt_scene.hpp, distort). */
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -12,11 +16,12 @@
 int main(int argc, char **argv)
 {
     if (argc < 2) {
-        std::fprintf(stderr, "usage: feedcov_tilt OUT [--tilt DEG] [--boards 0|1|2] [--square2 MM] "
+        std::fprintf(stderr, "usage: feedcov_tilt OUT [--tilt DEG] [--roll DEG] [--yaw DEG] "
+                             "[--boards 0|1|2] [--board1 U,V] [--square2 MM] [--k1 K] [--k2 K] "
                              "[--particles N] [--seed S] [--truth TRUTH.csv]\n");
         return 2;
     }
-    double tilt = 0, square2 = 4;
+    double tilt = 0, square2 = 4, roll = 0, yaw = 7, k1 = 0, k2 = 0, bu = 0.2, bv = 0.24;
     int boards = 2, n = 40;
     unsigned seed = 1;
     const char *truth = nullptr;
@@ -24,7 +29,20 @@ int main(int argc, char **argv)
         const std::string k = argv[i];
         if (k == "--tilt")
             tilt = std::atof(argv[i + 1]);
-        else if (k == "--boards")
+        else if (k == "--roll")
+            roll = std::atof(argv[i + 1]);
+        else if (k == "--yaw")
+            yaw = std::atof(argv[i + 1]);
+        else if (k == "--k1")
+            k1 = std::atof(argv[i + 1]);
+        else if (k == "--k2")
+            k2 = std::atof(argv[i + 1]);
+        else if (k == "--board1") {
+            if (std::sscanf(argv[i + 1], "%lf,%lf", &bu, &bv) != 2) {
+                std::fprintf(stderr, "feedcov_tilt: --board1 U,V\n");
+                return 2;
+            }
+        } else if (k == "--boards")
             boards = std::atoi(argv[i + 1]);
         else if (k == "--square2")
             square2 = std::atof(argv[i + 1]);
@@ -41,8 +59,12 @@ int main(int argc, char **argv)
     }
     tilt_scene::scene s;
     s.cam.tilt_deg = tilt;
+    s.cam.roll_deg = roll;
+    s.cam.yaw_deg = yaw;
+    s.cam.k1 = k1;
+    s.cam.k2 = k2;
     if (boards >= 1)
-        s.boards.push_back(tilt_scene::board_at(s.cam, 0.2 * s.cam.W, 0.24 * s.cam.H, 0.15));
+        s.boards.push_back(tilt_scene::board_at(s.cam, bu * s.cam.W, bv * s.cam.H, 0.15));
     if (boards >= 2)
         s.boards.push_back(
             tilt_scene::board_at(s.cam, 0.78 * s.cam.W, 0.74 * s.cam.H, -0.3, square2));
@@ -61,7 +83,7 @@ int main(int argc, char **argv)
         const cv::Matx33d T = tilt_scene::tray_to_image(s.cam);
         std::fprintf(fp, "cx_px,cy_px,area_mm2,hull_perimeter_mm\n");
         for (const tilt_scene::ellipse &e : s.particles) {
-            const cv::Point2d p = tilt_scene::map(T, {e.cx, e.cy});
+            const cv::Point2d p = tilt_scene::distort(s.cam, tilt_scene::map(T, {e.cx, e.cy}));
             std::fprintf(fp, "%.6f,%.6f,%.9g,%.9g\n", p.x, p.y, e.area(), e.perimeter());
         }
         std::fclose(fp);

@@ -12,6 +12,7 @@
 #include <random>
 #include <vector>
 
+#include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -23,11 +24,28 @@ const double PI = 3.14159265358979323846;
 
 struct camera {
     int W = 1280, H = 960;
-    double f = 1500;      /* focal length, px */
-    double dist_mm = 190; /* camera centre to the tray point on the optical axis */
-    double tilt_deg = 0;  /* about the image's x axis */
-    double yaw_deg = 7;   /* the tray turned about its normal */
+    double f = 1500;       /* focal length, px */
+    double dist_mm = 190;  /* camera centre to the tray point on the optical axis */
+    double tilt_deg = 0;   /* about the image's x axis */
+    double yaw_deg = 7;    /* the tray turned about its normal */
+    double roll_deg = 0;   /* about the image's y axis (after the tilt) */
+    double k1 = 0, k2 = 0; /* radial lens distortion (OpenCV's model, normalised coordinates) */
 };
+
+/* The camera matrix in OpenCV's frame (pixel centres at integers). */
+inline cv::Matx33d camera_matrix_cv(const camera &c)
+{
+    return cv::Matx33d(c.f, 0, 0.5 * c.W - 0.5, 0, c.f, 0.5 * c.H - 0.5, 0, 0, 1);
+}
+
+/* An ideal pinhole image point (feedcov's frame) as the lens shows it: x (1 + k1 r^2 +
+ * k2 r^4) in normalised coordinates about the principal point. */
+inline cv::Point2d distort(const camera &c, cv::Point2d p)
+{
+    const double x = (p.x - 0.5 * c.W) / c.f, y = (p.y - 0.5 * c.H) / c.f, r2 = x * x + y * y;
+    const double g = 1 + c.k1 * r2 + c.k2 * r2 * r2;
+    return {0.5 * c.W + c.f * x * g, 0.5 * c.H + c.f * y * g};
+}
 
 /* Tray (mm, origin under the image centre) to image (px; pixel i covers [i, i+1]). */
 inline cv::Matx33d tray_to_image(const camera &c)
@@ -35,7 +53,9 @@ inline cv::Matx33d tray_to_image(const camera &c)
     const double t = c.tilt_deg * PI / 180, y = c.yaw_deg * PI / 180;
     const cv::Matx33d Rx(1, 0, 0, 0, std::cos(t), -std::sin(t), 0, std::sin(t), std::cos(t));
     const cv::Matx33d Rz(std::cos(y), -std::sin(y), 0, std::sin(y), std::cos(y), 0, 0, 0, 1);
-    const cv::Matx33d R = Rx * Rz;
+    const double r = c.roll_deg * PI / 180;
+    const cv::Matx33d Ry(std::cos(r), 0, std::sin(r), 0, 1, 0, -std::sin(r), 0, std::cos(r));
+    const cv::Matx33d R = Ry * Rx * Rz;
     const cv::Matx33d K(c.f, 0, 0.5 * c.W, 0, c.f, 0.5 * c.H, 0, 0, 1);
     const cv::Matx33d P(R(0, 0), R(0, 1), 0, R(1, 0), R(1, 1), 0, R(2, 0), R(2, 1), c.dist_mm);
     return K * P;
@@ -168,6 +188,34 @@ inline void paint_board(cv::Mat &img, const cv::Matx33d &T, const chessboard &b,
         }
 }
 
+/* The ideal image as the lens shows it: each output pixel's centre undistorted
+ * (cv::undistortPoints, the inverse of distort) and the ideal image sampled there
+ * (bicubic). */
+inline cv::Mat through_lens(const cv::Mat &ideal, const camera &c)
+{
+    std::vector<cv::Point2f> src, dst;
+    src.reserve((size_t)c.W * c.H);
+    for (int j = 0; j < c.H; j++)
+        for (int i = 0; i < c.W; i++)
+            src.emplace_back((float)i, (float)j);
+    const cv::Matx33d K = camera_matrix_cv(c);
+    const cv::Vec<double, 5> D(c.k1, c.k2, 0, 0, 0);
+    cv::undistortPoints(
+        src, dst, K, D, cv::noArray(), K,
+        cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 50, 1e-12));
+    cv::Mat mx(c.H, c.W, CV_32F), my(c.H, c.W, CV_32F);
+    for (int j = 0; j < c.H; j++)
+        for (int i = 0; i < c.W; i++) {
+            mx.at<float>(j, i) = dst[(size_t)j * c.W + i].x;
+            my.at<float>(j, i) = dst[(size_t)j * c.W + i].y;
+        }
+    cv::Mat f32, out;
+    ideal.convertTo(f32, CV_32FC3);
+    cv::remap(f32, out, mx, my, cv::INTER_CUBIC, cv::BORDER_REPLICATE);
+    out.convertTo(out, CV_64FC3);
+    return out;
+}
+
 /* The scene as an 8-bit BGR image: blur sigma px, noise sd (fraction of full scale),
  * JPEG quality (0: none). */
 inline cv::Mat render(const scene &s, double blur, double noise, int jpeg, unsigned seed)
@@ -186,6 +234,8 @@ inline cv::Mat render(const scene &s, double blur, double noise, int jpeg, unsig
              {e.cx - r, e.cy + r}},
             [&](double x, double y) { return e.inside(x, y); }, s.dark);
     }
+    if (s.cam.k1 != 0 || s.cam.k2 != 0)
+        img = through_lens(img, s.cam);
     if (blur > 0)
         cv::GaussianBlur(img, img, cv::Size(0, 0), blur, blur, cv::BORDER_REPLICATE);
     std::mt19937 rng(seed);

@@ -39,11 +39,31 @@ std::string find_boards(const cv::Mat &img, const fc_image_target &t, std::vecto
  * as a quadrilateral (board_mask.cpp). */
 std::vector<cv::Point2f> board_quad(const board &b, const fc_image_target &t, double margin_mm);
 
-/* The map from the image to the tray plane: H (px -> mm, h22 = 1) and its inverse. */
+/* A calibrated camera's lens (lens.cpp): off without a camera. Points in feedcov's frame
+ * (pixel centres at +0.5) undistorted into the ideal pinhole image, in px. */
+struct lens {
+    bool on = false;
+    cv::Matx33d K;
+    cv::Vec<double, 5> dist;
+    double rms_px = 0;
+    explicit lens(const fc_image_camera *c = nullptr);
+    /* throws failure FC_EINVAL if c (not null) was calibrated at another size than W x H */
+    static void check_size(const fc_image_camera *c, int W, int H);
+    void undistort(std::vector<cv::Point2d> &p) const;
+    void undistort(std::vector<cv::Point2f> &p) const;
+    void undistort_xy(std::vector<double> &xy) const; /* x0 y0 x1 y1 ... */
+    cv::Point2d undistort(double x, double y) const;
+};
+
+/* The map from the photo to the tray plane: the lens undone (if ln is on), then H (ideal
+ * px -> mm, h22 = 1; Hinv its inverse). */
 struct plane_map {
     cv::Matx33d H, Hinv;
+    const lens *ln = nullptr;
     cv::Point2d to_tray(double x, double y) const;
-    /* |det| of the Jacobian of H at (x, y): mm^2 per px^2 there */
+    /* every point of p mapped (one call of the lens's undistortion for all) */
+    void to_tray(std::vector<cv::Point2d> &p) const;
+    /* |det| of the Jacobian of the map at (x, y): mm^2 per px^2 there */
     double area_scale(double x, double y) const;
 };
 

@@ -321,12 +321,27 @@ double disagreement(const std::vector<board> &boards, size_t &worst)
 
 cv::Point2d plane_map::to_tray(double x, double y) const
 {
-    return apply(H, cv::Point2d(x, y));
+    return apply(H, ln && ln->on ? ln->undistort(x, y) : cv::Point2d(x, y));
+}
+
+void plane_map::to_tray(std::vector<cv::Point2d> &p) const
+{
+    if (ln)
+        ln->undistort(p);
+    for (cv::Point2d &q : p)
+        q = apply(H, q);
 }
 
 double plane_map::area_scale(double x, double y) const
 {
-    return det_scale(H, cv::Point2d(x, y));
+    if (!ln || !ln->on)
+        return det_scale(H, cv::Point2d(x, y));
+    /* through the lens: the Jacobian by differences over half a pixel */
+    const double h = 0.5;
+    std::vector<cv::Point2d> p{{x - h, y}, {x + h, y}, {x, y - h}, {x, y + h}};
+    to_tray(p);
+    const cv::Point2d dx = (p[1] - p[0]) / (2 * h), dy = (p[3] - p[2]) / (2 * h);
+    return std::fabs(dx.x * dy.y - dx.y * dy.x);
 }
 
 std::string fit_plane(const std::vector<board> &boards, const fc_image_target &t, int Wd, int Hd,

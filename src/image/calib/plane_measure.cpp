@@ -72,10 +72,10 @@ void plane_measure(const plane_map &m, const fc_particle &p, const std::vector<c
     const cv::Point2d c = m.to_tray(p.cx_px, p.cy_px);
     /* the outline: the mean area scale over the particle, and the centroid's shift */
     std::vector<cv::Point2d> ol, om;
-    for (size_t i = 0; i + 1 < outline.size(); i += 2) {
+    for (size_t i = 0; i + 1 < outline.size(); i += 2)
         ol.emplace_back(outline[i], outline[i + 1]);
-        om.push_back(m.to_tray(outline[i], outline[i + 1]));
-    }
+    om = ol;
+    m.to_tray(om);
     if (outline_mm) {
         outline_mm->clear();
         for (const cv::Point2d &q : om) {
@@ -85,10 +85,10 @@ void plane_measure(const plane_map &m, const fc_particle &p, const std::vector<c
     }
     /* the hull mapped (convex on the near side of the horizon) */
     std::vector<cv::Point2f> hp(hull.begin(), hull.end()), hm;
-    for (const cv::Point2f &q : hull) {
-        const cv::Point2d t = m.to_tray(q.x, q.y);
+    std::vector<cv::Point2d> ht(hull.begin(), hull.end());
+    m.to_tray(ht);
+    for (const cv::Point2d &t : ht)
         hm.emplace_back((float)t.x, (float)t.y);
-    }
     cv::Point2d cl, cm;
     double a_scale = ol.size() >= 3 ? ratio(std::fabs(polygon_moments(om, cm)),
                                             std::fabs(polygon_moments(ol, cl)))
