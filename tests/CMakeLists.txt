@@ -103,6 +103,13 @@ if(TARGET feedcov_image)
   target_include_directories(test_calib SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   target_link_libraries(test_calib PRIVATE feedcov_image ${OpenCV_LIBS})
   add_test(NAME test_calib COMMAND test_calib)
+  add_executable(test_lens test_lens.cpp)
+  target_compile_options(test_lens PRIVATE ${FC_WARNINGS})
+  target_include_directories(test_lens PRIVATE ${PROJECT_SOURCE_DIR}/tools/synth)
+  target_include_directories(test_lens SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_link_libraries(test_lens PRIVATE feedcov_image ${OpenCV_LIBS})
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/test_lens_work)
+  add_test(NAME test_lens COMMAND test_lens ${CMAKE_CURRENT_BINARY_DIR}/test_lens_work)
   add_test(NAME cli_calib COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/calib.sh
            $<TARGET_FILE:feedcov_cli> $<TARGET_FILE:feedcov_tilt> ${CMAKE_CURRENT_BINARY_DIR}/cli_calib)
   add_test(NAME cli_measure COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/measure.sh

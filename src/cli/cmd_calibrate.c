@@ -132,8 +132,10 @@ static int parse_args(int argc, char **argv, calibrate_args *a)
 static void print_views(char *const *photos, size_t n, const fc_image_camera_view *v)
 {
     for (size_t i = 0; i < n; i++) {
-        if (v[i].boards > 0)
+        if (v[i].boards > 0 && v[i].rms_px > 0)
             printf("%s: %d board(s), rms %.4f px\n", photos[i], v[i].boards, v[i].rms_px);
+        else if (v[i].boards > 0)
+            printf("%s: %d board(s)\n", photos[i], v[i].boards);
         else
             printf("%s: not used: %s\n", photos[i], v[i].reason);
     }

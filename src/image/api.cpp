@@ -12,6 +12,7 @@
 #include <opencv2/core/utils/logger.hpp>
 
 #include "kernel/parallel.hpp"
+#include "calib/calib.hpp"
 #include "image_impl.hpp"
 #include "result.hpp"
 
@@ -209,6 +210,8 @@ fc_status fc_image_measure_file(const char *path, const fc_image_options *opt,
             fc_img::file_bytes f(path);
             m = fc_img::decode(f.view(), path, o.max_pixels, o.threads, &chroma);
         }
+        if (o.target.kind != FC_IMAGE_TARGET_NONE)
+            fc_img::lens::check_size(o.camera, m.cols, m.rows, path);
         double dec = seconds_since(t0);
         return measure_mat(m, o, out, err, dec, true, chroma);
     } catch (const failure &f) {

@@ -237,7 +237,7 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
     /* 0. the calibration target, if any: the map to the tray, the boards painted over */
     const bool target = o.target.kind != FC_IMAGE_TARGET_NONE;
     if (target)
-        lens::check_size(o.camera, W, H);
+        lens::check_size(o.camera, W, H, "image");
     const lens ln(target ? o.camera : nullptr);
     const bool want_outlines = o.want_outlines || target; /* the plane's areas need them */
     plane_map pmap;

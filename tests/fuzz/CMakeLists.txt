@@ -31,7 +31,7 @@ endif()
 
 # The image front end (a build with -DFC_WITH_OPENCV=ON): views and files.
 if(TARGET feedcov_image)
-  foreach(name fuzz_image fuzz_image_file)
+  foreach(name fuzz_image fuzz_image_file fuzz_camera_json)
     add_executable(${name} ${name}.c)
     target_compile_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
     target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)

@@ -47,8 +47,9 @@ struct lens {
     cv::Vec<double, 5> dist;
     double rms_px = 0;
     explicit lens(const fc_image_camera *c = nullptr);
-    /* throws failure FC_EINVAL if c (not null) was calibrated at another size than W x H */
-    static void check_size(const fc_image_camera *c, int W, int H);
+    /* throws failure FC_EINVAL, naming the image name, if c (not null) was calibrated at
+     * another size than W x H */
+    static void check_size(const fc_image_camera *c, int W, int H, const char *name);
     void undistort(std::vector<cv::Point2d> &p) const;
     void undistort(std::vector<cv::Point2f> &p) const;
     void undistort_xy(std::vector<double> &xy) const; /* x0 y0 x1 y1 ... */

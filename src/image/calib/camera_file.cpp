@@ -86,6 +86,15 @@ bool fields(const cJSON *root, fc_image_camera &c, std::string &why)
            integer(root, "views", 0, 1 << 30, &c.views, why);
 }
 
+/* Adds key = v to o with 17 significant digits, so that the file reads back exactly
+ * (cJSON prints 15 where they round-trip within its tolerance). */
+cJSON *exact(cJSON *o, const char *key, double v)
+{
+    char b[40];
+    std::snprintf(b, sizeof b, "%.17g", v);
+    return cJSON_AddRawToObject(o, key, b);
+}
+
 } // namespace
 
 extern "C" fc_status fc_image_camera_to_json(const fc_image_camera *c, char **json, fc_error *err)
@@ -105,19 +114,17 @@ extern "C" fc_status fc_image_camera_to_json(const fc_image_camera *c, char **js
               cJSON_AddNumberToObject(root, "version", VERSION) &&
               cJSON_AddNumberToObject(root, "width", c->width) &&
               cJSON_AddNumberToObject(root, "height", c->height);
-    ok = ok && cJSON_AddNumberToObject(K, "fx", c->fx) && cJSON_AddNumberToObject(K, "fy", c->fy) &&
-         cJSON_AddNumberToObject(K, "cx", c->cx) && cJSON_AddNumberToObject(K, "cy", c->cy);
+    ok = ok && exact(K, "fx", c->fx) && exact(K, "fy", c->fy) && exact(K, "cx", c->cx) &&
+         exact(K, "cy", c->cy);
     ok = ok && cJSON_AddItemToObject(root, "camera_matrix", K);
     if (!ok)
         cJSON_Delete(K);
-    ok = ok && cJSON_AddNumberToObject(D, "k1", c->k1) && cJSON_AddNumberToObject(D, "k2", c->k2) &&
-         cJSON_AddNumberToObject(D, "p1", c->p1) && cJSON_AddNumberToObject(D, "p2", c->p2) &&
-         cJSON_AddNumberToObject(D, "k3", c->k3);
+    ok = ok && exact(D, "k1", c->k1) && exact(D, "k2", c->k2) && exact(D, "p1", c->p1) &&
+         exact(D, "p2", c->p2) && exact(D, "k3", c->k3);
     const bool dk = ok && cJSON_AddItemToObject(root, "distortion", D);
     if (!dk)
         cJSON_Delete(D);
-    ok = dk && cJSON_AddNumberToObject(root, "rms_px", c->rms_px) &&
-         cJSON_AddNumberToObject(root, "views", c->views);
+    ok = dk && exact(root, "rms_px", c->rms_px) && cJSON_AddNumberToObject(root, "views", c->views);
     char *text = ok ? cJSON_Print(root) : nullptr;
     cJSON_Delete(root);
     if (!text)
@@ -142,7 +149,13 @@ extern "C" fc_status fc_image_camera_parse(const char *text, size_t len, const c
     }
     fc_image_camera c{};
     std::string why;
-    const bool ok = fields(root, c, why);
+    bool ok = false;
+    try {
+        ok = fields(root, c, why);
+    } catch (...) { /* std::string out of memory */
+        cJSON_Delete(root);
+        return fc_error_set(err, FC_ENOMEM, "%s: out of memory", name);
+    }
     cJSON_Delete(root);
     if (!ok)
         return fc_error_set(err, FC_EFORMAT, "%s: not a camera file: %s", name, why.c_str());
@@ -160,8 +173,13 @@ extern "C" fc_status fc_image_camera_read(const char *path, fc_image_camera *cam
     std::string buf;
     char chunk[4096];
     size_t got;
-    while ((got = std::fread(chunk, 1, sizeof chunk, fp)) > 0 && buf.size() <= MAX_FILE)
-        buf.append(chunk, got);
+    try {
+        while ((got = std::fread(chunk, 1, sizeof chunk, fp)) > 0 && buf.size() <= MAX_FILE)
+            buf.append(chunk, got);
+    } catch (...) {
+        std::fclose(fp);
+        return fc_error_set(err, FC_ENOMEM, "%s: out of memory", path);
+    }
     const bool bad = std::ferror(fp) != 0;
     std::fclose(fp);
     if (bad)

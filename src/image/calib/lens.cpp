@@ -24,15 +24,15 @@ lens::lens(const fc_image_camera *c) : on(c != nullptr)
     rms_px = c->rms_px;
 }
 
-void lens::check_size(const fc_image_camera *c, int W, int H)
+void lens::check_size(const fc_image_camera *c, int W, int H, const char *name)
 {
     if (!c || (c->width == W && c->height == H))
         return;
     char msg[200];
     std::snprintf(msg, sizeof msg,
-                  "the camera was calibrated on %d x %d photos, this one is %d x %d (a camera "
-                  "file fits one image size and orientation)",
-                  c->width, c->height, W, H);
+                  "%s: the camera was calibrated on %d x %d photos, this one is %d x %d (a "
+                  "camera file fits one image size and orientation)",
+                  name, c->width, c->height, W, H);
     throw failure{FC_EINVAL, msg};
 }
 

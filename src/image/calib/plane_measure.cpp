@@ -120,6 +120,11 @@ void plane_measure(const plane_map &m, const fc_particle &p, const std::vector<c
     out.feret_max_mm = p.feret_max_px * (rmax > 0 ? rmax : l);
     out.feret_min_mm = p.feret_min_px * (rmin > 0 ? rmin : l);
     out.hull_area_mm2 = p.hull_area_px * (hull.size() >= 3 && ra > 0 ? ra : a_scale);
+    /* as in the image (fc_particle): the hull's perimeter at least the circle's of the
+     * area, its area at least the area (the outline's and the hull's ratios differ by the
+     * map's variation between their points) */
+    out.hull_perimeter_mm = std::max(out.hull_perimeter_mm, std::sqrt(4 * PI * out.area_mm2));
+    out.hull_area_mm2 = std::max(out.hull_area_mm2, out.area_mm2);
     /* the moments' aspect ratio, as the outline's changes from the image to the tray */
     const double rar = ratio(polygon_aspect(om), polygon_aspect(ol));
     out.aspect_ratio = rar > 0 ? std::max(1.0, p.aspect_ratio * rar) : p.aspect_ratio;
