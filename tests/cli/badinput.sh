@@ -340,6 +340,24 @@ m 5 "feedcov measure: img/crc.png: corrupt PNG: CRC error in chunk IHDR" img/crc
 m 5 "feedcov measure: img/corrupt.jpg: corrupt JPEG: Unsupported marker type 0x13" img/corrupt.jpg
 m 5 "feedcov measure: img/width0.png: malformed PNG: width or height 0" img/width0.png
 m 4 "feedcov measure: img: cannot open: Is a directory" img
+# --camera (issue 19): a missing file, bad JSON, not a camera file, another image size;
+# calibrate without views enough
+printf '{"format":"feedcov-camera","version":1,"width":10,"height":10,"camera_matrix":{"fx":900,"fy":900,"cx":5,"cy":5},"distortion":{"k1":0,"k2":0,"p1":0,"p2":0,"k3":0},"rms_px":0.1,"views":3}' >cam10.json
+printf '{"format":"feedcov-camera",' >camtrunc.json
+printf '{"format":"feedcov-camera","version":1}' >campart.json
+m 4 "feedcov measure: nocam.json: cannot open: No such file or directory" img/disc.png --chessboard 6x4:4 --camera nocam.json
+m 5 "feedcov measure: camtrunc.json: not valid JSON (near byte 26)" img/disc.png --chessboard 6x4:4 --camera camtrunc.json
+m 5 "feedcov measure: campart.json: not a camera file: 'camera_matrix' or 'distortion' is missing or not an object" img/disc.png --chessboard 6x4:4 --camera campart.json
+m 3 "feedcov measure: img/disc.png: the camera was calibrated on 10 x 10 photos, this one is 100 x 80 (a camera file fits one image size and orientation)" img/disc.png --chessboard 6x4:4 --camera cam10.json
+m 2 "feedcov measure: --camera: give --chessboard too (the lens is undone on the way to the tray plane)" img/disc.png --camera cam10.json
+# (analyze -q: the image's own message is quiet, as for an unreadable image)
+check 3 "feedcov analyze: no image gave particles: no report" camrep -- "$FC" analyze img/disc.png --chessboard 6x4:4 --camera cam10.json -q -o camrep
+check 5 "feedcov analyze: camtrunc.json: not valid JSON (near byte 26)" camrep -- "$FC" analyze img/disc.png --chessboard 6x4:4 --camera camtrunc.json -q -o camrep
+check 3 "feedcov calibrate: 0 boards found in 1 photo: a camera calibration needs at least 3 views (photos of the board at different angles and places)" cam.json -- "$FC" calibrate img/disc.png --chessboard 6x4:4 -q -o cam.json
+check 2 "feedcov calibrate: give -o camera.json (the camera file to write)" -- "$FC" calibrate img/disc.png --chessboard 6x4:4
+check 2 "feedcov calibrate: give --chessboard COLSxROWS:SQUARE_MM (the boards in the photos)" cam.json -- "$FC" calibrate img/disc.png -o cam.json
+check 2 "feedcov calibrate: -o img/disc.png: the same file as the input img/disc.png" -- "$FC" calibrate img/disc.png --chessboard 6x4:4 -o img/disc.png
+check 2 "feedcov measure: -o cam10.json: the same file as the input --camera cam10.json" -- "$FC" measure img/disc.png --chessboard 6x4:4 --camera cam10.json -o cam10.json
 # Absurd declared sizes: refused from the header, before a pixel buffer is allocated (the
 # 100000 x 100000 grey image would need 10 GB; here the address space is 500 MB).
 limited() { if [[ $SAN == 1 ]]; then "$@"; else (ulimit -v 500000 && exec "$@"); fi; }
