@@ -72,10 +72,10 @@ void plane_measure(const plane_map &m, const fc_particle &p, const std::vector<c
     const cv::Point2d c = m.to_tray(p.cx_px, p.cy_px);
     /* the outline: the mean area scale over the particle, and the centroid's shift */
     std::vector<cv::Point2d> ol, om;
-    for (size_t i = 0; i + 1 < outline.size(); i += 2) {
+    for (size_t i = 0; i + 1 < outline.size(); i += 2)
         ol.emplace_back(outline[i], outline[i + 1]);
-        om.push_back(m.to_tray(outline[i], outline[i + 1]));
-    }
+    om = ol;
+    m.to_tray(om);
     if (outline_mm) {
         outline_mm->clear();
         for (const cv::Point2d &q : om) {
@@ -85,10 +85,10 @@ void plane_measure(const plane_map &m, const fc_particle &p, const std::vector<c
     }
     /* the hull mapped (convex on the near side of the horizon) */
     std::vector<cv::Point2f> hp(hull.begin(), hull.end()), hm;
-    for (const cv::Point2f &q : hull) {
-        const cv::Point2d t = m.to_tray(q.x, q.y);
+    std::vector<cv::Point2d> ht(hull.begin(), hull.end());
+    m.to_tray(ht);
+    for (const cv::Point2d &t : ht)
         hm.emplace_back((float)t.x, (float)t.y);
-    }
     cv::Point2d cl, cm;
     double a_scale = ol.size() >= 3 ? ratio(std::fabs(polygon_moments(om, cm)),
                                             std::fabs(polygon_moments(ol, cl)))
@@ -120,6 +120,11 @@ void plane_measure(const plane_map &m, const fc_particle &p, const std::vector<c
     out.feret_max_mm = p.feret_max_px * (rmax > 0 ? rmax : l);
     out.feret_min_mm = p.feret_min_px * (rmin > 0 ? rmin : l);
     out.hull_area_mm2 = p.hull_area_px * (hull.size() >= 3 && ra > 0 ? ra : a_scale);
+    /* as in the image (fc_particle): the hull's perimeter at least the circle's of the
+     * area, its area at least the area (the outline's and the hull's ratios differ by the
+     * map's variation between their points) */
+    out.hull_perimeter_mm = std::max(out.hull_perimeter_mm, std::sqrt(4 * PI * out.area_mm2));
+    out.hull_area_mm2 = std::max(out.hull_area_mm2, out.area_mm2);
     /* the moments' aspect ratio, as the outline's changes from the image to the tray */
     const double rar = ratio(polygon_aspect(om), polygon_aspect(ol));
     out.aspect_ratio = rar > 0 ? std::max(1.0, p.aspect_ratio * rar) : p.aspect_ratio;
