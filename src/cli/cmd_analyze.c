@@ -484,6 +484,107 @@ static cJSON *capacity_at(const analyze_args *a, double omega, const int idx[4],
     return o;
 }
 
+/* summary.json's entry for one image: what was measured and how (fc_run_image). */
+static cJSON *json_image(const fc_run_image *inf, const char *camera_path)
+{
+    cJSON *im = cJSON_CreateObject();
+    cJSON_AddStringToObject(im, "path", inf->path);
+    cJSON_AddStringToObject(im, "status", inf->code ? "failed" : "measured");
+    if (inf->code) {
+        cJSON_AddNumberToObject(im, "exit_code", inf->code);
+        cJSON_AddStringToObject(im, "message", inf->message);
+    }
+    cJSON_AddNumberToObject(im, "particles", (double)inf->particles);
+    if (inf->decoded) {
+        const fc_image_report *r = &inf->report;
+        cJSON_AddNumberToObject(im, "width", r->width);
+        cJSON_AddNumberToObject(im, "height", r->height);
+        cJSON_AddStringToObject(im, "background", r->background_light ? "light" : "dark");
+        cJSON_AddBoolToObject(im, "lighting_corrected", r->lighting_corrected);
+        cJSON_AddStringToObject(im, "lighting", r->lighting_reason);
+        cJSON_AddNumberToObject(im, "threshold", r->threshold);
+        cJSON_AddNumberToObject(im, "blobs", (double)r->blobs);
+        cJSON_AddNumberToObject(im, "split_blobs", (double)r->split_blobs);
+        cJSON_AddNumberToObject(im, "rejected_small", (double)r->rejected_small);
+        cJSON_AddNumberToObject(im, "rejected_border", (double)r->rejected_border);
+        cJSON_AddNumberToObject(im, "noise", r->noise);
+        cJSON_AddNumberToObject(im, "blurred_edges", (double)r->blurred_edges);
+        cJSON_AddNumberToObject(im, "noisy_edges", (double)r->noisy_edges);
+        cJSON_AddNumberToObject(im, "curved_outlines", (double)r->curved_outlines);
+        cJSON_AddNumberToObject(im, "ring_px", r->ring_px);
+        cJSON_AddBoolToObject(im, "ring_automatic", r->ring_auto);
+        cJSON_AddNumberToObject(im, "blur_sigma_median", r->blur_sigma_median);
+        cJSON *cs = cJSON_AddArrayToObject(im, "chroma_sampling");
+        cJSON_AddItemToArray(cs, cJSON_CreateNumber(r->chroma_sampling[0]));
+        cJSON_AddItemToArray(cs, cJSON_CreateNumber(r->chroma_sampling[1]));
+        cJSON_AddNumberToObject(im, "luma_edges", (double)r->luma_edges);
+        cJSON_AddNumberToObject(im, "convexity_checked", (double)r->convexity_checked);
+        cJSON_AddNumberToObject(im, "nonconvex", (double)r->nonconvex);
+        if (r->segmentation_warning)
+            cJSON_AddStringToObject(im, "segmentation_warning", r->segmentation_reason);
+        if (r->calib.kind != FC_IMAGE_TARGET_NONE) {
+            cJSON *cal = fc_run_json_calibration(r);
+            if (camera_path)
+                cJSON_AddStringToObject(cal, "camera_file", camera_path);
+            cJSON_AddItemToObject(im, "calibration", cal);
+        }
+    }
+    if (inf->overlay) {
+        const char *b = strrchr(inf->overlay, '/');
+        char rel[600];
+        snprintf(rel, sizeof rel, "overlays/%s", b ? b + 1 : inf->overlay);
+        cJSON_AddStringToObject(im, "overlay", rel);
+    }
+    return im;
+}
+
+/* summary.json's left_out: what the report leaves out, and why. */
+static void json_left_out(cJSON *root, const analyze_args *a, const char *fit_note,
+                          const char *plot_note, double density)
+{
+    cJSON *omitted = cJSON_AddArrayToObject(root, "left_out");
+    if (fit_note[0])
+        cJSON_AddItemToArray(omitted, cJSON_CreateString(fit_note));
+    if (plot_note[0])
+        cJSON_AddItemToArray(omitted, cJSON_CreateString(plot_note));
+    if (!a->has_rate)
+        cJSON_AddItemToArray(omitted, cJSON_CreateString("feeder capacity: no feeder given"));
+    if (a->has_rate && !(density > 0))
+        cJSON_AddItemToArray(omitted,
+                             cJSON_CreateString("mass rates: no --areal-density or --sample-mass"));
+    if (!a->has_omega)
+        cJSON_AddItemToArray(omitted, cJSON_CreateString("values at a given omega: no --omega"));
+    if (!a->has_sorter)
+        cJSON_AddItemToArray(omitted,
+                             cJSON_CreateString("sorter comparison: no --sorter-capacity"));
+}
+
+/* summary.json's fit (where there is one) and predictions. */
+static void json_fit(cJSON *root, int have_fit, const fc_fit_result *fr, const double *val)
+{
+    cJSON *preds = cJSON_CreateObject();
+    if (have_fit) {
+        cJSON *fit = cJSON_AddObjectToObject(root, "fit");
+        cJSON_AddItemToObject(fit, "area", fc_json_lognormal_fit(&fr->area, NULL));
+        cJSON_AddItemToObject(fit, "shape", fc_json_lognormal_fit(&fr->shape, NULL));
+        cJSON_AddNumberToObject(fit, "pearson", fr->pearson);
+        cJSON_AddNumberToObject(fit, "pearson_p", fr->pearson_p);
+        cJSON_AddNumberToObject(fit, "spearman", fr->spearman);
+        cJSON_AddNumberToObject(fit, "spearman_p", fr->spearman_p);
+        cJSON_AddBoolToObject(fit, "correlated", fr->correlated);
+        cJSON_AddNumberToObject(fit, "n_needed", (double)fr->n_needed);
+        cJSON_AddBoolToObject(fit, "too_small", fr->too_small);
+        cJSON_AddItemToObject(preds, "empirical", fc_json_prediction(&fr->empirical));
+        cJSON_AddItemToObject(preds, "lognormal", fc_json_prediction(&fr->lognormal));
+        cJSON_AddItemToObject(preds, "correlated_lognormal",
+                              fc_json_prediction(&fr->correlated_lognormal));
+    } else {
+        fc_fit_prediction e = {val[Q_OMEGA_OPT], val[Q_FREE_MAX], val[Q_STICK_MAX]};
+        cJSON_AddItemToObject(preds, "empirical", fc_json_prediction(&e));
+    }
+    cJSON_AddItemToObject(root, "predictions", preds);
+}
+
 int fc_cmd_analyze(int argc, char **argv)
 {
     analyze_args a;
@@ -725,27 +826,7 @@ int fc_cmd_analyze(int argc, char **argv)
         fc_batch_add_ci(w, "n_free", val[Q_NFREE_W], ci[Q_NFREE_W]);
         fc_batch_add_ci(w, "n_stick", val[Q_NSTICK_W], ci[Q_NSTICK_W]);
     }
-    cJSON *preds = cJSON_CreateObject();
-    if (have_fit) {
-        cJSON *fit = cJSON_AddObjectToObject(root, "fit");
-        cJSON_AddItemToObject(fit, "area", fc_json_lognormal_fit(&fr.area, NULL));
-        cJSON_AddItemToObject(fit, "shape", fc_json_lognormal_fit(&fr.shape, NULL));
-        cJSON_AddNumberToObject(fit, "pearson", fr.pearson);
-        cJSON_AddNumberToObject(fit, "pearson_p", fr.pearson_p);
-        cJSON_AddNumberToObject(fit, "spearman", fr.spearman);
-        cJSON_AddNumberToObject(fit, "spearman_p", fr.spearman_p);
-        cJSON_AddBoolToObject(fit, "correlated", fr.correlated);
-        cJSON_AddNumberToObject(fit, "n_needed", (double)fr.n_needed);
-        cJSON_AddBoolToObject(fit, "too_small", fr.too_small);
-        cJSON_AddItemToObject(preds, "empirical", fc_json_prediction(&fr.empirical));
-        cJSON_AddItemToObject(preds, "lognormal", fc_json_prediction(&fr.lognormal));
-        cJSON_AddItemToObject(preds, "correlated_lognormal",
-                              fc_json_prediction(&fr.correlated_lognormal));
-    } else {
-        fc_fit_prediction e = {val[Q_OMEGA_OPT], val[Q_FREE_MAX], val[Q_STICK_MAX]};
-        cJSON_AddItemToObject(preds, "empirical", fc_json_prediction(&e));
-    }
-    cJSON_AddItemToObject(root, "predictions", preds);
+    json_fit(root, have_fit, &fr, val);
     cJSON *cap = cJSON_AddObjectToObject(root, "capacity");
     if (a.has_rate) {
         cJSON_AddNumberToObject(cap, "plane_rate_m2_per_s", a.plane_rate);
@@ -782,73 +863,10 @@ int fc_cmd_analyze(int argc, char **argv)
         exit_code = FC_EXIT_INVALID;
         goto fail;
     }
-    cJSON *omitted = cJSON_AddArrayToObject(root, "left_out");
-    if (fit_note[0])
-        cJSON_AddItemToArray(omitted, cJSON_CreateString(fit_note));
-    if (plot_note[0])
-        cJSON_AddItemToArray(omitted, cJSON_CreateString(plot_note));
-    if (!a.has_rate)
-        cJSON_AddItemToArray(omitted, cJSON_CreateString("feeder capacity: no feeder given"));
-    if (a.has_rate && !(density > 0))
-        cJSON_AddItemToArray(omitted,
-                             cJSON_CreateString("mass rates: no --areal-density or --sample-mass"));
-    if (!a.has_omega)
-        cJSON_AddItemToArray(omitted, cJSON_CreateString("values at a given omega: no --omega"));
-    if (!a.has_sorter)
-        cJSON_AddItemToArray(omitted,
-                             cJSON_CreateString("sorter comparison: no --sorter-capacity"));
+    json_left_out(root, &a, fit_note, plot_note, density);
     cJSON *imgs = cJSON_AddArrayToObject(root, "images");
-    for (int i = 0; !a.from_tables && i < a.ninputs; i++) {
-        cJSON *im = cJSON_CreateObject();
-        cJSON_AddStringToObject(im, "path", info[i].path);
-        cJSON_AddStringToObject(im, "status", info[i].code ? "failed" : "measured");
-        if (info[i].code) {
-            cJSON_AddNumberToObject(im, "exit_code", info[i].code);
-            cJSON_AddStringToObject(im, "message", info[i].message);
-        }
-        cJSON_AddNumberToObject(im, "particles", (double)info[i].particles);
-        if (info[i].decoded) {
-            const fc_image_report *r = &info[i].report;
-            cJSON_AddNumberToObject(im, "width", r->width);
-            cJSON_AddNumberToObject(im, "height", r->height);
-            cJSON_AddStringToObject(im, "background", r->background_light ? "light" : "dark");
-            cJSON_AddBoolToObject(im, "lighting_corrected", r->lighting_corrected);
-            cJSON_AddStringToObject(im, "lighting", r->lighting_reason);
-            cJSON_AddNumberToObject(im, "threshold", r->threshold);
-            cJSON_AddNumberToObject(im, "blobs", (double)r->blobs);
-            cJSON_AddNumberToObject(im, "split_blobs", (double)r->split_blobs);
-            cJSON_AddNumberToObject(im, "rejected_small", (double)r->rejected_small);
-            cJSON_AddNumberToObject(im, "rejected_border", (double)r->rejected_border);
-            cJSON_AddNumberToObject(im, "noise", r->noise);
-            cJSON_AddNumberToObject(im, "blurred_edges", (double)r->blurred_edges);
-            cJSON_AddNumberToObject(im, "noisy_edges", (double)r->noisy_edges);
-            cJSON_AddNumberToObject(im, "curved_outlines", (double)r->curved_outlines);
-            cJSON_AddNumberToObject(im, "ring_px", r->ring_px);
-            cJSON_AddBoolToObject(im, "ring_automatic", r->ring_auto);
-            cJSON_AddNumberToObject(im, "blur_sigma_median", r->blur_sigma_median);
-            cJSON *cs = cJSON_AddArrayToObject(im, "chroma_sampling");
-            cJSON_AddItemToArray(cs, cJSON_CreateNumber(r->chroma_sampling[0]));
-            cJSON_AddItemToArray(cs, cJSON_CreateNumber(r->chroma_sampling[1]));
-            cJSON_AddNumberToObject(im, "luma_edges", (double)r->luma_edges);
-            cJSON_AddNumberToObject(im, "convexity_checked", (double)r->convexity_checked);
-            cJSON_AddNumberToObject(im, "nonconvex", (double)r->nonconvex);
-            if (r->segmentation_warning)
-                cJSON_AddStringToObject(im, "segmentation_warning", r->segmentation_reason);
-            if (r->calib.kind != FC_IMAGE_TARGET_NONE) {
-                cJSON *cal = fc_run_json_calibration(r);
-                if (a.camera_path)
-                    cJSON_AddStringToObject(cal, "camera_file", a.camera_path);
-                cJSON_AddItemToObject(im, "calibration", cal);
-            }
-        }
-        if (info[i].overlay) {
-            const char *b = strrchr(info[i].overlay, '/');
-            char rel[600];
-            snprintf(rel, sizeof rel, "overlays/%s", b ? b + 1 : info[i].overlay);
-            cJSON_AddStringToObject(im, "overlay", rel);
-        }
-        cJSON_AddItemToArray(imgs, im);
-    }
+    for (int i = 0; !a.from_tables && i < a.ninputs; i++)
+        cJSON_AddItemToArray(imgs, json_image(&info[i], a.camera_path));
     for (int t = 0; a.from_tables && t < a.ninputs; t++) {
         cJSON *im = cJSON_CreateObject();
         cJSON_AddStringToObject(im, "table", a.inputs[t]);
