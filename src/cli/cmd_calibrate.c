@@ -81,15 +81,12 @@ static int parse_args(int argc, char **argv, calibrate_args *a)
                 return r;
             break;
         }
-        case OPT_BOARDS:
-            if (!fc_cli_parse_size(CMD, "--boards", optarg, 1000, &u))
-                return FC_EXIT_USAGE;
-            if (u < 1 || u > 8) {
-                fc_cli_errorf(CMD, "--boards: %llu is outside 1..8", u);
-                return FC_EXIT_INVALID;
-            }
-            a->opt.target.boards = (int)u;
+        case OPT_BOARDS: {
+            int r = fc_run_parse_boards(CMD, optarg, &a->opt.target);
+            if (r >= 0)
+                return r;
             break;
+        }
         case OPT_MAX_PIXELS:
             if (!fc_cli_parse_size(CMD, "--max-pixels", optarg, ~0ULL, &u))
                 return FC_EXIT_USAGE;

@@ -16,6 +16,19 @@
 #include "fmt.h"
 #include "feedcov/version.h"
 
+int fc_run_parse_boards(const char *cmd, const char *text, fc_image_target *t)
+{
+    unsigned long long u = 0;
+    if (!fc_cli_parse_size(cmd, "--boards", text, 1000, &u))
+        return FC_EXIT_USAGE;
+    if (u < 1 || u > 8) {
+        fc_cli_errorf(cmd, "--boards: %llu is outside 1..8", u);
+        return FC_EXIT_INVALID;
+    }
+    t->boards = (int)u;
+    return -1;
+}
+
 int fc_run_parse_chessboard(const char *cmd, const char *text, fc_image_target *t)
 {
     unsigned cols = 0, rows = 0;

@@ -40,6 +40,10 @@ void fc_run_csv_header(FILE *csv, double mm_per_px, const fc_image_target *targe
  * Returns -1, or after a message the exit code (usage: malformed; invalid: out of range). */
 int fc_run_parse_chessboard(const char *cmd, const char *text, fc_image_target *t);
 
+/* Parses --boards N (1..8) into t->boards. Returns -1, or after a message the exit code
+ * (usage: not a number; invalid: out of range). */
+int fc_run_parse_boards(const char *cmd, const char *text, fc_image_target *t);
+
 /* The comment line that says what the calibration target gave in one image (nothing
  * without a target). */
 void fc_run_csv_calibration(FILE *csv, const char *path, const fc_image_report *r);

@@ -356,6 +356,8 @@ check 5 "feedcov analyze: camtrunc.json: not valid JSON (near byte 26)" camrep -
 check 3 "feedcov calibrate: 0 boards found in 1 photo: a camera calibration needs at least 3 views (photos of the board at different angles and places)" cam.json -- "$FC" calibrate img/disc.png --chessboard 6x4:4 -q -o cam.json
 check 2 "feedcov calibrate: give -o camera.json (the camera file to write)" -- "$FC" calibrate img/disc.png --chessboard 6x4:4
 check 2 "feedcov calibrate: give --chessboard COLSxROWS:SQUARE_MM (the boards in the photos)" cam.json -- "$FC" calibrate img/disc.png -o cam.json
+check 3 "feedcov measure: --boards: 9 is outside 1..8" m.csv -- "$FC" measure img/disc.png --chessboard 6x4:4 --boards 9 -o m.csv
+check 2 "feedcov calibrate: --boards: 'z' is not a whole number in [0, 1000]" cam.json -- "$FC" calibrate img/disc.png --chessboard 6x4:4 --boards z -o cam.json
 check 2 "feedcov calibrate: -o img/disc.png: the same file as the input img/disc.png" -- "$FC" calibrate img/disc.png --chessboard 6x4:4 -o img/disc.png
 check 2 "feedcov measure: -o cam10.json: the same file as the input --camera cam10.json" -- "$FC" measure img/disc.png --chessboard 6x4:4 --camera cam10.json -o cam10.json
 # Absurd declared sizes: refused from the header, before a pixel buffer is allocated (the
