@@ -16,6 +16,13 @@
 #include "fmt.h"
 #include "feedcov/version.h"
 
+/* A path in a comment line: a newline in it would end the line. */
+static void put_comment_path(FILE *fp, const char *path)
+{
+    for (const char *s = path; *s; s++)
+        fputc(*s == '\n' || *s == '\r' ? '?' : *s, fp);
+}
+
 int fc_run_parse_boards(const char *cmd, const char *text, fc_image_target *t)
 {
     unsigned long long u = 0;
@@ -77,8 +84,7 @@ void fc_run_csv_calibration(FILE *fp, const char *path, const fc_image_report *r
     if (c->kind == FC_IMAGE_TARGET_NONE)
         return;
     fputs("# ", fp);
-    for (const char *s = path; *s; s++)
-        fputc(*s == '\n' || *s == '\r' ? '?' : *s, fp);
+    put_comment_path(fp, path);
     if (r->verdict == FC_IMAGE_NO_TARGET) {
         fprintf(fp, ": calibration: chessboard refused (%d found): %s\n", c->boards,
                 r->verdict_reason);
@@ -111,8 +117,7 @@ int fc_run_read_camera(const char *cmd, const char *path, fc_image_camera *cam)
 void fc_run_csv_camera(FILE *csv, const char *path, const fc_image_camera *cam)
 {
     fputs("# camera: ", csv);
-    for (const char *s = path; *s; s++)
-        fputc(*s == '\n' || *s == '\r' ? '?' : *s, csv);
+    put_comment_path(csv, path);
     fprintf(csv,
             ": calibrated on %d x %d photos from %d views, rms %.4f px; fx %.6g fy %.6g cx %.6g "
             "cy %.6g px; k1 %.6g k2 %.6g p1 %.6g p2 %.6g k3 %.6g\n",
@@ -209,8 +214,7 @@ void fc_run_csv_report(FILE *fp, const char *path, const fc_image_report *r)
         snprintf(ring, sizeof ring, "ring %d px (%s)", r->ring_px,
                  r->ring_auto ? "automatic" : "given");
     fputs("# ", fp);
-    for (const char *s = path; *s; s++)
-        fputc(*s == '\n' || *s == '\r' ? '?' : *s, fp);
+    put_comment_path(fp, path);
     fprintf(
         fp,
         ": %dx%d, %d channel(s), %d bit; background %s (%.4f,%.4f,%.4f BGR; %s); lighting: %s; "
@@ -244,8 +248,7 @@ void fc_run_csv_report(FILE *fp, const char *path, const fc_image_report *r)
         r->seconds_background, r->seconds_mask, r->seconds_blobs, r->seconds_particles);
     if (r->segmentation_warning) {
         fputs("# ", fp);
-        for (const char *s = path; *s; s++)
-            fputc(*s == '\n' || *s == '\r' ? '?' : *s, fp);
+        put_comment_path(fp, path);
         fprintf(fp, ": warning: %s\n", r->segmentation_reason);
     }
 }

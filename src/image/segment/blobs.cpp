@@ -60,15 +60,28 @@ bool blob_set::at_border(const cv::Rect &b, int r) const
     return b.x < r || b.y < r || b.x + b.width - 1 + r > W_ - 1 || b.y + b.height - 1 + r > H_ - 1;
 }
 
-/* A filled contour's solidity: its pixel count over its hull's pixels (the hull of the
- * contour's pixel centres grown by half a pixel). */
+/* npx over the pixels of hull h grown by half a pixel. */
+static double hull_solidity(const std::vector<cv::Point> &h, double npx)
+{
+    return npx / (cv::contourArea(h) + cv::arcLength(h, true) / 2 + 1);
+}
+
+double pixel_solidity(const std::vector<cv::Point> &c, double npx)
+{
+    std::vector<cv::Point> h;
+    cv::convexHull(c, h);
+    return hull_solidity(h, npx);
+}
+
+/* A filled contour's solidity, pixel_solidity at most 1, and 1 for a hull of fewer than
+ * three points. */
 static double contour_solidity(const std::vector<cv::Point> &c, int npx)
 {
     std::vector<cv::Point> h;
     cv::convexHull(c, h);
     if (h.size() < 3)
         return 1.0;
-    return std::min(1.0, npx / (cv::contourArea(h) + cv::arcLength(h, true) / 2 + 1));
+    return std::min(1.0, hull_solidity(h, npx));
 }
 
 /* The highest mask value in the blob (filled mask m over box b): MASK_ON, a pixel over the

@@ -45,10 +45,7 @@ bool nearly_convex(const cv::Mat &m)
     cv::findContours(m, cs, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
     if (cs.size() != 1)
         return false;
-    std::vector<cv::Point> h;
-    cv::convexHull(cs[0], h);
-    const double npx = cv::countNonZero(m);
-    return npx / (cv::contourArea(h) + cv::arcLength(h, true) / 2 + 1) >= 0.9;
+    return pixel_solidity(cs[0], cv::countNonZero(m)) >= 0.9;
 }
 
 /* Whether a region of the low threshold's mask (reg, 255, in a window of the image with a
@@ -126,7 +123,7 @@ template <typename T> void drop_shadow_like(const cv::Mat &sm, const shadow_ctx 
                 double t[3], k, rr;
                 c.bg->at(x + 0.5, y + 0.5, t);
                 shadow_of(v, t, 3, k, rr);
-                if (k >= c.kmin && k < c.kmax && rr <= c.eps)
+                if (shadow_like(c, k, rr))
                     l[x] = 0;
             }
         }

@@ -180,6 +180,18 @@ struct shadow_ctx {
     double min_area;      /* pieces smaller are dropped */
 };
 
+/* Whether a colour of brightness ratio k and distance r from the tray's line (shadow_of)
+ * is shadow-like: the tray's colour, darker, kmin <= k < kmax, within eps of the line. */
+inline bool shadow_like(const shadow_ctx &c, double k, double r)
+{
+    return k >= c.kmin && k < c.kmax && r <= c.eps;
+}
+
+/* A filled region's solidity from its outer contour c (pixel centres) and pixel count:
+ * npx over the pixels of the contour's hull grown by half a pixel (its area, half its
+ * perimeter and one). */
+double pixel_solidity(const std::vector<cv::Point> &c, double npx); /* blobs.cpp */
+
 /* eps for shadow_ctx: 1.5 times the 99th percentile of the tray pixels' distance from the
  * line through their background colour, in the smoothed image sm, over a grid of about
  * 65 000 pixels whose colour distance from the background is at most t (a few times the

@@ -94,7 +94,7 @@ bool remove_shadow(const shadow_ctx &c, const cv::Mat &m, cv::Point off,
             double t[3], k, r;
             c.bg->at(box.x + x + 0.5, box.y + y + 0.5, t);
             shadow_of(row + (size_t)(x + ox) * 3, t, 3, k, r);
-            const bool shade = k >= c.kmin && k < c.kmax && r <= c.eps;
+            const bool shade = shadow_like(c, k, r);
             if (!shade) {
                 cc[x] = 255;
                 ncore++;
@@ -193,10 +193,7 @@ bool remove_shadow(const shadow_ctx &c, const cv::Mat &m, cv::Point off,
         cv::findContours(p(r), pc, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
         if (pc.size() != 1)
             return false;
-        std::vector<cv::Point> h;
-        cv::convexHull(pc[0], h);
-        const double n = cv::countNonZero(p(r));
-        if (n / (cv::contourArea(h) + cv::arcLength(h, true) / 2 + 1) < 0.85)
+        if (pixel_solidity(pc[0], cv::countNonZero(p(r))) < 0.85)
             return false;
         ps.push_back(p(r).clone());
         po.push_back(off + r.tl());
