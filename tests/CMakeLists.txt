@@ -117,6 +117,9 @@ if(TARGET feedcov_image)
   add_test(NAME cli_measure COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/measure.sh
            $<TARGET_FILE:feedcov_cli> $<TARGET_FILE:feedcov_synth>
            ${PROJECT_SOURCE_DIR}/data/images ${CMAKE_CURRENT_BINARY_DIR}/cli_measure)
+  add_test(NAME cli_pile COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/pile.sh
+           $<TARGET_FILE:feedcov_cli> ${PROJECT_SOURCE_DIR}/data/images
+           ${PROJECT_SOURCE_DIR}/tools ${CMAKE_CURRENT_BINARY_DIR}/cli_pile)
 endif()
 add_test(NAME cli_predict COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/predict.sh $<TARGET_FILE:feedcov_cli>
          ${PROJECT_SOURCE_DIR}/data ${CMAKE_CURRENT_BINARY_DIR}/cli_predict)

@@ -14,9 +14,17 @@
  * across it (discs, rings, 8-connected only diagonally across it), blobs touching it from
  * one side only, one-pixel blobs on its rows, blobs nested in the hole of a ring across it
  * and of a ring beside it, a blob taller than a band, cores of two cuts that meet, random
- * discs and rings by the thousand, empty and full masks. Usage: test_kernels. */
+ * discs and rings by the thousand, empty and full masks.
+ *
+ * fc_img::flood_from_markers (Meyer's watershed) on a relief with one ridge, where the
+ * regions are known (each marker's side, up to the ridge; nothing beyond a wall of pixels
+ * not allowed), and on random reliefs against a plain priority-queue flooding written
+ * here (std::priority_queue keyed by level and arrival), label for label. Usage:
+ * test_kernels. */
 #include <cstdio>
 #include <cmath>
+#include <queue>
+#include <tuple>
 #include <string>
 #include <vector>
 
@@ -24,6 +32,7 @@
 
 #include "check.hpp"
 #include "image_impl.hpp"
+#include "kernel/flood.hpp"
 
 using fc_test::check;
 
@@ -135,6 +144,82 @@ static cv::Mat padded(int w, int h, int pad, std::vector<unsigned char> &buf)
     return cv::Mat(h, w, CV_8U, buf.data(), (size_t)(w + pad));
 }
 
+/* The reference flooding: a pixel enters at max(its elevation, the level it is reached
+ * from), first come first served on a level; 4-connected. */
+static cv::Mat flood_reference(const cv::Mat &elev, const cv::Mat &allowed, const cv::Mat &markers)
+{
+    cv::Mat lab = markers.clone();
+    cv::Mat queued(lab.size(), CV_8U, cv::Scalar(0));
+    using entry = std::tuple<int, long, int, int>; /* level, arrival, pixel, label */
+    std::priority_queue<entry, std::vector<entry>, std::greater<entry>> q;
+    long seq = 0;
+    const int W = lab.cols, H = lab.rows;
+    auto push = [&](int x, int y, int label, int level) {
+        const int dx[4] = {1, -1, 0, 0}, dy[4] = {0, 0, 1, -1};
+        for (int k = 0; k < 4; k++) {
+            const int u = x + dx[k], v = y + dy[k];
+            if (u < 0 || v < 0 || u >= W || v >= H || !allowed.at<unsigned char>(v, u) ||
+                lab.at<int>(v, u) || queued.at<unsigned char>(v, u))
+                continue;
+            queued.at<unsigned char>(v, u) = 1;
+            q.emplace(std::max<int>(elev.at<unsigned char>(v, u), level), seq++, v * W + u, label);
+        }
+    };
+    for (int y = 0; y < H; y++)
+        for (int x = 0; x < W; x++)
+            if (lab.at<int>(y, x) > 0)
+                push(x, y, lab.at<int>(y, x), 0);
+    while (!q.empty()) {
+        const auto [level, arrival, i, label] = q.top();
+        (void)arrival;
+        q.pop();
+        lab.at<int>(i / W, i % W) = label;
+        push(i % W, i / W, label, level);
+    }
+    return lab;
+}
+
+static void test_flood(cv::RNG &rng)
+{
+    /* one ridge at column 30, a wall (not allowed) at column 50, an island beyond it */
+    cv::Mat elev(40, 70, CV_8U, cv::Scalar(10)), allowed(40, 70, CV_8U, cv::Scalar(255));
+    elev.col(30).setTo(200);
+    allowed.col(50).setTo(0);
+    cv::Mat lab(40, 70, CV_32S, cv::Scalar(0));
+    lab.at<int>(20, 5) = 1;
+    lab.at<int>(5, 45) = 2;
+    fc_img::flood_from_markers(elev, allowed, lab);
+    int wrong = 0;
+    for (int y = 0; y < 40; y++)
+        for (int x = 0; x < 70; x++) {
+            const int l = lab.at<int>(y, x);
+            const int want = x < 30 ? 1 : x > 30 && x < 50 ? 2 : x == 30 ? -1 : 0;
+            if (want >= 0 ? l != want : !(l == 1 || l == 2))
+                wrong++;
+        }
+    check(wrong == 0, "flood: a ridge parts two markers, a wall stops them (" +
+                          std::to_string(wrong) + " pixels wrong)");
+    /* random reliefs, markers and allowed pixels, against the reference */
+    for (int t = 0; t < 40; t++) {
+        const int w = 1 + rng.uniform(0, 90), h = 1 + rng.uniform(0, 70);
+        cv::Mat e(h, w, CV_8U), a(h, w, CV_8U), m(h, w, CV_32S, cv::Scalar(0));
+        const int levels = t % 2 ? 4 : 256; /* few levels: many ties */
+        for (int y = 0; y < h; y++)
+            for (int x = 0; x < w; x++) {
+                e.at<unsigned char>(y, x) = (unsigned char)rng.uniform(0, levels);
+                a.at<unsigned char>(y, x) = rng.uniform(0.0, 1.0) < (t % 3 ? 0.95 : 0.7) ? 255 : 0;
+                if (rng.uniform(0.0, 1.0) < 0.01)
+                    m.at<int>(y, x) = 1 + rng.uniform(0, 9);
+            }
+        const cv::Mat ref = flood_reference(e, a, m);
+        cv::Mat got = m.clone();
+        fc_img::flood_from_markers(e, a, got);
+        check(cv::countNonZero(ref != got) == 0,
+              "flood: random relief " + std::to_string(t) + " (" + std::to_string(w) + "x" +
+                  std::to_string(h) + ", " + std::to_string(levels) + " levels) as the reference");
+    }
+}
+
 int main()
 {
     cv::RNG rng(20261213);
@@ -186,5 +271,6 @@ int main()
     std::printf("phi_table: worst |error| %.3g at %.4f\n", worst, worst_t);
     check(worst < 2e-10, "phi_table within 2e-10 of erfc on [-6, 6] (worst " +
                              std::to_string(worst) + " at " + std::to_string(worst_t) + ")");
+    test_flood(rng);
     return fc_test::finish("test_kernels");
 }

@@ -8,10 +8,10 @@ pkgs=(build-essential cmake pkg-config libgsl-dev libcjson-dev libopencv-dev lib
       zlib1g-dev libplplot-dev
       plplot-driver-cairo)
 if [[ "${1:-}" == "--test" ]]; then
-  pkgs+=(clang-format clang libclang-rt-14-dev chromium python3 valgrind time)
+  pkgs+=(clang-format clang libclang-rt-14-dev chromium python3 python3-numpy python3-pil python3-skimage valgrind time)
 fi
 if [[ "${1:-}" == "--tools" ]]; then
-  pkgs+=(python3 python3-numpy python3-scipy bc time imagej xvfb xauth openjdk-17-jdk-headless)
+  pkgs+=(python3 python3-numpy python3-scipy python3-pil python3-skimage bc time imagej xvfb xauth openjdk-17-jdk-headless)
 fi
 missing=()
 for p in "${pkgs[@]}"; do

@@ -196,6 +196,13 @@ typedef struct fc_image_options {
      * image's size (else FC_EINVAL). Read during the call only, owned by the caller.
      * Default NULL (no lens correction). */
     const struct fc_image_camera *camera;
+    /* A pile with no tray in view (gravel, pebbles): ON parts the image along the dark
+     * gaps and edges between the particles (a watershed from the particles' cores, see
+     * fc_image_report.pile) instead of thresholding against a background colour, and
+     * measures the regions by plain pixel counts (no background, so no sub-pixel edge,
+     * shadow, faint, texture or growing stage); OFF (the default) thresholds. AUTO is
+     * OFF. */
+    fc_image_switch pile;
 } fc_image_options;
 
 /* Fills opt with the defaults above. */
@@ -441,6 +448,11 @@ typedef struct fc_image_report {
     /* the calibration target (fc_image_options.target) */
     fc_image_calibration calib;
     size_t rejected_target; /* particles left out because they reach a board's region */
+    /* pile mode (fc_image_options.pile): 1 if it ran, the black top-hat's radius that
+     * took the gaps between the particles, and the particles' cores flooded */
+    int pile;
+    int pile_gap_px;
+    size_t pile_cores;
 } fc_image_report;
 
 /* The convexity check's constants (fc_image_report.segmentation_warning). */

@@ -59,7 +59,8 @@ static void usage(FILE *fp)
           "                            --camera FILE: the lens undone (feedcov calibrate)\n"
           "  --particles FILE.csv...   measured tables (area in mm^2, hull_perimeter in mm,\n"
           "                            optional weight) instead of images\n"
-          "  --threshold T, --min-area PX   passed to the measurement (see feedcov measure)\n"
+          "  --threshold T, --min-area PX, --pile on|off   passed to the measurement (see\n"
+          "                            feedcov measure)\n"
           "Feeder (optional; without them the report gives fractions only):\n"
           "  --belt-width M            belt (or chute) width in m\n"
           "  --belt-speed M_PER_S      belt speed in m/s\n"
@@ -102,6 +103,7 @@ enum {
     OPT_PARTICLES,
     OPT_THRESHOLD,
     OPT_MIN_AREA,
+    OPT_PILE,
     OPT_WIDTH,
     OPT_SPEED,
     OPT_RATE,
@@ -155,6 +157,7 @@ static int parse_args(int argc, char **argv, analyze_args *a)
         {"particles", no_argument, NULL, OPT_PARTICLES},
         {"threshold", required_argument, NULL, OPT_THRESHOLD},
         {"min-area", required_argument, NULL, OPT_MIN_AREA},
+        {"pile", required_argument, NULL, OPT_PILE},
         {"belt-width", required_argument, NULL, OPT_WIDTH},
         {"belt-speed", required_argument, NULL, OPT_SPEED},
         {"plane-rate", required_argument, NULL, OPT_RATE},
@@ -230,6 +233,13 @@ static int parse_args(int argc, char **argv, analyze_args *a)
                 fc_cli_errorf(CMD, "--threshold: %g is outside (0, 1.8)", a->io.threshold);
                 return FC_EXIT_INVALID;
             }
+            break;
+        case OPT_PILE:
+            if (strcmp(optarg, "on") && strcmp(optarg, "off")) {
+                fc_cli_errorf(CMD, "--pile: '%s' is neither on nor off", optarg);
+                return FC_EXIT_USAGE;
+            }
+            a->io.pile = strcmp(optarg, "on") ? FC_IMAGE_OFF : FC_IMAGE_ON;
             break;
         case OPT_MIN_AREA:
             if (!fc_cli_parse_double(CMD, "--min-area", optarg, &a->io.min_area_px))
@@ -637,7 +647,8 @@ int fc_cmd_analyze(int argc, char **argv)
             free(ovdir);
             goto fail;
         }
-        fc_run_csv_header(csv, a.mm_per_px, &a.io.target, a.io.subpixel);
+        fc_run_csv_header(csv, a.mm_per_px, &a.io.target,
+                          a.io.pile == FC_IMAGE_ON ? 2 : a.io.subpixel);
         if (a.camera_path)
             fc_run_csv_camera(csv, a.camera_path, &a.camera);
         int measured = fc_run_measure(CMD, a.inputs, a.ninputs, &a.io, a.mm_per_px, csv, ovdir,

@@ -75,6 +75,10 @@ static void usage(FILE *fp)
           "                        below the threshold (half of it, in the image smoothed\n"
           "                        by 1 px), not shadow-like: colour images with the\n"
           "                        shadow test (default and on), or not\n"
+          "  --pile on|off         a pile with no tray in view (gravel, pebbles): part it\n"
+          "                        along the dark gaps between the particles, measured by\n"
+          "                        pixel counts (on), or threshold against the tray (off,\n"
+          "                        default)\n"
           "  --shadows auto|on|off measure particles that hold a cast shadow against the\n"
           "                        shadow and part particles that shadows join (default\n"
           "                        and on), or not\n"
@@ -126,6 +130,7 @@ enum {
     OPT_FAINT,
     OPT_TEXTURE,
     OPT_GROW,
+    OPT_PILE,
     OPT_SHADOWS,
     OPT_EDGE_SELECT,
     OPT_LUMA_EDGES,
@@ -184,6 +189,7 @@ static int parse_args(int argc, char **argv, measure_args *a)
         {"faint", required_argument, NULL, OPT_FAINT},
         {"texture", required_argument, NULL, OPT_TEXTURE},
         {"grow", required_argument, NULL, OPT_GROW},
+        {"pile", required_argument, NULL, OPT_PILE},
         {"shadows", required_argument, NULL, OPT_SHADOWS},
         {"edge-select", required_argument, NULL, OPT_EDGE_SELECT},
         {"luma-edges", required_argument, NULL, OPT_LUMA_EDGES},
@@ -294,6 +300,13 @@ static int parse_args(int argc, char **argv, measure_args *a)
         case OPT_GROW:
             if (!parse_switch("--grow", optarg, &a->opt.grow))
                 return FC_EXIT_USAGE;
+            break;
+        case OPT_PILE:
+            if (strcmp(optarg, "on") && strcmp(optarg, "off")) {
+                fc_cli_errorf(CMD, "--pile: '%s' is neither on nor off", optarg);
+                return FC_EXIT_USAGE;
+            }
+            a->opt.pile = strcmp(optarg, "on") ? FC_IMAGE_OFF : FC_IMAGE_ON;
             break;
         case OPT_SHADOWS:
             if (!parse_switch("--shadows", optarg, &a->opt.shadows))
@@ -503,7 +516,8 @@ int fc_cmd_measure(int argc, char **argv)
         const int mm = a.mm_per_px > 0 || a.opt.target.kind != FC_IMAGE_TARGET_NONE;
         fc_outline_write_header(olines.fp, fc_version(), mm ? "mm" : "px", NULL);
     }
-    fc_run_csv_header(out.fp, a.mm_per_px, &a.opt.target, a.opt.subpixel);
+    fc_run_csv_header(out.fp, a.mm_per_px, &a.opt.target,
+                      a.opt.pile == FC_IMAGE_ON ? 2 : a.opt.subpixel);
     if (a.camera_path)
         fc_run_csv_camera(out.fp, a.camera_path, &a.camera);
     int first_fail = 0, measured = 0;

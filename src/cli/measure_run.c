@@ -173,7 +173,10 @@ void fc_run_csv_header(FILE *csv, double mm_per_px, const fc_image_target *targe
     }
     if (mm_per_px > 0)
         fprintf(csv, "%.17g mm/px (area in mm^2, lengths in mm)", mm_per_px);
-    fprintf(csv, "; %s measurement\n", subpixel ? "sub-pixel" : "pixel-count (--pixel)");
+    fprintf(csv, "; %s measurement\n",
+            subpixel == 2 ? "pixel-count (pile mode)"
+            : subpixel    ? "sub-pixel"
+                          : "pixel-count (--pixel)");
     fputs("image,id,cx_px,cy_px,area_px,hull_perimeter_px,area_mm2,hull_perimeter_mm,area,hull_"
           "perimeter,shape_factor,hull_area,solidity,feret_max,feret_min,eq_diameter,aspect_"
           "ratio,border,weight,cx_mm,cy_mm\n",
@@ -246,6 +249,14 @@ void fc_run_csv_report(FILE *fp, const char *path, const fc_image_report *r)
         FC_IMAGE_CONVEXITY_MIN_AREA, FC_IMAGE_CONVEXITY_SOLIDITY, r->particles,
         100.0 * r->foreground_fraction, r->seconds_decode, r->seconds_measure,
         r->seconds_background, r->seconds_mask, r->seconds_blobs, r->seconds_particles);
+    if (r->pile) {
+        fputs("# ", fp);
+        put_comment_path(fp, path);
+        fprintf(fp,
+                ": pile mode: %zu particle cores flooded between the gaps (black top-hat of "
+                "%d px), particles measured by pixel counts\n",
+                r->pile_cores, r->pile_gap_px);
+    }
     if (r->segmentation_warning) {
         fputs("# ", fp);
         put_comment_path(fp, path);

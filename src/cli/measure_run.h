@@ -33,7 +33,8 @@ int fc_run_measure(const char *cmd, char *const *images, int n, const fc_image_o
 void fc_run_images_free(fc_run_image *info, int n);
 
 /* Writes the CSV header of the particle table (scale, or the calibration target if
- * target is not NULL and not FC_IMAGE_TARGET_NONE, in the comment line). */
+ * target is not NULL and not FC_IMAGE_TARGET_NONE, in the comment line). subpixel: 1
+ * sub-pixel measurement, 0 pixel counts (--pixel), 2 pixel counts of pile mode. */
 void fc_run_csv_header(FILE *csv, double mm_per_px, const fc_image_target *target, int subpixel);
 
 /* Parses --chessboard COLSxROWS:SQUARE_MM[:BORDER_MM] into t (boards left as they are).

@@ -28,6 +28,7 @@ add_library(feedcov_image_objects OBJECT
   kernel/alloc.cpp
   kernel/chamfer3.cpp
   kernel/contours.cpp
+  kernel/flood.cpp
   kernel/parallel.cpp
   kernel/phi_table.cpp
   kernel/stats.cpp
@@ -39,6 +40,7 @@ add_library(feedcov_image_objects OBJECT
   segment/mask.cpp
   segment/weak.cpp
   segment/grow.cpp
+  segment/pile.cpp
   segment/texture.cpp
   segment/blobs.cpp
   segment/split.cpp

@@ -65,7 +65,8 @@ void check_options(const fc_image_options &o)
         throw failure{FC_EINVAL, "threads " + std::to_string(o.threads) + " is outside 0..1024"};
     if ((unsigned)o.background > 2u || (unsigned)o.lighting > 2u || (unsigned)o.faint > 2u ||
         (unsigned)o.texture > 2u || (unsigned)o.grow > 2u || (unsigned)o.shadows > 2u ||
-        (unsigned)o.split > 2u || (unsigned)o.edge_select > 2u || (unsigned)o.luma_edges > 2u)
+        (unsigned)o.split > 2u || (unsigned)o.pile > 2u || (unsigned)o.edge_select > 2u ||
+        (unsigned)o.luma_edges > 2u)
         throw failure{FC_EINVAL, "unknown stage switch value"};
     check_target(o.target);
     if (const fc_image_camera *c = o.camera)
@@ -180,6 +181,7 @@ void fc_image_options_default(fc_image_options *opt)
     opt->split = FC_IMAGE_AUTO;
     opt->edge_select = FC_IMAGE_AUTO;
     opt->luma_edges = FC_IMAGE_AUTO;
+    opt->pile = FC_IMAGE_OFF;
     opt->keep_border = 0;
     opt->subpixel = 1;
     opt->curvature = 1;

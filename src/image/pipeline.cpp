@@ -279,6 +279,81 @@ void set_verdict(const fc_image_options &o, double dmax, double scale, fc_image_
 
 } // namespace
 
+/* Pile mode (o.pile): the parts pile.cpp parts the image into, measured by plain pixel
+ * counts (no background to refine edges against); board_region (a calibration target's,
+ * or empty) and pm as for run. */
+void run_pile(const cv::Mat &img, const fc_image_options &o, double scale, bool target,
+              const plane_map &pm, const cv::Mat &board_region, fc_image_result &res,
+              bool keep_image, int64 t0)
+{
+    fc_image_report &rep = res.rep;
+    const bool want_outlines = o.want_outlines || target;
+    int64 t1 = cv::getTickCount();
+    std::vector<part> all, parts;
+    size_t small = 0;
+    rep.pile = 1;
+    std::snprintf(rep.background_reason, sizeof rep.background_reason,
+                  "none looked for: pile mode, parted along the gaps");
+    std::snprintf(rep.lighting_reason, sizeof rep.lighting_reason, "not looked at (pile mode)");
+    rep.pile_cores =
+        pile_parts(img, scale, std::max(o.min_area_px, 1.0), rep.pile_gap_px, all, small);
+    rep.blobs = all.size() + small;
+    rep.rejected_small = small;
+    rep.rejected_border = 0;
+    cv::Mat mask(img.size(), CV_8U, cv::Scalar(0));
+    for (auto &p : all) {
+        if (p.border && !o.keep_border) {
+            rep.rejected_border++;
+            continue;
+        }
+        mask(p.box).setTo(MASK_ON, p.mask);
+        parts.push_back(std::move(p));
+    }
+    rep.seconds_mask = seconds_since(t1);
+    t1 = cv::getTickCount();
+    background bg;
+    bg.ch = img.channels();
+    const std::vector<cut_list> no_cuts;
+    measure_ctx ctx{};
+    ctx.img = &img;
+    ctx.mask = &mask;
+    ctx.bg = &bg;
+    ctx.scale = scale;
+    ctx.ring = 2;
+    ctx.subpixel = 0;
+    ctx.curvature = 0;
+    ctx.blob_cuts = &no_cuts;
+    std::vector<std::vector<cv::Point2f>> hulls(parts.size());
+    std::vector<part_flags> flags(parts.size());
+    std::vector<std::vector<double>> outlines(want_outlines ? parts.size() : 0);
+    res.particles.assign(parts.size(), fc_particle{});
+    measure_parts(ctx, parts, 0, true, res.particles, hulls, flags,
+                  want_outlines ? &outlines : nullptr);
+    drop_degenerate(flags, res.particles, hulls, outlines, rep);
+    if (target) {
+        to_plane(pm, board_region, flags, hulls, outlines, o.want_outlines != 0, res);
+        if (!o.want_outlines)
+            outlines.clear();
+    }
+    count_flags(flags, rep);
+    rep.particles = res.particles.size();
+    rep.seconds_particles = seconds_since(t1);
+    if (keep_image)
+        res.hulls.swap(hulls);
+    res.outlines.swap(outlines);
+    rep.foreground_fraction = (double)cv::countNonZero(mask) / ((double)mask.cols * mask.rows);
+    rep.verdict = FC_IMAGE_MEASURED;
+    if (res.particles.empty()) {
+        rep.verdict = FC_IMAGE_NO_PARTICLES;
+        std::snprintf(rep.verdict_reason, sizeof rep.verdict_reason,
+                      "pile mode: all %zu regions rejected: %zu smaller than %g px, %zu cut by "
+                      "the border",
+                      rep.blobs, rep.rejected_small, o.min_area_px, rep.rejected_border);
+    }
+    check_convexity(res.particles, rep);
+    rep.seconds_measure = seconds_since(t0);
+}
+
 void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res, bool keep_image,
          chroma_sampling chroma)
 {
@@ -310,6 +385,10 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
     cv::Mat board_region;
     if (target && !calibrate(img, img_in, o.target, ln, res, pmap, board_region)) {
         rep.seconds_measure = seconds_since(t0);
+        return;
+    }
+    if (o.pile == FC_IMAGE_ON) {
+        run_pile(img, o, scale, target, pmap, board_region, res, keep_image, t0);
         return;
     }
     /* 1. background colour, lighting, noise and threshold from a subsample */

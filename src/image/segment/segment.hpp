@@ -217,6 +217,13 @@ bool remove_shadow(const shadow_ctx &c, const cv::Mat &m, cv::Point off,
 size_t grow_blobs(const cv::Mat &sm, const background &bg, double t_high, double t_low,
                   double scale, const shadow_ctx &sc, cv::Mat &mask, double &t_used);
 
+/* Pile mode (pile.cpp): the image parted along the dark gaps and edges between the
+ * particles of a pile with no tray in view, by a watershed from the particles' cores;
+ * the regions of at least min_area px in parts (small: those left out). Returns the
+ * number of cores; gap_px, the radius of the black top-hat that took the gaps. */
+size_t pile_parts(const cv::Mat &img, double scale, double min_area, int &gap_px,
+                  std::vector<part> &parts, size_t &small);
+
 /* Stage 4 (blobs.cpp): the outer contours of the mask, each filled (holes closed),
  * tested against the border for a ring and split (split.cpp) into parts. */
 using cut_list = std::vector<std::pair<cv::Point, cv::Point>>;
