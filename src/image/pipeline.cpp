@@ -256,7 +256,8 @@ void set_verdict(const fc_image_options &o, double dmax, double scale, fc_image_
     if (rep.foreground_fraction > 0.9) {
         rep.verdict = FC_IMAGE_NO_BACKGROUND;
         std::snprintf(rep.verdict_reason, sizeof rep.verdict_reason,
-                      "the foreground covers %.1f%% of the image: no background to measure against",
+                      "the foreground covers %.1f%% of the image: no background to measure against "
+                      "(a pile with no tray in view: pile mode, --pile on)",
                       100 * rep.foreground_fraction);
         res.particles.clear();
         res.hulls.clear();
