@@ -4,7 +4,7 @@
 # --tools what the comparison and benchmark scripts use: the image front end's, and
 # tools/bench_fit.sh's numpy/scipy reference)
 set -euo pipefail
-pkgs=(build-essential cmake pkg-config libgsl-dev libcjson-dev libopencv-dev libopencv-videoio-dev libjpeg-dev libpng-dev libtiff-dev
+pkgs=(build-essential cmake pkg-config libgsl-dev libcjson-dev libopencv-dev libopencv-contrib-dev libopencv-videoio-dev libjpeg-dev libpng-dev libtiff-dev
       zlib1g-dev libplplot-dev
       plplot-driver-cairo)
 if [[ "${1:-}" == "--test" ]]; then

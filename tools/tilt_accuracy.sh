@@ -3,20 +3,28 @@
 # of two 6x4 boards of 4 mm squares and 40 ellipses (tools/synth/tilt.cpp: blur 0.8 px,
 # noise 1 %, JPEG 92) at tilts 0-30 degrees, SEEDS seeds each, scored against their
 # truth in tray mm; beside it the best single scale of each photo (the one that makes its
-# median particle's area right). Usage: tools/tilt_accuracy.sh BUILD_DIR [SEEDS].
+# median particle's area right). With TARGET aruco, four ArUco markers of 20 mm
+# (dictionary 4X4_50) near the photo's corners instead of the boards, measured with
+# --aruco 4X4_50:20. Usage: tools/tilt_accuracy.sh BUILD_DIR [SEEDS] [chessboard|aruco].
 # GPL-3.0-or-later.
 set -euo pipefail
-B=${1:?usage: tilt_accuracy.sh BUILD_DIR [SEEDS]}
+B=${1:?usage: tilt_accuracy.sh BUILD_DIR [SEEDS] [chessboard|aruco]}
 SEEDS=${2:-3}
+TARGET=${3:-chessboard}
+case "$TARGET" in
+  chessboard) GEN=(--boards 2); OPT=(--chessboard 6x4:4 --boards 2) ;;
+  aruco) GEN=(--boards 0 --markers 4); OPT=(--aruco 4X4_50:20 --boards 4) ;;
+  *) echo "tilt_accuracy.sh: TARGET is chessboard or aruco" >&2; exit 2 ;;
+esac
 W=$(mktemp -d)
 trap 'rm -rf "$W"' EXIT
 echo "| tilt (deg) | photos | particles found | area median abs. error | area 90th pct | hull perimeter median abs. error | single best scale: area median abs. error | tilt measured | residual px rms | boards disagree by |"
 echo "|---|---|---|---|---|---|---|---|---|---|"
 for tilt in 0 5 10 15 20 25 30; do
   for s in $(seq 1 "$SEEDS"); do
-    "$B/src/image/feedcov_tilt" "$W/t$tilt-$s.jpg" --tilt "$tilt" --boards 2 --seed $((100 * tilt + s)) \
+    "$B/src/image/feedcov_tilt" "$W/t$tilt-$s.jpg" --tilt "$tilt" "${GEN[@]}" --seed $((100 * tilt + s)) \
       --truth "$W/t$tilt-$s.truth.csv"
-    "$B/feedcov" measure "$W/t$tilt-$s.jpg" --chessboard 6x4:4 --boards 2 -q -o "$W/t$tilt-$s.csv"
+    "$B/feedcov" measure "$W/t$tilt-$s.jpg" "${OPT[@]}" -q -o "$W/t$tilt-$s.csv"
   done
   /usr/bin/python3 - "$W" "$tilt" "$SEEDS" <<'PY'
 import csv, math, re, sys

@@ -75,25 +75,41 @@ typedef enum fc_image_switch {
  * physical quantities are computed on the tray plane from its outline and hull mapped
  * through it (fc_plane_particle). The boards and their white border are painted over with
  * the colour around them before segmentation and never counted as particles; a particle
- * reaching a board's region is left out (fc_image_report.rejected_target). */
+ * reaching a board's region is left out (fc_image_report.rejected_target). ArUco markers
+ * (OpenCV's aruco module, detectMarkers with sub-pixel corners) serve the same way: each
+ * marker is a board of 4 corners (its black square's), and all of them enter the one fit. */
 typedef enum fc_image_target_kind {
-    FC_IMAGE_TARGET_NONE = 0,      /* no target: pixel units only */
-    FC_IMAGE_TARGET_CHESSBOARD = 1 /* printed chessboards of one pattern */
+    FC_IMAGE_TARGET_NONE = 0,       /* no target: pixel units only */
+    FC_IMAGE_TARGET_CHESSBOARD = 1, /* printed chessboards of one pattern */
+    FC_IMAGE_TARGET_ARUCO = 2       /* printed ArUco markers of one dictionary and size */
 } fc_image_target_kind;
 
 typedef struct fc_image_target {
     fc_image_target_kind kind;
-    /* inner corners per row and per column, as OpenCV's patternSize (a board of 7 x 5
-     * squares has 6 x 4); each 2..64 */
+    /* chessboard: inner corners per row and per column, as OpenCV's patternSize (a board
+     * of 7 x 5 squares has 6 x 4); each 2..64. ArUco: unused. */
     int cols, rows;
-    double square_mm; /* side of a square on the tray, mm (> 0) */
-    /* the board's margin beyond its outer squares (its white border) that is painted over
-     * and kept free of particles, mm; negative: one square. Default -1. */
+    /* chessboard: side of a square on the tray, mm (> 0); ArUco: side of a marker's black
+     * square (its outer edge), mm (> 0) */
+    double square_mm;
+    /* the margin beyond a board's outer squares or a marker's black square (the white
+     * border) that is painted over and kept free of particles, mm; negative: one square
+     * (chessboard) or one cell of the marker's grid (ArUco). Default -1. */
     double border_mm;
-    /* boards expected: 0 any number from 1 to 8, else exactly this many (1..8); a photo
-     * with another number is refused (FC_IMAGE_NO_TARGET). Default 0. */
+    /* boards (or markers) expected: 0 any number from 1 to 8, else exactly this many
+     * (1..8); a photo with another number is refused (FC_IMAGE_NO_TARGET). Default 0. */
     int boards;
+    /* ArUco: the dictionary, OpenCV's number of it (cv::aruco::PREDEFINED_DICTIONARY_NAME,
+     * 0..20: DICT_4X4_50 = 0 ... DICT_APRILTAG_36h11 = 20; fc_image_aruco_dictionary
+     * gives it from its name). Chessboard: unused. Default 0. */
+    int dictionary;
 } fc_image_target;
+
+/* The number of OpenCV's predefined ArUco dictionary called name ("4X4_50", "5X5_100",
+ * ..., "7X7_1000", "ARUCO_ORIGINAL", "APRILTAG_16h5", "APRILTAG_25h9", "APRILTAG_36h10",
+ * "APRILTAG_36h11"; a "DICT_" prefix and the letters' case are ignored), or -1 if there is
+ * none of that name. Thread-safe. */
+FC_IMAGE_API int fc_image_aruco_dictionary(const char *name);
 
 typedef struct fc_image_options {
     /* sizeof(fc_image_options) as the caller was compiled with, set by
@@ -303,8 +319,8 @@ typedef enum fc_image_verdict {
  * there; boards that differ by more than 2 % are refused. */
 typedef struct fc_image_calibration {
     fc_image_target_kind kind;
-    int boards;     /* boards found */
-    size_t corners; /* inner corners used in the fit */
+    int boards;     /* boards (or markers) found */
+    size_t corners; /* corners used in the fit (a marker's are its 4) */
     double residual_rms_px, residual_max_px;
     double residual_rms_mm; /* the same on the tray: detected corners mapped there */
     double tilt_deg;

@@ -57,6 +57,8 @@ static void usage(FILE *fp)
           "                            on the tray, each particle on the tray plane (see\n"
           "                            feedcov measure --help); --boards N: exactly N;\n"
           "                            --camera FILE: the lens undone (feedcov calibrate)\n"
+          "  --aruco DICT:SIZE_MM[:MARGIN_MM]  or units from printed ArUco markers (2 to 8;\n"
+          "                            see feedcov measure --help)\n"
           "  --particles FILE.csv...   measured tables (area in mm^2, hull_perimeter in mm,\n"
           "                            optional weight) instead of images\n"
           "  --threshold T, --min-area PX   passed to the measurement (see feedcov measure)\n"
@@ -88,7 +90,7 @@ static void usage(FILE *fp)
           "\n"
           "Exit codes: 0 success, 2 usage, 3 invalid value, 4 unreadable input, 5 malformed\n"
           "input, 6 output not written, 7 numerical failure, 10 no particles in any image,\n"
-          "12 calibration target refused (--chessboard);\n"
+          "12 calibration target refused (--chessboard, --aruco);\n"
           "when some images fail and others do not, the report is written, the failures are\n"
           "listed in it and on standard error, and the exit code is that of the first failure.\n",
           fp);
@@ -98,6 +100,7 @@ enum {
     OPT_SCALE = 1000,
     OPT_DPI,
     OPT_CHESSBOARD,
+    OPT_ARUCO,
     OPT_BOARDS,
     OPT_PARTICLES,
     OPT_THRESHOLD,
@@ -150,6 +153,7 @@ static int parse_args(int argc, char **argv, analyze_args *a)
         {"scale", required_argument, NULL, OPT_SCALE},
         {"dpi", required_argument, NULL, OPT_DPI},
         {"chessboard", required_argument, NULL, OPT_CHESSBOARD},
+        {"aruco", required_argument, NULL, OPT_ARUCO},
         {"boards", required_argument, NULL, OPT_BOARDS},
         {"camera", required_argument, NULL, OPT_CAMERA},
         {"particles", no_argument, NULL, OPT_PARTICLES},
@@ -179,7 +183,7 @@ static int parse_args(int argc, char **argv, analyze_args *a)
     fc_fit_options_default(&a->fo);
     opterr = 0;
     optind = 1;
-    int c, has_scale = 0, has_dpi = 0, has_boards = 0;
+    int c, has_scale = 0, has_dpi = 0, has_boards = 0, n_targets = 0;
     unsigned long long u;
     double v;
     while ((c = getopt_long(argc, argv, ":ho:q", longopts, NULL)) != -1) {
@@ -204,10 +208,18 @@ static int parse_args(int argc, char **argv, analyze_args *a)
                 return FC_EXIT_INVALID;
             *(c == OPT_SCALE ? &has_scale : &has_dpi) = 1;
             break;
+        case OPT_ARUCO: {
+            int r = fc_run_parse_aruco(CMD, optarg, &a->io.target);
+            if (r >= 0)
+                return r;
+            n_targets++;
+            break;
+        }
         case OPT_CHESSBOARD: {
             int r = fc_run_parse_chessboard(CMD, optarg, &a->io.target);
             if (r >= 0)
                 return r;
+            n_targets++;
             break;
         }
         case OPT_BOARDS: {
@@ -349,16 +361,20 @@ static int parse_args(int argc, char **argv, analyze_args *a)
         return FC_EXIT_USAGE;
     }
     const int has_target = a->io.target.kind != FC_IMAGE_TARGET_NONE;
+    if (n_targets > 1) {
+        fc_cli_errorf(CMD, "--chessboard, --aruco: give one calibration target");
+        return FC_EXIT_USAGE;
+    }
     if ((has_scale || has_dpi) && has_target) {
-        fc_cli_errorf(CMD, "--chessboard gives the scale: no --scale or --dpi with it");
+        fc_cli_errorf(CMD, "--chessboard or --aruco gives the scale: no --scale or --dpi with it");
         return FC_EXIT_USAGE;
     }
     if (has_boards && !has_target) {
-        fc_cli_errorf(CMD, "--boards: give --chessboard too");
+        fc_cli_errorf(CMD, "--boards: give --chessboard or --aruco too");
         return FC_EXIT_USAGE;
     }
     if (a->camera_path && !has_target) {
-        fc_cli_errorf(CMD, "--camera: give --chessboard too");
+        fc_cli_errorf(CMD, "--camera: give --chessboard or --aruco too");
         return FC_EXIT_USAGE;
     }
     if (a->camera_path) {
@@ -368,12 +384,12 @@ static int parse_args(int argc, char **argv, analyze_args *a)
         a->io.camera = &a->camera;
     }
     if (a->from_tables && has_target) {
-        fc_cli_errorf(CMD, "--particles tables are already calibrated: no --chessboard");
+        fc_cli_errorf(CMD, "--particles tables are already calibrated: no --chessboard or --aruco");
         return FC_EXIT_USAGE;
     }
     if (!a->from_tables && !(has_scale || has_dpi || has_target)) {
         fc_cli_errorf(CMD, "images need a scale: give --scale MM_PER_PX, --dpi DPI or "
-                           "--chessboard COLSxROWS:SQUARE_MM");
+                           "--chessboard COLSxROWS:SQUARE_MM or --aruco DICT:SIZE_MM");
         return FC_EXIT_USAGE;
     }
     if (a->from_tables && (has_scale || has_dpi)) {

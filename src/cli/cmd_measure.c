@@ -42,8 +42,13 @@ static void usage(FILE *fp)
           "                        every board found, one homography to the tray fitted,\n"
           "                        each particle measured on the tray plane in mm; the\n"
           "                        boards are never particles; instead of --scale, --dpi\n"
-          "  --boards N            with --chessboard: exactly N boards (1-8; default any)\n"
-          "  --camera FILE         with --chessboard: undo the lens distortion calibrated by\n"
+          "  --aruco DICT:SIZE_MM[:MARGIN_MM]  units from printed ArUco markers instead\n"
+          "                        (OpenCV dictionary, e.g. 4X4_50:20 for markers of 20 mm;\n"
+          "                        margin: their white border, default one cell): each\n"
+          "                        marker's 4 corners enter the same fit; 2 to 8 markers\n"
+          "  --boards N            with --chessboard or --aruco: exactly N boards or markers\n"
+          "                        (1-8; default any)\n"
+          "  --camera FILE         with a target: undo the lens distortion calibrated by\n"
           "                        feedcov calibrate (outlines and corners, not the image)\n",
           fp);
     fputs("  -o, --output FILE     the CSV (whole or not at all; default standard output)\n"
@@ -106,8 +111,9 @@ static void usage(FILE *fp)
           "Exit codes: 0 success, 2 usage, 3 invalid value, 4 unreadable file,\n"
           "5 malformed or truncated image, 6 output not written, 8 image over the pixel\n"
           "limit, 9 unsupported image format, 10 no particles found, 11 no background\n"
-          "(the foreground covers the image), 12 calibration target refused (no board,\n"
-          "a board cut by the frame, not --boards N of them, boards that disagree).\n",
+          "(the foreground covers the image), 12 calibration target refused (no board or\n"
+          "fewer than 2 markers, one cut by the frame, not --boards N of them, boards or\n"
+          "markers that disagree).\n",
           fp);
 }
 
@@ -115,6 +121,7 @@ enum {
     OPT_SCALE = 1000,
     OPT_DPI,
     OPT_CHESSBOARD,
+    OPT_ARUCO,
     OPT_BOARDS,
     OPT_OVERLAY,
     OPT_OUTLINES,
@@ -171,6 +178,7 @@ static int parse_args(int argc, char **argv, measure_args *a)
         {"scale", required_argument, NULL, OPT_SCALE},
         {"dpi", required_argument, NULL, OPT_DPI},
         {"chessboard", required_argument, NULL, OPT_CHESSBOARD},
+        {"aruco", required_argument, NULL, OPT_ARUCO},
         {"boards", required_argument, NULL, OPT_BOARDS},
         {"camera", required_argument, NULL, OPT_CAMERA},
         {"output", required_argument, NULL, 'o'},
@@ -198,7 +206,7 @@ static int parse_args(int argc, char **argv, measure_args *a)
         {NULL, 0, NULL, 0}};
     memset(a, 0, sizeof *a);
     fc_image_options_default(&a->opt);
-    int have_scale = 0, have_dpi = 0, have_boards = 0;
+    int have_scale = 0, have_dpi = 0, have_boards = 0, n_targets = 0;
     double v;
     unsigned long long u;
     opterr = 0;
@@ -234,10 +242,18 @@ static int parse_args(int argc, char **argv, measure_args *a)
             if (!fc_cli_check_pixel_size(CMD, c == OPT_DPI, v, a->mm_per_px))
                 return FC_EXIT_INVALID;
             break;
+        case OPT_ARUCO: {
+            int r = fc_run_parse_aruco(CMD, optarg, &a->opt.target);
+            if (r >= 0)
+                return r;
+            n_targets++;
+            break;
+        }
         case OPT_CHESSBOARD: {
             int r = fc_run_parse_chessboard(CMD, optarg, &a->opt.target);
             if (r >= 0)
                 return r;
+            n_targets++;
             break;
         }
         case OPT_BOARDS: {
@@ -365,17 +381,21 @@ static int parse_args(int argc, char **argv, measure_args *a)
         fc_cli_errorf(CMD, "--scale and --dpi: give at most one");
         return FC_EXIT_USAGE;
     }
+    if (n_targets > 1) {
+        fc_cli_errorf(CMD, "--chessboard, --aruco: give one calibration target");
+        return FC_EXIT_USAGE;
+    }
     if ((have_scale || have_dpi) && a->opt.target.kind != FC_IMAGE_TARGET_NONE) {
-        fc_cli_errorf(CMD, "--chessboard gives the scale: no --scale or --dpi with it");
+        fc_cli_errorf(CMD, "--chessboard or --aruco gives the scale: no --scale or --dpi with it");
         return FC_EXIT_USAGE;
     }
     if (have_boards && a->opt.target.kind == FC_IMAGE_TARGET_NONE) {
-        fc_cli_errorf(CMD, "--boards: give --chessboard too");
+        fc_cli_errorf(CMD, "--boards: give --chessboard or --aruco too");
         return FC_EXIT_USAGE;
     }
     if (a->camera_path && a->opt.target.kind == FC_IMAGE_TARGET_NONE) {
-        fc_cli_errorf(CMD, "--camera: give --chessboard too (the lens is undone on the way to "
-                           "the tray plane)");
+        fc_cli_errorf(CMD, "--camera: give --chessboard or --aruco too (the lens is undone on "
+                           "the way to the tray plane)");
         return FC_EXIT_USAGE;
     }
     if (optind >= argc) {
@@ -545,10 +565,11 @@ int fc_cmd_measure(int argc, char **argv)
                     fc_cli_errorf(CMD, "warning: %s: %s", images[i], r->segmentation_reason);
                 if (!a.quiet && r->calib.kind != FC_IMAGE_TARGET_NONE)
                     fprintf(stderr,
-                            "feedcov measure: %s: %d chessboard(s), residual %.3f px rms, tilt "
+                            "feedcov measure: %s: %d %s, residual %.3f px rms, tilt "
                             "%.1f deg, pixel %.4g mm at the centre (%.4g to %.4g), area "
                             "uncertainty %.2f%% at most\n",
-                            images[i], r->calib.boards, r->calib.residual_rms_px, r->calib.tilt_deg,
+                            images[i], r->calib.boards, fc_run_target_noun(r->calib.kind),
+                            r->calib.residual_rms_px, r->calib.tilt_deg,
                             r->calib.mm_per_px_centre, r->calib.mm_per_px_min,
                             r->calib.mm_per_px_max, 100 * r->calib.area_uncertainty_max);
             }

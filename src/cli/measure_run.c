@@ -36,6 +36,59 @@ int fc_run_parse_boards(const char *cmd, const char *text, fc_image_target *t)
     return -1;
 }
 
+int fc_run_parse_aruco(const char *cmd, const char *text, fc_image_target *t)
+{
+    char name[64];
+    const char *colon = strchr(text, ':');
+    if (!colon || colon == text || (size_t)(colon - text) >= sizeof name) {
+        fc_cli_errorf(cmd,
+                      "--aruco: '%s' is not DICT:SIZE_MM[:MARGIN_MM] (an OpenCV dictionary and "
+                      "the marker's side, e.g. 4X4_50:20)",
+                      text);
+        return FC_EXIT_USAGE;
+    }
+    memcpy(name, text, (size_t)(colon - text));
+    name[colon - text] = '\0';
+    const int dict = fc_image_aruco_dictionary(name);
+    if (dict < 0) {
+        fc_cli_errorf(cmd,
+                      "--aruco: '%s' is not one of OpenCV's dictionaries (4X4_50 ... 7X7_1000, "
+                      "ARUCO_ORIGINAL, APRILTAG_16h5, APRILTAG_25h9, APRILTAG_36h10, "
+                      "APRILTAG_36h11)",
+                      name);
+        return FC_EXIT_INVALID;
+    }
+    char buf[128];
+    snprintf(buf, sizeof buf, "%s", colon + 1);
+    char *c2 = strchr(buf, ':');
+    if (c2)
+        *c2 = '\0';
+    double side, margin = -1;
+    if (!fc_cli_parse_double(cmd, "--aruco (marker side)", buf, &side))
+        return FC_EXIT_USAGE;
+    if (c2 && !fc_cli_parse_double(cmd, "--aruco (margin)", c2 + 1, &margin))
+        return FC_EXIT_USAGE;
+    if (!(side > 0 && side <= 1e6)) {
+        fc_cli_errorf(cmd, "--aruco: marker side %g mm must be > 0 (at most 1e6)", side);
+        return FC_EXIT_INVALID;
+    }
+    if (c2 && !(margin >= 0 && margin <= 1e6)) {
+        fc_cli_errorf(cmd, "--aruco: margin %g mm must be >= 0 (at most 1e6)", margin);
+        return FC_EXIT_INVALID;
+    }
+    t->kind = FC_IMAGE_TARGET_ARUCO;
+    t->dictionary = dict;
+    t->cols = t->rows = 0;
+    t->square_mm = side;
+    t->border_mm = margin;
+    return -1;
+}
+
+const char *fc_run_target_noun(fc_image_target_kind kind)
+{
+    return kind == FC_IMAGE_TARGET_ARUCO ? "ArUco marker(s)" : "chessboard(s)";
+}
+
 int fc_run_parse_chessboard(const char *cmd, const char *text, fc_image_target *t)
 {
     unsigned cols = 0, rows = 0;
@@ -86,17 +139,18 @@ void fc_run_csv_calibration(FILE *fp, const char *path, const fc_image_report *r
     fputs("# ", fp);
     put_comment_path(fp, path);
     if (r->verdict == FC_IMAGE_NO_TARGET) {
-        fprintf(fp, ": calibration: chessboard refused (%d found): %s\n", c->boards,
+        fprintf(fp, ": calibration: %s refused (%d found): %s\n",
+                c->kind == FC_IMAGE_TARGET_ARUCO ? "ArUco markers" : "chessboard", c->boards,
                 r->verdict_reason);
         return;
     }
     fprintf(fp,
-            ": calibration: %d chessboard(s), %zu corners; reprojection residual %.3f px rms "
+            ": calibration: %d %s, %zu corners; reprojection residual %.3f px rms "
             "(max %.3f), %.4f mm rms; tilt %.2f deg (anisotropy %.4f); pixel %.6g mm at the "
             "centre, %.6g to %.6g over the photo; area uncertainty %.3f%% at the centre, "
             "%.3f%% at most; boards disagree by %.2f%%; %zu particles left out at the boards; "
             "%.3f s\n",
-            c->boards, c->corners, c->residual_rms_px, c->residual_max_px, c->residual_rms_mm,
+            c->boards, fc_run_target_noun(c->kind), c->corners, c->residual_rms_px, c->residual_max_px, c->residual_rms_mm,
             c->tilt_deg, c->anisotropy, c->mm_per_px_centre, c->mm_per_px_min, c->mm_per_px_max,
             100 * c->area_uncertainty_centre, 100 * c->area_uncertainty_max,
             100 * c->board_disagreement, r->rejected_target, c->seconds);
@@ -129,7 +183,8 @@ cJSON *fc_run_json_calibration(const fc_image_report *r)
 {
     const fc_image_calibration *c = &r->calib;
     cJSON *o = cJSON_CreateObject();
-    cJSON_AddStringToObject(o, "target", "chessboard");
+    cJSON_AddStringToObject(o, "target",
+                            c->kind == FC_IMAGE_TARGET_ARUCO ? "aruco" : "chessboard");
     cJSON_AddBoolToObject(o, "refused", r->verdict == FC_IMAGE_NO_TARGET);
     cJSON_AddNumberToObject(o, "boards", c->boards);
     cJSON_AddNumberToObject(o, "corners", (double)c->corners);
@@ -160,7 +215,14 @@ cJSON *fc_run_json_calibration(const fc_image_report *r)
 
 void fc_run_csv_header(FILE *csv, double mm_per_px, const fc_image_target *target, int subpixel)
 {
-    if (target && target->kind == FC_IMAGE_TARGET_CHESSBOARD) {
+    if (target && target->kind == FC_IMAGE_TARGET_ARUCO) {
+        fprintf(csv,
+                "# feedcov measure %s; scale from ArUco markers of %.17g mm (dictionary %d; on "
+                "the tray plane, per particle: area in mm^2, lengths in mm, centroid cx_mm, "
+                "cy_mm in the first marker's frame)",
+                fc_version(), target->square_mm, target->dictionary);
+        mm_per_px = 0;
+    } else if (target && target->kind == FC_IMAGE_TARGET_CHESSBOARD) {
         fprintf(csv,
                 "# feedcov measure %s; scale from %dx%d chessboards of %.17g mm squares (on "
                 "the tray plane, per particle: area in mm^2, lengths in mm, centroid cx_mm, "

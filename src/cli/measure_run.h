@@ -40,6 +40,14 @@ void fc_run_csv_header(FILE *csv, double mm_per_px, const fc_image_target *targe
  * Returns -1, or after a message the exit code (usage: malformed; invalid: out of range). */
 int fc_run_parse_chessboard(const char *cmd, const char *text, fc_image_target *t);
 
+/* Parses --aruco DICT:SIZE_MM[:MARGIN_MM] into t (boards left as they are): the
+ * dictionary by its OpenCV name (fc_image_aruco_dictionary), the side of the marker's
+ * black square and its white margin. Returns -1, or after a message the exit code. */
+int fc_run_parse_aruco(const char *cmd, const char *text, fc_image_target *t);
+
+/* "chessboard(s)" or "ArUco marker(s)", for messages. */
+const char *fc_run_target_noun(fc_image_target_kind kind);
+
 /* Parses --boards N (1..8) into t->boards. Returns -1, or after a message the exit code
  * (usage: not a number; invalid: out of range). */
 int fc_run_parse_boards(const char *cmd, const char *text, fc_image_target *t);

@@ -1,11 +1,11 @@
 # feedcov image front end: C++17 over OpenCV behind the C API of include/feedcov/image.h.
-# The library uses OpenCV's core, imgproc and calib3d (the calibration targets) only. Files are read and written with libjpeg,
+# The library uses OpenCV's core, imgproc, calib3d and aruco (the calibration targets) only. Files are read and written with libjpeg,
 # libpng and libtiff directly: their messages are kept instead of printed, and OpenCV's
 # imgcodecs, which loads about 120 more shared libraries at start-up, stays out of the
 # program. The tools and tests below use imgcodecs (imread, imwrite, imdecode as
 # the reference).
-find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d imgcodecs)
-set(FC_OPENCV_LIB opencv_core opencv_imgproc opencv_calib3d)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d aruco imgcodecs)
+set(FC_OPENCV_LIB opencv_core opencv_imgproc opencv_calib3d opencv_aruco)
 find_package(JPEG REQUIRED)
 find_package(PNG REQUIRED)
 find_package(TIFF REQUIRED)
@@ -54,6 +54,7 @@ add_library(feedcov_image_objects OBJECT
   measure/outline.cpp
   measure/convexity.cpp
   calib/chessboard.cpp
+  calib/aruco.cpp
   calib/homography.cpp
   calib/board_mask.cpp
   calib/plane_measure.cpp

@@ -26,10 +26,30 @@ double seconds_since(int64 t0)
     return (double)(cv::getTickCount() - t0) / cv::getTickFrequency();
 }
 
+void check_aruco(const fc_image_target &t)
+{
+    if (t.dictionary < 0 || t.dictionary > 20)
+        throw failure{FC_EINVAL, "ArUco dictionary " + std::to_string(t.dictionary) +
+                                     " is outside OpenCV's predefined 0..20"};
+    if (!(t.square_mm > 0) || !std::isfinite(t.square_mm) || t.square_mm > 1e6)
+        throw failure{FC_EINVAL, "ArUco marker side " + std::to_string(t.square_mm) +
+                                     " mm must be > 0 (and at most 1e6)"};
+    if (std::isnan(t.border_mm) || t.border_mm > 1e6)
+        throw failure{FC_EINVAL, "ArUco marker margin " + std::to_string(t.border_mm) +
+                                     " mm must be at most 1e6 (negative: one cell)"};
+    if (t.boards < 0 || t.boards > 8)
+        throw failure{FC_EINVAL,
+                      "ArUco markers expected " + std::to_string(t.boards) + " is outside 0..8"};
+}
+
 void check_target(const fc_image_target &t)
 {
     if (t.kind == FC_IMAGE_TARGET_NONE)
         return;
+    if (t.kind == FC_IMAGE_TARGET_ARUCO) {
+        check_aruco(t);
+        return;
+    }
     if (t.kind != FC_IMAGE_TARGET_CHESSBOARD)
         throw failure{FC_EINVAL, "unknown calibration target kind " + std::to_string((int)t.kind)};
     if (t.cols < 2 || t.cols > 64 || t.rows < 2 || t.rows > 64)
@@ -190,6 +210,7 @@ void fc_image_options_default(fc_image_options *opt)
     opt->target.kind = FC_IMAGE_TARGET_NONE;
     opt->target.border_mm = -1;
     opt->target.boards = 0;
+    opt->target.dictionary = 0;
     opt->camera = nullptr;
 }
 

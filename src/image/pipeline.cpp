@@ -147,9 +147,10 @@ bool calibrate(cv::Mat &img, const cv::Mat &img_in, const fc_image_target &t, co
     fc_image_report &rep = res.rep;
     const int64 t0 = cv::getTickCount();
     std::vector<board> boards;
-    std::string why = find_boards(img, t, boards);
+    std::string why = t.kind == FC_IMAGE_TARGET_ARUCO ? find_markers(img, t, boards)
+                                                      : find_boards(img, t, boards);
     for (const board &b : boards) { /* for the overlay */
-        res.board_regions.push_back(board_quad(b, t, t.border_mm < 0 ? t.square_mm : t.border_mm));
+        res.board_regions.push_back(board_quad(b, target_border_mm(t)));
         res.board_corners.emplace_back(b.img.begin(), b.img.end());
     }
     if (why.empty())
@@ -160,7 +161,9 @@ bool calibrate(cv::Mat &img, const cv::Mat &img_in, const fc_image_target &t, co
     rep.calib.camera_rms_px = ln.rms_px;
     rep.calib.kind = t.kind;
     rep.calib.boards = (int)boards.size();
-    rep.calib.corners = boards.size() * (size_t)t.cols * (size_t)t.rows;
+    rep.calib.corners = 0;
+    for (const board &b : boards)
+        rep.calib.corners += b.img.size();
     if (!why.empty()) {
         rep.verdict = FC_IMAGE_NO_TARGET;
         std::snprintf(rep.verdict_reason, sizeof rep.verdict_reason, "%s", why.c_str());

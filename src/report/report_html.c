@@ -144,11 +144,15 @@ static void put_calibration(FILE *fp, const cJSON *c)
     if (!c || cJSON_IsTrue(obj(c, "refused")))
         return;
     fprintf(fp,
-            "; <b>units from %g chessboard(s)</b>, %g corners: residual %.3f px rms (%.4f mm), "
+            "; <b>units from %g %s</b>, %g corners: residual %.3f px rms (%.4f mm), "
             "tilt %.1f&deg;, pixel %.4g mm at the centre (%.4g to %.4g over the photo), area "
             "uncertainty %.2f%% at most, boards disagree by %.2f%%, %g particles left out at the "
             "boards",
-            num(c, "boards"), num(c, "corners"), num(c, "residual_rms_px"),
+            num(c, "boards"),
+            cJSON_IsString(obj(c, "target")) && !strcmp(obj(c, "target")->valuestring, "aruco")
+                ? "ArUco marker(s)"
+                : "chessboard(s)",
+            num(c, "corners"), num(c, "residual_rms_px"),
             num(c, "residual_rms_mm"), num(c, "tilt_deg"), num(c, "mm_per_px_centre"),
             num(c, "mm_per_px_min"), num(c, "mm_per_px_max"), 100 * num(c, "area_uncertainty_max"),
             100 * num(c, "board_disagreement"), num(c, "rejected_at_boards"));

@@ -3,7 +3,10 @@
  * Usage: feedcov_tilt OUT.jpg|OUT.png [--tilt DEG] [--roll DEG] [--yaw DEG]
  *        [--boards 0|1|2] [--board1 U,V] [--square2 MM] [--k1 K] [--k2 K]
  *        [--particles N] [--seed S] [--truth TRUTH.csv]
- * --roll turns the camera about the image's y axis too; --board1 places the first board's
+ *        [--markers 0..4] [--dict D] [--marker-size MM] [--marker-size2 MM] [--marker1 U,V]
+ * --markers puts ArUco markers (ids 0, 1, ...) of OpenCV's dictionary D (default 0,
+ * 4X4_50) near the image's corners (the first at --marker1 U, V, image fractions;
+ * default 0.16, 0.2), of side MM (default 20; the second's --marker-size2); --roll turns the camera about the image's y axis too; --board1 places the first board's
  * centre at image fractions U, V; --k1, --k2 put the photo through a radial lens
  * distortion (tilt_scene.hpp, distort). */
 #include <cstdio>
@@ -18,11 +21,14 @@ int main(int argc, char **argv)
     if (argc < 2) {
         std::fprintf(stderr, "usage: feedcov_tilt OUT [--tilt DEG] [--roll DEG] [--yaw DEG] "
                              "[--boards 0|1|2] [--board1 U,V] [--square2 MM] [--k1 K] [--k2 K] "
-                             "[--particles N] [--seed S] [--truth TRUTH.csv]\n");
+                             "[--particles N] [--seed S] [--truth TRUTH.csv] [--markers N] "
+                             "[--dict D] [--marker-size MM] [--marker-size2 MM] "
+                             "[--marker1 U,V]\n");
         return 2;
     }
     double tilt = 0, square2 = 4, roll = 0, yaw = 7, k1 = 0, k2 = 0, bu = 0.2, bv = 0.24;
-    int boards = 2, n = 40;
+    int boards = 2, n = 40, markers = 0, dict = 0;
+    double msize = 20, msize2 = -1, mu = 0.16, mv = 0.2;
     unsigned seed = 1;
     const char *truth = nullptr;
     for (int i = 2; i + 1 < argc; i += 2) {
@@ -42,7 +48,20 @@ int main(int argc, char **argv)
                 std::fprintf(stderr, "feedcov_tilt: --board1 U,V\n");
                 return 2;
             }
-        } else if (k == "--boards")
+        } else if (k == "--marker1") {
+            if (std::sscanf(argv[i + 1], "%lf,%lf", &mu, &mv) != 2) {
+                std::fprintf(stderr, "feedcov_tilt: --marker1 U,V\n");
+                return 2;
+            }
+        } else if (k == "--markers")
+            markers = std::atoi(argv[i + 1]);
+        else if (k == "--dict")
+            dict = std::atoi(argv[i + 1]);
+        else if (k == "--marker-size")
+            msize = std::atof(argv[i + 1]);
+        else if (k == "--marker-size2")
+            msize2 = std::atof(argv[i + 1]);
+        else if (k == "--boards")
             boards = std::atoi(argv[i + 1]);
         else if (k == "--square2")
             square2 = std::atof(argv[i + 1]);
@@ -68,6 +87,12 @@ int main(int argc, char **argv)
     if (boards >= 2)
         s.boards.push_back(
             tilt_scene::board_at(s.cam, 0.78 * s.cam.W, 0.74 * s.cam.H, -0.3, square2));
+    const double where[4][2] = {{mu, mv}, {0.84, 0.2}, {0.84, 0.8}, {0.16, 0.8}};
+    for (int k = 0; k < markers && k < 4; k++)
+        s.markers.push_back(tilt_scene::marker_at(tilt_scene::tray_to_image(s.cam),
+                                                  where[k][0] * s.cam.W, where[k][1] * s.cam.H,
+                                                  0.2 + 0.4 * k, dict, k,
+                                                  k == 1 && msize2 > 0 ? msize2 : msize));
     tilt_scene::add_particles(s, n, seed);
     const std::string out = argv[1];
     const bool jpeg = out.size() > 4 && (out.substr(out.size() - 4) == ".jpg");

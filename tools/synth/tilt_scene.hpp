@@ -2,8 +2,10 @@
  * millimetres: printed chessboards and elliptic particles on the tray plane, seen by a
  * pinhole camera (principal point at the image centre) through the homography
  * K [r1 r2 t], each pixel's colour the area-weighted mean over 8 x 8 sub-samples mapped
- * onto the tray, then blurred, noised and (optionally) JPEG-compressed. Header only (used
- * by tests/test_calib.cpp and tools/synth/tilt.cpp). GPL-3.0-or-later. */
+ * onto the tray, then blurred, noised and (optionally) JPEG-compressed. ArUco markers
+ * (cv::aruco::Dictionary::drawMarker's cells) may lie on the tray too. Header only (used
+ * by tests/test_calib.cpp, tests/test_aruco.cpp and tools/synth/tilt.cpp).
+ * GPL-3.0-or-later. */
 #ifndef FEEDCOV_TILT_SCENE_HPP
 #define FEEDCOV_TILT_SCENE_HPP
 
@@ -12,6 +14,7 @@
 #include <random>
 #include <vector>
 
+#include <opencv2/aruco.hpp>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -99,9 +102,41 @@ struct chessboard {
     }
 };
 
+/* An ArUco marker on the tray: its black square of side mm centred at (cx, cy), turned
+ * by ang, in a white margin; cells (side / (bits + 2) each) black where black is 1. */
+struct marker {
+    double cx, cy, ang, side = 20, margin = -1; /* margin < 0: one cell */
+    cv::Mat black;                              /* CV_8U, (bits + 2) squared, 1 = black */
+    double cell() const
+    {
+        return side / black.rows;
+    }
+    double margin_mm() const
+    {
+        return margin < 0 ? cell() : margin;
+    }
+    /* marker-local (u, v), origin at its black square's top left, to the tray */
+    cv::Point2d at(double u, double v) const
+    {
+        const double x = u - 0.5 * side, y = v - 0.5 * side;
+        return {cx + std::cos(ang) * x - std::sin(ang) * y, cy + std::sin(ang) * x + std::cos(ang) * y};
+    }
+    void local(double x, double y, double &u, double &v) const
+    {
+        const double dx = x - cx, dy = y - cy, c = std::cos(ang), s = std::sin(ang);
+        u = c * dx + s * dy + 0.5 * side;
+        v = -s * dx + c * dy + 0.5 * side;
+    }
+};
+
+/* Marker id of OpenCV's predefined dictionary dict, centred at image point (u, v). */
+inline marker marker_at(const cv::Matx33d &T, double u, double v, double ang, int dict, int id,
+                        double side = 20);
+
 struct scene {
     camera cam;
     std::vector<chessboard> boards;
+    std::vector<marker> markers;
     std::vector<ellipse> particles;
     cv::Vec3d tray{0.55, 0.60, 0.66}, dark{0.16, 0.12, 0.10}, white{0.96, 0.96, 0.95},
         ink{0.06, 0.06, 0.07};
@@ -115,7 +150,7 @@ struct scene {
  * of it). */
 template <typename F>
 void paint(cv::Mat &img, const cv::Matx33d &T, const std::vector<cv::Point2d> &poly, F inside,
-           const cv::Vec3d &col)
+           const cv::Vec3d &col, bool convex = true)
 {
     const cv::Matx33d Ti = T.inv();
     double x0 = 1e30, y0 = 1e30, x1 = -1e30, y1 = -1e30;
@@ -135,10 +170,11 @@ void paint(cv::Mat &img, const cv::Matx33d &T, const std::vector<cv::Point2d> &p
                 const cv::Point2d p = map(Ti, {(double)(i + (k & 1)), (double)(j + (k >> 1))});
                 in += inside(p.x, p.y);
             }
-            if (in == 0)
+            if (convex && in == 0)
                 continue;
-            int hit = in == 4 ? n * n : 0;
-            for (int b = 0; in < 4 && b < n; b++)
+            const bool whole = convex && in == 4;
+            int hit = whole ? n * n : 0;
+            for (int b = 0; !whole && b < n; b++)
                 for (int a = 0; a < n; a++) {
                     const cv::Point2d p = map(Ti, {i + (a + 0.5) / n, j + (b + 0.5) / n});
                     hit += inside(p.x, p.y);
@@ -188,6 +224,51 @@ inline void paint_board(cv::Mat &img, const cv::Matx33d &T, const chessboard &b,
         }
 }
 
+/* A marker: its white margin, then its black cells as one region (not convex: every
+ * pixel sub-sampled). */
+inline void paint_marker(cv::Mat &img, const cv::Matx33d &T, const marker &m, const scene &s)
+{
+    const double e = m.margin_mm(), S = m.side;
+    paint(
+        img, T, {m.at(-e, -e), m.at(S + e, -e), m.at(S + e, S + e), m.at(-e, S + e)},
+        [&](double x, double y) {
+            double u, v;
+            m.local(x, y, u, v);
+            return u >= -e && u <= S + e && v >= -e && v <= S + e;
+        },
+        s.white);
+    const double c = m.cell();
+    paint(
+        img, T, {m.at(0, 0), m.at(S, 0), m.at(S, S), m.at(0, S)},
+        [&](double x, double y) {
+            double u, v;
+            m.local(x, y, u, v);
+            if (!(u >= 0 && u < S && v >= 0 && v < S))
+                return false;
+            const int i = std::min(m.black.cols - 1, (int)(u / c)),
+                      j = std::min(m.black.rows - 1, (int)(v / c));
+            return m.black.at<unsigned char>(j, i) != 0;
+        },
+        s.ink, false);
+}
+
+inline marker marker_at(const cv::Matx33d &T, double u, double v, double ang, int dict, int id,
+                        double side)
+{
+    marker m;
+    const cv::Point2d c = map(T.inv(), {u, v});
+    m.cx = c.x;
+    m.cy = c.y;
+    m.ang = ang;
+    m.side = side;
+    cv::Ptr<cv::aruco::Dictionary> d = cv::aruco::getPredefinedDictionary(dict);
+    cv::Mat img;
+    d->drawMarker(id, d->markerSize + 2, img, 1);
+    m.black = img < 128;
+    m.black /= 255;
+    return m;
+}
+
 /* The ideal image as the lens shows it: each output pixel's centre undistorted
  * (cv::undistortPoints, the inverse of distort) and the ideal image sampled there
  * (bicubic). */
@@ -224,6 +305,8 @@ inline cv::Mat render(const scene &s, double blur, double noise, int jpeg, unsig
     cv::Mat img(s.cam.H, s.cam.W, CV_64FC3, cv::Scalar(s.tray[0], s.tray[1], s.tray[2]));
     for (const chessboard &b : s.boards)
         paint_board(img, T, b, s);
+    for (const marker &m : s.markers)
+        paint_marker(img, T, m, s);
     for (const ellipse &e : s.particles) {
         const double r = std::max(e.a, e.b);
         paint(
@@ -292,6 +375,10 @@ inline void add_particles(scene &s, int n, unsigned seed)
             const double m = b.square + b.border + 3;
             const double rb = std::hypot(0.5 * X1 + m, 0.5 * Y1 + m);
             ok = ok && std::hypot(bc.x - e.cx, bc.y - e.cy) > rb + e.a;
+        }
+        for (const marker &m : s.markers) {
+            const double rm = std::sqrt(0.5) * m.side + m.margin_mm() + 3;
+            ok = ok && std::hypot(m.cx - e.cx, m.cy - e.cy) > rm + e.a;
         }
         if (ok)
             s.particles.push_back(e);

@@ -48,10 +48,22 @@ std::vector<cv::Point> rounded(const std::vector<cv::Point2f> &q)
 
 } // namespace
 
-std::vector<cv::Point2f> board_quad(const board &b, const fc_image_target &t, double margin_mm)
+double target_border_mm(const fc_image_target &t)
 {
-    const double s = t.square_mm, e = s + margin_mm;
-    const double x0 = -e, y0 = -e, x1 = (t.cols - 1) * s + e, y1 = (t.rows - 1) * s + e;
+    if (t.border_mm >= 0)
+        return t.border_mm;
+    return t.kind == FC_IMAGE_TARGET_ARUCO ? marker_cell_mm(t) : t.square_mm;
+}
+
+const char *target_noun(const fc_image_target &t)
+{
+    return t.kind == FC_IMAGE_TARGET_ARUCO ? "ArUco marker" : "chessboard";
+}
+
+std::vector<cv::Point2f> board_quad(const board &b, double margin_mm)
+{
+    const double e = margin_mm;
+    const double x0 = b.x0 - e, y0 = b.y0 - e, x1 = b.x1 + e, y1 = b.y1 + e;
     const cv::Point2d c[4] = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
     std::vector<cv::Point2f> q;
     for (const cv::Point2d &p : c) {
@@ -64,13 +76,13 @@ std::vector<cv::Point2f> board_quad(const board &b, const fc_image_target &t, do
 void paint_boards(cv::Mat &img, const std::vector<board> &boards, const fc_image_target &t,
                   cv::Mat &region)
 {
-    const double border = t.border_mm < 0 ? t.square_mm : t.border_mm;
+    const double border = target_border_mm(t);
     region = cv::Mat::zeros(img.rows, img.cols, CV_8U);
     const cv::Rect all(0, 0, img.cols, img.rows);
     for (const board &b : boards) {
         /* feedcov's frame to OpenCV's pixel centres: 0.5 px; 2 px more (dilation); the work
          * within the quad's box and the band's 8 px around it */
-        std::vector<cv::Point2f> q = board_quad(b, t, border);
+        std::vector<cv::Point2f> q = board_quad(b, border);
         for (cv::Point2f &p : q)
             p -= cv::Point2f(0.5f, 0.5f);
         const cv::Rect box = cv::boundingRect(q);

@@ -21,13 +21,22 @@
 namespace fc_img
 {
 
-/* One board found: its inner corners in the image (OpenCV's order, row after row of
- * target.cols corners) and in its own frame (mm: corner (i, j) at (i s, j s)), and its
- * homography from its own frame to the image (its corners alone). */
+/* One board (or marker) found: its corners in the image (a chessboard's inner corners
+ * in OpenCV's order, row after row of target.cols corners; a marker's 4 corners
+ * clockwise from its top left) and in its own frame (mm: a chessboard's corner (i, j) at
+ * (i s, j s), a marker's at (0, 0), (s, 0), (s, s), (0, s)), its homography from its own
+ * frame to the image (its corners alone), and the printed pattern's extent in its own
+ * frame, mm (a chessboard's outer squares, a marker's black square), the margin not
+ * included. */
 struct board {
     std::vector<cv::Point2d> img, local;
     cv::Matx33d own;
+    double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+    int id = -1; /* a marker's id in its dictionary; -1 for a chessboard */
 };
+
+/* img (8 or 16 bit, 1, 3 or 4 channels) as an 8-bit grey image of its own (chessboard.cpp). */
+cv::Mat grey8(const cv::Mat &img);
 
 /* The boards of target t in img (8 or 16 bit, 1 or 3 channels): each found with
  * findChessboardCornersSB (sub-pixel), painted over in a grey copy, and looked for again,
@@ -35,9 +44,25 @@ struct board {
  * by the frame, not the number asked for); the boards found are in out either way. */
 std::string find_boards(const cv::Mat &img, const fc_image_target &t, std::vector<board> &out);
 
-/* The region of board b on the tray, in px: its outer squares and margin_mm beyond,
+/* The ArUco markers of target t in img (aruco.cpp): detectMarkers, corners refined to
+ * sub-pixel accuracy, sorted by id (then place). Returns "" when they are usable, else
+ * why not (none or one found, a marker's white margin cut by the frame, not the number
+ * asked for); the markers found are in out either way. */
+std::string find_markers(const cv::Mat &img, const fc_image_target &t, std::vector<board> &out);
+
+/* The side of one cell of a marker's grid (its bits and the black frame), mm. */
+double marker_cell_mm(const fc_image_target &t);
+
+/* The white margin painted over around each board or marker, mm (t.border_mm, or when it
+ * is negative one square or one marker cell). */
+double target_border_mm(const fc_image_target &t);
+
+/* What the target is called in messages: "chessboard" or "ArUco marker". */
+const char *target_noun(const fc_image_target &t);
+
+/* The region of board b on the tray, in px: its printed pattern and margin_mm beyond,
  * as a quadrilateral (board_mask.cpp). */
-std::vector<cv::Point2f> board_quad(const board &b, const fc_image_target &t, double margin_mm);
+std::vector<cv::Point2f> board_quad(const board &b, double margin_mm);
 
 /* A calibrated camera's lens (lens.cpp): off without a camera. Points in feedcov's frame
  * (pixel centres at +0.5) undistorted into the ideal pinhole image, in px. */

@@ -12,14 +12,6 @@
 namespace fc_img
 {
 
-namespace
-{
-
-/* Images larger than this are searched at a reduced size, the corners then refined in
- * the full image (findChessboardCornersSB's time grows with the pixels). */
-const double SEARCH_PIXELS = 2e6;
-const int MAX_BOARDS = 8;
-
 cv::Mat grey8(const cv::Mat &img)
 {
     cv::Mat g = img;
@@ -36,6 +28,14 @@ cv::Mat grey8(const cv::Mat &img)
     }
     return g;
 }
+
+namespace
+{
+
+/* Images larger than this are searched at a reduced size, the corners then refined in
+ * the full image (findChessboardCornersSB's time grows with the pixels). */
+const double SEARCH_PIXELS = 2e6;
+const int MAX_BOARDS = 8;
 
 /* One board's corners in the search image (scaled by f from the grey image g), in g's
  * OpenCV coordinates (pixel centres at integers), refined there by cornerSubPix (the
@@ -90,6 +90,9 @@ board make_board(const std::vector<cv::Point2f> &c, const fc_image_target &t)
             b.img.emplace_back(p.x + 0.5, p.y + 0.5); /* feedcov's frame: centres at +0.5 */
             b.local.emplace_back(i * t.square_mm, j * t.square_mm);
         }
+    b.x0 = b.y0 = -t.square_mm;
+    b.x1 = t.cols * t.square_mm;
+    b.y1 = t.rows * t.square_mm;
     cv::Mat h = cv::findHomography(b.local, b.img, 0);
     b.own = h.empty() ? cv::Matx33d::zeros() : cv::Matx33d(h);
     return b;
@@ -129,7 +132,7 @@ std::string find_boards(const cv::Mat &img, const fc_image_target &t, std::vecto
             break;
         out.push_back(b);
         /* painted over in the search image (with half a square's margin), then again */
-        std::vector<cv::Point2f> q = board_quad(b, t, 0.5 * t.square_mm);
+        std::vector<cv::Point2f> q = board_quad(b, 0.5 * t.square_mm);
         std::vector<cv::Point> qs;
         for (const cv::Point2f &p : q)
             qs.emplace_back((int)std::lround(p.x * f), (int)std::lround(p.y * f));
@@ -143,7 +146,7 @@ std::string find_boards(const cv::Mat &img, const fc_image_target &t, std::vecto
         return msg;
     }
     for (size_t k = 0; k < out.size(); k++)
-        if (!inside(board_quad(out[k], t, 0.0), img.cols, img.rows)) {
+        if (!inside(board_quad(out[k], 0.0), img.cols, img.rows)) {
             std::snprintf(msg, sizeof msg,
                           "chessboard %zu is cut by the image frame (its outer squares reach "
                           "beyond the photo)",

@@ -347,8 +347,8 @@ double plane_map::area_scale(double x, double y) const
 std::string fit_plane(const std::vector<board> &boards, const fc_image_target &t, int Wd, int Hd,
                       plane_map &map, fc_image_calibration &cal)
 {
-    (void)t;
     char msg[240];
+    const char *noun = target_noun(t);
     const size_t K = boards.size();
     std::vector<cv::Matx33d> place(K, cv::Matx33d::eye());
     cv::Matx33d G = boards[0].own;
@@ -365,7 +365,12 @@ std::string fit_plane(const std::vector<board> &boards, const fc_image_target &t
         gather(boards, place, W, I);
         cv::Mat h = cv::findHomography(W, I, 0);
         if (h.empty())
-            return "the homography to the tray could not be fitted to the chessboards' corners";
+        {
+            std::snprintf(msg, sizeof msg,
+                          "the homography to the tray could not be fitted to the %ss' corners",
+                          noun);
+            return msg;
+        }
         G = normalised(cv::Matx33d(h));
     }
     if (K > 1) {
@@ -381,13 +386,13 @@ std::string fit_plane(const std::vector<board> &boards, const fc_image_target &t
         const double w = map.H(2, 0) * c.x + map.H(2, 1) * c.y + map.H(2, 2);
         if (!(w > 0)) {
             std::snprintf(msg, sizeof msg,
-                          "the plane fitted to the chessboards has its horizon inside the photo "
-                          "(corner %.0f,%.0f): the boards are inconsistent",
-                          c.x, c.y);
+                          "the plane fitted to the %ss has its horizon inside the photo "
+                          "(corner %.0f,%.0f): the %ss are inconsistent",
+                          noun, c.x, c.y, noun);
             return msg;
         }
     }
-    cal.kind = FC_IMAGE_TARGET_CHESSBOARD;
+    cal.kind = t.kind;
     cal.boards = (int)K;
     cal.corners = W.size();
     double s2 = 0, s2mm = 0, emax = 0;
@@ -424,9 +429,10 @@ std::string fit_plane(const std::vector<board> &boards, const fc_image_target &t
     cal.area_uncertainty_max = *std::max_element(u.begin(), u.end());
     if (cal.board_disagreement > MAX_DISAGREEMENT) {
         std::snprintf(msg, sizeof msg,
-                      "the chessboards disagree: board %zu's squares, seen through another "
-                      "board, differ by %.1f%% (over %.0f%%: another size, or not on one plane)",
-                      worst + 1, 100 * cal.board_disagreement, 100 * MAX_DISAGREEMENT);
+                      "the %ss disagree: %s %zu's squares, seen through another "
+                      "%s, differ by %.1f%% (over %.0f%%: another size, or not on one plane)",
+                      noun, noun, worst + 1, noun, 100 * cal.board_disagreement,
+                      100 * MAX_DISAGREEMENT);
         return msg;
     }
     return "";
