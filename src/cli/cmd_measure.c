@@ -569,9 +569,9 @@ int fc_cmd_measure(int argc, char **argv)
                             "%.1f deg, pixel %.4g mm at the centre (%.4g to %.4g), area "
                             "uncertainty %.2f%% at most\n",
                             images[i], r->calib.boards, fc_run_target_noun(r->calib.kind),
-                            r->calib.residual_rms_px, r->calib.tilt_deg,
-                            r->calib.mm_per_px_centre, r->calib.mm_per_px_min,
-                            r->calib.mm_per_px_max, 100 * r->calib.area_uncertainty_max);
+                            r->calib.residual_rms_px, r->calib.tilt_deg, r->calib.mm_per_px_centre,
+                            r->calib.mm_per_px_min, r->calib.mm_per_px_max,
+                            100 * r->calib.area_uncertainty_max);
             }
             if (a.overlay) {
                 char *op = nimg > 1 ? overlay_path(a.overlay, images[i]) : NULL;

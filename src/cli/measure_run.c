@@ -150,10 +150,11 @@ void fc_run_csv_calibration(FILE *fp, const char *path, const fc_image_report *r
             "centre, %.6g to %.6g over the photo; area uncertainty %.3f%% at the centre, "
             "%.3f%% at most; boards disagree by %.2f%%; %zu particles left out at the boards; "
             "%.3f s\n",
-            c->boards, fc_run_target_noun(c->kind), c->corners, c->residual_rms_px, c->residual_max_px, c->residual_rms_mm,
-            c->tilt_deg, c->anisotropy, c->mm_per_px_centre, c->mm_per_px_min, c->mm_per_px_max,
-            100 * c->area_uncertainty_centre, 100 * c->area_uncertainty_max,
-            100 * c->board_disagreement, r->rejected_target, c->seconds);
+            c->boards, fc_run_target_noun(c->kind), c->corners, c->residual_rms_px,
+            c->residual_max_px, c->residual_rms_mm, c->tilt_deg, c->anisotropy, c->mm_per_px_centre,
+            c->mm_per_px_min, c->mm_per_px_max, 100 * c->area_uncertainty_centre,
+            100 * c->area_uncertainty_max, 100 * c->board_disagreement, r->rejected_target,
+            c->seconds);
     if (c->lens_corrected) /* the line above ends in "\n": the lens on a line of its own */
         fprintf(fp, "# lens: corners and outlines undistorted (camera rms %.3f px)\n",
                 c->camera_rms_px);
@@ -183,8 +184,7 @@ cJSON *fc_run_json_calibration(const fc_image_report *r)
 {
     const fc_image_calibration *c = &r->calib;
     cJSON *o = cJSON_CreateObject();
-    cJSON_AddStringToObject(o, "target",
-                            c->kind == FC_IMAGE_TARGET_ARUCO ? "aruco" : "chessboard");
+    cJSON_AddStringToObject(o, "target", c->kind == FC_IMAGE_TARGET_ARUCO ? "aruco" : "chessboard");
     cJSON_AddBoolToObject(o, "refused", r->verdict == FC_IMAGE_NO_TARGET);
     cJSON_AddNumberToObject(o, "boards", c->boards);
     cJSON_AddNumberToObject(o, "corners", (double)c->corners);

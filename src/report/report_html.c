@@ -152,9 +152,9 @@ static void put_calibration(FILE *fp, const cJSON *c)
             cJSON_IsString(obj(c, "target")) && !strcmp(obj(c, "target")->valuestring, "aruco")
                 ? "ArUco marker(s)"
                 : "chessboard(s)",
-            num(c, "corners"), num(c, "residual_rms_px"),
-            num(c, "residual_rms_mm"), num(c, "tilt_deg"), num(c, "mm_per_px_centre"),
-            num(c, "mm_per_px_min"), num(c, "mm_per_px_max"), 100 * num(c, "area_uncertainty_max"),
+            num(c, "corners"), num(c, "residual_rms_px"), num(c, "residual_rms_mm"),
+            num(c, "tilt_deg"), num(c, "mm_per_px_centre"), num(c, "mm_per_px_min"),
+            num(c, "mm_per_px_max"), 100 * num(c, "area_uncertainty_max"),
             100 * num(c, "board_disagreement"), num(c, "rejected_at_boards"));
     if (cJSON_IsTrue(obj(c, "lens_corrected"))) {
         const cJSON *f = obj(c, "camera_file");

@@ -349,7 +349,7 @@ m 4 "feedcov measure: nocam.json: cannot open: No such file or directory" img/di
 m 5 "feedcov measure: camtrunc.json: not valid JSON (near byte 26)" img/disc.png --chessboard 6x4:4 --camera camtrunc.json
 m 5 "feedcov measure: campart.json: not a camera file: 'camera_matrix' or 'distortion' is missing or not an object" img/disc.png --chessboard 6x4:4 --camera campart.json
 m 3 "feedcov measure: img/disc.png: the camera was calibrated on 10 x 10 photos, this one is 100 x 80 (a camera file fits one image size and orientation)" img/disc.png --chessboard 6x4:4 --camera cam10.json
-m 2 "feedcov measure: --camera: give --chessboard too (the lens is undone on the way to the tray plane)" img/disc.png --camera cam10.json
+m 2 "feedcov measure: --camera: give --chessboard or --aruco too (the lens is undone on the way to the tray plane)" img/disc.png --camera cam10.json
 # (analyze -q: the image's own message is quiet, as for an unreadable image)
 check 3 "feedcov analyze: no image gave particles: no report" camrep -- "$FC" analyze img/disc.png --chessboard 6x4:4 --camera cam10.json -q -o camrep
 check 5 "feedcov analyze: camtrunc.json: not valid JSON (near byte 26)" camrep -- "$FC" analyze img/disc.png --chessboard 6x4:4 --camera camtrunc.json -q -o camrep

@@ -6,9 +6,9 @@
  *        [--markers 0..4] [--dict D] [--marker-size MM] [--marker-size2 MM] [--marker1 U,V]
  * --markers puts ArUco markers (ids 0, 1, ...) of OpenCV's dictionary D (default 0,
  * 4X4_50) near the image's corners (the first at --marker1 U, V, image fractions;
- * default 0.16, 0.2), of side MM (default 20; the second's --marker-size2); --roll turns the camera about the image's y axis too; --board1 places the first board's
- * centre at image fractions U, V; --k1, --k2 put the photo through a radial lens
- * distortion (tilt_scene.hpp, distort). */
+ * default 0.16, 0.2), of side MM (default 20; the second's --marker-size2); --roll turns the camera
+ * about the image's y axis too; --board1 places the first board's centre at image fractions U, V;
+ * --k1, --k2 put the photo through a radial lens distortion (tilt_scene.hpp, distort). */
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -89,10 +89,9 @@ int main(int argc, char **argv)
             tilt_scene::board_at(s.cam, 0.78 * s.cam.W, 0.74 * s.cam.H, -0.3, square2));
     const double where[4][2] = {{mu, mv}, {0.84, 0.2}, {0.84, 0.8}, {0.16, 0.8}};
     for (int k = 0; k < markers && k < 4; k++)
-        s.markers.push_back(tilt_scene::marker_at(tilt_scene::tray_to_image(s.cam),
-                                                  where[k][0] * s.cam.W, where[k][1] * s.cam.H,
-                                                  0.2 + 0.4 * k, dict, k,
-                                                  k == 1 && msize2 > 0 ? msize2 : msize));
+        s.markers.push_back(tilt_scene::marker_at(
+            tilt_scene::tray_to_image(s.cam), where[k][0] * s.cam.W, where[k][1] * s.cam.H,
+            0.2 + 0.4 * k, dict, k, k == 1 && msize2 > 0 ? msize2 : msize));
     tilt_scene::add_particles(s, n, seed);
     const std::string out = argv[1];
     const bool jpeg = out.size() > 4 && (out.substr(out.size() - 4) == ".jpg");

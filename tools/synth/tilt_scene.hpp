@@ -119,7 +119,8 @@ struct marker {
     cv::Point2d at(double u, double v) const
     {
         const double x = u - 0.5 * side, y = v - 0.5 * side;
-        return {cx + std::cos(ang) * x - std::sin(ang) * y, cy + std::sin(ang) * x + std::cos(ang) * y};
+        return {cx + std::cos(ang) * x - std::sin(ang) * y,
+                cy + std::sin(ang) * x + std::cos(ang) * y};
     }
     void local(double x, double y, double &u, double &v) const
     {

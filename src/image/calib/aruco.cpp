@@ -26,10 +26,10 @@ const int MAX_MARKERS = 8;
 
 /* OpenCV's predefined dictionaries, in the order of cv::aruco::PREDEFINED_DICTIONARY_NAME. */
 const char *const DICTIONARIES[] = {
-    "4X4_50",         "4X4_100",       "4X4_250",       "4X4_1000",       "5X5_50",
-    "5X5_100",        "5X5_250",       "5X5_1000",      "6X6_50",         "6X6_100",
-    "6X6_250",        "6X6_1000",      "7X7_50",        "7X7_100",        "7X7_250",
-    "7X7_1000",       "ARUCO_ORIGINAL", "APRILTAG_16H5", "APRILTAG_25H9", "APRILTAG_36H10",
+    "4X4_50",        "4X4_100",        "4X4_250",       "4X4_1000",      "5X5_50",
+    "5X5_100",       "5X5_250",        "5X5_1000",      "6X6_50",        "6X6_100",
+    "6X6_250",       "6X6_1000",       "7X7_50",        "7X7_100",       "7X7_250",
+    "7X7_1000",      "ARUCO_ORIGINAL", "APRILTAG_16H5", "APRILTAG_25H9", "APRILTAG_36H10",
     "APRILTAG_36H11"};
 const int N_DICTIONARIES = (int)(sizeof DICTIONARIES / sizeof DICTIONARIES[0]);
 

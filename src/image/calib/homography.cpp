@@ -348,7 +348,7 @@ std::string fit_plane(const std::vector<board> &boards, const fc_image_target &t
                       plane_map &map, fc_image_calibration &cal)
 {
     char msg[240];
-    const char *noun = target_noun(t);
+    const char *noun = target_noun(t), *one = t.kind == FC_IMAGE_TARGET_ARUCO ? "marker" : "board";
     const size_t K = boards.size();
     std::vector<cv::Matx33d> place(K, cv::Matx33d::eye());
     cv::Matx33d G = boards[0].own;
@@ -364,8 +364,7 @@ std::string fit_plane(const std::vector<board> &boards, const fc_image_target &t
         }
         gather(boards, place, W, I);
         cv::Mat h = cv::findHomography(W, I, 0);
-        if (h.empty())
-        {
+        if (h.empty()) {
             std::snprintf(msg, sizeof msg,
                           "the homography to the tray could not be fitted to the %ss' corners",
                           noun);
@@ -431,7 +430,7 @@ std::string fit_plane(const std::vector<board> &boards, const fc_image_target &t
         std::snprintf(msg, sizeof msg,
                       "the %ss disagree: %s %zu's squares, seen through another "
                       "%s, differ by %.1f%% (over %.0f%%: another size, or not on one plane)",
-                      noun, noun, worst + 1, noun, 100 * cal.board_disagreement,
+                      noun, one, worst + 1, one, 100 * cal.board_disagreement,
                       100 * MAX_DISAGREEMENT);
         return msg;
     }
