@@ -67,6 +67,9 @@ add_library(feedcov_objects OBJECT
   src/stats/parallel.c
   src/stats/resample.c
   src/stats/ksample.c
+  src/stats/sizes.c
+  src/stats/sizes_boot.c
+  src/stats/sieves.c
   # capacity: the feeder's rates
   src/capacity/capacity.c
   # belt: the belt monitor (Boolean-model omega, free particles, advice)
@@ -158,7 +161,8 @@ if(FC_WITH_OPENCV AND EXISTS ${PROJECT_SOURCE_DIR}/src/image/CMakeLists.txt)
 endif()
 # feedcov analyze: measure + fit + predict into a report (needs the image front end).
 if(TARGET feedcov_image)
-  target_sources(feedcov_cli PRIVATE src/cli/cmd_analyze.c src/cli/cmd_compare.c src/cli/measure_run.c src/cli/batch.c)
+  target_sources(feedcov_cli PRIVATE src/cli/cmd_analyze.c src/cli/cmd_compare.c src/cli/measure_run.c src/cli/batch.c
+    src/cli/sizes_out.c)
 endif()
 
 # ---- install: program, library, headers, pkg-config file ----

@@ -17,6 +17,8 @@ function(fc_add_internal_test name)
   add_test(NAME ${name} COMMAND ${name})
 endfunction()
 fc_add_test(test_predict)
+# Size distributions as sieves report them (issue 19): D10/D50/D90, Q0/Q2/Q3, sieves.
+fc_add_test(test_sizes)
 # The size member of the public options structs (core: src/core/options.h).
 fc_add_test(test_options)
 # The CLI's number formatting, against snprintf.
@@ -118,6 +120,8 @@ if(TARGET feedcov_image)
   add_test(NAME test_lens COMMAND test_lens ${CMAKE_CURRENT_BINARY_DIR}/test_lens_work)
   add_test(NAME cli_calib COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/calib.sh
            $<TARGET_FILE:feedcov_cli> $<TARGET_FILE:feedcov_tilt> ${CMAKE_CURRENT_BINARY_DIR}/cli_calib)
+  add_test(NAME cli_sizes COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/sizes.sh
+           $<TARGET_FILE:feedcov_cli> $<TARGET_FILE:feedcov_tilt> ${CMAKE_CURRENT_BINARY_DIR}/cli_sizes)
   add_test(NAME cli_lens COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/lens.sh
            $<TARGET_FILE:feedcov_cli> $<TARGET_FILE:feedcov_tilt> ${CMAKE_CURRENT_BINARY_DIR}/cli_lens)
   add_test(NAME cli_measure COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/measure.sh

@@ -32,6 +32,7 @@
 #include "batch.h"
 #include "measure_run.h"
 #include "report_html.h"
+#include "sizes_out.h"
 
 static const char *CMD = "analyze";
 
@@ -62,6 +63,9 @@ static void usage(FILE *fp)
           "  --particles FILE.csv...   measured tables (area in mm^2, hull_perimeter in mm,\n"
           "                            optional weight) instead of images\n"
           "  --threshold T, --min-area PX   passed to the measurement (see feedcov measure)\n"
+          "  --sieves A1,A2,...        sieve apertures in mm (increasing): the share of the\n"
+          "                            sample passing each, by number, area and volume\n"
+          "                            (minimum Feret diameter; summary.json, report)\n"
           "Feeder (optional; without them the report gives fractions only):\n"
           "  --belt-width M            belt (or chute) width in m\n"
           "  --belt-speed M_PER_S      belt speed in m/s\n"
@@ -119,7 +123,8 @@ enum {
     OPT_FORCE,
     OPT_NO_PLOTS,
     OPT_THREADS,
-    OPT_CAMERA
+    OPT_CAMERA,
+    OPT_SIEVES
 };
 
 typedef struct analyze_args {
@@ -136,6 +141,8 @@ typedef struct analyze_args {
     fc_fit_options fo;
     const char *camera_path; /* --camera, or NULL */
     fc_image_camera camera;
+    double sieves[FC_SIEVES_MAX]; /* --sieves, mm */
+    size_t nsieves;
 } analyze_args;
 
 static int positive(const char *opt, double v)
@@ -156,6 +163,7 @@ static int parse_args(int argc, char **argv, analyze_args *a)
         {"aruco", required_argument, NULL, OPT_ARUCO},
         {"boards", required_argument, NULL, OPT_BOARDS},
         {"camera", required_argument, NULL, OPT_CAMERA},
+        {"sieves", required_argument, NULL, OPT_SIEVES},
         {"particles", no_argument, NULL, OPT_PARTICLES},
         {"threshold", required_argument, NULL, OPT_THRESHOLD},
         {"min-area", required_argument, NULL, OPT_MIN_AREA},
@@ -227,6 +235,12 @@ static int parse_args(int argc, char **argv, analyze_args *a)
             if (r >= 0)
                 return r;
             has_boards = 1;
+            break;
+        }
+        case OPT_SIEVES: {
+            int r = fc_sizes_parse_option(CMD, optarg, a->sieves, &a->nsieves);
+            if (r >= 0)
+                return r;
             break;
         }
         case OPT_CAMERA:
@@ -875,6 +889,24 @@ int fc_cmd_analyze(int argc, char **argv)
                       bad);
         exit_code = FC_EXIT_INVALID;
         goto fail;
+    }
+    {
+        /* the size distributions (D10/D50/D90, sieves) from the table(s) the fit read */
+        const char *one[1] = {csv_path};
+        fc_sizes_request rq = {a.from_tables ? (const char *const *)a.inputs : one,
+                               a.from_tables ? a.ninputs : 1,
+                               a.sieves,
+                               a.nsieves,
+                               B,
+                               fo.seed,
+                               fo.level};
+        cJSON *sd = NULL;
+        st = fc_sizes_json(&rq, &sd, &err);
+        if (st != FC_OK) {
+            exit_code = fc_cli_fail(CMD, st, &err);
+            goto fail;
+        }
+        cJSON_AddItemToObject(root, "size_distribution", sd);
     }
     json_left_out(root, &a, fit_note, plot_note, density);
     cJSON *imgs = cJSON_AddArrayToObject(root, "images");

@@ -105,10 +105,11 @@ int main(int argc, char **argv)
         if (!fp)
             return 1;
         const cv::Matx33d T = tilt_scene::tray_to_image(s.cam);
-        std::fprintf(fp, "cx_px,cy_px,area_mm2,hull_perimeter_mm\n");
+        std::fprintf(fp, "cx_px,cy_px,area_mm2,hull_perimeter_mm,eq_diameter_mm,feret_min_mm\n");
         for (const tilt_scene::ellipse &e : s.particles) {
             const cv::Point2d p = tilt_scene::distort(s.cam, tilt_scene::map(T, {e.cx, e.cy}));
-            std::fprintf(fp, "%.6f,%.6f,%.9g,%.9g\n", p.x, p.y, e.area(), e.perimeter());
+            std::fprintf(fp, "%.6f,%.6f,%.9g,%.9g,%.9g,%.9g\n", p.x, p.y, e.area(), e.perimeter(),
+                         2 * std::sqrt(e.a * e.b), 2 * std::min(e.a, e.b));
         }
         std::fclose(fp);
     }
