@@ -134,6 +134,7 @@ target_link_libraries(feedcov_cli PRIVATE feedcov_report feedcov PkgConfig::GSL 
 # which libfeedcov's numerical API does not, and it exports nothing from libfeedcov.so.
 add_library(feedcov_report STATIC
   src/report/report_html.c
+  src/report/sizes_html.c
   src/report/compare_html.c
   src/report/plot.c
   src/report/patch_png.c

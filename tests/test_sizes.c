@@ -95,12 +95,12 @@ static void test_by_hand(void)
     const double y[4] = {1, 5, 3, 2}, w[4] = {1, 0, 1, 2};
     CHECK_OK(fc_size_quantiles(4, y, w, 0, 3, P, d, &err));
     /* weights 1, 2, 1 at 1, 2, 3: midpoints 1/8, 1/2, 7/8 */
-    CHECK(d[1] == 2 && d[0] == 1 && d[2] == 3, "weighted: D10 %g (1), D50 %g (2), D90 %g (3)",
-          d[0], d[1], d[2]);
+    CHECK(d[1] == 2 && d[0] == 1 && d[2] == 3, "weighted: D10 %g (1), D50 %g (2), D90 %g (3)", d[0],
+          d[1], d[2]);
     double xs[4], c[4];
     CHECK_OK(fc_size_curve(4, x, NULL, 0, xs, c, &err));
-    CHECK(xs[0] == 1 && xs[3] == 4 && c[0] == 0.125 && c[3] == 0.875,
-          "curve: %g at %g, %g at %g", c[0], xs[0], c[3], xs[3]);
+    CHECK(xs[0] == 1 && xs[3] == 4 && c[0] == 0.125 && c[3] == 0.875, "curve: %g at %g, %g at %g",
+          c[0], xs[0], c[3], xs[3]);
     /* one particle: every quantile is its size */
     CHECK_OK(fc_size_quantiles(1, x, NULL, 3, 3, P, d, &err));
     CHECK(d[0] == 3 && d[1] == 3 && d[2] == 3, "one particle: %g %g %g", d[0], d[1], d[2]);
@@ -146,14 +146,17 @@ static void test_bad_arguments(void)
     double d[3];
     const double p2[1] = {1.5};
     fc_error err = {{0}};
-    CHECK(fc_size_quantiles(0, x, NULL, 0, 3, P, d, &err) == FC_EINVAL && strstr(err.msg, "no particles"),
+    CHECK(fc_size_quantiles(0, x, NULL, 0, 3, P, d, &err) == FC_EINVAL &&
+              strstr(err.msg, "no particles"),
           "n 0: %s", err.msg);
-    CHECK(fc_size_quantiles(3, bad, NULL, 0, 3, P, d, &err) == FC_EINVAL && strstr(err.msg, "size 2"),
+    CHECK(fc_size_quantiles(3, bad, NULL, 0, 3, P, d, &err) == FC_EINVAL &&
+              strstr(err.msg, "size 2"),
           "size 0: %s", err.msg);
     CHECK(fc_size_quantiles(3, nanx, NULL, 0, 3, P, d, &err) == FC_EINVAL, "size NaN: %s", err.msg);
     CHECK(fc_size_quantiles(3, x, w0, 0, 3, P, d, &err) == FC_EINVAL && strstr(err.msg, "weight"),
           "all weights 0: %s", err.msg);
-    CHECK(fc_size_quantiles(3, x, wneg, 0, 3, P, d, &err) == FC_EINVAL && strstr(err.msg, "weight 2"),
+    CHECK(fc_size_quantiles(3, x, wneg, 0, 3, P, d, &err) == FC_EINVAL &&
+              strstr(err.msg, "weight 2"),
           "weight -1: %s", err.msg);
     CHECK(fc_size_quantiles(3, x, NULL, 4, 3, P, d, &err) == FC_EINVAL && strstr(err.msg, "Q_4"),
           "r 4: %s", err.msg);
@@ -187,8 +190,8 @@ static void test_sieves_parse(void)
     for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
         n = 99;
         const fc_status st = fc_sieves_parse(bad[k].text, a, &n, &err);
-        CHECK(st == FC_EINVAL && n == 0 && strstr(err.msg, bad[k].says),
-              "'%s': refused, '%s' (%s)", bad[k].text, bad[k].says, err.msg);
+        CHECK(st == FC_EINVAL && n == 0 && strstr(err.msg, bad[k].says), "'%s': refused, '%s' (%s)",
+              bad[k].text, bad[k].says, err.msg);
     }
     char many[1024] = "";
     for (int k = 1; k <= FC_SIEVES_MAX + 1; k++)

@@ -4,6 +4,7 @@
  * GPL-3.0-or-later. */
 #define _GNU_SOURCE
 #include "report_html.h"
+#include "sizes_html.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -474,6 +475,7 @@ int fc_report_html(const char *dir, const cJSON *s, int have_plots, char *msg, s
     put_segmentation_warnings(fp, imgs);
     put_capacity(fp, s);
     put_size_and_shape(fp, s);
+    fc_report_put_sizes(fp, s);
     int ok = !have_plots || put_plots(fp, dir, msg, msg_len);
     if (ok) {
         put_images(fp, imgs);

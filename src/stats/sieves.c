@@ -44,8 +44,8 @@ fc_status fc_sieves_parse(const char *text, double *a, size_t *n, fc_error *err)
             return FC_OK;
         }
         if (*s != ',')
-            return fc_error_set(err, FC_EINVAL, "sieve %zu: '%c' after the number, not a comma",
-                                k, *s);
+            return fc_error_set(err, FC_EINVAL, "sieve %zu: '%c' after the number, not a comma", k,
+                                *s);
         s++;
     }
 }

@@ -40,8 +40,8 @@ static fc_status sorted_make(size_t n, const double *x, const double *w, int r, 
             return fc_error_set(err, FC_EINVAL, "size %zu is %g: sizes must be > 0 and finite",
                                 i + 1, x[i]);
         if (w && (!(w[i] >= 0) || !isfinite(w[i])))
-            return fc_error_set(err, FC_EINVAL,
-                                "weight %zu is %g: weights must be >= 0 and finite", i + 1, w[i]);
+            return fc_error_set(err, FC_EINVAL, "weight %zu is %g: weights must be >= 0 and finite",
+                                i + 1, w[i]);
         if (x[i] > xmax)
             xmax = x[i];
     }
