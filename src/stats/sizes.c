@@ -7,26 +7,21 @@
 
 #include <gsl/gsl_sort.h>
 
+#include "sizes_impl.h"
 #include "sum.h"
 
-/* The sample sorted by size with its Q_r weights w_i (x_i / x_max)^r (scaled by the
- * largest size so that x^3 cannot overflow) and their total. */
-typedef struct sorted {
-    size_t n;
-    double *x, *v; /* sizes ascending, their weights */
-    double total;
-} sorted;
-
-static void sorted_free(sorted *s)
+void fc_size_sorted_free(fc_size_sorted *s)
 {
     free(s->x);
     free(s->v);
+    free(s->idx);
 }
 
-static fc_status sorted_make(size_t n, const double *x, const double *w, int r, sorted *s,
-                             fc_error *err)
+fc_status fc_size_sort(size_t n, const double *x, const double *w, int r, fc_size_sorted *s,
+                       fc_error *err)
 {
     s->x = s->v = NULL;
+    s->idx = NULL;
     s->n = n;
     if (n == 0)
         return fc_error_set(err, FC_EINVAL, "no particles: a size distribution needs at least 1");
@@ -48,9 +43,9 @@ static fc_status sorted_make(size_t n, const double *x, const double *w, int r, 
     size_t *idx = malloc(n * sizeof *idx);
     s->x = malloc(n * sizeof *s->x);
     s->v = malloc(n * sizeof *s->v);
+    s->idx = idx;
     if (!idx || !s->x || !s->v) {
-        free(idx);
-        sorted_free(s);
+        fc_size_sorted_free(s);
         return fc_error_set(err, FC_ENOMEM, "out of memory for %zu sizes", n);
     }
     gsl_sort_index(idx, x, 1, n);
@@ -61,33 +56,33 @@ static fc_status sorted_make(size_t n, const double *x, const double *w, int r, 
         s->v[k] = (w ? w[i] : 1.0) * pow(x[i] / xmax, r);
         fc_ksum_add(&total, s->v[k]);
     }
-    free(idx);
     s->total = fc_ksum_value(&total);
     if (!(s->total > 0)) {
-        sorted_free(s);
+        fc_size_sorted_free(s);
         return fc_error_set(err, FC_EINVAL, "every particle's weight is 0");
     }
     return FC_OK;
 }
 
-/* The midpoints P_k of the steps of Q_r (Hazen's plotting positions, weighted). */
-static void midpoints(const sorted *s, double *q)
+/* The midpoints P_k of the steps of Q_r (Hazen's plotting positions, weighted), each
+ * weight times mult[k] (mult NULL: 1) of the total tot. */
+static void midpoints(const fc_size_sorted *s, const double *mult, double tot, double *q)
 {
     fc_ksum below = {0, 0};
     for (size_t k = 0; k < s->n; k++) {
-        const double b = fc_ksum_value(&below);
-        q[k] = (b + 0.5 * s->v[k]) / s->total;
-        fc_ksum_add(&below, s->v[k]);
+        const double v = mult ? s->v[k] * mult[k] : s->v[k];
+        q[k] = (fc_ksum_value(&below) + 0.5 * v) / tot;
+        fc_ksum_add(&below, v);
     }
 }
 
 /* x at Q_r = p: between the midpoints of the particles of positive weight, linearly;
  * the smallest (largest) such size below (above) them. */
-static double quantile(const sorted *s, const double *q, double p)
+static double quantile(const fc_size_sorted *s, const double *mult, const double *q, double p)
 {
     size_t lo = s->n, hi = s->n;
     for (size_t k = 0; k < s->n; k++) {
-        if (s->v[k] <= 0)
+        if (!(s->v[k] > 0) || (mult && !(mult[k] > 0)))
             continue;
         if (q[k] <= p)
             lo = k;
@@ -104,6 +99,21 @@ static double quantile(const sorted *s, const double *q, double p)
     return s->x[lo] + t * (s->x[hi] - s->x[lo]);
 }
 
+void fc_size_sorted_quantiles(const fc_size_sorted *s, const double *mult, double *q, size_t np,
+                              const double *p, double *out)
+{
+    double tot = s->total;
+    if (mult) {
+        fc_ksum t = {0, 0};
+        for (size_t k = 0; k < s->n; k++)
+            fc_ksum_add(&t, s->v[k] * mult[k]);
+        tot = fc_ksum_value(&t);
+    }
+    midpoints(s, mult, tot, q);
+    for (size_t j = 0; j < np; j++)
+        out[j] = quantile(s, mult, q, p[j]);
+}
+
 fc_status fc_size_quantiles(size_t n, const double *x, const double *w, int r, size_t nq,
                             const double *p, double *out, fc_error *err)
 {
@@ -111,20 +121,18 @@ fc_status fc_size_quantiles(size_t n, const double *x, const double *w, int r, s
         if (!(p[j] >= 0 && p[j] <= 1))
             return fc_error_set(err, FC_EINVAL, "probability %zu is %g: it must be in [0, 1]",
                                 j + 1, p[j]);
-    sorted s;
-    fc_status st = sorted_make(n, x, w, r, &s, err);
+    fc_size_sorted s;
+    fc_status st = fc_size_sort(n, x, w, r, &s, err);
     if (st != FC_OK)
         return st;
     double *q = malloc(n * sizeof *q);
     if (!q) {
-        sorted_free(&s);
+        fc_size_sorted_free(&s);
         return fc_error_set(err, FC_ENOMEM, "out of memory for %zu sizes", n);
     }
-    midpoints(&s, q);
-    for (size_t j = 0; j < nq; j++)
-        out[j] = quantile(&s, q, p[j]);
+    fc_size_sorted_quantiles(&s, NULL, q, nq, p, out);
     free(q);
-    sorted_free(&s);
+    fc_size_sorted_free(&s);
     return FC_OK;
 }
 
@@ -135,8 +143,8 @@ fc_status fc_size_passing(size_t n, const double *x, const double *w, int r, siz
         if (!(a[j] > 0) || !isfinite(a[j]))
             return fc_error_set(err, FC_EINVAL, "sieve %zu is %g: apertures must be > 0", j + 1,
                                 a[j]);
-    sorted s;
-    fc_status st = sorted_make(n, x, w, r, &s, err);
+    fc_size_sorted s;
+    fc_status st = fc_size_sort(n, x, w, r, &s, err);
     if (st != FC_OK)
         return st;
     for (size_t j = 0; j < na; j++) {
@@ -145,20 +153,20 @@ fc_status fc_size_passing(size_t n, const double *x, const double *w, int r, siz
             fc_ksum_add(&below, s.v[k]);
         out[j] = fc_ksum_value(&below) / s.total;
     }
-    sorted_free(&s);
+    fc_size_sorted_free(&s);
     return FC_OK;
 }
 
 fc_status fc_size_curve(size_t n, const double *x, const double *w, int r, double *xs, double *q,
                         fc_error *err)
 {
-    sorted s;
-    fc_status st = sorted_make(n, x, w, r, &s, err);
+    fc_size_sorted s;
+    fc_status st = fc_size_sort(n, x, w, r, &s, err);
     if (st != FC_OK)
         return st;
-    midpoints(&s, q);
+    midpoints(&s, NULL, s.total, q);
     for (size_t k = 0; k < n; k++)
         xs[k] = s.x[k];
-    sorted_free(&s);
+    fc_size_sorted_free(&s);
     return FC_OK;
 }
