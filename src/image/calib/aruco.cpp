@@ -104,7 +104,7 @@ cv::Point2d intersect(const cv::Vec4d &a, const cv::Vec4d &b, bool &ok)
 /* The marker's corners (OpenCV's coordinates) refined: each side's edge points located
  * across it by the moment method, a line fitted through them, the corners the lines'
  * intersections; twice, the second time from the first's corners. A corner whose sides
- * cannot be fitted keeps the detector's position. cell_px: the grid's cell, about. */
+ * cannot be fitted keeps the detector's position. */
 void refine_corners(const cv::Mat &g, std::vector<cv::Point2f> &c)
 {
     for (int pass = 0; pass < 2; pass++) {
