@@ -67,6 +67,9 @@ add_library(feedcov_objects OBJECT
   src/stats/parallel.c
   src/stats/resample.c
   src/stats/ksample.c
+  src/stats/sizes.c
+  src/stats/sizes_boot.c
+  src/stats/sieves.c
   # capacity: the feeder's rates
   src/capacity/capacity.c
   # belt: the belt monitor (Boolean-model omega, free particles, advice)
@@ -131,6 +134,7 @@ target_link_libraries(feedcov_cli PRIVATE feedcov_report feedcov PkgConfig::GSL 
 # which libfeedcov's numerical API does not, and it exports nothing from libfeedcov.so.
 add_library(feedcov_report STATIC
   src/report/report_html.c
+  src/report/sizes_html.c
   src/report/compare_html.c
   src/report/plot.c
   src/report/patch_png.c
@@ -158,7 +162,8 @@ if(FC_WITH_OPENCV AND EXISTS ${PROJECT_SOURCE_DIR}/src/image/CMakeLists.txt)
 endif()
 # feedcov analyze: measure + fit + predict into a report (needs the image front end).
 if(TARGET feedcov_image)
-  target_sources(feedcov_cli PRIVATE src/cli/cmd_analyze.c src/cli/cmd_compare.c src/cli/measure_run.c src/cli/batch.c)
+  target_sources(feedcov_cli PRIVATE src/cli/cmd_analyze.c src/cli/cmd_compare.c src/cli/measure_run.c src/cli/batch.c
+    src/cli/sizes_out.c)
 endif()
 
 # ---- install: program, library, headers, pkg-config file ----

@@ -17,6 +17,8 @@ function(fc_add_internal_test name)
   add_test(NAME ${name} COMMAND ${name})
 endfunction()
 fc_add_test(test_predict)
+# Size distributions as sieves report them (issue 19): D10/D50/D90, Q0/Q2/Q3, sieves.
+fc_add_test(test_sizes)
 # The size member of the public options structs (core: src/core/options.h).
 fc_add_test(test_options)
 # The CLI's number formatting, against snprintf.
@@ -64,7 +66,7 @@ if(TARGET feedcov_image)
   set_target_properties(test_threads PROPERTIES LINKER_LANGUAGE CXX)
   add_test(NAME test_threads COMMAND test_threads)
   # the banded decoding of JPEGs with restart markers, pixel for pixel against imdecode
-  find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d imgcodecs)
+  find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d aruco imgcodecs)
   add_executable(test_jpeg test_jpeg.cpp)
   target_compile_options(test_jpeg PRIVATE ${FC_WARNINGS})
   target_include_directories(test_jpeg PRIVATE ${PROJECT_SOURCE_DIR}/src/image)
@@ -103,6 +105,12 @@ if(TARGET feedcov_image)
   target_include_directories(test_calib SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   target_link_libraries(test_calib PRIVATE feedcov_image ${OpenCV_LIBS})
   add_test(NAME test_calib COMMAND test_calib)
+  add_executable(test_aruco test_aruco.cpp)
+  target_compile_options(test_aruco PRIVATE ${FC_WARNINGS})
+  target_include_directories(test_aruco PRIVATE ${PROJECT_SOURCE_DIR}/tools/synth)
+  target_include_directories(test_aruco SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_link_libraries(test_aruco PRIVATE feedcov_image ${OpenCV_LIBS})
+  add_test(NAME test_aruco COMMAND test_aruco)
   add_executable(test_lens test_lens.cpp)
   target_compile_options(test_lens PRIVATE ${FC_WARNINGS})
   target_include_directories(test_lens PRIVATE ${PROJECT_SOURCE_DIR}/tools/synth)
@@ -112,6 +120,8 @@ if(TARGET feedcov_image)
   add_test(NAME test_lens COMMAND test_lens ${CMAKE_CURRENT_BINARY_DIR}/test_lens_work)
   add_test(NAME cli_calib COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/calib.sh
            $<TARGET_FILE:feedcov_cli> $<TARGET_FILE:feedcov_tilt> ${CMAKE_CURRENT_BINARY_DIR}/cli_calib)
+  add_test(NAME cli_sizes COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/sizes.sh
+           $<TARGET_FILE:feedcov_cli> $<TARGET_FILE:feedcov_tilt> ${CMAKE_CURRENT_BINARY_DIR}/cli_sizes)
   add_test(NAME cli_lens COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/lens.sh
            $<TARGET_FILE:feedcov_cli> $<TARGET_FILE:feedcov_tilt> ${CMAKE_CURRENT_BINARY_DIR}/cli_lens)
   add_test(NAME cli_measure COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/measure.sh

@@ -32,6 +32,7 @@
 #include "batch.h"
 #include "measure_run.h"
 #include "report_html.h"
+#include "sizes_out.h"
 
 static const char *CMD = "analyze";
 
@@ -57,10 +58,15 @@ static void usage(FILE *fp)
           "                            on the tray, each particle on the tray plane (see\n"
           "                            feedcov measure --help); --boards N: exactly N;\n"
           "                            --camera FILE: the lens undone (feedcov calibrate)\n"
+          "  --aruco DICT:SIZE_MM[:MARGIN_MM]  or units from printed ArUco markers (2 to 8;\n"
+          "                            see feedcov measure --help)\n"
           "  --particles FILE.csv...   measured tables (area in mm^2, hull_perimeter in mm,\n"
           "                            optional weight) instead of images\n"
           "  --threshold T, --min-area PX, --pile on|off   passed to the measurement (see\n"
           "                            feedcov measure)\n"
+          "  --sieves A1,A2,...        sieve apertures in mm (increasing): the share of the\n"
+          "                            sample passing each, by number, area and volume\n"
+          "                            (minimum Feret diameter; summary.json, report)\n"
           "Feeder (optional; without them the report gives fractions only):\n"
           "  --belt-width M            belt (or chute) width in m\n"
           "  --belt-speed M_PER_S      belt speed in m/s\n"
@@ -89,7 +95,7 @@ static void usage(FILE *fp)
           "\n"
           "Exit codes: 0 success, 2 usage, 3 invalid value, 4 unreadable input, 5 malformed\n"
           "input, 6 output not written, 7 numerical failure, 10 no particles in any image,\n"
-          "12 calibration target refused (--chessboard);\n"
+          "12 calibration target refused (--chessboard, --aruco);\n"
           "when some images fail and others do not, the report is written, the failures are\n"
           "listed in it and on standard error, and the exit code is that of the first failure.\n",
           fp);
@@ -99,6 +105,7 @@ enum {
     OPT_SCALE = 1000,
     OPT_DPI,
     OPT_CHESSBOARD,
+    OPT_ARUCO,
     OPT_BOARDS,
     OPT_PARTICLES,
     OPT_THRESHOLD,
@@ -118,7 +125,8 @@ enum {
     OPT_FORCE,
     OPT_NO_PLOTS,
     OPT_THREADS,
-    OPT_CAMERA
+    OPT_CAMERA,
+    OPT_SIEVES
 };
 
 typedef struct analyze_args {
@@ -135,6 +143,8 @@ typedef struct analyze_args {
     fc_fit_options fo;
     const char *camera_path; /* --camera, or NULL */
     fc_image_camera camera;
+    double sieves[FC_SIEVES_MAX]; /* --sieves, mm */
+    size_t nsieves;
 } analyze_args;
 
 static int positive(const char *opt, double v)
@@ -152,8 +162,10 @@ static int parse_args(int argc, char **argv, analyze_args *a)
         {"scale", required_argument, NULL, OPT_SCALE},
         {"dpi", required_argument, NULL, OPT_DPI},
         {"chessboard", required_argument, NULL, OPT_CHESSBOARD},
+        {"aruco", required_argument, NULL, OPT_ARUCO},
         {"boards", required_argument, NULL, OPT_BOARDS},
         {"camera", required_argument, NULL, OPT_CAMERA},
+        {"sieves", required_argument, NULL, OPT_SIEVES},
         {"particles", no_argument, NULL, OPT_PARTICLES},
         {"threshold", required_argument, NULL, OPT_THRESHOLD},
         {"min-area", required_argument, NULL, OPT_MIN_AREA},
@@ -182,7 +194,7 @@ static int parse_args(int argc, char **argv, analyze_args *a)
     fc_fit_options_default(&a->fo);
     opterr = 0;
     optind = 1;
-    int c, has_scale = 0, has_dpi = 0, has_boards = 0;
+    int c, has_scale = 0, has_dpi = 0, has_boards = 0, n_targets = 0;
     unsigned long long u;
     double v;
     while ((c = getopt_long(argc, argv, ":ho:q", longopts, NULL)) != -1) {
@@ -207,10 +219,18 @@ static int parse_args(int argc, char **argv, analyze_args *a)
                 return FC_EXIT_INVALID;
             *(c == OPT_SCALE ? &has_scale : &has_dpi) = 1;
             break;
+        case OPT_ARUCO: {
+            int r = fc_run_parse_aruco(CMD, optarg, &a->io.target);
+            if (r >= 0)
+                return r;
+            n_targets++;
+            break;
+        }
         case OPT_CHESSBOARD: {
             int r = fc_run_parse_chessboard(CMD, optarg, &a->io.target);
             if (r >= 0)
                 return r;
+            n_targets++;
             break;
         }
         case OPT_BOARDS: {
@@ -218,6 +238,12 @@ static int parse_args(int argc, char **argv, analyze_args *a)
             if (r >= 0)
                 return r;
             has_boards = 1;
+            break;
+        }
+        case OPT_SIEVES: {
+            int r = fc_sizes_parse_option(CMD, optarg, a->sieves, &a->nsieves);
+            if (r >= 0)
+                return r;
             break;
         }
         case OPT_CAMERA:
@@ -359,16 +385,20 @@ static int parse_args(int argc, char **argv, analyze_args *a)
         return FC_EXIT_USAGE;
     }
     const int has_target = a->io.target.kind != FC_IMAGE_TARGET_NONE;
+    if (n_targets > 1) {
+        fc_cli_errorf(CMD, "--chessboard, --aruco: give one calibration target");
+        return FC_EXIT_USAGE;
+    }
     if ((has_scale || has_dpi) && has_target) {
-        fc_cli_errorf(CMD, "--chessboard gives the scale: no --scale or --dpi with it");
+        fc_cli_errorf(CMD, "--chessboard or --aruco gives the scale: no --scale or --dpi with it");
         return FC_EXIT_USAGE;
     }
     if (has_boards && !has_target) {
-        fc_cli_errorf(CMD, "--boards: give --chessboard too");
+        fc_cli_errorf(CMD, "--boards: give --chessboard or --aruco too");
         return FC_EXIT_USAGE;
     }
     if (a->camera_path && !has_target) {
-        fc_cli_errorf(CMD, "--camera: give --chessboard too");
+        fc_cli_errorf(CMD, "--camera: give --chessboard or --aruco too");
         return FC_EXIT_USAGE;
     }
     if (a->camera_path) {
@@ -378,12 +408,12 @@ static int parse_args(int argc, char **argv, analyze_args *a)
         a->io.camera = &a->camera;
     }
     if (a->from_tables && has_target) {
-        fc_cli_errorf(CMD, "--particles tables are already calibrated: no --chessboard");
+        fc_cli_errorf(CMD, "--particles tables are already calibrated: no --chessboard or --aruco");
         return FC_EXIT_USAGE;
     }
     if (!a->from_tables && !(has_scale || has_dpi || has_target)) {
         fc_cli_errorf(CMD, "images need a scale: give --scale MM_PER_PX, --dpi DPI or "
-                           "--chessboard COLSxROWS:SQUARE_MM");
+                           "--chessboard COLSxROWS:SQUARE_MM or --aruco DICT:SIZE_MM");
         return FC_EXIT_USAGE;
     }
     if (a->from_tables && (has_scale || has_dpi)) {
@@ -870,6 +900,24 @@ int fc_cmd_analyze(int argc, char **argv)
                       bad);
         exit_code = FC_EXIT_INVALID;
         goto fail;
+    }
+    {
+        /* the size distributions (D10/D50/D90, sieves) from the table(s) the fit read */
+        const char *one[1] = {csv_path};
+        fc_sizes_request rq = {a.from_tables ? (const char *const *)a.inputs : one,
+                               a.from_tables ? a.ninputs : 1,
+                               a.sieves,
+                               a.nsieves,
+                               B,
+                               fo.seed,
+                               fo.level};
+        cJSON *sd = NULL;
+        st = fc_sizes_json(&rq, &sd, &err);
+        if (st != FC_OK) {
+            exit_code = fc_cli_fail(CMD, st, &err);
+            goto fail;
+        }
+        cJSON_AddItemToObject(root, "size_distribution", sd);
     }
     json_left_out(root, &a, fit_note, plot_note, density);
     cJSON *imgs = cJSON_AddArrayToObject(root, "images");

@@ -4,6 +4,7 @@
  * GPL-3.0-or-later. */
 #define _GNU_SOURCE
 #include "report_html.h"
+#include "sizes_html.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -144,13 +145,17 @@ static void put_calibration(FILE *fp, const cJSON *c)
     if (!c || cJSON_IsTrue(obj(c, "refused")))
         return;
     fprintf(fp,
-            "; <b>units from %g chessboard(s)</b>, %g corners: residual %.3f px rms (%.4f mm), "
+            "; <b>units from %g %s</b>, %g corners: residual %.3f px rms (%.4f mm), "
             "tilt %.1f&deg;, pixel %.4g mm at the centre (%.4g to %.4g over the photo), area "
             "uncertainty %.2f%% at most, boards disagree by %.2f%%, %g particles left out at the "
             "boards",
-            num(c, "boards"), num(c, "corners"), num(c, "residual_rms_px"),
-            num(c, "residual_rms_mm"), num(c, "tilt_deg"), num(c, "mm_per_px_centre"),
-            num(c, "mm_per_px_min"), num(c, "mm_per_px_max"), 100 * num(c, "area_uncertainty_max"),
+            num(c, "boards"),
+            cJSON_IsString(obj(c, "target")) && !strcmp(obj(c, "target")->valuestring, "aruco")
+                ? "ArUco marker(s)"
+                : "chessboard(s)",
+            num(c, "corners"), num(c, "residual_rms_px"), num(c, "residual_rms_mm"),
+            num(c, "tilt_deg"), num(c, "mm_per_px_centre"), num(c, "mm_per_px_min"),
+            num(c, "mm_per_px_max"), 100 * num(c, "area_uncertainty_max"),
             100 * num(c, "board_disagreement"), num(c, "rejected_at_boards"));
     if (cJSON_IsTrue(obj(c, "lens_corrected"))) {
         const cJSON *f = obj(c, "camera_file");
@@ -470,6 +475,7 @@ int fc_report_html(const char *dir, const cJSON *s, int have_plots, char *msg, s
     put_segmentation_warnings(fp, imgs);
     put_capacity(fp, s);
     put_size_and_shape(fp, s);
+    fc_report_put_sizes(fp, s);
     int ok = !have_plots || put_plots(fp, dir, msg, msg_len);
     if (ok) {
         put_images(fp, imgs);
