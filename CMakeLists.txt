@@ -62,6 +62,8 @@ add_library(feedcov_objects OBJECT
   src/predict/predict.c
   # stats: distribution fits, the bootstrap's resampler, k-sample tests
   src/stats/fit.c
+  src/stats/fit_options.c
+  src/stats/figures.c
   src/stats/gof.c
   src/stats/bootstrap.c
   src/stats/parallel.c
@@ -80,6 +82,8 @@ add_library(feedcov_objects OBJECT
   src/io/table.c
   src/io/feedfile.c
   src/io/outline.c
+  src/io/edits.c
+  src/io/edits_apply.c
 )
 set_target_properties(feedcov_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(feedcov_objects PUBLIC
@@ -90,7 +94,9 @@ target_compile_options(feedcov_objects PRIVATE ${FC_C_WARNINGS})
 # The simulator's numbers must not depend on the compiler's choice to fuse a * b + c.
 set_source_files_properties(src/simulate/geometry.c src/simulate/simulate.c PROPERTIES
   COMPILE_OPTIONS -ffp-contract=off)
-target_link_libraries(feedcov_objects PUBLIC PkgConfig::GSL PkgConfig::CJSON m Threads::Threads)
+find_package(ZLIB REQUIRED) # zlib's crc32: the identity of an edited image (src/io/edits_apply.c)
+target_link_libraries(feedcov_objects PUBLIC PkgConfig::GSL PkgConfig::CJSON ZLIB::ZLIB m
+                                             Threads::Threads)
 
 add_library(feedcov $<TARGET_OBJECTS:feedcov_objects>)
 set_target_properties(feedcov PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
@@ -98,7 +104,7 @@ target_include_directories(feedcov PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(feedcov PRIVATE PkgConfig::GSL PkgConfig::CJSON m)
+target_link_libraries(feedcov PRIVATE PkgConfig::GSL PkgConfig::CJSON ZLIB::ZLIB m)
 target_link_libraries(feedcov PUBLIC Threads::Threads)
 if(BUILD_SHARED_LIBS AND CMAKE_SYSTEM_NAME STREQUAL "Linux")
   target_link_options(feedcov PRIVATE
@@ -129,8 +135,13 @@ target_link_libraries(feedcov_cli PRIVATE feedcov_report feedcov PkgConfig::GSL 
 # ---- the report module: HTML pages and plots for the program (not part of libfeedcov) ----
 # A static library linked into the program only: it depends on PLplot, libpng and cJSON,
 # which libfeedcov's numerical API does not, and it exports nothing from libfeedcov.so.
+# the review of report.html: feedcov's predictor in WebAssembly and the page's script
+include(src/wasm/wasm.cmake)
 add_library(feedcov_report STATIC
   src/report/report_html.c
+  src/report/review_html.c
+  ${FC_WASM_BLOB}
+  ${FC_REVIEW_JS_BLOB}
   src/report/compare_html.c
   src/report/plot.c
   src/report/patch_png.c
@@ -158,7 +169,8 @@ if(FC_WITH_OPENCV AND EXISTS ${PROJECT_SOURCE_DIR}/src/image/CMakeLists.txt)
 endif()
 # feedcov analyze: measure + fit + predict into a report (needs the image front end).
 if(TARGET feedcov_image)
-  target_sources(feedcov_cli PRIVATE src/cli/cmd_analyze.c src/cli/cmd_compare.c src/cli/measure_run.c src/cli/batch.c)
+  target_sources(feedcov_cli PRIVATE src/cli/cmd_analyze.c src/cli/cmd_compare.c src/cli/measure_run.c src/cli/batch.c
+                                     src/cli/review.c)
 endif()
 
 # ---- install: program, library, headers, pkg-config file ----

@@ -144,6 +144,15 @@ if(TARGET feedcov_image)
   add_test(NAME cli_analyze COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/analyze.sh
            $<TARGET_FILE:feedcov_cli> ${PROJECT_SOURCE_DIR}/data/images
            ${CMAKE_CURRENT_BINARY_DIR}/cli_analyze ${PROJECT_SOURCE_DIR}/data/images)
+  # The report page's WebAssembly predictor against the native library (issue 22).
+  add_executable(native_figures wasm/native_figures.c ${PROJECT_SOURCE_DIR}/src/wasm/predictor.c)
+  target_compile_options(native_figures PRIVATE ${FC_C_WARNINGS})
+  target_include_directories(native_figures PRIVATE ${PROJECT_SOURCE_DIR}/src/wasm)
+  target_link_libraries(native_figures PRIVATE feedcov PkgConfig::GSL m)
+  add_test(NAME cli_wasm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/wasm.sh $<TARGET_FILE:feedcov_cli>
+           $<TARGET_FILE:native_figures> ${FC_WASM_FILE} ${PROJECT_SOURCE_DIR}/data/images
+           ${CMAKE_CURRENT_BINARY_DIR}/cli_wasm)
+  set_tests_properties(cli_wasm PROPERTIES SKIP_RETURN_CODE 77)
   add_test(NAME cli_report_browser COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/report_browser.sh
            $<TARGET_FILE:feedcov_cli> ${PROJECT_SOURCE_DIR}/data/images
            ${CMAKE_CURRENT_BINARY_DIR}/cli_report_browser)

@@ -8,7 +8,9 @@ pkgs=(build-essential cmake pkg-config libgsl-dev libcjson-dev libopencv-dev lib
       zlib1g-dev libplplot-dev
       plplot-driver-cairo)
 if [[ "${1:-}" == "--test" ]]; then
-  pkgs+=(clang-format clang libclang-rt-14-dev chromium python3 valgrind time)
+  pkgs+=(clang-format clang libclang-rt-14-dev chromium python3 valgrind time
+        emscripten nodejs dpkg-dev) # report.html's review: the predictor in WebAssembly
+  command -v npm >/dev/null || pkgs+=(npm) # (nodesource's nodejs has its own npm)
 fi
 if [[ "${1:-}" == "--tools" ]]; then
   pkgs+=(python3 python3-numpy python3-scipy bc time imagej xvfb xauth openjdk-17-jdk-headless)
@@ -23,4 +25,37 @@ if ((${#missing[@]})); then
   [[ $(id -u) -eq 0 ]] || SUDO=sudo
   $SUDO apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
+fi
+
+# --test: report.html's review runs feedcov's predictor compiled to WebAssembly (src/wasm),
+# which needs the few GSL files it calls compiled by emscripten too: GSL's Debian source of
+# the installed version, unpacked under /usr/local/src/feedcov (CMake finds it there), and
+# the browser test's puppeteer-core (tests/browser, from its package-lock.json).
+fetch_gsl_source() {
+  local dest=/usr/local/src/feedcov ver tmp
+  compgen -G "$dest/gsl-*/roots/brent.c" >/dev/null && return 0
+  ver=$(dpkg-query -W -f='${Version}' libgsl-dev)
+  tmp=$(mktemp -d)
+  mkdir -p "$tmp/parts" "$tmp/lists/partial"
+  # deb-src entries beside the system's deb ones, in a private apt configuration
+  for f in /etc/apt/sources.list.d/*.sources; do
+    [[ -e $f ]] && sed 's/^Types:.*/Types: deb-src/' "$f" >"$tmp/parts/$(basename "$f")"
+  done
+  [[ -e /etc/apt/sources.list ]] && sed -n 's/^deb /deb-src /p' /etc/apt/sources.list >"$tmp/src.list"
+  touch "$tmp/src.list"
+  local apt=(apt-get -q -o Dir::Etc::SourceList="$tmp/src.list" -o Dir::Etc::SourceParts="$tmp/parts"
+    -o Dir::State::Lists="$tmp/lists")
+  echo "feedcov: fetching GSL's source ($ver) into $dest" >&2
+  $SUDO mkdir -p "$dest"
+  "${apt[@]}" update >&2
+  (cd "$dest" && $SUDO "${apt[@]}" source "gsl=$ver" >&2)
+  rm -rf "$tmp"
+}
+if [[ "${1:-}" == "--test" ]]; then
+  SUDO=""
+  [[ $(id -u) -eq 0 ]] || SUDO=sudo
+  fetch_gsl_source
+  here=$(cd "$(dirname "$0")/.." && pwd)
+  [[ -d "$here/tests/browser/node_modules/puppeteer-core" ]] ||
+    (cd "$here/tests/browser" && npm ci --no-audit --no-fund >&2)
 fi

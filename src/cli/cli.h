@@ -22,6 +22,7 @@ enum {
     FC_EXIT_NO_BACKGROUND = 11, /* measure: the foreground covers the whole image */
     FC_EXIT_NO_TARGET = 12,     /* measure: the calibration target is missing, cut by the
                                  * frame, not the number expected, or inconsistent */
+    FC_EXIT_EDITS = 13,         /* --edits: made on another image or segmentation */
     FC_EXIT_INTERRUPTED = 130
 };
 

@@ -32,6 +32,7 @@
 #include "batch.h"
 #include "measure_run.h"
 #include "report_html.h"
+#include "review.h"
 
 static const char *CMD = "analyze";
 
@@ -60,6 +61,8 @@ static void usage(FILE *fp)
           "  --particles FILE.csv...   measured tables (area in mm^2, hull_perimeter in mm,\n"
           "                            optional weight) instead of images\n"
           "  --threshold T, --min-area PX   passed to the measurement (see feedcov measure)\n"
+          "  --edits FILE              the particles rejected in a report's review (its\n"
+          "                            edits.json), for the same images and options\n"
           "Feeder (optional; without them the report gives fractions only):\n"
           "  --belt-width M            belt (or chute) width in m\n"
           "  --belt-speed M_PER_S      belt speed in m/s\n"
@@ -88,7 +91,8 @@ static void usage(FILE *fp)
           "\n"
           "Exit codes: 0 success, 2 usage, 3 invalid value, 4 unreadable input, 5 malformed\n"
           "input, 6 output not written, 7 numerical failure, 10 no particles in any image,\n"
-          "12 calibration target refused (--chessboard);\n"
+          "12 calibration target refused (--chessboard), 13 --edits made on another image\n"
+          "or segmentation;\n"
           "when some images fail and others do not, the report is written, the failures are\n"
           "listed in it and on standard error, and the exit code is that of the first failure.\n",
           fp);
@@ -116,7 +120,8 @@ enum {
     OPT_FORCE,
     OPT_NO_PLOTS,
     OPT_THREADS,
-    OPT_CAMERA
+    OPT_CAMERA,
+    OPT_EDITS
 };
 
 typedef struct analyze_args {
@@ -132,6 +137,7 @@ typedef struct analyze_args {
     fc_image_options io;
     fc_fit_options fo;
     const char *camera_path; /* --camera, or NULL */
+    const char *edits_path;  /* --edits, or NULL */
     fc_image_camera camera;
 } analyze_args;
 
@@ -152,6 +158,7 @@ static int parse_args(int argc, char **argv, analyze_args *a)
         {"chessboard", required_argument, NULL, OPT_CHESSBOARD},
         {"boards", required_argument, NULL, OPT_BOARDS},
         {"camera", required_argument, NULL, OPT_CAMERA},
+        {"edits", required_argument, NULL, OPT_EDITS},
         {"particles", no_argument, NULL, OPT_PARTICLES},
         {"threshold", required_argument, NULL, OPT_THRESHOLD},
         {"min-area", required_argument, NULL, OPT_MIN_AREA},
@@ -219,6 +226,9 @@ static int parse_args(int argc, char **argv, analyze_args *a)
         }
         case OPT_CAMERA:
             a->camera_path = optarg;
+            break;
+        case OPT_EDITS:
+            a->edits_path = optarg;
             break;
         case OPT_PARTICLES:
             a->from_tables = 1;
@@ -366,6 +376,10 @@ static int parse_args(int argc, char **argv, analyze_args *a)
         if (r >= 0)
             return r;
         a->io.camera = &a->camera;
+    }
+    if (a->from_tables && a->edits_path) {
+        fc_cli_errorf(CMD, "--edits: the edits are of images, not of --particles tables");
+        return FC_EXIT_USAGE;
     }
     if (a->from_tables && has_target) {
         fc_cli_errorf(CMD, "--particles tables are already calibrated: no --chessboard");
@@ -582,6 +596,20 @@ static void json_fit(cJSON *root, int have_fit, const fc_fit_result *fr, const d
     cJSON_AddItemToObject(root, "predictions", preds);
 }
 
+/* --edits made on another image or segmentation: the first refusal (already said, unless
+ * quiet), or an entry for none of the images: FC_EXIT_EDITS and no report. */
+static int edits_refused(const analyze_args *a, const fc_edits *edits, const fc_run_image *info)
+{
+    for (int i = 0; i < a->ninputs; i++) {
+        if (info[i].code == FC_EXIT_EDITS) {
+            if (a->quiet)
+                fc_cli_errorf(CMD, "%s", info[i].message);
+            return FC_EXIT_EDITS;
+        }
+    }
+    return fc_review_check_edits(CMD, edits, info, a->ninputs);
+}
+
 int fc_cmd_analyze(int argc, char **argv)
 {
     analyze_args a;
@@ -593,7 +621,11 @@ int fc_cmd_analyze(int argc, char **argv)
     for (int i = 0; i < a.ninputs; i++)
         fc_cli_paths_add(&ps, NULL, a.inputs[i], 0, 1);
     fc_cli_paths_add(&ps, "--camera", a.camera_path, 0, 1);
+    fc_cli_paths_add(&ps, "--edits", a.edits_path, 0, 1);
     if ((rc = fc_cli_paths_check(CMD, &ps)) != 0)
+        return rc;
+    fc_edits *edits = NULL;
+    if ((rc = fc_review_read_edits(CMD, a.edits_path, &edits)) >= 0)
         return rc;
     struct stat st_out;
     if (stat(a.outdir, &st_out) == 0 && !a.force) {
@@ -640,8 +672,9 @@ int fc_cmd_analyze(int argc, char **argv)
         fc_run_csv_header(csv, a.mm_per_px, &a.io.target, a.io.subpixel);
         if (a.camera_path)
             fc_run_csv_camera(csv, a.camera_path, &a.camera);
+        fc_run_edits review = {edits, a.edits_path}; /* the page's review, the edits applied */
         int measured = fc_run_measure(CMD, a.inputs, a.ninputs, &a.io, a.mm_per_px, csv, ovdir,
-                                      (int)a.threads, progress, a.quiet, info);
+                                      (int)a.threads, progress, a.quiet, &review, info);
         free(ovdir);
         if (fclose(csv) != 0) {
             fc_cli_errorf(CMD, "%s: write failed: %s", csv_path, strerror(errno));
@@ -651,6 +684,8 @@ int fc_cmd_analyze(int argc, char **argv)
         for (int i = 0; i < a.ninputs; i++)
             if (info[i].code && !first_fail)
                 first_fail = info[i].code;
+        if ((exit_code = edits_refused(&a, edits, info)) != 0)
+            goto fail;
         if (measured == 0) {
             fc_cli_errorf(CMD, "no image gave particles: no report");
             exit_code = first_fail ? first_fail : FC_EXIT_NO_PARTICLES;
@@ -862,8 +897,15 @@ int fc_cmd_analyze(int argc, char **argv)
     }
     json_left_out(root, &a, fit_note, plot_note, density);
     cJSON *imgs = cJSON_AddArrayToObject(root, "images");
-    for (int i = 0; !a.from_tables && i < a.ninputs; i++)
-        cJSON_AddItemToArray(imgs, json_image(&info[i], a.camera_path));
+    for (int i = 0; !a.from_tables && i < a.ninputs; i++) {
+        cJSON *im = json_image(&info[i], a.camera_path);
+        cJSON *ed = fc_review_json_edits(&info[i].review);
+        if (ed)
+            cJSON_AddItemToObject(im, "edits", ed);
+        cJSON_AddItemToArray(imgs, im);
+    }
+    if (a.edits_path)
+        cJSON_AddStringToObject(root, "edits", a.edits_path);
     for (int t = 0; a.from_tables && t < a.ninputs; t++) {
         cJSON *im = cJSON_CreateObject();
         cJSON_AddStringToObject(im, "table", a.inputs[t]);
@@ -872,7 +914,15 @@ int fc_cmd_analyze(int argc, char **argv)
     /* 5b. report.html (from the tree; the stages' times are added after it) */
     {
         char msg[300];
-        if (!fc_report_html(tmp, root, have_plots, msg, sizeof msg)) {
+        cJSON *review =
+            a.from_tables
+                ? NULL
+                : fc_review_page_data(info, a.ninputs, omega_user, a.has_rate ? a.plane_rate : 0,
+                                      a.has_density ? a.density : 0, a.has_mass ? a.mass : 0,
+                                      a.has_sorter ? a.sorter : 0);
+        int ok = fc_report_html_review(tmp, root, review, have_plots, msg, sizeof msg);
+        cJSON_Delete(review);
+        if (!ok) {
             fc_cli_errorf(CMD, "%s: %s", a.outdir, msg);
             exit_code = FC_EXIT_WRITE;
             goto fail;
@@ -920,5 +970,6 @@ done:
     cJSON_Delete(root);
     free(csv_path);
     free(tmp);
+    fc_edits_free(edits);
     return exit_code;
 }

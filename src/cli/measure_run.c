@@ -293,6 +293,12 @@ static char *plane_row(char *e, size_t i, const fc_particle *q, const fc_plane_p
 
 void fc_run_csv_rows(FILE *fp, const char *path, const fc_image_result *res, double mm)
 {
+    fc_run_csv_rows_kept(fp, path, res, mm, NULL);
+}
+
+void fc_run_csv_rows_kept(FILE *fp, const char *path, const fc_image_result *res, double mm,
+                          const unsigned char *keep)
+{
     size_t n = fc_image_result_count(res);
     const fc_particle *p = fc_image_result_particles(res);
     const fc_plane_particle *pl = fc_image_result_plane(res);
@@ -302,6 +308,8 @@ void fc_run_csv_rows(FILE *fp, const char *path, const fc_image_result *res, dou
     for (size_t i = 0; i < n; i++) {
         const fc_particle *q = &p[i];
         char *e = row;
+        if (keep && !keep[i])
+            continue;
         if (pl) {
             e = plane_row(e, i, q, &pl[i]);
             put_field(fp, path);
@@ -386,12 +394,25 @@ typedef struct run_ctx {
     double mm;
     const char *overlay_dir;
     int quiet;
+    const fc_run_edits *edits;
     fc_run_image *info;
     char **chunk; /* per image: its CSV lines */
     size_t *chunk_len;
     int next, done;
     pthread_mutex_t lock;
 } run_ctx;
+
+/* The image's review (review.h): its particles, the edits applied; the kept ones counted. */
+static void review_one(run_ctx *c, int i, const fc_image_result *res)
+{
+    fc_run_image *inf = &c->info[i];
+    int rc = fc_review_image(c->images[i], res, c->mm, c->edits->edits, &inf->review, inf->message,
+                             sizeof inf->message);
+    if (rc)
+        inf->code = rc;
+    else
+        inf->particles -= inf->review.rejected;
+}
 
 static void measure_one(run_ctx *c, int i)
 {
@@ -424,8 +445,14 @@ static void measure_one(run_ctx *c, int i)
             snprintf(inf->message, sizeof inf->message, "%s: %s", c->images[i], r->verdict_reason);
         } else {
             inf->particles = fc_image_result_count(res);
-            if (mem)
-                fc_run_csv_rows(mem, c->images[i], res, c->mm);
+            if (c->edits)
+                review_one(c, i, res);
+            if (mem && !inf->code) {
+                fc_review_csv_comment(mem, c->images[i], &inf->review,
+                                      c->edits ? c->edits->path : NULL);
+                fc_run_csv_rows_kept(mem, c->images[i], res, c->mm,
+                                     inf->review.have ? inf->review.keep : NULL);
+            }
             if (r->segmentation_warning && !c->quiet) {
                 pthread_mutex_lock(&c->lock);
                 fc_cli_errorf(c->cmd, "warning: %s: %s", c->images[i], r->segmentation_reason);
@@ -477,21 +504,10 @@ static void *worker(void *arg)
 
 int fc_run_measure(const char *cmd, char *const *images, int n, const fc_image_options *opt,
                    double mm_per_px, FILE *csv, const char *overlay_dir, int threads, int progress,
-                   int quiet, fc_run_image *info)
+                   int quiet, const fc_run_edits *edits, fc_run_image *info)
 {
-    run_ctx c = {cmd,
-                 images,
-                 n,
-                 opt,
-                 mm_per_px,
-                 overlay_dir,
-                 quiet,
-                 info,
-                 NULL,
-                 NULL,
-                 0,
-                 0,
-                 PTHREAD_MUTEX_INITIALIZER};
+    run_ctx c = {cmd,   images, n,    opt,  mm_per_px, overlay_dir, quiet,
+                 edits, info,   NULL, NULL, 0,         0,           PTHREAD_MUTEX_INITIALIZER};
     memset(info, 0, (size_t)n * sizeof *info);
     for (int i = 0; i < n; i++)
         info[i].path = images[i];
@@ -554,5 +570,6 @@ void fc_run_images_free(fc_run_image *info, int n)
     for (int i = 0; info && i < n; i++) {
         free(info[i].overlay);
         info[i].overlay = NULL;
+        fc_review_free(&info[i].review);
     }
 }

@@ -6,6 +6,7 @@
 #include <stdio.h>
 
 #include "feedcov/image.h"
+#include "review.h"
 
 /* What happened to one image. */
 typedef struct fc_run_image {
@@ -15,7 +16,8 @@ typedef struct fc_run_image {
     fc_image_report report; /* valid when the image was decoded */
     int decoded;
     size_t particles;
-    char *overlay; /* path of its overlay PNG (malloc'd), or NULL */
+    char *overlay;        /* path of its overlay PNG (malloc'd), or NULL */
+    fc_run_review review; /* with a review (fc_run_measure's edits): its particles, edits */
 } fc_run_image;
 
 /* Measures n images one after the other, each on `threads` cores (0: all), writes the
@@ -27,7 +29,7 @@ typedef struct fc_run_image {
  * failed images are printed on stderr as they are found, unless quiet. */
 int fc_run_measure(const char *cmd, char *const *images, int n, const fc_image_options *opt,
                    double mm_per_px, FILE *csv, const char *overlay_dir, int threads, int progress,
-                   int quiet, fc_run_image *info);
+                   int quiet, const fc_run_edits *edits, fc_run_image *info);
 
 /* Frees what fc_run_measure allocated in info. */
 void fc_run_images_free(fc_run_image *info, int n);
@@ -59,6 +61,11 @@ struct cJSON *fc_run_json_calibration(const fc_image_report *r);
 /* One row per particle of one image (mm_per_px <= 0: no scale; with a calibration
  * target, the tray plane's values in mm). */
 void fc_run_csv_rows(FILE *csv, const char *path, const fc_image_result *res, double mm_per_px);
+
+/* The same, leaving out the particles i with keep[i] == 0 (keep NULL: none); the kept
+ * rows keep their ids. */
+void fc_run_csv_rows_kept(FILE *csv, const char *path, const fc_image_result *res, double mm_per_px,
+                          const unsigned char *keep);
 
 /* Reads the camera file at path into cam (--camera): -1, or the exit code after its
  * message on stderr. */

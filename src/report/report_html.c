@@ -393,6 +393,15 @@ static void put_image_row(FILE *fp, const cJSON *im)
             fputs(")", fp);
         }
         put_calibration(fp, obj(im, "calibration"));
+        const cJSON *ed = obj(obj(im, "edits"), "rejected"), *id;
+        if (cJSON_IsArray(ed)) { /* --edits */
+            fprintf(fp, "; <b>%d particles rejected</b> by the edits (ids", cJSON_GetArraySize(ed));
+            cJSON_ArrayForEach(id, ed)
+            {
+                fprintf(fp, " %g", id->valuedouble);
+            }
+            fputs(")", fp);
+        }
         if (cJSON_IsString(obj(im, "segmentation_warning"))) {
             fputs("; <b>warning:</b> ", fp);
             fc_report_put_escaped(fp, cJSON_GetStringValue(obj(im, "segmentation_warning")));
@@ -456,6 +465,12 @@ static void put_left_out(FILE *fp, const cJSON *s)
 
 int fc_report_html(const char *dir, const cJSON *s, int have_plots, char *msg, size_t msg_len)
 {
+    return fc_report_html_review(dir, s, NULL, have_plots, msg, msg_len);
+}
+
+int fc_report_html_review(const char *dir, const cJSON *s, const cJSON *review, int have_plots,
+                          char *msg, size_t msg_len)
+{
     char path[4096], tmp[4200];
     snprintf(path, sizeof path, "%s/report.html", dir);
     snprintf(tmp, sizeof tmp, "%s.tmp", path);
@@ -481,6 +496,12 @@ int fc_report_html(const char *dir, const cJSON *s, int have_plots, char *msg, s
         return 0;
     }
     put_left_out(fp, s);
+    if (!fc_report_put_review(fp, s, review)) {
+        fclose(fp);
+        remove(tmp);
+        snprintf(msg, msg_len, "out of memory for the review");
+        return 0;
+    }
     fputs("<h2>How these figures are made</h2>\n<p>Free particles touch no other; the bottom "
           "layer (sticking particles) is what remains when the particles lying on others are "
           "removed. Coverages are fractions of the belt area; &omega; is the particle area fed "

@@ -19,6 +19,20 @@
 int fc_report_html(const char *dir, const cJSON *summary, int have_plots, char *msg,
                    size_t msg_len);
 
+/* The same with the review of the segmentation (review_html.c): review is the page's data
+ * (the CLI's fc_review_page_data; NULL: no review); the overlays become interactive and the
+ * figures are computed again in the page by the embedded WebAssembly predictor. */
+int fc_report_html_review(const char *dir, const cJSON *summary, const cJSON *review,
+                          int have_plots, char *msg, size_t msg_len);
+
+/* Writes the review (the panel, the data, the predictor and the script) to fp; nothing
+ * when review is NULL, a note when the build has no predictor. Returns 1, or 0 when out of
+ * memory. */
+int fc_report_put_review(FILE *fp, const cJSON *summary, const cJSON *review);
+
+/* Writes the n bytes b in base64 to fp. */
+void fc_report_put_base64(FILE *fp, const unsigned char *b, size_t n);
+
 /* Writes dir/compare.html from the comparison (the tree written as compare.json), embedding
  * dir/plots/coverage.png, area.png and shape.png for the bits 1, 2 and 4 of have_plots.
  * Returns 1, or 0 with a message (a file that cannot be read leaves the page incomplete;

@@ -283,56 +283,13 @@ fc_status fc_fit_bootstrap_curves(size_t n, const double *area, const double *hu
     return st;
 }
 
-/* The figures of a feed (fc_fit_figures). */
-static fc_status feed_figures(const fc_feed *f, const fc_fit_options *opt, double omega, double *q,
-                              fc_error *err)
-{
-    fc_prediction p;
-    fc_point at = {0};
-    fc_status st = fc_predict(f, &opt->predict, &p, err);
-    if (st == FC_OK)
-        st = fc_predict_at(f, omega, &at, err);
-    if (st != FC_OK)
-        return st;
-    q[FC_FIG_OMEGA_OPT] = p.omega_opt;
-    q[FC_FIG_FREE_MAX] = p.rho_free_max;
-    q[FC_FIG_STICK_MAX] = p.rho_stick_max;
-    q[FC_FIG_STICK_OPT] = p.at_opt.rho_stick;
-    q[FC_FIG_NFREE_OPT] = p.at_opt.n_free;
-    q[FC_FIG_NSTICK_OPT] = p.at_opt.n_stick;
-    q[FC_FIG_FREE_W] = at.rho_free;
-    q[FC_FIG_STICK_W] = at.rho_stick;
-    q[FC_FIG_NFREE_W] = at.n_free;
-    q[FC_FIG_NSTICK_W] = at.n_stick;
-    q[FC_FIG_MEAN_AREA] = fc_feed_mean_area(f);
-    return FC_OK;
-}
-
-fc_status fc_fit_figures(size_t n, const double *area, const double *hull_perimeter,
-                         const double *weight, const fc_fit_options *opt_in, double omega,
-                         double fig[FC_FIG_COUNT], fc_error *err)
-{
-    fc_fit_options opt;
-    fc_status st = fc_fit_options_take(opt_in, &opt, err);
-    if (st != FC_OK)
-        return st;
-    if (!fig)
-        return fc_error_set(err, FC_EINVAL, "fc_fit_figures: NULL argument");
-    fc_feed *f = NULL;
-    st = fc_feed_empirical(n, area, hull_perimeter, weight, &opt.feed, &f, err);
-    if (st == FC_OK)
-        st = feed_figures(f, &opt, omega, fig, err);
-    fc_feed_free(f);
-    return st;
-}
-
 static fc_status figures_task(void *vctx, unsigned worker, size_t b, fc_error *err)
 {
     boot_ctx *c = vctx;
     fc_feed *feed = NULL;
     fc_status st = resample_feed(c, worker, b, &feed, err);
     if (st == FC_OK)
-        st = feed_figures(feed, c->opt, c->omega_w, c->figs + b * FC_FIG_COUNT, err);
+        st = fc_feed_figures(feed, c->opt, c->omega_w, c->figs + b * FC_FIG_COUNT, err);
     fc_feed_free(feed);
     return st;
 }

@@ -76,7 +76,14 @@ static inline size_t fc_task_uniform_index(gsl_rng *r, uint64_t n)
 fc_status fc_boot_counts(gsl_rng *r, unsigned long seed, size_t index, size_t n,
                          const double *weight, uint32_t *count, fc_error *err);
 
-/* ---- fit options (fit.c) --------------------------------------------------------------- */
+/* ---- the figures of a feed (figures.c) ------------------------------------------------ */
+
+/* q[0..FC_FIG_COUNT) of feed f (fc_fit_figures), the point ones at omega. */
+fc_status fc_feed_figures(const fc_feed *f, const fc_fit_options *opt, double omega, double *q,
+                          fc_error *err);
+
+/* ---- fit options (fit_options.c) ---------------------------------------------------------------
+ */
 
 /* *o from the caller's opt (NULL: the defaults): the fields its size covers, the defaults
  * for the rest; FC_EINVAL for a size this library does not know, or a bad value. */

@@ -91,7 +91,13 @@ mask_csv() {
   sed -E -e 's/decode [0-9.]+ s, measure [0-9.]+ s/decode - s, measure - s/' \
     -e 's/\(background [0-9.]+, mask [0-9.]+, blobs [0-9.]+, particles [0-9.]+\)/(-)/'
 }
-mask_html() { sed -E 's#data:image/(png|svg\+xml);base64,[A-Za-z0-9+/=]*#data:-#g'; }
+# (report.html's review, issue 22, between its markers: the predictor, script and data,
+# which tests/cli/wasm.sh and review_browser.sh test, and which a build without
+# emscripten has not)
+mask_html() {
+  sed -E 's#data:image/(png|svg\+xml);base64,[A-Za-z0-9+/=]*#data:-#g' |
+    sed '/^<!-- review -->$/,/^<!-- \/review -->$/{/^<!-- review -->$/b;/^<!-- \/review -->$/b;d}'
+}
 # masked NAME FILTER: out/NAME through FILTER, in place
 masked() {
   [[ -f "out/$1" ]] || return
