@@ -166,7 +166,7 @@
     var i = id - 1;
     v.tip.textContent = im.name + ' #' + id + ': area ' + im.area[i].toPrecision(4) + ' mm\u00b2, hull perimeter ' +
       im.perim[i].toPrecision(4) + ' mm, shape factor ' +
-      (im.perim[i] / Math.sqrt(4 * Math.PI * im.area[i])).toFixed(3) + ', weight ' + im.weight[i] +
+      (im.perim[i] / Math.sqrt(4 * Math.PI * im.area[i])).toFixed(3) + ', weight ' + im.weight[i].toPrecision(4) +
       (rejected[v.k].has(id) ? ' \u2014 rejected (click to restore)' : ' \u2014 click to reject');
     var r = v.cv.getBoundingClientRect();
     v.tip.style.left = (e.clientX - r.left + 12) + 'px';

@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# report.html's review in a real browser (issue 22): puppeteer-core (tests/browser, installed
+# by tools/deps.sh --test) drives Debian's chromium headless over the rice photo's report:
+# hover, reject, restore, the panel's figures, Export edits.json (tests/browser/review.mjs).
+# Then analyze --edits with that file must give the figures the page showed, to the printed
+# digit; its particles.csv must lack the rejected particles and say so; its own page must
+# start with the edits and compute its own figures. A screenshot is left in WORK/review.png.
+# Usage: review_browser.sh FEEDCOV IMAGES_DIR WORK_DIR   (exit 77: no node, chromium or
+# puppeteer-core, skipped; under CI it fails)
+set -u
+FC=$1
+IMG=$2
+W=$3
+HERE=$(cd "$(dirname "$0")" && pwd)
+source "$HERE/ci.sh"
+command -v node >/dev/null || { fc_missing node && exit 77 || exit 1; }
+command -v chromium >/dev/null || { fc_missing chromium && exit 77 || exit 1; }
+[[ -d "$HERE/../browser/node_modules/puppeteer-core" ]] ||
+  { fc_missing "puppeteer-core (tools/deps.sh --test: npm ci in tests/browser)" && exit 77 || exit 1; }
+rm -rf "$W" && mkdir -p "$W"
+fail=0
+bad() { echo "FAIL: $*"; fail=1; }
+PHOTO="$IMG/rice-count-50-640x480-IMG_7802.jpg"
+OPTS=(--scale 0.1 --belt-width 1 --belt-speed 2 --sample-mass 0.05 --sorter-capacity 0.45
+  --bootstrap 30 -q)
+"$FC" analyze "$PHOTO" "${OPTS[@]}" -o "$W/r" || { echo "FAIL: analyze"; exit 1; }
+grep -q 'id=fc-review-wasm' "$W/r/report.html" ||
+  { fc_missing "the WebAssembly predictor in report.html (emcc: tools/deps.sh --test)" && exit 77 || exit 1; }
+mkdir -p "$W/page"
+(cd "$HERE/../browser" && timeout 180 node review.mjs edit "$W/r/report.html" "$W/page") || bad "the page"
+[[ -s "$W/page/edits.json" ]] || { echo "FAIL: no edits.json"; exit 1; }
+"$FC" analyze "$PHOTO" "${OPTS[@]}" --edits "$W/page/edits.json" -o "$W/e" || { echo "FAIL: analyze --edits"; exit 1; }
+(cd "$HERE/../browser" && node review.mjs check "$W/page/page.json" "$W/e/summary.json") ||
+  bad "the page's figures are not those of analyze --edits"
+# the table: the rejected ids gone, the others kept, the edits in a comment
+ids=$(node -e 'console.log(require(process.argv[1]).rejected.join(" "))' "$W/page/page.json")
+for id in $ids; do
+  awk -F, -v id="$id" '!/^#/ && $2 == id {f=1} END {exit !f}' "$W/e/particles.csv" && bad "particle $id still in particles.csv"
+done
+rows=$(grep -vc '^#' "$W/e/particles.csv")
+[[ $rows -eq $((50 + 1 - $(wc -w <<<"$ids"))) ]] || bad "particles.csv has $rows lines (header + kept), expected $((51 - $(wc -w <<<"$ids")))"
+grep -q "^# .*: edits: $(wc -w <<<"$ids") of 50 particles rejected (ids $ids) by " "$W/e/particles.csv" ||
+  bad "no edits comment in particles.csv"
+mkdir -p "$W/again" && cp "$W/page/page.json" "$W/again/"
+(cd "$HERE/../browser" && timeout 180 node review.mjs reload "$W/e/report.html" "$W/again") || bad "the edited report's page"
+cp "$W/page/review.png" "$W/review.png" 2>/dev/null
+[[ $fail -eq 0 ]] && echo "cli_review_browser: passed (screenshot: $W/review.png)" || echo "cli_review_browser: FAILED"
+[[ $fail -eq 0 ]]
