@@ -29,6 +29,8 @@ add_test(NAME test_fmt COMMAND test_fmt)
 fc_add_internal_test(test_lognormal)
 # The CSV reader (issue 7): NUL bytes, line ends, blocks, the line limit.
 fc_add_test(test_table)
+# edits.json, the review's corrections (issue 22): parsed, matched, applied.
+fc_add_test(test_edits)
 
 # The simulator (issue 5): exact overlap tests, then simulation against the predictor.
 fc_add_test(test_geometry)

@@ -51,11 +51,12 @@ fuzz() { # fuzz BUILD_DIR HARNESS CORPUS [libFuzzer flags]
 }
 if command -v clang >/dev/null; then
   CC=clang CXX=clang++ cmake -S . -B build-fuzz -DFC_FUZZ=ON -DFC_WITH_OPENCV=OFF -DFC_BUILD_TESTS=OFF >/dev/null
-  cmake --build build-fuzz -j"$jobs" --target fuzz_csv fuzz_feed_json fuzz_shapes fuzz_mixture fuzz_cli
+  cmake --build build-fuzz -j"$jobs" --target fuzz_csv fuzz_feed_json fuzz_shapes fuzz_mixture fuzz_edits fuzz_cli
   fuzz build-fuzz fuzz_csv csv
   fuzz build-fuzz fuzz_feed_json json
   fuzz build-fuzz fuzz_shapes shapes
   fuzz build-fuzz fuzz_mixture mixture
+  fuzz build-fuzz fuzz_edits edits
   fuzz build-fuzz fuzz_cli cli -dict="$PWD/tests/fuzz/cli.dict" -close_fd_mask=2
   # the image front end needs OpenCV: a build of its own
   CC=clang CXX=clang++ cmake -S . -B build-fuzz-image -DFC_FUZZ=ON -DFC_WITH_OPENCV=ON -DFC_BUILD_TESTS=OFF >/dev/null

@@ -1,6 +1,6 @@
 # libFuzzer harnesses (clang only): configure with -DFC_FUZZ=ON and CC=clang CXX=clang++.
 # The parsers and the predictor:
-foreach(name fuzz_csv fuzz_feed_json fuzz_shapes fuzz_mixture)
+foreach(name fuzz_csv fuzz_feed_json fuzz_shapes fuzz_mixture fuzz_edits)
   add_executable(${name} ${name}.c)
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
