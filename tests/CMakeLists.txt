@@ -155,6 +155,11 @@ if(TARGET feedcov_image)
            $<TARGET_FILE:native_figures> ${FC_WASM_FILE} ${PROJECT_SOURCE_DIR}/data/images
            ${CMAKE_CURRENT_BINARY_DIR}/cli_wasm)
   set_tests_properties(cli_wasm PROPERTIES SKIP_RETURN_CODE 77)
+  # --edits of measure and analyze: applied, recorded, refused (issue 22).
+  add_test(NAME cli_edits COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/edits.sh
+           $<TARGET_FILE:feedcov_cli> ${PROJECT_SOURCE_DIR}/data/images
+           ${CMAKE_CURRENT_BINARY_DIR}/cli_edits)
+  set_tests_properties(cli_edits PROPERTIES SKIP_RETURN_CODE 77)
   # The review of report.html in Chromium, driven by puppeteer-core; analyze --edits gives
   # the figures the page showed (issue 22).
   add_test(NAME cli_review_browser COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/review_browser.sh

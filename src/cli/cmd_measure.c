@@ -10,6 +10,7 @@
 #include "cli.h"
 #include "outputs.h"
 #include "measure_run.h"
+#include "review.h"
 #include "feedcov/image.h"
 #include "feedcov/outline.h"
 #include "feedcov/version.h"
@@ -56,6 +57,8 @@ static void usage(FILE *fp)
           "                        frame), :W its weight as in the CSV, then '# IMAGE ID' as\n"
           "                        in the CSV; the 0.5 level of its coverage, as feedcov\n"
           "                        simulate --particles reads it\n"
+          "  --edits FILE          leave out the particles rejected in analyze's report page\n"
+          "                        (its edits.json; same images and options, else exit 13)\n"
           "  --threshold T         colour distance from the background that separates\n"
           "                        particles, as a fraction of full scale (default: Otsu,\n"
           "                        raised above the background noise)\n"
@@ -107,7 +110,8 @@ static void usage(FILE *fp)
           "5 malformed or truncated image, 6 output not written, 8 image over the pixel\n"
           "limit, 9 unsupported image format, 10 no particles found, 11 no background\n"
           "(the foreground covers the image), 12 calibration target refused (no board,\n"
-          "a board cut by the frame, not --boards N of them, boards that disagree).\n",
+          "a board cut by the frame, not --boards N of them, boards that disagree), 13 --edits\n"
+          "made on another image or segmentation.\n",
           fp);
 }
 
@@ -135,7 +139,8 @@ enum {
     OPT_RING,
     OPT_MAX_PIXELS,
     OPT_THREADS,
-    OPT_CAMERA
+    OPT_CAMERA,
+    OPT_EDITS
 };
 
 typedef struct measure_args {
@@ -145,6 +150,7 @@ typedef struct measure_args {
     const char *outlines;
     int quiet;
     const char *camera_path; /* --camera, or NULL */
+    const char *edits_path;  /* --edits, or NULL */
     fc_image_camera camera;
     fc_image_options opt;
 } measure_args;
@@ -173,6 +179,7 @@ static int parse_args(int argc, char **argv, measure_args *a)
         {"chessboard", required_argument, NULL, OPT_CHESSBOARD},
         {"boards", required_argument, NULL, OPT_BOARDS},
         {"camera", required_argument, NULL, OPT_CAMERA},
+        {"edits", required_argument, NULL, OPT_EDITS},
         {"output", required_argument, NULL, 'o'},
         {"overlay", required_argument, NULL, OPT_OVERLAY},
         {"outlines", required_argument, NULL, OPT_OUTLINES},
@@ -249,6 +256,9 @@ static int parse_args(int argc, char **argv, measure_args *a)
         }
         case OPT_CAMERA:
             a->camera_path = optarg;
+            break;
+        case OPT_EDITS:
+            a->edits_path = optarg;
             break;
         case OPT_OVERLAY:
             a->overlay = optarg;
@@ -395,13 +405,16 @@ static int parse_args(int argc, char **argv, measure_args *a)
 
 /* The outlines of one image's particles, one per line (see --outlines), in the library's
  * outline format (include/feedcov/outline.h); write errors are seen at the commit. */
-static void write_outlines(FILE *fp, const char *image, const fc_image_result *res, double mm)
+static void write_outlines(FILE *fp, const char *image, const fc_image_result *res, double mm,
+                           const unsigned char *keep)
 {
     const int plane = fc_image_result_plane(res) != NULL; /* mm on the tray already */
     double f = mm > 0 && !plane ? mm : 1.0;
     size_t n = fc_image_result_count(res);
     const fc_particle *pt = fc_image_result_particles(res);
     for (size_t i = 0; i < n; i++) {
+        if (keep && !keep[i]) /* rejected by --edits */
+            continue;
         const double *xy;
         size_t m =
             plane ? fc_image_result_outline_mm(res, i, &xy) : fc_image_result_outline(res, i, &xy);
@@ -451,6 +464,49 @@ static int write_overlay(const fc_image_result *res, const char *path)
     return fc_cli_out_commit(&o, CMD) ? FC_EXIT_OK : FC_EXIT_WRITE;
 }
 
+/* --edits: the edits, the identities of the images measured, the first refusal. */
+typedef struct edits_run {
+    fc_edits *edits;
+    fc_edits_identity *ids;
+    size_t n;
+    int refused; /* an exit code */
+} edits_run;
+
+/* The image's review with the edits applied (rv->keep; NULL without --edits), its comment
+ * line in the table. Returns 0 after a message when the edits are refused. */
+static int edits_image(edits_run *ed, const measure_args *a, FILE *csv, const char *path,
+                       const fc_image_result *res, fc_run_review *rv)
+{
+    if (!ed->edits)
+        return 1;
+    char msg[400];
+    fc_edits_identity *ids = realloc(ed->ids, (ed->n + 1) * sizeof *ids);
+    int rc = ids ? fc_review_image(path, res, a->mm_per_px, ed->edits, rv, msg, sizeof msg)
+                 : FC_EXIT_INTERNAL;
+    if (ids)
+        ed->ids = ids;
+    if (rc) {
+        fc_cli_errorf(CMD, "%s", ids ? msg : "out of memory");
+        ed->refused = rc;
+        return 0;
+    }
+    ed->ids[ed->n++] = rv->id;
+    fc_review_csv_comment(csv, path, rv, a->edits_path);
+    return 1;
+}
+
+/* Every entry of the edits for an image measured; frees them. Returns 0 or an exit code
+ * after a message. */
+static int edits_done(edits_run *ed)
+{
+    int rc = ed->refused;
+    if (!rc && ed->edits)
+        rc = fc_review_check_edits_ids(CMD, ed->edits, ed->ids, ed->n);
+    fc_edits_free(ed->edits);
+    free(ed->ids);
+    return rc;
+}
+
 int fc_cmd_measure(int argc, char **argv)
 {
     measure_args a;
@@ -479,11 +535,17 @@ int fc_cmd_measure(int argc, char **argv)
         fc_cli_paths_add(&ps, NULL, images[i], 0, 1);
     }
     fc_cli_paths_add(&ps, "--camera", a.camera_path, 0, 1);
+    fc_cli_paths_add(&ps, "--edits", a.edits_path, 0, 1);
     if ((rc = fc_cli_paths_check(CMD, &ps)) != 0)
         return rc;
+    edits_run ed = {NULL, NULL, 0, 0};
+    if ((rc = fc_review_read_edits(CMD, a.edits_path, &ed.edits)) >= 0)
+        return rc;
     fc_cli_out out;
-    if (!fc_cli_out_open(&out, CMD, a.output))
+    if (!fc_cli_out_open(&out, CMD, a.output)) {
+        edits_done(&ed);
         return FC_EXIT_WRITE;
+    }
     fc_cli_out olines = {0};
     if (a.outlines) {
         if (a.output && strcmp(a.outlines, a.output) == 0) {
@@ -529,9 +591,15 @@ int fc_cmd_measure(int argc, char **argv)
                 fc_cli_errorf(CMD, "%s: %s", images[i], r->verdict_reason);
                 code = FC_EXIT_NO_BACKGROUND;
             } else {
-                fc_run_csv_rows(out.fp, images[i], res, a.mm_per_px);
+                fc_run_review rv = {0};
+                if (!edits_image(&ed, &a, out.fp, images[i], res, &rv)) {
+                    fc_image_result_free(res);
+                    break;
+                }
+                fc_run_csv_rows_kept(out.fp, images[i], res, a.mm_per_px, rv.keep);
                 if (a.outlines)
-                    write_outlines(olines.fp, images[i], res, a.mm_per_px);
+                    write_outlines(olines.fp, images[i], res, a.mm_per_px, rv.keep);
+                fc_review_free(&rv);
                 measured++;
                 if (!a.quiet)
                     fprintf(stderr,
@@ -564,11 +632,12 @@ int fc_cmd_measure(int argc, char **argv)
         if (code && !first_fail)
             first_fail = code;
     }
-    if (!measured) {
+    int erc = edits_done(&ed);
+    if (!measured || erc) {
         fc_cli_out_abort(&out);
         if (a.outlines)
             fc_cli_out_abort(&olines);
-        return first_fail ? first_fail : FC_EXIT_NO_PARTICLES;
+        return erc ? erc : first_fail ? first_fail : FC_EXIT_NO_PARTICLES;
     }
     /* both files or neither: the outlines are committed only after the table */
     if (!fc_cli_out_commit(&out, CMD)) {

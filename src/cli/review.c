@@ -111,6 +111,17 @@ int fc_review_read_edits(const char *cmd, const char *path, fc_edits **out)
     return -1;
 }
 
+int fc_review_check_edits_ids(const char *cmd, const fc_edits *e, const fc_edits_identity *ids,
+                              size_t n)
+{
+    fc_error err = {{0}};
+    if (e && fc_edits_check_images(e, ids, n, &err) != FC_OK) {
+        fc_cli_errorf(cmd, "%s", err.msg);
+        return FC_EXIT_EDITS;
+    }
+    return 0;
+}
+
 int fc_review_check_edits(const char *cmd, const fc_edits *e, const fc_run_image *info, int n)
 {
     if (!e)
@@ -124,14 +135,9 @@ int fc_review_check_edits(const char *cmd, const fc_edits *e, const fc_run_image
     for (int i = 0; i < n; i++)
         if (info[i].review.have)
             ids[m++] = info[i].review.id;
-    fc_error err = {{0}};
-    fc_status st = fc_edits_check_images(e, ids, m, &err);
+    int rc = fc_review_check_edits_ids(cmd, e, ids, m);
     free(ids);
-    if (st != FC_OK) {
-        fc_cli_errorf(cmd, "%s", err.msg);
-        return FC_EXIT_EDITS;
-    }
-    return 0;
+    return rc;
 }
 
 cJSON *fc_review_json_edits(const fc_run_review *rv)

@@ -50,6 +50,11 @@ void fc_review_csv_comment(FILE *csv, const char *path, const fc_run_review *rv,
  * after a message the exit code (unreadable 4, malformed 5, too large 8). */
 int fc_review_read_edits(const char *cmd, const char *path, fc_edits **out);
 
+/* Checks that every entry of the edits is for one of the n images ids. Returns 0, or
+ * FC_EXIT_EDITS after a message. */
+int fc_review_check_edits_ids(const char *cmd, const fc_edits *e, const fc_edits_identity *ids,
+                              size_t n);
+
 struct fc_run_image; /* measure_run.h */
 
 /* Checks that every entry of the edits is for one of the n images (those without a review
