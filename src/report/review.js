@@ -93,7 +93,8 @@
     return NaN;
   }
 
-  function update() {
+  /* The figures computed again; the overlay of image k drawn again (undefined: all). */
+  function update(k) {
     var t0 = performance.now();
     var r = compute();
     state.ms = performance.now() - t0;
@@ -110,7 +111,7 @@
                                      : '\u2013';
       el.classList.toggle('moved', cell.textContent !== el.querySelector('.was').textContent);
     }
-    draw();
+    views.forEach(function (v) { if (k === undefined || v.k === k) drawOne(v); });
   }
 
   /* ---- the overlays ---- */
@@ -139,7 +140,7 @@
         if (!id) return;
         var s = rejected[v.k];
         if (s.has(id)) s.delete(id); else s.add(id);
-        update();
+        update(v.k);
         hover(v, e);
       });
     });
@@ -198,8 +199,6 @@
     }
   }
 
-  function draw() { views.forEach(drawOne); }
-
   /* ---- edits.json ---- */
   function editsText() {
     var out = { feedcov_edits: 1, images: [] };
@@ -232,7 +231,7 @@
     editsText: editsText,
     toggle: function (k, id) {
       if (rejected[k].has(id)) rejected[k].delete(id); else rejected[k].add(id);
-      update();
+      update(k);
       return state.ms;
     }
   };
