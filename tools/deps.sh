@@ -32,17 +32,19 @@ fi
 # the installed version, unpacked under /usr/local/src/feedcov (CMake finds it there), and
 # the browser test's puppeteer-core (tests/browser, from its package-lock.json).
 fetch_gsl_source() {
-  local dest=/usr/local/src/feedcov ver tmp
+  local dest=${FC_GSL_SOURCE_PARENT:-/usr/local/src/feedcov} ver tmp  # (CMake looks there)
   compgen -G "$dest/gsl-*/roots/brent.c" >/dev/null && return 0
   ver=$(dpkg-query -W -f='${Version}' libgsl-dev)
   tmp=$(mktemp -d)
   mkdir -p "$tmp/parts" "$tmp/lists/partial"
   # deb-src entries beside the system's deb ones, in a private apt configuration
   for f in /etc/apt/sources.list.d/*.sources; do
-    [[ -e $f ]] && sed 's/^Types:.*/Types: deb-src/' "$f" >"$tmp/parts/$(basename "$f")"
+    if [[ -e $f ]]; then sed 's/^Types:.*/Types: deb-src/' "$f" >"$tmp/parts/$(basename "$f")"; fi
   done
-  [[ -e /etc/apt/sources.list ]] && sed -n 's/^deb /deb-src /p' /etc/apt/sources.list >"$tmp/src.list"
   touch "$tmp/src.list"
+  if [[ -e /etc/apt/sources.list ]]; then
+    sed -n 's/^deb /deb-src /p' /etc/apt/sources.list >"$tmp/src.list"
+  fi
   local apt=(apt-get -q -o Dir::Etc::SourceList="$tmp/src.list" -o Dir::Etc::SourceParts="$tmp/parts"
     -o Dir::State::Lists="$tmp/lists")
   echo "feedcov: fetching GSL's source ($ver) into $dest" >&2
