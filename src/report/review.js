@@ -140,6 +140,7 @@
         if (!id) return;
         var s = rejected[v.k];
         if (s.has(id)) s.delete(id); else s.add(id);
+        document.getElementById('fc-review-more').open = true; /* the figures move: shown */
         update(v.k);
         hover(v, e);
       });
@@ -242,6 +243,9 @@
       if (wasm._initialize) wasm._initialize();
       setup();
       update();
+      /* a report made with edits shows them at once */
+      if (rejected.some(function (r) { return r.size > 0; }))
+        document.getElementById('fc-review-more').open = true;
       panel.classList.add('ready');
       window.fcReview.ready = true;
     })

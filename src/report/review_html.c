@@ -77,13 +77,15 @@ static void put_style_and_panel(FILE *fp, const cJSON *s)
         "#fc-review{position:fixed;right:1em;bottom:1em;background:#fff;border:1px solid #888;"
         "border-radius:.4em;padding:.5em .8em;font-size:.85em;box-shadow:0 2px 8px #0003;"
         "z-index:3;max-width:30em}\n"
-        "#fc-review table{margin:.3em 0}#fc-review td,#fc-review th{padding:.1em .5em}\n"
+        "#fc-review summary{cursor:pointer}#fc-review table{margin:.3em 0}#fc-review td,#fc-review "
+        "th{padding:.1em .5em}\n"
         "#fc-review td.now,#fc-review td.was{text-align:right;font-variant-numeric:tabular-nums}\n"
         "#fc-review tr.moved td.now{font-weight:bold;color:#a40}\n"
         "@media print{#fc-review{display:none}}\n"
         "</style>\n"
-        "<div id=fc-review><b>Review of the segmentation</b>: <span id=fc-review-count>"
-        "loading</span>. Hover an overlay to see a particle; click to reject or restore it.\n"
+        "<div id=fc-review><details id=fc-review-more><summary><b>Review of the "
+        "segmentation</b>: <span id=fc-review-count>loading</span></summary>\n"
+        "Hover an overlay (below) to see a particle; click to reject or restore it.\n"
         "<table><tr><th></th><th>report</th><th>edited</th><th></th></tr>\n",
         fp);
     for (size_t i = 0; i < sizeof ROWS / sizeof ROWS[0]; i++) {
@@ -97,7 +99,7 @@ static void put_style_and_panel(FILE *fp, const cJSON *s)
                 r->key, r->scale, r->digits, r->label, r->digits, v->valuedouble * r->scale,
                 r->unit);
     }
-    fputs("</table><button id=fc-review-export type=button>Export edits.json</button> "
+    fputs("</table></details><button id=fc-review-export type=button>Export edits.json</button> "
           "<button id=fc-review-reset type=button>Restore all</button> "
           "<span id=fc-review-note></span></div>\n",
           fp);

@@ -105,7 +105,15 @@ async function edit(report, out) {
   const ids = (e.images[0] ? e.images[0].edits : []).map((x) => x.particle);
   ok(JSON.stringify(ids) === JSON.stringify(rejected), `edits.json rejects ${ids} (clicked: ${rejected})`);
   ok(errors.length === 0, 'no page error, no request' + (errors.length ? ': ' + errors[0] : ''));
-  writeFileSync(join(out, 'page.json'), JSON.stringify({ figures: after, rejected, ms }, null, 1));
+  // the predictor's doubles behind the printed figures (window.fcReview.state)
+  const raw = await page.evaluate(() => {
+    const st = window.fcReview.state.figures, d = JSON.parse(document.getElementById('fc-review-data').textContent);
+    const o = { n_particles: st.n };
+    for (const [k, i] of Object.entries(d.figure_index)) o[k] = st.figures[i];
+    for (const [k, v] of Object.entries(st.capacity)) o['capacity.' + k] = v;
+    return o;
+  });
+  writeFileSync(join(out, 'page.json'), JSON.stringify({ figures: after, raw, rejected, ms }, null, 1));
   await browser.close();
 }
 
@@ -122,13 +130,23 @@ async function reload(report, out) {
 }
 
 function check(pageJson, summaryJson) {
-  const p = JSON.parse(readFileSync(pageJson, 'utf8')).figures;
+  const pj = JSON.parse(readFileSync(pageJson, 'utf8')), p = pj.figures;
   const s = JSON.parse(readFileSync(summaryJson, 'utf8'));
+  const of = (key) => (key.startsWith('capacity.') ? s.capacity.at_opt[key.slice(9)] : s[key]);
   for (const [key, r] of Object.entries(p)) {
-    const v = key.startsWith('capacity.') ? s.capacity.at_opt[key.slice(9)] : s[key];
-    const text = (v * r.scale).toFixed(r.digits);
+    const text = (of(key) * r.scale).toFixed(r.digits);
     ok(text === r.now, `${key}: page ${r.now}, analyze --edits ${text}`);
   }
+  // the doubles: summary.json is printed by cJSON, which may drop the last bit
+  let n = 0, same = 0;
+  for (const [key, v] of Object.entries(pj.raw)) {
+    const ref = of(key);
+    if (ref === undefined) continue;
+    n++;
+    if (v === ref) same++;
+    else ok(Math.abs(v - ref) <= 1e-15 * Math.abs(ref), `${key}: page ${v}, analyze --edits ${ref}`);
+  }
+  ok(n >= 20, `${n} of the page's doubles compared with summary.json, ${same} equal, the others within 1e-15`);
 }
 
 if (mode === 'edit') await edit(a1, a2);
