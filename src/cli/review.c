@@ -190,6 +190,10 @@ cJSON *fc_review_page_data(const fc_run_image *info, int n, double omega, double
     cJSON *imgs = cJSON_AddArrayToObject(root, "images");
     int overlay = 0;
     for (int i = 0; i < n; i++) {
+        if (info[i].review.have && !info[i].overlay) { /* its particles are in the table */
+            cJSON_Delete(root);                        /* but could not be shown: no review */
+            return NULL;
+        }
         if (!info[i].overlay)
             continue;
         if (info[i].review.have)

@@ -68,7 +68,8 @@ cJSON *fc_review_json_edits(const fc_run_review *rv);
 /* The page's review data (src/report/review.js): the n images that have a review and an
  * overlay (the page's k-th overlay for the k-th image with one), the omega of the point
  * figures and the feeder (plane_rate <= 0: none; density > 0, or mass > 0, else no mass
- * figures; sorter 0: none). NULL when no image has both, or out of memory. */
+ * figures; sorter 0: none). NULL when no image has both, when an image with a review has
+ * no overlay (the page could not compute the report's figures), or out of memory. */
 cJSON *fc_review_page_data(const struct fc_run_image *info, int n, double omega, double plane_rate,
                            double density, double mass, double sorter);
 
