@@ -151,8 +151,14 @@ if(TARGET feedcov_image)
   target_compile_options(native_figures PRIVATE ${FC_C_WARNINGS})
   target_include_directories(native_figures PRIVATE ${PROJECT_SOURCE_DIR}/src/wasm)
   target_link_libraries(native_figures PRIVATE feedcov PkgConfig::GSL m)
+  # (a build without emcc: no module, even if an earlier configuration left one)
+  if(FC_HAVE_WASM)
+    set(_fc_wasm_test_file ${FC_WASM_FILE})
+  else()
+    set(_fc_wasm_test_file none)
+  endif()
   add_test(NAME cli_wasm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/wasm.sh $<TARGET_FILE:feedcov_cli>
-           $<TARGET_FILE:native_figures> ${FC_WASM_FILE} ${PROJECT_SOURCE_DIR}/data/images
+           $<TARGET_FILE:native_figures> ${_fc_wasm_test_file} ${PROJECT_SOURCE_DIR}/data/images
            ${CMAKE_CURRENT_BINARY_DIR}/cli_wasm)
   set_tests_properties(cli_wasm PROPERTIES SKIP_RETURN_CODE 77)
   # --edits of measure and analyze: applied, recorded, refused (issue 22).
