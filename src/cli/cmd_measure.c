@@ -464,49 +464,6 @@ static int write_overlay(const fc_image_result *res, const char *path)
     return fc_cli_out_commit(&o, CMD) ? FC_EXIT_OK : FC_EXIT_WRITE;
 }
 
-/* --edits: the edits, the identities of the images measured, the first refusal. */
-typedef struct edits_run {
-    fc_edits *edits;
-    fc_edits_identity *ids;
-    size_t n;
-    int refused; /* an exit code */
-} edits_run;
-
-/* The image's review with the edits applied (rv->keep; NULL without --edits), its comment
- * line in the table. Returns 0 after a message when the edits are refused. */
-static int edits_image(edits_run *ed, const measure_args *a, FILE *csv, const char *path,
-                       const fc_image_result *res, fc_run_review *rv)
-{
-    if (!ed->edits)
-        return 1;
-    char msg[400];
-    fc_edits_identity *ids = realloc(ed->ids, (ed->n + 1) * sizeof *ids);
-    int rc = ids ? fc_review_image(path, res, a->mm_per_px, ed->edits, rv, msg, sizeof msg)
-                 : FC_EXIT_INTERNAL;
-    if (ids)
-        ed->ids = ids;
-    if (rc) {
-        fc_cli_errorf(CMD, "%s", ids ? msg : "out of memory");
-        ed->refused = rc;
-        return 0;
-    }
-    ed->ids[ed->n++] = rv->id;
-    fc_review_csv_comment(csv, path, rv, a->edits_path);
-    return 1;
-}
-
-/* Every entry of the edits for an image measured; frees them. Returns 0 or an exit code
- * after a message. */
-static int edits_done(edits_run *ed)
-{
-    int rc = ed->refused;
-    if (!rc && ed->edits)
-        rc = fc_review_check_edits_ids(CMD, ed->edits, ed->ids, ed->n);
-    fc_edits_free(ed->edits);
-    free(ed->ids);
-    return rc;
-}
-
 int fc_cmd_measure(int argc, char **argv)
 {
     measure_args a;
@@ -538,12 +495,12 @@ int fc_cmd_measure(int argc, char **argv)
     fc_cli_paths_add(&ps, "--edits", a.edits_path, 0, 1);
     if ((rc = fc_cli_paths_check(CMD, &ps)) != 0)
         return rc;
-    edits_run ed = {NULL, NULL, 0, 0};
+    fc_review_run ed = {NULL, a.edits_path, NULL, 0, 0};
     if ((rc = fc_review_read_edits(CMD, a.edits_path, &ed.edits)) >= 0)
         return rc;
     fc_cli_out out;
     if (!fc_cli_out_open(&out, CMD, a.output)) {
-        edits_done(&ed);
+        fc_review_run_done(&ed, CMD);
         return FC_EXIT_WRITE;
     }
     fc_cli_out olines = {0};
@@ -592,7 +549,7 @@ int fc_cmd_measure(int argc, char **argv)
                 code = FC_EXIT_NO_BACKGROUND;
             } else {
                 fc_run_review rv = {0};
-                if (!edits_image(&ed, &a, out.fp, images[i], res, &rv)) {
+                if (!fc_review_run_image(&ed, CMD, out.fp, images[i], res, a.mm_per_px, &rv)) {
                     fc_image_result_free(res);
                     break;
                 }
@@ -632,7 +589,7 @@ int fc_cmd_measure(int argc, char **argv)
         if (code && !first_fail)
             first_fail = code;
     }
-    int erc = edits_done(&ed);
+    int erc = fc_review_run_done(&ed, CMD);
     if (!measured || erc) {
         fc_cli_out_abort(&out);
         if (a.outlines)

@@ -140,6 +140,39 @@ int fc_review_check_edits(const char *cmd, const fc_edits *e, const fc_run_image
     return rc;
 }
 
+int fc_review_run_image(fc_review_run *ed, const char *cmd, FILE *csv, const char *path,
+                        const fc_image_result *res, double mm, fc_run_review *rv)
+{
+    if (!ed->edits)
+        return 1;
+    char msg[400];
+    fc_edits_identity *ids = realloc(ed->ids, (ed->n + 1) * sizeof *ids);
+    int rc =
+        ids ? fc_review_image(path, res, mm, ed->edits, rv, msg, sizeof msg) : FC_EXIT_INTERNAL;
+    if (ids)
+        ed->ids = ids;
+    if (rc) {
+        fc_cli_errorf(cmd, "%s", ids ? msg : "out of memory");
+        ed->refused = rc;
+        return 0;
+    }
+    ed->ids[ed->n++] = rv->id;
+    fc_review_csv_comment(csv, path, rv, ed->path);
+    return 1;
+}
+
+int fc_review_run_done(fc_review_run *ed, const char *cmd)
+{
+    int rc = ed->refused;
+    if (!rc && ed->edits)
+        rc = fc_review_check_edits_ids(cmd, ed->edits, ed->ids, ed->n);
+    fc_edits_free(ed->edits);
+    free(ed->ids);
+    ed->edits = NULL;
+    ed->ids = NULL;
+    return rc;
+}
+
 cJSON *fc_review_json_edits(const fc_run_review *rv)
 {
     if (!rv->have || rv->rejected == 0)

@@ -55,6 +55,25 @@ int fc_review_read_edits(const char *cmd, const char *path, fc_edits **out);
 int fc_review_check_edits_ids(const char *cmd, const fc_edits *e, const fc_edits_identity *ids,
                               size_t n);
 
+/* measure --edits, one image after the other: the edits, the identities of the images
+ * measured, the first refusal (an exit code). */
+typedef struct fc_review_run {
+    fc_edits *edits; /* NULL: no --edits */
+    const char *path;
+    fc_edits_identity *ids;
+    size_t n;
+    int refused;
+} fc_review_run;
+
+/* The image's review with the edits applied (rv->keep; all zero without edits) and its
+ * comment line in csv. Returns 1, or 0 after a message when the edits are refused. */
+int fc_review_run_image(fc_review_run *ed, const char *cmd, FILE *csv, const char *path,
+                        const fc_image_result *res, double mm_per_px, fc_run_review *rv);
+
+/* Checks that every entry of the edits was for an image measured, frees the run. Returns 0,
+ * or the exit code of the first refusal (after its message). */
+int fc_review_run_done(fc_review_run *ed, const char *cmd);
+
 struct fc_run_image; /* measure_run.h */
 
 /* Checks that every entry of the edits is for one of the n images (those without a review
