@@ -170,7 +170,7 @@ if(TARGET feedcov_image)
   # the figures the page showed (issue 22).
   add_test(NAME cli_review_browser COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/review_browser.sh
            $<TARGET_FILE:feedcov_cli> ${PROJECT_SOURCE_DIR}/data/images
-           ${CMAKE_CURRENT_BINARY_DIR}/cli_review_browser)
+           ${CMAKE_CURRENT_BINARY_DIR}/cli_review_browser $<TARGET_FILE:native_figures>)
   set_tests_properties(cli_review_browser PROPERTIES SKIP_RETURN_CODE 77)
   add_test(NAME cli_report_browser COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/report_browser.sh
            $<TARGET_FILE:feedcov_cli> ${PROJECT_SOURCE_DIR}/data/images

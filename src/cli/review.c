@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "fmt.h"
 #include "measure_run.h"
 
 /* The numbers of a particle its table row is made of (fc_run_csv_rows), in the digest. */
@@ -185,6 +186,16 @@ cJSON *fc_review_json_edits(const fc_run_review *rv)
     return o;
 }
 
+/* v as the shortest text that reads back exactly, the table's (fc_fmt_r): cJSON's own
+ * printing may round to 15 digits within a relative 2^-52, and the page must compute with
+ * the very doubles analyze reads back from particles.csv. */
+static cJSON *exact_number(double v)
+{
+    char t[FC_FMT_MAX + 1];
+    *fc_fmt_r(t, v) = '\0';
+    return isfinite(v) ? cJSON_CreateRaw(t) : cJSON_CreateNull();
+}
+
 /* The page's record of one image: its identity and its particles as columns. */
 static cJSON *page_image(const fc_run_review *rv, int overlay)
 {
@@ -204,7 +215,7 @@ static cJSON *page_image(const fc_run_review *rv, int overlay)
     for (int c = 0; c < 3; c++) {
         cJSON *a = cJSON_AddArrayToObject(o, cols[c]);
         for (size_t i = 0; i < n; i++)
-            cJSON_AddItemToArray(a, cJSON_CreateNumber(rv->v[3 * i + (size_t)c]));
+            cJSON_AddItemToArray(a, exact_number(rv->v[3 * i + (size_t)c]));
     }
     cJSON *b = cJSON_AddArrayToObject(o, "bbox");
     for (size_t i = 0; i < 4 * n; i++)
@@ -237,11 +248,11 @@ cJSON *fc_review_page_data(const fc_run_image *info, int n, double omega, double
         cJSON_Delete(root);
         return NULL;
     }
-    cJSON_AddNumberToObject(root, "omega", omega);
+    cJSON_AddItemToObject(root, "omega", exact_number(omega));
     cJSON *f = cJSON_AddObjectToObject(root, "feeder");
-    cJSON_AddNumberToObject(f, "plane_rate", plane_rate > 0 ? plane_rate : 0);
-    cJSON_AddNumberToObject(f, "density", density > 0 ? density : 0);
-    cJSON_AddNumberToObject(f, "mass", mass > 0 ? mass : 0);
-    cJSON_AddNumberToObject(f, "sorter", sorter > 0 ? sorter : 0);
+    cJSON_AddItemToObject(f, "plane_rate", exact_number(plane_rate > 0 ? plane_rate : 0));
+    cJSON_AddItemToObject(f, "density", exact_number(density > 0 ? density : 0));
+    cJSON_AddItemToObject(f, "mass", exact_number(mass > 0 ? mass : 0));
+    cJSON_AddItemToObject(f, "sorter", exact_number(sorter > 0 ? sorter : 0));
     return root;
 }

@@ -7,8 +7,9 @@
 // The other direction: a report made with those edits shows them, and its panel's figures
 // before any click are the report's own (nothing "moved"):
 //   node review.mjs reload REPORT.html OUT [CHROMIUM]
-// And the figures analyze --edits computed, at the page's digits, against the page's:
-//   node review.mjs check OUT/page.json SUMMARY.json
+// And the figures analyze --edits computed, at the page's digits, against the page's (and,
+// with NATIVE.txt, tests/wasm/native_figures on its table, every output bit for bit):
+//   node review.mjs check OUT/page.json SUMMARY.json [NATIVE.txt]
 // GPL-3.0-or-later.
 import { existsSync, readFileSync, writeFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
@@ -108,7 +109,7 @@ async function edit(report, out) {
   // the predictor's doubles behind the printed figures (window.fcReview.state)
   const raw = await page.evaluate(() => {
     const st = window.fcReview.state.figures, d = JSON.parse(document.getElementById('fc-review-data').textContent);
-    const o = { n_particles: st.n };
+    const o = { n_particles: st.n, out: st.figures };
     for (const [k, i] of Object.entries(d.figure_index)) o[k] = st.figures[i];
     for (const [k, v] of Object.entries(st.capacity)) o['capacity.' + k] = v;
     return o;
@@ -129,7 +130,7 @@ async function reload(report, out) {
   await browser.close();
 }
 
-function check(pageJson, summaryJson) {
+function check(pageJson, summaryJson, nativeTxt) {
   const pj = JSON.parse(readFileSync(pageJson, 'utf8')), p = pj.figures;
   const s = JSON.parse(readFileSync(summaryJson, 'utf8'));
   const of = (key) => (key.startsWith('capacity.') ? s.capacity.at_opt[key.slice(9)] : s[key]);
@@ -140,6 +141,7 @@ function check(pageJson, summaryJson) {
   // the doubles: summary.json is printed by cJSON, which may drop the last bit
   let n = 0, same = 0;
   for (const [key, v] of Object.entries(pj.raw)) {
+    if (key === 'out') continue;
     const ref = of(key);
     if (ref === undefined) continue;
     n++;
@@ -147,10 +149,17 @@ function check(pageJson, summaryJson) {
     else ok(Math.abs(v - ref) <= 1e-15 * Math.abs(ref), `${key}: page ${v}, analyze --edits ${ref}`);
   }
   ok(n >= 20, `${n} of the page's doubles compared with summary.json, ${same} equal, the others within 1e-15`);
+  // and bit for bit with the predictor's interface run natively on analyze --edits's table
+  if (nativeTxt) {
+    const nat = readFileSync(nativeTxt, 'utf8').trim().split('\n').map(Number);
+    const diff = pj.raw.out.filter((v, i) => !(Object.is(v, nat[i]) || (Number.isNaN(v) && Number.isNaN(nat[i])))).length;
+    ok(nat.length === pj.raw.out.length && diff === 0,
+       `the page's ${pj.raw.out.length} outputs are those of native_figures on analyze --edits's particles.csv (${diff} differ)`);
+  }
 }
 
 if (mode === 'edit') await edit(a1, a2);
 else if (mode === 'reload') await reload(a1, a2);
-else if (mode === 'check') check(a1, a2);
+else if (mode === 'check') check(a1, a2, process.argv[5]);
 else { console.error('usage: review.mjs edit|reload REPORT.html OUT | check PAGE.json SUMMARY.json'); process.exit(2); }
 process.exit(failures ? 1 : 0);

@@ -5,12 +5,15 @@
 # Then analyze --edits with that file must give the figures the page showed, to the printed
 # digit; its particles.csv must lack the rejected particles and say so; its own page must
 # start with the edits and compute its own figures. A screenshot is left in WORK/review.png.
-# Usage: review_browser.sh FEEDCOV IMAGES_DIR WORK_DIR   (exit 77: no node, chromium or
-# puppeteer-core, skipped; under CI it fails)
+# With NATIVE_FIGURES (tests/wasm/native_figures) the page's predictor outputs must also be,
+# bit for bit, those of the same interface compiled natively over analyze --edits's table.
+# Usage: review_browser.sh FEEDCOV IMAGES_DIR WORK_DIR [NATIVE_FIGURES]   (exit 77: no node,
+# chromium or puppeteer-core, skipped; under CI it fails)
 set -u
 FC=$1
 IMG=$2
 W=$3
+NATIVE=${4:-}
 HERE=$(cd "$(dirname "$0")" && pwd)
 source "$HERE/ci.sh"
 command -v node >/dev/null || { fc_missing node && exit 77 || exit 1; }
@@ -30,7 +33,13 @@ mkdir -p "$W/page"
 (cd "$HERE/../browser" && timeout 180 node review.mjs edit "$W/r/report.html" "$W/page") || bad "the page"
 [[ -s "$W/page/edits.json" ]] || { echo "FAIL: no edits.json"; exit 1; }
 "$FC" analyze "$PHOTO" "${OPTS[@]}" --edits "$W/page/edits.json" -o "$W/e" || { echo "FAIL: analyze --edits"; exit 1; }
-(cd "$HERE/../browser" && node review.mjs check "$W/page/page.json" "$W/e/summary.json") ||
+nat=()
+if [[ -n $NATIVE ]]; then
+  # omega, plane rate, sample mass, sorter capacity: as OPTS
+  "$NATIVE" "$W/e/particles.csv" 0.5 2 0.05 0.45 >"$W/e/native.txt" || bad "native_figures"
+  nat=("$W/e/native.txt")
+fi
+(cd "$HERE/../browser" && node review.mjs check "$W/page/page.json" "$W/e/summary.json" "${nat[@]}") ||
   bad "the page's figures are not those of analyze --edits"
 # the table: the rejected ids gone, the others kept, the edits in a comment
 ids=$(node -e 'console.log(require(process.argv[1]).rejected.join(" "))' "$W/page/page.json")
