@@ -87,8 +87,17 @@ async function edit(report, out) {
   ok(/rejected/.test(again.tip), 'a rejected particle says so');
   await page.mouse.click(again.at.x, again.at.y);
   const rejected = [...new Set(clicked.filter((id) => id !== again.id))].sort((a, b) => a - b);
+  // with several photos, one particle of the last one too (its overlay, its place in the table)
+  const nimg = await page.evaluate('JSON.parse(document.getElementById("fc-review-data").textContent).images.length');
+  let last = [];
+  if (nimg > 1) {
+    const h = await hover(page, nimg - 1, 1);
+    ok(h.id > 0, `hover on the last photo names particle #${h.id}`);
+    await page.mouse.click(h.at.x, h.at.y);
+    last = [h.id];
+  }
   const count = await page.evaluate('document.getElementById("fc-review-count").textContent');
-  ok(count.startsWith(rejected.length + ' '), `the panel counts the rejected: "${count}"`);
+  ok(count.startsWith(rejected.length + last.length + ' '), `the panel counts the rejected: "${count}"`);
   const after = await panel(page);
   ok(Object.values(after).some((r) => r.moved), 'the figures move');
   const ms = [];
@@ -105,6 +114,11 @@ async function edit(report, out) {
   const e = existsSync(file) ? JSON.parse(readFileSync(file, 'utf8')) : { images: [] };
   const ids = (e.images[0] ? e.images[0].edits : []).map((x) => x.particle);
   ok(JSON.stringify(ids) === JSON.stringify(rejected), `edits.json rejects ${ids} (clicked: ${rejected})`);
+  if (nimg > 1) {
+    const l = e.images[1] ? e.images[1].edits.map((x) => x.particle) : [];
+    ok(e.images.length === 2 && JSON.stringify(l) === JSON.stringify(last),
+       `edits.json has the last photo's edit ${l} (clicked: ${last})`);
+  }
   ok(errors.length === 0, 'no page error, no request' + (errors.length ? ': ' + errors[0] : ''));
   // the predictor's doubles behind the printed figures (window.fcReview.state)
   const raw = await page.evaluate(() => {
@@ -114,7 +128,7 @@ async function edit(report, out) {
     for (const [k, v] of Object.entries(st.capacity)) o['capacity.' + k] = v;
     return o;
   });
-  writeFileSync(join(out, 'page.json'), JSON.stringify({ figures: after, raw, rejected, ms }, null, 1));
+  writeFileSync(join(out, 'page.json'), JSON.stringify({ figures: after, raw, rejected, last, ms }, null, 1));
   await browser.close();
 }
 
@@ -125,7 +139,7 @@ async function reload(report, out) {
   ok(moved.length === 0, 'the edited report\'s own figures are those its page computes' + (moved.length ? ': ' + moved : ''));
   const count = await page.evaluate('document.getElementById("fc-review-count").textContent');
   const e = JSON.parse(readFileSync(join(out, 'page.json'), 'utf8'));
-  ok(count.startsWith(e.rejected.length + ' '), `its page starts with the edits: "${count}"`);
+  ok(count.startsWith(e.rejected.length + e.last.length + ' '), `its page starts with the edits: "${count}"`);
   ok(errors.length === 0, 'no page error' + (errors.length ? ': ' + errors[0] : ''));
   await browser.close();
 }

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # report.html's review in a real browser (issue 22): puppeteer-core (tests/browser, installed
-# by tools/deps.sh --test) drives Debian's chromium headless over the rice photo's report:
-# hover, reject, restore, the panel's figures, Export edits.json (tests/browser/review.mjs).
+# by tools/deps.sh --test) drives Debian's chromium headless over the report of two photos
+# (rice, coins): hover, reject on both, restore, the panel's figures, Export edits.json
+# (tests/browser/review.mjs).
 # Then analyze --edits with that file must give the figures the page showed, to the printed
 # digit; its particles.csv must lack the rejected particles and say so; its own page must
 # start with the edits and compute its own figures. A screenshot is left in WORK/review.png.
@@ -26,13 +27,15 @@ bad() { echo "FAIL: $*"; fail=1; }
 PHOTO="$IMG/rice-count-50-640x480-IMG_7802.jpg"
 OPTS=(--scale 0.1 --belt-width 1 --belt-speed 2 --sample-mass 0.05 --sorter-capacity 0.45
   --bootstrap 30 -q)
-"$FC" analyze "$PHOTO" "${OPTS[@]}" -o "$W/r" || { echo "FAIL: analyze"; exit 1; }
+COINS="$IMG/coins.png"
+"$FC" analyze "$PHOTO" "$COINS" "${OPTS[@]}" -o "$W/r" || { echo "FAIL: analyze"; exit 1; }
 grep -q 'id=fc-review-wasm' "$W/r/report.html" ||
   { fc_missing "the WebAssembly predictor in report.html (emcc: tools/deps.sh --test)" && exit 77 || exit 1; }
 mkdir -p "$W/page"
 (cd "$HERE/../browser" && timeout 180 node review.mjs edit "$W/r/report.html" "$W/page") || bad "the page"
 [[ -s "$W/page/edits.json" ]] || { echo "FAIL: no edits.json"; exit 1; }
-"$FC" analyze "$PHOTO" "${OPTS[@]}" --edits "$W/page/edits.json" -o "$W/e" || { echo "FAIL: analyze --edits"; exit 1; }
+"$FC" analyze "$PHOTO" "$COINS" "${OPTS[@]}" --edits "$W/page/edits.json" -o "$W/e" ||
+  { echo "FAIL: analyze --edits"; exit 1; }
 nat=()
 if [[ -n $NATIVE ]]; then
   # omega, plane rate, sample mass, sorter capacity: as OPTS
@@ -41,15 +44,25 @@ if [[ -n $NATIVE ]]; then
 fi
 (cd "$HERE/../browser" && node review.mjs check "$W/page/page.json" "$W/e/summary.json" "${nat[@]}") ||
   bad "the page's figures are not those of analyze --edits"
-# the table: the rejected ids gone, the others kept, the edits in a comment
+# the table: the rejected ids gone from their photo's rows, the others kept, the edits said
 ids=$(node -e 'console.log(require(process.argv[1]).rejected.join(" "))' "$W/page/page.json")
+last=$(node -e 'console.log(require(process.argv[1]).last.join(" "))' "$W/page/page.json")
+n1=$(grep -vc '^#' "$W/r/particles.csv")
 for id in $ids; do
-  awk -F, -v id="$id" '!/^#/ && $2 == id {f=1} END {exit !f}' "$W/e/particles.csv" && bad "particle $id still in particles.csv"
+  awk -F, -v img="$PHOTO" -v id="$id" '$1 == img && $2 == id {f=1} END {exit !f}' "$W/e/particles.csv" &&
+    bad "rice particle $id still in particles.csv"
+done
+for id in $last; do
+  awk -F, -v img="$COINS" -v id="$id" '$1 == img && $2 == id {f=1} END {exit !f}' "$W/e/particles.csv" &&
+    bad "coins particle $id still in particles.csv"
 done
 rows=$(grep -vc '^#' "$W/e/particles.csv")
-[[ $rows -eq $((50 + 1 - $(wc -w <<<"$ids"))) ]] || bad "particles.csv has $rows lines (header + kept), expected $((51 - $(wc -w <<<"$ids")))"
-grep -q "^# .*: edits: $(wc -w <<<"$ids") of 50 particles rejected (ids $ids) by " "$W/e/particles.csv" ||
-  bad "no edits comment in particles.csv"
+k=$(($(wc -w <<<"$ids") + $(wc -w <<<"$last")))
+[[ $k -ge 4 && $rows -eq $((n1 - k)) ]] || bad "particles.csv has $rows lines, expected $((n1 - k)) ($k rejected)"
+grep -q "^# .*rice-count-50-640x480-IMG_7802.jpg: edits: $(wc -w <<<"$ids") of 50 particles rejected (ids $ids) by " \
+  "$W/e/particles.csv" || bad "no edits comment for the rice photo in particles.csv"
+grep -q "^# .*coins.png: edits: 1 of [0-9]* particles rejected (ids $last) by " "$W/e/particles.csv" ||
+  bad "no edits comment for the coins in particles.csv"
 mkdir -p "$W/again" && cp "$W/page/page.json" "$W/again/"
 (cd "$HERE/../browser" && timeout 180 node review.mjs reload "$W/e/report.html" "$W/again") || bad "the edited report's page"
 cp "$W/page/review.png" "$W/review.png" 2>/dev/null
