@@ -31,6 +31,8 @@ add_test(NAME test_fmt COMMAND test_fmt)
 fc_add_internal_test(test_lognormal)
 # The CSV reader (issue 7): NUL bytes, line ends, blocks, the line limit.
 fc_add_test(test_table)
+# edits.json, the review's corrections (issue 22): parsed, matched, applied.
+fc_add_test(test_edits)
 
 # The simulator (issue 5): exact overlap tests, then simulation against the predictor.
 fc_add_test(test_geometry)
@@ -157,6 +159,32 @@ if(TARGET feedcov_image)
   add_test(NAME cli_analyze COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/analyze.sh
            $<TARGET_FILE:feedcov_cli> ${PROJECT_SOURCE_DIR}/data/images
            ${CMAKE_CURRENT_BINARY_DIR}/cli_analyze ${PROJECT_SOURCE_DIR}/data/images)
+  # The report page's WebAssembly predictor against the native library (issue 22).
+  add_executable(native_figures wasm/native_figures.c ${PROJECT_SOURCE_DIR}/src/wasm/predictor.c)
+  target_compile_options(native_figures PRIVATE ${FC_C_WARNINGS})
+  target_include_directories(native_figures PRIVATE ${PROJECT_SOURCE_DIR}/src/wasm)
+  target_link_libraries(native_figures PRIVATE feedcov PkgConfig::GSL m)
+  # (a build without emcc: no module, even if an earlier configuration left one)
+  if(FC_HAVE_WASM)
+    set(_fc_wasm_test_file ${FC_WASM_FILE})
+  else()
+    set(_fc_wasm_test_file none)
+  endif()
+  add_test(NAME cli_wasm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/wasm.sh $<TARGET_FILE:feedcov_cli>
+           $<TARGET_FILE:native_figures> ${_fc_wasm_test_file} ${PROJECT_SOURCE_DIR}/data/images
+           ${CMAKE_CURRENT_BINARY_DIR}/cli_wasm)
+  set_tests_properties(cli_wasm PROPERTIES SKIP_RETURN_CODE 77)
+  # --edits of measure and analyze: applied, recorded, refused (issue 22).
+  add_test(NAME cli_edits COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/edits.sh
+           $<TARGET_FILE:feedcov_cli> ${PROJECT_SOURCE_DIR}/data/images
+           ${CMAKE_CURRENT_BINARY_DIR}/cli_edits)
+  set_tests_properties(cli_edits PROPERTIES SKIP_RETURN_CODE 77)
+  # The review of report.html in Chromium, driven by puppeteer-core; analyze --edits gives
+  # the figures the page showed (issue 22).
+  add_test(NAME cli_review_browser COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/review_browser.sh
+           $<TARGET_FILE:feedcov_cli> ${PROJECT_SOURCE_DIR}/data/images
+           ${CMAKE_CURRENT_BINARY_DIR}/cli_review_browser $<TARGET_FILE:native_figures>)
+  set_tests_properties(cli_review_browser PROPERTIES SKIP_RETURN_CODE 77)
   add_test(NAME cli_report_browser COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/report_browser.sh
            $<TARGET_FILE:feedcov_cli> ${PROJECT_SOURCE_DIR}/data/images
            ${CMAKE_CURRENT_BINARY_DIR}/cli_report_browser)

@@ -10,6 +10,7 @@
 #include "cli.h"
 #include "outputs.h"
 #include "measure_run.h"
+#include "review.h"
 #include "feedcov/image.h"
 #include "feedcov/outline.h"
 #include "feedcov/version.h"
@@ -61,6 +62,8 @@ static void usage(FILE *fp)
           "                        frame), :W its weight as in the CSV, then '# IMAGE ID' as\n"
           "                        in the CSV; the 0.5 level of its coverage, as feedcov\n"
           "                        simulate --particles reads it\n"
+          "  --edits FILE          leave out the particles rejected in analyze's report page\n"
+          "                        (its edits.json; same images and options, else exit 13)\n"
           "  --threshold T         colour distance from the background that separates\n"
           "                        particles, as a fraction of full scale (default: Otsu,\n"
           "                        raised above the background noise)\n"
@@ -117,7 +120,7 @@ static void usage(FILE *fp)
           "limit, 9 unsupported image format, 10 no particles found, 11 no background\n"
           "(the foreground covers the image), 12 calibration target refused (no board or\n"
           "fewer than 2 markers, one cut by the frame, not --boards N of them, boards or\n"
-          "markers that disagree).\n",
+          "markers that disagree), 13 --edits made on another image or segmentation.\n",
           fp);
 }
 
@@ -147,7 +150,8 @@ enum {
     OPT_RING,
     OPT_MAX_PIXELS,
     OPT_THREADS,
-    OPT_CAMERA
+    OPT_CAMERA,
+    OPT_EDITS
 };
 
 typedef struct measure_args {
@@ -157,6 +161,7 @@ typedef struct measure_args {
     const char *outlines;
     int quiet;
     const char *camera_path; /* --camera, or NULL */
+    const char *edits_path;  /* --edits, or NULL */
     fc_image_camera camera;
     fc_image_options opt;
 } measure_args;
@@ -186,6 +191,7 @@ static int parse_args(int argc, char **argv, measure_args *a)
         {"aruco", required_argument, NULL, OPT_ARUCO},
         {"boards", required_argument, NULL, OPT_BOARDS},
         {"camera", required_argument, NULL, OPT_CAMERA},
+        {"edits", required_argument, NULL, OPT_EDITS},
         {"output", required_argument, NULL, 'o'},
         {"overlay", required_argument, NULL, OPT_OVERLAY},
         {"outlines", required_argument, NULL, OPT_OUTLINES},
@@ -271,6 +277,9 @@ static int parse_args(int argc, char **argv, measure_args *a)
         }
         case OPT_CAMERA:
             a->camera_path = optarg;
+            break;
+        case OPT_EDITS:
+            a->edits_path = optarg;
             break;
         case OPT_OVERLAY:
             a->overlay = optarg;
@@ -428,13 +437,16 @@ static int parse_args(int argc, char **argv, measure_args *a)
 
 /* The outlines of one image's particles, one per line (see --outlines), in the library's
  * outline format (include/feedcov/outline.h); write errors are seen at the commit. */
-static void write_outlines(FILE *fp, const char *image, const fc_image_result *res, double mm)
+static void write_outlines(FILE *fp, const char *image, const fc_image_result *res, double mm,
+                           const unsigned char *keep)
 {
     const int plane = fc_image_result_plane(res) != NULL; /* mm on the tray already */
     double f = mm > 0 && !plane ? mm : 1.0;
     size_t n = fc_image_result_count(res);
     const fc_particle *pt = fc_image_result_particles(res);
     for (size_t i = 0; i < n; i++) {
+        if (keep && !keep[i]) /* rejected by --edits */
+            continue;
         const double *xy;
         size_t m =
             plane ? fc_image_result_outline_mm(res, i, &xy) : fc_image_result_outline(res, i, &xy);
@@ -512,11 +524,17 @@ int fc_cmd_measure(int argc, char **argv)
         fc_cli_paths_add(&ps, NULL, images[i], 0, 1);
     }
     fc_cli_paths_add(&ps, "--camera", a.camera_path, 0, 1);
+    fc_cli_paths_add(&ps, "--edits", a.edits_path, 0, 1);
     if ((rc = fc_cli_paths_check(CMD, &ps)) != 0)
         return rc;
+    fc_review_run ed = {NULL, a.edits_path, NULL, 0, 0};
+    if ((rc = fc_review_read_edits(CMD, a.edits_path, &ed.edits)) >= 0)
+        return rc;
     fc_cli_out out;
-    if (!fc_cli_out_open(&out, CMD, a.output))
+    if (!fc_cli_out_open(&out, CMD, a.output)) {
+        fc_review_run_done(&ed, CMD);
         return FC_EXIT_WRITE;
+    }
     fc_cli_out olines = {0};
     if (a.outlines) {
         if (a.output && strcmp(a.outlines, a.output) == 0) {
@@ -563,9 +581,15 @@ int fc_cmd_measure(int argc, char **argv)
                 fc_cli_errorf(CMD, "%s: %s", images[i], r->verdict_reason);
                 code = FC_EXIT_NO_BACKGROUND;
             } else {
-                fc_run_csv_rows(out.fp, images[i], res, a.mm_per_px);
+                fc_run_review rv = {0};
+                if (!fc_review_run_image(&ed, CMD, out.fp, images[i], res, a.mm_per_px, &rv)) {
+                    fc_image_result_free(res);
+                    break;
+                }
+                fc_run_csv_rows_kept(out.fp, images[i], res, a.mm_per_px, rv.keep);
                 if (a.outlines)
-                    write_outlines(olines.fp, images[i], res, a.mm_per_px);
+                    write_outlines(olines.fp, images[i], res, a.mm_per_px, rv.keep);
+                fc_review_free(&rv);
                 measured++;
                 if (!a.quiet)
                     fprintf(stderr,
@@ -599,11 +623,12 @@ int fc_cmd_measure(int argc, char **argv)
         if (code && !first_fail)
             first_fail = code;
     }
-    if (!measured) {
+    int erc = fc_review_run_done(&ed, CMD);
+    if (!measured || erc) {
         fc_cli_out_abort(&out);
         if (a.outlines)
             fc_cli_out_abort(&olines);
-        return first_fail ? first_fail : FC_EXIT_NO_PARTICLES;
+        return erc ? erc : first_fail ? first_fail : FC_EXIT_NO_PARTICLES;
     }
     /* both files or neither: the outlines are committed only after the table */
     if (!fc_cli_out_commit(&out, CMD)) {
