@@ -114,11 +114,38 @@ cv::Mat frame_mask(const cv::Mat &img, const fc_image_options &o, double scale, 
     return mask;
 }
 
+/* The background's colour in linear light at pixel (x, y): once for the frame where the
+ * background is one colour, else from its surface at the pixel. */
+struct linear_background {
+    const background &bg;
+    double flat[3] = {0, 0, 0};
+
+    explicit linear_background(const background &b) : bg(b)
+    {
+        if (!bg.surface) {
+            bg.at(0.5, 0.5, flat);
+            for (int k = 0; k < bg.ch; k++)
+                flat[k] = srgb_linear(flat[k]);
+        }
+    }
+    void at(int x, int y, int ch, double B[3]) const
+    {
+        if (!bg.surface) {
+            for (int k = 0; k < ch; k++)
+                B[k] = flat[k];
+            return;
+        }
+        bg.at(x + 0.5, y + 0.5, B);
+        for (int k = 0; k < ch; k++)
+            B[k] = srgb_linear(B[k]);
+    }
+};
+
 /* The coverage of pixel (x, y). */
 struct pixel_cover {
     const cv::Mat &lin, &sm, &dist, &lab, &cc, &interior;
-    const std::vector<int> &where;
-    const background &bg;
+    const std::vector<int> &where; /* interior pixel label -> y W + x */
+    const linear_background &lbg;
     int W, ch;
 
     double at(int x, int y) const
@@ -130,9 +157,7 @@ struct pixel_cover {
             return l ? 1 : 0; /* a sliver's pixel, or the background far from any particle */
         const float *I = lin.ptr<float>(y) + (size_t)x * ch;
         double B[3];
-        bg.at(x + 0.5, y + 0.5, B);
-        for (int k = 0; k < ch; k++)
-            B[k] = srgb_linear(B[k]);
+        lbg.at(x, y, ch, B);
         /* The particle colour that explains the pixel best, among the nearest interior
          * pixels of the pixel and of the pixels 2 px around it (where particles of two
          * colours overlap, the nearest interior pixel may be the other particle's): the one
@@ -140,6 +165,7 @@ struct pixel_cover {
          * to the pixel's colour. */
         static const int OFF[9][2] = {{0, 0},   {-2, 0}, {2, 0},  {0, -2}, {0, 2},
                                       {-2, -2}, {2, -2}, {-2, 2}, {2, 2}};
+        const float *sm0 = sm.ptr<float>(0); /* continuous: pixel p at sm0 + p ch */
         double best = INFINITY, c = 0;
         int last = -1;
         for (const auto &d : OFF) {
@@ -149,7 +175,7 @@ struct pixel_cover {
             if (p == last)
                 continue;
             last = p;
-            const float *P = sm.ptr<float>(p / W) + (size_t)(p % W) * ch;
+            const float *P = sm0 + (size_t)p * ch;
             double num = 0, den = 0;
             for (int k = 0; k < ch; k++) {
                 num += (I[k] - B[k]) * (P[k] - B[k]);
@@ -230,7 +256,9 @@ void coverage_pass(const cv::Mat &lin, const cv::Mat &sm, const background &bg, 
             if (in[x])
                 where[(size_t)lb[x]] = y * W + x;
     }
-    const pixel_cover pc{lin, sm, dist, lab, cc, interior, where, bg, W, ch};
+    CV_Assert(sm.isContinuous());
+    const linear_background lbg(bg);
+    const pixel_cover pc{lin, sm, dist, lab, cc, interior, where, lbg, W, ch};
     parallel_ranges(cv::Range(0, H), [&](const cv::Range &r) {
         for (int y = r.start; y < r.end; y++) {
             float *cr = cov.ptr<float>(y);

@@ -85,17 +85,65 @@ double smoothed_noise(const cv::Mat &sm, const background &bg, double scale, dou
     return std::sqrt(var / ch);
 }
 
+/* The least q >= 0 with sqrt(q) > t: sqrt is correctly rounded, hence monotonic, so that
+ * sqrt(q) > t exactly where q >= it. */
+double sqrt_above(double t)
+{
+    double q = t > 0 ? t * t : 0;
+    while (q > 0 && std::sqrt(std::nextafter(q, 0.0)) > t)
+        q = std::nextafter(q, 0.0);
+    while (!(std::sqrt(q) > t))
+        q = std::nextafter(q, INFINITY);
+    return q;
+}
+
 template <typename T>
 void mark_weak(const cv::Mat &sm, const background &bg, double scale, double t_weak, double t_sure,
                const cv::Mat &near, cv::Mat &mask)
 {
-    const int ch = sm.channels();
+    const int ch = sm.channels(), W = sm.cols;
+    /* a constant background and 8 bits: each channel's squared difference from a table
+     * (the same double operations as dist_px, in the same order), compared with the
+     * squares of the thresholds (sqrt_above); in grey the mark itself from a table */
+    std::vector<double> lut;
+    unsigned char mark1[256];
+    const double qw = sqrt_above(t_weak), qs = sqrt_above(t_sure);
+    if (!bg.surface && sizeof(T) == 1) {
+        lut.resize((size_t)256 * ch);
+        for (int k = 0; k < ch; k++)
+            for (int v = 0; v < 256; v++) {
+                const double d = v * scale - bg.c[k];
+                lut[(size_t)k * 256 + (size_t)v] = d * d;
+            }
+        for (int v = 0; v < 256; v++) {
+            const double dd = std::sqrt(lut[(size_t)v]);
+            mark1[v] = dd > t_weak ? (dd > t_sure ? MASK_WEAK_SURE : MASK_WEAK) : 0;
+        }
+    }
+    const double *L = lut.data();
     parallel_ranges(cv::Range(0, sm.rows), [&](const cv::Range &r) {
         for (int y = r.start; y < r.end; y++) {
             const T *row = sm.ptr<T>(y);
             const unsigned char *n = near.ptr<unsigned char>(y);
             unsigned char *m = mask.ptr<unsigned char>(y);
-            for (int x = 0; x < sm.cols; x++) {
+            if (L && ch == 1) {
+                for (int x = 0; x < W; x++) {
+                    const unsigned char c = mark1[row[x]];
+                    if (c && !n[x])
+                        m[x] = c;
+                }
+                continue;
+            }
+            if (L) {
+                for (int x = 0; x < W; x++) {
+                    const T *v = row + (size_t)x * 3;
+                    const double q = L[v[0]] + L[256 + v[1]] + L[512 + v[2]];
+                    if (q >= qw && !n[x])
+                        m[x] = q >= qs ? MASK_WEAK_SURE : MASK_WEAK;
+                }
+                continue;
+            }
+            for (int x = 0; x < W; x++) {
                 if (n[x])
                     continue;
                 double b[3];
@@ -104,6 +152,34 @@ void mark_weak(const cv::Mat &sm, const background &bg, double scale, double t_w
                 if (dd > t_weak)
                     m[x] = dd > t_sure ? MASK_WEAK_SURE : MASK_WEAK;
             }
+        }
+    });
+}
+
+/* The closing of weak by se (a (2 R + 1)-square element or smaller) into closed, computed
+ * only in the tiles that hold a weak pixel within 2 R px: elsewhere the closing of an empty
+ * neighbourhood is empty. Each tile's closing is that of the whole image: it is computed on
+ * the tile widened by 2 R px (the dilation reaches R px, the erosion R more). */
+void sparse_close(const cv::Mat &weak, const cv::Mat &se, int R, cv::Mat &closed)
+{
+    const int TILE = 256, W = weak.cols, H = weak.rows, M = 2 * R;
+    closed = cv::Mat::zeros(weak.size(), CV_8U);
+    const int nx = (W + TILE - 1) / TILE, ny = (H + TILE - 1) / TILE;
+    parallel_ranges(cv::Range(0, nx * ny), [&](const cv::Range &r) {
+        cv::Mat out;
+        for (int i = r.start; i < r.end; i++) {
+            const cv::Rect tile((i % nx) * TILE, (i / nx) * TILE, 0, 0);
+            const cv::Rect t(tile.x, tile.y, std::min(TILE, W - tile.x),
+                             std::min(TILE, H - tile.y));
+            const cv::Rect wide = cv::Rect(t.x - M, t.y - M, t.width + 2 * M, t.height + 2 * M) &
+                                  cv::Rect(0, 0, W, H);
+            if (cv::countNonZero(weak(wide)) == 0)
+                continue;
+            /* the widened tile as an image of its own (BORDER_ISOLATED would be the same
+             * inside it; at the image's edge it is the image's border) */
+            const cv::Mat src = weak(wide).clone();
+            cv::morphologyEx(src, out, cv::MORPH_CLOSE, se);
+            out(cv::Rect(t.x - wide.x, t.y - wide.y, t.width, t.height)).copyTo(closed(t));
         }
     });
 }
@@ -141,8 +217,7 @@ size_t add_weak_particles(const cv::Mat &sm, const background &bg, double scale,
     /* a faint particle's pixels pass the threshold in patches: gaps up to 4 px closed
      * (away from the particles already found), so that it is one blob, not fragments */
     cv::Mat closed;
-    cv::morphologyEx(weak, closed, cv::MORPH_CLOSE,
-                     cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5)));
+    sparse_close(weak, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5)), 2, closed);
     for (int y = 0; y < mask.rows; y++) {
         const unsigned char *n = near.ptr<unsigned char>(y), *w = weak.ptr<unsigned char>(y),
                             *c = closed.ptr<unsigned char>(y);
