@@ -15,6 +15,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "kernel/parallel.hpp"
 #include "segment/segment.hpp"
 
 namespace fc_img
@@ -57,30 +58,52 @@ size_t fill_textured(const cv::Mat &img, const background &bg, double scale, dou
     }
     /* Each candidate (covered less than COVERED, at least min_area at full resolution)
      * checked at full resolution: in pieces if the raw mask holds three or more there (a
-     * clean particle, or two close ones, blurred into a wider region, are one or two). */
-    size_t filled = 0;
-    std::vector<int> seen;
+     * clean particle, or two close ones, blurred into a wider region, are one or two).
+     * A region's check reads the raw mask at its own pixels only and its filling writes
+     * them only, so the checks run in parallel and the fillings follow. */
+    std::vector<int> cand;
     for (int i = 1; i < n; i++) {
         const int a = stats.at<int>(i, cv::CC_STAT_AREA);
-        if (!(4.0 * a >= min_area && raw[(size_t)i] < COVERED * a))
+        if (4.0 * a >= min_area && raw[(size_t)i] < COVERED * a)
+            cand.push_back(i);
+    }
+    auto box_of = [&](int i) {
+        return cv::Rect(
+            stats.at<int>(i, cv::CC_STAT_LEFT) * 2, stats.at<int>(i, cv::CC_STAT_TOP) * 2,
+            stats.at<int>(i, cv::CC_STAT_WIDTH) * 2, stats.at<int>(i, cv::CC_STAT_HEIGHT) * 2);
+    };
+    std::vector<unsigned char> pieces(cand.size(), 0);
+    parallel_ranges(cv::Range(0, (int)cand.size()), [&](const cv::Range &r) {
+        cv::Mat in, rl;
+        for (int c = r.start; c < r.end; c++) {
+            const int i = cand[(size_t)c];
+            if (!(raw[(size_t)i] > 0))
+                continue; /* no raw pixel in the region: no piece */
+            const cv::Rect box = box_of(i);
+            in.create(box.size(), CV_8U);
+            for (int y = 0; y < box.height; y++) {
+                const int *l = lab.ptr<int>((box.y + y) / 2) + box.x / 2;
+                const unsigned char *m = mask.ptr<unsigned char>(box.y + y) + box.x;
+                unsigned char *d = in.ptr<unsigned char>(y);
+                for (int x = 0; x < box.width; x++)
+                    d[x] = l[x / 2] == i && m[x] ? 255 : 0;
+            }
+            pieces[(size_t)c] = cv::connectedComponents(in, rl, 8, CV_32S) - 1 >= 3;
+        }
+    });
+    size_t filled = 0;
+    for (size_t c = 0; c < cand.size(); c++) {
+        if (!pieces[c])
             continue;
-        const cv::Rect bh2(stats.at<int>(i, cv::CC_STAT_LEFT), stats.at<int>(i, cv::CC_STAT_TOP),
-                           stats.at<int>(i, cv::CC_STAT_WIDTH),
-                           stats.at<int>(i, cv::CC_STAT_HEIGHT));
-        const cv::Rect box(bh2.x * 2, bh2.y * 2, bh2.width * 2, bh2.height * 2);
-        cv::Mat in = cv::Mat::zeros(box.size(), CV_8U), rl;
-        for (int y = 0; y < box.height; y++)
+        const int i = cand[c];
+        const cv::Rect box = box_of(i);
+        for (int y = 0; y < box.height; y++) {
+            const int *l = lab.ptr<int>((box.y + y) / 2) + box.x / 2;
+            unsigned char *m = mask.ptr<unsigned char>(box.y + y) + box.x;
             for (int x = 0; x < box.width; x++)
-                if (lab.at<int>(bh2.y + y / 2, bh2.x + x / 2) == i &&
-                    mask.at<unsigned char>(box.y + y, box.x + x))
-                    in.at<unsigned char>(y, x) = 255;
-        const int np = cv::connectedComponents(in, rl, 8, CV_32S) - 1;
-        if (np < 3)
-            continue;
-        for (int y = 0; y < box.height; y++)
-            for (int x = 0; x < box.width; x++)
-                if (lab.at<int>(bh2.y + y / 2, bh2.x + x / 2) == i)
-                    mask.at<unsigned char>(box.y + y, box.x + x) = MASK_ON;
+                if (l[x / 2] == i)
+                    m[x] = MASK_ON;
+        }
         filled++;
     }
     return filled;
