@@ -107,14 +107,22 @@ cv::Rect fill_region(cv::Mat &m, cv::Point p, unsigned char v, std::vector<cv::P
     return cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1);
 }
 
-/* Clears the shadow-like pixels of low (colour k T of the tray's T, shadow_of). */
-template <typename T> void drop_shadow_like(const cv::Mat &sm, const shadow_ctx &c, cv::Mat &low)
+/* The candidates and the blobs in one: low (the low threshold's mask) cleared where a
+ * pixel is shadow-like (colour k T of the tray's T, shadow_of), set to 255 in the blobs
+ * (mask MASK_ON). */
+template <typename T>
+void candidates(const cv::Mat &sm, const shadow_ctx &c, const cv::Mat &mask, cv::Mat &low)
 {
     parallel_ranges(cv::Range(0, sm.rows), [&](const cv::Range &r) {
         for (int y = r.start; y < r.end; y++) {
             const T *row = sm.ptr<T>(y);
+            const unsigned char *m = mask.ptr<unsigned char>(y);
             unsigned char *l = low.ptr<unsigned char>(y);
             for (int x = 0; x < sm.cols; x++) {
+                if (m[x] == MASK_ON) {
+                    l[x] = 255;
+                    continue;
+                }
                 if (!l[x])
                     continue;
                 const float v[3] = {(float)(row[(size_t)x * 3] * c.scale),
@@ -128,6 +136,41 @@ template <typename T> void drop_shadow_like(const cv::Mat &sm, const shadow_ctx 
             }
         }
     });
+}
+
+/* The seeds of growth in raster order: the pixels of low whose 3 x 3 neighbourhood is all
+ * low (outside the image counts as low, as for cv::erode), not in a blob already. */
+std::vector<cv::Point> seeds_of(const cv::Mat &low, const cv::Mat &mask)
+{
+    const int W = low.cols, H = low.rows;
+    const int bands = std::max(1, std::min(H, 64));
+    std::vector<std::vector<cv::Point>> found((size_t)bands);
+    parallel_ranges(cv::Range(0, bands), [&](const cv::Range &r) {
+        for (int b = r.start; b < r.end; b++)
+            for (int y = (int)((long long)H * b / bands); y < (int)((long long)H * (b + 1) / bands);
+                 y++) {
+                const unsigned char *m = mask.ptr<unsigned char>(y), *l = low.ptr<unsigned char>(y);
+                const unsigned char *up = y > 0 ? low.ptr<unsigned char>(y - 1) : nullptr,
+                                    *dn = y + 1 < H ? low.ptr<unsigned char>(y + 1) : nullptr;
+                for (int x = 0; x < W; x++) {
+                    if (!l[x] || m[x] == MASK_ON)
+                        continue;
+                    bool all = true;
+                    for (int dx = -1; dx <= 1 && all; dx++) {
+                        const int xx = x + dx;
+                        if (xx < 0 || xx >= W)
+                            continue;
+                        all = l[xx] && (!up || up[xx]) && (!dn || dn[xx]);
+                    }
+                    if (all)
+                        found[(size_t)b].push_back(cv::Point(x, y));
+                }
+            }
+    });
+    std::vector<cv::Point> seeds;
+    for (const std::vector<cv::Point> &f : found)
+        seeds.insert(seeds.end(), f.begin(), f.end());
+    return seeds;
 }
 
 } // namespace
@@ -145,23 +188,17 @@ size_t grow_blobs(const cv::Mat &sm, const background &bg, double t_high, double
     t_used = t_low;
     cv::Mat low(H, W, CV_8U);
     make_mask(sm, bg, t_low, scale, low);
-    const cv::Mat on = mask == MASK_ON;
-    low.setTo(cv::Scalar(0), on); /* the candidates: over the low threshold only */
+    /* the candidates: over the low threshold only, not shadow-like; with the blobs */
     if (sm.depth() == CV_16U)
-        drop_shadow_like<uint16_t>(sm, sc, low);
+        candidates<uint16_t>(sm, sc, mask, low);
     else
-        drop_shadow_like<uint8_t>(sm, sc, low);
-    low.setTo(cv::Scalar(255), on);
+        candidates<uint8_t>(sm, sc, mask, low);
     /* Only what lies inside a grown region's outer rim can be added: the pixels of low
      * whose 3 x 3 neighbourhood is all low, not in a blob already. Where there are none
      * (the candidates are rims of one pixel round blobs, as round particles found whole),
      * nothing is done; else each region that holds one is looked at on its own. */
     const cv::Mat k3 = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3));
-    cv::Mat inner;
-    cv::erode(low, inner, k3);
-    inner.setTo(cv::Scalar(0), on);
-    std::vector<cv::Point> seeds;
-    cv::findNonZero(inner, seeds);
+    const std::vector<cv::Point> seeds = seeds_of(low, mask);
     size_t added = 0;
     const unsigned char CUR = 128, DONE = 64;
     std::vector<cv::Point> stack;
@@ -171,11 +208,11 @@ size_t grow_blobs(const cv::Mat &sm, const background &bg, double t_high, double
         const cv::Rect r = fill_region(low, q, CUR, stack);
         const cv::Rect rp =
             cv::Rect(r.x - 1, r.y - 1, r.width + 2, r.height + 2) & cv::Rect(0, 0, W, H);
-        const cv::Mat reg = low(rp) == CUR;
-        if (keep_region(reg, on(rp))) {
+        const cv::Mat reg = low(rp) == CUR, on = mask(rp) == MASK_ON;
+        if (keep_region(reg, on)) {
             cv::Mat in;
             cv::erode(reg, in, k3, cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, cv::Scalar(255));
-            in.setTo(cv::Scalar(0), on(rp));
+            in.setTo(cv::Scalar(0), on);
             cv::Mat mr = mask(rp);
             added += (size_t)cv::countNonZero(in);
             mr.setTo(cv::Scalar(MASK_ON), in);

@@ -85,6 +85,21 @@ double smoothed_noise(const cv::Mat &sm, const background &bg, double scale, dou
     return std::sqrt(var / ch);
 }
 
+/* Whether a pixel of r lies within NEAR px (chessboard distance) of a pixel of mask, for
+ * the pixels of r: the dilation of mask by a (2 NEAR + 1)-square, computed on r widened by
+ * NEAR px (outside the image nothing is near, as for cv::dilate's border). */
+const int NEAR = 3;
+cv::Mat near_in(const cv::Mat &mask, const cv::Rect &r)
+{
+    const cv::Rect wide =
+        cv::Rect(r.x - NEAR, r.y - NEAR, r.width + 2 * NEAR, r.height + 2 * NEAR) &
+        cv::Rect(0, 0, mask.cols, mask.rows);
+    cv::Mat src = mask(wide).clone(), d;
+    cv::dilate(src, d,
+               cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * NEAR + 1, 2 * NEAR + 1)));
+    return d(cv::Rect(r.x - wide.x, r.y - wide.y, r.width, r.height));
+}
+
 /* The least q >= 0 with sqrt(q) > t: sqrt is correctly rounded, hence monotonic, so that
  * sqrt(q) > t exactly where q >= it. */
 double sqrt_above(double t)
@@ -99,7 +114,7 @@ double sqrt_above(double t)
 
 template <typename T>
 void mark_weak(const cv::Mat &sm, const background &bg, double scale, double t_weak, double t_sure,
-               const cv::Mat &near, cv::Mat &mask)
+               const cv::Mat &found, cv::Mat &mask)
 {
     const int ch = sm.channels(), W = sm.cols;
     /* a constant background and 8 bits: each channel's squared difference from a table
@@ -122,9 +137,10 @@ void mark_weak(const cv::Mat &sm, const background &bg, double scale, double t_w
     }
     const double *L = lut.data();
     parallel_ranges(cv::Range(0, sm.rows), [&](const cv::Range &r) {
+        const cv::Mat near = near_in(found, cv::Rect(0, r.start, sm.cols, r.end - r.start));
         for (int y = r.start; y < r.end; y++) {
             const T *row = sm.ptr<T>(y);
-            const unsigned char *n = near.ptr<unsigned char>(y);
+            const unsigned char *n = near.ptr<unsigned char>(y - r.start);
             unsigned char *m = mask.ptr<unsigned char>(y);
             if (L && ch == 1) {
                 for (int x = 0; x < W; x++) {
@@ -156,32 +172,47 @@ void mark_weak(const cv::Mat &sm, const background &bg, double scale, double t_w
     });
 }
 
-/* The closing of weak by se (a (2 R + 1)-square element or smaller) into closed, computed
- * only in the tiles that hold a weak pixel within 2 R px: elsewhere the closing of an empty
- * neighbourhood is empty. Each tile's closing is that of the whole image: it is computed on
- * the tile widened by 2 R px (the dilation reaches R px, the erosion R more). */
-void sparse_close(const cv::Mat &weak, const cv::Mat &se, int R, cv::Mat &closed)
+/* The faint pixels into mask: the pixels of weak, and those its closing by se (a
+ * (2 R + 1)-square element or smaller) adds, as MASK_WEAK, where no pixel of mask is near.
+ * The closing is computed only in the tiles that hold a weak pixel within 2 R px
+ * (elsewhere the closing of an empty neighbourhood is empty), each on the tile widened by
+ * 2 R px (the dilation reaches R px, the erosion R more), so that it is the whole image's;
+ * the pixels to set are collected first and set once every tile is done, so that each
+ * tile sees mask as it was. */
+void close_into(const cv::Mat &weak, const cv::Mat &se, int R, cv::Mat &mask)
 {
     const int TILE = 256, W = weak.cols, H = weak.rows, M = 2 * R;
-    closed = cv::Mat::zeros(weak.size(), CV_8U);
     const int nx = (W + TILE - 1) / TILE, ny = (H + TILE - 1) / TILE;
+    struct px {
+        int x, y;
+        unsigned char v;
+    };
+    std::vector<std::vector<px>> add((size_t)nx * ny);
     parallel_ranges(cv::Range(0, nx * ny), [&](const cv::Range &r) {
         cv::Mat out;
         for (int i = r.start; i < r.end; i++) {
-            const cv::Rect tile((i % nx) * TILE, (i / nx) * TILE, 0, 0);
-            const cv::Rect t(tile.x, tile.y, std::min(TILE, W - tile.x),
-                             std::min(TILE, H - tile.y));
+            const int x0 = (i % nx) * TILE, y0 = (i / nx) * TILE;
+            const cv::Rect t(x0, y0, std::min(TILE, W - x0), std::min(TILE, H - y0));
             const cv::Rect wide = cv::Rect(t.x - M, t.y - M, t.width + 2 * M, t.height + 2 * M) &
                                   cv::Rect(0, 0, W, H);
             if (cv::countNonZero(weak(wide)) == 0)
                 continue;
-            /* the widened tile as an image of its own (BORDER_ISOLATED would be the same
-             * inside it; at the image's edge it is the image's border) */
             const cv::Mat src = weak(wide).clone();
             cv::morphologyEx(src, out, cv::MORPH_CLOSE, se);
-            out(cv::Rect(t.x - wide.x, t.y - wide.y, t.width, t.height)).copyTo(closed(t));
+            const cv::Mat near = near_in(mask, t);
+            for (int y = 0; y < t.height; y++) {
+                const unsigned char *w = weak.ptr<unsigned char>(t.y + y) + t.x,
+                                    *c = out.ptr<unsigned char>(t.y - wide.y + y) + (t.x - wide.x),
+                                    *n = near.ptr<unsigned char>(y);
+                for (int x = 0; x < t.width; x++)
+                    if (!n[x] && (w[x] || c[x]))
+                        add[(size_t)i].push_back(px{t.x + x, t.y + y, w[x] ? w[x] : MASK_WEAK});
+            }
         }
     });
+    for (const std::vector<px> &a : add)
+        for (const px &p : a)
+            mask.ptr<unsigned char>(p.y)[p.x] = p.v;
 }
 
 } // namespace
@@ -207,25 +238,14 @@ size_t add_weak_particles(const cv::Mat &sm, const background &bg, double scale,
         t_weak = 0;
         return 0;
     }
-    cv::Mat near;
-    cv::dilate(mask, near, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(7, 7)));
     cv::Mat weak = cv::Mat::zeros(mask.size(), CV_8U);
     if (sm.depth() == CV_16U)
-        mark_weak<uint16_t>(sm, bg, scale, t_weak, 2 * t_weak, near, weak);
+        mark_weak<uint16_t>(sm, bg, scale, t_weak, 2 * t_weak, mask, weak);
     else
-        mark_weak<uint8_t>(sm, bg, scale, t_weak, 2 * t_weak, near, weak);
+        mark_weak<uint8_t>(sm, bg, scale, t_weak, 2 * t_weak, mask, weak);
     /* a faint particle's pixels pass the threshold in patches: gaps up to 4 px closed
      * (away from the particles already found), so that it is one blob, not fragments */
-    cv::Mat closed;
-    sparse_close(weak, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5)), 2, closed);
-    for (int y = 0; y < mask.rows; y++) {
-        const unsigned char *n = near.ptr<unsigned char>(y), *w = weak.ptr<unsigned char>(y),
-                            *c = closed.ptr<unsigned char>(y);
-        unsigned char *m = mask.ptr<unsigned char>(y);
-        for (int x = 0; x < mask.cols; x++)
-            if (!n[x] && (w[x] || c[x]))
-                m[x] = w[x] ? w[x] : MASK_WEAK;
-    }
+    close_into(weak, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5)), 2, mask);
     return 1;
 }
 
