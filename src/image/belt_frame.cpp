@@ -106,10 +106,8 @@ cv::Mat frame_mask(const cv::Mat &img, const fc_image_options &o, double scale, 
     cv::Mat mask(img.rows, img.cols, CV_8U);
     make_mask(img, bg, t, scale, mask);
     if (o.faint != FC_IMAGE_OFF) {
-        cv::Mat sm;
-        cv::GaussianBlur(img, sm, cv::Size(0, 0), 1.0, 1.0, cv::BORDER_REPLICATE);
         double tw = 0;
-        add_weak_particles(sm, bg, scale, t, mask, tw);
+        add_weak_particles(img, cv::Mat(), bg, scale, t, mask, tw);
     }
     return mask;
 }

@@ -224,13 +224,14 @@ void build_mask(const cv::Mat &img, const fc_image_options &o, const background 
     if (o.texture != FC_IMAGE_OFF)
         rep.textured_filled = fill_textured(img, bg, scale, t, std::max(o.min_area_px, 16.0), mask,
                                             rep.texture_threshold);
-    /* the image smoothed against noise, for faint particles and shadows */
+    /* the image smoothed against noise, for shadows (and faint particles, which without
+     * shadows smooth it a band at a time) */
     cv::Mat sm;
-    if (o.faint != FC_IMAGE_OFF || (o.shadows != FC_IMAGE_OFF && ch == 3))
+    if (o.shadows != FC_IMAGE_OFF && ch == 3)
         cv::GaussianBlur(img, sm, cv::Size(0, 0), 1.0, 1.0, cv::BORDER_REPLICATE);
     rep.faint_threshold = 0;
     if (o.faint != FC_IMAGE_OFF)
-        add_weak_particles(sm, bg, scale, t, mask, rep.faint_threshold);
+        add_weak_particles(img, sm, bg, scale, t, mask, rep.faint_threshold);
     if (o.shadows != FC_IMAGE_OFF && ch == 3) {
         sc.eps = shadow_tolerance(sm, bg, scale, std::min(t, 4 * std::sqrt(3.0) * rep.noise));
         /* a blob's pixels are beyond the threshold already: one on the tray's line, as

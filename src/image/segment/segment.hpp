@@ -121,13 +121,14 @@ bool tile_surface(const big_vector<sample> &smp, const big_vector<float> &d, dou
  * one well above the noise of the smoothed image; 0 elsewhere. */
 const unsigned char MASK_ON = 255, MASK_WEAK = 64, MASK_WEAK_SURE = 128;
 
-/* Faint particles (weak.cpp): pixels whose colour distance in sm, the image smoothed by a
- * Gaussian of 1 px, exceeds t_weak, 4.5 (grey: 4) times the smoothed background's noise,
- * marked MASK_WEAK (MASK_WEAK_SURE beyond twice that) in mask where no pixel of the mask
- * lies within 3 px. Nothing is marked (0 returned, t_weak 0) where t_weak would not lie
- * below the threshold t. */
-size_t add_weak_particles(const cv::Mat &sm, const background &bg, double scale, double t,
-                          cv::Mat &mask, double &t_weak);
+/* Faint particles (weak.cpp): pixels whose colour distance in sm, the image img smoothed
+ * by a Gaussian of 1 px (BORDER_REPLICATE), exceeds t_weak, 4.5 (grey: 4) times the
+ * smoothed background's noise, marked MASK_WEAK (MASK_WEAK_SURE beyond twice that) in mask
+ * where no pixel of the mask lies within 3 px, with the gaps their closing fills. sm may
+ * be empty: then it is computed a band at a time, and never held whole. Nothing is marked
+ * (0 returned, t_weak 0) where t_weak would not lie below the threshold t. */
+size_t add_weak_particles(const cv::Mat &img, const cv::Mat &sm, const background &bg, double scale,
+                          double t, cv::Mat &mask, double &t_weak);
 
 /* The background's noise in the smoothed image sm: per channel, the robust sd of the
  * departures from the model of the pixels below Otsu's threshold, on a grid of about

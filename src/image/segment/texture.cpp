@@ -45,9 +45,19 @@ size_t fill_textured(const cv::Mat &img, const background &bg, double scale, dou
     make_mask(sm, bh, t_s, scale, m2);
     sm.release();
     const int n = cv::connectedComponentsWithStats(m2, lab, stats, cent, 8, CV_32S);
-    /* the raw mask's share of each region, from its 2 x 2 means */
-    cv::Mat on = mask(cv::Rect(0, 0, lab.cols * 2, lab.rows * 2)) != 0;
-    cv::resize(on, fr, lab.size(), 0, 0, cv::INTER_AREA);
+    m2.release();
+    /* the raw mask's share of each region, from its 2 x 2 means (a band of rows at a time:
+     * each mean is of its own 2 x 2 pixels, and the raw mask is not copied whole) */
+    fr.create(lab.size(), CV_8U);
+    const int BAND = 64;
+    parallel_ranges(cv::Range(0, (lab.rows + BAND - 1) / BAND), [&](const cv::Range &r) {
+        for (int i = r.start; i < r.end; i++) {
+            const int a = i * BAND, b = std::min(lab.rows, a + BAND);
+            const cv::Mat on = mask(cv::Rect(0, 2 * a, lab.cols * 2, 2 * (b - a))) != 0;
+            cv::Mat d = fr.rowRange(a, b);
+            cv::resize(on, d, d.size(), 0, 0, cv::INTER_AREA);
+        }
+    });
     std::vector<double> raw((size_t)n, 0.0);
     for (int y = 0; y < lab.rows; y++) {
         const int *l = lab.ptr<int>(y);
