@@ -21,34 +21,17 @@
 namespace fc_img
 {
 
-size_t fill_textured(const cv::Mat &img, const background &bg, double scale, double t,
-                     double min_area, cv::Mat &mask, double &t_s)
+namespace
 {
-    const double COVERED = 0.6;
-    t_s = 0;
-    /* At half the resolution (2 x 2 means) smoothed by 1 px: about the image smoothed by
-     * 2 px, at a quarter of the cost; the background's surface at the same scale. */
-    if (img.cols < 32 || img.rows < 32 || (bg.surface && bg.tile % 2))
-        return 0;
-    background bh = bg;
-    if (bh.surface)
-        bh.tile /= 2;
-    cv::Mat half, sm, fr;
-    cv::resize(img, half, cv::Size(img.cols / 2, img.rows / 2), 0, 0, cv::INTER_AREA);
-    cv::GaussianBlur(half, sm, cv::Size(0, 0), 1.0, 1.0, cv::BORDER_REPLICATE);
-    half.release();
-    /* as for faint particles (weak.cpp): beyond 4.5 sd of the smoothed background's
-     * noise (4 in grey) for fewer than 1 in 1000 background pixels */
-    t_s = std::min(t, std::max((img.channels() == 1 ? 4.0 : 4.5) * smoothed_noise(sm, bh, scale),
-                               2.5 * scale));
-    cv::Mat m2(sm.size(), CV_8U), lab, stats, cent;
-    make_mask(sm, bh, t_s, scale, m2);
-    sm.release();
-    const int n = cv::connectedComponentsWithStats(m2, lab, stats, cent, 8, CV_32S);
-    m2.release();
-    /* the raw mask's share of each region, from its 2 x 2 means (a band of rows at a time:
-     * each mean is of its own 2 x 2 pixels, and the raw mask is not copied whole) */
-    fr.create(lab.size(), CV_8U);
+
+const double COVERED = 0.6;
+
+/* The raw mask's share of each of the n regions of lab, from its 2 x 2 means (a band of
+ * rows at a time: each mean is of its own 2 x 2 pixels, and the raw mask is not copied
+ * whole). */
+std::vector<double> raw_share(const cv::Mat &lab, int n, const cv::Mat &mask)
+{
+    cv::Mat fr(lab.size(), CV_8U);
     const int BAND = 64;
     parallel_ranges(cv::Range(0, (lab.rows + BAND - 1) / BAND), [&](const cv::Range &r) {
         for (int i = r.start; i < r.end; i++) {
@@ -66,13 +49,20 @@ size_t fill_textured(const cv::Mat &img, const background &bg, double scale, dou
             if (l[x] > 0)
                 raw[(size_t)l[x]] += f[x] / 255.0;
     }
-    /* Each candidate (covered less than COVERED, at least min_area at full resolution)
-     * checked at full resolution: in pieces if the raw mask holds three or more there (a
-     * clean particle, or two close ones, blurred into a wider region, are one or two).
-     * A region's check reads the raw mask at its own pixels only and its filling writes
-     * them only, so the checks run in parallel and the fillings follow. */
+    return raw;
+}
+
+/* Each candidate region of lab (covered less than COVERED, at least min_area at full
+ * resolution) checked at full resolution: in pieces if the raw mask holds three or more
+ * there (a clean particle, or two close ones, blurred into a wider region, are one or two),
+ * and then filled whole. A region's check reads the raw mask at its own pixels only and
+ * its filling writes them only, so the checks run in parallel and the fillings follow.
+ * Returns the regions filled. */
+size_t fill_regions(const cv::Mat &lab, const cv::Mat &stats, const std::vector<double> &raw,
+                    double min_area, cv::Mat &mask)
+{
     std::vector<int> cand;
-    for (int i = 1; i < n; i++) {
+    for (int i = 1; i < stats.rows; i++) {
         const int a = stats.at<int>(i, cv::CC_STAT_AREA);
         if (4.0 * a >= min_area && raw[(size_t)i] < COVERED * a)
             cand.push_back(i);
@@ -117,6 +107,35 @@ size_t fill_textured(const cv::Mat &img, const background &bg, double scale, dou
         filled++;
     }
     return filled;
+}
+
+} // namespace
+
+size_t fill_textured(const cv::Mat &img, const background &bg, double scale, double t,
+                     double min_area, cv::Mat &mask, double &t_s)
+{
+    t_s = 0;
+    /* At half the resolution (2 x 2 means) smoothed by 1 px: about the image smoothed by
+     * 2 px, at a quarter of the cost; the background's surface at the same scale. */
+    if (img.cols < 32 || img.rows < 32 || (bg.surface && bg.tile % 2))
+        return 0;
+    background bh = bg;
+    if (bh.surface)
+        bh.tile /= 2;
+    cv::Mat half, sm;
+    cv::resize(img, half, cv::Size(img.cols / 2, img.rows / 2), 0, 0, cv::INTER_AREA);
+    cv::GaussianBlur(half, sm, cv::Size(0, 0), 1.0, 1.0, cv::BORDER_REPLICATE);
+    half.release();
+    /* as for faint particles (weak.cpp): beyond 4.5 sd of the smoothed background's
+     * noise (4 in grey) for fewer than 1 in 1000 background pixels */
+    t_s = std::min(t, std::max((img.channels() == 1 ? 4.0 : 4.5) * smoothed_noise(sm, bh, scale),
+                               2.5 * scale));
+    cv::Mat m2(sm.size(), CV_8U), lab, stats, cent;
+    make_mask(sm, bh, t_s, scale, m2);
+    sm.release();
+    const int n = cv::connectedComponentsWithStats(m2, lab, stats, cent, 8, CV_32S);
+    m2.release();
+    return fill_regions(lab, stats, raw_share(lab, n, mask), min_area, mask);
 }
 
 } // namespace fc_img
