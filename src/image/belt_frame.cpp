@@ -165,14 +165,15 @@ struct pixel_cover {
                                       {-2, -2}, {2, -2}, {-2, 2}, {2, 2}};
         const float *sm0 = sm.ptr<float>(0); /* continuous: pixel p at sm0 + p ch */
         double best = INFINITY, c = 0;
-        int last = -1;
+        /* a colour met before gives the same residual, which does not replace the best */
+        int seen[9], ns = 0;
         for (const auto &d : OFF) {
             const int xx = std::min(W - 1, std::max(0, x + d[0]));
             const int yy = std::min(lab.rows - 1, std::max(0, y + d[1]));
             const int p = where[(size_t)lab.ptr<int>(yy)[xx]];
-            if (p == last)
+            if (std::find(seen, seen + ns, p) != seen + ns)
                 continue;
-            last = p;
+            seen[ns++] = p;
             const float *P = sm0 + (size_t)p * ch;
             double num = 0, den = 0;
             for (int k = 0; k < ch; k++) {
