@@ -230,10 +230,16 @@ int kept_components(const cv::Mat &mask, cv::Mat &cc, cv::Mat &bin)
     return n;
 }
 
+/* The distance transforms' outputs (distances and labels), kept from one transform of the
+ * frame to the next, so that each does not map and fault in new images. */
+struct dt_buffers {
+    cv::Mat dist, lab;
+};
+
 /* Every pixel's coverage (pixel_cover) into cov (CV_32F, the image's size). */
 /* One pass of coverage_map: every pixel's coverage against the interior given. */
 void coverage_pass(const cv::Mat &lin, const cv::Mat &sm, const background &bg, const cv::Mat &cc,
-                   const cv::Mat &bin, const cv::Mat &interior, cv::Mat &cov)
+                   const cv::Mat &bin, const cv::Mat &interior, cv::Mat &cov, dt_buffers &dt)
 {
     const int W = lin.cols, H = lin.rows, ch = lin.channels();
     cov.create(H, W, CV_32F);
@@ -242,7 +248,7 @@ void coverage_pass(const cv::Mat &lin, const cv::Mat &sm, const background &bg, 
         bin.convertTo(cov, CV_32F, 1.0 / 255);
         return;
     }
-    cv::Mat dist, lab;
+    cv::Mat &dist = dt.dist, &lab = dt.lab;
     cv::distanceTransform(interior == 0, dist, lab, cv::DIST_L2, cv::DIST_MASK_5,
                           cv::DIST_LABEL_PIXEL);
     double lmax = 0;
@@ -273,7 +279,8 @@ void coverage_pass(const cv::Mat &lin, const cv::Mat &sm, const background &bg, 
  * and the particle's contrast, where the mask's boundary lies farther out the lower the
  * threshold is against the contrast (a low-contrast particle's mask, a high-contrast one's
  * blurred tail), so that the second interior lies INTERIOR px inside the edges. */
-void coverage_map(const cv::Mat &img, const background &bg, const cv::Mat &mask, cv::Mat &cov)
+void coverage_map(const cv::Mat &img, const background &bg, const cv::Mat &mask, cv::Mat &cov,
+                  dt_buffers &dt)
 {
     cv::Mat bin, cc;
     kept_components(mask, cc, bin);
@@ -283,10 +290,10 @@ void coverage_map(const cv::Mat &img, const background &bg, const cv::Mat &mask,
     cv::erode(bin, interior, se, cv::Point(-1, -1), 1, cv::BORDER_REPLICATE);
     cv::Mat lin = linear_image(img), sm;
     cv::blur(lin, sm, cv::Size(3, 3), cv::Point(-1, -1), cv::BORDER_REPLICATE);
-    coverage_pass(lin, sm, bg, cc, bin, interior, cov);
+    coverage_pass(lin, sm, bg, cc, bin, interior, cov, dt);
     cv::Mat half = (cov >= 0.5f) & bin;
     cv::erode(half, interior, se, cv::Point(-1, -1), 1, cv::BORDER_REPLICATE);
-    coverage_pass(lin, sm, bg, cc, bin, interior, cov);
+    coverage_pass(lin, sm, bg, cc, bin, interior, cov, dt);
 }
 
 /* The frame's components: the connected sets (8-neighbours) of the pixels at least half
@@ -303,12 +310,13 @@ void coverage_map(const cv::Mat &img, const background &bg, const cv::Mat &mask,
  * component whose pixels, widened by 1 px, leave the frame is cut by it (border 1, weight 0);
  * the others carry the Miles-Lantuejoul weight W H / ((W - w) (H - h)), w and h the widened
  * box's size. Returns the sum of every pixel's coverage. */
-double frame_components(const cv::Mat &cov, double min_px, std::vector<fc_particle> &out)
+double frame_components(const cv::Mat &cov, double min_px, std::vector<fc_particle> &out,
+                        dt_buffers &dt)
 {
     const int W = cov.cols, H = cov.rows;
     cv::Mat half = cov >= 0.5f, cc;
     const int n = cv::connectedComponents(half, cc, 8, CV_32S);
-    cv::Mat dist, lab;
+    cv::Mat &dist = dt.dist, &lab = dt.lab;
     cv::distanceTransform(half == 0, dist, lab, cv::DIST_L2, cv::DIST_MASK_5, cv::DIST_LABEL_PIXEL);
     double lmax = 0;
     cv::minMaxLoc(lab, nullptr, &lmax);
@@ -412,8 +420,10 @@ void measure_frame(const cv::Mat &img_in, const fc_image_options &o, chroma_samp
                       100 * r.foreground_fraction);
     } else {
         cv::Mat cov;
-        coverage_map(img, bg, mask, cov);
-        r.covered = frame_components(cov, o.min_area_px, f.comps) / ((double)img.cols * img.rows);
+        dt_buffers dt;
+        coverage_map(img, bg, mask, cov, dt);
+        r.covered =
+            frame_components(cov, o.min_area_px, f.comps, dt) / ((double)img.cols * img.rows);
         if (f.comps.empty()) {
             r.verdict = FC_IMAGE_NO_PARTICLES;
             std::snprintf(r.verdict_reason, sizeof r.verdict_reason,
