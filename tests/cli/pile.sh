@@ -28,16 +28,25 @@ check "every particle has an area > 0" \
   "awk -F, '!/^#/ && NR > 2 && !(\$5 > 0) {bad = 1} END {exit bad}' '$W/on.csv'"
 "$FC" measure "$img" --pile sometimes -o "$W/bad.csv" 2>"$W/bad.err"
 check "--pile sometimes is a usage error (exit 2)" "[[ $? -eq 2 ]] && grep -q -- '--pile' '$W/bad.err' && [[ ! -e '$W/bad.csv' ]]"
-if python3 -c 'import numpy, PIL, skimage' 2>/dev/null; then
+# the scorer's interpreter: the first python3 with its modules (a python3 of its own, as
+# pyenv's, may come first on PATH and lack Debian's python3-skimage)
+PY=
+for p in python3 /usr/bin/python3; do
+  if command -v "$p" >/dev/null && "$p" -c 'import numpy, PIL, skimage' 2>/dev/null; then
+    PY=$p
+    break
+  fi
+done
+if [[ -n $PY ]]; then
   for mode in on off; do
-    python3 "$TOOLS/score_photo.py" --labels "$lab" --outlines "$W/$mode.ol" \
+    "$PY" "$TOOLS/score_photo.py" --labels "$lab" --outlines "$W/$mode.ol" \
       --measured "$W/$mode.csv" --json >"$W/$mode.json"
   done
   # measured: 73 % with --pile on, 0.8 % without
   check "pile mode matches >= 65 % of the hand outlines at IoU >= 0.5" \
-    "python3 -c \"import json,sys; r=json.load(open('$W/on.json')); print('pile: recall %.1f %%, precision %.1f %%, IoU median %.3f' % (r['recall_pct'], r['precision_pct'], r['iou_median'])); sys.exit(not r['recall_pct'] >= 65)\""
+    "$PY -c \"import json,sys; r=json.load(open('$W/on.json')); print('pile: recall %.1f %%, precision %.1f %%, IoU median %.3f' % (r['recall_pct'], r['precision_pct'], r['iou_median'])); sys.exit(not r['recall_pct'] >= 65)\""
   check "the threshold mode matches < 5 %" \
-    "python3 -c \"import json,sys; sys.exit(not json.load(open('$W/off.json'))['recall_pct'] < 5)\""
+    "$PY -c \"import json,sys; sys.exit(not json.load(open('$W/off.json'))['recall_pct'] < 5)\""
 else
   fc_missing "python3 with numpy, PIL and skimage (the scorer)" || fails=$((fails + 1))
 fi
