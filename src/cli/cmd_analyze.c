@@ -3,6 +3,7 @@
  * GPL-3.0-or-later. */
 #define _GNU_SOURCE
 #include <errno.h>
+#include <stddef.h>
 #include <getopt.h>
 #include <math.h>
 #include <stdio.h>
@@ -144,6 +145,221 @@ static int positive(const char *opt, double v)
     return 1;
 }
 
+/* The feeder's numbers: each option's name, where its value goes, and its domain. */
+enum { V_POSITIVE, V_FRACTION, V_NONNEGATIVE };
+typedef struct value_opt {
+    int code;
+    const char *name;
+    size_t value, has; /* offsets in analyze_args */
+    int domain;
+} value_opt;
+
+#define VALUE_OPT(code, name, v, h, domain)                                                        \
+    {                                                                                              \
+        code, name, offsetof(analyze_args, v), offsetof(analyze_args, h), domain                   \
+    }
+static const value_opt feeder_opts[] = {
+    VALUE_OPT(OPT_WIDTH, "--belt-width", belt_width, has_width, V_POSITIVE),
+    VALUE_OPT(OPT_SPEED, "--belt-speed", belt_speed, has_speed, V_POSITIVE),
+    VALUE_OPT(OPT_RATE, "--plane-rate", plane_rate, has_rate, V_POSITIVE),
+    VALUE_OPT(OPT_DENSITY, "--areal-density", density, has_density, V_POSITIVE),
+    VALUE_OPT(OPT_MASS, "--sample-mass", mass, has_mass, V_POSITIVE),
+    VALUE_OPT(OPT_SORTER, "--sorter-capacity", sorter, has_sorter, V_FRACTION),
+    VALUE_OPT(OPT_OMEGA, "--omega", omega, has_omega, V_NONNEGATIVE),
+};
+
+/* A feeder value (feeder_opts): -1, or the exit code after its message. */
+static int parse_feeder(const value_opt *o, const char *text, analyze_args *a)
+{
+    double v;
+    if (!fc_cli_parse_double(CMD, o->name, text, &v))
+        return FC_EXIT_USAGE;
+    if (o->domain == V_NONNEGATIVE && !(v >= 0.0)) {
+        fc_cli_errorf(CMD, "%s: %g is negative", o->name, v);
+        return FC_EXIT_INVALID;
+    }
+    if (o->domain != V_NONNEGATIVE && !positive(o->name, v))
+        return FC_EXIT_INVALID;
+    if (o->domain == V_FRACTION && v > 1.0) {
+        fc_cli_errorf(CMD, "%s: %g is a coverage fraction: at most 1", o->name, v);
+        return FC_EXIT_INVALID;
+    }
+    *(double *)((char *)a + o->value) = v;
+    *(int *)((char *)a + o->has) = 1;
+    return -1;
+}
+
+/* What parse_args needs to know after the loop: which of the sample's options were given. */
+typedef struct given {
+    int scale, dpi, boards;
+} given;
+
+/* The sample's options (scale, calibration, the measurement): -1, or an exit code. */
+static int parse_sample(int c, const char *arg, analyze_args *a, given *g)
+{
+    switch (c) {
+    case OPT_SCALE:
+    case OPT_DPI:
+        *(c == OPT_SCALE ? &g->scale : &g->dpi) = 1;
+        return fc_run_parse_pixel_size(CMD, c == OPT_DPI, arg, &a->mm_per_px);
+    case OPT_CHESSBOARD:
+        return fc_run_parse_chessboard(CMD, arg, &a->io.target);
+    case OPT_BOARDS:
+        g->boards = 1;
+        return fc_run_parse_boards(CMD, arg, &a->io.target);
+    case OPT_CAMERA:
+        a->camera_path = arg;
+        return -1;
+    case OPT_PARTICLES:
+        a->from_tables = 1;
+        return -1;
+    case OPT_THRESHOLD:
+        return fc_run_parse_threshold(CMD, arg, &a->io.threshold);
+    case OPT_MIN_AREA:
+        return fc_run_parse_min_area(CMD, arg, &a->io.min_area_px);
+    default:
+        return FC_EXIT_INTERNAL;
+    }
+}
+
+/* The statistics' options: -1, or an exit code. */
+static int parse_stats(int c, const char *arg, analyze_args *a)
+{
+    unsigned long long u;
+    switch (c) {
+    case OPT_BOOT:
+        if (!fc_cli_parse_size(CMD, "--bootstrap", arg, 100000, &u))
+            return FC_EXIT_USAGE;
+        if (u < 20) {
+            fc_cli_errorf(CMD, "--bootstrap: %llu resamples: give at least 20", u);
+            return FC_EXIT_INVALID;
+        }
+        a->fo.bootstrap = (size_t)u;
+        return -1;
+    case OPT_GOF:
+        if (!fc_cli_parse_size(CMD, "--gof-resamples", arg, 1000000, &u))
+            return FC_EXIT_USAGE;
+        if (u < 19) {
+            fc_cli_errorf(CMD, "--gof-resamples: %llu: give at least 19", u);
+            return FC_EXIT_INVALID;
+        }
+        a->fo.gof_resamples = (size_t)u;
+        return -1;
+    case OPT_SEED:
+        if (!fc_cli_parse_size(CMD, "--seed", arg, 4294967295ull, &u))
+            return FC_EXIT_USAGE;
+        a->fo.seed = (unsigned long)u;
+        return -1;
+    case OPT_LEVEL:
+        if (!fc_cli_parse_double(CMD, "--level", arg, &a->fo.level))
+            return FC_EXIT_USAGE;
+        if (!(a->fo.level > 0.5 && a->fo.level < 1.0)) {
+            fc_cli_errorf(CMD, "--level: %g is outside (0.5, 1)", a->fo.level);
+            return FC_EXIT_INVALID;
+        }
+        return -1;
+    default:
+        return FC_EXIT_INTERNAL;
+    }
+}
+
+/* One option other than -h and getopt's errors: -1, or an exit code. */
+static int parse_option(int c, const char *arg, analyze_args *a, given *g)
+{
+    for (size_t k = 0; k < sizeof feeder_opts / sizeof feeder_opts[0]; k++)
+        if (feeder_opts[k].code == c)
+            return parse_feeder(&feeder_opts[k], arg, a);
+    switch (c) {
+    case 'o':
+        a->outdir = arg;
+        return -1;
+    case 'q':
+        a->quiet = 1;
+        return -1;
+    case OPT_FORCE:
+        a->force = 1;
+        return -1;
+    case OPT_NO_PLOTS:
+        a->no_plots = 1;
+        return -1;
+    case OPT_THREADS:
+        return fc_cli_parse_size(CMD, "--threads", arg, 256, &a->threads) ? -1 : FC_EXIT_USAGE;
+    case OPT_BOOT:
+    case OPT_GOF:
+    case OPT_SEED:
+    case OPT_LEVEL:
+        return parse_stats(c, arg, a);
+    default:
+        return parse_sample(c, arg, a, g);
+    }
+}
+
+/* The sample's options together: a scale or a target for images, none for tables; the
+ * camera file read. -1, or an exit code. */
+static int check_sample(analyze_args *a, const given *g)
+{
+    if (g->scale && g->dpi) {
+        fc_cli_errorf(CMD, "--scale and --dpi: give at most one");
+        return FC_EXIT_USAGE;
+    }
+    const int has_target = a->io.target.kind != FC_IMAGE_TARGET_NONE;
+    if ((g->scale || g->dpi) && has_target) {
+        fc_cli_errorf(CMD, "--chessboard gives the scale: no --scale or --dpi with it");
+        return FC_EXIT_USAGE;
+    }
+    if (g->boards && !has_target) {
+        fc_cli_errorf(CMD, "--boards: give --chessboard too");
+        return FC_EXIT_USAGE;
+    }
+    if (a->camera_path && !has_target) {
+        fc_cli_errorf(CMD, "--camera: give --chessboard too");
+        return FC_EXIT_USAGE;
+    }
+    if (a->camera_path) {
+        int r = fc_run_read_camera(CMD, a->camera_path, &a->camera);
+        if (r >= 0)
+            return r;
+        a->io.camera = &a->camera;
+    }
+    if (a->from_tables && has_target) {
+        fc_cli_errorf(CMD, "--particles tables are already calibrated: no --chessboard");
+        return FC_EXIT_USAGE;
+    }
+    if (!a->from_tables && !(g->scale || g->dpi || has_target)) {
+        fc_cli_errorf(CMD, "images need a scale: give --scale MM_PER_PX, --dpi DPI or "
+                           "--chessboard COLSxROWS:SQUARE_MM");
+        return FC_EXIT_USAGE;
+    }
+    if (a->from_tables && (g->scale || g->dpi)) {
+        fc_cli_errorf(CMD, "--particles tables are already calibrated: no --scale or --dpi");
+        return FC_EXIT_USAGE;
+    }
+    return -1;
+}
+
+/* The feeder's options together (a belt or a plane rate, a density or a mass); the plane
+ * rate of a belt. -1, or an exit code. */
+static int check_feeder(analyze_args *a)
+{
+    if (a->has_width != a->has_speed) {
+        fc_cli_errorf(CMD, "--belt-width and --belt-speed go together");
+        return FC_EXIT_USAGE;
+    }
+    if (a->has_rate && a->has_width) {
+        fc_cli_errorf(CMD, "--plane-rate or --belt-width/--belt-speed: give one");
+        return FC_EXIT_USAGE;
+    }
+    if (a->has_density && a->has_mass) {
+        fc_cli_errorf(CMD, "--areal-density or --sample-mass: give one");
+        return FC_EXIT_USAGE;
+    }
+    if (a->has_width)
+        a->plane_rate = a->belt_width * a->belt_speed;
+    a->has_rate = a->has_rate || a->has_width;
+    return -1;
+}
+
+/* Returns -1 to go on, else an exit code. */
 static int parse_args(int argc, char **argv, analyze_args *a)
 {
     static const struct option longopts[] = {
@@ -179,159 +395,24 @@ static int parse_args(int argc, char **argv, analyze_args *a)
     fc_fit_options_default(&a->fo);
     opterr = 0;
     optind = 1;
-    int c, has_scale = 0, has_dpi = 0, has_boards = 0;
-    unsigned long long u;
-    double v;
+    given g = {0, 0, 0};
+    int c, rc;
     while ((c = getopt_long(argc, argv, ":ho:q", longopts, NULL)) != -1) {
-        switch (c) {
-        case 'h':
+        if (c == 'h') {
             usage(stdout);
             return FC_EXIT_OK;
-        case 'o':
-            a->outdir = optarg;
-            break;
-        case 'q':
-            a->quiet = 1;
-            break;
-        case OPT_SCALE:
-        case OPT_DPI:
-            if (!fc_cli_parse_double(CMD, c == OPT_SCALE ? "--scale" : "--dpi", optarg, &v))
-                return FC_EXIT_USAGE;
-            if (!positive(c == OPT_SCALE ? "--scale" : "--dpi", v))
-                return FC_EXIT_INVALID;
-            a->mm_per_px = c == OPT_SCALE ? v : 25.4 / v;
-            if (!fc_cli_check_pixel_size(CMD, c == OPT_DPI, v, a->mm_per_px))
-                return FC_EXIT_INVALID;
-            *(c == OPT_SCALE ? &has_scale : &has_dpi) = 1;
-            break;
-        case OPT_CHESSBOARD: {
-            int r = fc_run_parse_chessboard(CMD, optarg, &a->io.target);
-            if (r >= 0)
-                return r;
-            break;
         }
-        case OPT_BOARDS: {
-            int r = fc_run_parse_boards(CMD, optarg, &a->io.target);
-            if (r >= 0)
-                return r;
-            has_boards = 1;
-            break;
-        }
-        case OPT_CAMERA:
-            a->camera_path = optarg;
-            break;
-        case OPT_PARTICLES:
-            a->from_tables = 1;
-            break;
-        case OPT_THRESHOLD:
-            if (!fc_cli_parse_double(CMD, "--threshold", optarg, &a->io.threshold))
-                return FC_EXIT_USAGE;
-            if (!(a->io.threshold > 0 && a->io.threshold < 1.8)) {
-                fc_cli_errorf(CMD, "--threshold: %g is outside (0, 1.8)", a->io.threshold);
-                return FC_EXIT_INVALID;
-            }
-            break;
-        case OPT_MIN_AREA:
-            if (!fc_cli_parse_double(CMD, "--min-area", optarg, &a->io.min_area_px))
-                return FC_EXIT_USAGE;
-            if (!(a->io.min_area_px >= 1)) {
-                fc_cli_errorf(CMD, "--min-area: %g must be >= 1 (pixels)", a->io.min_area_px);
-                return FC_EXIT_INVALID;
-            }
-            break;
-        case OPT_WIDTH:
-        case OPT_SPEED:
-        case OPT_RATE:
-        case OPT_DENSITY:
-        case OPT_MASS:
-        case OPT_SORTER:
-        case OPT_OMEGA: {
-            /* (not argv[optind - 1]: that is the value when it is a separate argument) */
-            const char *name = c == OPT_WIDTH     ? "--belt-width"
-                               : c == OPT_SPEED   ? "--belt-speed"
-                               : c == OPT_RATE    ? "--plane-rate"
-                               : c == OPT_DENSITY ? "--areal-density"
-                               : c == OPT_MASS    ? "--sample-mass"
-                               : c == OPT_SORTER  ? "--sorter-capacity"
-                                                  : "--omega";
-            if (!fc_cli_parse_double(CMD, name, optarg, &v))
-                return FC_EXIT_USAGE;
-            if (c == OPT_OMEGA ? !(v >= 0.0) : !positive(name, v)) {
-                if (c == OPT_OMEGA)
-                    fc_cli_errorf(CMD, "--omega: %g is negative", v);
-                return FC_EXIT_INVALID;
-            }
-            if (c == OPT_SORTER && v > 1.0) {
-                fc_cli_errorf(CMD, "--sorter-capacity: %g is a coverage fraction: at most 1", v);
-                return FC_EXIT_INVALID;
-            }
-            double *dst = c == OPT_WIDTH     ? &a->belt_width
-                          : c == OPT_SPEED   ? &a->belt_speed
-                          : c == OPT_RATE    ? &a->plane_rate
-                          : c == OPT_DENSITY ? &a->density
-                          : c == OPT_MASS    ? &a->mass
-                          : c == OPT_SORTER  ? &a->sorter
-                                             : &a->omega;
-            int *has = c == OPT_WIDTH     ? &a->has_width
-                       : c == OPT_SPEED   ? &a->has_speed
-                       : c == OPT_RATE    ? &a->has_rate
-                       : c == OPT_DENSITY ? &a->has_density
-                       : c == OPT_MASS    ? &a->has_mass
-                       : c == OPT_SORTER  ? &a->has_sorter
-                                          : &a->has_omega;
-            *dst = v;
-            *has = 1;
-            break;
-        }
-        case OPT_BOOT:
-            if (!fc_cli_parse_size(CMD, "--bootstrap", optarg, 100000, &u))
-                return FC_EXIT_USAGE;
-            if (u < 20) {
-                fc_cli_errorf(CMD, "--bootstrap: %llu resamples: give at least 20", u);
-                return FC_EXIT_INVALID;
-            }
-            a->fo.bootstrap = (size_t)u;
-            break;
-        case OPT_GOF:
-            if (!fc_cli_parse_size(CMD, "--gof-resamples", optarg, 1000000, &u))
-                return FC_EXIT_USAGE;
-            if (u < 19) {
-                fc_cli_errorf(CMD, "--gof-resamples: %llu: give at least 19", u);
-                return FC_EXIT_INVALID;
-            }
-            a->fo.gof_resamples = (size_t)u;
-            break;
-        case OPT_SEED:
-            if (!fc_cli_parse_size(CMD, "--seed", optarg, 4294967295ull, &u))
-                return FC_EXIT_USAGE;
-            a->fo.seed = (unsigned long)u;
-            break;
-        case OPT_LEVEL:
-            if (!fc_cli_parse_double(CMD, "--level", optarg, &a->fo.level))
-                return FC_EXIT_USAGE;
-            if (!(a->fo.level > 0.5 && a->fo.level < 1.0)) {
-                fc_cli_errorf(CMD, "--level: %g is outside (0.5, 1)", a->fo.level);
-                return FC_EXIT_INVALID;
-            }
-            break;
-        case OPT_FORCE:
-            a->force = 1;
-            break;
-        case OPT_NO_PLOTS:
-            a->no_plots = 1;
-            break;
-        case OPT_THREADS:
-            if (!fc_cli_parse_size(CMD, "--threads", optarg, 256, &a->threads))
-                return FC_EXIT_USAGE;
-            break;
-        case ':':
+        if (c == ':') {
             fc_cli_errorf(CMD, "option %s needs a value (see feedcov analyze --help)",
                           argv[optind - 1]);
             return FC_EXIT_USAGE;
-        default:
+        }
+        if (c == '?') {
             fc_cli_bad_option(CMD, longopts, argv[optind - 1]);
             return FC_EXIT_USAGE;
         }
+        if ((rc = parse_option(c, optarg, a, &g)) >= 0)
+            return rc;
     }
     a->inputs = argv + optind;
     a->ninputs = argc - optind;
@@ -344,58 +425,9 @@ static int parse_args(int argc, char **argv, analyze_args *a)
         fc_cli_errorf(CMD, "no report folder: give -o OUTDIR");
         return FC_EXIT_USAGE;
     }
-    if (has_scale && has_dpi) {
-        fc_cli_errorf(CMD, "--scale and --dpi: give at most one");
-        return FC_EXIT_USAGE;
-    }
-    const int has_target = a->io.target.kind != FC_IMAGE_TARGET_NONE;
-    if ((has_scale || has_dpi) && has_target) {
-        fc_cli_errorf(CMD, "--chessboard gives the scale: no --scale or --dpi with it");
-        return FC_EXIT_USAGE;
-    }
-    if (has_boards && !has_target) {
-        fc_cli_errorf(CMD, "--boards: give --chessboard too");
-        return FC_EXIT_USAGE;
-    }
-    if (a->camera_path && !has_target) {
-        fc_cli_errorf(CMD, "--camera: give --chessboard too");
-        return FC_EXIT_USAGE;
-    }
-    if (a->camera_path) {
-        int r = fc_run_read_camera(CMD, a->camera_path, &a->camera);
-        if (r >= 0)
-            return r;
-        a->io.camera = &a->camera;
-    }
-    if (a->from_tables && has_target) {
-        fc_cli_errorf(CMD, "--particles tables are already calibrated: no --chessboard");
-        return FC_EXIT_USAGE;
-    }
-    if (!a->from_tables && !(has_scale || has_dpi || has_target)) {
-        fc_cli_errorf(CMD, "images need a scale: give --scale MM_PER_PX, --dpi DPI or "
-                           "--chessboard COLSxROWS:SQUARE_MM");
-        return FC_EXIT_USAGE;
-    }
-    if (a->from_tables && (has_scale || has_dpi)) {
-        fc_cli_errorf(CMD, "--particles tables are already calibrated: no --scale or --dpi");
-        return FC_EXIT_USAGE;
-    }
-    if (a->has_width != a->has_speed) {
-        fc_cli_errorf(CMD, "--belt-width and --belt-speed go together");
-        return FC_EXIT_USAGE;
-    }
-    if (a->has_rate && a->has_width) {
-        fc_cli_errorf(CMD, "--plane-rate or --belt-width/--belt-speed: give one");
-        return FC_EXIT_USAGE;
-    }
-    if (a->has_density && a->has_mass) {
-        fc_cli_errorf(CMD, "--areal-density or --sample-mass: give one");
-        return FC_EXIT_USAGE;
-    }
-    if (a->has_width)
-        a->plane_rate = a->belt_width * a->belt_speed;
-    a->has_rate = a->has_rate || a->has_width;
-    return -1;
+    if ((rc = check_sample(a, &g)) >= 0)
+        return rc;
+    return check_feeder(a);
 }
 
 /* A capacity figure (the library's capacity model) from the quantities q of one sample
@@ -582,231 +614,275 @@ static void json_fit(cJSON *root, int have_fit, const fc_fit_result *fr, const d
     cJSON_AddItemToObject(root, "predictions", preds);
 }
 
-int fc_cmd_analyze(int argc, char **argv)
-{
+/* One run of analyze: the report folder being built and what its stages found. */
+typedef struct run {
     analyze_args a;
-    int rc = parse_args(argc, argv, &a);
-    if (rc >= 0)
-        return rc;
+    char *tmp;    /* the temporary report folder, renamed to a.outdir at the end */
+    int tmp_slot; /* its slot in the interruption registry */
+    char *csv_path;
+    int first_fail; /* the exit code of the first image that failed, or 0 */
+    fc_run_image *info;
+    double *col[3]; /* area, hull_perimeter, weight of the n particles */
+    size_t n;
+    fc_fit_options fo;
+    fc_fit_result fr;
+    int have_fit, have_plots;
+    char fit_note[FC_ERROR_MAX + 64], boot_note[300], plot_note[200];
+    double val[Q_COUNT], ci[Q_COUNT][2];
+    double *qs, *work; /* the resamples' figures and the intervals' work array */
+    boot bt;
+    double total_area_mm2, density;
+    cJSON *root;
+    double t_start, t_table, t_fit, t_boot, t_plots; /* wall-clock seconds of the stages */
+} run;
+
+/* Refuses an output folder that is an input or exists (without --force), then makes the
+ * temporary folder. 0, or an exit code. */
+static int start(run *r)
+{
+    const analyze_args *a = &r->a;
     fc_cli_paths ps = {0}; /* the report folder must not replace an input */
-    fc_cli_paths_add(&ps, "-o", a.outdir, 1, 0);
-    for (int i = 0; i < a.ninputs; i++)
-        fc_cli_paths_add(&ps, NULL, a.inputs[i], 0, 1);
-    fc_cli_paths_add(&ps, "--camera", a.camera_path, 0, 1);
-    if ((rc = fc_cli_paths_check(CMD, &ps)) != 0)
+    fc_cli_paths_add(&ps, "-o", a->outdir, 1, 0);
+    for (int i = 0; i < a->ninputs; i++)
+        fc_cli_paths_add(&ps, NULL, a->inputs[i], 0, 1);
+    fc_cli_paths_add(&ps, "--camera", a->camera_path, 0, 1);
+    int rc = fc_cli_paths_check(CMD, &ps);
+    if (rc != 0)
         return rc;
     struct stat st_out;
-    if (stat(a.outdir, &st_out) == 0 && !a.force) {
-        fc_cli_errorf(CMD, "%s already exists: give another -o or --force to replace it", a.outdir);
+    if (stat(a->outdir, &st_out) == 0 && !a->force) {
+        fc_cli_errorf(CMD, "%s already exists: give another -o or --force to replace it",
+                      a->outdir);
         return FC_EXIT_WRITE;
     }
-    char *tmp = NULL;
-    if (asprintf(&tmp, "%s.tmp.%ld", a.outdir, (long)getpid()) < 0)
+    if (asprintf(&r->tmp, "%s.tmp.%ld", a->outdir, (long)getpid()) < 0) {
+        r->tmp = NULL;
         return FC_EXIT_INTERNAL;
-    int tmp_slot = fc_batch_tmpdir(CMD, tmp, a.outdir, "report folder");
-    if (tmp_slot < 0) {
-        free(tmp);
+    }
+    r->tmp_slot = fc_batch_tmpdir(CMD, r->tmp, a->outdir, "report folder");
+    if (r->tmp_slot < 0)
+        return FC_EXIT_WRITE;
+    r->csv_path = fc_batch_join(r->tmp, "particles.csv");
+    return 0;
+}
+
+/* particles.csv from the images (fc_run_measure), the overlays beside it. 0, or an exit
+ * code. */
+static int table_from_images(run *r)
+{
+    const analyze_args *a = &r->a;
+    char *ovdir = fc_batch_join(r->tmp, "overlays");
+    if (ovdir)
+        mkdir(ovdir, 0777);
+    FILE *csv = r->csv_path ? fopen(r->csv_path, "wb") : NULL;
+    r->info = calloc((size_t)a->ninputs, sizeof *r->info);
+    if (!csv || !r->info || !ovdir) {
+        fc_cli_errorf(CMD, "%s: cannot write particles.csv", a->outdir);
+        if (csv)
+            fclose(csv);
+        free(ovdir);
         return FC_EXIT_WRITE;
     }
-    int exit_code = FC_EXIT_OK, first_fail = 0;
-    fc_run_image *info = NULL;
-    double *col[3] = {NULL, NULL, NULL};
-    double *qs = NULL, *work = NULL;
-    size_t n = 0;
-    fc_error err = {{0}};
-    fc_status st = FC_OK;
-    cJSON *root = NULL;
-    char *csv_path = fc_batch_join(tmp, "particles.csv");
-    int progress = !a.quiet && isatty(2);
-
-    /* Wall-clock seconds of the stages: the table, the fit, the figures' bootstrap, the
-     * plots, the page. */
-    double t_start = wall_seconds(), t_table = 0, t_fit = 0, t_boot = 0, t_plots = 0;
-
-    /* 1. The particle table: measured here, or pooled from the given tables. */
-    if (!a.from_tables) {
-        char *ovdir = fc_batch_join(tmp, "overlays");
-        mkdir(ovdir, 0777);
-        FILE *csv = fopen(csv_path, "wb");
-        info = calloc((size_t)a.ninputs, sizeof *info);
-        if (!csv || !info || !ovdir) {
-            fc_cli_errorf(CMD, "%s: cannot write particles.csv", a.outdir);
-            exit_code = FC_EXIT_WRITE;
-            if (csv)
-                fclose(csv);
-            free(ovdir);
-            goto fail;
-        }
-        fc_run_csv_header(csv, a.mm_per_px, &a.io.target, a.io.subpixel);
-        if (a.camera_path)
-            fc_run_csv_camera(csv, a.camera_path, &a.camera);
-        int measured = fc_run_measure(CMD, a.inputs, a.ninputs, &a.io, a.mm_per_px, csv, ovdir,
-                                      (int)a.threads, progress, a.quiet, info);
-        free(ovdir);
-        if (fclose(csv) != 0) {
-            fc_cli_errorf(CMD, "%s: write failed: %s", csv_path, strerror(errno));
-            exit_code = FC_EXIT_WRITE;
-            goto fail;
-        }
-        for (int i = 0; i < a.ninputs; i++)
-            if (info[i].code && !first_fail)
-                first_fail = info[i].code;
-        if (measured == 0) {
-            fc_cli_errorf(CMD, "no image gave particles: no report");
-            exit_code = first_fail ? first_fail : FC_EXIT_NO_PARTICLES;
-            goto fail;
-        }
-    } else {
-        FILE *csv = fopen(csv_path, "wb");
-        if (!csv) {
-            fc_cli_errorf(CMD, "%s: cannot write particles.csv", a.outdir);
-            exit_code = FC_EXIT_WRITE;
-            goto fail;
-        }
-        fputs("source,area,hull_perimeter,weight\n", csv);
-        for (int t = 0; t < a.ninputs; t++) {
-            fc_csv_column spec[3] = {
-                {"area", 1, 0.0, 1}, {"hull_perimeter", 1, 0.0, 1}, {"weight", 0, 0.0, 0}};
-            double *c[3];
-            size_t m;
-            st = fc_csv_read(a.inputs[t], 3, spec, NULL, c, &m, &err);
-            if (st != FC_OK) {
-                fclose(csv);
-                exit_code = fc_cli_fail(CMD, st, &err);
-                goto fail;
-            }
-            double *na = realloc(col[0], (n + m) * sizeof(double));
-            if (na)
-                col[0] = na;
-            double *np = realloc(col[1], (n + m) * sizeof(double));
-            if (np)
-                col[1] = np;
-            double *nw = realloc(col[2], (n + m) * sizeof(double));
-            if (nw)
-                col[2] = nw;
-            if (!na || !np || !nw) {
-                fclose(csv);
-                free(c[0]);
-                free(c[1]);
-                free(c[2]);
-                fc_cli_errorf(CMD, "out of memory");
-                exit_code = FC_EXIT_INTERNAL;
-                goto fail;
-            }
-            for (size_t i = 0; i < m; i++) {
-                col[0][n + i] = c[0][i];
-                col[1][n + i] = c[1][i];
-                col[2][n + i] = c[2] ? c[2][i] : 1.0;
-                fprintf(csv, "%d,%.17g,%.17g,%.17g\n", t + 1, c[0][i], c[1][i], col[2][n + i]);
-            }
-            n += m;
-            free(c[0]);
-            free(c[1]);
-            free(c[2]);
-        }
-        if (fclose(csv) != 0) {
-            fc_cli_errorf(CMD, "%s: write failed", csv_path);
-            exit_code = FC_EXIT_WRITE;
-            goto fail;
-        }
+    fc_run_csv_header(csv, a->mm_per_px, &a->io.target, a->io.subpixel);
+    if (a->camera_path)
+        fc_run_csv_camera(csv, a->camera_path, &a->camera);
+    int progress = !a->quiet && isatty(2);
+    int measured = fc_run_measure(CMD, a->inputs, a->ninputs, &a->io, a->mm_per_px, csv, ovdir,
+                                  (int)a->threads, progress, a->quiet, r->info);
+    free(ovdir);
+    if (fclose(csv) != 0) {
+        fc_cli_errorf(CMD, "%s: write failed: %s", r->csv_path, strerror(errno));
+        return FC_EXIT_WRITE;
     }
-    if (!a.from_tables) {
-        /* Read back what was written: the report is computed from the table exactly as
-         * analyze --particles would compute it from the same rows. */
-        fc_csv_column spec[3] = {
-            {"area", 1, 0.0, 1}, {"hull_perimeter", 1, 0.0, 1}, {"weight", 0, 0.0, 0}};
-        st = fc_csv_read(csv_path, 3, spec, NULL, col, &n, &err);
+    for (int i = 0; i < a->ninputs; i++)
+        if (r->info[i].code && !r->first_fail)
+            r->first_fail = r->info[i].code;
+    if (measured == 0) {
+        fc_cli_errorf(CMD, "no image gave particles: no report");
+        return r->first_fail ? r->first_fail : FC_EXIT_NO_PARTICLES;
+    }
+    return 0;
+}
+
+/* The columns particles.csv and analyze --particles read: area, hull_perimeter, weight. */
+static void table_spec(fc_csv_column spec[3])
+{
+    const fc_csv_column s[3] = {
+        {"area", 1, 0.0, 1}, {"hull_perimeter", 1, 0.0, 1}, {"weight", 0, 0.0, 0}};
+    memcpy(spec, s, sizeof s);
+}
+
+/* Appends the m rows of one table (columns c, weight 1 where it has none) to r->col and,
+ * with its number t + 1 as the source, to csv. 0, or an exit code. */
+static int append_table(run *r, FILE *csv, int t, double *const c[3], size_t m)
+{
+    for (int k = 0; k < 3; k++) {
+        double *grown = realloc(r->col[k], (r->n + m) * sizeof(double));
+        if (!grown) {
+            fc_cli_errorf(CMD, "out of memory");
+            return FC_EXIT_INTERNAL;
+        }
+        r->col[k] = grown;
+    }
+    for (size_t i = 0; i < m; i++) {
+        r->col[0][r->n + i] = c[0][i];
+        r->col[1][r->n + i] = c[1][i];
+        r->col[2][r->n + i] = c[2] ? c[2][i] : 1.0;
+        fprintf(csv, "%d,%.17g,%.17g,%.17g\n", t + 1, c[0][i], c[1][i], r->col[2][r->n + i]);
+    }
+    r->n += m;
+    return 0;
+}
+
+/* particles.csv pooled from the given tables, in their order. 0, or an exit code. */
+static int table_from_tables(run *r)
+{
+    const analyze_args *a = &r->a;
+    FILE *csv = r->csv_path ? fopen(r->csv_path, "wb") : NULL;
+    if (!csv) {
+        fc_cli_errorf(CMD, "%s: cannot write particles.csv", a->outdir);
+        return FC_EXIT_WRITE;
+    }
+    fputs("source,area,hull_perimeter,weight\n", csv);
+    for (int t = 0; t < a->ninputs; t++) {
+        fc_csv_column spec[3];
+        table_spec(spec);
+        double *c[3];
+        size_t m;
+        fc_error err = {{0}};
+        fc_status st = fc_csv_read(a->inputs[t], 3, spec, NULL, c, &m, &err);
         if (st != FC_OK) {
-            exit_code = fc_cli_fail(CMD, st, &err);
-            goto fail;
+            fclose(csv);
+            return fc_cli_fail(CMD, st, &err);
+        }
+        int rc = append_table(r, csv, t, c, m);
+        for (int k = 0; k < 3; k++)
+            free(c[k]);
+        if (rc) {
+            fclose(csv);
+            return rc;
         }
     }
+    if (fclose(csv) != 0) {
+        fc_cli_errorf(CMD, "%s: write failed", r->csv_path);
+        return FC_EXIT_WRITE;
+    }
+    return 0;
+}
 
-    /* 2. Fit and predict; 3. intervals of every figure. */
-    t_table = wall_seconds();
-    fc_fit_result fr;
-    fc_fit_options fo = a.fo;
-    fo.threads = fc_cli_fit_threads(a.threads); /* the fit's resamples: as many cores */
-    char fit_note[FC_ERROR_MAX + 64] = "";
-    st = fc_fit_sample(n, col[0], col[1], col[2], &fo, &fr, &err);
-    int have_fit = st == FC_OK;
+/* 1. The particle table: measured here, or pooled from the given tables. Measured, it is
+ * read back: the report is computed from the table exactly as analyze --particles would
+ * compute it from the same rows. 0, or an exit code. */
+static int particle_table(run *r)
+{
+    if (r->a.from_tables)
+        return table_from_tables(r);
+    int rc = table_from_images(r);
+    if (rc)
+        return rc;
+    fc_csv_column spec[3];
+    table_spec(spec);
+    fc_error err = {{0}};
+    fc_status st = fc_csv_read(r->csv_path, 3, spec, NULL, r->col, &r->n, &err);
+    return st == FC_OK ? 0 : fc_cli_fail(CMD, st, &err);
+}
+
+/* 2. The lognormal fits and the predictions (a sample they cannot describe is noted and
+ * the report goes on from the particles themselves). 0, or an exit code. */
+static int fit(run *r)
+{
+    r->fo = r->a.fo;
+    r->fo.threads = fc_cli_fit_threads(r->a.threads); /* the fit's resamples: as many cores */
+    fc_error err = {{0}};
+    fc_status st = fc_fit_sample(r->n, r->col[0], r->col[1], r->col[2], &r->fo, &r->fr, &err);
+    r->have_fit = st == FC_OK;
     if (st == FC_EINVAL) {
         /* A sample the lognormal model cannot describe (shape factors of exactly 1, no
          * spread, too few particles): the report goes on from the particles themselves. */
-        snprintf(fit_note, sizeof fit_note, "lognormal fits and their plots: %s", err.msg);
-        if (!a.quiet)
+        snprintf(r->fit_note, sizeof r->fit_note, "lognormal fits and their plots: %s", err.msg);
+        if (!r->a.quiet)
             fc_cli_errorf(CMD, "no lognormal fit (the report uses the particles themselves): %s",
                           err.msg);
     } else if (st != FC_OK) {
-        exit_code = fc_cli_fail(CMD, st, &err);
-        goto fail;
+        return fc_cli_fail(CMD, st, &err);
     }
-    t_fit = wall_seconds();
-    double omega_user = a.has_omega ? a.omega : 0.5;
-    double val[Q_COUNT], ci[Q_COUNT][2];
-    size_t B = fo.bootstrap ? fo.bootstrap : 200;
-    st = fc_fit_figures(n, col[0], col[1], col[2], &fo, omega_user, val, &err);
+    return 0;
+}
+
+/* 3. Every figure with its bootstrap interval; the warning when there are too few
+ * particles for them; the sample's total area and the areal density. 0, or an exit code. */
+static int intervals(run *r)
+{
+    const analyze_args *a = &r->a;
+    double omega_user = a->has_omega ? a->omega : 0.5;
+    size_t B = r->fo.bootstrap ? r->fo.bootstrap : 200;
+    fc_error err = {{0}};
+    fc_status st =
+        fc_fit_figures(r->n, r->col[0], r->col[1], r->col[2], &r->fo, omega_user, r->val, &err);
     if (st == FC_OK)
-        st = fc_batch_bootstrap(n, col[0], col[1], col[2], omega_user, B, &fo, &qs, &err);
-    if (st != FC_OK) {
-        exit_code = fc_cli_fail(CMD, st, &err);
-        goto fail;
-    }
-    work = malloc(B * sizeof *work);
-    if (!work) {
+        st = fc_batch_bootstrap(r->n, r->col[0], r->col[1], r->col[2], omega_user, B, &r->fo,
+                                &r->qs, &err);
+    if (st != FC_OK)
+        return fc_cli_fail(CMD, st, &err);
+    r->work = malloc(B * sizeof *r->work);
+    if (!r->work) {
         fc_cli_errorf(CMD, "out of memory");
-        exit_code = FC_EXIT_INTERNAL;
-        goto fail;
+        return FC_EXIT_INTERNAL;
     }
-    boot bt = {qs, B, fo.level, work};
+    r->bt = (boot){r->qs, B, r->fo.level, r->work};
     for (int k = 0; k < Q_COUNT; k++)
-        fc_boot_ci(&bt, fc_boot_q_index, &k, ci[k]);
-    t_boot = wall_seconds();
-    char boot_note[300] = ""; /* too few particles for the intervals: said, in the report too */
-    if (fc_boot_too_small(n, col[0], col[1], col[2], fo.level, boot_note, sizeof boot_note) &&
-        !a.quiet)
-        fc_cli_errorf(CMD, "warning: %s", boot_note);
+        fc_boot_ci(&r->bt, fc_boot_q_index, &k, r->ci[k]);
+    r->t_boot = wall_seconds();
+    /* too few particles for the intervals: said, in the report too */
+    if (fc_boot_too_small(r->n, r->col[0], r->col[1], r->col[2], r->fo.level, r->boot_note,
+                          sizeof r->boot_note) &&
+        !a->quiet)
+        fc_cli_errorf(CMD, "warning: %s", r->boot_note);
+    for (size_t i = 0; i < r->n; i++)
+        r->total_area_mm2 += r->col[0][i];
+    r->density = a->has_density ? a->density
+                 : a->has_mass  ? a->mass / (r->total_area_mm2 * 1e-6)
+                                : 0;
+    return 0;
+}
 
-    /* The sample's total measured area and the areal density. */
-    double total_area_mm2 = 0;
-    for (size_t i = 0; i < n; i++)
-        total_area_mm2 += col[0][i];
-    double density = a.has_density ? a.density : a.has_mass ? a.mass / (total_area_mm2 * 1e-6) : 0;
-
-    /* 4. Plots. */
-    int have_plots = 0;
-    char plot_note[200] = "";
-    if (!have_fit) {
-        snprintf(plot_note, sizeof plot_note, "plots left out: no fit");
-    } else if (!a.no_plots) {
-        char *pdir = fc_batch_join(tmp, "plots");
-        int prc = pdir ? fc_cli_fit_plots(pdir, n, col[0], col[1], col[2], &fr, &fo) : 1;
+/* 4. The plots, or the note why there are none. 0, or an exit code. */
+static int plots(run *r)
+{
+    if (!r->have_fit) {
+        snprintf(r->plot_note, sizeof r->plot_note, "plots left out: no fit");
+    } else if (!r->a.no_plots) {
+        char *pdir = fc_batch_join(r->tmp, "plots");
+        int prc =
+            pdir ? fc_cli_fit_plots(pdir, r->n, r->col[0], r->col[1], r->col[2], &r->fr, &r->fo)
+                 : 1;
         free(pdir);
         if (prc == 0)
-            have_plots = 1;
+            r->have_plots = 1;
         else if (prc == FC_EXIT_UNSUPPORTED)
-            snprintf(plot_note, sizeof plot_note, "plots left out: this build has no PLplot");
-        else {
-            exit_code = prc;
-            goto fail;
-        }
+            snprintf(r->plot_note, sizeof r->plot_note, "plots left out: this build has no PLplot");
+        else
+            return prc;
     } else {
-        snprintf(plot_note, sizeof plot_note, "plots left out (--no-plots)");
+        snprintf(r->plot_note, sizeof r->plot_note, "plots left out (--no-plots)");
     }
+    return 0;
+}
 
-    t_plots = wall_seconds();
-
-    /* 5. summary.json */
-    root = cJSON_CreateObject();
+/* summary.json's sample figures with their intervals, and those at the given omega. */
+static void json_figures(cJSON *root, const run *r)
+{
+    const double *val = r->val;
+    const double(*ci)[2] = (const double(*)[2])r->ci;
     cJSON_AddStringToObject(root, "feedcov_version", fc_version());
-    cJSON_AddNumberToObject(root, "n_particles", (double)n);
-    if (have_fit)
-        cJSON_AddNumberToObject(root, "n_eff", fr.n_eff);
-    cJSON_AddNumberToObject(root, "level", fo.level);
-    cJSON_AddNumberToObject(root, "bootstrap", (double)B);
-    cJSON_AddNumberToObject(root, "seed", (double)fo.seed);
-    if (boot_note[0])
-        cJSON_AddStringToObject(root, "interval_warning", boot_note);
+    cJSON_AddNumberToObject(root, "n_particles", (double)r->n);
+    if (r->have_fit)
+        cJSON_AddNumberToObject(root, "n_eff", r->fr.n_eff);
+    cJSON_AddNumberToObject(root, "level", r->fo.level);
+    cJSON_AddNumberToObject(root, "bootstrap", (double)r->bt.B);
+    cJSON_AddNumberToObject(root, "seed", (double)r->fo.seed);
+    if (r->boot_note[0])
+        cJSON_AddStringToObject(root, "interval_warning", r->boot_note);
     fc_batch_add_ci(root, "omega_opt", val[Q_OMEGA_OPT], ci[Q_OMEGA_OPT]);
     fc_batch_add_ci(root, "rho_free_max", val[Q_FREE_MAX], ci[Q_FREE_MAX]);
     fc_batch_add_ci(root, "rho_stick_max", val[Q_STICK_MAX], ci[Q_STICK_MAX]);
@@ -814,37 +890,45 @@ int fc_cmd_analyze(int argc, char **argv)
     fc_batch_add_ci(root, "n_free_at_opt", val[Q_NFREE_OPT], ci[Q_NFREE_OPT]);
     fc_batch_add_ci(root, "n_stick_at_opt", val[Q_NSTICK_OPT], ci[Q_NSTICK_OPT]);
     fc_batch_add_ci(root, "mean_area_mm2", val[Q_MEAN_AREA], ci[Q_MEAN_AREA]);
-    cJSON_AddNumberToObject(root, "total_area_mm2", total_area_mm2);
-    if (a.has_omega) {
+    cJSON_AddNumberToObject(root, "total_area_mm2", r->total_area_mm2);
+    if (r->a.has_omega) {
         cJSON *w = cJSON_AddObjectToObject(root, "at_omega");
-        cJSON_AddNumberToObject(w, "omega", a.omega);
+        cJSON_AddNumberToObject(w, "omega", r->a.omega);
         fc_batch_add_ci(w, "rho_free", val[Q_FREE_W], ci[Q_FREE_W]);
         fc_batch_add_ci(w, "rho_stick", val[Q_STICK_W], ci[Q_STICK_W]);
         fc_batch_add_ci(w, "n_free", val[Q_NFREE_W], ci[Q_NFREE_W]);
         fc_batch_add_ci(w, "n_stick", val[Q_NSTICK_W], ci[Q_NSTICK_W]);
     }
-    json_fit(root, have_fit, &fr, val);
+}
+
+/* summary.json's capacity: the feeder and its figures at the optimum and at the given
+ * omega, or the note that there is no feeder. 0, or FC_EXIT_INVALID when a figure
+ * overflows (the feeder's values too large). */
+static int json_capacity(cJSON *root, const run *r)
+{
+    const analyze_args *a = &r->a;
     cJSON *cap = cJSON_AddObjectToObject(root, "capacity");
-    if (a.has_rate) {
-        cJSON_AddNumberToObject(cap, "plane_rate_m2_per_s", a.plane_rate);
-        if (a.has_width) {
-            cJSON_AddNumberToObject(cap, "belt_width_m", a.belt_width);
-            cJSON_AddNumberToObject(cap, "belt_speed_m_per_s", a.belt_speed);
+    if (a->has_rate) {
+        cJSON_AddNumberToObject(cap, "plane_rate_m2_per_s", a->plane_rate);
+        if (a->has_width) {
+            cJSON_AddNumberToObject(cap, "belt_width_m", a->belt_width);
+            cJSON_AddNumberToObject(cap, "belt_speed_m_per_s", a->belt_speed);
         }
-        if (density > 0) {
-            cJSON_AddNumberToObject(cap, "areal_density_kg_per_m2", density);
+        if (r->density > 0) {
+            cJSON_AddNumberToObject(cap, "areal_density_kg_per_m2", r->density);
             cJSON_AddStringToObject(cap, "areal_density_from",
-                                    a.has_mass ? "sample mass / measured particle area"
-                                               : "--areal-density");
+                                    a->has_mass ? "sample mass / measured particle area"
+                                                : "--areal-density");
         }
-        if (a.has_sorter)
-            cJSON_AddNumberToObject(cap, "sorter_capacity_coverage", a.sorter);
+        if (a->has_sorter)
+            cJSON_AddNumberToObject(cap, "sorter_capacity_coverage", a->sorter);
         const int at_opt_idx[4] = {Q_FREE_MAX, Q_STICK_OPT, Q_NFREE_OPT, Q_NSTICK_OPT};
-        cJSON_AddItemToObject(cap, "at_opt", capacity_at(&a, -1.0, at_opt_idx, density, val, &bt));
-        if (a.has_omega) {
+        cJSON_AddItemToObject(cap, "at_opt",
+                              capacity_at(a, -1.0, at_opt_idx, r->density, r->val, &r->bt));
+        if (a->has_omega) {
             const int at_w_idx[4] = {Q_FREE_W, Q_STICK_W, Q_NFREE_W, Q_NSTICK_W};
             cJSON_AddItemToObject(cap, "at_omega",
-                                  capacity_at(&a, a.omega, at_w_idx, density, val, &bt));
+                                  capacity_at(a, a->omega, at_w_idx, r->density, r->val, &r->bt));
         }
     } else {
         cJSON_AddStringToObject(cap, "note",
@@ -857,68 +941,111 @@ int fc_cmd_analyze(int argc, char **argv)
                       "%s overflows: the feeder values (--belt-width, --belt-speed, --plane-rate, "
                       "--areal-density, --sample-mass, --omega) are too large",
                       bad);
-        exit_code = FC_EXIT_INVALID;
-        goto fail;
+        return FC_EXIT_INVALID;
     }
-    json_left_out(root, &a, fit_note, plot_note, density);
-    cJSON *imgs = cJSON_AddArrayToObject(root, "images");
-    for (int i = 0; !a.from_tables && i < a.ninputs; i++)
-        cJSON_AddItemToArray(imgs, json_image(&info[i], a.camera_path));
-    for (int t = 0; a.from_tables && t < a.ninputs; t++) {
+    return 0;
+}
+
+/* 5. summary.json's tree (without the stages' times) and report.html from it. 0, or an
+ * exit code. */
+static int summary_and_page(run *r)
+{
+    const analyze_args *a = &r->a;
+    r->root = cJSON_CreateObject();
+    json_figures(r->root, r);
+    json_fit(r->root, r->have_fit, &r->fr, r->val);
+    int rc = json_capacity(r->root, r);
+    if (rc)
+        return rc;
+    json_left_out(r->root, a, r->fit_note, r->plot_note, r->density);
+    cJSON *imgs = cJSON_AddArrayToObject(r->root, "images");
+    for (int i = 0; !a->from_tables && i < a->ninputs; i++)
+        cJSON_AddItemToArray(imgs, json_image(&r->info[i], a->camera_path));
+    for (int t = 0; a->from_tables && t < a->ninputs; t++) {
         cJSON *im = cJSON_CreateObject();
-        cJSON_AddStringToObject(im, "table", a.inputs[t]);
+        cJSON_AddStringToObject(im, "table", a->inputs[t]);
         cJSON_AddItemToArray(imgs, im);
     }
-    /* 5b. report.html (from the tree; the stages' times are added after it) */
-    {
-        char msg[300];
-        if (!fc_report_html(tmp, root, have_plots, msg, sizeof msg)) {
-            fc_cli_errorf(CMD, "%s: %s", a.outdir, msg);
-            exit_code = FC_EXIT_WRITE;
-            goto fail;
-        }
+    char msg[300];
+    if (!fc_report_html(r->tmp, r->root, r->have_plots, msg, sizeof msg)) {
+        fc_cli_errorf(CMD, "%s: %s", a->outdir, msg);
+        return FC_EXIT_WRITE;
     }
-    /* 6. summary.json, with the stages' wall-clock times */
-    cJSON *secs = cJSON_AddObjectToObject(root, "seconds");
-    cJSON_AddNumberToObject(secs, a.from_tables ? "tables" : "measure", t_table - t_start);
-    cJSON_AddNumberToObject(secs, "fit", t_fit - t_table);
-    cJSON_AddNumberToObject(secs, "bootstrap", t_boot - t_fit);
-    cJSON_AddNumberToObject(secs, "plots", t_plots - t_boot);
-    cJSON_AddNumberToObject(secs, "report", wall_seconds() - t_plots);
-    {
-        char *text = cJSON_Print(root);
-        char *p = fc_batch_join(tmp, "summary.json");
-        FILE *fp = p ? fopen(p, "wb") : NULL;
-        int ok = text && fp && fputs(text, fp) >= 0 && fputc('\n', fp) != EOF;
-        if (fp && fclose(fp) != 0)
-            ok = 0;
-        free(text);
-        free(p);
-        if (!ok) {
-            fc_cli_errorf(CMD, "%s: cannot write summary.json", a.outdir);
-            exit_code = FC_EXIT_WRITE;
-            goto fail;
-        }
+    return 0;
+}
+
+/* 6. summary.json, with the stages' wall-clock times. 0, or an exit code. */
+static int write_summary(run *r)
+{
+    cJSON *secs = cJSON_AddObjectToObject(r->root, "seconds");
+    cJSON_AddNumberToObject(secs, r->a.from_tables ? "tables" : "measure", r->t_table - r->t_start);
+    cJSON_AddNumberToObject(secs, "fit", r->t_fit - r->t_table);
+    cJSON_AddNumberToObject(secs, "bootstrap", r->t_boot - r->t_fit);
+    cJSON_AddNumberToObject(secs, "plots", r->t_plots - r->t_boot);
+    cJSON_AddNumberToObject(secs, "report", wall_seconds() - r->t_plots);
+    char *text = cJSON_Print(r->root);
+    char *p = fc_batch_join(r->tmp, "summary.json");
+    FILE *fp = p ? fopen(p, "wb") : NULL;
+    int ok = text && fp && fputs(text, fp) >= 0 && fputc('\n', fp) != EOF;
+    if (fp && fclose(fp) != 0)
+        ok = 0;
+    free(text);
+    free(p);
+    if (!ok) {
+        fc_cli_errorf(CMD, "%s: cannot write summary.json", r->a.outdir);
+        return FC_EXIT_WRITE;
     }
-    /* 7. Into place. */
-    if ((exit_code = fc_batch_install(CMD, tmp, tmp_slot, a.outdir, a.force)) != 0)
-        goto fail;
-    if (!a.quiet && isatty(2)) /* quiet by default when not on a terminal */
-        fprintf(stderr, "feedcov analyze: %zu particles; report in %s/report.html\n", n, a.outdir);
-    exit_code = first_fail;
-    goto done;
-fail:
-    fc_batch_discard(tmp, tmp_slot);
-done:
-    if (info)
-        fc_run_images_free(info, a.ninputs);
-    free(info);
+    return 0;
+}
+
+/* The stages in order, in the temporary folder, then 7. the folder into place. 0, or the
+ * exit code of the stage that failed. */
+static int stages(run *r)
+{
+    int rc;
+    r->t_start = wall_seconds();
+    if ((rc = particle_table(r)) != 0)
+        return rc;
+    r->t_table = wall_seconds();
+    if ((rc = fit(r)) != 0)
+        return rc;
+    r->t_fit = wall_seconds();
+    if ((rc = intervals(r)) != 0 || (rc = plots(r)) != 0)
+        return rc;
+    r->t_plots = wall_seconds();
+    if ((rc = summary_and_page(r)) != 0 || (rc = write_summary(r)) != 0)
+        return rc;
+    return fc_batch_install(CMD, r->tmp, r->tmp_slot, r->a.outdir, r->a.force);
+}
+
+int fc_cmd_analyze(int argc, char **argv)
+{
+    run r;
+    memset(&r, 0, sizeof r);
+    r.tmp_slot = -1;
+    int rc = parse_args(argc, argv, &r.a);
+    if (rc >= 0)
+        return rc;
+    rc = start(&r);
+    if (rc == 0)
+        rc = stages(&r);
+    if (rc == 0) {
+        if (!r.a.quiet && isatty(2)) /* quiet by default when not on a terminal */
+            fprintf(stderr, "feedcov analyze: %zu particles; report in %s/report.html\n", r.n,
+                    r.a.outdir);
+        rc = r.first_fail;
+    } else if (r.tmp_slot >= 0) {
+        fc_batch_discard(r.tmp, r.tmp_slot);
+    }
+    if (r.info)
+        fc_run_images_free(r.info, r.a.ninputs);
+    free(r.info);
     for (int k = 0; k < 3; k++)
-        free(col[k]);
-    free(qs);
-    free(work);
-    cJSON_Delete(root);
-    free(csv_path);
-    free(tmp);
-    return exit_code;
+        free(r.col[k]);
+    free(r.qs);
+    free(r.work);
+    cJSON_Delete(r.root);
+    free(r.csv_path);
+    free(r.tmp);
+    return rc;
 }

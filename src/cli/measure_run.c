@@ -23,61 +23,6 @@ static void put_comment_path(FILE *fp, const char *path)
         fputc(*s == '\n' || *s == '\r' ? '?' : *s, fp);
 }
 
-int fc_run_parse_boards(const char *cmd, const char *text, fc_image_target *t)
-{
-    unsigned long long u = 0;
-    if (!fc_cli_parse_size(cmd, "--boards", text, 1000, &u))
-        return FC_EXIT_USAGE;
-    if (u < 1 || u > 8) {
-        fc_cli_errorf(cmd, "--boards: %llu is outside 1..8", u);
-        return FC_EXIT_INVALID;
-    }
-    t->boards = (int)u;
-    return -1;
-}
-
-int fc_run_parse_chessboard(const char *cmd, const char *text, fc_image_target *t)
-{
-    unsigned cols = 0, rows = 0;
-    int used = 0;
-    if (sscanf(text, "%3u%*[xX]%3u:%n", &cols, &rows, &used) != 2 || used == 0 ||
-        !(text[0] >= '0' && text[0] <= '9')) {
-        fc_cli_errorf(cmd,
-                      "--chessboard: '%s' is not COLSxROWS:SQUARE_MM[:BORDER_MM] (inner corners, "
-                      "e.g. 6x4:4)",
-                      text);
-        return FC_EXIT_USAGE;
-    }
-    char buf[128];
-    snprintf(buf, sizeof buf, "%s", text + used);
-    char *colon = strchr(buf, ':');
-    if (colon)
-        *colon = '\0';
-    double sq, border = -1;
-    if (!fc_cli_parse_double(cmd, "--chessboard (square size)", buf, &sq))
-        return FC_EXIT_USAGE;
-    if (colon && !fc_cli_parse_double(cmd, "--chessboard (border)", colon + 1, &border))
-        return FC_EXIT_USAGE;
-    if (cols < 2 || cols > 64 || rows < 2 || rows > 64) {
-        fc_cli_errorf(cmd, "--chessboard: %ux%u inner corners: each must be 2..64", cols, rows);
-        return FC_EXIT_INVALID;
-    }
-    if (!(sq > 0 && sq <= 1e6)) {
-        fc_cli_errorf(cmd, "--chessboard: square size %g mm must be > 0 (at most 1e6)", sq);
-        return FC_EXIT_INVALID;
-    }
-    if (colon && !(border >= 0 && border <= 1e6)) {
-        fc_cli_errorf(cmd, "--chessboard: border %g mm must be >= 0 (at most 1e6)", border);
-        return FC_EXIT_INVALID;
-    }
-    t->kind = FC_IMAGE_TARGET_CHESSBOARD;
-    t->cols = (int)cols;
-    t->rows = (int)rows;
-    t->square_mm = sq;
-    t->border_mm = border;
-    return -1;
-}
-
 void fc_run_csv_calibration(FILE *fp, const char *path, const fc_image_report *r)
 {
     const fc_image_calibration *c = &r->calib;
@@ -103,15 +48,6 @@ void fc_run_csv_calibration(FILE *fp, const char *path, const fc_image_report *r
     if (c->lens_corrected) /* the line above ends in "\n": the lens on a line of its own */
         fprintf(fp, "# lens: corners and outlines undistorted (camera rms %.3f px)\n",
                 c->camera_rms_px);
-}
-
-int fc_run_read_camera(const char *cmd, const char *path, fc_image_camera *cam)
-{
-    fc_error err = {0};
-    fc_status st = fc_image_camera_read(path, cam, &err);
-    if (st != FC_OK)
-        return fc_cli_fail(cmd, st, &err);
-    return -1;
 }
 
 void fc_run_csv_camera(FILE *csv, const char *path, const fc_image_camera *cam)

@@ -6,6 +6,7 @@
 #include <stdio.h>
 
 #include "feedcov/image.h"
+#include "image_opts.h" /* the options parsed for measuring */
 
 /* What happened to one image. */
 typedef struct fc_run_image {
@@ -36,14 +37,6 @@ void fc_run_images_free(fc_run_image *info, int n);
  * target is not NULL and not FC_IMAGE_TARGET_NONE, in the comment line). */
 void fc_run_csv_header(FILE *csv, double mm_per_px, const fc_image_target *target, int subpixel);
 
-/* Parses --chessboard COLSxROWS:SQUARE_MM[:BORDER_MM] into t (boards left as they are).
- * Returns -1, or after a message the exit code (usage: malformed; invalid: out of range). */
-int fc_run_parse_chessboard(const char *cmd, const char *text, fc_image_target *t);
-
-/* Parses --boards N (1..8) into t->boards. Returns -1, or after a message the exit code
- * (usage: not a number; invalid: out of range). */
-int fc_run_parse_boards(const char *cmd, const char *text, fc_image_target *t);
-
 /* The comment line that says what the calibration target gave in one image (nothing
  * without a target). */
 void fc_run_csv_calibration(FILE *csv, const char *path, const fc_image_report *r);
@@ -59,10 +52,6 @@ struct cJSON *fc_run_json_calibration(const fc_image_report *r);
 /* One row per particle of one image (mm_per_px <= 0: no scale; with a calibration
  * target, the tray plane's values in mm). */
 void fc_run_csv_rows(FILE *csv, const char *path, const fc_image_result *res, double mm_per_px);
-
-/* Reads the camera file at path into cam (--camera): -1, or the exit code after its
- * message on stderr. */
-int fc_run_read_camera(const char *cmd, const char *path, fc_image_camera *cam);
 
 /* The CSV comment line of the camera file used (--camera): its path and values. */
 void fc_run_csv_camera(FILE *csv, const char *path, const fc_image_camera *cam);

@@ -76,7 +76,7 @@ expect 2 "images need a scale" -- "$FC" analyze "$A" -o "$W/x"
 expect 2 "no report folder" -- "$FC" analyze "$A" --scale 0.1
 expect 2 "--belt-width and --belt-speed go together" -- "$FC" analyze "$A" --scale 0.1 -o "$W/x" --belt-width 1
 expect 3 "--sorter-capacity: 2 is a coverage fraction" -- "$FC" analyze "$A" --scale 0.1 -o "$W/x" --sorter-capacity 2
-expect 3 "--scale: -1 must be > 0" -- "$FC" analyze "$A" --scale -1 -o "$W/x"
+expect 3 "--scale: -1 is not positive" -- "$FC" analyze "$A" --scale -1 -o "$W/x"
 expect 6 "cannot create the report folder" -- "$FC" analyze "$A" --scale 0.1 -o "$W/no/such/dir/x" -q
 [[ ! -e "$W/x" ]] && ok || bad "a failed run left $W/x"
 

@@ -442,7 +442,7 @@ a 8 "feedcov analyze: no image gave particles: no report" img/huge.png --scale 0
 a 10 "feedcov analyze: no image gave particles: no report" img/white.png --scale 0.1
 a 5 "feedcov analyze: csv/nan.csv:3: column 'area': 'nan' is not a finite number" --particles csv/nan.csv
 a 5 "feedcov analyze: csv/empty.csv: empty file: no header line" --particles csv/good.csv csv/empty.csv
-a 3 "feedcov analyze: --scale: 0 must be > 0" img/disc.png --scale 0
+a 3 "feedcov analyze: --scale: 0 is not positive" img/disc.png --scale 0
 a 2 "feedcov analyze: --scale: 'inf' is not a finite number" img/disc.png --scale inf
 a 3 "feedcov analyze: --scale: 1e+300 mm per pixel is outside [1e-100, 1e100]" img/disc.png --scale 1e300
 a 3 "feedcov analyze: --dpi: 1e-300 gives 2.54e+301 mm per pixel, outside [1e-100, 1e100]" img/disc.png --dpi 1e-300
