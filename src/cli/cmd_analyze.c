@@ -686,9 +686,18 @@ static int table_from_images(run *r)
     fc_run_csv_header(csv, a->mm_per_px, &a->io.target, a->io.subpixel);
     if (a->camera_path)
         fc_run_csv_camera(csv, a->camera_path, &a->camera);
-    int progress = !a->quiet && isatty(2);
-    int measured = fc_run_measure(CMD, a->inputs, a->ninputs, &a->io, a->mm_per_px, csv, ovdir,
-                                  (int)a->threads, progress, a->quiet, r->info);
+    fc_run_spec spec = {CMD,
+                        &a->io,
+                        a->mm_per_px,
+                        (int)a->threads,
+                        csv,
+                        NULL,
+                        ovdir,
+                        FC_RUN_OVERLAY_NUMBERED,
+                        !a->quiet && isatty(2),
+                        0,
+                        a->quiet};
+    int measured = fc_run_measure(&spec, a->inputs, a->ninputs, r->info);
     free(ovdir);
     if (fclose(csv) != 0) {
         fc_cli_errorf(CMD, "%s: write failed: %s", r->csv_path, strerror(errno));

@@ -1,6 +1,7 @@
 /* feedcov measure: particles' area and convex-hull perimeter from photos. GPL-3.0-or-later. */
 #define _GNU_SOURCE
 #include <getopt.h>
+#include <stddef.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -149,19 +150,163 @@ typedef struct measure_args {
     fc_image_options opt;
 } measure_args;
 
-static int parse_switch(const char *opt, const char *v, fc_image_switch *out)
+static int is_dir(const char *p)
 {
-    if (strcmp(v, "auto") == 0)
-        *out = FC_IMAGE_AUTO;
-    else if (strcmp(v, "on") == 0 || strcmp(v, "always") == 0 || strcmp(v, "force") == 0)
-        *out = FC_IMAGE_ON;
-    else if (strcmp(v, "off") == 0 || strcmp(v, "never") == 0)
-        *out = FC_IMAGE_OFF;
-    else {
-        fc_cli_errorf(CMD, "%s: '%s' is not one of auto, on, off", opt, v);
-        return 0;
+    struct stat st;
+    return stat(p, &st) == 0 && S_ISDIR(st.st_mode);
+}
+
+/* The stages' switches (auto, on, off): each option's name and its member. */
+typedef struct switch_opt {
+    int code;
+    const char *name;
+    size_t member; /* offset in fc_image_options */
+} switch_opt;
+static const switch_opt switches[] = {
+    {OPT_SPLIT, "--split", offsetof(fc_image_options, split)},
+    {OPT_BACKGROUND, "--background", offsetof(fc_image_options, background)},
+    {OPT_FAINT, "--faint", offsetof(fc_image_options, faint)},
+    {OPT_TEXTURE, "--texture", offsetof(fc_image_options, texture)},
+    {OPT_GROW, "--grow", offsetof(fc_image_options, grow)},
+    {OPT_SHADOWS, "--shadows", offsetof(fc_image_options, shadows)},
+    {OPT_LIGHTING, "--lighting", offsetof(fc_image_options, lighting)},
+    {OPT_EDGE_SELECT, "--edge-select", offsetof(fc_image_options, edge_select)},
+    {OPT_LUMA_EDGES, "--luma-edges", offsetof(fc_image_options, luma_edges)},
+};
+
+/* What parse_args needs to know after the loop: which of the scale's options were given. */
+typedef struct given {
+    int scale, dpi, boards;
+} given;
+
+/* --ring auto or 1..8 px. -1, or an exit code. */
+static int parse_ring(const char *arg, int *ring_px)
+{
+    unsigned long long u;
+    if (strcmp(arg, "auto") == 0) {
+        *ring_px = 0;
+        return -1;
     }
-    return 1;
+    if (strspn(arg, "0123456789") != strlen(arg) || !*arg) {
+        fc_cli_errorf(CMD, "--ring: '%s' is not auto or a whole number of px (1..8)", arg);
+        return FC_EXIT_USAGE;
+    }
+    if (!fc_cli_parse_size(CMD, "--ring", arg, 1000, &u))
+        return FC_EXIT_USAGE;
+    if (u < 1 || u > 8) {
+        fc_cli_errorf(CMD, "--ring: %llu is outside 1..8", u);
+        return FC_EXIT_INVALID;
+    }
+    *ring_px = (int)u;
+    return -1;
+}
+
+/* The measurement's options: the scale, the calibration target and the pipeline's
+ * settings. -1, or an exit code. */
+static int parse_measurement(int c, const char *arg, measure_args *a, given *g)
+{
+    fc_image_options *o = &a->opt;
+    unsigned long long u;
+    for (size_t k = 0; k < sizeof switches / sizeof switches[0]; k++)
+        if (switches[k].code == c)
+            return fc_run_parse_switch(CMD, switches[k].name, arg,
+                                       (fc_image_switch *)((char *)o + switches[k].member));
+    switch (c) {
+    case OPT_SCALE:
+    case OPT_DPI:
+        *(c == OPT_SCALE ? &g->scale : &g->dpi) = 1;
+        return fc_run_parse_pixel_size(CMD, c == OPT_DPI, arg, &a->mm_per_px);
+    case OPT_CHESSBOARD:
+        return fc_run_parse_chessboard(CMD, arg, &o->target);
+    case OPT_BOARDS:
+        g->boards = 1;
+        return fc_run_parse_boards(CMD, arg, &o->target);
+    case OPT_CAMERA:
+        a->camera_path = arg;
+        return -1;
+    case OPT_THRESHOLD:
+        return fc_run_parse_threshold(CMD, arg, &o->threshold);
+    case OPT_MIN_AREA:
+        return fc_run_parse_min_area(CMD, arg, &o->min_area_px);
+    case OPT_RING:
+        return parse_ring(arg, &o->ring_px);
+    case OPT_MAX_PIXELS:
+        return fc_run_parse_max_pixels(CMD, arg, &o->max_pixels);
+    case OPT_THREADS:
+        if (!fc_cli_parse_size(CMD, "--threads", arg, 1024, &u))
+            return FC_EXIT_USAGE;
+        o->threads = (int)u;
+        return -1;
+    default:
+        return FC_EXIT_INTERNAL;
+    }
+}
+
+/* One option other than -h and getopt's errors: -1, or an exit code. */
+static int parse_option(int c, const char *arg, measure_args *a, given *g)
+{
+    switch (c) {
+    case 'o':
+        a->output = arg;
+        return -1;
+    case 'q':
+        a->quiet = 1;
+        return -1;
+    case OPT_OVERLAY:
+        a->overlay = arg;
+        return -1;
+    case OPT_OUTLINES:
+        a->outlines = arg;
+        return -1;
+    case OPT_KEEP_BORDER:
+        a->opt.keep_border = 1;
+        return -1;
+    case OPT_NO_CURVATURE:
+        a->opt.curvature = 0;
+        return -1;
+    case OPT_PIXEL:
+        a->opt.subpixel = 0;
+        return -1;
+    default:
+        return parse_measurement(c, arg, a, g);
+    }
+}
+
+/* The options together: one scale, a target for --boards and --camera, an image; the
+ * camera file read. -1, or an exit code. */
+static int check_args(measure_args *a, const given *g, int nimages)
+{
+    const int has_target = a->opt.target.kind != FC_IMAGE_TARGET_NONE;
+    if (g->scale && g->dpi) {
+        fc_cli_errorf(CMD, "--scale and --dpi: give at most one");
+        return FC_EXIT_USAGE;
+    }
+    if ((g->scale || g->dpi) && has_target) {
+        fc_cli_errorf(CMD, "--chessboard gives the scale: no --scale or --dpi with it");
+        return FC_EXIT_USAGE;
+    }
+    if (g->boards && !has_target) {
+        fc_cli_errorf(CMD, "--boards: give --chessboard too");
+        return FC_EXIT_USAGE;
+    }
+    if (a->camera_path && !has_target) {
+        fc_cli_errorf(CMD, "--camera: give --chessboard too (the lens is undone on the way to "
+                           "the tray plane)");
+        return FC_EXIT_USAGE;
+    }
+    if (nimages == 0) {
+        fc_cli_errorf(CMD, "no image given (see feedcov measure --help)");
+        return FC_EXIT_USAGE;
+    }
+    if (a->camera_path) {
+        int r = fc_run_read_camera(CMD, a->camera_path, &a->camera);
+        if (r >= 0)
+            return r;
+        a->opt.camera = &a->camera;
+    }
+    a->opt.want_overlay = a->overlay != NULL;
+    a->opt.want_outlines = a->outlines != NULL;
+    return -1;
 }
 
 /* Returns -1 to go on, else an exit code. */
@@ -198,257 +343,85 @@ static int parse_args(int argc, char **argv, measure_args *a)
         {NULL, 0, NULL, 0}};
     memset(a, 0, sizeof *a);
     fc_image_options_default(&a->opt);
-    int have_scale = 0, have_dpi = 0, have_boards = 0;
-    double v;
-    unsigned long long u;
+    given g = {0, 0, 0};
     opterr = 0;
     optind = 1;
-    int c;
+    int c, rc;
     while ((c = getopt_long(argc, argv, ":ho:q", longopts, NULL)) != -1) {
-        switch (c) {
-        case 'h':
+        if (c == 'h') {
             usage(stdout);
             return FC_EXIT_OK;
-        case 'o':
-            a->output = optarg;
-            break;
-        case 'q':
-            a->quiet = 1;
-            break;
-        case OPT_SCALE:
-        case OPT_DPI:
-            if (!fc_cli_parse_double(CMD, c == OPT_SCALE ? "--scale" : "--dpi", optarg, &v))
-                return FC_EXIT_USAGE;
-            if (!(v > 0.0)) {
-                fc_cli_errorf(CMD, "%s: %g is not positive", c == OPT_SCALE ? "--scale" : "--dpi",
-                              v);
-                return FC_EXIT_INVALID;
-            }
-            if (c == OPT_SCALE) {
-                have_scale = 1;
-                a->mm_per_px = v;
-            } else {
-                have_dpi = 1;
-                a->mm_per_px = 25.4 / v;
-            }
-            if (!fc_cli_check_pixel_size(CMD, c == OPT_DPI, v, a->mm_per_px))
-                return FC_EXIT_INVALID;
-            break;
-        case OPT_CHESSBOARD: {
-            int r = fc_run_parse_chessboard(CMD, optarg, &a->opt.target);
-            if (r >= 0)
-                return r;
-            break;
         }
-        case OPT_BOARDS: {
-            int r = fc_run_parse_boards(CMD, optarg, &a->opt.target);
-            if (r >= 0)
-                return r;
-            have_boards = 1;
-            break;
-        }
-        case OPT_CAMERA:
-            a->camera_path = optarg;
-            break;
-        case OPT_OVERLAY:
-            a->overlay = optarg;
-            break;
-        case OPT_OUTLINES:
-            a->outlines = optarg;
-            break;
-        case OPT_THRESHOLD:
-            if (!fc_cli_parse_double(CMD, "--threshold", optarg, &v))
-                return FC_EXIT_USAGE;
-            if (!(v > 0.0 && v < 1.8)) {
-                fc_cli_errorf(CMD, "--threshold: %g is outside (0, 1.8) (a fraction of full scale)",
-                              v);
-                return FC_EXIT_INVALID;
-            }
-            a->opt.threshold = v;
-            break;
-        case OPT_MIN_AREA:
-            if (!fc_cli_parse_double(CMD, "--min-area", optarg, &v))
-                return FC_EXIT_USAGE;
-            if (!(v >= 1.0)) {
-                fc_cli_errorf(CMD, "--min-area: %g must be >= 1 pixel", v);
-                return FC_EXIT_INVALID;
-            }
-            a->opt.min_area_px = v;
-            break;
-        case OPT_SPLIT:
-            if (!parse_switch("--split", optarg, &a->opt.split))
-                return FC_EXIT_USAGE;
-            break;
-        case OPT_BACKGROUND:
-            if (!parse_switch("--background", optarg, &a->opt.background))
-                return FC_EXIT_USAGE;
-            break;
-        case OPT_FAINT:
-            if (!parse_switch("--faint", optarg, &a->opt.faint))
-                return FC_EXIT_USAGE;
-            break;
-        case OPT_TEXTURE:
-            if (!parse_switch("--texture", optarg, &a->opt.texture))
-                return FC_EXIT_USAGE;
-            break;
-        case OPT_GROW:
-            if (!parse_switch("--grow", optarg, &a->opt.grow))
-                return FC_EXIT_USAGE;
-            break;
-        case OPT_SHADOWS:
-            if (!parse_switch("--shadows", optarg, &a->opt.shadows))
-                return FC_EXIT_USAGE;
-            break;
-        case OPT_LIGHTING:
-            if (!parse_switch("--lighting", optarg, &a->opt.lighting))
-                return FC_EXIT_USAGE;
-            break;
-        case OPT_EDGE_SELECT:
-            if (!parse_switch("--edge-select", optarg, &a->opt.edge_select))
-                return FC_EXIT_USAGE;
-            break;
-        case OPT_LUMA_EDGES:
-            if (!parse_switch("--luma-edges", optarg, &a->opt.luma_edges))
-                return FC_EXIT_USAGE;
-            break;
-        case OPT_KEEP_BORDER:
-            a->opt.keep_border = 1;
-            break;
-        case OPT_NO_CURVATURE:
-            a->opt.curvature = 0;
-            break;
-        case OPT_PIXEL:
-            a->opt.subpixel = 0;
-            break;
-        case OPT_RING:
-            if (strcmp(optarg, "auto") == 0) {
-                a->opt.ring_px = 0;
-                break;
-            }
-            if (strspn(optarg, "0123456789") != strlen(optarg) || !*optarg) {
-                fc_cli_errorf(CMD, "--ring: '%s' is not auto or a whole number of px (1..8)",
-                              optarg);
-                return FC_EXIT_USAGE;
-            }
-            if (!fc_cli_parse_size(CMD, "--ring", optarg, 1000, &u))
-                return FC_EXIT_USAGE;
-            if (u < 1 || u > 8) {
-                fc_cli_errorf(CMD, "--ring: %llu is outside 1..8", u);
-                return FC_EXIT_INVALID;
-            }
-            a->opt.ring_px = (int)u;
-            break;
-        case OPT_MAX_PIXELS:
-            if (!fc_cli_parse_size(CMD, "--max-pixels", optarg, 1ull << 40, &u))
-                return FC_EXIT_USAGE;
-            if (u < 1) {
-                fc_cli_errorf(CMD, "--max-pixels: must be at least 1");
-                return FC_EXIT_INVALID;
-            }
-            a->opt.max_pixels = u;
-            break;
-        case OPT_THREADS:
-            if (!fc_cli_parse_size(CMD, "--threads", optarg, 1024, &u))
-                return FC_EXIT_USAGE;
-            a->opt.threads = (int)u;
-            break;
-        case ':':
+        if (c == ':') {
             fc_cli_errorf(CMD, "option %s needs a value (see feedcov measure --help)",
                           argv[optind - 1]);
             return FC_EXIT_USAGE;
-        default:
+        }
+        if (c == '?') {
             fc_cli_bad_option(CMD, longopts, argv[optind - 1]);
             return FC_EXIT_USAGE;
         }
+        if ((rc = parse_option(c, optarg, a, &g)) >= 0)
+            return rc;
     }
-    if (have_scale && have_dpi) {
-        fc_cli_errorf(CMD, "--scale and --dpi: give at most one");
-        return FC_EXIT_USAGE;
-    }
-    if ((have_scale || have_dpi) && a->opt.target.kind != FC_IMAGE_TARGET_NONE) {
-        fc_cli_errorf(CMD, "--chessboard gives the scale: no --scale or --dpi with it");
-        return FC_EXIT_USAGE;
-    }
-    if (have_boards && a->opt.target.kind == FC_IMAGE_TARGET_NONE) {
-        fc_cli_errorf(CMD, "--boards: give --chessboard too");
-        return FC_EXIT_USAGE;
-    }
-    if (a->camera_path && a->opt.target.kind == FC_IMAGE_TARGET_NONE) {
-        fc_cli_errorf(CMD, "--camera: give --chessboard too (the lens is undone on the way to "
-                           "the tray plane)");
-        return FC_EXIT_USAGE;
-    }
-    if (optind >= argc) {
-        fc_cli_errorf(CMD, "no image given (see feedcov measure --help)");
-        return FC_EXIT_USAGE;
-    }
-    if (a->camera_path) {
-        int r = fc_run_read_camera(CMD, a->camera_path, &a->camera);
-        if (r >= 0)
-            return r;
-        a->opt.camera = &a->camera;
-    }
-    a->opt.want_overlay = a->overlay != NULL;
-    a->opt.want_outlines = a->outlines != NULL;
-    return -1;
+    return check_args(a, &g, argc - optind);
 }
 
-/* The outlines of one image's particles, one per line (see --outlines), in the library's
- * outline format (include/feedcov/outline.h); write errors are seen at the commit. */
-static void write_outlines(FILE *fp, const char *image, const fc_image_result *res, double mm)
+/* Outputs that would overwrite each other or an image, refused before any work. 0, or an
+ * exit code. */
+static int check_outputs(const measure_args *a, char **images, int nimg)
 {
-    const int plane = fc_image_result_plane(res) != NULL; /* mm on the tray already */
-    double f = mm > 0 && !plane ? mm : 1.0;
-    size_t n = fc_image_result_count(res);
-    const fc_particle *pt = fc_image_result_particles(res);
-    for (size_t i = 0; i < n; i++) {
-        const double *xy;
-        size_t m =
-            plane ? fc_image_result_outline_mm(res, i, &xy) : fc_image_result_outline(res, i, &xy);
-        /* the Miles-Lantuejoul weight, the CSV's: simulate's number fractions */
-        fc_outline_write(fp, m, xy, f, pt[i].weight, image, i + 1, NULL);
+    if (a->overlay && nimg > 1 && !is_dir(a->overlay)) {
+        fc_cli_errorf(CMD, "--overlay %s: with %d images, give an existing directory", a->overlay,
+                      nimg);
+        return FC_EXIT_USAGE;
     }
+    if (a->overlay && nimg == 1 && strcmp(a->overlay, "-") == 0 && !a->output) {
+        fc_cli_errorf(CMD, "--overlay -: standard output already carries the CSV");
+        return FC_EXIT_USAGE;
+    }
+    fc_cli_paths ps = {0}; /* no output over another or over an image */
+    fc_cli_paths_add(&ps, a->output ? "-o" : "the CSV", a->output ? a->output : "-", 0, 0);
+    fc_cli_paths_add(&ps, "--outlines", a->outlines, 0, 0);
+    if (nimg == 1)
+        fc_cli_paths_add(&ps, "--overlay", a->overlay, 0, 0);
+    for (int i = 0; i < nimg; i++) {
+        if (nimg > 1)
+            fc_cli_paths_add_in(&ps, "--overlay", a->overlay, images[i], ".overlay.png");
+        fc_cli_paths_add(&ps, NULL, images[i], 0, 1);
+    }
+    fc_cli_paths_add(&ps, "--camera", a->camera_path, 0, 1);
+    return fc_cli_paths_check(CMD, &ps);
 }
 
-static int is_dir(const char *p)
+/* The CSV (with its header) and, with --outlines, the outline file (with its header),
+ * each written whole or not at all. 0, or an exit code. */
+static int open_outputs(const measure_args *a, fc_cli_out *out, fc_cli_out *olines)
 {
-    struct stat st;
-    return stat(p, &st) == 0 && S_ISDIR(st.st_mode);
-}
-
-/* DIR/BASENAME.overlay.png; malloc'd. */
-static char *overlay_path(const char *dir, const char *image)
-{
-    const char *b = strrchr(image, '/');
-    b = b ? b + 1 : image;
-    size_t n = strlen(dir) + strlen(b) + 16;
-    char *p = malloc(n);
-    if (p)
-        snprintf(p, n, "%s/%s.overlay.png", dir, b);
-    return p;
-}
-
-static int write_overlay(const fc_image_result *res, const char *path)
-{
-    unsigned char *png = NULL;
-    size_t len = 0;
-    fc_error err = {{0}};
-    fc_status st = fc_image_overlay_png(res, &png, &len, &err);
-    if (st != FC_OK)
-        return fc_cli_fail(CMD, st, &err);
-    fc_cli_out o;
-    if (!fc_cli_out_open(&o, CMD, path)) {
-        free(png);
+    if (!fc_cli_out_open(out, CMD, a->output))
         return FC_EXIT_WRITE;
+    if (a->outlines) {
+        if (a->output && strcmp(a->outlines, a->output) == 0) {
+            fc_cli_errorf(CMD, "--outlines %s: the same file as the CSV", a->outlines);
+            fc_cli_out_abort(out);
+            return FC_EXIT_USAGE;
+        }
+        if (strcmp(a->outlines, "-") == 0 && !a->output) {
+            fc_cli_errorf(CMD, "--outlines -: standard output already carries the CSV");
+            fc_cli_out_abort(out);
+            return FC_EXIT_USAGE;
+        }
+        if (!fc_cli_out_open(olines, CMD, a->outlines)) {
+            fc_cli_out_abort(out);
+            return FC_EXIT_WRITE;
+        }
+        const int mm = a->mm_per_px > 0 || a->opt.target.kind != FC_IMAGE_TARGET_NONE;
+        fc_outline_write_header(olines->fp, fc_version(), mm ? "mm" : "px", NULL);
     }
-    size_t w = fwrite(png, 1, len, o.fp);
-    free(png);
-    if (w != len) {
-        fc_cli_errorf(CMD, "%s: write error", path);
-        fc_cli_out_abort(&o);
-        return FC_EXIT_WRITE;
-    }
-    return fc_cli_out_commit(&o, CMD) ? FC_EXIT_OK : FC_EXIT_WRITE;
+    fc_run_csv_header(out->fp, a->mm_per_px, &a->opt.target, a->opt.subpixel);
+    if (a->camera_path)
+        fc_run_csv_camera(out->fp, a->camera_path, &a->camera);
+    return 0;
 }
 
 int fc_cmd_measure(int argc, char **argv)
@@ -459,111 +432,35 @@ int fc_cmd_measure(int argc, char **argv)
         return rc;
     int nimg = argc - optind;
     char **images = argv + optind;
-    if (a.overlay && nimg > 1 && !is_dir(a.overlay)) {
-        fc_cli_errorf(CMD, "--overlay %s: with %d images, give an existing directory", a.overlay,
-                      nimg);
-        return FC_EXIT_USAGE;
-    }
-    if (a.overlay && nimg == 1 && strcmp(a.overlay, "-") == 0 && !a.output) {
-        fc_cli_errorf(CMD, "--overlay -: standard output already carries the CSV");
-        return FC_EXIT_USAGE;
-    }
-    fc_cli_paths ps = {0}; /* no output over another or over an image */
-    fc_cli_paths_add(&ps, a.output ? "-o" : "the CSV", a.output ? a.output : "-", 0, 0);
-    fc_cli_paths_add(&ps, "--outlines", a.outlines, 0, 0);
-    if (nimg == 1)
-        fc_cli_paths_add(&ps, "--overlay", a.overlay, 0, 0);
-    for (int i = 0; i < nimg; i++) {
-        if (nimg > 1)
-            fc_cli_paths_add_in(&ps, "--overlay", a.overlay, images[i], ".overlay.png");
-        fc_cli_paths_add(&ps, NULL, images[i], 0, 1);
-    }
-    fc_cli_paths_add(&ps, "--camera", a.camera_path, 0, 1);
-    if ((rc = fc_cli_paths_check(CMD, &ps)) != 0)
+    if ((rc = check_outputs(&a, images, nimg)) != 0)
         return rc;
-    fc_cli_out out;
-    if (!fc_cli_out_open(&out, CMD, a.output))
-        return FC_EXIT_WRITE;
-    fc_cli_out olines = {0};
-    if (a.outlines) {
-        if (a.output && strcmp(a.outlines, a.output) == 0) {
-            fc_cli_errorf(CMD, "--outlines %s: the same file as the CSV", a.outlines);
-            fc_cli_out_abort(&out);
-            return FC_EXIT_USAGE;
-        }
-        if (strcmp(a.outlines, "-") == 0 && !a.output) {
-            fc_cli_errorf(CMD, "--outlines -: standard output already carries the CSV");
-            fc_cli_out_abort(&out);
-            return FC_EXIT_USAGE;
-        }
-        if (!fc_cli_out_open(&olines, CMD, a.outlines)) {
-            fc_cli_out_abort(&out);
-            return FC_EXIT_WRITE;
-        }
-        const int mm = a.mm_per_px > 0 || a.opt.target.kind != FC_IMAGE_TARGET_NONE;
-        fc_outline_write_header(olines.fp, fc_version(), mm ? "mm" : "px", NULL);
+    fc_run_image *info = calloc((size_t)nimg, sizeof *info);
+    if (!info) {
+        fc_cli_errorf(CMD, "out of memory");
+        return FC_EXIT_INTERNAL;
     }
-    fc_run_csv_header(out.fp, a.mm_per_px, &a.opt.target, a.opt.subpixel);
-    if (a.camera_path)
-        fc_run_csv_camera(out.fp, a.camera_path, &a.camera);
-    int first_fail = 0, measured = 0;
-    for (int i = 0; i < nimg; i++) {
-        fc_error err = {{0}};
-        fc_image_result *res = NULL;
-        fc_status st = fc_image_measure_file(images[i], &a.opt, &res, &err);
-        int code = 0;
-        if (st != FC_OK) {
-            code = fc_cli_fail(CMD, st, &err);
-        } else {
-            const fc_image_report *r = fc_image_result_report(res);
-            fc_run_csv_report(out.fp, images[i], r);
-            fc_run_csv_calibration(out.fp, images[i], r);
-            if (r->verdict == FC_IMAGE_NO_TARGET) {
-                fc_cli_errorf(CMD, "%s: calibration target refused: %s", images[i],
-                              r->verdict_reason);
-                code = FC_EXIT_NO_TARGET;
-            } else if (r->verdict == FC_IMAGE_NO_PARTICLES) {
-                fc_cli_errorf(CMD, "%s: no particles found: %s", images[i], r->verdict_reason);
-                code = FC_EXIT_NO_PARTICLES;
-            } else if (r->verdict == FC_IMAGE_NO_BACKGROUND) {
-                fc_cli_errorf(CMD, "%s: %s", images[i], r->verdict_reason);
-                code = FC_EXIT_NO_BACKGROUND;
-            } else {
-                fc_run_csv_rows(out.fp, images[i], res, a.mm_per_px);
-                if (a.outlines)
-                    write_outlines(olines.fp, images[i], res, a.mm_per_px);
-                measured++;
-                if (!a.quiet)
-                    fprintf(stderr,
-                            "feedcov measure: %s: %zu particles (%zu blobs, %zu split, %zu at "
-                            "the border, %zu too small), threshold %.4f, lighting %s, %.3f s\n",
-                            images[i], r->particles, r->blobs, r->split_blobs, r->rejected_border,
-                            r->rejected_small, r->threshold,
-                            r->lighting_corrected ? "corrected" : "uniform",
-                            r->seconds_decode + r->seconds_measure);
-                if (r->segmentation_warning)
-                    fc_cli_errorf(CMD, "warning: %s: %s", images[i], r->segmentation_reason);
-                if (!a.quiet && r->calib.kind != FC_IMAGE_TARGET_NONE)
-                    fprintf(stderr,
-                            "feedcov measure: %s: %d chessboard(s), residual %.3f px rms, tilt "
-                            "%.1f deg, pixel %.4g mm at the centre (%.4g to %.4g), area "
-                            "uncertainty %.2f%% at most\n",
-                            images[i], r->calib.boards, r->calib.residual_rms_px, r->calib.tilt_deg,
-                            r->calib.mm_per_px_centre, r->calib.mm_per_px_min,
-                            r->calib.mm_per_px_max, 100 * r->calib.area_uncertainty_max);
-            }
-            if (a.overlay) {
-                char *op = nimg > 1 ? overlay_path(a.overlay, images[i]) : NULL;
-                int orc = write_overlay(res, op ? op : a.overlay);
-                free(op);
-                if (orc && !code)
-                    code = orc;
-            }
-        }
-        fc_image_result_free(res);
-        if (code && !first_fail)
-            first_fail = code;
+    fc_cli_out out, olines = {0};
+    if ((rc = open_outputs(&a, &out, &olines)) != 0) {
+        free(info);
+        return rc;
     }
+    fc_run_spec spec = {CMD,
+                        &a.opt,
+                        a.mm_per_px,
+                        a.opt.threads,
+                        out.fp,
+                        a.outlines ? olines.fp : NULL,
+                        a.overlay,
+                        nimg > 1 ? FC_RUN_OVERLAY_BASENAME : FC_RUN_OVERLAY_FILE,
+                        0,
+                        !a.quiet,
+                        0};
+    int measured = fc_run_measure(&spec, images, nimg, info);
+    int first_fail = 0;
+    for (int i = 0; i < nimg && !first_fail; i++)
+        first_fail = info[i].code;
+    fc_run_images_free(info, nimg);
+    free(info);
     if (!measured) {
         fc_cli_out_abort(&out);
         if (a.outlines)

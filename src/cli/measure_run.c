@@ -1,10 +1,11 @@
 /* feedcov command line: measuring many images in parallel, in a deterministic order.
  * GPL-3.0-or-later. */
-#define _GNU_SOURCE /* open_memstream */
+#define _GNU_SOURCE /* strdup */
 #include "measure_run.h"
 
 #include <math.h>
 #include <pthread.h>
+#include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -14,6 +15,7 @@
 
 #include "cli.h"
 #include "fmt.h"
+#include "feedcov/outline.h"
 #include "feedcov/version.h"
 
 /* A path in a comment line: a newline in it would end the line. */
@@ -275,213 +277,239 @@ void fc_run_csv_rows(FILE *fp, const char *path, const fc_image_result *res, dou
     }
 }
 
-/* DIR/NNN-BASENAME.png; malloc'd. */
-static char *overlay_name(const char *dir, int index, const char *image)
+/* Where image i's overlay goes (spec->overlay_names); malloc'd. */
+static char *overlay_path(const fc_run_spec *spec, int i, const char *image)
 {
+    if (spec->overlay_names == FC_RUN_OVERLAY_FILE)
+        return strdup(spec->overlay);
     const char *b = strrchr(image, '/');
     b = b ? b + 1 : image;
-    size_t n = strlen(dir) + strlen(b) + 24;
+    size_t n = strlen(spec->overlay) + strlen(b) + 24;
     char *p = malloc(n);
-    if (p)
-        snprintf(p, n, "%s/%03d-%s.png", dir, index + 1, b);
+    if (p && spec->overlay_names == FC_RUN_OVERLAY_NUMBERED)
+        snprintf(p, n, "%s/%03d-%s.png", spec->overlay, i + 1, b);
+    else if (p)
+        snprintf(p, n, "%s/%s.overlay.png", spec->overlay, b);
     return p;
 }
 
-static int write_png(const char *cmd, const fc_image_result *res, const char *path, char *msg,
-                     size_t msg_len)
+/* The overlay PNG of res into path (a file written whole or not at all, or "-"). 0, or
+ * the exit code after its message. */
+static int write_overlay(const char *cmd, const fc_image_result *res, const char *path)
 {
     unsigned char *png = NULL;
     size_t len = 0;
     fc_error err = {{0}};
     fc_status st = fc_image_overlay_png(res, &png, &len, &err);
-    if (st != FC_OK) {
-        snprintf(msg, msg_len, "%s", err.msg);
-        return fc_cli_exit_code(st);
-    }
-    char tmp[4096];
-    snprintf(tmp, sizeof tmp, "%s.tmp", path);
-    FILE *fp = fopen(tmp, "wb");
-    int ok = fp && fwrite(png, 1, len, fp) == len;
-    if (fp && fclose(fp) != 0)
-        ok = 0;
-    free(png);
-    if (!ok || rename(tmp, path) != 0) {
-        remove(tmp);
-        snprintf(msg, msg_len, "%s: cannot write the overlay", path);
-        (void)cmd;
+    if (st != FC_OK)
+        return fc_cli_fail(cmd, st, &err);
+    fc_cli_out o;
+    if (!fc_cli_out_open(&o, cmd, path)) {
+        free(png);
         return FC_EXIT_WRITE;
     }
-    return 0;
+    size_t w = fwrite(png, 1, len, o.fp);
+    free(png);
+    if (w != len) {
+        fc_cli_errorf(cmd, "%s: write error", path);
+        fc_cli_out_abort(&o);
+        return FC_EXIT_WRITE;
+    }
+    return fc_cli_out_commit(&o, cmd) ? 0 : FC_EXIT_WRITE;
+}
+
+/* The outlines of one image's particles, one per line, in the library's outline format
+ * (include/feedcov/outline.h): on the tray plane in mm, else scaled by mm (or in px). */
+static fc_status write_outlines(FILE *fp, const char *image, const fc_image_result *res, double mm,
+                                fc_error *err)
+{
+    const int plane = fc_image_result_plane(res) != NULL; /* mm on the tray already */
+    double f = mm > 0 && !plane ? mm : 1.0;
+    size_t n = fc_image_result_count(res);
+    const fc_particle *pt = fc_image_result_particles(res);
+    for (size_t i = 0; i < n; i++) {
+        const double *xy;
+        size_t m =
+            plane ? fc_image_result_outline_mm(res, i, &xy) : fc_image_result_outline(res, i, &xy);
+        /* the Miles-Lantuejoul weight, the CSV's: simulate's number fractions */
+        fc_status st = fc_outline_write(fp, m, xy, f, pt[i].weight, image, i + 1, err);
+        if (st != FC_OK)
+            return st;
+    }
+    return FC_OK;
 }
 
 typedef struct run_ctx {
-    const char *cmd;
+    const fc_run_spec *spec;
+    fc_image_options opt; /* spec->opt on spec->threads cores */
     char *const *images;
     int n;
-    const fc_image_options *opt;
-    double mm;
-    const char *overlay_dir;
-    int quiet;
     fc_run_image *info;
-    char **chunk; /* per image: its CSV lines */
-    size_t *chunk_len;
-    int next, done;
-    pthread_mutex_t lock;
+    int done;
+    pthread_mutex_t lock; /* stderr between the measuring thread and the progress line */
 } run_ctx;
+
+/* A message about image i (unless quiet); the first one's code and text are kept. */
+static void tell(run_ctx *c, fc_run_image *inf, int code, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
+static void tell(run_ctx *c, fc_run_image *inf, int code, const char *fmt, ...)
+{
+    char msg[sizeof inf->message];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    if (code && !inf->code) {
+        inf->code = code;
+        memcpy(inf->message, msg, sizeof msg);
+    }
+    if (!c->spec->quiet) {
+        pthread_mutex_lock(&c->lock);
+        fc_cli_errorf(c->spec->cmd, "%s", msg);
+        pthread_mutex_unlock(&c->lock);
+    }
+}
+
+/* The line on stderr for an image measured (spec->verbose), and its calibration's. */
+static void tell_measured(run_ctx *c, const char *path, const fc_image_report *r)
+{
+    const char *cmd = c->spec->cmd;
+    pthread_mutex_lock(&c->lock);
+    fprintf(stderr,
+            "feedcov %s: %s: %zu particles (%zu blobs, %zu split, %zu at the border, %zu too "
+            "small), threshold %.4f, lighting %s, %.3f s\n",
+            cmd, path, r->particles, r->blobs, r->split_blobs, r->rejected_border,
+            r->rejected_small, r->threshold, r->lighting_corrected ? "corrected" : "uniform",
+            r->seconds_decode + r->seconds_measure);
+    pthread_mutex_unlock(&c->lock);
+}
+
+static void tell_calibration(run_ctx *c, const char *path, const fc_image_report *r)
+{
+    pthread_mutex_lock(&c->lock);
+    fprintf(stderr,
+            "feedcov %s: %s: %d chessboard(s), residual %.3f px rms, tilt %.1f deg, pixel %.4g "
+            "mm at the centre (%.4g to %.4g), area uncertainty %.2f%% at most\n",
+            c->spec->cmd, path, r->calib.boards, r->calib.residual_rms_px, r->calib.tilt_deg,
+            r->calib.mm_per_px_centre, r->calib.mm_per_px_min, r->calib.mm_per_px_max,
+            100 * r->calib.area_uncertainty_max);
+    pthread_mutex_unlock(&c->lock);
+}
+
+/* What an image that was decoded gave: its comment lines, and its rows and outlines unless
+ * its verdict refused it. */
+static void take_result(run_ctx *c, int i, const fc_image_result *res)
+{
+    const fc_run_spec *spec = c->spec;
+    const char *path = c->images[i];
+    fc_run_image *inf = &c->info[i];
+    const fc_image_report *r = fc_image_result_report(res);
+    inf->report = *r;
+    inf->decoded = 1;
+    fc_run_csv_report(spec->csv, path, r);
+    fc_run_csv_calibration(spec->csv, path, r);
+    if (r->verdict == FC_IMAGE_NO_TARGET) {
+        tell(c, inf, FC_EXIT_NO_TARGET, "%s: calibration target refused: %s", path,
+             r->verdict_reason);
+    } else if (r->verdict == FC_IMAGE_NO_PARTICLES) {
+        tell(c, inf, FC_EXIT_NO_PARTICLES, "%s: no particles found: %s", path, r->verdict_reason);
+    } else if (r->verdict == FC_IMAGE_NO_BACKGROUND) {
+        tell(c, inf, FC_EXIT_NO_BACKGROUND, "%s: %s", path, r->verdict_reason);
+    } else {
+        inf->particles = fc_image_result_count(res);
+        inf->measured = 1;
+        fc_run_csv_rows(spec->csv, path, res, spec->mm_per_px);
+        fc_error err = {{0}};
+        fc_status st = spec->outlines
+                           ? write_outlines(spec->outlines, path, res, spec->mm_per_px, &err)
+                           : FC_OK;
+        if (st != FC_OK)
+            tell(c, inf, fc_cli_exit_code(st), "%s: outlines: %s", path, err.msg);
+        if (spec->verbose)
+            tell_measured(c, path, r);
+        if (r->segmentation_warning)
+            tell(c, inf, 0, "warning: %s: %s", path, r->segmentation_reason);
+        if (spec->verbose && r->calib.kind != FC_IMAGE_TARGET_NONE)
+            tell_calibration(c, path, r);
+    }
+    if (spec->overlay) {
+        inf->overlay = overlay_path(spec, i, path);
+        int orc = inf->overlay ? write_overlay(spec->cmd, res, inf->overlay) : FC_EXIT_INTERNAL;
+        if (orc) {
+            if (!inf->code) {
+                inf->code = orc;
+                snprintf(inf->message, sizeof inf->message, "%s: overlay not written",
+                         inf->overlay ? inf->overlay : path);
+            }
+            free(inf->overlay);
+            inf->overlay = NULL;
+        }
+    }
+}
 
 static void measure_one(run_ctx *c, int i)
 {
-    fc_run_image *inf = &c->info[i];
     fc_error err = {{0}};
     fc_image_result *res = NULL;
-    fc_status st = fc_image_measure_file(c->images[i], c->opt, &res, &err);
-    FILE *mem = open_memstream(&c->chunk[i], &c->chunk_len[i]);
-    if (st != FC_OK) {
-        inf->code = fc_cli_exit_code(st);
-        snprintf(inf->message, sizeof inf->message, "%s", err.msg);
-    } else {
-        const fc_image_report *r = fc_image_result_report(res);
-        inf->report = *r;
-        inf->decoded = 1;
-        if (mem) {
-            fc_run_csv_report(mem, c->images[i], r);
-            fc_run_csv_calibration(mem, c->images[i], r);
-        }
-        if (r->verdict == FC_IMAGE_NO_TARGET) {
-            inf->code = FC_EXIT_NO_TARGET;
-            snprintf(inf->message, sizeof inf->message, "%s: calibration target refused: %s",
-                     c->images[i], r->verdict_reason);
-        } else if (r->verdict == FC_IMAGE_NO_PARTICLES) {
-            inf->code = FC_EXIT_NO_PARTICLES;
-            snprintf(inf->message, sizeof inf->message, "%s: no particles found: %s", c->images[i],
-                     r->verdict_reason);
-        } else if (r->verdict == FC_IMAGE_NO_BACKGROUND) {
-            inf->code = FC_EXIT_NO_BACKGROUND;
-            snprintf(inf->message, sizeof inf->message, "%s: %s", c->images[i], r->verdict_reason);
-        } else {
-            inf->particles = fc_image_result_count(res);
-            if (mem)
-                fc_run_csv_rows(mem, c->images[i], res, c->mm);
-            if (r->segmentation_warning && !c->quiet) {
-                pthread_mutex_lock(&c->lock);
-                fc_cli_errorf(c->cmd, "warning: %s: %s", c->images[i], r->segmentation_reason);
-                pthread_mutex_unlock(&c->lock);
-            }
-        }
-        if (c->overlay_dir) {
-            inf->overlay = overlay_name(c->overlay_dir, i, c->images[i]);
-            char msg[400];
-            int orc = inf->overlay ? write_png(c->cmd, res, inf->overlay, msg, sizeof msg)
-                                   : FC_EXIT_INTERNAL;
-            if (orc) {
-                free(inf->overlay);
-                inf->overlay = NULL;
-                if (!inf->code) {
-                    inf->code = orc;
-                    snprintf(inf->message, sizeof inf->message, "%s", msg);
-                }
-            }
-        }
-    }
-    if (mem)
-        fclose(mem);
+    fc_status st = fc_image_measure_file(c->images[i], &c->opt, &res, &err);
+    if (st != FC_OK)
+        tell(c, &c->info[i], fc_cli_exit_code(st), "%s", err.msg[0] ? err.msg : fc_strerror(st));
     else
-        inf->code = inf->code ? inf->code : FC_EXIT_INTERNAL;
+        take_result(c, i, res);
     fc_image_result_free(res);
-    if (inf->code && !c->quiet) {
-        pthread_mutex_lock(&c->lock);
-        fc_cli_errorf(c->cmd, "%s", inf->message);
-        pthread_mutex_unlock(&c->lock);
-    }
 }
 
 static void *worker(void *arg)
 {
     run_ctx *c = arg;
-    for (;;) {
-        pthread_mutex_lock(&c->lock);
-        int i = c->next < c->n ? c->next++ : -1;
-        pthread_mutex_unlock(&c->lock);
-        if (i < 0)
-            return NULL;
+    for (int i = 0; i < c->n; i++) {
         measure_one(c, i);
         pthread_mutex_lock(&c->lock);
         c->done++;
         pthread_mutex_unlock(&c->lock);
     }
+    return NULL;
 }
 
-int fc_run_measure(const char *cmd, char *const *images, int n, const fc_image_options *opt,
-                   double mm_per_px, FILE *csv, const char *overlay_dir, int threads, int progress,
-                   int quiet, fc_run_image *info)
+/* The progress line, redrawn every 0.1 s until every image is measured. */
+static void progress(run_ctx *c)
 {
-    run_ctx c = {cmd,
-                 images,
-                 n,
-                 opt,
-                 mm_per_px,
-                 overlay_dir,
-                 quiet,
-                 info,
-                 NULL,
-                 NULL,
-                 0,
-                 0,
-                 PTHREAD_MUTEX_INITIALIZER};
+    for (;;) {
+        pthread_mutex_lock(&c->lock);
+        int d = c->done;
+        fprintf(stderr, "\rfeedcov %s: measured %d of %d images", c->spec->cmd, d, c->n);
+        pthread_mutex_unlock(&c->lock);
+        if (d >= c->n)
+            break;
+        struct timespec ts = {0, 100000000};
+        nanosleep(&ts, NULL);
+    }
+    fputc('\n', stderr);
+}
+
+int fc_run_measure(const fc_run_spec *spec, char *const *images, int n, fc_run_image *info)
+{
+    run_ctx c = {spec, *spec->opt, images, n, info, 0, PTHREAD_MUTEX_INITIALIZER};
+    c.opt.threads = spec->threads;
     memset(info, 0, (size_t)n * sizeof *info);
     for (int i = 0; i < n; i++)
         info[i].path = images[i];
-    c.chunk = calloc((size_t)n, sizeof *c.chunk);
-    c.chunk_len = calloc((size_t)n, sizeof *c.chunk_len);
-    if (!c.chunk || !c.chunk_len) {
-        free(c.chunk);
-        free(c.chunk_len);
-        for (int i = 0; i < n; i++) {
-            info[i].code = FC_EXIT_INTERNAL;
-            snprintf(info[i].message, sizeof info[i].message, "out of memory");
-        }
-        return 0;
-    }
-    /* One image at a time, each measured on `threads` cores (0: all), which keeps the
-     * memory to one decoded image. The worker thread keeps the progress line and the
-     * ordered table. */
-    int nt = 1;
-    fc_image_options o = *opt;
-    o.threads = threads;
-    c.opt = &o;
-    pthread_t *tid = malloc((size_t)nt * sizeof *tid);
-    int started = 0;
-    for (int t = 0; tid && t < nt; t++)
-        if (pthread_create(&tid[t], NULL, worker, &c) == 0)
-            started++;
-    if (started == 0)
+    /* One image at a time, each measured on spec->threads cores (0: all), which keeps the
+     * memory to one decoded image; with a progress line, on a thread of its own while
+     * this one draws the line. */
+    pthread_t tid;
+    if (spec->progress && pthread_create(&tid, NULL, worker, &c) == 0) {
+        progress(&c);
+        pthread_join(tid, NULL);
+    } else {
         worker(&c);
-    if (progress) {
-        for (;;) {
-            pthread_mutex_lock(&c.lock);
-            int d = c.done;
-            pthread_mutex_unlock(&c.lock);
-            fprintf(stderr, "\rfeedcov %s: measured %d of %d images", cmd, d, n);
-            if (d >= n)
-                break;
-            struct timespec ts = {0, 100000000};
-            nanosleep(&ts, NULL);
-        }
-        fputc('\n', stderr);
     }
-    for (int t = 0; t < started; t++)
-        pthread_join(tid[t], NULL);
-    free(tid);
     int measured = 0;
-    for (int i = 0; i < n; i++) {
-        if (c.chunk[i])
-            fwrite(c.chunk[i], 1, c.chunk_len[i], csv);
-        free(c.chunk[i]);
-        if (!info[i].code)
-            measured++;
-    }
-    free(c.chunk);
-    free(c.chunk_len);
+    for (int i = 0; i < n; i++)
+        measured += info[i].measured;
     return measured;
 }
 

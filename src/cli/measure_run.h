@@ -11,24 +11,49 @@
 /* What happened to one image. */
 typedef struct fc_run_image {
     const char *path;
-    int code;               /* 0, or the exit code of its failure (cli.h) */
-    char message[400];      /* the one-line message when code != 0 */
+    int code;               /* 0, or the exit code of its first failure (cli.h) */
+    char message[400];      /* the one-line message of that failure when code != 0 */
     fc_image_report report; /* valid when the image was decoded */
     int decoded;
+    int measured; /* its rows are in the table (its overlay may still have failed) */
     size_t particles;
     char *overlay; /* path of its overlay PNG (malloc'd), or NULL */
 } fc_run_image;
 
-/* Measures n images one after the other, each on `threads` cores (0: all), writes the
- * particle table (header, a comment line per image, one row per particle, in image
- * order whatever the thread count) to csv, and, if overlay_dir is non-NULL, one overlay
- * PNG per image into it as NNN-BASENAME.png (NNN the image's position, so that equal base
- * names do not collide). mm_per_px <= 0: no scale. progress: a progress line on stderr.
- * Fills info[0..n-1]; returns the number of images that gave particles. Messages for
- * failed images are printed on stderr as they are found, unless quiet. */
-int fc_run_measure(const char *cmd, char *const *images, int n, const fc_image_options *opt,
-                   double mm_per_px, FILE *csv, const char *overlay_dir, int threads, int progress,
-                   int quiet, fc_run_image *info);
+/* How the overlays of fc_run_spec.overlay are named. */
+typedef enum fc_run_overlay_names {
+    FC_RUN_OVERLAY_FILE,     /* one image: overlay is the file (or "-", standard output) */
+    FC_RUN_OVERLAY_BASENAME, /* overlay is a folder: DIR/BASENAME.overlay.png (measure) */
+    FC_RUN_OVERLAY_NUMBERED  /* DIR/NNN-BASENAME.png, NNN the image's position, so that
+                              * equal base names do not collide (analyze) */
+} fc_run_overlay_names;
+
+/* What to measure with, and where the results go. */
+typedef struct fc_run_spec {
+    const char *cmd;             /* the command, in messages */
+    const fc_image_options *opt; /* its threads member is replaced by threads */
+    double mm_per_px;            /* <= 0: no scale */
+    int threads;                 /* cores per image (0: all) */
+    FILE *csv;                   /* the particle table (the header written by the caller) */
+    FILE *outlines;              /* or NULL: the measured particles' outlines (outline.h;
+                                  * the header written by the caller) */
+    const char *overlay;         /* or NULL: where the overlay PNGs go (overlay_names) */
+    fc_run_overlay_names overlay_names;
+    int progress; /* a progress line on stderr */
+    int verbose;  /* a line on stderr per image measured (and its calibration's) */
+    int quiet;    /* no messages about failed images nor warnings (a file that cannot be
+                   * written is told whatever quiet says) */
+} fc_run_spec;
+
+/* Measures n images one after the other, in their order, each on spec->threads cores.
+ * For each image: its comment lines in spec->csv (what the pipeline found, the
+ * calibration); unless its verdict refused it, its rows there and its outlines in
+ * spec->outlines; its overlay, if asked for, even when refused (it shows why). Messages
+ * for a failed image appear on stderr as it is found (unless quiet). Write errors of csv
+ * and outlines are the caller's to see (ferror, fclose). Fills info[0..n-1]; returns the
+ * number of images whose rows are in the table. Not thread-safe (one call at a time: the
+ * progress line). */
+int fc_run_measure(const fc_run_spec *spec, char *const *images, int n, fc_run_image *info);
 
 /* Frees what fc_run_measure allocated in info. */
 void fc_run_images_free(fc_run_image *info, int n);
