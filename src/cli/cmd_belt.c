@@ -11,6 +11,7 @@
 
 #include "belt_html.h"
 #include "cli.h"
+#include "image_opts.h"
 #include "outputs.h"
 #include "feedcov/belt.h"
 #include "feedcov/image.h"
@@ -106,21 +107,6 @@ typedef struct belt_args {
     int nimages;
 } belt_args;
 
-static int parse_switch(const char *opt, const char *v, fc_image_switch *out)
-{
-    if (strcmp(v, "auto") == 0)
-        *out = FC_IMAGE_AUTO;
-    else if (strcmp(v, "on") == 0)
-        *out = FC_IMAGE_ON;
-    else if (strcmp(v, "off") == 0)
-        *out = FC_IMAGE_OFF;
-    else {
-        fc_cli_errorf(CMD, "%s: '%s' is not one of auto, on, off", opt, v);
-        return 0;
-    }
-    return 1;
-}
-
 /* A positive finite number for option opt, or a message and 0. */
 static int positive(const char *opt, const char *text, double *out, int *rc)
 {
@@ -153,9 +139,7 @@ static int parse_value(int c, const char *arg, belt_args *a)
         a->every = u;
         return -1;
     case OPT_SCALE:
-        if (!positive("--scale", arg, &a->mm_per_px, &rc))
-            return rc;
-        return fc_cli_check_pixel_size(CMD, 0, a->mm_per_px, a->mm_per_px) ? -1 : FC_EXIT_INVALID;
+        return fc_run_parse_pixel_size(CMD, 0, arg, &a->mm_per_px);
     case OPT_WIDTH:
         return positive("--belt-width", arg, &a->width, &rc) ? -1 : rc;
     case OPT_SPEED:
@@ -179,46 +163,52 @@ static int parse_value(int c, const char *arg, belt_args *a)
         a->bo.level = v;
         return -1;
     case OPT_THRESHOLD:
-        if (!fc_cli_parse_double(CMD, "--threshold", arg, &v))
-            return FC_EXIT_USAGE;
-        if (!(v > 0.0 && v < 1.8)) {
-            fc_cli_errorf(CMD, "--threshold: %g is outside (0, 1.8) (a fraction of full scale)", v);
-            return FC_EXIT_INVALID;
-        }
-        a->opt.threshold = v;
-        return -1;
+        return fc_run_parse_threshold(CMD, arg, &a->opt.threshold);
     case OPT_MIN_AREA:
-        if (!fc_cli_parse_double(CMD, "--min-area", arg, &v))
-            return FC_EXIT_USAGE;
-        if (!(v >= 1.0)) {
-            fc_cli_errorf(CMD, "--min-area: %g must be >= 1 pixel", v);
-            return FC_EXIT_INVALID;
-        }
-        a->opt.min_area_px = v;
-        return -1;
+        return fc_run_parse_min_area(CMD, arg, &a->opt.min_area_px);
     case OPT_MAX_PIXELS:
-        if (!fc_cli_parse_size(CMD, "--max-pixels", arg, 1ull << 40, &u))
-            return FC_EXIT_USAGE;
-        if (u < 1) {
-            fc_cli_errorf(CMD, "--max-pixels: must be at least 1");
-            return FC_EXIT_INVALID;
-        }
-        a->opt.max_pixels = u;
-        return -1;
+        return fc_run_parse_max_pixels(CMD, arg, &a->opt.max_pixels);
     case OPT_THREADS:
         if (!fc_cli_parse_size(CMD, "--threads", arg, 1024, &u))
             return FC_EXIT_USAGE;
         a->opt.threads = (int)u;
         return -1;
     case OPT_BACKGROUND:
-        return parse_switch("--background", arg, &a->opt.background) ? -1 : FC_EXIT_USAGE;
+        return fc_run_parse_switch(CMD, "--background", arg, &a->opt.background);
     case OPT_LIGHTING:
-        return parse_switch("--lighting", arg, &a->opt.lighting) ? -1 : FC_EXIT_USAGE;
+        return fc_run_parse_switch(CMD, "--lighting", arg, &a->opt.lighting);
     case OPT_FAINT:
-        return parse_switch("--faint", arg, &a->opt.faint) ? -1 : FC_EXIT_USAGE;
+        return fc_run_parse_switch(CMD, "--faint", arg, &a->opt.faint);
     default:
         return FC_EXIT_INTERNAL;
     }
+}
+
+/* The options together: frames to measure, --every with a video, one feed, a belt with
+ * a feed. -1, or an exit code. */
+static int check_args(const belt_args *a, int have_every)
+{
+    if (a->nimages == 0 && !a->video) {
+        fc_cli_errorf(CMD, "no image or --video given (see feedcov belt --help)");
+        return FC_EXIT_USAGE;
+    }
+    if (have_every && !a->video) {
+        fc_cli_errorf(CMD, "--every applies to --video only");
+        return FC_EXIT_USAGE;
+    }
+    if (a->feed && a->report) {
+        fc_cli_errorf(CMD, "--feed and --report: give at most one");
+        return FC_EXIT_USAGE;
+    }
+    if ((a->width > 0) != (a->speed > 0)) {
+        fc_cli_errorf(CMD, "--belt-width and --belt-speed: give both or neither");
+        return FC_EXIT_USAGE;
+    }
+    if (a->width > 0 && !a->feed && !a->report) {
+        fc_cli_errorf(CMD, "--belt-width and --belt-speed need the feed (--feed or --report)");
+        return FC_EXIT_USAGE;
+    }
+    return -1;
 }
 
 /* Returns -1 to go on, else an exit code. */
@@ -301,27 +291,7 @@ static int parse_args(int argc, char **argv, belt_args *a)
     }
     a->images = argv + optind;
     a->nimages = argc - optind;
-    if (a->nimages == 0 && !a->video) {
-        fc_cli_errorf(CMD, "no image or --video given (see feedcov belt --help)");
-        return FC_EXIT_USAGE;
-    }
-    if (have_every && !a->video) {
-        fc_cli_errorf(CMD, "--every applies to --video only");
-        return FC_EXIT_USAGE;
-    }
-    if (a->feed && a->report) {
-        fc_cli_errorf(CMD, "--feed and --report: give at most one");
-        return FC_EXIT_USAGE;
-    }
-    if ((a->width > 0) != (a->speed > 0)) {
-        fc_cli_errorf(CMD, "--belt-width and --belt-speed: give both or neither");
-        return FC_EXIT_USAGE;
-    }
-    if (a->width > 0 && !a->feed && !a->report) {
-        fc_cli_errorf(CMD, "--belt-width and --belt-speed need the feed (--feed or --report)");
-        return FC_EXIT_USAGE;
-    }
-    return -1;
+    return check_args(a, have_every);
 }
 
 /* The frames measured so far. */
