@@ -492,7 +492,7 @@ int fc_cli_out_open(fc_cli_out *o, const char *cmd, const char *path)
         o->path = o->tmp = NULL;
         return 0;
     }
-    /* 256 kB writes instead of 4 kB (a 5000-particle table was 215 write calls); glibc
+    /* 256 kB writes instead of 4 kB, so that a large table takes few write calls; glibc
      * ignores the size unless given the buffer */
     o->buf = malloc((size_t)1 << 18);
     if (o->buf)

@@ -18,9 +18,8 @@ blob_set::blob_set(const cv::Mat &mask, const fc_image_options &o, const shadow_
     : o_(o), mask_(mask), sc_(sc), W_(mask.cols), H_(mask.rows)
 {
     /* two bands per thread: cv::findContours copies its input, and a thread's second band
-     * reuses the memory of its first's copy instead of faulting in fresh pages (24 Mpx
-     * bench: the blobs stage 0.066-0.096 s with one band per thread, 0.053-0.061 s with
-     * two, 0.070-0.077 s with four, where more rows are traced again round the cuts) */
+     * reuses the memory of its first's copy instead of faulting in fresh pages; more bands
+     * trace more rows again round the cuts (docs/performance.md has the figures) */
     outer_contours(mask, cs_, std::min(2 * thread_budget::current(), 8));
     for (size_t i = 0; i < cs_.size(); i++) {
         cv::Rect b = cv::boundingRect(cs_[i]);
