@@ -99,6 +99,72 @@ typedef struct fit_args {
     fc_fit_options fo;
 } fit_args;
 
+/* The statistics' options: -1, or an exit code. */
+static int parse_stats(int c, const char *arg, fc_fit_options *fo)
+{
+    unsigned long long v;
+    switch (c) {
+    case OPT_BOOT:
+        if (!fc_cli_parse_size(CMD, "--bootstrap", arg, 1000000, &v))
+            return FC_EXIT_USAGE;
+        if (v < 20) {
+            fc_cli_errorf(CMD, "--bootstrap: %llu resamples: give at least 20", v);
+            return FC_EXIT_INVALID;
+        }
+        fo->bootstrap = (size_t)v;
+        return -1;
+    case OPT_GOF:
+        if (!fc_cli_parse_size(CMD, "--gof-resamples", arg, 1000000, &v))
+            return FC_EXIT_USAGE;
+        if (v < 19) {
+            fc_cli_errorf(CMD, "--gof-resamples: %llu resamples: give at least 19", v);
+            return FC_EXIT_INVALID;
+        }
+        fo->gof_resamples = (size_t)v;
+        return -1;
+    case OPT_GOF_STOP:
+        if (!fc_cli_parse_size(CMD, "--gof-stop", arg, 1000000, &v))
+            return FC_EXIT_USAGE;
+        fo->gof_stop = (size_t)v;
+        return -1;
+    case OPT_THREADS:
+        if (!fc_cli_parse_size(CMD, "--threads", arg, 1024, &v))
+            return FC_EXIT_USAGE;
+        if (v < 1) {
+            fc_cli_errorf(CMD, "--threads: 0 threads: give 1 to 1024");
+            return FC_EXIT_INVALID;
+        }
+        fo->threads = (unsigned)v;
+        return -1;
+    case OPT_SEED:
+        if (!fc_cli_parse_size(CMD, "--seed", arg, 0xFFFFFFFFull, &v))
+            return FC_EXIT_USAGE;
+        fo->seed = (unsigned long)v;
+        return -1;
+    case OPT_LEVEL:
+        if (!fc_cli_parse_double(CMD, "--level", arg, &fo->level))
+            return FC_EXIT_USAGE;
+        if (!(fo->level >= 0.5 && fo->level < 1.0)) {
+            fc_cli_errorf(CMD, "--level: %g is invalid: give a level in [0.5, 1)", fo->level);
+            return FC_EXIT_INVALID;
+        }
+        return -1;
+    case OPT_PRECISION:
+        if (!fc_cli_parse_double(CMD, "--precision", arg, &fo->precision))
+            return FC_EXIT_USAGE;
+        if (!(fo->precision > 0.0 && fo->precision < 1.0)) {
+            fc_cli_errorf(CMD,
+                          "--precision: %g is invalid: give a relative half-width in "
+                          "(0, 1)",
+                          fo->precision);
+            return FC_EXIT_INVALID;
+        }
+        return -1;
+    default:
+        return FC_EXIT_INTERNAL;
+    }
+}
+
 static int parse_args(int argc, char **argv, fit_args *a)
 {
     static const struct option longopts[] = {{"bootstrap", required_argument, NULL, OPT_BOOT},
@@ -118,8 +184,7 @@ static int parse_args(int argc, char **argv, fit_args *a)
     a->fo.threads = fc_cli_fit_threads(0);
     opterr = 0;
     optind = 1;
-    int c;
-    unsigned long long v;
+    int c, rc;
     while ((c = getopt_long(argc, argv, ":ho:", longopts, NULL)) != -1) {
         switch (c) {
         case 'h':
@@ -127,62 +192,6 @@ static int parse_args(int argc, char **argv, fit_args *a)
             return FC_EXIT_OK;
         case 'o':
             a->output = optarg;
-            break;
-        case OPT_BOOT:
-            if (!fc_cli_parse_size(CMD, "--bootstrap", optarg, 1000000, &v))
-                return FC_EXIT_USAGE;
-            if (v < 20) {
-                fc_cli_errorf(CMD, "--bootstrap: %llu resamples: give at least 20", v);
-                return FC_EXIT_INVALID;
-            }
-            a->fo.bootstrap = (size_t)v;
-            break;
-        case OPT_GOF:
-            if (!fc_cli_parse_size(CMD, "--gof-resamples", optarg, 1000000, &v))
-                return FC_EXIT_USAGE;
-            if (v < 19) {
-                fc_cli_errorf(CMD, "--gof-resamples: %llu resamples: give at least 19", v);
-                return FC_EXIT_INVALID;
-            }
-            a->fo.gof_resamples = (size_t)v;
-            break;
-        case OPT_GOF_STOP:
-            if (!fc_cli_parse_size(CMD, "--gof-stop", optarg, 1000000, &v))
-                return FC_EXIT_USAGE;
-            a->fo.gof_stop = (size_t)v;
-            break;
-        case OPT_THREADS:
-            if (!fc_cli_parse_size(CMD, "--threads", optarg, 1024, &v))
-                return FC_EXIT_USAGE;
-            if (v < 1) {
-                fc_cli_errorf(CMD, "--threads: 0 threads: give 1 to 1024");
-                return FC_EXIT_INVALID;
-            }
-            a->fo.threads = (unsigned)v;
-            break;
-        case OPT_SEED:
-            if (!fc_cli_parse_size(CMD, "--seed", optarg, 0xFFFFFFFFull, &v))
-                return FC_EXIT_USAGE;
-            a->fo.seed = (unsigned long)v;
-            break;
-        case OPT_LEVEL:
-            if (!fc_cli_parse_double(CMD, "--level", optarg, &a->fo.level))
-                return FC_EXIT_USAGE;
-            if (!(a->fo.level >= 0.5 && a->fo.level < 1.0)) {
-                fc_cli_errorf(CMD, "--level: %g is invalid: give a level in [0.5, 1)", a->fo.level);
-                return FC_EXIT_INVALID;
-            }
-            break;
-        case OPT_PRECISION:
-            if (!fc_cli_parse_double(CMD, "--precision", optarg, &a->fo.precision))
-                return FC_EXIT_USAGE;
-            if (!(a->fo.precision > 0.0 && a->fo.precision < 1.0)) {
-                fc_cli_errorf(CMD,
-                              "--precision: %g is invalid: give a relative half-width in "
-                              "(0, 1)",
-                              a->fo.precision);
-                return FC_EXIT_INVALID;
-            }
             break;
         case OPT_PLOTS:
             a->plots = optarg;
@@ -194,9 +203,12 @@ static int parse_args(int argc, char **argv, fit_args *a)
             fc_cli_errorf(CMD, "option %s needs a value (see feedcov fit --help)",
                           argv[optind - 1]);
             return FC_EXIT_USAGE;
-        default:
+        case '?':
             fc_cli_bad_option(CMD, longopts, argv[optind - 1]);
             return FC_EXIT_USAGE;
+        default:
+            if ((rc = parse_stats(c, optarg, &a->fo)) >= 0)
+                return rc;
         }
     }
     if (optind >= argc) {
@@ -394,33 +406,23 @@ static void print_table(FILE *fp, const char *input, const fc_fit_result *r,
 }
 
 /* The plots: histograms of A and s with their fits, and the coverage curves. */
-int fc_cli_fit_plots(const char *dir, size_t n, const double *area, const double *perim,
-                     const double *weight, const fc_fit_result *r, const fc_fit_options *fo)
+/* The area and shape-factor histograms with their fitted densities, as dir/area and
+ * dir/shape. 0, or an exit code. */
+static int plot_histograms(const char *dir, size_t n, const double *area, const double *perim,
+                           const double *weight, const fc_fit_result *r)
 {
-    if (mkdir(dir, 0777) != 0 && errno != EEXIST) {
-        fc_cli_errorf(CMD, "--plots: cannot create directory %s: %s", dir, strerror(errno));
-        return FC_EXIT_WRITE;
-    }
     size_t len = strlen(dir) + 32;
     char *base = malloc(len);
     double *s = malloc(n * sizeof *s);
-    enum { NC = 3, NP = 201 };
-    double *om = malloc(NP * sizeof *om), *cf = malloc(NC * NP * sizeof *cf),
-           *cs = malloc(NC * NP * sizeof *cs);
-    fc_point *pt = malloc(NP * sizeof *pt);
-    double *band = malloc(4 * NP * sizeof *band);
-    fc_feed *feeds[NC] = {NULL, NULL, NULL};
-    int rc = FC_EXIT_OK;
-    char msg[512];
-    fc_error err = {{0}};
-    if (!base || !s || !om || !cf || !cs || !pt || !band) {
+    if (!base || !s) {
+        free(base);
+        free(s);
         fc_cli_errorf(CMD, "out of memory for the plots");
-        rc = FC_EXIT_INTERNAL;
-        goto done;
+        return FC_EXIT_INTERNAL;
     }
     for (size_t i = 0; i < n; i++)
         s[i] = perim[i] / sqrt(4.0 * M_PI * area[i]);
-    char label[3][128];
+    char label[2][128];
     snprintf(label[0], sizeof label[0], "A ~ LN(%.3f, %.3f)", r->area.mu, r->area.sigma);
     fc_plot_hist ha = {area,
                        weight,
@@ -441,43 +443,80 @@ int fc_cli_fit_plots(const char *dir, size_t n, const double *area, const double
                        "shape factor s = P / sqrt(4#gpA)",
                        "Shape factor distribution (cf. Fig. 6)",
                        label[1]};
+    char msg[512];
+    int rc = FC_EXIT_OK;
     snprintf(base, len, "%s/area", dir);
     if (!fc_plot_histogram(base, &ha, msg, sizeof msg)) {
-        fc_cli_errorf(CMD, "--plots: %s", msg);
         rc = FC_EXIT_WRITE;
-        goto done;
+    } else {
+        snprintf(base, len, "%s/shape", dir);
+        if (!fc_plot_histogram(base, &hs, msg, sizeof msg))
+            rc = FC_EXIT_WRITE;
     }
-    snprintf(base, len, "%s/shape", dir);
-    if (!fc_plot_histogram(base, &hs, msg, sizeof msg)) {
+    if (rc)
         fc_cli_errorf(CMD, "--plots: %s", msg);
-        rc = FC_EXIT_WRITE;
-        goto done;
-    }
-    fc_status st = fc_feed_empirical(n, area, perim, weight, &fo->feed, &feeds[0], &err);
+    free(base);
+    free(s);
+    return rc;
+}
+
+enum { NC = 3, NP = 201 }; /* the coverage plot: curves, points per curve */
+
+/* The free and sticking coverage curves at the np omegas om of the empirical feed, the
+ * independent and the correlated lognormal fit into cf and cs (NC x np each). */
+static fc_status coverage_curves(size_t n, const double *area, const double *perim,
+                                 const double *weight, const fc_fit_result *r,
+                                 const fc_fit_options *fo, const double *om, double *cf, double *cs,
+                                 fc_error *err)
+{
+    fc_feed *feeds[NC] = {NULL, NULL, NULL};
+    fc_point *pt = malloc(NP * sizeof *pt);
+    if (!pt)
+        return fc_error_set(err, FC_ENOMEM, "out of memory for the plots");
+    fc_status st = fc_feed_empirical(n, area, perim, weight, &fo->feed, &feeds[0], err);
     if (st == FC_OK)
         st = fc_feed_lognormal(r->area.mu, r->area.sigma, r->shape.mu, r->shape.sigma, &fo->feed,
-                               &feeds[1], &err);
+                               &feeds[1], err);
     if (st == FC_OK)
         st = fc_fit_feed_correlated(r->area.mu, r->area.sigma, r->shape.mu, r->shape.sigma,
-                                    r->pearson, fo->copula_nodes, &fo->feed, &feeds[2], &err);
-    double wmax = fmax(1.0, 5.0 * r->empirical.omega_opt);
-    for (size_t i = 0; i < NP; i++)
-        om[i] = wmax * (double)i / (NP - 1);
+                                    r->pearson, fo->copula_nodes, &fo->feed, &feeds[2], err);
     for (size_t k = 0; k < NC && st == FC_OK; k++) {
-        st = fc_predict_curve(feeds[k], NP, om, pt, &err);
+        st = fc_predict_curve(feeds[k], NP, om, pt, err);
         for (size_t i = 0; i < NP && st == FC_OK; i++) {
             cf[k * NP + i] = pt[i].rho_free;
             cs[k * NP + i] = pt[i].rho_stick;
         }
     }
-    if (st != FC_OK) {
-        rc = fc_cli_fail(CMD, st, &err);
+    for (size_t k = 0; k < NC; k++)
+        fc_feed_free(feeds[k]);
+    free(pt);
+    return st;
+}
+
+/* The coverage plot (dir/coverage): the three curves, the empirical one's pointwise
+ * bootstrap band (the fit's first resamples) and the optimum with its intervals. 0, or an
+ * exit code. */
+static int plot_coverage(const char *dir, size_t n, const double *area, const double *perim,
+                         const double *weight, const fc_fit_result *r, const fc_fit_options *fo)
+{
+    size_t len = strlen(dir) + 32;
+    char *base = malloc(len);
+    double *om = malloc(NP * sizeof *om), *cf = malloc(NC * NP * sizeof *cf),
+           *cs = malloc(NC * NP * sizeof *cs), *band = malloc(4 * NP * sizeof *band);
+    int rc = FC_EXIT_OK;
+    fc_error err = {{0}};
+    if (!base || !om || !cf || !cs || !band) {
+        fc_cli_errorf(CMD, "out of memory for the plots");
+        rc = FC_EXIT_INTERNAL;
         goto done;
     }
-    /* pointwise bootstrap band of the empirical curves (the first resamples of the fit) */
+    double wmax = fmax(1.0, 5.0 * r->empirical.omega_opt);
+    for (size_t i = 0; i < NP; i++)
+        om[i] = wmax * (double)i / (NP - 1);
+    fc_status st = coverage_curves(n, area, perim, weight, r, fo, om, cf, cs, &err);
     size_t nb = r->resamples < 1000 ? r->resamples : 1000;
     int has_band = nb >= 2;
-    if (has_band)
+    if (st == FC_OK && has_band)
         st = fc_fit_bootstrap_curves(n, area, perim, weight, fo, nb, NP, om, band, band + NP,
                                      band + 2 * NP, band + 3 * NP, &err);
     if (st != FC_OK) {
@@ -494,7 +533,7 @@ int fc_cli_fit_plots(const char *dir, size_t n, const double *area, const double
         r->empirical.omega_opt,     {r->omega_opt_ci[0], r->omega_opt_ci[1]},
         r->empirical.rho_free_max,  {r->rho_free_max_ci[0], r->rho_free_max_ci[1]},
         r->empirical.rho_stick_max, {r->rho_stick_max_ci[0], r->rho_stick_max_ci[1]}};
-    char title[200];
+    char title[200], msg[512];
     snprintf(title, sizeof title,
              "#gr#dfree#u and #gr#dstick#u (cf. Figs 7-10), %zu particles, %g%% bootstrap", n,
              100.0 * r->level);
@@ -504,16 +543,67 @@ int fc_cli_fit_plots(const char *dir, size_t n, const double *area, const double
         rc = FC_EXIT_WRITE;
     }
 done:
-    for (size_t k = 0; k < NC; k++)
-        fc_feed_free(feeds[k]);
     free(base);
-    free(s);
     free(om);
     free(cf);
     free(cs);
-    free(pt);
     free(band);
     return rc;
+}
+
+int fc_cli_fit_plots(const char *dir, size_t n, const double *area, const double *perim,
+                     const double *weight, const fc_fit_result *r, const fc_fit_options *fo)
+{
+    if (mkdir(dir, 0777) != 0 && errno != EEXIST) {
+        fc_cli_errorf(CMD, "--plots: cannot create directory %s: %s", dir, strerror(errno));
+        return FC_EXIT_WRITE;
+    }
+    int rc = plot_histograms(dir, n, area, perim, weight, r);
+    return rc ? rc : plot_coverage(dir, n, area, perim, weight, r, fo);
+}
+
+/* Outputs that would overwrite each other or the table, refused before any work. 0, or an
+ * exit code. */
+static int check_outputs(const fit_args *a)
+{
+    fc_cli_paths ps = {0}; /* no output over another or over the table */
+    fc_cli_paths_add(&ps, a->output ? "-o" : "the results", a->output ? a->output : "-", 0, 0);
+    static const char *const plots[] = {"area.png",  "area.svg",     "shape.png",
+                                        "shape.svg", "coverage.png", "coverage.svg"};
+    for (size_t i = 0; a->plots && i < sizeof plots / sizeof plots[0]; i++)
+        fc_cli_paths_add_in(&ps, "--plots", a->plots, plots[i], NULL);
+    fc_cli_paths_add(&ps, NULL, a->input, 0, 1);
+    return fc_cli_paths_check(CMD, &ps);
+}
+
+/* The table or the JSON (with the warning of a small sample) into -o or standard output,
+ * whole or not at all. 0, or an exit code. */
+static int write_result(const fit_args *a, const char *name, const fc_fit_result *r, cJSON *root,
+                        const char *bnote)
+{
+    fc_cli_out out;
+    if (!fc_cli_out_open(&out, CMD, a->output))
+        return FC_EXIT_WRITE;
+    if (a->json) {
+        char *text = cJSON_Print(root);
+        if (!text) {
+            fc_cli_out_abort(&out);
+            fc_cli_errorf(CMD, "out of memory formatting the output");
+            return FC_EXIT_INTERNAL;
+        }
+        fputs(text, out.fp);
+        fputc('\n', out.fp);
+        free(text);
+    } else {
+        print_table(out.fp, name, r, &a->fo);
+        if (bnote[0])
+            fprintf(out.fp, "%swarning: %s\n",
+                    cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(root, "warnings")) > 1
+                        ? ""
+                        : "\n",
+                    bnote);
+    }
+    return fc_cli_out_commit(&out, CMD) ? FC_EXIT_OK : FC_EXIT_WRITE;
 }
 
 int fc_cmd_fit(int argc, char **argv)
@@ -522,14 +612,7 @@ int fc_cmd_fit(int argc, char **argv)
     int rc = parse_args(argc, argv, &a);
     if (rc >= 0)
         return rc;
-    fc_cli_paths ps = {0}; /* no output over another or over the table */
-    fc_cli_paths_add(&ps, a.output ? "-o" : "the results", a.output ? a.output : "-", 0, 0);
-    static const char *const plots[] = {"area.png",  "area.svg",     "shape.png",
-                                        "shape.svg", "coverage.png", "coverage.svg"};
-    for (size_t i = 0; a.plots && i < sizeof plots / sizeof plots[0]; i++)
-        fc_cli_paths_add_in(&ps, "--plots", a.plots, plots[i], NULL);
-    fc_cli_paths_add(&ps, NULL, a.input, 0, 1);
-    if ((rc = fc_cli_paths_check(CMD, &ps)) != 0)
+    if ((rc = check_outputs(&a)) != 0)
         return rc;
     fc_error err = {{0}};
     fc_csv_column spec[3] = {
@@ -541,6 +624,7 @@ int fc_cmd_fit(int argc, char **argv)
     if (st != FC_OK)
         return fc_cli_fail(CMD, st, &err);
     fc_fit_result *r = malloc(sizeof *r);
+    cJSON *root = NULL;
     if (!r) {
         st = fc_error_set(&err, FC_ENOMEM, "out of memory");
     } else {
@@ -552,65 +636,28 @@ int fc_cmd_fit(int argc, char **argv)
         }
     }
     if (st != FC_OK) {
-        for (int i = 0; i < 3; i++)
-            free(col[i]);
-        free(r);
-        return fc_cli_fail(CMD, st, &err);
+        rc = fc_cli_fail(CMD, st, &err);
+        goto done;
     }
     char bnote[300] = ""; /* too few particles for the bootstrap intervals: said, in the output */
     if (a.fo.bootstrap &&
         fc_boot_too_small(n, col[0], col[1], col[2], a.fo.level, bnote, sizeof bnote))
         fc_cli_errorf(CMD, "warning: %s", bnote);
-    cJSON *root = result_json(name, r, &a.fo);
+    root = result_json(name, r, &a.fo);
     if (root && bnote[0])
         cJSON_AddItemToArray(cJSON_GetObjectItemCaseSensitive(root, "warnings"),
                              cJSON_CreateString(bnote));
     if (!root || !all_finite(root)) {
         fc_cli_errorf(CMD, root ? "a result is not finite (please report this)"
                                 : "out of memory formatting the output");
-        cJSON_Delete(root);
-        for (int i = 0; i < 3; i++)
-            free(col[i]);
-        free(r);
-        return root ? FC_EXIT_NUMERIC : FC_EXIT_INTERNAL;
+        rc = root ? FC_EXIT_NUMERIC : FC_EXIT_INTERNAL;
+        goto done;
     }
-    rc = FC_EXIT_OK;
     if (a.plots)
         rc = fc_cli_fit_plots(a.plots, n, col[0], col[1], col[2], r, &a.fo);
-    if (rc == FC_EXIT_OK) {
-        fc_cli_out out;
-        if (!fc_cli_out_open(&out, CMD, a.output)) {
-            rc = FC_EXIT_WRITE;
-        } else {
-            int ok = 1;
-            if (a.json) {
-                char *text = cJSON_Print(root);
-                if (!text)
-                    ok = 0;
-                else {
-                    fputs(text, out.fp);
-                    fputc('\n', out.fp);
-                    free(text);
-                }
-            } else {
-                print_table(out.fp, name, r, &a.fo);
-                if (bnote[0])
-                    fprintf(out.fp, "%swarning: %s\n",
-                            cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(root, "warnings")) >
-                                    1
-                                ? ""
-                                : "\n",
-                            bnote);
-            }
-            if (!ok) {
-                fc_cli_out_abort(&out);
-                fc_cli_errorf(CMD, "out of memory formatting the output");
-                rc = FC_EXIT_INTERNAL;
-            } else {
-                rc = fc_cli_out_commit(&out, CMD) ? FC_EXIT_OK : FC_EXIT_WRITE;
-            }
-        }
-    }
+    if (rc == FC_EXIT_OK)
+        rc = write_result(&a, name, r, root, bnote);
+done:
     cJSON_Delete(root);
     for (int i = 0; i < 3; i++)
         free(col[i]);
