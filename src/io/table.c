@@ -187,6 +187,137 @@ fc_status fc_csv_read(const char *path, size_t ncols, const fc_csv_column *spec,
     return st;
 }
 
+/* What the reader of one table keeps between its header and its rows. */
+typedef struct table {
+    line_reader r;
+    const char *shown; /* the file's name in messages */
+    size_t ncols;
+    const fc_csv_column *spec;
+    char **fields; /* the current line's fields */
+    size_t fcap;
+    long *where; /* field index of each requested column, -1: absent */
+    long nheader;
+    double **data; /* the requested columns' values so far */
+    size_t cap, rows;
+} table;
+
+/* The header: the first line that is neither blank nor a comment (a UTF-8 byte-order
+ * mark before it skipped); each requested column found once, the required ones present. */
+static fc_status read_header(table *t, fc_error *err)
+{
+    char *line;
+    for (;;) {
+        int rc = read_line(&t->r);
+        if (rc == 0)
+            return fc_error_set(err, FC_EFORMAT, "%s: empty file: no header line", t->shown);
+        if (rc < 0)
+            return line_failure(&t->r, rc, t->shown, err);
+        line = t->r.buf;
+        if (t->r.lineno == 1 && (unsigned char)line[0] == 0xEF && (unsigned char)line[1] == 0xBB &&
+            (unsigned char)line[2] == 0xBF)
+            line += 3; /* UTF-8 byte-order mark */
+        if (!blank_or_comment(line))
+            break;
+    }
+    t->nheader = split_fields(line, &t->fields, &t->fcap);
+    if (t->nheader < 0)
+        return fc_error_set(err, FC_EFORMAT, "%s:%zu: unterminated quote in the header", t->shown,
+                            t->r.lineno);
+    for (size_t i = 0; i < t->ncols; i++) {
+        const fc_csv_column *c = &t->spec[i];
+        t->where[i] = -1;
+        for (long k = 0; k < t->nheader; k++) {
+            if (strcmp(t->fields[k], c->name) != 0)
+                continue;
+            if (t->where[i] >= 0)
+                return fc_error_set(err, FC_EFORMAT,
+                                    "%s:%zu: column '%s' appears twice (fields %ld and %ld)",
+                                    t->shown, t->r.lineno, c->name, t->where[i] + 1, k + 1);
+            t->where[i] = k;
+        }
+        if (t->where[i] < 0 && c->required)
+            return fc_error_set(err, FC_EFORMAT, "%s:%zu: required column '%s' is missing",
+                                t->shown, t->r.lineno, c->name);
+    }
+    return FC_OK;
+}
+
+/* Room for one more row in every requested column (growing by half). */
+static fc_status grow(table *t, fc_error *err)
+{
+    if (t->rows < t->cap)
+        return FC_OK;
+    size_t ncap = t->cap ? t->cap + t->cap / 2 : 1024;
+    for (size_t i = 0; i < t->ncols; i++) {
+        if (t->where[i] < 0)
+            continue;
+        double *nd = realloc(t->data[i], ncap * sizeof(double));
+        if (!nd)
+            return fc_error_set(err, FC_ENOMEM, "%s: out of memory at %zu rows", t->shown, t->rows);
+        t->data[i] = nd;
+    }
+    t->cap = ncap;
+    return FC_OK;
+}
+
+/* One field of column c as a finite decimal number within the column's bound. */
+static fc_status field_value(const table *t, const fc_csv_column *c, const char *s, double *out,
+                             fc_error *err)
+{
+    char *end;
+    errno = 0;
+    double x = strtod(s, &end);
+    /* decimal only: strtod would read "0x10" as 16 */
+    if (end == s || *end != '\0' || strpbrk(s, "xX"))
+        return fc_error_set(err, FC_EFORMAT, "%s:%zu: column '%s': '%.40s' is not a number",
+                            t->shown, t->r.lineno, c->name, s);
+    if (!isfinite(x))
+        return fc_error_set(err, FC_EFORMAT, "%s:%zu: column '%s': '%.40s' is not a finite number",
+                            t->shown, t->r.lineno, c->name, s);
+    if (c->min_exclusive ? !(x > c->min) : !(x >= c->min))
+        return fc_error_set(err, FC_EINVAL, "%s:%zu: column '%s': %.17g must be %s %g", t->shown,
+                            t->r.lineno, c->name, x, c->min_exclusive ? ">" : ">=", c->min);
+    *out = x;
+    return FC_OK;
+}
+
+/* The data rows up to the end of the file (blank and comment lines skipped), each with the
+ * header's number of fields, at most max_rows of them, at least one. */
+static fc_status read_rows(table *t, size_t max_rows, fc_error *err)
+{
+    for (;;) {
+        int rc = read_line(&t->r);
+        if (rc == 0)
+            break;
+        if (rc < 0)
+            return line_failure(&t->r, rc, t->shown, err);
+        if (blank_or_comment(t->r.buf))
+            continue;
+        long nf = split_fields(t->r.buf, &t->fields, &t->fcap);
+        if (nf == -2)
+            return fc_error_set(err, FC_ENOMEM, "%s: out of memory", t->shown);
+        if (nf < 0)
+            return fc_error_set(err, FC_EFORMAT, "%s:%zu: unterminated quote", t->shown,
+                                t->r.lineno);
+        if (nf != t->nheader)
+            return fc_error_set(err, FC_EFORMAT, "%s:%zu: %ld fields, but the header has %ld",
+                                t->shown, t->r.lineno, nf, t->nheader);
+        if (t->rows >= max_rows)
+            return fc_error_set(err, FC_ELIMIT, "%s:%zu: more than %zu data rows", t->shown,
+                                t->r.lineno, max_rows);
+        fc_status st = grow(t, err);
+        for (size_t i = 0; i < t->ncols && st == FC_OK; i++)
+            if (t->where[i] >= 0)
+                st = field_value(t, &t->spec[i], t->fields[t->where[i]], &t->data[i][t->rows], err);
+        if (st != FC_OK)
+            return st;
+        t->rows++;
+    }
+    if (t->rows == 0)
+        return fc_error_set(err, FC_EFORMAT, "%s: no data rows after the header", t->shown);
+    return FC_OK;
+}
+
 fc_status fc_csv_read_stream(FILE *fp, const char *shown, size_t ncols, const fc_csv_column *spec,
                              const fc_csv_options *opt, double **cols, size_t *nrows, fc_error *err)
 {
@@ -206,152 +337,34 @@ fc_status fc_csv_read_stream(FILE *fp, const char *shown, size_t ncols, const fc
         cols[i] = NULL;
     *nrows = 0;
 
-    fc_status st = FC_OK;
-    line_reader r = {fp, NULL, 0, 0, opt->max_line, 0, NULL, 0, 0, 0};
-    char **fields = NULL;
-    size_t fcap = 0;
-    long *where = calloc(ncols, sizeof *where); /* field index of each requested column */
-    double **data = calloc(ncols, sizeof *data);
-    size_t cap = 0, rows = 0;
-    long nheader = 0;
-    if (!where || !data) {
+    table t = {{fp, NULL, 0, 0, opt->max_line, 0, NULL, 0, 0, 0},
+               shown,
+               ncols,
+               spec,
+               NULL,
+               0,
+               calloc(ncols, sizeof *t.where),
+               0,
+               calloc(ncols, sizeof *t.data),
+               0,
+               0};
+    fc_status st;
+    if (!t.where || !t.data)
         st = fc_error_set(err, FC_ENOMEM, "%s: out of memory", shown);
-        goto done;
-    }
-    /* Header. */
-    for (;;) {
-        int rc = read_line(&r);
-        if (rc == 0) {
-            st = fc_error_set(err, FC_EFORMAT, "%s: empty file: no header line", shown);
-            goto done;
-        }
-        if (rc < 0) {
-            st = line_failure(&r, rc, shown, err);
-            goto done;
-        }
-        char *line = r.buf;
-        if (r.lineno == 1 && (unsigned char)line[0] == 0xEF && (unsigned char)line[1] == 0xBB &&
-            (unsigned char)line[2] == 0xBF)
-            line += 3; /* UTF-8 byte-order mark */
-        if (blank_or_comment(line))
-            continue;
-        nheader = split_fields(line, &fields, &fcap);
-        if (nheader < 0) {
-            st = fc_error_set(err, FC_EFORMAT, "%s:%zu: unterminated quote in the header", shown,
-                              r.lineno);
-            goto done;
-        }
-        for (size_t i = 0; i < ncols; i++) {
-            where[i] = -1;
-            for (long k = 0; k < nheader; k++) {
-                if (strcmp(fields[k], spec[i].name) != 0)
-                    continue;
-                if (where[i] >= 0) {
-                    st = fc_error_set(err, FC_EFORMAT,
-                                      "%s:%zu: column '%s' appears twice (fields %ld and %ld)",
-                                      shown, r.lineno, spec[i].name, where[i] + 1, k + 1);
-                    goto done;
-                }
-                where[i] = k;
-            }
-            if (where[i] < 0 && spec[i].required) {
-                st = fc_error_set(err, FC_EFORMAT, "%s:%zu: required column '%s' is missing", shown,
-                                  r.lineno, spec[i].name);
-                goto done;
-            }
-        }
-        break;
-    }
-    /* Rows. */
-    for (;;) {
-        int rc = read_line(&r);
-        if (rc == 0)
-            break;
-        if (rc < 0) {
-            st = line_failure(&r, rc, shown, err);
-            goto done;
-        }
-        if (blank_or_comment(r.buf))
-            continue;
-        long nf = split_fields(r.buf, &fields, &fcap);
-        if (nf == -2) {
-            st = fc_error_set(err, FC_ENOMEM, "%s: out of memory", shown);
-            goto done;
-        }
-        if (nf < 0) {
-            st = fc_error_set(err, FC_EFORMAT, "%s:%zu: unterminated quote", shown, r.lineno);
-            goto done;
-        }
-        if (nf != nheader) {
-            st = fc_error_set(err, FC_EFORMAT, "%s:%zu: %ld fields, but the header has %ld", shown,
-                              r.lineno, nf, nheader);
-            goto done;
-        }
-        if (rows >= opt->max_rows) {
-            st = fc_error_set(err, FC_ELIMIT, "%s:%zu: more than %zu data rows", shown, r.lineno,
-                              opt->max_rows);
-            goto done;
-        }
-        if (rows == cap) {
-            size_t ncap = cap ? cap + cap / 2 : 1024;
-            for (size_t i = 0; i < ncols; i++) {
-                if (where[i] < 0)
-                    continue;
-                double *nd = realloc(data[i], ncap * sizeof(double));
-                if (!nd) {
-                    st = fc_error_set(err, FC_ENOMEM, "%s: out of memory at %zu rows", shown, rows);
-                    goto done;
-                }
-                data[i] = nd;
-            }
-            cap = ncap;
-        }
-        for (size_t i = 0; i < ncols; i++) {
-            if (where[i] < 0)
-                continue;
-            const char *s = fields[where[i]];
-            char *end;
-            errno = 0;
-            double x = strtod(s, &end);
-            /* decimal only: strtod would read "0x10" as 16 */
-            if (end == s || *end != '\0' || strpbrk(s, "xX")) {
-                st = fc_error_set(err, FC_EFORMAT, "%s:%zu: column '%s': '%.40s' is not a number",
-                                  shown, r.lineno, spec[i].name, s);
-                goto done;
-            }
-            if (!isfinite(x)) {
-                st = fc_error_set(err, FC_EFORMAT,
-                                  "%s:%zu: column '%s': '%.40s' is not a finite number", shown,
-                                  r.lineno, spec[i].name, s);
-                goto done;
-            }
-            if (spec[i].min_exclusive ? !(x > spec[i].min) : !(x >= spec[i].min)) {
-                st = fc_error_set(err, FC_EINVAL, "%s:%zu: column '%s': %.17g must be %s %g", shown,
-                                  r.lineno, spec[i].name, x,
-                                  spec[i].min_exclusive ? ">" : ">=", spec[i].min);
-                goto done;
-            }
-            data[i][rows] = x;
-        }
-        rows++;
-    }
-    if (rows == 0) {
-        st = fc_error_set(err, FC_EFORMAT, "%s: no data rows after the header", shown);
-        goto done;
-    }
-done:
-    free(r.buf);
-    free(r.blk);
-    free(fields);
-    free(where);
+    else if ((st = read_header(&t, err)) == FC_OK)
+        st = read_rows(&t, opt->max_rows, err);
+    free(t.r.buf);
+    free(t.r.blk);
+    free(t.fields);
+    free(t.where);
     if (st == FC_OK) {
         for (size_t i = 0; i < ncols; i++)
-            cols[i] = data ? data[i] : NULL;
-        *nrows = rows;
-    } else if (data) {
+            cols[i] = t.data[i];
+        *nrows = t.rows;
+    } else if (t.data) {
         for (size_t i = 0; i < ncols; i++)
-            free(data[i]);
+            free(t.data[i]);
     }
-    free(data);
+    free(t.data);
     return st;
 }
