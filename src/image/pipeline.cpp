@@ -277,28 +277,136 @@ void set_verdict(const fc_image_options &o, double dmax, double scale, fc_image_
     }
 }
 
-} // namespace
+/* Stages 4b and 5: the blobs' parts for a ring and their measurement, and what they give
+ * (hulls, flags, outlines) until it goes into the result. */
+struct part_stage {
+    blob_set &blobs;
+    fc_image_result &res;
+    bool keep_image, want_outlines;
+    measure_ctx ctx; /* its ring set by measure */
+    blob_parts bp;
+    std::vector<std::vector<cv::Point2f>> hulls;
+    std::vector<part_flags> flags;
+    std::vector<std::vector<double>> outlines;
 
-void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res, bool keep_image,
-         chroma_sampling chroma)
+    /* The parts of the blobs for a ring of r px (blobs whose border test it changes filled
+     * again), the blobs' report fields, the result's rejected blobs. */
+    void build(const int r)
+    {
+        fc_image_report &rep = res.rep;
+        int64 t1 = cv::getTickCount();
+        blobs.parts_for_ring(r, keep_image, bp);
+        rep.ring_px = r;
+        rep.rejected_small = bp.rejected_small;
+        rep.rejected_border = bp.rejected_border;
+        rep.split_blobs = bp.split_blobs;
+        rep.split_parts = bp.split_parts;
+        rep.shadows_removed = bp.shadows;
+        res.small.swap(bp.small);
+        res.border.swap(bp.border);
+        res.cuts.swap(bp.cuts);
+        rep.seconds_blobs += seconds_since(t1);
+        res.particles.assign(bp.parts.size(), fc_particle{});
+        hulls.assign(bp.parts.size(), {});
+        flags.assign(bp.parts.size(), part_flags{});
+        outlines.assign(want_outlines ? bp.parts.size() : 0, {});
+    }
+
+    /* Measures the parts: every one (stride 0), those whose index is a multiple of stride
+     * (sample), or the others. */
+    void measure(size_t stride, bool sample)
+    {
+        int64 t1 = cv::getTickCount();
+        measure_ctx c = ctx;
+        c.ring = res.rep.ring_px;
+        c.blob_cuts = &bp.blob_cuts;
+        measure_parts(c, bp.parts, stride, sample, res.particles, hulls, flags,
+                      want_outlines ? &outlines : nullptr);
+        res.rep.seconds_particles += seconds_since(t1);
+        count_flags(flags, res.rep);
+    }
+
+    /* The ring: o.ring_px, or automatic (0): 2 px, and where most outlines are blurred,
+     * about 3 sigma, rounded up (ceil(3 sigma - 0.05)), their median sigma: the width over
+     * which a blurred edge's coverage is summed whole (README: area bias by ring). The
+     * choice is made on a sample of AUTO_SAMPLE parts spread over the list (all of them
+     * if there are fewer) measured with 2 px; if it stays 2 px the others are measured,
+     * else the blobs whose border test the new ring changes are filled again (build) and
+     * all parts measured with it. */
+    void measure_with_ring(const fc_image_options &o)
+    {
+        fc_image_report &rep = res.rep;
+        const size_t AUTO_SAMPLE = 256;
+        rep.ring_auto = o.ring_px == 0;
+        rep.blur_sigma_median = 0;
+        build(o.ring_px > 0 ? o.ring_px : 2);
+        const size_t stride = rep.ring_auto && bp.parts.size() >= 2 * AUTO_SAMPLE
+                                  ? bp.parts.size() / AUTO_SAMPLE
+                                  : 0; /* 0: all at once */
+        measure(stride, true);
+        const int r2 = ring_for(flags, stride, rep);
+        if (r2 != rep.ring_px) {
+            build(r2);
+            measure(0, true);
+        } else if (stride > 0) {
+            measure(stride, false);
+        }
+    }
+};
+
+/* The measurement's settings for the parts of one image. */
+measure_ctx part_context(const cv::Mat &img, const cv::Mat &mask, const background &bg,
+                         double scale, double t, const fc_image_options &o,
+                         const fc_image_report &rep, bool luma)
 {
-    fc_image_report &rep = res.rep;
+    measure_ctx ctx{};
+    ctx.img = &img;
+    ctx.mask = &mask;
+    ctx.bg = &bg;
+    ctx.scale = scale;
+    ctx.threshold = t;
+    ctx.noise = rep.noise;
+    ctx.edge_select = o.edge_select;
+    ctx.luma = luma;
+    ctx.subpixel = o.subpixel;
+    ctx.curvature = o.curvature;
+    ctx.shadows = o.shadows != FC_IMAGE_OFF;
+    ctx.shadow_eps = rep.shadow_tolerance;
+    return ctx;
+}
+
+/* The image as the stages take it (BGRA to BGR) and what the report says of it; whether
+ * edges are located in the luma. */
+cv::Mat describe(const cv::Mat &img_in, const fc_image_options &o, chroma_sampling chroma,
+                 fc_image_report &rep, bool &luma)
+{
     cv::Mat img = img_in;
     if (img.channels() == 4) {
         cv::Mat t;
         cv::cvtColor(img_in, t, cv::COLOR_BGRA2BGR);
         img = t;
     }
-    const int W = img.cols, H = img.rows, ch = img.channels();
-    const double scale = img.depth() == CV_16U ? 1.0 / 65535.0 : 1.0 / 255.0;
-    rep.width = W;
-    rep.height = H;
+    rep.width = img.cols;
+    rep.height = img.rows;
     rep.channels = img_in.channels();
     rep.depth_bits = img.depth() == CV_16U ? 16 : 8;
     rep.chroma_sampling[0] = chroma.h;
     rep.chroma_sampling[1] = chroma.v;
-    const bool luma = ch == 3 && (o.luma_edges == FC_IMAGE_ON || (o.luma_edges == FC_IMAGE_AUTO &&
-                                                                  (chroma.h > 1 || chroma.v > 1)));
+    luma = img.channels() == 3 && (o.luma_edges == FC_IMAGE_ON || (o.luma_edges == FC_IMAGE_AUTO &&
+                                                                   (chroma.h > 1 || chroma.v > 1)));
+    return img;
+}
+
+} // namespace
+
+void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res, bool keep_image,
+         chroma_sampling chroma)
+{
+    fc_image_report &rep = res.rep;
+    bool luma = false;
+    cv::Mat img = describe(img_in, o, chroma, rep, luma); /* calibrate paints on it */
+    const int W = img.cols, H = img.rows;
+    const double scale = img.depth() == CV_16U ? 1.0 / 65535.0 : 1.0 / 255.0;
     int64 t0 = cv::getTickCount();
     /* 0. the calibration target, if any: the map to the tray, the boards painted over */
     const bool target = o.target.kind != FC_IMAGE_TARGET_NONE;
@@ -316,7 +424,6 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
     background bg;
     double dmax = 0;
     const double t = estimate_background(img, scale, o, rep, bg, dmax);
-
     rep.seconds_background = seconds_since(t0);
 
     /* 3. mask */
@@ -332,87 +439,28 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
     rep.blobs = blobs.count();
     rep.seconds_blobs = seconds_since(t1);
     rep.seconds_particles = 0;
-    /* 4b, 5: the blobs' parts for a ring, and their measurement */
-    blob_parts bp;
-    std::vector<std::vector<cv::Point2f>> hulls;
-    std::vector<part_flags> flags;
-    std::vector<std::vector<double>> outlines;
-    auto build_parts = [&](const int r) {
-        t1 = cv::getTickCount();
-        blobs.parts_for_ring(r, keep_image, bp);
-        rep.ring_px = r;
-        rep.rejected_small = bp.rejected_small;
-        rep.rejected_border = bp.rejected_border;
-        rep.split_blobs = bp.split_blobs;
-        rep.split_parts = bp.split_parts;
-        rep.shadows_removed = bp.shadows;
-        res.small.swap(bp.small);
-        res.border.swap(bp.border);
-        res.cuts.swap(bp.cuts);
-        rep.seconds_blobs += seconds_since(t1);
-        res.particles.assign(bp.parts.size(), fc_particle{});
-        hulls.assign(bp.parts.size(), {});
-        flags.assign(bp.parts.size(), part_flags{});
-        outlines.assign(want_outlines ? bp.parts.size() : 0, {});
-    };
-    measure_ctx ctx{};
-    ctx.img = &img;
-    ctx.mask = &mask;
-    ctx.bg = &bg;
-    ctx.scale = scale;
-    ctx.threshold = t;
-    ctx.noise = rep.noise;
-    ctx.edge_select = o.edge_select;
-    ctx.luma = luma;
-    ctx.subpixel = o.subpixel;
-    ctx.curvature = o.curvature;
-    ctx.blob_cuts = &bp.blob_cuts;
-    ctx.shadows = o.shadows != FC_IMAGE_OFF;
-    ctx.shadow_eps = rep.shadow_tolerance;
-    /* 5. measure the parts: every one (stride 0), those whose index is a multiple of
-     * stride (sample), or the others */
-    auto measure = [&](size_t stride, bool sample) {
-        t1 = cv::getTickCount();
-        measure_ctx c = ctx;
-        c.ring = rep.ring_px;
-        measure_parts(c, bp.parts, stride, sample, res.particles, hulls, flags,
-                      want_outlines ? &outlines : nullptr);
-        rep.seconds_particles += seconds_since(t1);
-        count_flags(flags, rep);
-    };
-    /* The ring: o.ring_px, or automatic (0): 2 px, and where most outlines are blurred,
-     * about 3 sigma, rounded up (ceil(3 sigma - 0.05)), their median sigma: the width over
-     * which a blurred edge's coverage is summed whole (README: area bias by ring). The
-     * choice is made on a sample of AUTO_SAMPLE parts spread over the list (all of them
-     * if there are fewer) measured with 2 px; if it stays 2 px the others are measured,
-     * else the blobs whose border test the new ring changes are filled again (build_parts)
-     * and all parts measured with it. */
-    const size_t AUTO_SAMPLE = 256;
-    rep.ring_auto = o.ring_px == 0;
-    rep.blur_sigma_median = 0;
-    build_parts(o.ring_px > 0 ? o.ring_px : 2);
-    const size_t stride = rep.ring_auto && bp.parts.size() >= 2 * AUTO_SAMPLE
-                              ? bp.parts.size() / AUTO_SAMPLE
-                              : 0; /* 0: all at once */
-    measure(stride, true);
-    const int r2 = ring_for(flags, stride, rep);
-    if (r2 != rep.ring_px) {
-        build_parts(r2);
-        measure(0, true);
-    } else if (stride > 0) {
-        measure(stride, false);
-    }
-    drop_degenerate(flags, res.particles, hulls, outlines, rep);
+    /* 4b, 5: the blobs' parts and their measurement, at the ring chosen */
+    part_stage ps{blobs,
+                  res,
+                  keep_image,
+                  want_outlines,
+                  part_context(img, mask, bg, scale, t, o, rep, luma),
+                  {},
+                  {},
+                  {},
+                  {}};
+    ps.measure_with_ring(o);
+    drop_degenerate(ps.flags, res.particles, ps.hulls, ps.outlines, rep);
     if (target) {
-        to_plane(pmap, board_region, flags, hulls, outlines, o.want_outlines != 0, res);
+        to_plane(pmap, board_region, ps.flags, ps.hulls, ps.outlines, o.want_outlines != 0, res);
         if (!o.want_outlines)
-            outlines.clear();
+            ps.outlines.clear();
     }
-    count_flags(flags, rep);
+    count_flags(ps.flags, rep);
     rep.particles = res.particles.size();
     if (keep_image)
-        res.hulls.swap(hulls);
-    res.outlines.swap(outlines);
+        res.hulls.swap(ps.hulls);
+    res.outlines.swap(ps.outlines);
 
     set_verdict(o, dmax, scale, res);
     check_convexity(res.particles, rep);
