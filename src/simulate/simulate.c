@@ -510,11 +510,10 @@ static void engine_free(engine *e)
     free(e->band_row);
 }
 
-static fc_status engine_init(engine *e, size_t ntypes, const fc_shape *const *shapes,
-                             const double *k, const fc_simulate_options *o, double *abar_out,
-                             fc_error *err)
+/* The simulation's options and shapes, checked. */
+static fc_status check_input(size_t ntypes, const fc_shape *const *shapes,
+                             const fc_simulate_options *o, fc_error *err)
 {
-    memset(e, 0, sizeof *e);
     if (ntypes == 0 || !shapes)
         return fc_error_set(err, FC_EINVAL, "simulate: no particle shapes given");
     if (ntypes > UINT32_MAX)
@@ -546,6 +545,113 @@ static fc_status engine_init(engine *e, size_t ntypes, const fc_shape *const *sh
                             o->replicas);
     if (o->threads < 1 || o->threads > 1024)
         return fc_error_set(err, FC_EINVAL, "threads = %u is invalid: give 1 to 1024", o->threads);
+    return FC_OK;
+}
+
+/* The types' cumulative number fractions (k normalised; NULL: equal), radii and areas;
+ * the mean area Abar (eq. 13) and the largest circumradius of a type that occurs. */
+static fc_status type_tables(engine *e, const double *k, double *abar, double *rmax, fc_error *err)
+{
+    fc_ksum ks = {0, 0};
+    for (size_t t = 0; t < e->ntypes; t++) {
+        double kt = k ? k[t] : 1.0;
+        if (!isfinite(kt) || kt < 0.0)
+            return fc_error_set(err, FC_EINVAL,
+                                "type %zu: number fraction k = %g is invalid: it must be finite "
+                                "and >= 0",
+                                t, kt);
+        fc_ksum_add(&ks, kt);
+    }
+    double ksum = fc_ksum_value(&ks);
+    if (!(ksum > 0.0) || !isfinite(ksum))
+        return fc_error_set(err, FC_EINVAL, "number fractions k are all 0");
+    fc_ksum cs = {0, 0}, as = {0, 0};
+    *rmax = 0.0;
+    for (size_t t = 0; t < e->ntypes; t++) {
+        const fc_shape *sh = e->shapes[t];
+        double kt = (k ? k[t] : 1.0) / ksum;
+        fc_ksum_add(&cs, kt);
+        e->cum[t] = fc_ksum_value(&cs);
+        e->radius[t] = sh->rmax;
+        e->area[t] = sh->area;
+        fc_ksum_add(&as, kt * sh->area); /* Abar, eq. 13 */
+        if (kt > 0.0)
+            *rmax = fmax(*rmax, sh->rmax);
+        if (sh->n > e->max_vertices)
+            e->max_vertices = sh->n;
+    }
+    e->cum[e->ntypes - 1] = 1.0;
+    *abar = fc_ksum_value(&as);
+    return FC_OK;
+}
+
+/* The plane (eq. 19: omega_max = M Abar / A_plane, at the given aspect) and its cell grid:
+ * cells at least two largest circumradii wide, at least 3 x 3, no more than about two per
+ * particle (bigger cells are still correct). */
+static fc_status plane_grid(engine *e, const fc_simulate_options *o, double abar, double rmax,
+                            fc_error *err)
+{
+    double aplane = (double)o->drops * abar / o->omega_max;
+    e->ly = sqrt(aplane / o->aspect);
+    e->lx = o->aspect * e->ly;
+    if (!isfinite(e->lx) || !isfinite(e->ly) || !(e->lx > 0.0) || !(e->ly > 0.0))
+        return fc_error_set(err, FC_EINVAL, "the plane size overflows");
+    double cmin = 2.0 * rmax;
+    double fx = floor(e->lx / cmin), fy = floor(e->ly / cmin);
+    if (fx < 3.0 || fy < 3.0)
+        return fc_error_set(err, FC_EINVAL,
+                            "plane too small for its particles: %.6g x %.6g is less than 6 "
+                            "largest circumradii (6 x %.6g) wide; drop more particles per "
+                            "replica or lower omega_max",
+                            e->lx, e->ly, rmax);
+    double cap = 2.0 * (double)o->drops + 16.0;
+    while (fx * fy > cap && (fx > 3.0 || fy > 3.0)) {
+        fx = fmax(3.0, floor(fx / 1.5));
+        fy = fmax(3.0, floor(fy / 1.5));
+    }
+    e->ncx = (size_t)fx;
+    e->ncy = (size_t)fy;
+    e->cw = e->lx / fx;
+    e->ch = e->ly / fy;
+    e->icw = fx / e->lx;
+    e->ich = fy / e->ly;
+    return FC_OK;
+}
+
+/* Bands of cell rows of about 16384 particles (640 KiB of records), at most 512 of them;
+ * and the omega grid's particle counts. */
+static fc_status bands_and_counts(engine *e, const fc_simulate_options *o, fc_error *err)
+{
+    size_t nb = o->drops / 16384 + 1;
+    if (nb > 512)
+        nb = 512;
+    if (nb > e->ncy)
+        nb = e->ncy;
+    e->nbands = nb;
+    e->band_of = malloc(e->ncy * sizeof *e->band_of);
+    e->band_row = malloc((nb + 1) * sizeof *e->band_row);
+    if (!e->band_of || !e->band_row)
+        return fc_error_set(err, FC_ENOMEM, "simulate: out of memory");
+    for (size_t b = 0; b <= nb; b++)
+        e->band_row[b] = b * e->ncy / nb;
+    for (size_t b = 0; b < nb; b++)
+        for (size_t y = e->band_row[b]; y < e->band_row[b + 1]; y++)
+            e->band_of[y] = (uint32_t)b;
+    for (size_t g = 0; g < o->npoints; g++) {
+        size_t m = (size_t)llround((double)o->drops * (double)(g + 1) / (double)o->npoints);
+        e->count[g] = m < 1 ? 1 : (m > o->drops ? o->drops : m);
+    }
+    return FC_OK;
+}
+
+static fc_status engine_init(engine *e, size_t ntypes, const fc_shape *const *shapes,
+                             const double *k, const fc_simulate_options *o, double *abar_out,
+                             fc_error *err)
+{
+    memset(e, 0, sizeof *e);
+    fc_status st = check_input(ntypes, shapes, o, err);
+    if (st != FC_OK)
+        return st;
     e->ntypes = ntypes;
     e->shapes = shapes;
     e->drops = o->drops;
@@ -555,95 +661,18 @@ static fc_status engine_init(engine *e, size_t ntypes, const fc_shape *const *sh
     e->radius = malloc(ntypes * sizeof *e->radius);
     e->area = malloc(ntypes * sizeof *e->area);
     e->count = malloc(o->npoints * sizeof *e->count);
-    if (!e->cum || !e->radius || !e->area || !e->count) {
+    if (!e->cum || !e->radius || !e->area || !e->count)
+        st = fc_error_set(err, FC_ENOMEM, "simulate: out of memory");
+    double abar = 0, rmax = 0;
+    if (st == FC_OK)
+        st = type_tables(e, k, &abar, &rmax, err);
+    if (st == FC_OK)
+        st = plane_grid(e, o, abar, rmax, err);
+    if (st == FC_OK)
+        st = bands_and_counts(e, o, err);
+    if (st != FC_OK) {
         engine_free(e);
-        return fc_error_set(err, FC_ENOMEM, "simulate: out of memory");
-    }
-    fc_ksum ks = {0, 0};
-    for (size_t t = 0; t < ntypes; t++) {
-        double kt = k ? k[t] : 1.0;
-        if (!isfinite(kt) || kt < 0.0) {
-            engine_free(e);
-            return fc_error_set(err, FC_EINVAL,
-                                "type %zu: number fraction k = %g is invalid: it must be finite "
-                                "and >= 0",
-                                t, kt);
-        }
-        fc_ksum_add(&ks, kt);
-    }
-    double ksum = fc_ksum_value(&ks);
-    if (!(ksum > 0.0) || !isfinite(ksum)) {
-        engine_free(e);
-        return fc_error_set(err, FC_EINVAL, "number fractions k are all 0");
-    }
-    fc_ksum cs = {0, 0}, as = {0, 0};
-    double rmax = 0.0;
-    for (size_t t = 0; t < ntypes; t++) {
-        double kt = (k ? k[t] : 1.0) / ksum;
-        fc_ksum_add(&cs, kt);
-        e->cum[t] = fc_ksum_value(&cs);
-        e->radius[t] = shapes[t]->rmax;
-        e->area[t] = shapes[t]->area;
-        fc_ksum_add(&as, kt * shapes[t]->area); /* Abar, eq. 13 */
-        if (kt > 0.0)
-            rmax = fmax(rmax, shapes[t]->rmax);
-        if (shapes[t]->n > e->max_vertices)
-            e->max_vertices = shapes[t]->n;
-    }
-    e->cum[ntypes - 1] = 1.0;
-    double abar = fc_ksum_value(&as);
-    /* eq. 19: omega_max = M Abar / A_plane */
-    double aplane = (double)o->drops * abar / o->omega_max;
-    e->ly = sqrt(aplane / o->aspect);
-    e->lx = o->aspect * e->ly;
-    if (!isfinite(e->lx) || !isfinite(e->ly) || !(e->lx > 0.0) || !(e->ly > 0.0)) {
-        engine_free(e);
-        return fc_error_set(err, FC_EINVAL, "the plane size overflows");
-    }
-    double cmin = 2.0 * rmax;
-    double fx = floor(e->lx / cmin), fy = floor(e->ly / cmin);
-    if (fx < 3.0 || fy < 3.0) {
-        engine_free(e);
-        return fc_error_set(err, FC_EINVAL,
-                            "plane too small for its particles: %.6g x %.6g is less than 6 "
-                            "largest circumradii (6 x %.6g) wide; drop more particles per "
-                            "replica or lower omega_max",
-                            e->lx, e->ly, rmax);
-    }
-    /* No more cells than about two per particle: bigger cells are still correct. */
-    double cap = 2.0 * (double)o->drops + 16.0;
-    while (fx * fy > cap && (fx > 3.0 || fy > 3.0)) {
-        fx = fmax(3.0, floor(fx / 1.5));
-        fy = fmax(3.0, floor(fy / 1.5));
-    }
-
-    e->ncx = (size_t)fx;
-    e->ncy = (size_t)fy;
-    e->cw = e->lx / fx;
-    e->ch = e->ly / fy;
-    e->icw = fx / e->lx;
-    e->ich = fy / e->ly;
-    /* Bands of about 16384 particles (640 KiB of records), at most 512 of them. */
-    size_t nb = o->drops / 16384 + 1;
-    if (nb > 512)
-        nb = 512;
-    if (nb > e->ncy)
-        nb = e->ncy;
-    e->nbands = nb;
-    e->band_of = malloc(e->ncy * sizeof *e->band_of);
-    e->band_row = malloc((nb + 1) * sizeof *e->band_row);
-    if (!e->band_of || !e->band_row) {
-        engine_free(e);
-        return fc_error_set(err, FC_ENOMEM, "simulate: out of memory");
-    }
-    for (size_t b = 0; b <= nb; b++)
-        e->band_row[b] = b * e->ncy / nb;
-    for (size_t b = 0; b < nb; b++)
-        for (size_t y = e->band_row[b]; y < e->band_row[b + 1]; y++)
-            e->band_of[y] = (uint32_t)b;
-    for (size_t g = 0; g < o->npoints; g++) {
-        size_t m = (size_t)llround((double)o->drops * (double)(g + 1) / (double)o->npoints);
-        e->count[g] = m < 1 ? 1 : (m > o->drops ? o->drops : m);
+        return st;
     }
     *abar_out = abar;
     return FC_OK;
@@ -746,85 +775,60 @@ static fc_status take_options(const fc_simulate_options *opt, fc_simulate_option
                            "fc_simulate_options", err);
 }
 
-fc_status fc_simulate(size_t ntypes, const fc_shape *const *shapes, const double *k,
-                      const fc_simulate_options *opt, fc_sim_result **out, fc_error *err)
+/* The result's arrays for G grid points and R replicas (per type, with the replicas' per
+ * type values in *rtf, *rts, when per_type); NULL when out of memory. */
+static fc_sim_result *result_alloc(size_t ntypes, size_t G, size_t R, int per_type, double **rtf,
+                                   double **rts)
 {
-    if (!out)
-        return fc_error_set(err, FC_EINVAL, "fc_simulate: out is NULL");
-    *out = NULL;
-    fc_simulate_options def;
-    fc_status st = take_options(opt, &def, err);
-    if (st != FC_OK)
-        return st;
-    opt = &def;
-    engine e;
-    double abar;
-    st = engine_init(&e, ntypes, shapes, k, opt, &abar, err);
-    if (st != FC_OK)
-        return st;
-    size_t G = opt->npoints, R = opt->replicas;
-    int per_type = ntypes <= FC_SIM_MAX_TYPE_STATS;
     fc_sim_result *res = calloc(1, sizeof *res);
-    double *rtf = NULL, *rts = NULL;
-    if (res) {
-        res->count = malloc(G * sizeof *res->count);
-        res->omega = malloc(G * sizeof(double));
-        res->rho_free = malloc(G * sizeof(double));
-        res->rho_free_se = malloc(G * sizeof(double));
-        res->rho_stick = malloc(G * sizeof(double));
-        res->rho_stick_se = malloc(G * sizeof(double));
-        res->rep_rho_free = malloc(R * G * sizeof(double));
-        res->rep_rho_stick = malloc(R * G * sizeof(double));
-        if (per_type) {
-            res->type_rho_free = malloc(ntypes * G * sizeof(double));
-            res->type_rho_free_se = malloc(ntypes * G * sizeof(double));
-            res->type_rho_stick = malloc(ntypes * G * sizeof(double));
-            res->type_rho_stick_se = malloc(ntypes * G * sizeof(double));
-            rtf = malloc(R * ntypes * G * sizeof(double));
-            rts = malloc(R * ntypes * G * sizeof(double));
-        }
+    *rtf = *rts = NULL;
+    if (!res)
+        return NULL;
+    res->count = malloc(G * sizeof *res->count);
+    res->omega = malloc(G * sizeof(double));
+    res->rho_free = malloc(G * sizeof(double));
+    res->rho_free_se = malloc(G * sizeof(double));
+    res->rho_stick = malloc(G * sizeof(double));
+    res->rho_stick_se = malloc(G * sizeof(double));
+    res->rep_rho_free = malloc(R * G * sizeof(double));
+    res->rep_rho_stick = malloc(R * G * sizeof(double));
+    if (per_type) {
+        res->type_rho_free = malloc(ntypes * G * sizeof(double));
+        res->type_rho_free_se = malloc(ntypes * G * sizeof(double));
+        res->type_rho_stick = malloc(ntypes * G * sizeof(double));
+        res->type_rho_stick_se = malloc(ntypes * G * sizeof(double));
+        *rtf = malloc(R * ntypes * G * sizeof(double));
+        *rts = malloc(R * ntypes * G * sizeof(double));
     }
-    if (!res || !res->count || !res->omega || !res->rho_free || !res->rho_free_se ||
-        !res->rho_stick || !res->rho_stick_se || !res->rep_rho_free || !res->rep_rho_stick ||
+    if (!res->count || !res->omega || !res->rho_free || !res->rho_free_se || !res->rho_stick ||
+        !res->rho_stick_se || !res->rep_rho_free || !res->rep_rho_stick ||
         (per_type && (!res->type_rho_free || !res->type_rho_free_se || !res->type_rho_stick ||
-                      !res->type_rho_stick_se || !rtf || !rts))) {
+                      !res->type_rho_stick_se || !*rtf || !*rts))) {
         fc_sim_result_free(res);
-        free(rtf);
-        free(rts);
-        engine_free(&e);
-        return fc_error_set(err, FC_ENOMEM, "simulate: out of memory for the results");
+        free(*rtf);
+        free(*rts);
+        *rtf = *rts = NULL;
+        return NULL;
     }
-    res->npoints = G;
-    res->ntypes = ntypes;
-    res->replicas = R;
-    res->drops = opt->drops;
-    res->plane_width = e.lx;
-    res->plane_height = e.ly;
-    res->mean_area = abar;
-    double aplane = e.lx * e.ly;
-    for (size_t g = 0; g < G; g++) {
-        res->count[g] = e.count[g];
-        res->omega[g] = (double)e.count[g] * abar / aplane; /* eq. 19 */
-    }
+    return res;
+}
 
-    unsigned nt = opt->threads;
-    if (nt > R)
-        nt = (unsigned)R;
+/* The replicas on nt threads (replica r on thread r mod nt, so the results do not depend
+ * on nt), their pair tests counted into res. */
+static fc_status run_replicas(const engine *e, fc_sim_result *res, double *rtf, double *rts,
+                              unsigned nt, fc_error *err)
+{
     job *jobs = calloc(nt, sizeof *jobs);
     pthread_t *tids = calloc(nt, sizeof *tids);
     if (!jobs || !tids) {
         free(jobs);
         free(tids);
-        fc_sim_result_free(res);
-        free(rtf);
-        free(rts);
-        engine_free(&e);
         return fc_error_set(err, FC_ENOMEM, "simulate: out of memory");
     }
     unsigned started = 0;
-    st = FC_OK;
+    fc_status st = FC_OK;
     for (unsigned t = 0; t < nt; t++) {
-        jobs[t] = (job){&e, res, rtf, rts, t, nt, FC_OK, 0};
+        jobs[t] = (job){e, res, rtf, rts, t, nt, FC_OK, 0};
         if (nt == 1) {
             run_job(&jobs[t]);
             started = 1;
@@ -843,20 +847,20 @@ fc_status fc_simulate(size_t ntypes, const fc_shape *const *shapes, const double
     for (unsigned t = 0; t < started && st == FC_OK; t++)
         if (jobs[t].st != FC_OK)
             st = fc_error_set(err, jobs[t].st,
-                              "simulate: out of memory for %zu particles per replica", opt->drops);
+                              "simulate: out of memory for %zu particles per replica", e->drops);
     unsigned long long tests = 0;
     for (unsigned t = 0; t < started; t++)
         tests += jobs[t].tests;
+    res->pair_tests = tests;
     free(jobs);
     free(tids);
-    if (st != FC_OK) {
-        fc_sim_result_free(res);
-        free(rtf);
-        free(rts);
-        engine_free(&e);
-        return st;
-    }
-    res->pair_tests = tests;
+    return st;
+}
+
+/* The means over the replicas and their standard errors, in all and per type. */
+static void summarize(fc_sim_result *res, const double *rtf, const double *rts, int per_type)
+{
+    size_t G = res->npoints, R = res->replicas, ntypes = res->ntypes;
     for (size_t g = 0; g < G; g++) {
         mean_se(R, res->rep_rho_free + g, G, &res->rho_free[g], &res->rho_free_se[g]);
         mean_se(R, res->rep_rho_stick + g, G, &res->rho_stick[g], &res->rho_stick_se[g]);
@@ -867,9 +871,54 @@ fc_status fc_simulate(size_t ntypes, const fc_shape *const *shapes, const double
                     &res->type_rho_stick_se[t * G + g]);
         }
     }
+}
+
+fc_status fc_simulate(size_t ntypes, const fc_shape *const *shapes, const double *k,
+                      const fc_simulate_options *opt, fc_sim_result **out, fc_error *err)
+{
+    if (!out)
+        return fc_error_set(err, FC_EINVAL, "fc_simulate: out is NULL");
+    *out = NULL;
+    fc_simulate_options def;
+    fc_status st = take_options(opt, &def, err);
+    if (st != FC_OK)
+        return st;
+    opt = &def;
+    engine e;
+    double abar;
+    st = engine_init(&e, ntypes, shapes, k, opt, &abar, err);
+    if (st != FC_OK)
+        return st;
+    size_t G = opt->npoints, R = opt->replicas;
+    int per_type = ntypes <= FC_SIM_MAX_TYPE_STATS;
+    double *rtf, *rts;
+    fc_sim_result *res = result_alloc(ntypes, G, R, per_type, &rtf, &rts);
+    if (!res) {
+        engine_free(&e);
+        return fc_error_set(err, FC_ENOMEM, "simulate: out of memory for the results");
+    }
+    res->npoints = G;
+    res->ntypes = ntypes;
+    res->replicas = R;
+    res->drops = opt->drops;
+    res->plane_width = e.lx;
+    res->plane_height = e.ly;
+    res->mean_area = abar;
+    double aplane = e.lx * e.ly;
+    for (size_t g = 0; g < G; g++) {
+        res->count[g] = e.count[g];
+        res->omega[g] = (double)e.count[g] * abar / aplane; /* eq. 19 */
+    }
+    st = run_replicas(&e, res, rtf, rts, opt->threads < R ? opt->threads : (unsigned)R, err);
+    if (st == FC_OK)
+        summarize(res, rtf, rts, per_type);
     free(rtf);
     free(rts);
     engine_free(&e);
+    if (st != FC_OK) {
+        fc_sim_result_free(res);
+        return st;
+    }
     *out = res;
     return FC_OK;
 }
