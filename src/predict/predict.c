@@ -196,6 +196,108 @@ fc_status fc_predict_curve(const fc_feed *f, size_t n, const double *omega, fc_p
     return FC_OK;
 }
 
+/* The root of rho_free's slope in [a, b] (ha > 0 > hb, both finite: a valid bracket) by
+ * Brent's method, to the relative tolerance rtol. */
+static fc_status brent_root(gsl_root_fsolver *solver, gsl_function *F, const slope_ctx *ctx,
+                            double a, double b, double rtol, double *root, fc_error *err)
+{
+    gsl_root_fsolver_set(solver, F, a, b);
+    int status = GSL_CONTINUE;
+    for (int it = 0; it < 300 && status == GSL_CONTINUE; it++) {
+        status = gsl_root_fsolver_iterate(solver);
+        if (ctx->bad)
+            status = GSL_EBADFUNC;
+        if (status != GSL_SUCCESS)
+            break;
+        status = gsl_root_test_interval(gsl_root_fsolver_x_lower(solver),
+                                        gsl_root_fsolver_x_upper(solver), 0.0, rtol);
+    }
+    if (status != GSL_SUCCESS)
+        return fc_error_set(err, FC_ENUMERIC,
+                            "the search for omega_opt in [%g, %g] did not converge", a, b);
+    *root = gsl_root_fsolver_root(solver);
+    return FC_OK;
+}
+
+/* The maxima of rho_free in [lo, hi]: the slope's sign changes from + to - on a grid of
+ * steps FC_SCAN_STEP in ln omega, each refined by brent_root; the highest maximum in
+ * *best_w, their number in *nmax (0: none found). */
+static fc_status scan_maxima(const fc_feed *f, const fc_predict_options *opt, double lo, double hi,
+                             double *best_w, int *nmax, fc_error *err)
+{
+    double xlo = log(lo), xhi = log(hi);
+    int nstep = (int)ceil((xhi - xlo) / FC_SCAN_STEP);
+    if (nstep < 1)
+        nstep = 1;
+    slope_ctx ctx = {f, opt->exact, 0};
+    gsl_function F = {slope_fn_guarded, &ctx};
+    gsl_root_fsolver *solver = brent_alloc();
+    if (!solver)
+        return fc_error_set(err, FC_ENOMEM, "out of memory for the root finder");
+    double best_val = -1.0;
+    *best_w = hi;
+    *nmax = 0;
+    double a = lo, ha = slope_fn(lo, &ctx);
+    fc_status st = FC_OK;
+    for (int i = 1; i <= nstep && st == FC_OK; i++) {
+        double b = i == nstep ? hi : exp(xlo + (xhi - xlo) * i / nstep);
+        double hb = slope_fn(b, &ctx);
+        if (ha > 0.0 && hb <= 0.0) {
+            double root = b;
+            if (hb != 0.0)
+                st = brent_root(solver, &F, &ctx, a, b, opt->omega_rtol, &root, err);
+            if (st != FC_OK)
+                break;
+            double E;
+            free_slope(f, opt->exact, root, &E);
+            double val = root * E;
+            (*nmax)++;
+            if (val > best_val) {
+                best_val = val;
+                *best_w = root;
+            }
+        }
+        a = b;
+        ha = hb;
+    }
+    gsl_root_fsolver_free(solver);
+    return st;
+}
+
+/* omega_opt of a feed whose overlap coefficients differ (eq. 22: the maximum of
+ * rho_free), and the number of local maxima found. */
+static fc_status omega_opt_spread(const fc_feed *f, const fc_predict_options *opt,
+                                  fc_prediction *out, fc_error *err)
+{
+    /* rho_free' = sum w e^{-omega c}(1 - omega c) is > 0 below 1 / mean_W(c) (Jensen
+     * on the tilted mean) and < 0 above 1 / min c: the maxima lie in between. */
+    double lo = 1.0 / f->c_wmean, hi = 1.0 / f->c_min;
+    if (lo > hi) { /* equal up to rounding */
+        double t = lo;
+        lo = hi;
+        hi = t;
+    }
+    double best_w = hi;
+    int nmax = 0;
+    fc_status st = scan_maxima(f, opt, lo, hi, &best_w, &nmax, err);
+    if (st != FC_OK)
+        return st;
+    if (nmax == 0 && hi - lo <= opt->omega_rtol * hi) {
+        /* the bracket is within the tolerance (one type carries nearly all the weight:
+         * c_wmean rounds to c_min), so that the slope's sign is lost in rounding */
+        best_w = 0.5 * (lo + hi);
+        nmax = 1;
+    }
+    if (nmax == 0)
+        return fc_error_set(err, FC_ENUMERIC,
+                            "no maximum of rho_free found in [%g, %g]: the feed's overlap "
+                            "coefficients are degenerate",
+                            lo, hi);
+    out->omega_opt = best_w;
+    out->n_local_maxima = nmax;
+    return FC_OK;
+}
+
 fc_status fc_predict(const fc_feed *f, const fc_predict_options *opt, fc_prediction *out,
                      fc_error *err)
 {
@@ -215,6 +317,7 @@ fc_status fc_predict(const fc_feed *f, const fc_predict_options *opt, fc_predict
         return fc_error_set(err, FC_EINVAL, "omega_rtol %g outside [1e-16, 1e-2]", opt->omega_rtol);
     out->rho_stick_max = f->rho_stick_max;
     out->n_local_maxima = 1;
+    fc_status st = FC_OK;
     if (f->kind == FC_FEED_IDENTICAL || f->c_min == f->c_max) {
         /* Eq. 23: omega_opt = 1 / (2 (1 + s^2)) = 1 / c. */
         out->omega_opt = 1.0 / f->c_min;
@@ -222,89 +325,13 @@ fc_status fc_predict(const fc_feed *f, const fc_predict_options *opt, fc_predict
         /* Nearly identical types, c_j = cbar (1 + e_j) with sum w e = 0, |e| <= 1e-6:
          * ln rho_free = ln omega - omega cbar + (omega cbar)^2 V / 2 + O(e^3), V = sum w e^2,
          * so omega_opt = (1 + V + ...) / cbar, and 1 / cbar is within V <= 1e-12 of it. The
-         * slope's sign is lost in rounding there, so the scan below could not be used. */
+         * slope's sign is lost in rounding there, so the scan could not be used. */
         out->omega_opt = 1.0 / f->c_wmean;
     } else {
-        /* rho_free' = sum w e^{-omega c}(1 - omega c) is > 0 below 1 / mean_W(c) (Jensen
-         * on the tilted mean) and < 0 above 1 / min c: the maxima lie in between. */
-        double lo = 1.0 / f->c_wmean, hi = 1.0 / f->c_min;
-        if (lo > hi) { /* equal up to rounding */
-            double t = lo;
-            lo = hi;
-            hi = t;
-        }
-        double xlo = log(lo), xhi = log(hi);
-        int nstep = (int)ceil((xhi - xlo) / FC_SCAN_STEP);
-        if (nstep < 1)
-            nstep = 1;
-        slope_ctx ctx = {f, opt->exact, 0};
-        gsl_function F = {slope_fn_guarded, &ctx};
-        gsl_root_fsolver *solver = brent_alloc();
-        if (!solver)
-            return fc_error_set(err, FC_ENOMEM, "out of memory for the root finder");
-        double best_w = hi, best_val = -1.0;
-        int nmax = 0;
-        double a = lo, ha = slope_fn(lo, &ctx);
-        fc_status st = FC_OK;
-        for (int i = 1; i <= nstep && st == FC_OK; i++) {
-            double b = i == nstep ? hi : exp(xlo + (xhi - xlo) * i / nstep);
-            double hb = slope_fn(b, &ctx);
-            if (ha > 0.0 && hb <= 0.0) {
-                double root;
-                if (hb == 0.0) {
-                    root = b;
-                } else {
-                    /* ha > 0 > hb, both finite: the bracket is valid */
-                    gsl_root_fsolver_set(solver, &F, a, b);
-                    int status = GSL_CONTINUE;
-                    for (int it = 0; it < 300 && status == GSL_CONTINUE; it++) {
-                        status = gsl_root_fsolver_iterate(solver);
-                        if (ctx.bad)
-                            status = GSL_EBADFUNC;
-                        if (status != GSL_SUCCESS)
-                            break;
-                        status = gsl_root_test_interval(gsl_root_fsolver_x_lower(solver),
-                                                        gsl_root_fsolver_x_upper(solver), 0.0,
-                                                        opt->omega_rtol);
-                    }
-                    if (status != GSL_SUCCESS) {
-                        st = fc_error_set(err, FC_ENUMERIC,
-                                          "the search for omega_opt in [%g, %g] did not converge",
-                                          a, b);
-                        break;
-                    }
-                    root = gsl_root_fsolver_root(solver);
-                }
-                double E;
-                free_slope(f, opt->exact, root, &E);
-                double val = root * E;
-                nmax++;
-                if (val > best_val) {
-                    best_val = val;
-                    best_w = root;
-                }
-            }
-            a = b;
-            ha = hb;
-        }
-        gsl_root_fsolver_free(solver);
-        if (st != FC_OK)
-            return st;
-        if (nmax == 0 && hi - lo <= opt->omega_rtol * hi) {
-            /* the bracket is within the tolerance (one type carries nearly all the weight:
-             * c_wmean rounds to c_min), so that the slope's sign is lost in rounding */
-            best_w = 0.5 * (lo + hi);
-            nmax = 1;
-        }
-        if (nmax == 0)
-            return fc_error_set(err, FC_ENUMERIC,
-                                "no maximum of rho_free found in [%g, %g]: the feed's overlap "
-                                "coefficients are degenerate",
-                                lo, hi);
-        out->omega_opt = best_w;
-        out->n_local_maxima = nmax;
+        st = omega_opt_spread(f, opt, out, err);
     }
-    fc_status st = fc_predict_at(f, out->omega_opt, &out->at_opt, err);
+    if (st == FC_OK)
+        st = fc_predict_at(f, out->omega_opt, &out->at_opt, err);
     if (st != FC_OK)
         return st;
     out->rho_free_max = out->at_opt.rho_free;
