@@ -84,55 +84,74 @@ size_t fc_laplace_nbins(const fc_laplace *lt)
     return lt ? lt->nbins : 0;
 }
 
-fc_laplace *fc_laplace_build(size_t n, const double *c, const double *w, int bits, int order)
+/* The dense bins of the nodes: bin b holds the c whose top bits (exponent and the first
+ * bits of the mantissa) are bmin + b; its moments M_{b,n} = sum w u^n, n = 0..K+1, about
+ * the bin's centre (u = c / centre - 1), and the largest |u|. */
+typedef struct bins {
+    int shift, K;
+    uint64_t bmin;
+    size_t span, stride;
+    double *acc;  /* span x stride moments */
+    double *dmax; /* largest |u| per bin */
+    double *inv;  /* 1 / the bin's centre */
+} bins;
+
+static void bins_free(bins *bs)
 {
-    if (n == 0 || bits < 1 || bits > 20 || order < 2 || order > 30)
-        return NULL;
-    const int K = order;
-    const int shift = 52 - bits;
+    free(bs->acc);
+    free(bs->dmax);
+    free(bs->inv);
+}
+
+static int bins_fill(bins *bs, size_t n, const double *c, const double *w, int bits, int K)
+{
+    bs->K = K;
+    bs->shift = 52 - bits;
     uint64_t bmin = UINT64_MAX, bmax = 0;
     for (size_t j = 0; j < n; j++) {
-        uint64_t b = bits_of(c[j]) >> shift;
+        uint64_t b = bits_of(c[j]) >> bs->shift;
         if (b < bmin)
             bmin = b;
         if (b > bmax)
             bmax = b;
     }
-    size_t span = (size_t)(bmax - bmin) + 1;
-    size_t stride = (size_t)K + 2;
-    double *acc = calloc(span * stride, sizeof *acc);
-    double *dmax = calloc(span, sizeof *dmax);
-    double *inv = malloc(span * sizeof *inv);
-    fc_laplace *lt = calloc(1, sizeof *lt);
-    if (!acc || !dmax || !inv || !lt) {
-        free(acc);
-        free(dmax);
-        free(inv);
-        free(lt);
-        return NULL;
+    bs->bmin = bmin;
+    bs->span = (size_t)(bmax - bmin) + 1;
+    bs->stride = (size_t)K + 2;
+    bs->acc = calloc(bs->span * bs->stride, sizeof *bs->acc);
+    bs->dmax = calloc(bs->span, sizeof *bs->dmax);
+    bs->inv = malloc(bs->span * sizeof *bs->inv);
+    if (!bs->acc || !bs->dmax || !bs->inv)
+        return 0;
+    for (size_t b = 0; b < bs->span; b++) {
+        double lo = double_of((bmin + b) << bs->shift);
+        double hi = double_of((bmin + b + 1) << bs->shift);
+        bs->inv[b] = 2.0 / (lo + hi);
     }
-    for (size_t b = 0; b < span; b++) {
-        double lo = double_of((bmin + b) << shift);
-        double hi = double_of((bmin + b + 1) << shift);
-        inv[b] = 2.0 / (lo + hi);
-    }
-    /* Moments M_{b,n} = sum w u^n, n = 0..K+1. */
     for (size_t j = 0; j < n; j++) {
-        size_t b = (size_t)((bits_of(c[j]) >> shift) - bmin);
-        double u = c[j] * inv[b] - 1.0;
+        size_t b = (size_t)((bits_of(c[j]) >> bs->shift) - bmin);
+        double u = c[j] * bs->inv[b] - 1.0;
         double au = fabs(u);
-        if (au > dmax[b])
-            dmax[b] = au;
-        double *m = acc + b * stride;
+        if (au > bs->dmax[b])
+            bs->dmax[b] = au;
+        double *m = bs->acc + b * bs->stride;
         double p = w[j];
         for (int k = 0; k < K + 2; k++) {
             m[k] += p;
             p *= u;
         }
     }
+    return 1;
+}
+
+/* The bins of positive weight, compacted into lt: centres, |u| bounds, M_0 and the
+ * Taylor coefficients S_k = M_k / k!, T_k = (M_k + M_{k+1}) / k!. */
+static int compact_bins(fc_laplace *lt, const bins *bs)
+{
+    const int K = bs->K;
     size_t nb = 0;
-    for (size_t b = 0; b < span; b++)
-        if (acc[b * stride] > 0.0)
+    for (size_t b = 0; b < bs->span; b++)
+        if (bs->acc[b * bs->stride] > 0.0)
             nb++;
     lt->nbins = nb;
     lt->order = K;
@@ -142,20 +161,15 @@ fc_laplace *fc_laplace_build(size_t n, const double *c, const double *w, int bit
     lt->m0 = malloc(nb * sizeof(double));
     lt->S = malloc(nb * (size_t)(K + 1) * sizeof(double));
     lt->T = malloc(nb * (size_t)(K + 1) * sizeof(double));
-    if (!lt->cb || !lt->delta || !lt->m0 || !lt->S || !lt->T) {
-        free(acc);
-        free(dmax);
-        free(inv);
-        fc_laplace_free(lt);
-        return NULL;
-    }
+    if (!lt->cb || !lt->delta || !lt->m0 || !lt->S || !lt->T)
+        return 0;
     size_t i = 0;
-    for (size_t b = 0; b < span; b++) {
-        const double *m = acc + b * stride;
+    for (size_t b = 0; b < bs->span; b++) {
+        const double *m = bs->acc + b * bs->stride;
         if (!(m[0] > 0.0))
             continue;
-        lt->cb[i] = 1.0 / inv[b];
-        lt->delta[i] = dmax[b];
+        lt->cb[i] = 1.0 / bs->inv[b];
+        lt->delta[i] = bs->dmax[b];
         lt->m0[i] = m[0];
         double fact = 1.0;
         for (int k = 0; k <= K; k++) {
@@ -166,45 +180,59 @@ fc_laplace *fc_laplace_build(size_t n, const double *c, const double *w, int bit
         }
         i++;
     }
-    /* Counting sort of the nodes by bin (dense bin -> compact index via the weights). */
-    size_t *map = malloc(span * sizeof *map), *fill = malloc((nb + 1) * sizeof *fill);
+    return 1;
+}
+
+/* Counting sort of the nodes by bin (dense bin -> compact index via the weights) into
+ * lt->nc, lt->nw, with each bin's first node in lt->start. */
+static int sort_nodes(fc_laplace *lt, const bins *bs, size_t n, const double *c, const double *w)
+{
+    const size_t nb = lt->nbins;
+    size_t *map = malloc(bs->span * sizeof *map), *fill = malloc((nb + 1) * sizeof *fill);
     lt->start = calloc(nb + 1, sizeof *lt->start);
     lt->nc = fc_alloc_doubles(n);
     lt->nw = fc_alloc_doubles(n);
-    if (!map || !fill || !lt->start || !lt->nc || !lt->nw) {
-        free(map);
-        free(fill);
-        free(acc);
-        free(dmax);
-        free(inv);
-        fc_laplace_free(lt);
-        return NULL;
-    }
-    i = 0;
-    for (size_t b = 0; b < span; b++)
-        map[b] = acc[b * stride] > 0.0 ? i++ : SIZE_MAX;
-    for (size_t j = 0; j < n; j++) {
-        size_t b = map[(bits_of(c[j]) >> shift) - bmin];
-        if (b != SIZE_MAX)
-            lt->start[b + 1]++;
-    }
-    for (size_t b = 0; b < nb; b++)
-        lt->start[b + 1] += lt->start[b];
-    for (size_t b = 0; b < nb; b++)
-        fill[b] = lt->start[b];
-    for (size_t j = 0; j < n; j++) {
-        size_t b = map[(bits_of(c[j]) >> shift) - bmin];
-        if (b == SIZE_MAX)
-            continue;
-        lt->nc[fill[b]] = c[j];
-        lt->nw[fill[b]] = w[j];
-        fill[b]++;
+    int ok = map && fill && lt->start && lt->nc && lt->nw;
+    if (ok) {
+        size_t i = 0;
+        for (size_t b = 0; b < bs->span; b++)
+            map[b] = bs->acc[b * bs->stride] > 0.0 ? i++ : SIZE_MAX;
+        for (size_t j = 0; j < n; j++) {
+            size_t b = map[(bits_of(c[j]) >> bs->shift) - bs->bmin];
+            if (b != SIZE_MAX)
+                lt->start[b + 1]++;
+        }
+        for (size_t b = 0; b < nb; b++)
+            lt->start[b + 1] += lt->start[b];
+        for (size_t b = 0; b < nb; b++)
+            fill[b] = lt->start[b];
+        for (size_t j = 0; j < n; j++) {
+            size_t b = map[(bits_of(c[j]) >> bs->shift) - bs->bmin];
+            if (b == SIZE_MAX)
+                continue;
+            lt->nc[fill[b]] = c[j];
+            lt->nw[fill[b]] = w[j];
+            fill[b]++;
+        }
     }
     free(map);
     free(fill);
-    free(acc);
-    free(dmax);
-    free(inv);
+    return ok;
+}
+
+fc_laplace *fc_laplace_build(size_t n, const double *c, const double *w, int bits, int order)
+{
+    if (n == 0 || bits < 1 || bits > 20 || order < 2 || order > 30)
+        return NULL;
+    bins bs = {0, 0, 0, 0, 0, NULL, NULL, NULL};
+    fc_laplace *lt = calloc(1, sizeof *lt);
+    int ok = lt && bins_fill(&bs, n, c, w, bits, order) && compact_bins(lt, &bs) &&
+             sort_nodes(lt, &bs, n, c, w);
+    bins_free(&bs);
+    if (!ok) {
+        fc_laplace_free(lt);
+        return NULL;
+    }
     return lt;
 }
 
