@@ -371,17 +371,10 @@ static size_t trapezoid_nodes(double sigma, double strip_scale, double eps, doub
     return m;
 }
 
-fc_status fc_feed_lognormal(double mu_a, double sigma_a, double mu_s, double sigma_s,
-                            const fc_feed_options *opt, fc_feed **out, fc_error *err)
+/* The lognormal parameters within the ranges where the nodes and the mean area are finite. */
+static fc_status check_lognormal(double mu_a, double sigma_a, double mu_s, double sigma_s,
+                                 fc_error *err)
 {
-    if (!out)
-        return fc_error_set(err, FC_EINVAL, "fc_feed_lognormal: out is NULL");
-    *out = NULL;
-    fc_feed_options tmp;
-    const fc_feed_options *o = &tmp;
-    fc_status st = take_options(opt, &tmp, err);
-    if (st != FC_OK)
-        return st;
     if (!isfinite(mu_a) || fabs(mu_a) > 690.0)
         return fc_error_set(
             err, FC_EINVAL,
@@ -401,6 +394,47 @@ fc_status fc_feed_lognormal(double mu_a, double sigma_a, double mu_s, double sig
     if (mu_a + 0.5 * sigma_a * sigma_a > 700.0)
         return fc_error_set(err, FC_EINVAL, "lognormal area: mean area exp(%g) overflows",
                             mu_a + 0.5 * sigma_a * sigma_a);
+    return FC_OK;
+}
+
+/* The nodes of the product grid (area nodes za, wa, shape nodes s, ws): c = 1 + a + kappa s
+ * sqrt(a) with the area-measure weight w and the number-measure weight v. */
+static void lognormal_nodes(fc_feed *f, double sigma_a, double kappa, size_t na, const double *za,
+                            const double *wa, size_t ns, const double *s, const double *ws)
+{
+    /* Number measure: a = exp(-sigma^2/2 + sigma z), weight phi(z); area measure: weight
+     * phi(z) a, normalised (E[a] = 1). */
+    fc_ksum aw = {0, 0};
+    for (size_t i = 0; i < na; i++)
+        fc_ksum_add(&aw, wa[i] * exp(-0.5 * sigma_a * sigma_a + sigma_a * za[i]));
+    double awsum = fc_ksum_value(&aw);
+    size_t j = 0;
+    for (size_t i = 0; i < na; i++) {
+        double a = exp(-0.5 * sigma_a * sigma_a + sigma_a * za[i]);
+        double kra = kappa * sqrt(a);
+        double wai = wa[i] * a / awsum;
+        for (size_t k = 0; k < ns; k++, j++) {
+            f->c[j] = 1.0 + a + kra * s[k];
+            f->w[j] = wai * ws[k];
+            f->v[j] = wa[i] * ws[k];
+        }
+    }
+}
+
+fc_status fc_feed_lognormal(double mu_a, double sigma_a, double mu_s, double sigma_s,
+                            const fc_feed_options *opt, fc_feed **out, fc_error *err)
+{
+    if (!out)
+        return fc_error_set(err, FC_EINVAL, "fc_feed_lognormal: out is NULL");
+    *out = NULL;
+    fc_feed_options tmp;
+    const fc_feed_options *o = &tmp;
+    fc_status st = take_options(opt, &tmp, err);
+    if (st != FC_OK)
+        return st;
+    st = check_lognormal(mu_a, sigma_a, mu_s, sigma_s, err);
+    if (st != FC_OK)
+        return st;
     /* With a = A / Abar, Abar = exp(mu_A + sigma_A^2/2), s = 1 + t:
      *   c = 1 + a + P Pbar / (2 pi Abar) = 1 + a + kappa s sqrt(a),
      *   kappa = 2 E[s] E[sqrt(a)] = 2 (1 + exp(mu_s + sigma_s^2/2)) exp(-sigma_A^2/8).
@@ -431,28 +465,12 @@ fc_status fc_feed_lognormal(double mu_a, double sigma_a, double mu_s, double sig
         free(ws);
         return fc_error_set(err, FC_ENOMEM, "lognormal: out of memory for %zu nodes", na * ns);
     }
-    /* Number measure: a = exp(-sigma^2/2 + sigma z), weight phi(z); area measure: weight
-     * phi(z) a, normalised (E[a] = 1). */
-    fc_ksum aw = {0, 0};
-    for (size_t i = 0; i < na; i++)
-        fc_ksum_add(&aw, wa[i] * exp(-0.5 * sigma_a * sigma_a + sigma_a * za[i]));
-    double awsum = fc_ksum_value(&aw);
     fc_ksum ss = {0, 0};
     for (size_t k = 0; k < ns; k++) {
         zs[k] = 1.0 + exp(mu_s + sigma_s * zs[k]); /* from here on zs holds s */
         fc_ksum_add(&ss, ws[k] * zs[k]);
     }
-    size_t j = 0;
-    for (size_t i = 0; i < na; i++) {
-        double a = exp(-0.5 * sigma_a * sigma_a + sigma_a * za[i]);
-        double kra = kappa * sqrt(a);
-        double wai = wa[i] * a / awsum;
-        for (size_t k = 0; k < ns; k++, j++) {
-            f->c[j] = 1.0 + a + kra * zs[k];
-            f->w[j] = wai * ws[k];
-            f->v[j] = wa[i] * ws[k];
-        }
-    }
+    lognormal_nodes(f, sigma_a, kappa, na, za, wa, ns, zs, ws);
     free(za);
     free(wa);
     free(zs);
