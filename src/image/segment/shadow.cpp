@@ -28,6 +28,141 @@ namespace fc_img
 namespace
 {
 
+/* The blob's pixels (mask m at off) that are not shadow-like, in core; their number, and
+ * the blob's in npx. */
+int shadow_core(const shadow_ctx &c, const cv::Mat &m, cv::Point off, cv::Mat &core, int &npx)
+{
+    const cv::Mat &img = *c.img;
+    const int M = 3;
+    const cv::Rect box(off, m.size());
+    const cv::Rect roi = cv::Rect(box.x - M, box.y - M, box.width + 2 * M, box.height + 2 * M) &
+                         cv::Rect(0, 0, img.cols, img.rows);
+    cv::Mat f;
+    img(roi).convertTo(f, CV_32F, c.scale);
+    cv::GaussianBlur(f, f, cv::Size(0, 0), 1.0, 1.0, cv::BORDER_REPLICATE);
+    const int ox = box.x - roi.x, oy = box.y - roi.y;
+    core = cv::Mat::zeros(m.size(), CV_8U);
+    int ncore = 0;
+    npx = 0;
+    for (int y = 0; y < m.rows; y++) {
+        const unsigned char *mm = m.ptr<unsigned char>(y);
+        unsigned char *cc = core.ptr<unsigned char>(y);
+        const float *row = f.ptr<float>(y + oy);
+        for (int x = 0; x < m.cols; x++) {
+            if (!mm[x])
+                continue;
+            npx++;
+            double t[3], k, r;
+            c.bg->at(box.x + x + 0.5, box.y + y + 0.5, t);
+            shadow_of(row + (size_t)(x + ox) * 3, t, 3, k, r);
+            if (!shadow_like(c, k, r)) {
+                cc[x] = 255;
+                ncore++;
+            }
+        }
+    }
+    return ncore;
+}
+
+/* A shadow is a thin crescent beside its particle (or a bridge between two), as wide as
+ * the particle is high: a shadow-like region wider than 2 THIN px is a particle as grey as
+ * the tray's shadow, and goes back into core. Returns the pixels put back. */
+int keep_wide(const cv::Mat &m, cv::Mat &core)
+{
+    const double THIN = 4.0;
+    cv::Mat shade = m & ~core, pad;
+    cv::copyMakeBorder(shade, pad, 1, 1, 1, 1, cv::BORDER_CONSTANT, 0);
+    cv::Mat dt, lab;
+    cv::distanceTransform(pad, dt, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+    const int n = cv::connectedComponents(pad, lab, 8, CV_32S);
+    std::vector<float> widest((size_t)n, 0.f);
+    for (int y = 0; y < lab.rows; y++)
+        for (int x = 0; x < lab.cols; x++) {
+            const int l = lab.at<int>(y, x);
+            if (l > 0)
+                widest[(size_t)l] = std::max(widest[(size_t)l], dt.at<float>(y, x));
+        }
+    int kept = 0;
+    for (int y = 0; y < m.rows; y++)
+        for (int x = 0; x < m.cols; x++) {
+            const int l = lab.at<int>(y + 1, x + 1);
+            if (l > 0 && widest[(size_t)l] > THIN) {
+                core.at<unsigned char>(y, x) = 255;
+                kept++;
+            }
+        }
+    return kept;
+}
+
+/* The core's parts, their outlines filled (the shadow-like pixels a part encloses are its
+ * own), labelled 1..np in lab; a part is at least min_area and a fifth of the largest
+ * (what noise leaves of a shadow is not one). Returns np. */
+int label_parts(const shadow_ctx &c, const cv::Mat &m, const cv::Mat &core, cv::Mat &lab)
+{
+    std::vector<std::vector<cv::Point>> cs;
+    cv::findContours(core, cs, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+    lab = cv::Mat::zeros(m.size(), CV_32S);
+    int np = 0;
+    double largest = 0;
+    for (const auto &q : cs)
+        largest = std::max(largest, cv::contourArea(q));
+    for (size_t i = 0; i < cs.size(); i++) {
+        cv::Mat p = cv::Mat::zeros(m.size(), CV_8U);
+        cv::drawContours(p, cs, (int)i, cv::Scalar(255), cv::FILLED, cv::LINE_8);
+        const int n = cv::countNonZero(p);
+        if (n < c.min_area || n < 0.2 * largest)
+            continue;
+        lab.setTo(++np, p);
+    }
+    return np;
+}
+
+/* The parts get back the blob's shadow-like pixels within 3 px of them (4-connected steps:
+ * their dark rims and the shadow beside them), each pixel the nearest part's. */
+void grow_parts(const cv::Mat &m, cv::Mat &lab)
+{
+    const int dx4[4] = {1, -1, 0, 0}, dy4[4] = {0, 0, 1, -1};
+    std::vector<cv::Point> front, next;
+    for (int y = 0; y < m.rows; y++)
+        for (int x = 0; x < m.cols; x++)
+            if (lab.at<int>(y, x) > 0)
+                front.push_back(cv::Point(x, y));
+    for (int step = 0; step < 3 && !front.empty(); step++) {
+        next.clear();
+        for (const cv::Point &q : front)
+            for (int k = 0; k < 4; k++) {
+                const cv::Point u(q.x + dx4[k], q.y + dy4[k]);
+                if (u.x < 0 || u.y < 0 || u.x >= m.cols || u.y >= m.rows ||
+                    !m.at<unsigned char>(u) || lab.at<int>(u) != 0)
+                    continue;
+                lab.at<int>(u) = lab.at<int>(q);
+                next.push_back(u);
+            }
+        front.swap(next);
+    }
+}
+
+/* The parts 1..np of lab as pieces (cropped masks at their offsets), when each is one
+ * convex region (pixel solidity >= 0.85): where one is not, the shadow-like pixels cut a
+ * particle (one as grey as the tray's shadow), and false leaves the blob whole. */
+bool convex_parts(const cv::Mat &lab, int np, cv::Point off, std::vector<cv::Mat> &ps,
+                  std::vector<cv::Point> &po)
+{
+    for (int l = 1; l <= np; l++) {
+        const cv::Mat p = lab == l;
+        const cv::Rect r = cv::boundingRect(p);
+        std::vector<std::vector<cv::Point>> pc;
+        cv::findContours(p(r), pc, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+        if (pc.size() != 1)
+            return false;
+        if (pixel_solidity(pc[0], cv::countNonZero(p(r))) < 0.85)
+            return false;
+        ps.push_back(p(r).clone());
+        po.push_back(off + r.tl());
+    }
+    return true;
+}
+
 } // namespace
 
 double shadow_tolerance(const cv::Mat &sm, const background &bg, double scale, double t)
@@ -70,134 +205,33 @@ double shadow_tolerance(const cv::Mat &sm, const background &bg, double scale, d
 bool remove_shadow(const shadow_ctx &c, const cv::Mat &m, cv::Point off,
                    std::vector<cv::Mat> &pieces, std::vector<cv::Point> &offs)
 {
-    const cv::Mat &img = *c.img;
-    if (img.channels() != 3 || !(c.eps > 0))
+    if (c.img->channels() != 3 || !(c.eps > 0))
         return false;
-    const int M = 3;
-    const cv::Rect box(off, m.size());
-    const cv::Rect roi = cv::Rect(box.x - M, box.y - M, box.width + 2 * M, box.height + 2 * M) &
-                         cv::Rect(0, 0, img.cols, img.rows);
-    cv::Mat f;
-    img(roi).convertTo(f, CV_32F, c.scale);
-    cv::GaussianBlur(f, f, cv::Size(0, 0), 1.0, 1.0, cv::BORDER_REPLICATE);
-    const int ox = box.x - roi.x, oy = box.y - roi.y;
-    cv::Mat core = cv::Mat::zeros(m.size(), CV_8U);
-    int npx = 0, ncore = 0;
-    for (int y = 0; y < m.rows; y++) {
-        const unsigned char *mm = m.ptr<unsigned char>(y);
-        unsigned char *cc = core.ptr<unsigned char>(y);
-        const float *row = f.ptr<float>(y + oy);
-        for (int x = 0; x < m.cols; x++) {
-            if (!mm[x])
-                continue;
-            npx++;
-            double t[3], k, r;
-            c.bg->at(box.x + x + 0.5, box.y + y + 0.5, t);
-            shadow_of(row + (size_t)(x + ox) * 3, t, 3, k, r);
-            const bool shade = shadow_like(c, k, r);
-            if (!shade) {
-                cc[x] = 255;
-                ncore++;
-            }
-        }
-    }
-    if (ncore == npx)
+    cv::Mat core;
+    int npx = 0;
+    const int ncore0 = shadow_core(c, m, off, core, npx);
+    if (ncore0 == npx)
         return false;
-    const int ncore0 = ncore;
-    /* A shadow is a thin crescent beside its particle (or a bridge between two), as wide as
-     * the particle is high: a shadow-like region wider than 2 THIN px is a particle as
-     * grey as the tray's shadow, and stays. */
-    const double THIN = 4.0;
-    {
-        cv::Mat shade = m & ~core, pad;
-        cv::copyMakeBorder(shade, pad, 1, 1, 1, 1, cv::BORDER_CONSTANT, 0);
-        cv::Mat dt, lab;
-        cv::distanceTransform(pad, dt, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
-        const int n = cv::connectedComponents(pad, lab, 8, CV_32S);
-        std::vector<float> widest((size_t)n, 0.f);
-        for (int y = 0; y < lab.rows; y++)
-            for (int x = 0; x < lab.cols; x++) {
-                const int l = lab.at<int>(y, x);
-                if (l > 0)
-                    widest[(size_t)l] = std::max(widest[(size_t)l], dt.at<float>(y, x));
-            }
-        int kept = 0;
-        for (int y = 0; y < m.rows; y++)
-            for (int x = 0; x < m.cols; x++) {
-                const int l = lab.at<int>(y + 1, x + 1);
-                if (l > 0 && widest[(size_t)l] > THIN) {
-                    core.at<unsigned char>(y, x) = 255;
-                    kept++;
-                }
-            }
-        ncore += kept;
-        if (ncore == npx)
-            return false;
-        /* a blob that is all thin shadow (a particle as pale as the tray leaves only its
-         * shadow to the threshold): no particle, nothing appended */
-        if (kept == 0 && ncore0 < 0.2 * npx)
-            return true;
-    }
+    const int kept = keep_wide(m, core);
+    if (ncore0 + kept == npx)
+        return false;
+    /* a blob that is all thin shadow (a particle as pale as the tray leaves only its
+     * shadow to the threshold): no particle, nothing appended */
+    if (kept == 0 && ncore0 < 0.2 * npx)
+        return true;
     if (ncore0 < 0.4 * npx)
         return false;
-    /* the core's outlines filled: the shadow-like pixels it encloses are its own */
-    std::vector<std::vector<cv::Point>> cs;
-    cv::findContours(core, cs, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
-    cv::Mat lab = cv::Mat::zeros(m.size(), CV_32S);
-    int np = 0;
-    /* a part is at least a fifth of the largest: what noise leaves of a shadow is not one */
-    double largest = 0;
-    for (const auto &q : cs)
-        largest = std::max(largest, cv::contourArea(q));
-    for (size_t i = 0; i < cs.size(); i++) {
-        cv::Mat p = cv::Mat::zeros(m.size(), CV_8U);
-        cv::drawContours(p, cs, (int)i, cv::Scalar(255), cv::FILLED, cv::LINE_8);
-        const int n = cv::countNonZero(p);
-        if (n < c.min_area || n < 0.2 * largest)
-            continue;
-        lab.setTo(++np, p);
-    }
+    cv::Mat lab;
+    const int np = label_parts(c, m, core, lab);
     /* Only what the shadows joined is parted: a blob the shadow-like pixels do not divide
-     * stays whole (the measurement sees through the shadow, part.cpp). The parts get back
-     * the shadow-like pixels within 3 px of them (their dark rims and the shadow beside
-     * them), each pixel the nearest part's. */
+     * stays whole (the measurement sees through the shadow, part.cpp). */
     if (np < 2)
-        return np == 0 ? true : false;
-    const int dx4[4] = {1, -1, 0, 0}, dy4[4] = {0, 0, 1, -1};
-    std::vector<cv::Point> front, next;
-    for (int y = 0; y < m.rows; y++)
-        for (int x = 0; x < m.cols; x++)
-            if (lab.at<int>(y, x) > 0)
-                front.push_back(cv::Point(x, y));
-    for (int step = 0; step < 3 && !front.empty(); step++) {
-        next.clear();
-        for (const cv::Point &q : front)
-            for (int k = 0; k < 4; k++) {
-                const cv::Point u(q.x + dx4[k], q.y + dy4[k]);
-                if (u.x < 0 || u.y < 0 || u.x >= m.cols || u.y >= m.rows ||
-                    !m.at<unsigned char>(u) || lab.at<int>(u) != 0)
-                    continue;
-                lab.at<int>(u) = lab.at<int>(q);
-                next.push_back(u);
-            }
-        front.swap(next);
-    }
-    /* the parts are particles, convex: where one is not, the shadow-like pixels cut a
-     * particle (one as grey as the tray's shadow), and the blob stays whole */
+        return np == 0;
+    grow_parts(m, lab);
     std::vector<cv::Mat> ps;
     std::vector<cv::Point> po;
-    for (int l = 1; l <= np; l++) {
-        const cv::Mat p = lab == l;
-        const cv::Rect r = cv::boundingRect(p);
-        std::vector<std::vector<cv::Point>> pc;
-        cv::findContours(p(r), pc, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
-        if (pc.size() != 1)
-            return false;
-        if (pixel_solidity(pc[0], cv::countNonZero(p(r))) < 0.85)
-            return false;
-        ps.push_back(p(r).clone());
-        po.push_back(off + r.tl());
-    }
+    if (!convex_parts(lab, np, off, ps, po))
+        return false;
     pieces.insert(pieces.end(), ps.begin(), ps.end());
     offs.insert(offs.end(), po.begin(), po.end());
     return true;
