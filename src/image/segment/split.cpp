@@ -32,6 +32,67 @@ double mask_solidity(const cv::Mat &m)
     return sol;
 }
 
+/* A concavity: its depth in px and its deepest point in the mask's frame. */
+typedef std::pair<double, cv::Point> concavity;
+
+/* The concavities of contour cb (in the frame shifted by shift from the mask's): the deep
+ * ones (at least dmin) and, with check_parts, the shallow ones (at least 1 px). */
+void concavities(const std::vector<cv::Point> &cb, cv::Point shift, double dmin, bool check_parts,
+                 std::vector<concavity> &deep, std::vector<concavity> &shallow)
+{
+    std::vector<cv::Vec4i> defects;
+    std::vector<int> hull;
+    cv::convexHull(cb, hull, false, false);
+    if (hull.size() >= 3) {
+        try {
+            cv::convexityDefects(cb, hull, defects);
+        } catch (const cv::Exception &) {
+            defects.clear();
+        }
+    }
+    for (const cv::Vec4i &d : defects) {
+        if (d[3] / 256.0 >= dmin)
+            deep.push_back({d[3] / 256.0, cb[(size_t)d[2]] - shift});
+        else if (check_parts && d[3] / 256.0 >= 1.0)
+            shallow.push_back({d[3] / 256.0, cb[(size_t)d[2]] - shift});
+    }
+}
+
+/* The cut: of the six deepest concavities the pair with the shortest cut per summed depth;
+ * with one_deep, the deep one and the shallow one with the shortest cut per depth, if that
+ * is at most 2. False: no cut. */
+bool best_cut(std::vector<concavity> &deep, const std::vector<concavity> &shallow, bool one_deep,
+              cv::Point &pa, cv::Point &pb)
+{
+    std::sort(deep.begin(), deep.end(),
+              [](const auto &a, const auto &b) { return a.first > b.first; });
+    if (deep.size() > 6)
+        deep.resize(6);
+    double bestq = INFINITY;
+    for (size_t i = 0; i < deep.size(); i++)
+        for (size_t j = i + 1; j < deep.size(); j++) {
+            double len = cv::norm(deep[i].second - deep[j].second);
+            double q = len / (deep[i].first + deep[j].first);
+            if (q < bestq) {
+                bestq = q;
+                pa = deep[i].second;
+                pb = deep[j].second;
+            }
+        }
+    if (!one_deep)
+        return true;
+    for (const auto &sh : shallow) {
+        double len = cv::norm(deep[0].second - sh.second);
+        double q = len / (deep[0].first + sh.first);
+        if (q < bestq) {
+            bestq = q;
+            pa = deep[0].second;
+            pb = sh.second;
+        }
+    }
+    return bestq <= 2.0;
+}
+
 } // namespace
 
 /* Splits a blob mask at pairs of deep concavities, recursively. outer, if not null, is the
@@ -67,63 +128,17 @@ void split_blob(const cv::Mat &m, cv::Point off, double dmin_abs, double dmin_re
         cb = cs.empty() ? nullptr : &cs[best];
         shift = cv::Point(0, 0);
     }
-    bool done = depth >= 12 || !cb || cb->size() < 12;
-    std::vector<cv::Vec4i> defects;
-    if (!done) {
-        std::vector<int> hull;
-        cv::convexHull(*cb, hull, false, false);
-        if (hull.size() >= 3) {
-            try {
-                cv::convexityDefects(*cb, hull, defects);
-            } catch (const cv::Exception &) {
-                defects.clear();
-            }
-        }
-    }
+    if (depth >= 12 || !cb || cb->size() < 12)
+        return keep_whole();
     if (area < 0)
         area = (double)cv::countNonZero(m);
     double dmin = std::max(dmin_abs, dmin_rel * std::sqrt(area / PI));
-    std::vector<std::pair<double, cv::Point>> deep, shallow;
-    for (const cv::Vec4i &d : defects) {
-        if (d[3] / 256.0 >= dmin)
-            deep.push_back({d[3] / 256.0, (*cb)[(size_t)d[2]] - shift});
-        else if (check_parts && d[3] / 256.0 >= 1.0)
-            shallow.push_back({d[3] / 256.0, (*cb)[(size_t)d[2]] - shift});
-    }
+    std::vector<concavity> deep, shallow;
+    concavities(*cb, shift, dmin, check_parts, deep, shallow);
     const bool one_deep = check_parts && deep.size() == 1 && !shallow.empty();
-    if (done || (deep.size() < 2 && !one_deep)) {
-        return keep_whole();
-    }
-    std::sort(deep.begin(), deep.end(),
-              [](const auto &a, const auto &b) { return a.first > b.first; });
-    if (deep.size() > 6)
-        deep.resize(6);
-    double bestq = INFINITY;
     cv::Point pa, pb;
-    for (size_t i = 0; i < deep.size(); i++)
-        for (size_t j = i + 1; j < deep.size(); j++) {
-            double len = cv::norm(deep[i].second - deep[j].second);
-            double q = len / (deep[i].first + deep[j].first);
-            if (q < bestq) {
-                bestq = q;
-                pa = deep[i].second;
-                pb = deep[j].second;
-            }
-        }
-    if (one_deep) { /* the deep concavity and the shallow one with the shortest cut per depth */
-        for (const auto &sh : shallow) {
-            double len = cv::norm(deep[0].second - sh.second);
-            double q = len / (deep[0].first + sh.first);
-            if (q < bestq) {
-                bestq = q;
-                pa = deep[0].second;
-                pb = sh.second;
-            }
-        }
-        if (!(bestq <= 2.0)) {
-            return keep_whole();
-        }
-    }
+    if ((deep.size() < 2 && !one_deep) || !best_cut(deep, shallow, one_deep, pa, pb))
+        return keep_whole();
     cv::Mat cut = m.clone();
     cv::line(cut, pa, pb, cv::Scalar(0), 1, cv::LINE_4);
     cv::Mat lab, stats, cent;
