@@ -102,79 +102,84 @@ std::string describe_unknown(bytes b)
     return "unknown";
 }
 
-/* Width and height from the header; throws on a truncated or malformed header. */
-void dimensions(kind k, bytes b, const std::string &name, unsigned long long &w,
-                unsigned long long &h)
+/* A PNG's width and height from its IHDR chunk, its chunks' CRCs checked, IEND at the end. */
+void png_dimensions(bytes b, const std::string &name, unsigned long long &w, unsigned long long &h)
 {
     const size_t n = b.size();
-    if (k == kind::png) {
-        if (n < 33 || std::memcmp(b.data() + 12, "IHDR", 4) != 0)
-            throw failure{FC_EFORMAT, name + ": malformed PNG: no IHDR header"};
-        w = be32(&b[16]);
-        h = be32(&b[20]);
-        if (w == 0 || h == 0)
-            throw failure{FC_EFORMAT, name + ": malformed PNG: width or height 0"};
-        /* the last chunk must be IEND, else the file was cut short */
-        if (n < 45 || std::memcmp(b.data() + n - 8, "IEND", 4) != 0)
-            throw failure{FC_EFORMAT, name + ": truncated PNG (no IEND chunk at the end)"};
-        /* every chunk's CRC, so that a damaged file is reported here in one line rather
-         * than by libpng on standard error ("libpng error: IHDR: CRC error") */
-        for (size_t i = 8; i + 12 <= n;) {
-            unsigned long len = be32(&b[i]);
-            if (len > n - i - 12)
-                throw failure{FC_EFORMAT, name + ": malformed PNG: a chunk runs past the end"};
-            unsigned long crc =
-                crc32(crc32(0L, Z_NULL, 0), &b[i + 4], (uInt)(len + 4)); /* type and data */
-            if (crc != be32(&b[i + 8 + len]))
-                throw failure{FC_EFORMAT, name + ": corrupt PNG: CRC error in chunk " +
-                                              std::string((const char *)&b[i + 4], 4)};
-            i += 12 + len;
-        }
-        return;
+    if (n < 33 || std::memcmp(b.data() + 12, "IHDR", 4) != 0)
+        throw failure{FC_EFORMAT, name + ": malformed PNG: no IHDR header"};
+    w = be32(&b[16]);
+    h = be32(&b[20]);
+    if (w == 0 || h == 0)
+        throw failure{FC_EFORMAT, name + ": malformed PNG: width or height 0"};
+    /* the last chunk must be IEND, else the file was cut short */
+    if (n < 45 || std::memcmp(b.data() + n - 8, "IEND", 4) != 0)
+        throw failure{FC_EFORMAT, name + ": truncated PNG (no IEND chunk at the end)"};
+    /* every chunk's CRC, so that a damaged file is reported here in one line rather
+     * than by libpng on standard error ("libpng error: IHDR: CRC error") */
+    for (size_t i = 8; i + 12 <= n;) {
+        unsigned long len = be32(&b[i]);
+        if (len > n - i - 12)
+            throw failure{FC_EFORMAT, name + ": malformed PNG: a chunk runs past the end"};
+        unsigned long crc =
+            crc32(crc32(0L, Z_NULL, 0), &b[i + 4], (uInt)(len + 4)); /* type and data */
+        if (crc != be32(&b[i + 8 + len]))
+            throw failure{FC_EFORMAT, name + ": corrupt PNG: CRC error in chunk " +
+                                          std::string((const char *)&b[i + 4], 4)};
+        i += 12 + len;
     }
-    if (k == kind::jpeg) {
-        size_t i = 2;
-        w = h = 0;
-        while (i + 4 <= n) {
-            if (b[i] != 0xff) {
-                i++;
-                continue;
-            }
-            unsigned m = b[i + 1];
-            if (m == 0xff) {
-                i++;
-                continue;
-            }
-            if (m == 0xd8 || m == 0x01 || (m >= 0xd0 && m <= 0xd7)) {
-                i += 2;
-                continue;
-            }
-            unsigned len = be16(&b[i + 2]);
-            bool sof = (m >= 0xc0 && m <= 0xcf && m != 0xc4 && m != 0xc8 && m != 0xcc);
-            if (sof) {
-                if (i + 9 > n)
-                    break;
-                h = be16(&b[i + 5]);
-                w = be16(&b[i + 7]);
-                break;
-            }
-            i += 2 + len;
+}
+
+/* A JPEG's width and height from its frame header; its end-of-image marker there. */
+void jpeg_dimensions(bytes b, const std::string &name, unsigned long long &w, unsigned long long &h)
+{
+    const size_t n = b.size();
+    size_t i = 2;
+    w = h = 0;
+    while (i + 4 <= n) {
+        if (b[i] != 0xff) {
+            i++;
+            continue;
         }
-        if (w == 0 || h == 0)
-            throw failure{FC_EFORMAT, name + ": malformed or truncated JPEG: no frame header"};
-        /* a complete JPEG ends with the EOI marker (allow trailing padding) */
-        size_t tail = n > 64 ? n - 64 : 0;
-        bool eoi = false;
-        for (size_t j = n - 1; j > tail; j--)
-            if (b[j - 1] == 0xff && b[j] == 0xd9) {
-                eoi = true;
+        unsigned m = b[i + 1];
+        if (m == 0xff) {
+            i++;
+            continue;
+        }
+        if (m == 0xd8 || m == 0x01 || (m >= 0xd0 && m <= 0xd7)) {
+            i += 2;
+            continue;
+        }
+        unsigned len = be16(&b[i + 2]);
+        bool sof = (m >= 0xc0 && m <= 0xcf && m != 0xc4 && m != 0xc8 && m != 0xcc);
+        if (sof) {
+            if (i + 9 > n)
                 break;
-            }
-        if (!eoi)
-            throw failure{FC_EFORMAT, name + ": truncated JPEG (no end-of-image marker)"};
-        return;
+            h = be16(&b[i + 5]);
+            w = be16(&b[i + 7]);
+            break;
+        }
+        i += 2 + len;
     }
-    /* TIFF: first IFD, tags 256 (width) and 257 (height) */
+    if (w == 0 || h == 0)
+        throw failure{FC_EFORMAT, name + ": malformed or truncated JPEG: no frame header"};
+    /* a complete JPEG ends with the EOI marker (allow trailing padding) */
+    size_t tail = n > 64 ? n - 64 : 0;
+    bool eoi = false;
+    for (size_t j = n - 1; j > tail; j--)
+        if (b[j - 1] == 0xff && b[j] == 0xd9) {
+            eoi = true;
+            break;
+        }
+    if (!eoi)
+        throw failure{FC_EFORMAT, name + ": truncated JPEG (no end-of-image marker)"};
+}
+
+/* A TIFF's width and height from its first IFD; its strips or tiles within the file. */
+void tiff_dimensions(bytes b, const std::string &name, unsigned long long &w, unsigned long long &h)
+{
+    const size_t n = b.size();
+    /* tags 256 (width) and 257 (height) */
     bool le = b[0] == 'I';
     auto u16 = [&](size_t o) -> unsigned long {
         if (o + 2 > n)
@@ -222,6 +227,18 @@ void dimensions(kind k, bytes b, const std::string &name, unsigned long long &w,
                 throw failure{FC_EFORMAT, name + ": truncated TIFF (image data beyond the end "
                                                  "of the file)"};
     }
+}
+
+/* Width and height from the header; throws on a truncated or malformed header. */
+void dimensions(kind k, bytes b, const std::string &name, unsigned long long &w,
+                unsigned long long &h)
+{
+    if (k == kind::png)
+        png_dimensions(b, name, w, h);
+    else if (k == kind::jpeg)
+        jpeg_dimensions(b, name, w, h);
+    else
+        tiff_dimensions(b, name, w, h);
 }
 
 } // namespace
