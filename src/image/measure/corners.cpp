@@ -150,6 +150,112 @@ struct clipped_square {
  * ends. g: a point inside the particle. */
 enum corner_fit { ROUND, SHARP, TRUNCATED };
 
+/* The pixels of a corner's box (the corner X and its chain, grown by 1 px, within the
+ * view), each clipped by the two edge lines once, with their coverage; the squared
+ * residuals of a model: the two edge lines and more half planes. */
+struct corner_box {
+    int xa0, xb0, ya0, yb0;
+    const std::vector<clipped_square> &base;
+    const std::vector<double> &cov;
+
+    double sse(const half_plane *hps, size_t nh) const
+    {
+        double e = 0;
+        for (size_t k = 0; k < base.size(); k++) {
+            const double m = (nh ? base[k].area_with(hps, nh) : base[k].area()) - cov[k];
+            e += m * m;
+        }
+        return e;
+    }
+
+    /* with the truncation: outward normal at angle f, offset r (n . q <= r inside) */
+    double sse_cut(double f, double r) const
+    {
+        const half_plane t = {-std::cos(f), -std::sin(f), r};
+        return sse(&t, 1);
+    }
+
+    /* Where the cut (normal nc, offset rho) meets the line through p along d, if within
+     * the box (view v). */
+    bool meet(const cov_view &v, cv::Point2d nc, double rho, cv::Point2d p, cv::Point2d d,
+              cv::Point2d &out) const
+    {
+        const double den = nc.dot(d);
+        if (std::fabs(den) < 1e-6)
+            return false;
+        out = p + d * ((rho - nc.dot(p)) / den);
+        return out.x >= v.ox + xa0 && out.x <= v.ox + xb0 + 1 && out.y >= v.oy + ya0 &&
+               out.y <= v.oy + yb0 + 1;
+    }
+};
+
+corner_box box_of(const cov_view &v, const half_plane sharp[2],
+                  const std::vector<cv::Point2d> &chain, cv::Point2d X)
+{
+    double x0 = X.x, x1 = X.x, y0 = X.y, y1 = X.y;
+    for (const cv::Point2d &q : chain) {
+        x0 = std::min(x0, q.x);
+        x1 = std::max(x1, q.x);
+        y0 = std::min(y0, q.y);
+        y1 = std::max(y1, q.y);
+    }
+    const int xa0 = std::max(0, (int)std::floor(x0 - v.ox) - 1),
+              xb0 = std::min(v.w - 1, (int)std::floor(x1 - v.ox) + 1),
+              ya0 = std::max(0, (int)std::floor(y0 - v.oy) - 1),
+              yb0 = std::min(v.h - 1, (int)std::floor(y1 - v.oy) + 1);
+    thread_local std::vector<clipped_square> base;
+    thread_local std::vector<double> cov;
+    base.clear();
+    cov.clear();
+    for (int y = ya0; y <= yb0; y++)
+        for (int x = xa0; x <= xb0; x++) {
+            const size_t i = (size_t)y * v.w + x;
+            if (!(v.wgt[i] > 0))
+                continue;
+            base.emplace_back(v.ox + x, v.oy + y);
+            base.back().clip_by(sharp, 2);
+            cov.push_back(v.cov[i]);
+        }
+    return corner_box{xa0, xb0, ya0, yb0, base, cov};
+}
+
+/* The truncation fitted from (phi, rho) by a parabola through three values of one
+ * parameter, the other held, in turn: rho, phi, rho (the sum of squares is smooth in
+ * both). Returns its sum of squares. */
+double fit_cut(const corner_box &b, double &phi, double &rho)
+{
+    double e_cut = b.sse_cut(phi, rho);
+    for (int k = 0; k < 3; k++) {
+        const bool f = k == 1;
+        const double h = f ? 0.15 : 0.3, xs = f ? phi : rho;
+        const double em = f ? b.sse_cut(xs - h, rho) : b.sse_cut(phi, xs - h),
+                     ep = f ? b.sse_cut(xs + h, rho) : b.sse_cut(phi, xs + h);
+        double best = xs, eb = e_cut;
+        if (em < eb) {
+            best = xs - h;
+            eb = em;
+        }
+        if (ep < eb) {
+            best = xs + h;
+            eb = ep;
+        }
+        const double den = em - 2 * e_cut + ep;
+        if (den > 1e-12) {
+            const double xv = xs + 0.5 * h * (em - ep) / den;
+            if (std::fabs(xv - xs) <= 2 * h) {
+                const double ev = f ? b.sse_cut(xv, rho) : b.sse_cut(phi, xv);
+                if (ev < eb) {
+                    best = xv;
+                    eb = ev;
+                }
+            }
+        }
+        (f ? phi : rho) = best;
+        e_cut = eb;
+    }
+    return e_cut;
+}
+
 corner_fit fit_corner(const cov_view &v, cv::Point2d pa, cv::Point2d da, cv::Point2d pb,
                       cv::Point2d db, const std::vector<cv::Point2d> &chain, cv::Point2d X,
                       cv::Point2d g, double noise, cv::Point2d &xa, cv::Point2d &xb)
@@ -166,50 +272,16 @@ corner_fit fit_corner(const cov_view &v, cv::Point2d pa, cv::Point2d da, cv::Poi
         if (d.dot(d) > 1e-12)
             round.push_back(side_of(chain[i], d, g));
     }
-    double x0 = X.x, x1 = X.x, y0 = X.y, y1 = X.y;
-    for (const cv::Point2d &q : chain) {
-        x0 = std::min(x0, q.x);
-        x1 = std::max(x1, q.x);
-        y0 = std::min(y0, q.y);
-        y1 = std::max(y1, q.y);
-    }
-    const int xa0 = std::max(0, (int)std::floor(x0 - v.ox) - 1),
-              xb0 = std::min(v.w - 1, (int)std::floor(x1 - v.ox) + 1),
-              ya0 = std::max(0, (int)std::floor(y0 - v.oy) - 1),
-              yb0 = std::min(v.h - 1, (int)std::floor(y1 - v.oy) + 1);
-    /* the box's pixels, each clipped by the two edge lines once */
-    thread_local std::vector<clipped_square> base;
-    thread_local std::vector<double> cov;
-    base.clear();
-    cov.clear();
-    for (int y = ya0; y <= yb0; y++)
-        for (int x = xa0; x <= xb0; x++) {
-            const size_t i = (size_t)y * v.w + x;
-            if (!(v.wgt[i] > 0))
-                continue;
-            base.emplace_back(v.ox + x, v.oy + y);
-            base.back().clip_by(sharp, 2);
-            cov.push_back(v.cov[i]);
-        }
-    /* squared residuals of the model: the two edge lines and hps[0..nh) */
-    auto sse_n = [&](const half_plane *hps, size_t nh) {
-        double e = 0;
-        for (size_t k = 0; k < base.size(); k++) {
-            const double m = (nh ? base[k].area_with(hps, nh) : base[k].area()) - cov[k];
-            e += m * m;
-        }
-        return e;
-    };
-    const double e_round = sse_n(round.data(), round.size()), e_sharp = sse_n(nullptr, 0);
+    const corner_box box = box_of(v, sharp, chain, X);
+    const double e_round = box.sse(round.data(), round.size()), e_sharp = box.sse(nullptr, 0);
     if (e_sharp < e_round)
         return SHARP;
-    /* the truncation: outward normal at angle phi, offset rho (n . q <= rho inside);
-     * started on the chord of the chain through its outermost vertex */
     /* the rounding already fits the pixels as well as noise lets any outline: the sum of
      * squares expected of the true one is the number of pixels times noise^2 */
-    const size_t npx = base.size(); /* the box's pixels of the particle */
+    const size_t npx = box.base.size(); /* the box's pixels of the particle */
     if (e_round < (npx + 4) * noise * noise)
         return ROUND;
+    /* the truncation, started on the chord of the chain through its outermost vertex */
     cv::Point2d ch = chain.back() - chain.front();
     if (ch.dot(ch) < 1e-12)
         return ROUND;
@@ -220,54 +292,12 @@ corner_fit fit_corner(const cov_view &v, cv::Point2d pa, cv::Point2d da, cv::Poi
     double phi = std::atan2(n0.y, n0.x), rho = -INFINITY;
     for (const cv::Point2d &q : chain)
         rho = std::max(rho, n0.dot(q));
-    auto with_cut = [&](double f, double r) {
-        const half_plane t = {-std::cos(f), -std::sin(f), r};
-        return sse_n(&t, 1);
-    };
-    double e_cut = with_cut(phi, rho);
-    /* a parabola through three values of one parameter, the other held, in turn: rho,
-     * phi, rho (the sum of squares is smooth in both) */
-    for (int k = 0; k < 3; k++) {
-        const bool f = k == 1;
-        const double h = f ? 0.15 : 0.3, xs = f ? phi : rho;
-        const double em = f ? with_cut(xs - h, rho) : with_cut(phi, xs - h),
-                     ep = f ? with_cut(xs + h, rho) : with_cut(phi, xs + h);
-        double best = xs, eb = e_cut;
-        if (em < eb) {
-            best = xs - h;
-            eb = em;
-        }
-        if (ep < eb) {
-            best = xs + h;
-            eb = ep;
-        }
-        const double den = em - 2 * e_cut + ep;
-        if (den > 1e-12) {
-            const double xv = xs + 0.5 * h * (em - ep) / den;
-            if (std::fabs(xv - xs) <= 2 * h) {
-                const double ev = f ? with_cut(xv, rho) : with_cut(phi, xv);
-                if (ev < eb) {
-                    best = xv;
-                    eb = ev;
-                }
-            }
-        }
-        (f ? phi : rho) = best;
-        e_cut = eb;
-    }
+    const double e_cut = fit_cut(box, phi, rho);
     if (!(e_cut + 4 * noise * noise < e_round))
         return ROUND;
     /* the cut's ends on the two lines, each within the box */
     const cv::Point2d nc(std::cos(phi), std::sin(phi));
-    auto meet = [&](cv::Point2d p, cv::Point2d d, cv::Point2d &out) {
-        const double den = nc.dot(d);
-        if (std::fabs(den) < 1e-6)
-            return false;
-        out = p + d * ((rho - nc.dot(p)) / den);
-        return out.x >= v.ox + xa0 && out.x <= v.ox + xb0 + 1 && out.y >= v.oy + ya0 &&
-               out.y <= v.oy + yb0 + 1;
-    };
-    if (!meet(pa, da, xa) || !meet(pb, db, xb))
+    if (!box.meet(v, nc, rho, pa, da, xa) || !box.meet(v, nc, rho, pb, db, xb))
         return ROUND;
     return TRUNCATED;
 }
