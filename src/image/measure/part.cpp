@@ -723,6 +723,69 @@ void subpixel_measure(const measure_ctx &c, const part &p, scratch &S, frame &F,
     }
 }
 
+/* The centroid and aspect ratio from the moments, and the area (the coverage's, else the
+ * pixels' m0). */
+double moment_figures(moments &m, fc_particle &out)
+{
+    if (!(m.m0 > 0))
+        m.m0 = 1e-12;
+    double cx = m.sx / m.m0, cy = m.sy / m.m0;
+    out.cx_px = cx;
+    out.cy_px = cy;
+    double area = m.area;
+    if (!(area > 0))
+        area = m.m0;
+    out.area_px = area;
+    double vxx = m.mxx / m.m0 - cx * cx, vyy = m.myy / m.m0 - cy * cy, vxy = m.mxy / m.m0 - cx * cy;
+    double tr = vxx + vyy,
+           det = std::sqrt(std::max(0.0, (vxx - vyy) * (vxx - vyy) / 4 + vxy * vxy));
+    double l1 = tr / 2 + det, l2 = tr / 2 - det;
+    out.aspect_ratio = l2 > 1e-12 ? std::sqrt(l1 / l2) : 1.0;
+    return area;
+}
+
+/* The hull's figures: perimeter (at least the circle's of the area), area (at least the
+ * particle's), solidity, Feret diameters; the equivalent diameter, the shape factor, the
+ * Miles-Lantuejoul weight; whether the particle is degenerate. */
+void hull_figures(const measure_ctx &c, const part &p, const frame &F, const colours &K,
+                  double area, const std::vector<cv::Point2f> &hull, fc_particle &out,
+                  part_flags &fl)
+{
+    const int W = c.img->cols, H = c.img->rows, r = c.ring;
+    double P = hull.size() >= 2 ? hull_perimeter(hull) : 0;
+    double Ph = std::sqrt(4 * PI * area);
+    fl.raised = false;
+    if (!(P >= Ph)) {
+        P = Ph;
+        fl.raised = true;
+    }
+    out.hull_perimeter_px = P;
+    /* the hull contains the particle: where the boundary points' hull encloses less than
+     * the coverage area (noise; within 1 % on clean scenes) the area is its least area */
+    out.hull_area_px = hull.size() >= 3 ? hull_area(hull) : 0;
+    fl.hull_raised = false;
+    if (out.hull_area_px < area && area > 0) {
+        out.hull_area_px = area;
+        fl.hull_raised = true;
+    }
+    out.solidity = out.hull_area_px > 0 ? area / out.hull_area_px : 1.0;
+    feret(hull, out.feret_max_px, out.feret_min_px);
+    out.eq_diameter_px = std::sqrt(4 * area / PI);
+    out.shape_factor = P / Ph;
+    /* Miles-Lantuejoul: the kept zone is the box grown by the ring on every side */
+    double zw = p.box.width + 2.0 * r - 1, zh = p.box.height + 2.0 * r - 1;
+    out.weight = p.border ? 0.0 : ((double)W * H) / ((W - zw) * (H - zh));
+    const double v[] = {
+        out.cx_px,          out.cy_px,        out.area_px,      out.hull_perimeter_px,
+        out.hull_area_px,   out.solidity,     out.feret_max_px, out.feret_min_px,
+        out.eq_diameter_px, out.aspect_ratio, out.shape_factor, out.weight};
+    for (double x : v)
+        fl.degenerate = fl.degenerate || !std::isfinite(x);
+    fl.degenerate = fl.degenerate || !(area > 0) ||
+                    (c.subpixel &&
+                     (K.contrast < 0.5 * c.threshold || area < 0.25 * p.npx || area > 2 * F.wsum));
+}
+
 } // namespace
 
 void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
@@ -775,20 +838,7 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
     } else {
         subpixel_measure(c, p, S, F, K, m, fl, blur_sigma, noise_c, outline);
     }
-    if (!(m.m0 > 0))
-        m.m0 = 1e-12;
-    double cx = m.sx / m.m0, cy = m.sy / m.m0;
-    out.cx_px = cx;
-    out.cy_px = cy;
-    double area = m.area;
-    if (!(area > 0))
-        area = m.m0;
-    out.area_px = area;
-    double vxx = m.mxx / m.m0 - cx * cx, vyy = m.myy / m.m0 - cy * cy, vxy = m.mxy / m.m0 - cx * cy;
-    double tr = vxx + vyy,
-           det = std::sqrt(std::max(0.0, (vxx - vyy) * (vxx - vyy) / 4 + vxy * vxy));
-    double l1 = tr / 2 + det, l2 = tr / 2 - det;
-    out.aspect_ratio = l2 > 1e-12 ? std::sqrt(l1 / l2) : 1.0;
+    double area = moment_figures(m, out);
     if (fl.traced) { /* the traced outline's own area, centroid and hull */
         traced_measure(S.traced, area, out.cx_px, out.cy_px);
         out.area_px = area;
@@ -798,38 +848,7 @@ void measure_part(const measure_ctx &c, const part &p, fc_particle &out,
         if (c.subpixel)
             correct_hull(c, F, K, S, blur_sigma, noise_c, fl, area, out, hull);
     }
-    double P = hull.size() >= 2 ? hull_perimeter(hull) : 0;
-    double Ph = std::sqrt(4 * PI * area);
-    fl.raised = false;
-    if (!(P >= Ph)) {
-        P = Ph;
-        fl.raised = true;
-    }
-    out.hull_perimeter_px = P;
-    /* the hull contains the particle: where the boundary points' hull encloses less than
-     * the coverage area (noise; within 1 % on clean scenes) the area is its least area */
-    out.hull_area_px = hull.size() >= 3 ? hull_area(hull) : 0;
-    fl.hull_raised = false;
-    if (out.hull_area_px < area && area > 0) {
-        out.hull_area_px = area;
-        fl.hull_raised = true;
-    }
-    out.solidity = out.hull_area_px > 0 ? area / out.hull_area_px : 1.0;
-    feret(hull, out.feret_max_px, out.feret_min_px);
-    out.eq_diameter_px = std::sqrt(4 * area / PI);
-    out.shape_factor = P / Ph;
-    /* Miles-Lantuejoul: the kept zone is the box grown by the ring on every side */
-    double zw = p.box.width + 2.0 * r - 1, zh = p.box.height + 2.0 * r - 1;
-    out.weight = p.border ? 0.0 : ((double)W * H) / ((W - zw) * (H - zh));
-    const double v[] = {
-        out.cx_px,          out.cy_px,        out.area_px,      out.hull_perimeter_px,
-        out.hull_area_px,   out.solidity,     out.feret_max_px, out.feret_min_px,
-        out.eq_diameter_px, out.aspect_ratio, out.shape_factor, out.weight};
-    for (double x : v)
-        fl.degenerate = fl.degenerate || !std::isfinite(x);
-    fl.degenerate = fl.degenerate || !(area > 0) ||
-                    (c.subpixel &&
-                     (K.contrast < 0.5 * c.threshold || area < 0.25 * p.npx || area > 2 * F.wsum));
+    hull_figures(c, p, F, K, area, hull, out, fl);
 }
 
 } // namespace fc_img
