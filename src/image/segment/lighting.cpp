@@ -9,6 +9,67 @@
 namespace fc_img
 {
 
+namespace
+{
+
+/* Tiles without enough background take the mean of their valid neighbours, pass after
+ * pass, until every tile has a value. */
+void fill_tiles(std::vector<float> &grid, std::vector<char> &valid, int nvalid, int gw, int gh,
+                int ch)
+{
+    for (int pass = 0; pass < gw + gh && nvalid < gw * gh; pass++) {
+        std::vector<char> nv = valid;
+        for (int gy = 0; gy < gh; gy++)
+            for (int gx = 0; gx < gw; gx++) {
+                size_t g = (size_t)gy * gw + gx;
+                if (valid[g])
+                    continue;
+                double acc[3] = {0, 0, 0};
+                int n = 0;
+                for (int dy = -1; dy <= 1; dy++)
+                    for (int dx = -1; dx <= 1; dx++) {
+                        int ax = gx + dx, ay = gy + dy;
+                        if (ax < 0 || ay < 0 || ax >= gw || ay >= gh)
+                            continue;
+                        size_t a = (size_t)ay * gw + ax;
+                        if (!valid[a])
+                            continue;
+                        for (int k = 0; k < ch; k++)
+                            acc[k] += grid[a * ch + k];
+                        n++;
+                    }
+                if (n) {
+                    for (int k = 0; k < ch; k++)
+                        grid[g * ch + k] = (float)(acc[k] / n);
+                    nv[g] = 1;
+                    nvalid++;
+                }
+            }
+        valid.swap(nv);
+    }
+}
+
+/* The 3x3 median of the grid, per channel, against outlier tiles. */
+std::vector<float> median3(const std::vector<float> &grid, int gw, int gh, int ch)
+{
+    std::vector<float> sm = grid;
+    for (int gy = 0; gy < gh; gy++)
+        for (int gx = 0; gx < gw; gx++)
+            for (int k = 0; k < ch; k++) {
+                std::vector<float> nb;
+                for (int dy = -1; dy <= 1; dy++)
+                    for (int dx = -1; dx <= 1; dx++) {
+                        int ax = gx + dx, ay = gy + dy;
+                        if (ax >= 0 && ay >= 0 && ax < gw && ay < gh)
+                            nb.push_back(grid[((size_t)ay * gw + ax) * ch + k]);
+                    }
+                sm[((size_t)gy * gw + gx) * ch + k] = (float)median_of(nb);
+            }
+    return sm;
+}
+
+} // namespace
+
 /* Tile medians of the samples classed as background (distance <= t from bg). */
 bool tile_surface(const big_vector<sample> &smp, const big_vector<float> &d, double t, int W, int H,
                   background &bg)
@@ -59,51 +120,8 @@ bool tile_surface(const big_vector<sample> &smp, const big_vector<float> &d, dou
         nvalid += valid[g];
     if (nvalid == 0)
         return false;
-    /* fill tiles without enough background from their neighbours */
-    for (int pass = 0; pass < gw + gh && nvalid < gw * gh; pass++) {
-        std::vector<char> nv = valid;
-        for (int gy = 0; gy < gh; gy++)
-            for (int gx = 0; gx < gw; gx++) {
-                size_t g = (size_t)gy * gw + gx;
-                if (valid[g])
-                    continue;
-                double acc[3] = {0, 0, 0};
-                int n = 0;
-                for (int dy = -1; dy <= 1; dy++)
-                    for (int dx = -1; dx <= 1; dx++) {
-                        int ax = gx + dx, ay = gy + dy;
-                        if (ax < 0 || ay < 0 || ax >= gw || ay >= gh)
-                            continue;
-                        size_t a = (size_t)ay * gw + ax;
-                        if (!valid[a])
-                            continue;
-                        for (int k = 0; k < ch; k++)
-                            acc[k] += grid[a * ch + k];
-                        n++;
-                    }
-                if (n) {
-                    for (int k = 0; k < ch; k++)
-                        grid[g * ch + k] = (float)(acc[k] / n);
-                    nv[g] = 1;
-                    nvalid++;
-                }
-            }
-        valid.swap(nv);
-    }
-    /* 3x3 median of the grid, per channel, against outlier tiles */
-    std::vector<float> sm = grid;
-    for (int gy = 0; gy < gh; gy++)
-        for (int gx = 0; gx < gw; gx++)
-            for (int k = 0; k < ch; k++) {
-                std::vector<float> nb;
-                for (int dy = -1; dy <= 1; dy++)
-                    for (int dx = -1; dx <= 1; dx++) {
-                        int ax = gx + dx, ay = gy + dy;
-                        if (ax >= 0 && ay >= 0 && ax < gw && ay < gh)
-                            nb.push_back(grid[((size_t)ay * gw + ax) * ch + k]);
-                    }
-                sm[((size_t)gy * gw + gx) * ch + k] = (float)median_of(nb);
-            }
+    fill_tiles(grid, valid, nvalid, gw, gh, ch);
+    std::vector<float> sm = median3(grid, gw, gh, ch);
     bg.tile = tile;
     bg.gw = gw;
     bg.gh = gh;
