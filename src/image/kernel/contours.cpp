@@ -34,32 +34,25 @@ bool traced_before(const std::vector<cv::Point> &a, const std::vector<cv::Point>
     return a[0].y > b[0].y || (a[0].y == b[0].y && a[0].x > b[0].x);
 }
 
-} // namespace
+typedef std::vector<std::vector<cv::Point>> contours;
 
-void outer_contours(const cv::Mat &mask, std::vector<std::vector<cv::Point>> &cs, int bands,
-                    double min_pixels, int band_rows)
+/* The cut k whose core holds span s whole, or 0. */
+int in_core(const std::vector<span> &core, int nb, const span &s)
 {
-    const int H = mask.rows;
-    const int nb = std::max(1, std::min(bands, H / std::max(band_rows, 1)));
-    cs.clear();
-    if (nb < 2 || (double)mask.total() < min_pixels) {
-        cv::findContours(mask, cs, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
-        return;
-    }
-    std::vector<int> cut((size_t)nb + 1);
-    for (int b = 0; b <= nb; b++)
-        cut[(size_t)b] = (int)((long long)H * b / nb);
-    std::vector<std::vector<std::vector<cv::Point>>> band((size_t)nb);
-    parallel_ranges(cv::Range(0, nb), [&](const cv::Range &r) {
-        for (int b = r.start; b < r.end; b++)
-            cv::findContours(mask.rowRange(cut[(size_t)b], cut[(size_t)b + 1]), band[(size_t)b],
-                             cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE,
-                             cv::Point(0, cut[(size_t)b]));
-    });
-    /* the pieces that touch a cut, and for each cut k (between bands k - 1 and k) the rows
-     * they span: the core, where blobs are traced again across the cut */
-    std::vector<span> core((size_t)nb + 1, span{INT_MAX, INT_MIN});
-    std::vector<std::vector<char>> touches((size_t)nb);
+    for (int k = 1; k < nb; k++)
+        if (s.top >= core[(size_t)k].top && s.bottom <= core[(size_t)k].bottom)
+            return k;
+    return 0;
+}
+
+/* The bands' pieces that touch a cut (touches), and for each cut k (between bands k - 1
+ * and k) the rows they span: the core, where blobs are traced again across the cut.
+ * False where that does not work: a blob taller than a band, two cores that meet. */
+bool find_cores(const std::vector<contours> &band, const std::vector<int> &cut, int nb,
+                std::vector<span> &core, std::vector<std::vector<char>> &touches)
+{
+    core.assign((size_t)nb + 1, span{INT_MAX, INT_MIN});
+    touches.assign((size_t)nb, {});
     bool simple = true;
     for (int b = 0; b < nb; b++) {
         touches[(size_t)b].assign(band[(size_t)b].size(), 0);
@@ -82,7 +75,69 @@ void outer_contours(const cv::Mat &mask, std::vector<std::vector<cv::Point>> &cs
             core[(size_t)k + 1].top <= core[(size_t)k + 1].bottom &&
             core[(size_t)k].bottom + 1 >= core[(size_t)k + 1].top)
             simple = false; /* two cores meet */
-    if (!simple) {
+    return simple;
+}
+
+/* The blobs of the cores' tracing (again) on the two rows at their cut (across it or
+ * only touching it), then the bands' other blobs: one that lies in a core is kept only if
+ * the core's tracing found it too (else it sits in a hole of a blob across the cut). The
+ * contours are moved into cs. */
+void merge_bands(std::vector<contours> &band, const std::vector<std::vector<char>> &touches,
+                 std::vector<contours> &again, const std::vector<span> &core,
+                 const std::vector<int> &cut, int nb, contours &cs)
+{
+    for (int k = 1; k < nb; k++)
+        for (auto &c : again[(size_t)k]) {
+            span s = rows_of(c);
+            if (s.top <= cut[(size_t)k] && s.bottom >= cut[(size_t)k] - 1 &&
+                in_core(core, nb, s) == k)
+                cs.push_back(std::move(c));
+        }
+    for (int b = 0; b < nb; b++)
+        for (size_t i = 0; i < band[(size_t)b].size(); i++) {
+            if (touches[(size_t)b][i])
+                continue;
+            auto &c = band[(size_t)b][i];
+            int k = in_core(core, nb, rows_of(c));
+            if (k) {
+                bool seen = false;
+                for (const auto &d : again[(size_t)k])
+                    if (!d.empty() && d[0] == c[0]) {
+                        seen = true;
+                        break;
+                    }
+                if (!seen)
+                    continue;
+            }
+            cs.push_back(std::move(c));
+        }
+}
+
+} // namespace
+
+void outer_contours(const cv::Mat &mask, std::vector<std::vector<cv::Point>> &cs, int bands,
+                    double min_pixels, int band_rows)
+{
+    const int H = mask.rows;
+    const int nb = std::max(1, std::min(bands, H / std::max(band_rows, 1)));
+    cs.clear();
+    if (nb < 2 || (double)mask.total() < min_pixels) {
+        cv::findContours(mask, cs, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+        return;
+    }
+    std::vector<int> cut((size_t)nb + 1);
+    for (int b = 0; b <= nb; b++)
+        cut[(size_t)b] = (int)((long long)H * b / nb);
+    std::vector<std::vector<std::vector<cv::Point>>> band((size_t)nb);
+    parallel_ranges(cv::Range(0, nb), [&](const cv::Range &r) {
+        for (int b = r.start; b < r.end; b++)
+            cv::findContours(mask.rowRange(cut[(size_t)b], cut[(size_t)b + 1]), band[(size_t)b],
+                             cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE,
+                             cv::Point(0, cut[(size_t)b]));
+    });
+    std::vector<span> core;
+    std::vector<std::vector<char>> touches;
+    if (!find_cores(band, cut, nb, core, touches)) {
         cv::findContours(mask, cs, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
         return;
     }
@@ -100,40 +155,7 @@ void outer_contours(const cv::Mat &mask, std::vector<std::vector<cv::Point>> &cs
                              cv::CHAIN_APPROX_NONE, cv::Point(0, a));
         }
     });
-    auto in_core = [&](const span &s) {
-        for (int k = 1; k < nb; k++)
-            if (s.top >= core[(size_t)k].top && s.bottom <= core[(size_t)k].bottom)
-                return k;
-        return 0;
-    };
-    /* the blobs on the two rows at a cut (across it or only touching it), from the
-     * cores' tracing */
-    for (int k = 1; k < nb; k++)
-        for (auto &c : again[(size_t)k]) {
-            span s = rows_of(c);
-            if (s.top <= cut[(size_t)k] && s.bottom >= cut[(size_t)k] - 1 && in_core(s) == k)
-                cs.push_back(std::move(c));
-        }
-    /* the bands' other blobs; one that lies in a core is kept only if the core's tracing
-     * found it too (else it sits in a hole of a blob across the cut) */
-    for (int b = 0; b < nb; b++)
-        for (size_t i = 0; i < band[(size_t)b].size(); i++) {
-            if (touches[(size_t)b][i])
-                continue;
-            auto &c = band[(size_t)b][i];
-            int k = in_core(rows_of(c));
-            if (k) {
-                bool seen = false;
-                for (const auto &d : again[(size_t)k])
-                    if (!d.empty() && d[0] == c[0]) {
-                        seen = true;
-                        break;
-                    }
-                if (!seen)
-                    continue;
-            }
-            cs.push_back(std::move(c));
-        }
+    merge_bands(band, touches, again, core, cut, nb, cs);
     std::sort(cs.begin(), cs.end(), traced_before);
 }
 
