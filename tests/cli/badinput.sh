@@ -457,6 +457,28 @@ a 3 "feedcov analyze: capacity.at_omega.feed_area_m2_per_s overflows: the feeder
 a 2 "feedcov analyze: --threads: '1000' is not a whole number in [0, 256]" img/disc.png --scale 0.1 --threads 1000
 a 2 "feedcov analyze: --bootstrap: '1000000' is not a whole number in [0, 100000]" --particles csv/good.csv --bootstrap 1000000
 a 3 "feedcov analyze: --level: 1 is outside (0.5, 1)" --particles csv/good.csv --level 1
+# The image options measure, analyze and belt share: one parser (src/cli/image_opts.c),
+# one message for one bad value in every command.
+for cmd in measure analyze belt; do
+  case $cmd in
+  measure) run1() { m "$@"; } ;;
+  analyze) run1() { a "$@"; } ;;
+  belt) run1() { bl "$@"; } ;;
+  esac
+  run1 3 "feedcov $cmd: --threshold: 1.8 is outside (0, 1.8) (a fraction of full scale)" img/disc.png --scale 0.1 --threshold 1.8
+  run1 2 "feedcov $cmd: --threshold: 'x' is not a finite number" img/disc.png --scale 0.1 --threshold x
+  run1 3 "feedcov $cmd: --min-area: 0.5 must be >= 1 pixel" img/disc.png --scale 0.1 --min-area 0.5
+  run1 3 "feedcov $cmd: --scale: -2 is not positive" img/disc.png --scale -2
+  run1 3 "feedcov $cmd: --scale: 1e+300 mm per pixel is outside [1e-100, 1e100]" img/disc.png --scale 1e300
+done
+for cmd in measure belt; do
+  case $cmd in
+  measure) run1() { m "$@"; } ;;
+  belt) run1() { bl "$@"; } ;;
+  esac
+  run1 2 "feedcov $cmd: --faint: 'sometimes' is not one of auto, on, off" img/disc.png --faint sometimes
+  run1 3 "feedcov $cmd: --max-pixels: must be at least 1" img/disc.png --max-pixels 0
+done
 check 6 "feedcov analyze: afile/r: cannot create the report folder: Not a directory" -- "$FC" analyze --particles csv/good.csv -o afile/r -q
 check 6 "feedcov analyze: ra already exists: give another -o or --force to replace it" -- "$FC" analyze --particles csv/good.csv -o ra -q
 check 6 "feedcov analyze: /dev/full already exists: give another -o or --force to replace it" -- "$FC" analyze --particles csv/good.csv -o /dev/full -q
