@@ -78,6 +78,7 @@ add_library(feedcov_objects OBJECT
   src/simulate/simulate.c
   # io: particle tables, feed files, the outline format
   src/io/table.c
+  src/io/particles.c
   src/io/feedfile.c
   src/io/outline.c
 )

@@ -65,6 +65,14 @@ fc_status fc_csv_read_stream(FILE *fp, const char *name, size_t ncols, const fc_
                              const fc_csv_options *opt, double **cols, size_t *nrows,
                              fc_error *err);
 
+/* Reads a particle table at path ("-" is standard input) as fc_csv_read does: the columns
+ * feedcov measure writes and fit, predict --particles, analyze --particles, compare and
+ * simulate --sample read, into cols[0] area (> 0), cols[1] hull_perimeter (> 0) and
+ * cols[2] weight (>= 0; NULL when the table has no weight column: every weight 1). The
+ * caller frees the three arrays with free(). opt may be NULL. Errors as fc_csv_read's. */
+fc_status fc_particles_read(const char *path, const fc_csv_options *opt, double *cols[3], size_t *n,
+                            fc_error *err);
+
 /* Reads a feed description (JSON) from path and builds the feed. Accepted objects:
  *   {"kind": "identical", "shape_factor": S}
  *   {"kind": "mixture", "types": [{"k": K, "area": A, "perimeter": P}, ...]}

@@ -713,14 +713,6 @@ static int table_from_images(run *r)
     return 0;
 }
 
-/* The columns particles.csv and analyze --particles read: area, hull_perimeter, weight. */
-static void table_spec(fc_csv_column spec[3])
-{
-    const fc_csv_column s[3] = {
-        {"area", 1, 0.0, 1}, {"hull_perimeter", 1, 0.0, 1}, {"weight", 0, 0.0, 0}};
-    memcpy(spec, s, sizeof s);
-}
-
 /* Appends the m rows of one table (columns c, weight 1 where it has none) to r->col and,
  * with its number t + 1 as the source, to csv. 0, or an exit code. */
 static int append_table(run *r, FILE *csv, int t, double *const c[3], size_t m)
@@ -754,12 +746,10 @@ static int table_from_tables(run *r)
     }
     fputs("source,area,hull_perimeter,weight\n", csv);
     for (int t = 0; t < a->ninputs; t++) {
-        fc_csv_column spec[3];
-        table_spec(spec);
         double *c[3];
         size_t m;
         fc_error err = {{0}};
-        fc_status st = fc_csv_read(a->inputs[t], 3, spec, NULL, c, &m, &err);
+        fc_status st = fc_particles_read(a->inputs[t], NULL, c, &m, &err);
         if (st != FC_OK) {
             fclose(csv);
             return fc_cli_fail(CMD, st, &err);
@@ -789,10 +779,8 @@ static int particle_table(run *r)
     int rc = table_from_images(r);
     if (rc)
         return rc;
-    fc_csv_column spec[3];
-    table_spec(spec);
     fc_error err = {{0}};
-    fc_status st = fc_csv_read(r->csv_path, 3, spec, NULL, r->col, &r->n, &err);
+    fc_status st = fc_particles_read(r->csv_path, NULL, r->col, &r->n, &err);
     return st == FC_OK ? 0 : fc_cli_fail(CMD, st, &err);
 }
 

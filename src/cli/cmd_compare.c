@@ -126,11 +126,9 @@ static int load_batch(batch *b, const char *dir)
     b->density = jnum(capj, "areal_density_kg_per_m2");
     b->plane_rate = jnum(capj, "plane_rate_m2_per_s");
     p = fc_batch_join(dir, "particles.csv");
-    fc_csv_column spec[3] = {
-        {"area", 1, 0.0, 1}, {"hull_perimeter", 1, 0.0, 1}, {"weight", 0, 0.0, 0}};
     double *col[3];
     fc_error err = {{0}};
-    fc_status st = p ? fc_csv_read(p, 3, spec, NULL, col, &b->n, &err) : FC_ENOMEM;
+    fc_status st = p ? fc_particles_read(p, NULL, col, &b->n, &err) : FC_ENOMEM;
     free(p);
     if (st != FC_OK)
         return fc_cli_fail(CMD, st, &err);

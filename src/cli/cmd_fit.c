@@ -615,12 +615,10 @@ int fc_cmd_fit(int argc, char **argv)
     if ((rc = check_outputs(&a)) != 0)
         return rc;
     fc_error err = {{0}};
-    fc_csv_column spec[3] = {
-        {"area", 1, 0.0, 1}, {"hull_perimeter", 1, 0.0, 1}, {"weight", 0, 0.0, 0}};
     double *col[3] = {NULL, NULL, NULL};
     size_t n = 0;
     const char *name = strcmp(a.input, "-") == 0 ? "standard input" : a.input;
-    fc_status st = fc_csv_read(a.input, 3, spec, NULL, col, &n, &err);
+    fc_status st = fc_particles_read(a.input, NULL, col, &n, &err);
     if (st != FC_OK)
         return fc_cli_fail(CMD, st, &err);
     fc_fit_result *r = malloc(sizeof *r);

@@ -308,11 +308,9 @@ static fc_status load_feed(const predict_args *a, fc_feed **feed, char *desc, si
         return FC_OK;
     }
     case OPT_PARTICLES: {
-        fc_csv_column spec[3] = {
-            {"area", 1, 0.0, 1}, {"hull_perimeter", 1, 0.0, 1}, {"weight", 0, 0.0, 0}};
         double *col[3];
         size_t n;
-        st = fc_csv_read(a->feed_arg, 3, spec, NULL, col, &n, err);
+        st = fc_particles_read(a->feed_arg, NULL, col, &n, err);
         if (st != FC_OK)
             return st;
         st = fc_feed_empirical(n, col[0], col[1], col[2], NULL, feed, err);

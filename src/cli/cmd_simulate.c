@@ -692,11 +692,13 @@ static int build_matched(const sim_args *a, typeset *ts)
             return fc_cli_fail(CMD, st, &err);
     } else if (a->sample) {
         /* read as k = weight (or 1), area, hull perimeter; k normalised below */
-        fc_csv_column want[3] = {
-            {"weight", 0, 0.0, 0}, {"area", 1, 0.0, 1}, {"hull_perimeter", 1, 0.0, 1}};
-        st = fc_csv_read(a->sample, 3, want, NULL, col, &n, &err);
+        double *t[3];
+        st = fc_particles_read(a->sample, NULL, t, &n, &err);
         if (st != FC_OK)
             return fc_cli_fail(CMD, st, &err);
+        col[0] = t[2];
+        col[1] = t[0];
+        col[2] = t[1];
         if (!col[0]) {
             col[0] = malloc(n * sizeof *col[0]);
             if (!col[0]) {
