@@ -17,6 +17,8 @@ function(fc_add_internal_test name)
   add_test(NAME ${name} COMMAND ${name})
 endfunction()
 fc_add_test(test_predict)
+# Size distributions as sieves report them (issue 19): D10/D50/D90, Q0/Q2/Q3, sieves.
+fc_add_test(test_sizes)
 # The size member of the public options structs (core: src/core/options.h).
 fc_add_test(test_options)
 # The CLI's number formatting, against snprintf.
@@ -29,6 +31,8 @@ add_test(NAME test_fmt COMMAND test_fmt)
 fc_add_internal_test(test_lognormal)
 # The CSV reader (issue 7): NUL bytes, line ends, blocks, the line limit.
 fc_add_test(test_table)
+# edits.json, the review's corrections (issue 22): parsed, matched, applied.
+fc_add_test(test_edits)
 
 # The simulator (issue 5): exact overlap tests, then simulation against the predictor.
 fc_add_test(test_geometry)
@@ -64,7 +68,7 @@ if(TARGET feedcov_image)
   set_target_properties(test_threads PROPERTIES LINKER_LANGUAGE CXX)
   add_test(NAME test_threads COMMAND test_threads)
   # the banded decoding of JPEGs with restart markers, pixel for pixel against imdecode
-  find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d imgcodecs)
+  find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d aruco imgcodecs)
   add_executable(test_jpeg test_jpeg.cpp)
   target_compile_options(test_jpeg PRIVATE ${FC_WARNINGS})
   target_include_directories(test_jpeg PRIVATE ${PROJECT_SOURCE_DIR}/src/image)
@@ -103,6 +107,12 @@ if(TARGET feedcov_image)
   target_include_directories(test_calib SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   target_link_libraries(test_calib PRIVATE feedcov_image ${OpenCV_LIBS})
   add_test(NAME test_calib COMMAND test_calib)
+  add_executable(test_aruco test_aruco.cpp)
+  target_compile_options(test_aruco PRIVATE ${FC_WARNINGS})
+  target_include_directories(test_aruco PRIVATE ${PROJECT_SOURCE_DIR}/tools/synth)
+  target_include_directories(test_aruco SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_link_libraries(test_aruco PRIVATE feedcov_image ${OpenCV_LIBS})
+  add_test(NAME test_aruco COMMAND test_aruco)
   add_executable(test_lens test_lens.cpp)
   target_compile_options(test_lens PRIVATE ${FC_WARNINGS})
   target_include_directories(test_lens PRIVATE ${PROJECT_SOURCE_DIR}/tools/synth)
@@ -112,11 +122,16 @@ if(TARGET feedcov_image)
   add_test(NAME test_lens COMMAND test_lens ${CMAKE_CURRENT_BINARY_DIR}/test_lens_work)
   add_test(NAME cli_calib COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/calib.sh
            $<TARGET_FILE:feedcov_cli> $<TARGET_FILE:feedcov_tilt> ${CMAKE_CURRENT_BINARY_DIR}/cli_calib)
+  add_test(NAME cli_sizes COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/sizes.sh
+           $<TARGET_FILE:feedcov_cli> $<TARGET_FILE:feedcov_tilt> ${CMAKE_CURRENT_BINARY_DIR}/cli_sizes)
   add_test(NAME cli_lens COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/lens.sh
            $<TARGET_FILE:feedcov_cli> $<TARGET_FILE:feedcov_tilt> ${CMAKE_CURRENT_BINARY_DIR}/cli_lens)
   add_test(NAME cli_measure COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/measure.sh
            $<TARGET_FILE:feedcov_cli> $<TARGET_FILE:feedcov_synth>
            ${PROJECT_SOURCE_DIR}/data/images ${CMAKE_CURRENT_BINARY_DIR}/cli_measure)
+  add_test(NAME cli_pile COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/pile.sh
+           $<TARGET_FILE:feedcov_cli> ${PROJECT_SOURCE_DIR}/data/images
+           ${PROJECT_SOURCE_DIR}/tools ${CMAKE_CURRENT_BINARY_DIR}/cli_pile)
 endif()
 add_test(NAME cli_predict COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/predict.sh $<TARGET_FILE:feedcov_cli>
          ${PROJECT_SOURCE_DIR}/data ${CMAKE_CURRENT_BINARY_DIR}/cli_predict)
@@ -144,6 +159,32 @@ if(TARGET feedcov_image)
   add_test(NAME cli_analyze COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/analyze.sh
            $<TARGET_FILE:feedcov_cli> ${PROJECT_SOURCE_DIR}/data/images
            ${CMAKE_CURRENT_BINARY_DIR}/cli_analyze ${PROJECT_SOURCE_DIR}/data/images)
+  # The report page's WebAssembly predictor against the native library (issue 22).
+  add_executable(native_figures wasm/native_figures.c ${PROJECT_SOURCE_DIR}/src/wasm/predictor.c)
+  target_compile_options(native_figures PRIVATE ${FC_C_WARNINGS})
+  target_include_directories(native_figures PRIVATE ${PROJECT_SOURCE_DIR}/src/wasm)
+  target_link_libraries(native_figures PRIVATE feedcov PkgConfig::GSL m)
+  # (a build without emcc: no module, even if an earlier configuration left one)
+  if(FC_HAVE_WASM)
+    set(_fc_wasm_test_file ${FC_WASM_FILE})
+  else()
+    set(_fc_wasm_test_file none)
+  endif()
+  add_test(NAME cli_wasm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/wasm.sh $<TARGET_FILE:feedcov_cli>
+           $<TARGET_FILE:native_figures> ${_fc_wasm_test_file} ${PROJECT_SOURCE_DIR}/data/images
+           ${CMAKE_CURRENT_BINARY_DIR}/cli_wasm)
+  set_tests_properties(cli_wasm PROPERTIES SKIP_RETURN_CODE 77)
+  # --edits of measure and analyze: applied, recorded, refused (issue 22).
+  add_test(NAME cli_edits COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/edits.sh
+           $<TARGET_FILE:feedcov_cli> ${PROJECT_SOURCE_DIR}/data/images
+           ${CMAKE_CURRENT_BINARY_DIR}/cli_edits)
+  set_tests_properties(cli_edits PROPERTIES SKIP_RETURN_CODE 77)
+  # The review of report.html in Chromium, driven by puppeteer-core; analyze --edits gives
+  # the figures the page showed (issue 22).
+  add_test(NAME cli_review_browser COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/review_browser.sh
+           $<TARGET_FILE:feedcov_cli> ${PROJECT_SOURCE_DIR}/data/images
+           ${CMAKE_CURRENT_BINARY_DIR}/cli_review_browser $<TARGET_FILE:native_figures>)
+  set_tests_properties(cli_review_browser PROPERTIES SKIP_RETURN_CODE 77)
   add_test(NAME cli_report_browser COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/report_browser.sh
            $<TARGET_FILE:feedcov_cli> ${PROJECT_SOURCE_DIR}/data/images
            ${CMAKE_CURRENT_BINARY_DIR}/cli_report_browser)

@@ -33,6 +33,8 @@
 #include "batch.h"
 #include "measure_run.h"
 #include "report_html.h"
+#include "sizes_out.h"
+#include "review.h"
 
 static const char *CMD = "analyze";
 
@@ -58,9 +60,17 @@ static void usage(FILE *fp)
           "                            on the tray, each particle on the tray plane (see\n"
           "                            feedcov measure --help); --boards N: exactly N;\n"
           "                            --camera FILE: the lens undone (feedcov calibrate)\n"
+          "  --aruco DICT:SIZE_MM[:MARGIN_MM]  or units from printed ArUco markers (2 to 8;\n"
+          "                            see feedcov measure --help)\n"
           "  --particles FILE.csv...   measured tables (area in mm^2, hull_perimeter in mm,\n"
           "                            optional weight) instead of images\n"
-          "  --threshold T, --min-area PX   passed to the measurement (see feedcov measure)\n"
+          "  --threshold T, --min-area PX, --pile on|off   passed to the measurement (see\n"
+          "                            feedcov measure)\n"
+          "  --sieves A1,A2,...        sieve apertures in mm (increasing): the share of the\n"
+          "                            sample passing each, by number, area and volume\n"
+          "                            (minimum Feret diameter; summary.json, report)\n"
+          "  --edits FILE              the particles rejected in a report's review (its\n"
+          "                            edits.json), for the same images and options\n"
           "Feeder (optional; without them the report gives fractions only):\n"
           "  --belt-width M            belt (or chute) width in m\n"
           "  --belt-speed M_PER_S      belt speed in m/s\n"
@@ -89,7 +99,8 @@ static void usage(FILE *fp)
           "\n"
           "Exit codes: 0 success, 2 usage, 3 invalid value, 4 unreadable input, 5 malformed\n"
           "input, 6 output not written, 7 numerical failure, 10 no particles in any image,\n"
-          "12 calibration target refused (--chessboard);\n"
+          "12 calibration target refused (--chessboard, --aruco), 13 --edits made on\n"
+          "another image or segmentation;\n"
           "when some images fail and others do not, the report is written, the failures are\n"
           "listed in it and on standard error, and the exit code is that of the first failure.\n",
           fp);
@@ -99,10 +110,12 @@ enum {
     OPT_SCALE = 1000,
     OPT_DPI,
     OPT_CHESSBOARD,
+    OPT_ARUCO,
     OPT_BOARDS,
     OPT_PARTICLES,
     OPT_THRESHOLD,
     OPT_MIN_AREA,
+    OPT_PILE,
     OPT_WIDTH,
     OPT_SPEED,
     OPT_RATE,
@@ -117,7 +130,9 @@ enum {
     OPT_FORCE,
     OPT_NO_PLOTS,
     OPT_THREADS,
-    OPT_CAMERA
+    OPT_CAMERA,
+    OPT_SIEVES,
+    OPT_EDITS
 };
 
 typedef struct analyze_args {
@@ -133,7 +148,10 @@ typedef struct analyze_args {
     fc_image_options io;
     fc_fit_options fo;
     const char *camera_path; /* --camera, or NULL */
+    const char *edits_path;  /* --edits, or NULL */
     fc_image_camera camera;
+    double sieves[FC_SIEVES_MAX]; /* --sieves, mm */
+    size_t nsieves;
 } analyze_args;
 
 static int positive(const char *opt, double v)
@@ -191,7 +209,7 @@ static int parse_feeder(const value_opt *o, const char *text, analyze_args *a)
 
 /* What parse_args needs to know after the loop: which of the sample's options were given. */
 typedef struct given {
-    int scale, dpi, boards;
+    int scale, dpi, boards, targets;
 } given;
 
 /* The sample's options (scale, calibration, the measurement): -1, or an exit code. */
@@ -202,13 +220,20 @@ static int parse_sample(int c, const char *arg, analyze_args *a, given *g)
     case OPT_DPI:
         *(c == OPT_SCALE ? &g->scale : &g->dpi) = 1;
         return fc_run_parse_pixel_size(CMD, c == OPT_DPI, arg, &a->mm_per_px);
+    case OPT_ARUCO:
+        g->targets++;
+        return fc_run_parse_aruco(CMD, arg, &a->io.target);
     case OPT_CHESSBOARD:
+        g->targets++;
         return fc_run_parse_chessboard(CMD, arg, &a->io.target);
     case OPT_BOARDS:
         g->boards = 1;
         return fc_run_parse_boards(CMD, arg, &a->io.target);
     case OPT_CAMERA:
         a->camera_path = arg;
+        return -1;
+    case OPT_EDITS:
+        a->edits_path = arg;
         return -1;
     case OPT_PARTICLES:
         a->from_tables = 1;
@@ -217,6 +242,8 @@ static int parse_sample(int c, const char *arg, analyze_args *a, given *g)
         return fc_run_parse_threshold(CMD, arg, &a->io.threshold);
     case OPT_MIN_AREA:
         return fc_run_parse_min_area(CMD, arg, &a->io.min_area_px);
+    case OPT_PILE:
+        return fc_run_parse_pile(CMD, arg, &a->io.pile);
     default:
         return FC_EXIT_INTERNAL;
     }
@@ -227,6 +254,8 @@ static int parse_stats(int c, const char *arg, analyze_args *a)
 {
     unsigned long long u;
     switch (c) {
+    case OPT_SIEVES:
+        return fc_sizes_parse_option(CMD, arg, a->sieves, &a->nsieves);
     case OPT_BOOT:
         if (!fc_cli_parse_size(CMD, "--bootstrap", arg, 100000, &u))
             return FC_EXIT_USAGE;
@@ -284,6 +313,7 @@ static int parse_option(int c, const char *arg, analyze_args *a, given *g)
         return -1;
     case OPT_THREADS:
         return fc_cli_parse_size(CMD, "--threads", arg, 256, &a->threads) ? -1 : FC_EXIT_USAGE;
+    case OPT_SIEVES:
     case OPT_BOOT:
     case OPT_GOF:
     case OPT_SEED:
@@ -303,16 +333,20 @@ static int check_sample(analyze_args *a, const given *g)
         return FC_EXIT_USAGE;
     }
     const int has_target = a->io.target.kind != FC_IMAGE_TARGET_NONE;
+    if (g->targets > 1) {
+        fc_cli_errorf(CMD, "--chessboard, --aruco: give one calibration target");
+        return FC_EXIT_USAGE;
+    }
     if ((g->scale || g->dpi) && has_target) {
-        fc_cli_errorf(CMD, "--chessboard gives the scale: no --scale or --dpi with it");
+        fc_cli_errorf(CMD, "--chessboard or --aruco gives the scale: no --scale or --dpi with it");
         return FC_EXIT_USAGE;
     }
     if (g->boards && !has_target) {
-        fc_cli_errorf(CMD, "--boards: give --chessboard too");
+        fc_cli_errorf(CMD, "--boards: give --chessboard or --aruco too");
         return FC_EXIT_USAGE;
     }
     if (a->camera_path && !has_target) {
-        fc_cli_errorf(CMD, "--camera: give --chessboard too");
+        fc_cli_errorf(CMD, "--camera: give --chessboard or --aruco too");
         return FC_EXIT_USAGE;
     }
     if (a->camera_path) {
@@ -321,13 +355,17 @@ static int check_sample(analyze_args *a, const given *g)
             return r;
         a->io.camera = &a->camera;
     }
+    if (a->from_tables && a->edits_path) {
+        fc_cli_errorf(CMD, "--edits: the edits are of images, not of --particles tables");
+        return FC_EXIT_USAGE;
+    }
     if (a->from_tables && has_target) {
-        fc_cli_errorf(CMD, "--particles tables are already calibrated: no --chessboard");
+        fc_cli_errorf(CMD, "--particles tables are already calibrated: no --chessboard or --aruco");
         return FC_EXIT_USAGE;
     }
     if (!a->from_tables && !(g->scale || g->dpi || has_target)) {
         fc_cli_errorf(CMD, "images need a scale: give --scale MM_PER_PX, --dpi DPI or "
-                           "--chessboard COLSxROWS:SQUARE_MM");
+                           "--chessboard COLSxROWS:SQUARE_MM or --aruco DICT:SIZE_MM");
         return FC_EXIT_USAGE;
     }
     if (a->from_tables && (g->scale || g->dpi)) {
@@ -366,11 +404,15 @@ static int parse_args(int argc, char **argv, analyze_args *a)
         {"scale", required_argument, NULL, OPT_SCALE},
         {"dpi", required_argument, NULL, OPT_DPI},
         {"chessboard", required_argument, NULL, OPT_CHESSBOARD},
+        {"aruco", required_argument, NULL, OPT_ARUCO},
         {"boards", required_argument, NULL, OPT_BOARDS},
         {"camera", required_argument, NULL, OPT_CAMERA},
+        {"sieves", required_argument, NULL, OPT_SIEVES},
+        {"edits", required_argument, NULL, OPT_EDITS},
         {"particles", no_argument, NULL, OPT_PARTICLES},
         {"threshold", required_argument, NULL, OPT_THRESHOLD},
         {"min-area", required_argument, NULL, OPT_MIN_AREA},
+        {"pile", required_argument, NULL, OPT_PILE},
         {"belt-width", required_argument, NULL, OPT_WIDTH},
         {"belt-speed", required_argument, NULL, OPT_SPEED},
         {"plane-rate", required_argument, NULL, OPT_RATE},
@@ -395,7 +437,7 @@ static int parse_args(int argc, char **argv, analyze_args *a)
     fc_fit_options_default(&a->fo);
     opterr = 0;
     optind = 1;
-    given g = {0, 0, 0};
+    given g = {0, 0, 0, 0};
     int c, rc;
     while ((c = getopt_long(argc, argv, ":ho:q", longopts, NULL)) != -1) {
         if (c == 'h') {
@@ -622,7 +664,8 @@ typedef struct run {
     char *csv_path;
     int first_fail; /* the exit code of the first image that failed, or 0 */
     fc_run_image *info;
-    double *col[3]; /* area, hull_perimeter, weight of the n particles */
+    fc_edits *edits; /* --edits, or NULL */
+    double *col[3];  /* area, hull_perimeter, weight of the n particles */
     size_t n;
     fc_fit_options fo;
     fc_fit_result fr;
@@ -646,8 +689,11 @@ static int start(run *r)
     for (int i = 0; i < a->ninputs; i++)
         fc_cli_paths_add(&ps, NULL, a->inputs[i], 0, 1);
     fc_cli_paths_add(&ps, "--camera", a->camera_path, 0, 1);
+    fc_cli_paths_add(&ps, "--edits", a->edits_path, 0, 1);
     int rc = fc_cli_paths_check(CMD, &ps);
     if (rc != 0)
+        return rc;
+    if ((rc = fc_review_read_edits(CMD, a->edits_path, &r->edits)) >= 0)
         return rc;
     struct stat st_out;
     if (stat(a->outdir, &st_out) == 0 && !a->force) {
@@ -664,6 +710,20 @@ static int start(run *r)
         return FC_EXIT_WRITE;
     r->csv_path = fc_batch_join(r->tmp, "particles.csv");
     return 0;
+}
+
+/* --edits made on another image or segmentation: the first refusal (already said, unless
+ * quiet), or an entry for none of the images: FC_EXIT_EDITS and no report. */
+static int edits_refused(const analyze_args *a, const fc_edits *edits, const fc_run_image *info)
+{
+    for (int i = 0; i < a->ninputs; i++) {
+        if (info[i].code == FC_EXIT_EDITS) {
+            if (a->quiet)
+                fc_cli_errorf(CMD, "%s", info[i].message);
+            return FC_EXIT_EDITS;
+        }
+    }
+    return fc_review_check_edits(CMD, edits, info, a->ninputs);
 }
 
 /* particles.csv from the images (fc_run_measure), the overlays beside it. 0, or an exit
@@ -683,9 +743,11 @@ static int table_from_images(run *r)
         free(ovdir);
         return FC_EXIT_WRITE;
     }
-    fc_run_csv_header(csv, a->mm_per_px, &a->io.target, a->io.subpixel);
+    fc_run_csv_header(csv, a->mm_per_px, &a->io.target,
+                      a->io.pile == FC_IMAGE_ON ? 2 : a->io.subpixel);
     if (a->camera_path)
         fc_run_csv_camera(csv, a->camera_path, &a->camera);
+    const fc_run_edits review = {r->edits, a->edits_path};
     fc_run_spec spec = {CMD,
                         &a->io,
                         a->mm_per_px,
@@ -696,7 +758,9 @@ static int table_from_images(run *r)
                         FC_RUN_OVERLAY_NUMBERED,
                         !a->quiet && isatty(2),
                         0,
-                        a->quiet};
+                        a->quiet,
+                        &review, /* the page's review, the edits applied */
+                        0};
     int measured = fc_run_measure(&spec, a->inputs, a->ninputs, r->info);
     free(ovdir);
     if (fclose(csv) != 0) {
@@ -706,6 +770,9 @@ static int table_from_images(run *r)
     for (int i = 0; i < a->ninputs; i++)
         if (r->info[i].code && !r->first_fail)
             r->first_fail = r->info[i].code;
+    int rc = edits_refused(a, r->edits, r->info);
+    if (rc)
+        return rc;
     if (measured == 0) {
         fc_cli_errorf(CMD, "no image gave particles: no report");
         return r->first_fail ? r->first_fail : FC_EXIT_NO_PARTICLES;
@@ -943,6 +1010,28 @@ static int json_capacity(cJSON *root, const run *r)
     return 0;
 }
 
+/* summary.json's size distributions (D10/D50/D90, sieves) from the table(s) the fit read.
+ * 0, or an exit code. */
+static int json_sizes(cJSON *root, const run *r)
+{
+    const analyze_args *a = &r->a;
+    const char *one[1] = {r->csv_path};
+    fc_sizes_request rq = {a->from_tables ? (const char *const *)a->inputs : one,
+                           a->from_tables ? a->ninputs : 1,
+                           a->sieves,
+                           a->nsieves,
+                           r->bt.B,
+                           r->fo.seed,
+                           r->fo.level};
+    cJSON *sd = NULL;
+    fc_error err = {{0}};
+    fc_status st = fc_sizes_json(&rq, &sd, &err);
+    if (st != FC_OK)
+        return fc_cli_fail(CMD, st, &err);
+    cJSON_AddItemToObject(root, "size_distribution", sd);
+    return 0;
+}
+
 /* 5. summary.json's tree (without the stages' times) and report.html from it. 0, or an
  * exit code. */
 static int summary_and_page(run *r)
@@ -952,19 +1041,34 @@ static int summary_and_page(run *r)
     json_figures(r->root, r);
     json_fit(r->root, r->have_fit, &r->fr, r->val);
     int rc = json_capacity(r->root, r);
-    if (rc)
+    if (rc || (rc = json_sizes(r->root, r)) != 0)
         return rc;
     json_left_out(r->root, a, r->fit_note, r->plot_note, r->density);
     cJSON *imgs = cJSON_AddArrayToObject(r->root, "images");
-    for (int i = 0; !a->from_tables && i < a->ninputs; i++)
-        cJSON_AddItemToArray(imgs, json_image(&r->info[i], a->camera_path));
+    for (int i = 0; !a->from_tables && i < a->ninputs; i++) {
+        cJSON *im = json_image(&r->info[i], a->camera_path);
+        cJSON *ed = fc_review_json_edits(&r->info[i].review);
+        if (ed)
+            cJSON_AddItemToObject(im, "edits", ed);
+        cJSON_AddItemToArray(imgs, im);
+    }
+    if (a->edits_path)
+        cJSON_AddStringToObject(r->root, "edits", a->edits_path);
     for (int t = 0; a->from_tables && t < a->ninputs; t++) {
         cJSON *im = cJSON_CreateObject();
         cJSON_AddStringToObject(im, "table", a->inputs[t]);
         cJSON_AddItemToArray(imgs, im);
     }
     char msg[300];
-    if (!fc_report_html(r->tmp, r->root, r->have_plots, msg, sizeof msg)) {
+    cJSON *review =
+        a->from_tables
+            ? NULL
+            : fc_review_page_data(r->info, a->ninputs, a->has_omega ? a->omega : 0.5,
+                                  a->has_rate ? a->plane_rate : 0, a->has_density ? a->density : 0,
+                                  a->has_mass ? a->mass : 0, a->has_sorter ? a->sorter : 0);
+    int ok = fc_report_html_review(r->tmp, r->root, review, r->have_plots, msg, sizeof msg);
+    cJSON_Delete(review);
+    if (!ok) {
         fc_cli_errorf(CMD, "%s: %s", a->outdir, msg);
         return FC_EXIT_WRITE;
     }
@@ -1044,5 +1148,6 @@ int fc_cmd_analyze(int argc, char **argv)
     cJSON_Delete(r.root);
     free(r.csv_path);
     free(r.tmp);
+    fc_edits_free(r.edits);
     return rc;
 }

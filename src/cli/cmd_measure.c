@@ -11,11 +11,48 @@
 #include "cli.h"
 #include "outputs.h"
 #include "measure_run.h"
+#include "review.h"
 #include "feedcov/image.h"
 #include "feedcov/outline.h"
 #include "feedcov/version.h"
 
 static const char *CMD = "measure";
+
+/* The stages' switches and pile mode. */
+static void usage_stages(FILE *fp)
+{
+    fputs("  --split auto|on|off   split touching particles: where evident (default),\n"
+          "                        also at shallow necks, never\n"
+          "  --background auto|on|off  which colour is the background: the median colour,\n"
+          "                        unless another clearly looks like it (the particles\n"
+          "                        are islands in it: a tray more than half covered;\n"
+          "                        default), the colour that looks most like it, the median\n"
+          "  --faint auto|on|off   look for particles too faint for the threshold in the\n"
+          "                        image smoothed by 1 px (default and on), or not\n"
+          "  --texture auto|on|off fill whole the textured particles the threshold finds in\n"
+          "                        pieces, from the image smoothed by 2 px (default and\n"
+          "                        on), or not\n"
+          "  --grow auto|on|off    grow the blobs into the pixels connected to them just\n"
+          "                        below the threshold (half of it, in the image smoothed\n"
+          "                        by 1 px), not shadow-like: colour images with the\n"
+          "                        shadow test (default and on), or not\n"
+          "  --pile on|off         a pile with no tray in view (gravel, pebbles): part it\n"
+          "                        along the dark gaps between the particles, measured by\n"
+          "                        pixel counts (on), or threshold against the tray (off,\n"
+          "                        default)\n"
+          "  --shadows auto|on|off measure particles that hold a cast shadow against the\n"
+          "                        shadow and part particles that shadows join (default\n"
+          "                        and on), or not\n"
+          "  --lighting auto|on|off  correct uneven lighting: when detected (default),\n"
+          "                        always, never\n"
+          "  --edge-select auto|on|off  choose boundary points by their neighbours'\n"
+          "                        coverage (unbiased by noise): when the noise exceeds\n"
+          "                        0.03 of the contrast (default), always, never\n"
+          "  --luma-edges auto|on|off  locate colour particles' edges in the luma\n"
+          "                        (brightness): when the JPEG stores the colour at a\n"
+          "                        lower resolution, as 4:2:0 does (default), always, never\n",
+          fp);
+}
 
 static void usage(FILE *fp)
 {
@@ -43,8 +80,13 @@ static void usage(FILE *fp)
           "                        every board found, one homography to the tray fitted,\n"
           "                        each particle measured on the tray plane in mm; the\n"
           "                        boards are never particles; instead of --scale, --dpi\n"
-          "  --boards N            with --chessboard: exactly N boards (1-8; default any)\n"
-          "  --camera FILE         with --chessboard: undo the lens distortion calibrated by\n"
+          "  --aruco DICT:SIZE_MM[:MARGIN_MM]  units from printed ArUco markers instead\n"
+          "                        (OpenCV dictionary, e.g. 4X4_50:20 for markers of 20 mm;\n"
+          "                        margin: their white border, default one cell): each\n"
+          "                        marker's 4 corners enter the same fit; 2 to 8 markers\n"
+          "  --boards N            with --chessboard or --aruco: exactly N boards or markers\n"
+          "                        (1-8; default any)\n"
+          "  --camera FILE         with a target: undo the lens distortion calibrated by\n"
           "                        feedcov calibrate (outlines and corners, not the image)\n",
           fp);
     fputs("  -o, --output FILE     the CSV (whole or not at all; default standard output)\n"
@@ -57,38 +99,15 @@ static void usage(FILE *fp)
           "                        frame), :W its weight as in the CSV, then '# IMAGE ID' as\n"
           "                        in the CSV; the 0.5 level of its coverage, as feedcov\n"
           "                        simulate --particles reads it\n"
+          "  --edits FILE          leave out the particles rejected in analyze's report page\n"
+          "                        (its edits.json; same images and options, else exit 13)\n"
           "  --threshold T         colour distance from the background that separates\n"
           "                        particles, as a fraction of full scale (default: Otsu,\n"
           "                        raised above the background noise)\n"
-          "  --min-area PX         reject blobs of fewer pixels (default 20)\n"
-          "  --split auto|on|off   split touching particles: where evident (default),\n"
-          "                        also at shallow necks, never\n"
-          "  --background auto|on|off  which colour is the background: the median colour,\n"
-          "                        unless another clearly looks like it (the particles\n"
-          "                        are islands in it: a tray more than half covered;\n"
-          "                        default), the colour that looks most like it, the median\n"
-          "  --faint auto|on|off   look for particles too faint for the threshold in the\n"
-          "                        image smoothed by 1 px (default and on), or not\n"
-          "  --texture auto|on|off fill whole the textured particles the threshold finds in\n"
-          "                        pieces, from the image smoothed by 2 px (default and\n"
-          "                        on), or not\n"
-          "  --grow auto|on|off    grow the blobs into the pixels connected to them just\n"
-          "                        below the threshold (half of it, in the image smoothed\n"
-          "                        by 1 px), not shadow-like: colour images with the\n"
-          "                        shadow test (default and on), or not\n"
-          "  --shadows auto|on|off measure particles that hold a cast shadow against the\n"
-          "                        shadow and part particles that shadows join (default\n"
-          "                        and on), or not\n"
-          "  --lighting auto|on|off  correct uneven lighting: when detected (default),\n"
-          "                        always, never\n"
-          "  --edge-select auto|on|off  choose boundary points by their neighbours'\n"
-          "                        coverage (unbiased by noise): when the noise exceeds\n"
-          "                        0.03 of the contrast (default), always, never\n"
-          "  --luma-edges auto|on|off  locate colour particles' edges in the luma\n"
-          "                        (brightness): when the JPEG stores the colour at a\n"
-          "                        lower resolution, as 4:2:0 does (default), always, never\n"
-          "  --keep-border         keep particles cut by the border (border=1, weight=0)\n",
+          "  --min-area PX         reject blobs of fewer pixels (default 20)\n",
           fp);
+    usage_stages(fp);
+    fputs("  --keep-border         keep particles cut by the border (border=1, weight=0)\n", fp);
     fprintf(fp,
             "  --no-curvature        leave sharp curved outlines' hulls as the boundary\n"
             "                        points give them (by default each vertex on a curved\n"
@@ -107,8 +126,9 @@ static void usage(FILE *fp)
           "Exit codes: 0 success, 2 usage, 3 invalid value, 4 unreadable file,\n"
           "5 malformed or truncated image, 6 output not written, 8 image over the pixel\n"
           "limit, 9 unsupported image format, 10 no particles found, 11 no background\n"
-          "(the foreground covers the image), 12 calibration target refused (no board,\n"
-          "a board cut by the frame, not --boards N of them, boards that disagree).\n",
+          "(the foreground covers the image), 12 calibration target refused (no board or\n"
+          "fewer than 2 markers, one cut by the frame, not --boards N of them, boards or\n"
+          "markers that disagree), 13 --edits made on another image or segmentation.\n",
           fp);
 }
 
@@ -116,6 +136,7 @@ enum {
     OPT_SCALE = 1000,
     OPT_DPI,
     OPT_CHESSBOARD,
+    OPT_ARUCO,
     OPT_BOARDS,
     OPT_OVERLAY,
     OPT_OUTLINES,
@@ -127,6 +148,7 @@ enum {
     OPT_FAINT,
     OPT_TEXTURE,
     OPT_GROW,
+    OPT_PILE,
     OPT_SHADOWS,
     OPT_EDGE_SELECT,
     OPT_LUMA_EDGES,
@@ -136,7 +158,8 @@ enum {
     OPT_RING,
     OPT_MAX_PIXELS,
     OPT_THREADS,
-    OPT_CAMERA
+    OPT_CAMERA,
+    OPT_EDITS
 };
 
 typedef struct measure_args {
@@ -146,6 +169,7 @@ typedef struct measure_args {
     const char *outlines;
     int quiet;
     const char *camera_path; /* --camera, or NULL */
+    const char *edits_path;  /* --edits, or NULL */
     fc_image_camera camera;
     fc_image_options opt;
 } measure_args;
@@ -176,7 +200,7 @@ static const switch_opt switches[] = {
 
 /* What parse_args needs to know after the loop: which of the scale's options were given. */
 typedef struct given {
-    int scale, dpi, boards;
+    int scale, dpi, boards, targets;
 } given;
 
 /* --ring auto or 1..8 px. -1, or an exit code. */
@@ -217,13 +241,19 @@ static int parse_measurement(int c, const char *arg, measure_args *a, given *g)
         *(c == OPT_SCALE ? &g->scale : &g->dpi) = 1;
         return fc_run_parse_pixel_size(CMD, c == OPT_DPI, arg, &a->mm_per_px);
     case OPT_CHESSBOARD:
+        g->targets++;
         return fc_run_parse_chessboard(CMD, arg, &o->target);
+    case OPT_ARUCO:
+        g->targets++;
+        return fc_run_parse_aruco(CMD, arg, &o->target);
     case OPT_BOARDS:
         g->boards = 1;
         return fc_run_parse_boards(CMD, arg, &o->target);
     case OPT_CAMERA:
         a->camera_path = arg;
         return -1;
+    case OPT_PILE:
+        return fc_run_parse_pile(CMD, arg, &o->pile);
     case OPT_THRESHOLD:
         return fc_run_parse_threshold(CMD, arg, &o->threshold);
     case OPT_MIN_AREA:
@@ -258,6 +288,9 @@ static int parse_option(int c, const char *arg, measure_args *a, given *g)
     case OPT_OUTLINES:
         a->outlines = arg;
         return -1;
+    case OPT_EDITS:
+        a->edits_path = arg;
+        return -1;
     case OPT_KEEP_BORDER:
         a->opt.keep_border = 1;
         return -1;
@@ -281,17 +314,21 @@ static int check_args(measure_args *a, const given *g, int nimages)
         fc_cli_errorf(CMD, "--scale and --dpi: give at most one");
         return FC_EXIT_USAGE;
     }
+    if (g->targets > 1) {
+        fc_cli_errorf(CMD, "--chessboard, --aruco: give one calibration target");
+        return FC_EXIT_USAGE;
+    }
     if ((g->scale || g->dpi) && has_target) {
-        fc_cli_errorf(CMD, "--chessboard gives the scale: no --scale or --dpi with it");
+        fc_cli_errorf(CMD, "--chessboard or --aruco gives the scale: no --scale or --dpi with it");
         return FC_EXIT_USAGE;
     }
     if (g->boards && !has_target) {
-        fc_cli_errorf(CMD, "--boards: give --chessboard too");
+        fc_cli_errorf(CMD, "--boards: give --chessboard or --aruco too");
         return FC_EXIT_USAGE;
     }
     if (a->camera_path && !has_target) {
-        fc_cli_errorf(CMD, "--camera: give --chessboard too (the lens is undone on the way to "
-                           "the tray plane)");
+        fc_cli_errorf(CMD, "--camera: give --chessboard or --aruco too (the lens is undone on "
+                           "the way to the tray plane)");
         return FC_EXIT_USAGE;
     }
     if (nimages == 0) {
@@ -316,8 +353,10 @@ static int parse_args(int argc, char **argv, measure_args *a)
         {"scale", required_argument, NULL, OPT_SCALE},
         {"dpi", required_argument, NULL, OPT_DPI},
         {"chessboard", required_argument, NULL, OPT_CHESSBOARD},
+        {"aruco", required_argument, NULL, OPT_ARUCO},
         {"boards", required_argument, NULL, OPT_BOARDS},
         {"camera", required_argument, NULL, OPT_CAMERA},
+        {"edits", required_argument, NULL, OPT_EDITS},
         {"output", required_argument, NULL, 'o'},
         {"overlay", required_argument, NULL, OPT_OVERLAY},
         {"outlines", required_argument, NULL, OPT_OUTLINES},
@@ -329,6 +368,7 @@ static int parse_args(int argc, char **argv, measure_args *a)
         {"faint", required_argument, NULL, OPT_FAINT},
         {"texture", required_argument, NULL, OPT_TEXTURE},
         {"grow", required_argument, NULL, OPT_GROW},
+        {"pile", required_argument, NULL, OPT_PILE},
         {"shadows", required_argument, NULL, OPT_SHADOWS},
         {"edge-select", required_argument, NULL, OPT_EDGE_SELECT},
         {"luma-edges", required_argument, NULL, OPT_LUMA_EDGES},
@@ -343,7 +383,7 @@ static int parse_args(int argc, char **argv, measure_args *a)
         {NULL, 0, NULL, 0}};
     memset(a, 0, sizeof *a);
     fc_image_options_default(&a->opt);
-    given g = {0, 0, 0};
+    given g = {0, 0, 0, 0};
     opterr = 0;
     optind = 1;
     int c, rc;
@@ -391,6 +431,7 @@ static int check_outputs(const measure_args *a, char **images, int nimg)
         fc_cli_paths_add(&ps, NULL, images[i], 0, 1);
     }
     fc_cli_paths_add(&ps, "--camera", a->camera_path, 0, 1);
+    fc_cli_paths_add(&ps, "--edits", a->edits_path, 0, 1);
     return fc_cli_paths_check(CMD, &ps);
 }
 
@@ -418,10 +459,22 @@ static int open_outputs(const measure_args *a, fc_cli_out *out, fc_cli_out *olin
         const int mm = a->mm_per_px > 0 || a->opt.target.kind != FC_IMAGE_TARGET_NONE;
         fc_outline_write_header(olines->fp, fc_version(), mm ? "mm" : "px", NULL);
     }
-    fc_run_csv_header(out->fp, a->mm_per_px, &a->opt.target, a->opt.subpixel);
+    fc_run_csv_header(out->fp, a->mm_per_px, &a->opt.target,
+                      a->opt.pile == FC_IMAGE_ON ? 2 : a->opt.subpixel);
     if (a->camera_path)
         fc_run_csv_camera(out->fp, a->camera_path, &a->camera);
     return 0;
+}
+
+/* --edits after the run: the exit code of the image whose review failed (its message said;
+ * no image measured after it), else whether every entry was for an image measured (0, or
+ * FC_EXIT_EDITS after a message). */
+static int edits_verdict(const fc_edits *edits, const fc_run_image *info, int nimg)
+{
+    for (int i = 0; i < nimg; i++)
+        if (info[i].review_failed)
+            return info[i].code;
+    return fc_review_check_edits(CMD, edits, info, nimg);
 }
 
 int fc_cmd_measure(int argc, char **argv)
@@ -434,16 +487,22 @@ int fc_cmd_measure(int argc, char **argv)
     char **images = argv + optind;
     if ((rc = check_outputs(&a, images, nimg)) != 0)
         return rc;
+    fc_edits *edits = NULL;
+    if ((rc = fc_review_read_edits(CMD, a.edits_path, &edits)) >= 0)
+        return rc;
     fc_run_image *info = calloc((size_t)nimg, sizeof *info);
     if (!info) {
         fc_cli_errorf(CMD, "out of memory");
+        fc_edits_free(edits);
         return FC_EXIT_INTERNAL;
     }
     fc_cli_out out, olines = {0};
     if ((rc = open_outputs(&a, &out, &olines)) != 0) {
+        fc_edits_free(edits);
         free(info);
         return rc;
     }
+    const fc_run_edits review = {edits, a.edits_path};
     fc_run_spec spec = {CMD,
                         &a.opt,
                         a.mm_per_px,
@@ -454,18 +513,22 @@ int fc_cmd_measure(int argc, char **argv)
                         nimg > 1 ? FC_RUN_OVERLAY_BASENAME : FC_RUN_OVERLAY_FILE,
                         0,
                         !a.quiet,
-                        0};
+                        0,
+                        a.edits_path ? &review : NULL,
+                        1};
     int measured = fc_run_measure(&spec, images, nimg, info);
     int first_fail = 0;
     for (int i = 0; i < nimg && !first_fail; i++)
         first_fail = info[i].code;
+    const int erc = edits ? edits_verdict(edits, info, nimg) : 0;
+    fc_edits_free(edits);
     fc_run_images_free(info, nimg);
     free(info);
-    if (!measured) {
+    if (!measured || erc) {
         fc_cli_out_abort(&out);
         if (a.outlines)
             fc_cli_out_abort(&olines);
-        return first_fail ? first_fail : FC_EXIT_NO_PARTICLES;
+        return erc ? erc : first_fail ? first_fail : FC_EXIT_NO_PARTICLES;
     }
     /* both files or neither: the outlines are committed only after the table */
     if (!fc_cli_out_commit(&out, CMD)) {

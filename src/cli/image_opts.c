@@ -75,6 +75,16 @@ int fc_run_parse_switch(const char *cmd, const char *opt, const char *text, fc_i
     return -1;
 }
 
+int fc_run_parse_pile(const char *cmd, const char *text, fc_image_switch *out)
+{
+    if (strcmp(text, "on") && strcmp(text, "off")) {
+        fc_cli_errorf(cmd, "--pile: '%s' is neither on nor off", text);
+        return FC_EXIT_USAGE;
+    }
+    *out = strcmp(text, "on") ? FC_IMAGE_OFF : FC_IMAGE_ON;
+    return -1;
+}
+
 int fc_run_parse_chessboard(const char *cmd, const char *text, fc_image_target *t)
 {
     unsigned cols = 0, rows = 0;
@@ -114,6 +124,54 @@ int fc_run_parse_chessboard(const char *cmd, const char *text, fc_image_target *
     t->rows = (int)rows;
     t->square_mm = sq;
     t->border_mm = border;
+    return -1;
+}
+
+int fc_run_parse_aruco(const char *cmd, const char *text, fc_image_target *t)
+{
+    char name[64];
+    const char *colon = strchr(text, ':');
+    if (!colon || colon == text || (size_t)(colon - text) >= sizeof name) {
+        fc_cli_errorf(cmd,
+                      "--aruco: '%s' is not DICT:SIZE_MM[:MARGIN_MM] (an OpenCV dictionary and "
+                      "the marker's side, e.g. 4X4_50:20)",
+                      text);
+        return FC_EXIT_USAGE;
+    }
+    memcpy(name, text, (size_t)(colon - text));
+    name[colon - text] = '\0';
+    const int dict = fc_image_aruco_dictionary(name);
+    if (dict < 0) {
+        fc_cli_errorf(cmd,
+                      "--aruco: '%s' is not one of OpenCV's dictionaries (4X4_50 ... 7X7_1000, "
+                      "ARUCO_ORIGINAL, APRILTAG_16h5, APRILTAG_25h9, APRILTAG_36h10, "
+                      "APRILTAG_36h11)",
+                      name);
+        return FC_EXIT_INVALID;
+    }
+    char buf[128];
+    snprintf(buf, sizeof buf, "%s", colon + 1);
+    char *c2 = strchr(buf, ':');
+    if (c2)
+        *c2 = '\0';
+    double side, margin = -1;
+    if (!fc_cli_parse_double(cmd, "--aruco (marker side)", buf, &side))
+        return FC_EXIT_USAGE;
+    if (c2 && !fc_cli_parse_double(cmd, "--aruco (margin)", c2 + 1, &margin))
+        return FC_EXIT_USAGE;
+    if (!(side > 0 && side <= 1e6)) {
+        fc_cli_errorf(cmd, "--aruco: marker side %g mm must be > 0 (at most 1e6)", side);
+        return FC_EXIT_INVALID;
+    }
+    if (c2 && !(margin >= 0 && margin <= 1e6)) {
+        fc_cli_errorf(cmd, "--aruco: margin %g mm must be >= 0 (at most 1e6)", margin);
+        return FC_EXIT_INVALID;
+    }
+    t->kind = FC_IMAGE_TARGET_ARUCO;
+    t->dictionary = dict;
+    t->cols = t->rows = 0;
+    t->square_mm = side;
+    t->border_mm = margin;
     return -1;
 }
 

@@ -25,8 +25,16 @@ int fc_run_parse_max_pixels(const char *cmd, const char *text, unsigned long lon
 /* A stage's switch (--faint, --lighting, ...): auto; on (always, force); off (never). */
 int fc_run_parse_switch(const char *cmd, const char *opt, const char *text, fc_image_switch *out);
 
+/* --pile on|off: pile mode (fc_image_options.pile), on or off (no auto). */
+int fc_run_parse_pile(const char *cmd, const char *text, fc_image_switch *out);
+
 /* --chessboard COLSxROWS:SQUARE_MM[:BORDER_MM] into t (boards left as they are). */
 int fc_run_parse_chessboard(const char *cmd, const char *text, fc_image_target *t);
+
+/* --aruco DICT:SIZE_MM[:MARGIN_MM] into t (boards left as they are): the dictionary by
+ * its OpenCV name (fc_image_aruco_dictionary), the side of the marker's black square and
+ * its white margin. */
+int fc_run_parse_aruco(const char *cmd, const char *text, fc_image_target *t);
 
 /* --boards N (1..8) into t->boards. */
 int fc_run_parse_boards(const char *cmd, const char *text, fc_image_target *t);

@@ -25,6 +25,11 @@ static void put_comment_path(FILE *fp, const char *path)
         fputc(*s == '\n' || *s == '\r' ? '?' : *s, fp);
 }
 
+const char *fc_run_target_noun(fc_image_target_kind kind)
+{
+    return kind == FC_IMAGE_TARGET_ARUCO ? "ArUco marker(s)" : "chessboard(s)";
+}
+
 void fc_run_csv_calibration(FILE *fp, const char *path, const fc_image_report *r)
 {
     const fc_image_calibration *c = &r->calib;
@@ -33,20 +38,22 @@ void fc_run_csv_calibration(FILE *fp, const char *path, const fc_image_report *r
     fputs("# ", fp);
     put_comment_path(fp, path);
     if (r->verdict == FC_IMAGE_NO_TARGET) {
-        fprintf(fp, ": calibration: chessboard refused (%d found): %s\n", c->boards,
+        fprintf(fp, ": calibration: %s refused (%d found): %s\n",
+                c->kind == FC_IMAGE_TARGET_ARUCO ? "ArUco markers" : "chessboard", c->boards,
                 r->verdict_reason);
         return;
     }
     fprintf(fp,
-            ": calibration: %d chessboard(s), %zu corners; reprojection residual %.3f px rms "
+            ": calibration: %d %s, %zu corners; reprojection residual %.3f px rms "
             "(max %.3f), %.4f mm rms; tilt %.2f deg (anisotropy %.4f); pixel %.6g mm at the "
             "centre, %.6g to %.6g over the photo; area uncertainty %.3f%% at the centre, "
             "%.3f%% at most; boards disagree by %.2f%%; %zu particles left out at the boards; "
             "%.3f s\n",
-            c->boards, c->corners, c->residual_rms_px, c->residual_max_px, c->residual_rms_mm,
-            c->tilt_deg, c->anisotropy, c->mm_per_px_centre, c->mm_per_px_min, c->mm_per_px_max,
-            100 * c->area_uncertainty_centre, 100 * c->area_uncertainty_max,
-            100 * c->board_disagreement, r->rejected_target, c->seconds);
+            c->boards, fc_run_target_noun(c->kind), c->corners, c->residual_rms_px,
+            c->residual_max_px, c->residual_rms_mm, c->tilt_deg, c->anisotropy, c->mm_per_px_centre,
+            c->mm_per_px_min, c->mm_per_px_max, 100 * c->area_uncertainty_centre,
+            100 * c->area_uncertainty_max, 100 * c->board_disagreement, r->rejected_target,
+            c->seconds);
     if (c->lens_corrected) /* the line above ends in "\n": the lens on a line of its own */
         fprintf(fp, "# lens: corners and outlines undistorted (camera rms %.3f px)\n",
                 c->camera_rms_px);
@@ -67,7 +74,7 @@ cJSON *fc_run_json_calibration(const fc_image_report *r)
 {
     const fc_image_calibration *c = &r->calib;
     cJSON *o = cJSON_CreateObject();
-    cJSON_AddStringToObject(o, "target", "chessboard");
+    cJSON_AddStringToObject(o, "target", c->kind == FC_IMAGE_TARGET_ARUCO ? "aruco" : "chessboard");
     cJSON_AddBoolToObject(o, "refused", r->verdict == FC_IMAGE_NO_TARGET);
     cJSON_AddNumberToObject(o, "boards", c->boards);
     cJSON_AddNumberToObject(o, "corners", (double)c->corners);
@@ -98,7 +105,14 @@ cJSON *fc_run_json_calibration(const fc_image_report *r)
 
 void fc_run_csv_header(FILE *csv, double mm_per_px, const fc_image_target *target, int subpixel)
 {
-    if (target && target->kind == FC_IMAGE_TARGET_CHESSBOARD) {
+    if (target && target->kind == FC_IMAGE_TARGET_ARUCO) {
+        fprintf(csv,
+                "# feedcov measure %s; scale from ArUco markers of %.17g mm (dictionary %d; on "
+                "the tray plane, per particle: area in mm^2, lengths in mm, centroid cx_mm, "
+                "cy_mm in the first marker's frame)",
+                fc_version(), target->square_mm, target->dictionary);
+        mm_per_px = 0;
+    } else if (target && target->kind == FC_IMAGE_TARGET_CHESSBOARD) {
         fprintf(csv,
                 "# feedcov measure %s; scale from %dx%d chessboards of %.17g mm squares (on "
                 "the tray plane, per particle: area in mm^2, lengths in mm, centroid cx_mm, "
@@ -111,7 +125,10 @@ void fc_run_csv_header(FILE *csv, double mm_per_px, const fc_image_target *targe
     }
     if (mm_per_px > 0)
         fprintf(csv, "%.17g mm/px (area in mm^2, lengths in mm)", mm_per_px);
-    fprintf(csv, "; %s measurement\n", subpixel ? "sub-pixel" : "pixel-count (--pixel)");
+    fprintf(csv, "; %s measurement\n",
+            subpixel == 2 ? "pixel-count (pile mode)"
+            : subpixel    ? "sub-pixel"
+                          : "pixel-count (--pixel)");
     fputs("image,id,cx_px,cy_px,area_px,hull_perimeter_px,area_mm2,hull_perimeter_mm,area,hull_"
           "perimeter,shape_factor,hull_area,solidity,feret_max,feret_min,eq_diameter,aspect_"
           "ratio,border,weight,cx_mm,cy_mm\n",
@@ -184,6 +201,14 @@ void fc_run_csv_report(FILE *fp, const char *path, const fc_image_report *r)
         FC_IMAGE_CONVEXITY_MIN_AREA, FC_IMAGE_CONVEXITY_SOLIDITY, r->particles,
         100.0 * r->foreground_fraction, r->seconds_decode, r->seconds_measure,
         r->seconds_background, r->seconds_mask, r->seconds_blobs, r->seconds_particles);
+    if (r->pile) {
+        fputs("# ", fp);
+        put_comment_path(fp, path);
+        fprintf(fp,
+                ": pile mode: %zu particle cores flooded between the gaps (black top-hat of "
+                "%d px), particles measured by pixel counts\n",
+                r->pile_cores, r->pile_gap_px);
+    }
     if (r->segmentation_warning) {
         fputs("# ", fp);
         put_comment_path(fp, path);
@@ -231,6 +256,12 @@ static char *plane_row(char *e, size_t i, const fc_particle *q, const fc_plane_p
 
 void fc_run_csv_rows(FILE *fp, const char *path, const fc_image_result *res, double mm)
 {
+    fc_run_csv_rows_kept(fp, path, res, mm, NULL);
+}
+
+void fc_run_csv_rows_kept(FILE *fp, const char *path, const fc_image_result *res, double mm,
+                          const unsigned char *keep)
+{
     size_t n = fc_image_result_count(res);
     const fc_particle *p = fc_image_result_particles(res);
     const fc_plane_particle *pl = fc_image_result_plane(res);
@@ -240,6 +271,8 @@ void fc_run_csv_rows(FILE *fp, const char *path, const fc_image_result *res, dou
     for (size_t i = 0; i < n; i++) {
         const fc_particle *q = &p[i];
         char *e = row;
+        if (keep && !keep[i])
+            continue;
         if (pl) {
             e = plane_row(e, i, q, &pl[i]);
             put_field(fp, path);
@@ -319,15 +352,18 @@ static int write_overlay(const char *cmd, const fc_image_result *res, const char
 }
 
 /* The outlines of one image's particles, one per line, in the library's outline format
- * (include/feedcov/outline.h): on the tray plane in mm, else scaled by mm (or in px). */
+ * (include/feedcov/outline.h): on the tray plane in mm, else scaled by mm (or in px);
+ * those with keep[i] == 0 (rejected by the edits) left out, keep NULL: none. */
 static fc_status write_outlines(FILE *fp, const char *image, const fc_image_result *res, double mm,
-                                fc_error *err)
+                                const unsigned char *keep, fc_error *err)
 {
     const int plane = fc_image_result_plane(res) != NULL; /* mm on the tray already */
     double f = mm > 0 && !plane ? mm : 1.0;
     size_t n = fc_image_result_count(res);
     const fc_particle *pt = fc_image_result_particles(res);
     for (size_t i = 0; i < n; i++) {
+        if (keep && !keep[i])
+            continue;
         const double *xy;
         size_t m =
             plane ? fc_image_result_outline_mm(res, i, &xy) : fc_image_result_outline(res, i, &xy);
@@ -346,6 +382,7 @@ typedef struct run_ctx {
     int n;
     fc_run_image *info;
     int done;
+    int stop;             /* an image's review failed and spec->stop_at_refusal */
     pthread_mutex_t lock; /* stderr between the measuring thread and the progress line */
 } run_ctx;
 
@@ -391,16 +428,70 @@ static void tell_calibration(run_ctx *c, const char *path, const fc_image_report
 {
     pthread_mutex_lock(&c->lock);
     fprintf(stderr,
-            "feedcov %s: %s: %d chessboard(s), residual %.3f px rms, tilt %.1f deg, pixel %.4g "
-            "mm at the centre (%.4g to %.4g), area uncertainty %.2f%% at most\n",
-            c->spec->cmd, path, r->calib.boards, r->calib.residual_rms_px, r->calib.tilt_deg,
-            r->calib.mm_per_px_centre, r->calib.mm_per_px_min, r->calib.mm_per_px_max,
-            100 * r->calib.area_uncertainty_max);
+            "feedcov %s: %s: %d %s, residual %.3f px rms, tilt %.1f deg, pixel %.4g mm at the "
+            "centre (%.4g to %.4g), area uncertainty %.2f%% at most\n",
+            c->spec->cmd, path, r->calib.boards, fc_run_target_noun(r->calib.kind),
+            r->calib.residual_rms_px, r->calib.tilt_deg, r->calib.mm_per_px_centre,
+            r->calib.mm_per_px_min, r->calib.mm_per_px_max, 100 * r->calib.area_uncertainty_max);
     pthread_mutex_unlock(&c->lock);
 }
 
+/* The image's review (spec->edits, review.h): its particles, the edits applied, the kept
+ * ones counted. 0, or the exit code with its message in msg. */
+static int review_one(run_ctx *c, int i, const fc_image_result *res, char *msg, size_t len)
+{
+    fc_run_image *inf = &c->info[i];
+    int rc = fc_review_image(c->images[i], res, c->spec->mm_per_px, c->spec->edits->edits,
+                             &inf->review, msg, len);
+    if (!rc)
+        inf->particles -= inf->review.rejected;
+    return rc;
+}
+
+/* An image measured whose verdict let it through: its review (if asked for), then unless
+ * that failed its edits' comment, rows and outlines. 0 to go on, 1 to stop (the review
+ * failed and spec->stop_at_refusal: nothing more said of the image). */
+static int take_measured(run_ctx *c, int i, const fc_image_result *res)
+{
+    const fc_run_spec *spec = c->spec;
+    const char *path = c->images[i];
+    fc_run_image *inf = &c->info[i];
+    const fc_image_report *r = fc_image_result_report(res);
+    char msg[sizeof inf->message];
+    inf->particles = fc_image_result_count(res);
+    const int rrc = spec->edits ? review_one(c, i, res, msg, sizeof msg) : 0;
+    inf->review_failed = rrc != 0;
+    if (rrc && spec->stop_at_refusal) {
+        tell(c, inf, rrc, "%s", msg);
+        c->stop = 1;
+        return 1;
+    }
+    if (!rrc) {
+        const unsigned char *keep = inf->review.have ? inf->review.keep : NULL;
+        inf->measured = 1;
+        fc_review_csv_comment(spec->csv, path, &inf->review,
+                              spec->edits ? spec->edits->path : NULL);
+        fc_run_csv_rows_kept(spec->csv, path, res, spec->mm_per_px, keep);
+        fc_error err = {{0}};
+        fc_status st = spec->outlines
+                           ? write_outlines(spec->outlines, path, res, spec->mm_per_px, keep, &err)
+                           : FC_OK;
+        if (st != FC_OK)
+            tell(c, inf, fc_cli_exit_code(st), "%s: outlines: %s", path, err.msg);
+        if (spec->verbose)
+            tell_measured(c, path, r);
+    }
+    if (r->segmentation_warning)
+        tell(c, inf, 0, "warning: %s: %s", path, r->segmentation_reason);
+    if (rrc)
+        tell(c, inf, rrc, "%s", msg);
+    else if (spec->verbose && r->calib.kind != FC_IMAGE_TARGET_NONE)
+        tell_calibration(c, path, r);
+    return 0;
+}
+
 /* What an image that was decoded gave: its comment lines, and its rows and outlines unless
- * its verdict refused it. */
+ * its verdict or its review refused it; its overlay. */
 static void take_result(run_ctx *c, int i, const fc_image_result *res)
 {
     const fc_run_spec *spec = c->spec;
@@ -418,22 +509,8 @@ static void take_result(run_ctx *c, int i, const fc_image_result *res)
         tell(c, inf, FC_EXIT_NO_PARTICLES, "%s: no particles found: %s", path, r->verdict_reason);
     } else if (r->verdict == FC_IMAGE_NO_BACKGROUND) {
         tell(c, inf, FC_EXIT_NO_BACKGROUND, "%s: %s", path, r->verdict_reason);
-    } else {
-        inf->particles = fc_image_result_count(res);
-        inf->measured = 1;
-        fc_run_csv_rows(spec->csv, path, res, spec->mm_per_px);
-        fc_error err = {{0}};
-        fc_status st = spec->outlines
-                           ? write_outlines(spec->outlines, path, res, spec->mm_per_px, &err)
-                           : FC_OK;
-        if (st != FC_OK)
-            tell(c, inf, fc_cli_exit_code(st), "%s: outlines: %s", path, err.msg);
-        if (spec->verbose)
-            tell_measured(c, path, r);
-        if (r->segmentation_warning)
-            tell(c, inf, 0, "warning: %s: %s", path, r->segmentation_reason);
-        if (spec->verbose && r->calib.kind != FC_IMAGE_TARGET_NONE)
-            tell_calibration(c, path, r);
+    } else if (take_measured(c, i, res)) {
+        return;
     }
     if (spec->overlay) {
         inf->overlay = overlay_path(spec, i, path);
@@ -468,8 +545,10 @@ static void *worker(void *arg)
     for (int i = 0; i < c->n; i++) {
         measure_one(c, i);
         pthread_mutex_lock(&c->lock);
-        c->done++;
+        c->done = c->stop ? c->n : c->done + 1; /* stopped: the progress line ends */
         pthread_mutex_unlock(&c->lock);
+        if (c->stop)
+            break;
     }
     return NULL;
 }
@@ -492,7 +571,7 @@ static void progress(run_ctx *c)
 
 int fc_run_measure(const fc_run_spec *spec, char *const *images, int n, fc_run_image *info)
 {
-    run_ctx c = {spec, *spec->opt, images, n, info, 0, PTHREAD_MUTEX_INITIALIZER};
+    run_ctx c = {spec, *spec->opt, images, n, info, 0, 0, PTHREAD_MUTEX_INITIALIZER};
     c.opt.threads = spec->threads;
     memset(info, 0, (size_t)n * sizeof *info);
     for (int i = 0; i < n; i++)
@@ -518,5 +597,6 @@ void fc_run_images_free(fc_run_image *info, int n)
     for (int i = 0; info && i < n; i++) {
         free(info[i].overlay);
         info[i].overlay = NULL;
+        fc_review_free(&info[i].review);
     }
 }

@@ -106,19 +106,44 @@ cv::Mat frame_mask(const cv::Mat &img, const fc_image_options &o, double scale, 
     cv::Mat mask(img.rows, img.cols, CV_8U);
     make_mask(img, bg, t, scale, mask);
     if (o.faint != FC_IMAGE_OFF) {
-        cv::Mat sm;
-        cv::GaussianBlur(img, sm, cv::Size(0, 0), 1.0, 1.0, cv::BORDER_REPLICATE);
         double tw = 0;
-        add_weak_particles(sm, bg, scale, t, mask, tw);
+        add_weak_particles(img, cv::Mat(), bg, scale, t, mask, tw);
     }
     return mask;
 }
 
+/* The background's colour in linear light at pixel (x, y): once for the frame where the
+ * background is one colour, else from its surface at the pixel. */
+struct linear_background {
+    const background &bg;
+    double flat[3] = {0, 0, 0};
+
+    explicit linear_background(const background &b) : bg(b)
+    {
+        if (!bg.surface) {
+            bg.at(0.5, 0.5, flat);
+            for (int k = 0; k < bg.ch; k++)
+                flat[k] = srgb_linear(flat[k]);
+        }
+    }
+    void at(int x, int y, int ch, double B[3]) const
+    {
+        if (!bg.surface) {
+            for (int k = 0; k < ch; k++)
+                B[k] = flat[k];
+            return;
+        }
+        bg.at(x + 0.5, y + 0.5, B);
+        for (int k = 0; k < ch; k++)
+            B[k] = srgb_linear(B[k]);
+    }
+};
+
 /* The coverage of pixel (x, y). */
 struct pixel_cover {
     const cv::Mat &lin, &sm, &dist, &lab, &cc, &interior;
-    const std::vector<int> &where;
-    const background &bg;
+    const std::vector<int> &where; /* interior pixel label -> y W + x */
+    const linear_background &lbg;
     int W, ch;
 
     double at(int x, int y) const
@@ -130,9 +155,7 @@ struct pixel_cover {
             return l ? 1 : 0; /* a sliver's pixel, or the background far from any particle */
         const float *I = lin.ptr<float>(y) + (size_t)x * ch;
         double B[3];
-        bg.at(x + 0.5, y + 0.5, B);
-        for (int k = 0; k < ch; k++)
-            B[k] = srgb_linear(B[k]);
+        lbg.at(x, y, ch, B);
         /* The particle colour that explains the pixel best, among the nearest interior
          * pixels of the pixel and of the pixels 2 px around it (where particles of two
          * colours overlap, the nearest interior pixel may be the other particle's): the one
@@ -140,16 +163,18 @@ struct pixel_cover {
          * to the pixel's colour. */
         static const int OFF[9][2] = {{0, 0},   {-2, 0}, {2, 0},  {0, -2}, {0, 2},
                                       {-2, -2}, {2, -2}, {-2, 2}, {2, 2}};
+        const float *sm0 = sm.ptr<float>(0); /* continuous: pixel p at sm0 + p ch */
         double best = INFINITY, c = 0;
-        int last = -1;
+        /* a colour met before gives the same residual, which does not replace the best */
+        int seen[9], ns = 0;
         for (const auto &d : OFF) {
             const int xx = std::min(W - 1, std::max(0, x + d[0]));
             const int yy = std::min(lab.rows - 1, std::max(0, y + d[1]));
             const int p = where[(size_t)lab.ptr<int>(yy)[xx]];
-            if (p == last)
+            if (std::find(seen, seen + ns, p) != seen + ns)
                 continue;
-            last = p;
-            const float *P = sm.ptr<float>(p / W) + (size_t)(p % W) * ch;
+            seen[ns++] = p;
+            const float *P = sm0 + (size_t)p * ch;
             double num = 0, den = 0;
             for (int k = 0; k < ch; k++) {
                 num += (I[k] - B[k]) * (P[k] - B[k]);
@@ -205,10 +230,16 @@ int kept_components(const cv::Mat &mask, cv::Mat &cc, cv::Mat &bin)
     return n;
 }
 
+/* The distance transforms' outputs (distances and labels), kept from one transform of the
+ * frame to the next, so that each does not map and fault in new images. */
+struct dt_buffers {
+    cv::Mat dist, lab;
+};
+
 /* Every pixel's coverage (pixel_cover) into cov (CV_32F, the image's size). */
 /* One pass of coverage_map: every pixel's coverage against the interior given. */
 void coverage_pass(const cv::Mat &lin, const cv::Mat &sm, const background &bg, const cv::Mat &cc,
-                   const cv::Mat &bin, const cv::Mat &interior, cv::Mat &cov)
+                   const cv::Mat &bin, const cv::Mat &interior, cv::Mat &cov, dt_buffers &dt)
 {
     const int W = lin.cols, H = lin.rows, ch = lin.channels();
     cov.create(H, W, CV_32F);
@@ -217,7 +248,7 @@ void coverage_pass(const cv::Mat &lin, const cv::Mat &sm, const background &bg, 
         bin.convertTo(cov, CV_32F, 1.0 / 255);
         return;
     }
-    cv::Mat dist, lab;
+    cv::Mat &dist = dt.dist, &lab = dt.lab;
     cv::distanceTransform(interior == 0, dist, lab, cv::DIST_L2, cv::DIST_MASK_5,
                           cv::DIST_LABEL_PIXEL);
     double lmax = 0;
@@ -230,7 +261,9 @@ void coverage_pass(const cv::Mat &lin, const cv::Mat &sm, const background &bg, 
             if (in[x])
                 where[(size_t)lb[x]] = y * W + x;
     }
-    const pixel_cover pc{lin, sm, dist, lab, cc, interior, where, bg, W, ch};
+    CV_Assert(sm.isContinuous());
+    const linear_background lbg(bg);
+    const pixel_cover pc{lin, sm, dist, lab, cc, interior, where, lbg, W, ch};
     parallel_ranges(cv::Range(0, H), [&](const cv::Range &r) {
         for (int y = r.start; y < r.end; y++) {
             float *cr = cov.ptr<float>(y);
@@ -246,7 +279,8 @@ void coverage_pass(const cv::Mat &lin, const cv::Mat &sm, const background &bg, 
  * and the particle's contrast, where the mask's boundary lies farther out the lower the
  * threshold is against the contrast (a low-contrast particle's mask, a high-contrast one's
  * blurred tail), so that the second interior lies INTERIOR px inside the edges. */
-void coverage_map(const cv::Mat &img, const background &bg, const cv::Mat &mask, cv::Mat &cov)
+void coverage_map(const cv::Mat &img, const background &bg, const cv::Mat &mask, cv::Mat &cov,
+                  dt_buffers &dt)
 {
     cv::Mat bin, cc;
     kept_components(mask, cc, bin);
@@ -256,10 +290,10 @@ void coverage_map(const cv::Mat &img, const background &bg, const cv::Mat &mask,
     cv::erode(bin, interior, se, cv::Point(-1, -1), 1, cv::BORDER_REPLICATE);
     cv::Mat lin = linear_image(img), sm;
     cv::blur(lin, sm, cv::Size(3, 3), cv::Point(-1, -1), cv::BORDER_REPLICATE);
-    coverage_pass(lin, sm, bg, cc, bin, interior, cov);
+    coverage_pass(lin, sm, bg, cc, bin, interior, cov, dt);
     cv::Mat half = (cov >= 0.5f) & bin;
     cv::erode(half, interior, se, cv::Point(-1, -1), 1, cv::BORDER_REPLICATE);
-    coverage_pass(lin, sm, bg, cc, bin, interior, cov);
+    coverage_pass(lin, sm, bg, cc, bin, interior, cov, dt);
 }
 
 /* The frame's components: the connected sets (8-neighbours) of the pixels at least half
@@ -276,12 +310,13 @@ void coverage_map(const cv::Mat &img, const background &bg, const cv::Mat &mask,
  * component whose pixels, widened by 1 px, leave the frame is cut by it (border 1, weight 0);
  * the others carry the Miles-Lantuejoul weight W H / ((W - w) (H - h)), w and h the widened
  * box's size. Returns the sum of every pixel's coverage. */
-double frame_components(const cv::Mat &cov, double min_px, std::vector<fc_particle> &out)
+double frame_components(const cv::Mat &cov, double min_px, std::vector<fc_particle> &out,
+                        dt_buffers &dt)
 {
     const int W = cov.cols, H = cov.rows;
     cv::Mat half = cov >= 0.5f, cc;
     const int n = cv::connectedComponents(half, cc, 8, CV_32S);
-    cv::Mat dist, lab;
+    cv::Mat &dist = dt.dist, &lab = dt.lab;
     cv::distanceTransform(half == 0, dist, lab, cv::DIST_L2, cv::DIST_MASK_5, cv::DIST_LABEL_PIXEL);
     double lmax = 0;
     cv::minMaxLoc(lab, nullptr, &lmax);
@@ -385,8 +420,10 @@ void measure_frame(const cv::Mat &img_in, const fc_image_options &o, chroma_samp
                       100 * r.foreground_fraction);
     } else {
         cv::Mat cov;
-        coverage_map(img, bg, mask, cov);
-        r.covered = frame_components(cov, o.min_area_px, f.comps) / ((double)img.cols * img.rows);
+        dt_buffers dt;
+        coverage_map(img, bg, mask, cov, dt);
+        r.covered =
+            frame_components(cov, o.min_area_px, f.comps, dt) / ((double)img.cols * img.rows);
         if (f.comps.empty()) {
             r.verdict = FC_IMAGE_NO_PARTICLES;
             std::snprintf(r.verdict_reason, sizeof r.verdict_reason,

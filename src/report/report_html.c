@@ -4,6 +4,7 @@
  * GPL-3.0-or-later. */
 #define _GNU_SOURCE
 #include "report_html.h"
+#include "sizes_html.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -144,13 +145,17 @@ static void put_calibration(FILE *fp, const cJSON *c)
     if (!c || cJSON_IsTrue(obj(c, "refused")))
         return;
     fprintf(fp,
-            "; <b>units from %g chessboard(s)</b>, %g corners: residual %.3f px rms (%.4f mm), "
+            "; <b>units from %g %s</b>, %g corners: residual %.3f px rms (%.4f mm), "
             "tilt %.1f&deg;, pixel %.4g mm at the centre (%.4g to %.4g over the photo), area "
             "uncertainty %.2f%% at most, boards disagree by %.2f%%, %g particles left out at the "
             "boards",
-            num(c, "boards"), num(c, "corners"), num(c, "residual_rms_px"),
-            num(c, "residual_rms_mm"), num(c, "tilt_deg"), num(c, "mm_per_px_centre"),
-            num(c, "mm_per_px_min"), num(c, "mm_per_px_max"), 100 * num(c, "area_uncertainty_max"),
+            num(c, "boards"),
+            cJSON_IsString(obj(c, "target")) && !strcmp(obj(c, "target")->valuestring, "aruco")
+                ? "ArUco marker(s)"
+                : "chessboard(s)",
+            num(c, "corners"), num(c, "residual_rms_px"), num(c, "residual_rms_mm"),
+            num(c, "tilt_deg"), num(c, "mm_per_px_centre"), num(c, "mm_per_px_min"),
+            num(c, "mm_per_px_max"), 100 * num(c, "area_uncertainty_max"),
             100 * num(c, "board_disagreement"), num(c, "rejected_at_boards"));
     if (cJSON_IsTrue(obj(c, "lens_corrected"))) {
         const cJSON *f = obj(c, "camera_file");
@@ -393,6 +398,15 @@ static void put_image_row(FILE *fp, const cJSON *im)
             fputs(")", fp);
         }
         put_calibration(fp, obj(im, "calibration"));
+        const cJSON *ed = obj(obj(im, "edits"), "rejected"), *id;
+        if (cJSON_IsArray(ed)) { /* --edits */
+            fprintf(fp, "; <b>%d particles rejected</b> by the edits (ids", cJSON_GetArraySize(ed));
+            cJSON_ArrayForEach(id, ed)
+            {
+                fprintf(fp, " %g", id->valuedouble);
+            }
+            fputs(")", fp);
+        }
         if (cJSON_IsString(obj(im, "segmentation_warning"))) {
             fputs("; <b>warning:</b> ", fp);
             fc_report_put_escaped(fp, cJSON_GetStringValue(obj(im, "segmentation_warning")));
@@ -456,6 +470,12 @@ static void put_left_out(FILE *fp, const cJSON *s)
 
 int fc_report_html(const char *dir, const cJSON *s, int have_plots, char *msg, size_t msg_len)
 {
+    return fc_report_html_review(dir, s, NULL, have_plots, msg, msg_len);
+}
+
+int fc_report_html_review(const char *dir, const cJSON *s, const cJSON *review, int have_plots,
+                          char *msg, size_t msg_len)
+{
     char path[4096], tmp[4200];
     snprintf(path, sizeof path, "%s/report.html", dir);
     snprintf(tmp, sizeof tmp, "%s.tmp", path);
@@ -470,6 +490,7 @@ int fc_report_html(const char *dir, const cJSON *s, int have_plots, char *msg, s
     put_segmentation_warnings(fp, imgs);
     put_capacity(fp, s);
     put_size_and_shape(fp, s);
+    fc_report_put_sizes(fp, s);
     int ok = !have_plots || put_plots(fp, dir, msg, msg_len);
     if (ok) {
         put_images(fp, imgs);
@@ -481,6 +502,12 @@ int fc_report_html(const char *dir, const cJSON *s, int have_plots, char *msg, s
         return 0;
     }
     put_left_out(fp, s);
+    if (!fc_report_put_review(fp, s, review)) {
+        fclose(fp);
+        remove(tmp);
+        snprintf(msg, msg_len, "out of memory for the review");
+        return 0;
+    }
     fputs("<h2>How these figures are made</h2>\n<p>Free particles touch no other; the bottom "
           "layer (sticking particles) is what remains when the particles lying on others are "
           "removed. Coverages are fractions of the belt area; &omega; is the particle area fed "
