@@ -83,6 +83,7 @@ add_library(feedcov_objects OBJECT
   src/simulate/simulate.c
   # io: particle tables, feed files, the outline format
   src/io/table.c
+  src/io/particles.c
   src/io/feedfile.c
   src/io/outline.c
   src/io/edits.c
@@ -173,9 +174,9 @@ if(FC_WITH_OPENCV AND EXISTS ${PROJECT_SOURCE_DIR}/src/image/CMakeLists.txt)
 endif()
 # feedcov analyze: measure + fit + predict into a report (needs the image front end).
 if(TARGET feedcov_image)
-  target_sources(feedcov_cli PRIVATE src/cli/cmd_analyze.c src/cli/cmd_compare.c src/cli/measure_run.c src/cli/batch.c
-    src/cli/sizes_out.c
-    src/cli/review.c)
+  target_sources(feedcov_cli PRIVATE src/cli/cmd_analyze.c src/cli/cmd_compare.c src/cli/measure_run.c
+                                     src/cli/image_opts.c src/cli/batch.c src/cli/sizes_out.c
+                                     src/cli/review.c)
 endif()
 
 # ---- install: program, library, headers, pkg-config file ----

@@ -1,10 +1,11 @@
 /* feedcov command line: measuring many images in parallel, in a deterministic order.
  * GPL-3.0-or-later. */
-#define _GNU_SOURCE /* open_memstream */
+#define _GNU_SOURCE /* strdup */
 #include "measure_run.h"
 
 #include <math.h>
 #include <pthread.h>
+#include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -14,6 +15,7 @@
 
 #include "cli.h"
 #include "fmt.h"
+#include "feedcov/outline.h"
 #include "feedcov/version.h"
 
 /* A path in a comment line: a newline in it would end the line. */
@@ -23,112 +25,9 @@ static void put_comment_path(FILE *fp, const char *path)
         fputc(*s == '\n' || *s == '\r' ? '?' : *s, fp);
 }
 
-int fc_run_parse_boards(const char *cmd, const char *text, fc_image_target *t)
-{
-    unsigned long long u = 0;
-    if (!fc_cli_parse_size(cmd, "--boards", text, 1000, &u))
-        return FC_EXIT_USAGE;
-    if (u < 1 || u > 8) {
-        fc_cli_errorf(cmd, "--boards: %llu is outside 1..8", u);
-        return FC_EXIT_INVALID;
-    }
-    t->boards = (int)u;
-    return -1;
-}
-
-int fc_run_parse_aruco(const char *cmd, const char *text, fc_image_target *t)
-{
-    char name[64];
-    const char *colon = strchr(text, ':');
-    if (!colon || colon == text || (size_t)(colon - text) >= sizeof name) {
-        fc_cli_errorf(cmd,
-                      "--aruco: '%s' is not DICT:SIZE_MM[:MARGIN_MM] (an OpenCV dictionary and "
-                      "the marker's side, e.g. 4X4_50:20)",
-                      text);
-        return FC_EXIT_USAGE;
-    }
-    memcpy(name, text, (size_t)(colon - text));
-    name[colon - text] = '\0';
-    const int dict = fc_image_aruco_dictionary(name);
-    if (dict < 0) {
-        fc_cli_errorf(cmd,
-                      "--aruco: '%s' is not one of OpenCV's dictionaries (4X4_50 ... 7X7_1000, "
-                      "ARUCO_ORIGINAL, APRILTAG_16h5, APRILTAG_25h9, APRILTAG_36h10, "
-                      "APRILTAG_36h11)",
-                      name);
-        return FC_EXIT_INVALID;
-    }
-    char buf[128];
-    snprintf(buf, sizeof buf, "%s", colon + 1);
-    char *c2 = strchr(buf, ':');
-    if (c2)
-        *c2 = '\0';
-    double side, margin = -1;
-    if (!fc_cli_parse_double(cmd, "--aruco (marker side)", buf, &side))
-        return FC_EXIT_USAGE;
-    if (c2 && !fc_cli_parse_double(cmd, "--aruco (margin)", c2 + 1, &margin))
-        return FC_EXIT_USAGE;
-    if (!(side > 0 && side <= 1e6)) {
-        fc_cli_errorf(cmd, "--aruco: marker side %g mm must be > 0 (at most 1e6)", side);
-        return FC_EXIT_INVALID;
-    }
-    if (c2 && !(margin >= 0 && margin <= 1e6)) {
-        fc_cli_errorf(cmd, "--aruco: margin %g mm must be >= 0 (at most 1e6)", margin);
-        return FC_EXIT_INVALID;
-    }
-    t->kind = FC_IMAGE_TARGET_ARUCO;
-    t->dictionary = dict;
-    t->cols = t->rows = 0;
-    t->square_mm = side;
-    t->border_mm = margin;
-    return -1;
-}
-
 const char *fc_run_target_noun(fc_image_target_kind kind)
 {
     return kind == FC_IMAGE_TARGET_ARUCO ? "ArUco marker(s)" : "chessboard(s)";
-}
-
-int fc_run_parse_chessboard(const char *cmd, const char *text, fc_image_target *t)
-{
-    unsigned cols = 0, rows = 0;
-    int used = 0;
-    if (sscanf(text, "%3u%*[xX]%3u:%n", &cols, &rows, &used) != 2 || used == 0 ||
-        !(text[0] >= '0' && text[0] <= '9')) {
-        fc_cli_errorf(cmd,
-                      "--chessboard: '%s' is not COLSxROWS:SQUARE_MM[:BORDER_MM] (inner corners, "
-                      "e.g. 6x4:4)",
-                      text);
-        return FC_EXIT_USAGE;
-    }
-    char buf[128];
-    snprintf(buf, sizeof buf, "%s", text + used);
-    char *colon = strchr(buf, ':');
-    if (colon)
-        *colon = '\0';
-    double sq, border = -1;
-    if (!fc_cli_parse_double(cmd, "--chessboard (square size)", buf, &sq))
-        return FC_EXIT_USAGE;
-    if (colon && !fc_cli_parse_double(cmd, "--chessboard (border)", colon + 1, &border))
-        return FC_EXIT_USAGE;
-    if (cols < 2 || cols > 64 || rows < 2 || rows > 64) {
-        fc_cli_errorf(cmd, "--chessboard: %ux%u inner corners: each must be 2..64", cols, rows);
-        return FC_EXIT_INVALID;
-    }
-    if (!(sq > 0 && sq <= 1e6)) {
-        fc_cli_errorf(cmd, "--chessboard: square size %g mm must be > 0 (at most 1e6)", sq);
-        return FC_EXIT_INVALID;
-    }
-    if (colon && !(border >= 0 && border <= 1e6)) {
-        fc_cli_errorf(cmd, "--chessboard: border %g mm must be >= 0 (at most 1e6)", border);
-        return FC_EXIT_INVALID;
-    }
-    t->kind = FC_IMAGE_TARGET_CHESSBOARD;
-    t->cols = (int)cols;
-    t->rows = (int)rows;
-    t->square_mm = sq;
-    t->border_mm = border;
-    return -1;
 }
 
 void fc_run_csv_calibration(FILE *fp, const char *path, const fc_image_report *r)
@@ -158,15 +57,6 @@ void fc_run_csv_calibration(FILE *fp, const char *path, const fc_image_report *r
     if (c->lens_corrected) /* the line above ends in "\n": the lens on a line of its own */
         fprintf(fp, "# lens: corners and outlines undistorted (camera rms %.3f px)\n",
                 c->camera_rms_px);
-}
-
-int fc_run_read_camera(const char *cmd, const char *path, fc_image_camera *cam)
-{
-    fc_error err = {0};
-    fc_status st = fc_image_camera_read(path, cam, &err);
-    if (st != FC_OK)
-        return fc_cli_fail(cmd, st, &err);
-    return -1;
 }
 
 void fc_run_csv_camera(FILE *csv, const char *path, const fc_image_camera *cam)
@@ -420,221 +310,285 @@ void fc_run_csv_rows_kept(FILE *fp, const char *path, const fc_image_result *res
     }
 }
 
-/* DIR/NNN-BASENAME.png; malloc'd. */
-static char *overlay_name(const char *dir, int index, const char *image)
+/* Where image i's overlay goes (spec->overlay_names); malloc'd. */
+static char *overlay_path(const fc_run_spec *spec, int i, const char *image)
 {
+    if (spec->overlay_names == FC_RUN_OVERLAY_FILE)
+        return strdup(spec->overlay);
     const char *b = strrchr(image, '/');
     b = b ? b + 1 : image;
-    size_t n = strlen(dir) + strlen(b) + 24;
+    size_t n = strlen(spec->overlay) + strlen(b) + 24;
     char *p = malloc(n);
-    if (p)
-        snprintf(p, n, "%s/%03d-%s.png", dir, index + 1, b);
+    if (p && spec->overlay_names == FC_RUN_OVERLAY_NUMBERED)
+        snprintf(p, n, "%s/%03d-%s.png", spec->overlay, i + 1, b);
+    else if (p)
+        snprintf(p, n, "%s/%s.overlay.png", spec->overlay, b);
     return p;
 }
 
-static int write_png(const char *cmd, const fc_image_result *res, const char *path, char *msg,
-                     size_t msg_len)
+/* The overlay PNG of res into path (a file written whole or not at all, or "-"). 0, or
+ * the exit code after its message. */
+static int write_overlay(const char *cmd, const fc_image_result *res, const char *path)
 {
     unsigned char *png = NULL;
     size_t len = 0;
     fc_error err = {{0}};
     fc_status st = fc_image_overlay_png(res, &png, &len, &err);
-    if (st != FC_OK) {
-        snprintf(msg, msg_len, "%s", err.msg);
-        return fc_cli_exit_code(st);
-    }
-    char tmp[4096];
-    snprintf(tmp, sizeof tmp, "%s.tmp", path);
-    FILE *fp = fopen(tmp, "wb");
-    int ok = fp && fwrite(png, 1, len, fp) == len;
-    if (fp && fclose(fp) != 0)
-        ok = 0;
-    free(png);
-    if (!ok || rename(tmp, path) != 0) {
-        remove(tmp);
-        snprintf(msg, msg_len, "%s: cannot write the overlay", path);
-        (void)cmd;
+    if (st != FC_OK)
+        return fc_cli_fail(cmd, st, &err);
+    fc_cli_out o;
+    if (!fc_cli_out_open(&o, cmd, path)) {
+        free(png);
         return FC_EXIT_WRITE;
     }
-    return 0;
+    size_t w = fwrite(png, 1, len, o.fp);
+    free(png);
+    if (w != len) {
+        fc_cli_errorf(cmd, "%s: write error", path);
+        fc_cli_out_abort(&o);
+        return FC_EXIT_WRITE;
+    }
+    return fc_cli_out_commit(&o, cmd) ? 0 : FC_EXIT_WRITE;
+}
+
+/* The outlines of one image's particles, one per line, in the library's outline format
+ * (include/feedcov/outline.h): on the tray plane in mm, else scaled by mm (or in px);
+ * those with keep[i] == 0 (rejected by the edits) left out, keep NULL: none. */
+static fc_status write_outlines(FILE *fp, const char *image, const fc_image_result *res, double mm,
+                                const unsigned char *keep, fc_error *err)
+{
+    const int plane = fc_image_result_plane(res) != NULL; /* mm on the tray already */
+    double f = mm > 0 && !plane ? mm : 1.0;
+    size_t n = fc_image_result_count(res);
+    const fc_particle *pt = fc_image_result_particles(res);
+    for (size_t i = 0; i < n; i++) {
+        if (keep && !keep[i])
+            continue;
+        const double *xy;
+        size_t m =
+            plane ? fc_image_result_outline_mm(res, i, &xy) : fc_image_result_outline(res, i, &xy);
+        /* the Miles-Lantuejoul weight, the CSV's: simulate's number fractions */
+        fc_status st = fc_outline_write(fp, m, xy, f, pt[i].weight, image, i + 1, err);
+        if (st != FC_OK)
+            return st;
+    }
+    return FC_OK;
 }
 
 typedef struct run_ctx {
-    const char *cmd;
+    const fc_run_spec *spec;
+    fc_image_options opt; /* spec->opt on spec->threads cores */
     char *const *images;
     int n;
-    const fc_image_options *opt;
-    double mm;
-    const char *overlay_dir;
-    int quiet;
-    const fc_run_edits *edits;
     fc_run_image *info;
-    char **chunk; /* per image: its CSV lines */
-    size_t *chunk_len;
-    int next, done;
-    pthread_mutex_t lock;
+    int done;
+    int stop;             /* an image's review failed and spec->stop_at_refusal */
+    pthread_mutex_t lock; /* stderr between the measuring thread and the progress line */
 } run_ctx;
 
-/* The image's review (review.h): its particles, the edits applied; the kept ones counted. */
-static void review_one(run_ctx *c, int i, const fc_image_result *res)
+/* A message about image i (unless quiet); the first one's code and text are kept. */
+static void tell(run_ctx *c, fc_run_image *inf, int code, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
+static void tell(run_ctx *c, fc_run_image *inf, int code, const char *fmt, ...)
+{
+    char msg[sizeof inf->message];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    if (code && !inf->code) {
+        inf->code = code;
+        memcpy(inf->message, msg, sizeof msg);
+    }
+    if (!c->spec->quiet) {
+        pthread_mutex_lock(&c->lock);
+        fc_cli_errorf(c->spec->cmd, "%s", msg);
+        pthread_mutex_unlock(&c->lock);
+    }
+}
+
+/* The line on stderr for an image measured (spec->verbose), and its calibration's. */
+static void tell_measured(run_ctx *c, const char *path, const fc_image_report *r)
+{
+    const char *cmd = c->spec->cmd;
+    pthread_mutex_lock(&c->lock);
+    fprintf(stderr,
+            "feedcov %s: %s: %zu particles (%zu blobs, %zu split, %zu at the border, %zu too "
+            "small), threshold %.4f, lighting %s, %.3f s\n",
+            cmd, path, r->particles, r->blobs, r->split_blobs, r->rejected_border,
+            r->rejected_small, r->threshold, r->lighting_corrected ? "corrected" : "uniform",
+            r->seconds_decode + r->seconds_measure);
+    pthread_mutex_unlock(&c->lock);
+}
+
+static void tell_calibration(run_ctx *c, const char *path, const fc_image_report *r)
+{
+    pthread_mutex_lock(&c->lock);
+    fprintf(stderr,
+            "feedcov %s: %s: %d %s, residual %.3f px rms, tilt %.1f deg, pixel %.4g mm at the "
+            "centre (%.4g to %.4g), area uncertainty %.2f%% at most\n",
+            c->spec->cmd, path, r->calib.boards, fc_run_target_noun(r->calib.kind),
+            r->calib.residual_rms_px, r->calib.tilt_deg, r->calib.mm_per_px_centre,
+            r->calib.mm_per_px_min, r->calib.mm_per_px_max, 100 * r->calib.area_uncertainty_max);
+    pthread_mutex_unlock(&c->lock);
+}
+
+/* The image's review (spec->edits, review.h): its particles, the edits applied, the kept
+ * ones counted. 0, or the exit code with its message in msg. */
+static int review_one(run_ctx *c, int i, const fc_image_result *res, char *msg, size_t len)
 {
     fc_run_image *inf = &c->info[i];
-    int rc = fc_review_image(c->images[i], res, c->mm, c->edits->edits, &inf->review, inf->message,
-                             sizeof inf->message);
-    if (rc)
-        inf->code = rc;
-    else
+    int rc = fc_review_image(c->images[i], res, c->spec->mm_per_px, c->spec->edits->edits,
+                             &inf->review, msg, len);
+    if (!rc)
         inf->particles -= inf->review.rejected;
+    return rc;
+}
+
+/* An image measured whose verdict let it through: its review (if asked for), then unless
+ * that failed its edits' comment, rows and outlines. 0 to go on, 1 to stop (the review
+ * failed and spec->stop_at_refusal: nothing more said of the image). */
+static int take_measured(run_ctx *c, int i, const fc_image_result *res)
+{
+    const fc_run_spec *spec = c->spec;
+    const char *path = c->images[i];
+    fc_run_image *inf = &c->info[i];
+    const fc_image_report *r = fc_image_result_report(res);
+    char msg[sizeof inf->message];
+    inf->particles = fc_image_result_count(res);
+    const int rrc = spec->edits ? review_one(c, i, res, msg, sizeof msg) : 0;
+    inf->review_failed = rrc != 0;
+    if (rrc && spec->stop_at_refusal) {
+        tell(c, inf, rrc, "%s", msg);
+        c->stop = 1;
+        return 1;
+    }
+    if (!rrc) {
+        const unsigned char *keep = inf->review.have ? inf->review.keep : NULL;
+        inf->measured = 1;
+        fc_review_csv_comment(spec->csv, path, &inf->review,
+                              spec->edits ? spec->edits->path : NULL);
+        fc_run_csv_rows_kept(spec->csv, path, res, spec->mm_per_px, keep);
+        fc_error err = {{0}};
+        fc_status st = spec->outlines
+                           ? write_outlines(spec->outlines, path, res, spec->mm_per_px, keep, &err)
+                           : FC_OK;
+        if (st != FC_OK)
+            tell(c, inf, fc_cli_exit_code(st), "%s: outlines: %s", path, err.msg);
+        if (spec->verbose)
+            tell_measured(c, path, r);
+    }
+    if (r->segmentation_warning)
+        tell(c, inf, 0, "warning: %s: %s", path, r->segmentation_reason);
+    if (rrc)
+        tell(c, inf, rrc, "%s", msg);
+    else if (spec->verbose && r->calib.kind != FC_IMAGE_TARGET_NONE)
+        tell_calibration(c, path, r);
+    return 0;
+}
+
+/* What an image that was decoded gave: its comment lines, and its rows and outlines unless
+ * its verdict or its review refused it; its overlay. */
+static void take_result(run_ctx *c, int i, const fc_image_result *res)
+{
+    const fc_run_spec *spec = c->spec;
+    const char *path = c->images[i];
+    fc_run_image *inf = &c->info[i];
+    const fc_image_report *r = fc_image_result_report(res);
+    inf->report = *r;
+    inf->decoded = 1;
+    fc_run_csv_report(spec->csv, path, r);
+    fc_run_csv_calibration(spec->csv, path, r);
+    if (r->verdict == FC_IMAGE_NO_TARGET) {
+        tell(c, inf, FC_EXIT_NO_TARGET, "%s: calibration target refused: %s", path,
+             r->verdict_reason);
+    } else if (r->verdict == FC_IMAGE_NO_PARTICLES) {
+        tell(c, inf, FC_EXIT_NO_PARTICLES, "%s: no particles found: %s", path, r->verdict_reason);
+    } else if (r->verdict == FC_IMAGE_NO_BACKGROUND) {
+        tell(c, inf, FC_EXIT_NO_BACKGROUND, "%s: %s", path, r->verdict_reason);
+    } else if (take_measured(c, i, res)) {
+        return;
+    }
+    if (spec->overlay) {
+        inf->overlay = overlay_path(spec, i, path);
+        int orc = inf->overlay ? write_overlay(spec->cmd, res, inf->overlay) : FC_EXIT_INTERNAL;
+        if (orc) {
+            if (!inf->code) {
+                inf->code = orc;
+                snprintf(inf->message, sizeof inf->message, "%s: overlay not written",
+                         inf->overlay ? inf->overlay : path);
+            }
+            free(inf->overlay);
+            inf->overlay = NULL;
+        }
+    }
 }
 
 static void measure_one(run_ctx *c, int i)
 {
-    fc_run_image *inf = &c->info[i];
     fc_error err = {{0}};
     fc_image_result *res = NULL;
-    fc_status st = fc_image_measure_file(c->images[i], c->opt, &res, &err);
-    FILE *mem = open_memstream(&c->chunk[i], &c->chunk_len[i]);
-    if (st != FC_OK) {
-        inf->code = fc_cli_exit_code(st);
-        snprintf(inf->message, sizeof inf->message, "%s", err.msg);
-    } else {
-        const fc_image_report *r = fc_image_result_report(res);
-        inf->report = *r;
-        inf->decoded = 1;
-        if (mem) {
-            fc_run_csv_report(mem, c->images[i], r);
-            fc_run_csv_calibration(mem, c->images[i], r);
-        }
-        if (r->verdict == FC_IMAGE_NO_TARGET) {
-            inf->code = FC_EXIT_NO_TARGET;
-            snprintf(inf->message, sizeof inf->message, "%s: calibration target refused: %s",
-                     c->images[i], r->verdict_reason);
-        } else if (r->verdict == FC_IMAGE_NO_PARTICLES) {
-            inf->code = FC_EXIT_NO_PARTICLES;
-            snprintf(inf->message, sizeof inf->message, "%s: no particles found: %s", c->images[i],
-                     r->verdict_reason);
-        } else if (r->verdict == FC_IMAGE_NO_BACKGROUND) {
-            inf->code = FC_EXIT_NO_BACKGROUND;
-            snprintf(inf->message, sizeof inf->message, "%s: %s", c->images[i], r->verdict_reason);
-        } else {
-            inf->particles = fc_image_result_count(res);
-            if (c->edits)
-                review_one(c, i, res);
-            if (mem && !inf->code) {
-                fc_review_csv_comment(mem, c->images[i], &inf->review,
-                                      c->edits ? c->edits->path : NULL);
-                fc_run_csv_rows_kept(mem, c->images[i], res, c->mm,
-                                     inf->review.have ? inf->review.keep : NULL);
-            }
-            if (r->segmentation_warning && !c->quiet) {
-                pthread_mutex_lock(&c->lock);
-                fc_cli_errorf(c->cmd, "warning: %s: %s", c->images[i], r->segmentation_reason);
-                pthread_mutex_unlock(&c->lock);
-            }
-        }
-        if (c->overlay_dir) {
-            inf->overlay = overlay_name(c->overlay_dir, i, c->images[i]);
-            char msg[400];
-            int orc = inf->overlay ? write_png(c->cmd, res, inf->overlay, msg, sizeof msg)
-                                   : FC_EXIT_INTERNAL;
-            if (orc) {
-                free(inf->overlay);
-                inf->overlay = NULL;
-                if (!inf->code) {
-                    inf->code = orc;
-                    snprintf(inf->message, sizeof inf->message, "%s", msg);
-                }
-            }
-        }
-    }
-    if (mem)
-        fclose(mem);
+    fc_status st = fc_image_measure_file(c->images[i], &c->opt, &res, &err);
+    if (st != FC_OK)
+        tell(c, &c->info[i], fc_cli_exit_code(st), "%s", err.msg[0] ? err.msg : fc_strerror(st));
     else
-        inf->code = inf->code ? inf->code : FC_EXIT_INTERNAL;
+        take_result(c, i, res);
     fc_image_result_free(res);
-    if (inf->code && !c->quiet) {
-        pthread_mutex_lock(&c->lock);
-        fc_cli_errorf(c->cmd, "%s", inf->message);
-        pthread_mutex_unlock(&c->lock);
-    }
 }
 
 static void *worker(void *arg)
 {
     run_ctx *c = arg;
-    for (;;) {
-        pthread_mutex_lock(&c->lock);
-        int i = c->next < c->n ? c->next++ : -1;
-        pthread_mutex_unlock(&c->lock);
-        if (i < 0)
-            return NULL;
+    for (int i = 0; i < c->n; i++) {
         measure_one(c, i);
         pthread_mutex_lock(&c->lock);
-        c->done++;
+        c->done = c->stop ? c->n : c->done + 1; /* stopped: the progress line ends */
         pthread_mutex_unlock(&c->lock);
+        if (c->stop)
+            break;
     }
+    return NULL;
 }
 
-int fc_run_measure(const char *cmd, char *const *images, int n, const fc_image_options *opt,
-                   double mm_per_px, FILE *csv, const char *overlay_dir, int threads, int progress,
-                   int quiet, const fc_run_edits *edits, fc_run_image *info)
+/* The progress line, redrawn every 0.1 s until every image is measured. */
+static void progress(run_ctx *c)
 {
-    run_ctx c = {cmd,   images, n,    opt,  mm_per_px, overlay_dir, quiet,
-                 edits, info,   NULL, NULL, 0,         0,           PTHREAD_MUTEX_INITIALIZER};
+    for (;;) {
+        pthread_mutex_lock(&c->lock);
+        int d = c->done;
+        fprintf(stderr, "\rfeedcov %s: measured %d of %d images", c->spec->cmd, d, c->n);
+        pthread_mutex_unlock(&c->lock);
+        if (d >= c->n)
+            break;
+        struct timespec ts = {0, 100000000};
+        nanosleep(&ts, NULL);
+    }
+    fputc('\n', stderr);
+}
+
+int fc_run_measure(const fc_run_spec *spec, char *const *images, int n, fc_run_image *info)
+{
+    run_ctx c = {spec, *spec->opt, images, n, info, 0, 0, PTHREAD_MUTEX_INITIALIZER};
+    c.opt.threads = spec->threads;
     memset(info, 0, (size_t)n * sizeof *info);
     for (int i = 0; i < n; i++)
         info[i].path = images[i];
-    c.chunk = calloc((size_t)n, sizeof *c.chunk);
-    c.chunk_len = calloc((size_t)n, sizeof *c.chunk_len);
-    if (!c.chunk || !c.chunk_len) {
-        free(c.chunk);
-        free(c.chunk_len);
-        for (int i = 0; i < n; i++) {
-            info[i].code = FC_EXIT_INTERNAL;
-            snprintf(info[i].message, sizeof info[i].message, "out of memory");
-        }
-        return 0;
-    }
-    /* One image at a time, each measured on `threads` cores (0: all), which keeps the
-     * memory to one decoded image. The worker thread keeps the progress line and the
-     * ordered table. */
-    int nt = 1;
-    fc_image_options o = *opt;
-    o.threads = threads;
-    c.opt = &o;
-    pthread_t *tid = malloc((size_t)nt * sizeof *tid);
-    int started = 0;
-    for (int t = 0; tid && t < nt; t++)
-        if (pthread_create(&tid[t], NULL, worker, &c) == 0)
-            started++;
-    if (started == 0)
+    /* One image at a time, each measured on spec->threads cores (0: all), which keeps the
+     * memory to one decoded image; with a progress line, on a thread of its own while
+     * this one draws the line. */
+    pthread_t tid;
+    if (spec->progress && pthread_create(&tid, NULL, worker, &c) == 0) {
+        progress(&c);
+        pthread_join(tid, NULL);
+    } else {
         worker(&c);
-    if (progress) {
-        for (;;) {
-            pthread_mutex_lock(&c.lock);
-            int d = c.done;
-            pthread_mutex_unlock(&c.lock);
-            fprintf(stderr, "\rfeedcov %s: measured %d of %d images", cmd, d, n);
-            if (d >= n)
-                break;
-            struct timespec ts = {0, 100000000};
-            nanosleep(&ts, NULL);
-        }
-        fputc('\n', stderr);
     }
-    for (int t = 0; t < started; t++)
-        pthread_join(tid[t], NULL);
-    free(tid);
     int measured = 0;
-    for (int i = 0; i < n; i++) {
-        if (c.chunk[i])
-            fwrite(c.chunk[i], 1, c.chunk_len[i], csv);
-        free(c.chunk[i]);
-        if (!info[i].code)
-            measured++;
-    }
-    free(c.chunk);
-    free(c.chunk_len);
+    for (int i = 0; i < n; i++)
+        measured += info[i].measured;
     return measured;
 }
 
