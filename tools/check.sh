@@ -61,11 +61,12 @@ if command -v clang >/dev/null; then
   fuzz build-fuzz fuzz_cli cli -dict="$PWD/tests/fuzz/cli.dict" -close_fd_mask=2
   # the image front end needs OpenCV: a build of its own
   CC=clang CXX=clang++ cmake -S . -B build-fuzz-image -DFC_FUZZ=ON -DFC_WITH_OPENCV=ON -DFC_BUILD_TESTS=OFF >/dev/null
-  cmake --build build-fuzz-image -j"$jobs" --target fuzz_image fuzz_image_file fuzz_kernels fuzz_camera_json
+  cmake --build build-fuzz-image -j"$jobs" --target fuzz_image fuzz_image_file fuzz_kernels fuzz_camera_json fuzz_image_opts
   fuzz build-fuzz-image fuzz_image image -close_fd_mask=2
   fuzz build-fuzz-image fuzz_image_file image_file -close_fd_mask=2
   fuzz build-fuzz-image fuzz_kernels kernels
   fuzz build-fuzz-image fuzz_camera_json camera_json
+  fuzz build-fuzz-image fuzz_image_opts image_opts -close_fd_mask=2
 else
   fc_missing "clang (the fuzzers)" || exit 1
 fi

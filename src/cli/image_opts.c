@@ -17,8 +17,11 @@ int fc_run_parse_pixel_size(const char *cmd, int dpi, const char *text, double *
         fc_cli_errorf(cmd, "%s: %g is not positive", opt, v);
         return FC_EXIT_INVALID;
     }
-    *mm_per_px = dpi ? 25.4 / v : v;
-    return fc_cli_check_pixel_size(cmd, dpi, v, *mm_per_px) ? -1 : FC_EXIT_INVALID;
+    const double mm = dpi ? 25.4 / v : v;
+    if (!fc_cli_check_pixel_size(cmd, dpi, v, mm))
+        return FC_EXIT_INVALID;
+    *mm_per_px = mm; /* only a value taken is stored */
+    return -1;
 }
 
 int fc_run_parse_threshold(const char *cmd, const char *text, double *out)

@@ -38,6 +38,14 @@ if(TARGET feedcov_image)
     target_link_libraries(${name} PRIVATE feedcov_image m)
     set_target_properties(${name} PROPERTIES LINKER_LANGUAGE CXX)
   endforeach()
+  # the image options of measure, analyze and belt (src/cli/image_opts.c)
+  add_executable(fuzz_image_opts fuzz_image_opts.c ${PROJECT_SOURCE_DIR}/src/cli/image_opts.c
+    ${PROJECT_SOURCE_DIR}/src/cli/cli.c ${PROJECT_SOURCE_DIR}/src/cli/outputs.c)
+  target_include_directories(fuzz_image_opts PRIVATE ${PROJECT_SOURCE_DIR}/src/cli)
+  target_compile_options(fuzz_image_opts PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(fuzz_image_opts PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(fuzz_image_opts PRIVATE feedcov_image feedcov PkgConfig::GSL m)
+  set_target_properties(fuzz_image_opts PROPERTIES LINKER_LANGUAGE CXX)
   # the module's own kernels (banded contour tracing, fused distance transforms) against
   # OpenCV's: uses the module's internal C++ functions
   find_package(OpenCV REQUIRED COMPONENTS core imgproc)
