@@ -175,7 +175,7 @@ endif()
 # feedcov analyze: measure + fit + predict into a report (needs the image front end).
 if(TARGET feedcov_image)
   target_sources(feedcov_cli PRIVATE src/cli/cmd_analyze.c src/cli/cmd_compare.c src/cli/measure_run.c
-                                     src/cli/image_opts.c src/cli/batch.c src/cli/sizes_out.c
+                                     src/cli/image_opts.c src/cli/batch.c src/cli/sizes_out.c src/cli/compare_sizes.c
                                      src/cli/review.c)
 endif()
 

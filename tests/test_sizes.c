@@ -2,7 +2,7 @@
  * issue 19): D10/D50/D90 of Q0, Q2 and Q3 against a lognormal's exact quantiles
  * (Hatch-Choate: the x^r-weighted lognormal is lognormal with mu + r sigma^2), on
  * quantile nodes and on a random sample; small samples worked by hand; sieve passing;
- * bootstrap intervals; the sieve list's parser; bad arguments. GPL-3.0-or-later. */
+ * bootstrap values and intervals; the sieve list's parser; bad arguments. GPL-3.0-or-later. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -11,6 +11,8 @@
 #include <gsl/gsl_cdf.h>
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
+#include <gsl/gsl_sort.h>
+#include <gsl/gsl_statistics_double.h>
 
 #include "feedcov/sizes.h"
 #include "testutil.h"
@@ -139,6 +141,47 @@ static void test_intervals(void)
     free(x);
 }
 
+/* The bootstrap values: their percentiles are the intervals, their spread the sample
+ * quantile's asymptotic one, and resample b is the same whatever B (its own stream). */
+static void test_boot_values(void)
+{
+    const size_t n = 2000, B = 400;
+    const double mu = log(2.0), sigma = 0.4;
+    double *x = malloc(n * sizeof *x), *v = malloc(3 * B * sizeof *v), v10[30];
+    gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(g, 6);
+    for (size_t i = 0; i < n; i++)
+        x[i] = gsl_ran_lognormal(g, mu, sigma);
+    gsl_rng_free(g);
+    double lo[3], hi[3];
+    fc_error err = {{0}};
+    CHECK_OK(fc_size_quantiles_boot(n, x, NULL, 0, 3, P, B, 9, v, &err));
+    CHECK_OK(fc_size_quantiles_boot(n, x, NULL, 0, 3, P, 10, 9, v10, &err));
+    CHECK_OK(fc_size_quantiles_ci(n, x, NULL, 0, 3, P, B, 9, 0.9, lo, hi, &err));
+    for (int j = 0; j < 3; j++) {
+        double *vj = v + (size_t)j * B;
+        int same = 1;
+        for (size_t b = 0; b < 10; b++)
+            same &= v10[(size_t)j * 10 + b] == vj[b];
+        CHECK(same, "D%.0f: resamples 0..9 differ between B = 10 and B = 400", 100 * P[j]);
+        const double sd = gsl_stats_sd(vj, 1, B);
+        const double xp = lognormal_q(mu, sigma, 0, P[j]);
+        const double f = gsl_ran_lognormal_pdf(xp, mu, sigma);
+        const double asd = sqrt(P[j] * (1 - P[j]) / (double)n) / f;
+        CHECK(sd > 0.6 * asd && sd < 1.6 * asd, "D%.0f: bootstrap sd %g (asymptotic %g)",
+              100 * P[j], sd, asd);
+        gsl_sort(vj, 1, B);
+        CHECK(gsl_stats_quantile_from_sorted_data(vj, 1, B, 0.5 * (1 - 0.9)) == lo[j] &&
+                  gsl_stats_quantile_from_sorted_data(vj, 1, B, 0.5 * (1 + 0.9)) == hi[j],
+              "D%.0f: the interval [%g, %g] is not the values' percentiles", 100 * P[j], lo[j],
+              hi[j]);
+    }
+    CHECK(fc_size_quantiles_boot(n, x, NULL, 0, 3, P, 9, 9, v, &err) == FC_EINVAL,
+          "9 resamples refused: %s", err.msg);
+    free(x);
+    free(v);
+}
+
 static void test_bad_arguments(void)
 {
     const double x[3] = {1, 2, 3}, bad[3] = {1, 0, 3}, nanx[3] = {1, NAN, 3}, w0[3] = {0, 0, 0},
@@ -206,6 +249,7 @@ int main(void)
     test_lognormal_nodes();
     test_lognormal_sample();
     test_intervals();
+    test_boot_values();
     test_bad_arguments();
     test_sieves_parse();
     return fc_test_summary("test_sizes");

@@ -59,14 +59,22 @@ fc_status fc_size_passing(size_t n, const double *x, const double *w, int r, siz
 fc_status fc_size_curve(size_t n, const double *x, const double *w, int r, double *xs, double *q,
                         fc_error *err);
 
-/* Percentile bootstrap intervals of the quantiles: B resamples of the n particles with
- * their weights, resample b the one the figures' bootstrap draws as b under the same
- * seed (fc_fit_bootstrap_figures, fit.h: n draws with replacement from its own stream,
- * drawn again while all weights drawn are 0); each one's quantiles as fc_size_quantiles
- * gives them, and the (1 - level) / 2 and (1 + level) / 2 quantiles of the B values of
- * each into lo[0..nq-1] and hi[0..nq-1]. B 10..1e6, 0 < level < 1. Deterministic for a
- * seed. Errors: those of fc_size_quantiles, FC_EINVAL for B or level, FC_ENUMERIC when
- * 1000 draws of a resample in a row weigh 0, FC_ELIMIT for 2^32 particles or more. */
+/* The bootstrap values of the quantiles: B resamples of the n particles with their
+ * weights, resample b the one the figures' bootstrap draws as b under the same seed
+ * (fc_fit_bootstrap_figures, fit.h: n draws with replacement from its own stream, drawn
+ * again while all weights drawn are 0), each one's quantiles as fc_size_quantiles gives
+ * them, into vals[j * B + b] (vals: nq * B doubles, the caller's). B 10..1e6.
+ * Deterministic for a seed. Errors: those of fc_size_quantiles, FC_EINVAL for B,
+ * FC_ENUMERIC when 1000 draws of a resample in a row weigh 0, FC_ELIMIT for 2^32
+ * particles or more (vals partly written then). */
+fc_status fc_size_quantiles_boot(size_t n, const double *x, const double *w, int r, size_t nq,
+                                 const double *p, size_t B, unsigned long seed, double *vals,
+                                 fc_error *err);
+
+/* Percentile bootstrap intervals of the quantiles: the (1 - level) / 2 and (1 + level) / 2
+ * quantiles of the B values fc_size_quantiles_boot gives for each, into lo[0..nq-1] and
+ * hi[0..nq-1]. 0 < level < 1. Errors: those of fc_size_quantiles_boot, FC_EINVAL for
+ * level, FC_ENOMEM. */
 fc_status fc_size_quantiles_ci(size_t n, const double *x, const double *w, int r, size_t nq,
                                const double *p, size_t B, unsigned long seed, double level,
                                double *lo, double *hi, fc_error *err);

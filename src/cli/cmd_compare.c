@@ -16,6 +16,7 @@
 
 #include "batch.h"
 #include "cli.h"
+#include "compare_sizes.h"
 #include "outputs.h"
 #include "smallsample.h"
 #include "feedcov/feed.h"
@@ -37,8 +38,10 @@ static void usage(FILE *fp)
           "side with bootstrap intervals, each batch's difference from the first with its\n"
           "interval, two-sample Kolmogorov-Smirnov and k-sample Anderson-Darling tests on\n"
           "the particle area and shape factor (permutation p-values), the rho(omega) curves\n"
-          "overlaid, and one plain-language line per batch. OUTDIR gets compare.json,\n"
-          "compare.html and plots/, whole or not at all.\n"
+          "overlaid, the size distributions (D10, D50, D90 of the equivalent and minimum\n"
+          "Feret diameters; batches in other units than the first are not compared) with\n"
+          "their differences, and one plain-language line per batch. OUTDIR gets\n"
+          "compare.json, compare.html and plots/, whole or not at all.\n"
           "\n"
           "Options:\n"
           "  -o, --output OUTDIR   the comparison folder (must not exist, unless --force)\n"
@@ -67,6 +70,7 @@ typedef struct batch {
     double val[Q_COUNT];
     double *qs;                 /* bootstrap */
     double density, plane_rate; /* from the summary's capacity, 0 if absent */
+    fc_cmp_sizes sz;            /* the size distributions */
 } batch;
 
 static void batch_free(batch *b)
@@ -76,6 +80,7 @@ static void batch_free(batch *b)
     free(b->weight);
     free(b->s);
     free(b->qs);
+    fc_cmp_sizes_free(&b->sz);
     cJSON_Delete(b->summary);
 }
 
@@ -129,6 +134,8 @@ static int load_batch(batch *b, const char *dir)
     double *col[3];
     fc_error err = {{0}};
     fc_status st = p ? fc_particles_read(p, NULL, col, &b->n, &err) : FC_ENOMEM;
+    if (st == FC_OK)
+        st = fc_cmp_sizes_read(p, &b->sz, &err);
     free(p);
     if (st != FC_OK)
         return fc_cli_fail(CMD, st, &err);
@@ -324,6 +331,8 @@ static int batch_figures(compare_run *r)
         if (st == FC_OK)
             st = fc_batch_bootstrap(b->n, b->area, b->perim, b->weight, b->omega,
                                     (size_t)r->a->boots, &fo, &b->qs, &err);
+        if (st == FC_OK) /* resample b of the sizes is resample b of the figures */
+            st = fc_cmp_sizes_compute(&b->sz, (size_t)r->a->boots, fo.seed, &err);
         if (st != FC_OK) {
             fc_cli_errorf(CMD, "%s: %s", b->dir, err.msg);
             return fc_cli_exit_code(st);
@@ -395,6 +404,17 @@ static cJSON *batch_json(const compare_run *r, int i, char *verdict, size_t len)
     cJSON_AddNumberToObject(o, "area_ks_p_vs_first", r->ta.ks_p[i]);
     cJSON_AddNumberToObject(o, "shape_ks_vs_first", r->ts.ks[i]);
     cJSON_AddNumberToObject(o, "shape_ks_p_vs_first", r->ts.ks_p[i]);
+    const size_t nboot = (size_t)r->a->boots;
+    cJSON_AddItemToObject(o, "size_distribution", fc_cmp_sizes_json(&b->sz, nboot, r->a->level));
+    if (i > 0) {
+        char note[200];
+        cJSON *sd =
+            fc_cmp_sizes_difference(&b->sz, &r->B[0].sz, nboot, r->a->level, note, sizeof note);
+        if (sd)
+            cJSON_AddItemToObject(o, "size_difference", sd);
+        else
+            cJSON_AddStringToObject(o, "size_note", note);
+    }
     if (i > 0)
         add_difference(r, i, cJSON_AddObjectToObject(o, "difference_from_first"), verdict, len);
     else

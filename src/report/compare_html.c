@@ -2,6 +2,7 @@
  * (passed as the cJSON tree) and the plots in the comparison folder, embedded as data:
  * URIs. GPL-3.0-or-later. */
 #include "report_html.h"
+#include "sizes_html.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -78,6 +79,128 @@ static void put_batch_row(FILE *hf, const cJSON *o, int first)
                 num(o, "area_ks_p_vs_first"), num(o, "shape_ks_p_vs_first"));
 }
 
+static const char *const SZ_MEASURE[2][2] = {{"eq_diameter", "equivalent circle diameter"},
+                                             {"feret_min", "minimum Feret diameter"}};
+static const char *const SZ_TYPE[3][2] = {
+    {"Q0", "by number"}, {"Q2", "by projected area"}, {"Q3", "by volume"}};
+
+/* One measure's Q0 (solid) and Q2 (dashed) curves of every batch overlaid. */
+static void put_size_curves(FILE *hf, const cJSON *batches, int m)
+{
+    static const char *const colour[8] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd",
+                                          "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
+    fc_report_size_line c[32];
+    char label[32][32];
+    int nc = 0, i = 0;
+    const cJSON *o;
+    cJSON_ArrayForEach(o, batches)
+    {
+        const cJSON *mo = obj(obj(obj(o, "size_distribution"), "measures"), SZ_MEASURE[m][0]);
+        for (int t = 0; mo && t < 2 && nc < 32; t++) {
+            snprintf(label[nc], sizeof label[nc], "batch %d Q%c", i + 1, SZ_TYPE[t][0][1]);
+            c[nc] = (fc_report_size_line){obj(obj(mo, SZ_TYPE[t][0]), "percentiles"), colour[i % 8],
+                                          t, label[nc]};
+            nc++;
+        }
+        i++;
+    }
+    char cap[300];
+    snprintf(cap, sizeof cap,
+             "Cumulative distributions of the %s of the batches: Q<sub>0</sub> by number "
+             "(solid), Q<sub>2</sub> by projected area (dashed).",
+             SZ_MEASURE[m][1]);
+    fc_report_put_size_curves(hf, c, nc, cap);
+}
+
+/* One row of D10, D50, D90 with their intervals (a batch's, or with signs a difference). */
+static void put_d_row(FILE *hf, const cJSON *q, int sign)
+{
+    static const char *const D[3] = {"D10", "D50", "D90"};
+    for (int k = 0; k < 3; k++) {
+        char key[16];
+        snprintf(key, sizeof key, "%s_ci", D[k]);
+        const cJSON *ci = obj(q, key);
+        const cJSON *lo = cJSON_GetArrayItem(ci, 0), *hi = cJSON_GetArrayItem(ci, 1);
+        const double v[3] = {num(q, D[k]), cJSON_IsNumber(lo) ? lo->valuedouble : NAN,
+                             cJSON_IsNumber(hi) ? hi->valuedouble : NAN};
+        if (sign)
+            fprintf(hf, "<td class=n>%+.3f <span class=ci>[%+.3f, %+.3f]</span></td>", v[0], v[1],
+                    v[2]);
+        else
+            fprintf(hf, "<td class=n>%.3f <span class=ci>[%.3f, %.3f]</span></td>", v[0], v[1],
+                    v[2]);
+    }
+}
+
+/* The table of the batches' D-values and of their differences from the first. */
+static void put_size_table(FILE *hf, const cJSON *batches, const char *unit)
+{
+    fprintf(hf,
+            "<table><tr><th>batch</th><th>size</th><th>distribution</th><th>D10 (%s)</th>"
+            "<th>D50 (%s)</th><th>D90 (%s)</th></tr>\n",
+            unit, unit, unit);
+    int i = 0;
+    const cJSON *o;
+    cJSON_ArrayForEach(o, batches)
+    {
+        const cJSON *ms = obj(obj(o, "size_distribution"), "measures");
+        const cJSON *dm = obj(obj(o, "size_difference"), "measures");
+        for (int m = 0; m < 2; m++)
+            for (int t = 0; t < 3; t++) {
+                const cJSON *q = obj(obj(ms, SZ_MEASURE[m][0]), SZ_TYPE[t][0]);
+                const cJSON *d = obj(obj(dm, SZ_MEASURE[m][0]), SZ_TYPE[t][0]);
+                if (!q)
+                    continue;
+                fprintf(hf, "<tr><td>%d</td><td>%s</td><td>%s, Q<sub>%c</sub></td>", i + 1,
+                        SZ_MEASURE[m][1], SZ_TYPE[t][1], SZ_TYPE[t][0][1]);
+                put_d_row(hf, q, 0);
+                fputs("</tr>\n", hf);
+                if (!d)
+                    continue;
+                fputs("<tr><td></td><td colspan=2>&nbsp;&nbsp;minus batch 1</td>", hf);
+                put_d_row(hf, d, 1);
+                fputs("</tr>\n", hf);
+            }
+        const char *note = cJSON_GetStringValue(obj(o, "size_note"));
+        if (note) {
+            fprintf(hf, "<tr><td>%d</td><td colspan=5>", i + 1);
+            fc_report_put_escaped(hf, note);
+            fputs("</td></tr>\n", hf);
+        }
+        i++;
+    }
+    fputs("</table>\n", hf);
+}
+
+/* The section "Size distributions": curves overlaid, D-values and differences. */
+static void put_sizes(FILE *hf, const cJSON *cmp)
+{
+    const cJSON *batches = obj(cmp, "batches"), *o;
+    fputs("<h2>Size distributions</h2>\n<ol>\n", hf);
+    cJSON_ArrayForEach(o, batches)
+    {
+        fputs("<li>", hf);
+        fc_report_put_escaped(hf, cJSON_GetStringValue(obj(o, "dir")));
+        fputs("</li>\n", hf);
+    }
+    fprintf(hf,
+            "</ol>\n<p>D10, D50, D90 (ISO 9276-1) with %g %% bootstrap intervals; each "
+            "difference from batch 1 with the percentile interval of the paired resample "
+            "differences.</p>\n",
+            100 * num(cmp, "level"));
+    const char *unit =
+        cJSON_GetStringValue(obj(obj(cJSON_GetArrayItem(batches, 0), "size_distribution"), "unit"));
+    int same = 1;
+    cJSON_ArrayForEach(o, batches)
+    {
+        if (obj(o, "size_note"))
+            same = 0;
+    }
+    for (int m = 0; same && m < 2; m++)
+        put_size_curves(hf, batches, m);
+    put_size_table(hf, batches, unit ? unit : "mm");
+}
+
 int fc_report_compare_html(const char *dir, const cJSON *cmp, int have_plots, char *msg,
                            size_t msg_len)
 {
@@ -102,6 +225,7 @@ int fc_report_compare_html(const char *dir, const cJSON *cmp, int have_plots, ch
             num(ad, "area"), num(ad, "area_p"), num(ad, "shape_factor"), num(ad, "shape_factor_p"),
             (unsigned long long)num(cmp, "permutations"), 100 * num(cmp, "level"),
             (unsigned long long)num(cmp, "bootstrap"));
+    put_sizes(hf, cmp);
     static const char *const plots[3] = {"plots/coverage.png", "plots/area.png", "plots/shape.png"};
     int ok = 1;
     for (int q = 0; q < 3; q++) {

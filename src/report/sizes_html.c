@@ -4,6 +4,8 @@
 #include <math.h>
 #include <string.h>
 
+#include "report_html.h"
+
 static const cJSON *get(const cJSON *o, const char *key)
 {
     return cJSON_GetObjectItemCaseSensitive(o, key);
@@ -77,24 +79,21 @@ static void put_sieves(FILE *fp, const cJSON *s)
             item(a, n - 1), 100 * (1 - item(q3, n - 1)));
 }
 
-/* The cumulative curves Q0 and Q3 of both measures (their percentiles), on a log size
- * axis, as an inline SVG. */
-static void put_curves(FILE *fp, const cJSON *ms)
+void fc_report_put_size_curves(FILE *fp, const fc_report_size_line *c, int nc, const char *caption)
 {
-    const double W = 560, H = 300, L = 50, R = 150, T = 12, B = 36;
+    const double W = 560, L = 50, R = 150, T = 12, B = 36;
+    const double H = fmax(300, T + 16 * nc + 8 + B); /* room for the legend */
     double lo = INFINITY, hi = 0;
-    for (int m = 0; m < 2; m++)
-        for (int t = 0; t < 3; t += 2) {
-            const cJSON *p = get(get(get(ms, MEASURE[m][0]), TYPE[t][0]), "percentiles");
-            const int n = cJSON_GetArraySize(p);
-            for (int i = 0; i < n; i++) {
-                const double x = item(p, i);
-                if (x > 0) {
-                    lo = fmin(lo, x);
-                    hi = fmax(hi, x);
-                }
+    for (int k = 0; k < nc; k++) {
+        const int n = cJSON_GetArraySize(c[k].percentiles);
+        for (int i = 0; i < n; i++) {
+            const double x = item(c[k].percentiles, i);
+            if (x > 0) {
+                lo = fmin(lo, x);
+                hi = fmax(hi, x);
             }
         }
+    }
     if (!(hi > lo))
         return;
     const double l0 = log10(lo) - 0.02, l1 = log10(hi) + 0.02;
@@ -123,32 +122,51 @@ static void put_curves(FILE *fp, const cJSON *ms)
         }
     fprintf(fp, "<text x='%.0f' y='%.0f' text-anchor='middle'>size (mm)</text>\n",
             0.5 * (L + W - R), H - 6);
-    static const char *const colour[2] = {"#1f77b4", "#d62728"};
     int legend = 0;
-    for (int m = 0; m < 2; m++)
-        for (int t = 0; t < 3; t += 2) {
-            const cJSON *p = get(get(get(ms, MEASURE[m][0]), TYPE[t][0]), "percentiles");
-            const int n = cJSON_GetArraySize(p);
-            if (n < 2)
-                continue;
-            fprintf(fp, "<polyline fill='none' stroke='%s' stroke-width='1.6'%s points='",
-                    colour[m], t ? " stroke-dasharray='5 3'" : "");
-            for (int i = 0; i < n; i++)
-                fprintf(fp, "%.1f,%.1f ", XS(item(p, i)), YS(i / (double)(n - 1)));
-            fputs("'/>\n", fp);
-            const double y = T + 10 + 16 * legend++;
-            fprintf(fp,
-                    "<line x1='%.0f' x2='%.0f' y1='%.0f' y2='%.0f' stroke='%s' "
-                    "stroke-width='1.6'%s/><text x='%.0f' y='%.0f'>%s Q%c</text>\n",
-                    W - R + 8, W - R + 30, y, y, colour[m], t ? " stroke-dasharray='5 3'" : "",
-                    W - R + 34, y + 4, m ? "min Feret" : "eq. diameter", TYPE[t][0][1]);
-        }
+    for (int k = 0; k < nc; k++) {
+        const cJSON *p = c[k].percentiles;
+        const int n = cJSON_GetArraySize(p);
+        if (n < 2)
+            continue;
+        const char *dash = c[k].dashed ? " stroke-dasharray='5 3'" : "";
+        fprintf(fp, "<polyline fill='none' stroke='%s' stroke-width='1.6'%s points='", c[k].colour,
+                dash);
+        for (int i = 0; i < n; i++)
+            fprintf(fp, "%.1f,%.1f ", XS(item(p, i)), YS(i / (double)(n - 1)));
+        fputs("'/>\n", fp);
+        const double y = T + 10 + 16 * legend++;
+        fprintf(fp,
+                "<line x1='%.0f' x2='%.0f' y1='%.0f' y2='%.0f' stroke='%s' "
+                "stroke-width='1.6'%s/><text x='%.0f' y='%.0f'>",
+                W - R + 8, W - R + 30, y, y, c[k].colour, dash, W - R + 34, y + 4);
+        fc_report_put_escaped(fp, c[k].label);
+        fputs("</text>\n", fp);
+    }
 #undef XS
 #undef YS
-    fputs("</svg><figcaption>Cumulative size distributions: Q<sub>0</sub> by number (solid), "
-          "Q<sub>3</sub> by volume (dashed), of the equivalent circle diameter and the minimum "
-          "Feret diameter.</figcaption></figure>\n",
-          fp);
+    fprintf(fp, "</svg><figcaption>%s</figcaption></figure>\n", caption);
+}
+
+/* The cumulative curves Q0 and Q3 of both measures (their percentiles). */
+static void put_curves(FILE *fp, const cJSON *ms)
+{
+    static const char *const colour[2] = {"#1f77b4", "#d62728"};
+    fc_report_size_line c[4];
+    char label[4][32];
+    int nc = 0;
+    for (int m = 0; m < 2; m++)
+        for (int t = 0; t < 3; t += 2) {
+            snprintf(label[nc], sizeof label[nc], "%s Q%c", m ? "min Feret" : "eq. diameter",
+                     TYPE[t][0][1]);
+            c[nc] =
+                (fc_report_size_line){get(get(get(ms, MEASURE[m][0]), TYPE[t][0]), "percentiles"),
+                                      colour[m], t != 0, label[nc]};
+            nc++;
+        }
+    fc_report_put_size_curves(fp, c, nc,
+                              "Cumulative size distributions: Q<sub>0</sub> by number (solid), "
+                              "Q<sub>3</sub> by volume (dashed), of the equivalent circle "
+                              "diameter and the minimum Feret diameter.");
 }
 
 void fc_report_put_sizes(FILE *fp, const cJSON *summary)

@@ -109,5 +109,68 @@ expect 3 "feedcov analyze: --sieves: sieve 1 is 0: apertures must be > 0" -- \
   "$FC" analyze "$W/p1.jpg" --aruco 4X4_50:20 --sieves 0 -o "$W/bad"
 check "no report for a bad --sieves" "[ ! -e $W/bad ]"
 
+# compare: each batch's D-values are its own summary's (the same table), with its intervals
+# when seed and resamples agree (batch 1's resamples are the figures'); a report against
+# itself differs by 0 with an interval around 0; the same photo with markers claimed 1.5
+# times larger gives sizes 1.5 times larger, a positive difference whose interval excludes 0
+expect 0 "" -- "$FC" analyze "$W/p1.jpg" --aruco 4X4_50:30 --bootstrap 20 --gof-resamples 19 \
+  --no-plots -q -o "$W/rep3"
+expect 0 "" -- "$FC" compare "$W/rep2" "$W/rep2" -o "$W/cmp-self" --bootstrap 20 --permutations 19 --no-plots -q
+expect 0 "" -- "$FC" compare "$W/rep2" "$W/rep3" -o "$W/cmp" --bootstrap 20 --permutations 19 --no-plots -q
+check "compare's size distributions and differences" "/usr/bin/python3 - '$W' <<'PY'
+import json, sys
+W = sys.argv[1]
+bad = 0
+def say(msg):
+    global bad
+    print('  ' + msg)
+    bad += 1
+def summary(d):
+    return json.load(open(W + '/' + d + '/summary.json'))['size_distribution']['measures']
+def close(a, b):
+    return abs(a - b) <= 1e-9 * max(abs(a), abs(b), 1e-12)
+for cmpdir, dirs in (('cmp-self', ('rep2', 'rep2')), ('cmp', ('rep2', 'rep3'))):
+    bs = json.load(open(W + '/' + cmpdir + '/compare.json'))['batches']
+    for i, b in enumerate(bs):
+        own = summary(dirs[i])
+        sd = b['size_distribution']
+        if sd['unit'] != 'mm':
+            say('%s batch %d: unit %s' % (cmpdir, i, sd['unit']))
+        for m in ('eq_diameter', 'feret_min'):
+            for t in ('Q0', 'Q2', 'Q3'):
+                for k in ('D10', 'D50', 'D90'):
+                    v, ref = sd['measures'][m][t][k], own[m][t][k]
+                    lo, hi = sd['measures'][m][t][k + '_ci']
+                    if not close(v, ref):
+                        say('%s batch %d %s %s %s: %r, its summary %r' % (cmpdir, i, m, t, k, v, ref))
+                    if not lo <= hi:
+                        say('%s batch %d %s %s %s: interval %r %r' % (cmpdir, i, m, t, k, lo, hi))
+                    if i == 0 and [lo, hi] != own[m][t][k + '_ci']:
+                        say('%s batch 1 %s %s %s: interval %r, its summary %r' % (cmpdir, m, t, k, [lo, hi], own[m][t][k + '_ci']))
+        if i == 0:
+            if 'size_difference' in b:
+                say('%s: the first batch has a size_difference' % cmpdir)
+            continue
+        d = b['size_difference']['measures']
+        for m in ('eq_diameter', 'feret_min'):
+            for t in ('Q0', 'Q2', 'Q3'):
+                for k in ('D10', 'D50', 'D90'):
+                    v, (lo, hi) = d[m][t][k], d[m][t][k + '_ci']
+                    a, c = summary(dirs[0])[m][t][k], own[m][t][k]
+                    if cmpdir == 'cmp-self' and not (v == 0 and lo < 0 < hi):
+                        say('self %s %s %s: %r [%r, %r]' % (m, t, k, v, lo, hi))
+                    if cmpdir == 'cmp' and not (close(v, c - a) and abs(c - 1.5 * a) <= 1e-6 * c and 0 < lo <= v <= hi):
+                        say('1.5x %s %s %s: %r [%r, %r], summaries %r %r' % (m, t, k, v, lo, hi, a, c))
+sys.exit(1 if bad else 0)
+PY"
+check "compare.html: the curves overlaid and the differences" "grep -q '<h2>Size distributions</h2>' $W/cmp/compare.html && [ \$(grep -c '<polyline' $W/cmp/compare.html) -eq 8 ] && grep -q 'minus batch 1' $W/cmp/compare.html"
+# a batch measured without a scale (its table in px) is not compared with one in mm: a note
+# in compare.json and on the page, no differences, no curves
+cp -r "$W/rep2" "$W/reppx"
+sed -i '1s/.*/# feedcov measure 0; scale none (area and hull_perimeter in px^2 and px); sub-pixel measurement/' "$W/reppx/particles.csv"
+expect 0 "" -- "$FC" compare "$W/rep2" "$W/reppx" -o "$W/cmp-px" --bootstrap 20 --permutations 19 --no-plots -q
+note="size distributions not compared: this batch's sizes are in px, the first batch's in mm"
+check "different units: a note, no size_difference" "grep -q '\"size_note\"' $W/cmp-px/compare.json && grep -qF \"$note\" $W/cmp-px/compare.json && ! grep -q size_difference $W/cmp-px/compare.json && grep -qF \"$note\" $W/cmp-px/compare.html && ! grep -q '<polyline' $W/cmp-px/compare.html"
+
 echo "sizes.sh: $pass passed, $fails failed"
 [[ $fails -eq 0 ]]
