@@ -132,27 +132,28 @@ static void put_d_row(FILE *hf, const cJSON *q, int sign)
     }
 }
 
-/* The table of the batches' D-values and of their differences from the first. */
-static void put_size_table(FILE *hf, const cJSON *batches, const char *unit)
+/* The table of the batches' D-values and of their differences from the first, each row
+ * in its batch's unit. */
+static void put_size_table(FILE *hf, const cJSON *batches)
 {
-    fprintf(hf,
-            "<table><tr><th>batch</th><th>size</th><th>distribution</th><th>D10 (%s)</th>"
-            "<th>D50 (%s)</th><th>D90 (%s)</th></tr>\n",
-            unit, unit, unit);
+    fputs("<table><tr><th>batch</th><th>size (unit)</th><th>distribution</th><th>D10</th>"
+          "<th>D50</th><th>D90</th></tr>\n",
+          hf);
     int i = 0;
     const cJSON *o;
     cJSON_ArrayForEach(o, batches)
     {
         const cJSON *ms = obj(obj(o, "size_distribution"), "measures");
         const cJSON *dm = obj(obj(o, "size_difference"), "measures");
+        const char *unit = cJSON_GetStringValue(obj(obj(o, "size_distribution"), "unit"));
         for (int m = 0; m < 2; m++)
             for (int t = 0; t < 3; t++) {
                 const cJSON *q = obj(obj(ms, SZ_MEASURE[m][0]), SZ_TYPE[t][0]);
                 const cJSON *d = obj(obj(dm, SZ_MEASURE[m][0]), SZ_TYPE[t][0]);
                 if (!q)
                     continue;
-                fprintf(hf, "<tr><td>%d</td><td>%s</td><td>%s, Q<sub>%c</sub></td>", i + 1,
-                        SZ_MEASURE[m][1], SZ_TYPE[t][1], SZ_TYPE[t][0][1]);
+                fprintf(hf, "<tr><td>%d</td><td>%s (%s)</td><td>%s, Q<sub>%c</sub></td>", i + 1,
+                        SZ_MEASURE[m][1], unit ? unit : "mm", SZ_TYPE[t][1], SZ_TYPE[t][0][1]);
                 put_d_row(hf, q, 0);
                 fputs("</tr>\n", hf);
                 if (!d)
@@ -188,8 +189,6 @@ static void put_sizes(FILE *hf, const cJSON *cmp)
             "difference from batch 1 with the percentile interval of the paired resample "
             "differences.</p>\n",
             100 * num(cmp, "level"));
-    const char *unit =
-        cJSON_GetStringValue(obj(obj(cJSON_GetArrayItem(batches, 0), "size_distribution"), "unit"));
     int same = 1;
     cJSON_ArrayForEach(o, batches)
     {
@@ -198,7 +197,7 @@ static void put_sizes(FILE *hf, const cJSON *cmp)
     }
     for (int m = 0; same && m < 2; m++)
         put_size_curves(hf, batches, m);
-    put_size_table(hf, batches, unit ? unit : "mm");
+    put_size_table(hf, batches);
 }
 
 int fc_report_compare_html(const char *dir, const cJSON *cmp, int have_plots, char *msg,

@@ -170,7 +170,7 @@ cp -r "$W/rep2" "$W/reppx"
 sed -i '1s/.*/# feedcov measure 0; scale none (area and hull_perimeter in px^2 and px); sub-pixel measurement/' "$W/reppx/particles.csv"
 expect 0 "" -- "$FC" compare "$W/rep2" "$W/reppx" -o "$W/cmp-px" --bootstrap 20 --permutations 19 --no-plots -q
 note="size distributions not compared: this batch's sizes are in px, the first batch's in mm"
-check "different units: a note, no size_difference" "grep -q '\"size_note\"' $W/cmp-px/compare.json && grep -qF \"$note\" $W/cmp-px/compare.json && ! grep -q size_difference $W/cmp-px/compare.json && grep -qF \"$note\" $W/cmp-px/compare.html && ! grep -q '<polyline' $W/cmp-px/compare.html"
+check "different units: a note, no size_difference" "grep -q '\"size_note\"' $W/cmp-px/compare.json && grep -qF \"$note\" $W/cmp-px/compare.json && ! grep -q size_difference $W/cmp-px/compare.json && grep -qF \"$note\" $W/cmp-px/compare.html && grep -q 'diameter (px)' $W/cmp-px/compare.html && ! grep -q '<polyline' $W/cmp-px/compare.html"
 
 echo "sizes.sh: $pass passed, $fails failed"
 [[ $fails -eq 0 ]]
