@@ -208,9 +208,7 @@ static int parse_feeder(const value_opt *o, const char *text, analyze_args *a)
 }
 
 /* What parse_args needs to know after the loop: which of the sample's options were given. */
-typedef struct given {
-    int scale, dpi, boards, targets;
-} given;
+typedef fc_run_units_given given;
 
 /* The sample's options (scale, calibration, the measurement): -1, or an exit code. */
 static int parse_sample(int c, const char *arg, analyze_args *a, given *g)
@@ -328,27 +326,10 @@ static int parse_option(int c, const char *arg, analyze_args *a, given *g)
  * camera file read. -1, or an exit code. */
 static int check_sample(analyze_args *a, const given *g)
 {
-    if (g->scale && g->dpi) {
-        fc_cli_errorf(CMD, "--scale and --dpi: give at most one");
-        return FC_EXIT_USAGE;
-    }
     const int has_target = a->io.target.kind != FC_IMAGE_TARGET_NONE;
-    if (g->targets > 1) {
-        fc_cli_errorf(CMD, "--chessboard, --aruco: give one calibration target");
-        return FC_EXIT_USAGE;
-    }
-    if ((g->scale || g->dpi) && has_target) {
-        fc_cli_errorf(CMD, "--chessboard or --aruco gives the scale: no --scale or --dpi with it");
-        return FC_EXIT_USAGE;
-    }
-    if (g->boards && !has_target) {
-        fc_cli_errorf(CMD, "--boards: give --chessboard or --aruco too");
-        return FC_EXIT_USAGE;
-    }
-    if (a->camera_path && !has_target) {
-        fc_cli_errorf(CMD, "--camera: give --chessboard or --aruco too");
-        return FC_EXIT_USAGE;
-    }
+    const int u = fc_run_check_units(CMD, g, &a->io.target, a->camera_path != NULL, "");
+    if (u >= 0)
+        return u;
     if (a->camera_path) {
         int r = fc_run_read_camera(CMD, a->camera_path, &a->camera);
         if (r >= 0)

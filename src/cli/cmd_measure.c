@@ -199,9 +199,7 @@ static const switch_opt switches[] = {
 };
 
 /* What parse_args needs to know after the loop: which of the scale's options were given. */
-typedef struct given {
-    int scale, dpi, boards, targets;
-} given;
+typedef fc_run_units_given given;
 
 /* --ring auto or 1..8 px. -1, or an exit code. */
 static int parse_ring(const char *arg, int *ring_px)
@@ -309,28 +307,10 @@ static int parse_option(int c, const char *arg, measure_args *a, given *g)
  * camera file read. -1, or an exit code. */
 static int check_args(measure_args *a, const given *g, int nimages)
 {
-    const int has_target = a->opt.target.kind != FC_IMAGE_TARGET_NONE;
-    if (g->scale && g->dpi) {
-        fc_cli_errorf(CMD, "--scale and --dpi: give at most one");
-        return FC_EXIT_USAGE;
-    }
-    if (g->targets > 1) {
-        fc_cli_errorf(CMD, "--chessboard, --aruco: give one calibration target");
-        return FC_EXIT_USAGE;
-    }
-    if ((g->scale || g->dpi) && has_target) {
-        fc_cli_errorf(CMD, "--chessboard or --aruco gives the scale: no --scale or --dpi with it");
-        return FC_EXIT_USAGE;
-    }
-    if (g->boards && !has_target) {
-        fc_cli_errorf(CMD, "--boards: give --chessboard or --aruco too");
-        return FC_EXIT_USAGE;
-    }
-    if (a->camera_path && !has_target) {
-        fc_cli_errorf(CMD, "--camera: give --chessboard or --aruco too (the lens is undone on "
-                           "the way to the tray plane)");
-        return FC_EXIT_USAGE;
-    }
+    const int u = fc_run_check_units(CMD, g, &a->opt.target, a->camera_path != NULL,
+                                     " (the lens is undone on the way to the tray plane)");
+    if (u >= 0)
+        return u;
     if (nimages == 0) {
         fc_cli_errorf(CMD, "no image given (see feedcov measure --help)");
         return FC_EXIT_USAGE;

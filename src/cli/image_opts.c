@@ -199,3 +199,30 @@ int fc_run_read_camera(const char *cmd, const char *path, fc_image_camera *cam)
         return fc_cli_fail(cmd, st, &err);
     return -1;
 }
+
+int fc_run_check_units(const char *cmd, const fc_run_units_given *g, const fc_image_target *t,
+                       int camera, const char *camera_why)
+{
+    const int has_target = t->kind != FC_IMAGE_TARGET_NONE;
+    if (g->scale && g->dpi) {
+        fc_cli_errorf(cmd, "--scale and --dpi: give at most one");
+        return FC_EXIT_USAGE;
+    }
+    if (g->targets > 1) {
+        fc_cli_errorf(cmd, "--chessboard, --aruco: give one calibration target");
+        return FC_EXIT_USAGE;
+    }
+    if ((g->scale || g->dpi) && has_target) {
+        fc_cli_errorf(cmd, "--chessboard or --aruco gives the scale: no --scale or --dpi with it");
+        return FC_EXIT_USAGE;
+    }
+    if (g->boards && !has_target) {
+        fc_cli_errorf(cmd, "--boards: give --chessboard or --aruco too");
+        return FC_EXIT_USAGE;
+    }
+    if (camera && !has_target) {
+        fc_cli_errorf(cmd, "--camera: give --chessboard or --aruco too%s", camera_why);
+        return FC_EXIT_USAGE;
+    }
+    return -1;
+}

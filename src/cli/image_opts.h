@@ -39,6 +39,18 @@ int fc_run_parse_aruco(const char *cmd, const char *text, fc_image_target *t);
 /* --boards N (1..8) into t->boards. */
 int fc_run_parse_boards(const char *cmd, const char *text, fc_image_target *t);
 
+/* Which of the units' options a command was given (each a count of times). */
+typedef struct fc_run_units_given {
+    int scale, dpi, boards, targets;
+} fc_run_units_given;
+
+/* The units' options together: at most one of --scale and --dpi, one calibration target
+ * (t), no scale beside a target, --boards and --camera (camera non-zero) only with a
+ * target; camera_why is appended to --camera's message. -1, or FC_EXIT_USAGE after its
+ * message. */
+int fc_run_check_units(const char *cmd, const fc_run_units_given *g, const fc_image_target *t,
+                       int camera, const char *camera_why);
+
 /* Reads the camera file at path into cam (--camera); FC_EXIT_READ and the like when it
  * cannot be read (the library's status mapped by fc_cli_fail). */
 int fc_run_read_camera(const char *cmd, const char *path, fc_image_camera *cam);
