@@ -404,6 +404,28 @@ cv::Mat describe(const cv::Mat &img_in, const fc_image_options &o, chroma_sampli
 
 } // namespace
 
+/* The measured parts made the result: degenerate ones dropped, mapped to the tray plane
+ * with a target (pm, board_region; the outlines kept only if asked for), the flags
+ * counted, the hulls (keep_image) and outlines moved into res. */
+void finish_parts(const fc_image_options &o, bool target, const plane_map &pm,
+                  const cv::Mat &board_region, bool keep_image, std::vector<part_flags> &flags,
+                  std::vector<std::vector<cv::Point2f>> &hulls,
+                  std::vector<std::vector<double>> &outlines, fc_image_result &res)
+{
+    fc_image_report &rep = res.rep;
+    drop_degenerate(flags, res.particles, hulls, outlines, rep);
+    if (target) {
+        to_plane(pm, board_region, flags, hulls, outlines, o.want_outlines != 0, res);
+        if (!o.want_outlines)
+            outlines.clear();
+    }
+    count_flags(flags, rep);
+    rep.particles = res.particles.size();
+    if (keep_image)
+        res.hulls.swap(hulls);
+    res.outlines.swap(outlines);
+}
+
 /* Pile mode (o.pile): the parts pile.cpp parts the image into, measured by plain pixel
  * counts (no background to refine edges against); board_region (a calibration target's,
  * or empty) and pm as for run. */
@@ -454,18 +476,8 @@ void run_pile(const cv::Mat &img, const fc_image_options &o, double scale, bool 
     res.particles.assign(parts.size(), fc_particle{});
     measure_parts(ctx, parts, 0, true, res.particles, hulls, flags,
                   want_outlines ? &outlines : nullptr);
-    drop_degenerate(flags, res.particles, hulls, outlines, rep);
-    if (target) {
-        to_plane(pm, board_region, flags, hulls, outlines, o.want_outlines != 0, res);
-        if (!o.want_outlines)
-            outlines.clear();
-    }
-    count_flags(flags, rep);
-    rep.particles = res.particles.size();
+    finish_parts(o, target, pm, board_region, keep_image, flags, hulls, outlines, res);
     rep.seconds_particles = seconds_since(t1);
-    if (keep_image)
-        res.hulls.swap(hulls);
-    res.outlines.swap(outlines);
     rep.foreground_fraction = (double)cv::countNonZero(mask) / ((double)mask.cols * mask.rows);
     rep.verdict = FC_IMAGE_MEASURED;
     if (res.particles.empty()) {
@@ -534,17 +546,7 @@ void run(const cv::Mat &img_in, const fc_image_options &o, fc_image_result &res,
                   {},
                   {}};
     ps.measure_with_ring(o);
-    drop_degenerate(ps.flags, res.particles, ps.hulls, ps.outlines, rep);
-    if (target) {
-        to_plane(pmap, board_region, ps.flags, ps.hulls, ps.outlines, o.want_outlines != 0, res);
-        if (!o.want_outlines)
-            ps.outlines.clear();
-    }
-    count_flags(ps.flags, rep);
-    rep.particles = res.particles.size();
-    if (keep_image)
-        res.hulls.swap(ps.hulls);
-    res.outlines.swap(ps.outlines);
+    finish_parts(o, target, pmap, board_region, keep_image, ps.flags, ps.hulls, ps.outlines, res);
 
     set_verdict(o, dmax, scale, res);
     check_convexity(res.particles, rep);
